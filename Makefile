@@ -1,0 +1,75 @@
+# Tug of war: build, test, install.  `make` builds bin/tow; `make check` runs
+# every test; `make tournament` runs the class tournament over entries/.
+# Dependencies come from Debian (scripts/install-deps installs them).
+
+CC      ?= cc
+PREFIX  ?= /usr/local
+OPT     ?= -O2 -g
+# SUNDIALS 7 headers also want MPI's include path; harmless when absent.
+MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
+PKGS    := nlopt jansson
+CFLAGS  += -std=c11 $(OPT) -Wall -Wextra -Wshadow -Wno-unused-parameter \
+           -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
+           -Iengine -Iconstraints -Ibracket -Icli \
+           $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+LDLIBS  += -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson) -lpthread -lm
+
+ifeq ($(SANITIZE),1)
+  OPT     = -O1 -g -fno-omit-frame-pointer
+  CFLAGS  += -fsanitize=address,undefined -fno-sanitize-recover=undefined
+  LDFLAGS += -fsanitize=address,undefined
+  BUILD   := build/san
+else
+  BUILD   := build/rel
+endif
+
+LIB_SRC  := $(wildcard engine/*.c constraints/*.c bracket/*.c)
+CLI_SRC  := $(wildcard cli/*.c)
+TEST_SRC := $(wildcard tests/test_*.c)
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+LIB      := $(BUILD)/libtow.a
+TOW      := bin/tow
+
+.PHONY: all check test-unit test-cli tournament install clean bench deps
+
+all: $(TOW)
+
+deps:
+	bash scripts/install-deps
+
+$(BUILD)/%.o: %.c $(wildcard engine/*.h constraints/*.h bracket/*.h cli/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	ar rcs $@ $^
+
+$(TOW): $(CLI_OBJ) $(LIB)
+	@mkdir -p bin
+	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
+
+$(BUILD)/tests/%: tests/%.c tests/testutil.h $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
+
+# Unit tests (cmocka) then command-line tests (tests/cli/*.sh); one summary line.
+check: $(TOW) $(TEST_BIN)
+	@TOW=$(abspath $(TOW)) bash tests/run-all $(TEST_BIN)
+
+tournament: $(TOW)
+	$(TOW) tournament entries --out out
+
+bench: $(TOW)
+	bash scripts/bench
+
+install: $(TOW)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
+	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
+	cp -r constraints/rules.txt entries examples $(DESTDIR)$(PREFIX)/share/tow/ 2>/dev/null || true
+
+clean:
+	rm -rf build bin out

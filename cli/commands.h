@@ -1,0 +1,18 @@
+/* commands.h - the subcommands of `tow`, one file each (cli/cmd_NAME.c).
+ * Each takes the arguments after its name (argv[0] is the subcommand name)
+ * and returns the process exit status. */
+#ifndef TOW_COMMANDS_H
+#define TOW_COMMANDS_H
+
+int cmd_simulate(int argc, char **argv);    /* cli/cmd_simulate.c */
+int cmd_check(int argc, char **argv);       /* cli/cmd_check.c */
+int cmd_submit(int argc, char **argv);      /* cli/cmd_submit.c */
+int cmd_tournament(int argc, char **argv);  /* cli/cmd_tournament.c */
+int cmd_league(int argc, char **argv);      /* cli/cmd_tournament.c */
+int cmd_isometric(int argc, char **argv);   /* cli/cmd_experiment.c */
+int cmd_isokinetic(int argc, char **argv);  /* cli/cmd_experiment.c */
+int cmd_sweep(int argc, char **argv);       /* cli/cmd_experiment.c */
+int cmd_plot(int argc, char **argv);        /* cli/cmd_plot.c */
+int cmd_design(int argc, char **argv);      /* cli/cmd_design.c */
+
+#endif

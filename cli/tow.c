@@ -1,0 +1,52 @@
+/* tow.c - the `tow` program: git-style dispatch to one subcommand. */
+#include "commands.h"
+#include "tow.h"
+
+#include <stdio.h>
+#include <string.h>
+
+typedef struct {
+    const char *name;                   /* subcommand as typed */
+    int (*run)(int argc, char **argv);  /* its entry point */
+    const char *summary;                /* one line for `tow --help` */
+} tow_command;
+
+static const tow_command commands[] = {
+    {"simulate",   cmd_simulate,   "simulate one .msl with two muscles, or LEFT.msl RIGHT.msl"},
+    {"check",      cmd_check,      "check entries against the class rules"},
+    {"submit",     cmd_submit,     "check an entry and store it in the submissions folder"},
+    {"tournament", cmd_tournament, "single-elimination tournament over a folder of entries"},
+    {"league",     cmd_league,     "every entry against every other, with standings"},
+    {"isometric",  cmd_isometric,  "lab VII-C.1: isometric force over tendon/fiber ratios"},
+    {"isokinetic", cmd_isokinetic, "lab VII-C.2: isokinetic force over tendon/fiber ratios"},
+    {"sweep",      cmd_sweep,      "vary one design parameter against an opponent"},
+    {"plot",       cmd_plot,       "plot columns of a .mot file to PNG and SVG"},
+    {"design",     cmd_design,     "search for a strong legal muscle (NLopt)"},
+};
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: tow COMMAND [options]   (tow COMMAND --help for details)\n\n"
+                 "Virtual muscle tug of war: Hill-type muscles from SIMM .msl files pull a\n"
+                 "20 kg block for one second.\n\ncommands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(out, "  %-11s %s\n", commands[i].name, commands[i].summary);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
+        !strcmp(argv[1], "help")) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("tow %s\n", TOW_VERSION);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(argv[1], commands[i].name))
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "tow: '%s' is not a command; see 'tow --help'\n", argv[1]);
+    return 2;
+}

@@ -1,0 +1,65 @@
+/* tow_function.h - one-variable functions given by points: the muscle curves
+ * and the excitations.
+ *
+ * SIMM stores both as point lists interpolated one of three ways. Natural
+ * cubic is the Forsythe-Malcolm-Moler spline (FMM 1977, routines SPLINE and
+ * SEVAL) exactly as SIMM and OpenSim's NaturalCubicSpline compute it: end
+ * conditions matching third derivatives of the cubics through the first and
+ * last four points, knot spacings guarded by max(1e-5, dx). Outside the data
+ * a curve is extended with its end slope; an excitation holds its end values
+ * (SPEC sections 2 and 3). */
+#ifndef TOW_FUNCTION_H
+#define TOW_FUNCTION_H
+
+typedef enum {
+    TOW_FN_NATURAL_CUBIC = 0,   /* FMM spline ("spline_fit", "natural_cubic") */
+    TOW_FN_LINEAR        = 1,   /* straight lines between points */
+    TOW_FN_STEP          = 2    /* value of the last point whose x <= t */
+} tow_fn_kind;
+
+typedef enum {
+    TOW_EXTEND_SLOPE = 0,       /* outside the points: continue with the end slope (curves) */
+    TOW_EXTEND_HOLD  = 1        /* outside the points: hold the end values (excitations) */
+} tow_fn_extend;
+
+typedef struct {
+    tow_fn_kind kind;           /* interpolation between points */
+    tow_fn_extend extend;       /* behaviour outside [x[0], x[n-1]] */
+    int n;                      /* number of points (>= 1) */
+    double *x;                  /* abscissae, non-decreasing (owned) */
+    double *y;                  /* ordinates (owned) */
+    double *b, *c, *d;          /* per-segment coefficients: y + b dx + c dx^2 + d dx^3
+                                   (owned; for linear and step b is the slope, c = d = 0) */
+} tow_function;
+
+/* Build a function from n points (copied). Returns 0, or -1 when n < 1 or
+ * memory runs out. The x values must be non-decreasing (the reader checks
+ * and reports; this routine does not reorder). */
+int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
+                      const double *x, const double *y, int n);
+
+/* Deep copy; returns 0 or -1 (out of memory). */
+int tow_function_copy(tow_function *dst, const tow_function *src);
+
+void tow_function_free(tow_function *f);
+
+/* Value at x. */
+double tow_function_eval(const tow_function *f, double x);
+
+/* First derivative at x (0 on held ends and on step functions). */
+double tow_function_slope(const tow_function *f, double x);
+
+/* Integral over [t0, t1] of the function clamped to [lo, hi], computed
+ * exactly piece by piece (crossings of lo and hi located to machine
+ * precision), so the rules check and the simulator agree to 1e-12. */
+double tow_function_integral_clamped(const tow_function *f, double t0, double t1,
+                                     double lo, double hi);
+
+/* Where the function leaves [lo, hi] on (t0, t1): writes the abscissa of the
+ * most extreme value outside the band to *where_x and that value to
+ * *extreme_y, returns 1; returns 0 when it stays inside. */
+int tow_function_find_excursion(const tow_function *f, double t0, double t1,
+                                double lo, double hi, double *where_x,
+                                double *extreme_y);
+
+#endif

@@ -1,0 +1,104 @@
+/* tow_sim.h - the mechanical system and its integration (SPEC section 1).
+ *
+ * A 20 kg block between two rigid supports, pulled by muscle 1 (left) and
+ * muscle 2 (right), integrated with SUNDIALS CVODE. The simulation reads the
+ * immutable tow_muscle models and writes only its own tow_sim_result. */
+#ifndef TOW_SIM_H
+#define TOW_SIM_H
+
+#include "tow_diag.h"
+#include "tow_model.h"
+
+/* The mechanical system (SPEC section 1). */
+#define TOW_BLOCK_MASS_KG      20.0
+#define TOW_PATH_LENGTH_M      0.3    /* each muscle path with the block centred */
+#define TOW_SUPPORT_GAP_M      0.3    /* |x| at which a block face meets a support */
+
+typedef enum {
+    TOW_MOTION_FREE  = 0,       /* m x'' = F2 - F1 with rigid supports */
+    TOW_MOTION_FIXED = 1,       /* x = x0 (isometric) */
+    TOW_MOTION_SPEED = 2        /* x = x0 + v t (isokinetic) */
+} tow_motion_kind;
+
+typedef struct {
+    tow_motion_kind motion;     /* free, fixed or constant speed */
+    double start_m;             /* x0: initial (or fixed) block position */
+    double speed_m_s;           /* v for TOW_MOTION_SPEED */
+    double duration_s;          /* simulated time, from t = 0 */
+    int passive_on;             /* 1: passive fiber force FP~ on; 0: off (tournament rules) */
+    double rtol;                /* CVODE relative tolerance */
+    double atol_x_m;            /* absolute tolerance on block position (other states scaled from it) */
+    double sample_interval_s;   /* trajectory sample spacing; 0 = no trajectory */
+    long max_steps;             /* CVODE step limit per stop-interval (mxstep) */
+} tow_sim_options;
+
+/* Defaults: free motion from x = 0 for 1 s, passive on, tolerances from the
+ * convergence study in README, 1 ms samples. */
+void tow_sim_options_default(tow_sim_options *opt);
+
+/* One sample of the trajectory: the columns of a .mot row. */
+typedef struct {
+    double time_s;
+    double x_m, x_dot_m_s;
+    double excitation[2];       /* per side (0 = muscle 1, 1 = muscle 2) */
+    double activation[2];
+    double activation_dot[2];   /* 1/s */
+    double fiber_length_m[2];
+    double tendon_force_N[2];
+} tow_sample;
+
+typedef struct {
+    int count, capacity;
+    tow_sample *rows;           /* strictly increasing time (owned) */
+} tow_trajectory;
+
+typedef struct {
+    int ok;                     /* 1 if the integration reached duration_s */
+    char failure[256];          /* when !ok: the CVODE return code by name and where */
+    double x_final_m;           /* x at the end (the match decider) */
+    double x_dot_final_m_s;     /* block velocity at the end */
+    double x_integral_m_s;      /* integral of x over the run (tie-break 1) */
+    double excitation_integral[2]; /* integral of clamped excitation per side */
+    double peak_force_N[2];     /* largest tendon force seen at samples and stops, per side */
+    double final_force_N[2];    /* tendon force at the end */
+    double work_J[2];           /* work done on the block by each tendon (free motion) */
+    int support_hits;           /* times the block met a support */
+    long steps;                 /* CVODE internal steps, summed over restarts */
+    long rhs_evals;             /* right-hand-side evaluations, incl. Jacobian differencing */
+    long restarts;              /* CVodeReInit calls (step times, impacts, releases) */
+    tow_trajectory trajectory;  /* samples (empty when sample_interval_s == 0) */
+} tow_sim_result;
+
+/* Run one simulation. Either muscle may be NULL (absent: no force). Returns 0
+ * when the run finished; -1 when CVODE failed (result->ok = 0, failure says
+ * why, diag holds the same as an error). Every SUNDIALS return code is checked. */
+int tow_simulate(const tow_muscle *muscle1, const tow_muscle *muscle2,
+                 const tow_sim_options *opt, tow_sim_result *result,
+                 tow_diag_list *diag);
+
+void tow_sim_result_free(tow_sim_result *r);
+
+/* ---- Motion files (engine/motion.c): OpenSim Storage text, SPEC section 6. ---- */
+
+/* Write a trajectory as .mot with columns time, x, x_dot, then per present
+ * muscle NAME_excitation, NAME_activation, NAME_activation_dot,
+ * NAME_fiber_length, NAME_force. Equal names get suffixes _left / _right.
+ * Written to a temporary name and renamed. Returns 0 or -1 (diag says why). */
+int tow_mot_write(const char *path, const char *title, const tow_trajectory *traj,
+                  const char *name1, const char *name2, tow_diag_list *diag);
+
+/* A motion file read back: column names and a row-major table. */
+typedef struct {
+    char *title;                /* first line (owned) */
+    int column_count;
+    char **columns;             /* (owned) */
+    int row_count;
+    double *values;             /* row_count x column_count (owned) */
+    int in_degrees;             /* inDegrees=yes */
+} tow_mot_table;
+
+int tow_mot_read(const char *path, tow_mot_table *out, tow_diag_list *diag);
+int tow_mot_column(const tow_mot_table *t, const char *name); /* index or -1 */
+void tow_mot_free(tow_mot_table *t);
+
+#endif
