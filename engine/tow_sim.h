@@ -45,6 +45,7 @@ typedef struct {
     double activation_dot[2];   /* 1/s */
     double fiber_length_m[2];
     double tendon_force_N[2];
+    double work_J[2];           /* work done on the block so far by each tendon */
 } tow_sample;
 
 typedef struct {

@@ -1,0 +1,190 @@
+/* motion.c - OpenSim Storage (.mot) files: write a trajectory, read one back
+ * (SPEC section 6). Text, tab-separated, with the header OpenSim and SIMM read. */
+#include "tow_sim.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const char *const per_muscle[] = {"excitation", "activation", "activation_dot",
+                                         "fiber_length", "force"};
+#define PER_MUSCLE 5
+
+/* Column prefixes: the muscle names, with _left/_right when they are equal. */
+static void column_prefixes(const char *n1, const char *n2, char p1[TOW_NAME_MAX + 8],
+                            char p2[TOW_NAME_MAX + 8])
+{
+    int same = n1 && n2 && strcmp(n1, n2) == 0;
+    if (n1) snprintf(p1, TOW_NAME_MAX + 8, same ? "%s_left" : "%s", n1);
+    if (n2) snprintf(p2, TOW_NAME_MAX + 8, same ? "%s_right" : "%s", n2);
+}
+
+int tow_mot_write(const char *path, const char *title, const tow_trajectory *tr,
+                  const char *name1, const char *name2, tow_diag_list *diag)
+{
+    char tmp[4096];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "path too long");
+        return -1;
+    }
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot write motion file: %s", strerror(errno));
+        return -1;
+    }
+    char p1[TOW_NAME_MAX + 8] = "", p2[TOW_NAME_MAX + 8] = "";
+    column_prefixes(name1, name2, p1, p2);
+    int ncol = 3 + (name1 ? PER_MUSCLE : 0) + (name2 ? PER_MUSCLE : 0);
+    fprintf(f, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\n",
+            title && *title ? title : "tug_of_war", tr->count, ncol);
+    fputs("time\tx\tx_dot", f);
+    for (int side = 0; side < 2; side++) {
+        const char *p = side ? p2 : p1;
+        if (!(side ? name2 : name1))
+            continue;
+        for (int c = 0; c < PER_MUSCLE; c++)
+            fprintf(f, "\t%s_%s", p, per_muscle[c]);
+    }
+    fputc('\n', f);
+    for (int r = 0; r < tr->count; r++) {
+        const tow_sample *s = &tr->rows[r];
+        fprintf(f, "%.10g\t%.12g\t%.12g", s->time_s, s->x_m, s->x_dot_m_s);
+        for (int i = 0; i < 2; i++) {
+            if (!(i ? name2 : name1))
+                continue;
+            fprintf(f, "\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g", s->excitation[i], s->activation[i],
+                    s->activation_dot[i], s->fiber_length_m[i], s->tendon_force_N[i]);
+        }
+        fputc('\n', f);
+    }
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot write motion file: %s", strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- Reading -------------------------------------------------------------- */
+
+void tow_mot_free(tow_mot_table *t)
+{
+    if (!t)
+        return;
+    free(t->title);
+    for (int i = 0; i < t->column_count; i++)
+        free(t->columns[i]);
+    free(t->columns);
+    free(t->values);
+    memset(t, 0, sizeof *t);
+}
+
+int tow_mot_column(const tow_mot_table *t, const char *name)
+{
+    for (int i = 0; i < t->column_count; i++)
+        if (strcmp(t->columns[i], name) == 0)
+            return i;
+    return -1;
+}
+
+static char *dup_trim(const char *s)
+{
+    size_t n = strcspn(s, "\r\n");
+    char *d = malloc(n + 1);
+    if (d) {
+        memcpy(d, s, n);
+        d[n] = 0;
+    }
+    return d;
+}
+
+int tow_mot_read(const char *path, tow_mot_table *t, tow_diag_list *diag)
+{
+    memset(t, 0, sizeof *t);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot open: %s", strerror(errno));
+        return -1;
+    }
+    char *line = NULL;
+    size_t cap = 0;
+    int lineno = 0, rows_declared = -1, header_done = 0;
+    while (getline(&line, &cap, f) > 0) {
+        lineno++;
+        if (lineno == 1) {
+            t->title = dup_trim(line);
+            continue;
+        }
+        if (!strncmp(line, "nRows=", 6)) rows_declared = atoi(line + 6);
+        if (!strncmp(line, "inDegrees=yes", 13)) t->in_degrees = 1;
+        if (!strncmp(line, "endheader", 9)) {
+            header_done = 1;
+            break;
+        }
+    }
+    if (!header_done) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "expected 'endheader' in the motion file header");
+        goto bad;
+    }
+    /* Column names. */
+    if (getline(&line, &cap, f) <= 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno + 1, "expected the column names after endheader");
+        goto bad;
+    }
+    lineno++;
+    for (char *save = NULL, *tok = strtok_r(line, "\t \r\n", &save); tok;
+         tok = strtok_r(NULL, "\t \r\n", &save)) {
+        char **cols = realloc(t->columns, (size_t)(t->column_count + 1) * sizeof *cols);
+        if (!cols) goto oom;
+        t->columns = cols;
+        if (!(t->columns[t->column_count] = dup_trim(tok))) goto oom;
+        t->column_count++;
+    }
+    if (t->column_count == 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "expected column names");
+        goto bad;
+    }
+    int cap_rows = rows_declared > 0 && rows_declared < 10000000 ? rows_declared : 1024;
+    t->values = malloc((size_t)cap_rows * (size_t)t->column_count * sizeof(double));
+    if (!t->values) goto oom;
+    while (getline(&line, &cap, f) > 0) {
+        lineno++;
+        if (strspn(line, " \t\r\n") == strlen(line))
+            continue;
+        if (t->row_count == cap_rows) {
+            cap_rows *= 2;
+            double *v = realloc(t->values, (size_t)cap_rows * (size_t)t->column_count * sizeof *v);
+            if (!v) goto oom;
+            t->values = v;
+        }
+        char *p = line;
+        for (int c = 0; c < t->column_count; c++) {
+            char *end;
+            double v = strtod(p, &end);
+            if (end == p) {
+                tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno,
+                             "expected %d numbers on the row, found %d", t->column_count, c);
+                goto bad;
+            }
+            t->values[(size_t)t->row_count * (size_t)t->column_count + (size_t)c] = v;
+            p = end;
+        }
+        t->row_count++;
+    }
+    if (rows_declared >= 0 && rows_declared != t->row_count)
+        tow_diag_add(diag, TOW_DIAG_WARNING, path, 0, "header says nRows=%d but the file has %d rows",
+                     rows_declared, t->row_count);
+    free(line);
+    fclose(f);
+    return 0;
+oom:
+    tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "out of memory reading the motion file");
+bad:
+    free(line);
+    fclose(f);
+    tow_mot_free(t);
+    return -1;
+}

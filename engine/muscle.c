@@ -1,0 +1,145 @@
+/* muscle.c - the muscle physics of SPEC section 2: pure functions of the
+ * state. No I/O, no allocation, no integration: the simulator calls these
+ * from the CVODE right-hand side. */
+#include "tow_model.h"
+
+#include <math.h>
+
+/* s of the Hill curve: 0.13 kv / (kv + 1) (SPEC 2.7). */
+#define TOW_FV_S (0.13 * TOW_FV_KV / (TOW_FV_KV + 1.0))
+
+double tow_muscle_excitation(const tow_muscle *m, double t)
+{
+    if (!m->has_excitation)
+        return 0.0;
+    double u = tow_function_eval(&m->excitation, t);
+    return u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+}
+
+double tow_muscle_excitation_integral(const tow_muscle *m, double t0, double t1)
+{
+    if (!m->has_excitation)
+        return 0.0;
+    return tow_function_integral_clamped(&m->excitation, t0, t1, 0.0, 1.0);
+}
+
+double tow_activation_dot(const tow_muscle *m, double u, double a)
+{
+    if (m->activation == TOW_ACTIVATION_MODEL4) {
+        /* Pipeline model 4: rates c1 u + c2 (rising) and c2 (falling), over tau_c. */
+        if (u >= a)
+            return (u - a) * (m->activation1 * u + m->activation2) / m->timescale_s;
+        return (u - a) * m->activation2 / m->timescale_s;
+    }
+    /* Lab eq. 1-2: the time constant moves from tau_deact toward tau_act with u. */
+    double tau = u > a ? (m->tau_act_s - m->tau_deact_s) * u + m->tau_deact_s : m->tau_deact_s;
+    return (u - a) / tau;
+}
+
+double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm)
+{
+    /* Constant thickness h = l sin(alpha); alpha never beyond acos(0.1). */
+    double h = m->thickness_norm;
+    if (h <= 0.0)
+        return 1.0;
+    double sin_alpha = fiber_length_norm > 0.0 ? h / fiber_length_norm : 1.0;
+    double c2 = 1.0 - sin_alpha * sin_alpha;
+    double c = c2 > 0.0 ? sqrt(c2) : 0.0;
+    return c > TOW_COS_ALPHA_MIN ? c : TOW_COS_ALPHA_MIN;
+}
+
+double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m, double fiber_length_norm,
+                             double *strain_out, double *cos_alpha_out)
+{
+    double cos_alpha = tow_cos_pennation(m, fiber_length_norm);
+    double tendon_norm = mt_length_m / m->optimal_fiber_length_m - fiber_length_norm * cos_alpha;
+    double strain = (tendon_norm - m->tendon_slack_norm) / m->tendon_slack_norm;
+    if (strain_out)
+        *strain_out = strain;
+    if (cos_alpha_out)
+        *cos_alpha_out = cos_alpha;
+    return strain > 0.0 ? tow_function_eval(&m->tendon_curve, strain) : 0.0;
+}
+
+double tow_passive_force_norm(const tow_muscle *m, double fiber_length_norm)
+{
+    if (m->passive_kind == TOW_PASSIVE_CURVE)
+        return tow_function_eval(&m->passive_curve, fiber_length_norm);
+    return exp(8.0 * (fiber_length_norm - 1.0)) / exp(4.0);
+}
+
+double tow_force_velocity_g(double v)
+{
+    if (v <= 0.0)
+        return (1.0 + v) / (1.0 - v / TOW_FV_KV);
+    return (TOW_FV_FMAX * v + TOW_FV_S) / (v + TOW_FV_S);
+}
+
+double tow_fiber_velocity_norm(double F, double A, double d)
+{
+    /* Closed-form inverse of F = A g(v) + d v (SPEC 2.7): a quadratic on each
+     * side of v = 0, and the pure damper below v = -1 where g would be negative. */
+    if (F < -d)
+        return F / d;
+    if (F < A) {
+        double c = TOW_FV_KV * (F - A) / d;
+        double b = -TOW_FV_KV * (F / TOW_FV_KV + A + d) / d;
+        return (-b - sqrt(b * b - 4.0 * c)) / 2.0;
+    }
+    double c = -TOW_FV_S * (F - A) / d;
+    double b = -(F / d - TOW_FV_FMAX * A / d - TOW_FV_S);
+    return (-b + sqrt(b * b - 4.0 * c)) / 2.0;
+}
+
+void tow_muscle_evaluate(const tow_muscle *m, double t, double mt_length_m, double a,
+                         double l, int passive_on, tow_muscle_eval *out)
+{
+    out->excitation = tow_muscle_excitation(m, t);
+    out->activation_dot = tow_activation_dot(m, out->excitation, a);
+    out->tendon_force_norm =
+        tow_tendon_force_norm(m, mt_length_m, l, &out->tendon_strain, &out->cos_alpha);
+    out->tendon_force_N = out->tendon_force_norm * m->max_force_N;
+    double fal = tow_function_eval(&m->active_curve, l);
+    out->active_fl_norm = fal > 0.0 ? fal : 0.0;
+    out->passive_force_norm = passive_on ? tow_passive_force_norm(m, l) : 0.0;
+    double F = out->tendon_force_norm / out->cos_alpha - out->passive_force_norm;
+    double A = a * out->active_fl_norm;
+    double v = tow_fiber_velocity_norm(F, A, m->damping_norm);
+    if (l <= m->fiber_length_min_norm && v < 0.0)
+        v = 0.0; /* the fiber never gets shorter than its floor */
+    out->fiber_velocity_norm = v;
+    out->fiber_length_dot = v / m->timescale_s;
+}
+
+double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, int passive_on)
+{
+    /* Tendon exactly at slack: l cos(alpha) = lMT/l0 - lsT/l0 with l sin(alpha) = h. */
+    double l_min = m->fiber_length_min_norm;
+    double along = mt_length_m / m->optimal_fiber_length_m - m->tendon_slack_norm;
+    if (along <= 0.0)
+        return l_min;
+    double h = m->thickness_norm;
+    double l_slack = sqrt(along * along + h * h);
+    if (l_slack < l_min)
+        l_slack = l_min;
+    if (!passive_on)
+        return l_slack;
+    /* With passive force: tendon force = FP cos(alpha). The difference falls
+     * monotonically with l (the tendon shortens, the fiber stretches); at
+     * l_slack the tendon is slack, so the root is in [l_min, l_slack]. */
+    double lo = l_min, hi = l_slack;
+    double g_lo = tow_tendon_force_norm(m, mt_length_m, lo, NULL, NULL) -
+                  tow_passive_force_norm(m, lo) * tow_cos_pennation(m, lo);
+    if (g_lo <= 0.0)
+        return lo;
+    for (int i = 0; i < 200 && hi - lo > 1e-15; i++) {
+        double mid = 0.5 * (lo + hi);
+        double g = tow_tendon_force_norm(m, mt_length_m, mid, NULL, NULL) -
+                   tow_passive_force_norm(m, mid) * tow_cos_pennation(m, mid);
+        if (g > 0.0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}

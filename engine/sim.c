@@ -1,0 +1,488 @@
+/* sim.c - the tug-of-war system integrated with CVODE (tow_sim.h).
+ *
+ * Shape of the driver (after SUNDIALS' cvRoberts_dns.c): create the context,
+ * vector, solver, dense matrix and linear solver once; integrate interval by
+ * interval between the excitation breakpoints (CVodeSetStopTime, then
+ * CVodeReInit, so no step straddles a jump); let CVODE's root finding place
+ * the block's impacts on the supports and its release exactly. Every return
+ * code is checked and reported by name.
+ *
+ * State vector (free or prescribed motion alike):
+ *   0 x (m)   1 x_dot (m/s)   2 integral of x (m s)
+ *   3 work of muscle 1 on the block (J)   4 work of muscle 2 (J)
+ *   5 + 2i activation of muscle i   6 + 2i normalized fiber length of muscle i
+ * Absent muscles keep their slots (constant zeros) so indices stay fixed. */
+#include "tow_sim.h"
+
+#include <cvode/cvode.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#if SUNDIALS_VERSION_MAJOR >= 7
+#define TOW_SUN_COMM SUN_COMM_NULL
+#else
+#define TOW_SUN_COMM NULL
+#endif
+
+enum { IX = 0, IV = 1, IXINT = 2, IW1 = 3, IW2 = 4, IM = 5, NSTATE = 9 };
+#define TOW_MIN_INTERVAL_S 1e-10 /* shortest stop interval */
+#define IA(i) (IM + 2 * (i))
+#define IL(i) (IM + 2 * (i) + 1)
+
+typedef enum {
+    PHASE_FREE = 0,         /* block moving (or free to move) */
+    PHASE_AT_LEFT = 1,      /* resting against the left support, x = -gap */
+    PHASE_AT_RIGHT = 2      /* resting against the right support, x = +gap */
+} block_phase;
+
+/* Mutable per-run data; the muscle models are only read. */
+typedef struct {
+    const tow_muscle *muscle[2];    /* NULL when a side has no muscle */
+    const tow_sim_options *opt;
+    block_phase phase;
+    double interval_start_s;        /* the current stop interval begins here */
+} sim_data;
+
+void tow_sim_options_default(tow_sim_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->motion = TOW_MOTION_FREE;
+    opt->duration_s = 1.0;
+    opt->passive_on = 1;
+    opt->rtol = 1e-8;       /* convergence study: README, "Accuracy" */
+    opt->atol_x_m = 1e-10;
+    opt->sample_interval_s = 0.001;
+    opt->max_steps = 100000;
+}
+
+/* ---- Evaluation of the system at (t, y) -------------------------------- */
+
+/* Block position the muscles see: prescribed, pinned, or the state. */
+static double block_position(const sim_data *d, double t, const double *y)
+{
+    switch (d->opt->motion) {
+    case TOW_MOTION_FIXED: return d->opt->start_m;
+    case TOW_MOTION_SPEED: return d->opt->start_m + d->opt->speed_m_s * t;
+    default: break;
+    }
+    if (d->phase == PHASE_AT_LEFT)
+        return -TOW_SUPPORT_GAP_M;
+    if (d->phase == PHASE_AT_RIGHT)
+        return TOW_SUPPORT_GAP_M;
+    return y[IX];
+}
+
+static double block_velocity(const sim_data *d, const double *y)
+{
+    if (d->opt->motion == TOW_MOTION_FIXED)
+        return 0.0;
+    if (d->opt->motion == TOW_MOTION_SPEED)
+        return d->opt->speed_m_s;
+    return d->phase == PHASE_FREE ? y[IV] : 0.0;
+}
+
+/* Excitations are evaluated as right limits at the start of a stop interval
+ * and as left limits inside it, so the RHS at a step time belongs to the
+ * interval being integrated. Between breakpoints both are the same value. */
+static void eval_muscle(const sim_data *d, int i, double t, const double *y, double x,
+                        tow_muscle_eval *ev)
+{
+    memset(ev, 0, sizeof *ev);
+    const tow_muscle *m = d->muscle[i];
+    if (!m)
+        return;
+    double mt_length = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
+    double t_exc = t;
+    if (t > d->interval_start_s && m->has_excitation &&
+        m->excitation.kind == TOW_FN_STEP) {
+        /* left limit: nudge below t by less than any step separation */
+        t_exc = nextafter(t, -INFINITY);
+    }
+    tow_muscle_evaluate(m, t_exc, mt_length, y[IA(i)], y[IL(i)], d->opt->passive_on, ev);
+}
+
+static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
+{
+    const sim_data *d = user;
+    const double *y = N_VGetArrayPointer(yv);
+    double *yd = N_VGetArrayPointer(ydotv);
+    double x = block_position(d, t, y), v = block_velocity(d, y);
+    tow_muscle_eval ev[2];
+    for (int i = 0; i < 2; i++) {
+        eval_muscle(d, i, t, y, x, &ev[i]);
+        yd[IA(i)] = ev[i].activation_dot;
+        yd[IL(i)] = ev[i].fiber_length_dot;
+    }
+    double F1 = ev[0].tendon_force_N, F2 = ev[1].tendon_force_N;
+    int free_block = d->opt->motion == TOW_MOTION_FREE && d->phase == PHASE_FREE;
+    yd[IX] = free_block ? y[IV] : (d->opt->motion == TOW_MOTION_SPEED ? d->opt->speed_m_s : 0.0);
+    yd[IV] = free_block ? (F2 - F1) / TOW_BLOCK_MASS_KG : 0.0;
+    yd[IXINT] = x;
+    yd[IW1] = -F1 * v; /* muscle 1 pulls toward -x */
+    yd[IW2] = F2 * v;
+    return 0;
+}
+
+static double net_force_N(const sim_data *d, double t, const double *y)
+{
+    double x = block_position(d, t, y);
+    tow_muscle_eval ev[2];
+    eval_muscle(d, 0, t, y, x, &ev[0]);
+    eval_muscle(d, 1, t, y, x, &ev[1]);
+    return ev[1].tendon_force_N - ev[0].tendon_force_N;
+}
+
+/* Root functions. Free: the faces meeting the supports. At a support: the
+ * net force turning away from it (the second function is inert). */
+static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+{
+    const sim_data *d = user;
+    const double *y = N_VGetArrayPointer(yv);
+    if (d->phase == PHASE_FREE) {
+        g[0] = y[IX] + TOW_SUPPORT_GAP_M;
+        g[1] = TOW_SUPPORT_GAP_M - y[IX];
+    } else {
+        g[0] = net_force_N(d, t, y);
+        g[1] = 1.0;
+    }
+    return 0;
+}
+
+/* ---- Driver -------------------------------------------------------------- */
+
+typedef struct {
+    SUNContext ctx;
+    N_Vector y, abstol;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    void *cvode;
+} solver;
+
+static void solver_free(solver *s)
+{
+    if (s->cvode) CVodeFree(&s->cvode);
+    if (s->LS) SUNLinSolFree(s->LS);
+    if (s->A) SUNMatDestroy(s->A);
+    if (s->abstol) N_VDestroy(s->abstol);
+    if (s->y) N_VDestroy(s->y);
+    if (s->ctx) SUNContext_Free(&s->ctx);
+    memset(s, 0, sizeof *s);
+}
+
+static int fail(tow_sim_result *r, tow_diag_list *diag, const char *what, long flag, double t)
+{
+    snprintf(r->failure, sizeof r->failure, "%s failed with %s at t = %.9g s", what,
+             flag ? CVodeGetReturnFlagName(flag) : "no memory", t);
+    tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
+    r->ok = 0;
+    return -1;
+}
+
+/* Breakpoints in (0, T): every excitation point time (steps jump there,
+ * linear pieces kink, splines start and stop holding). Sorted, unique. */
+static int breakpoints(const tow_muscle *m[2], double T, double **out)
+{
+    int cap = 2;
+    for (int i = 0; i < 2; i++)
+        if (m[i] && m[i]->has_excitation)
+            cap += m[i]->excitation.n;
+    double *b = malloc((size_t)cap * sizeof *b);
+    if (!b)
+        return -1;
+    int n = 0;
+    for (int i = 0; i < 2; i++)
+        if (m[i] && m[i]->has_excitation)
+            for (int k = 0; k < m[i]->excitation.n; k++) {
+                double t = m[i]->excitation.x[k];
+                if (t > 0.0 && t < T)
+                    b[n++] = t;
+            }
+    /* insertion sort: a handful of points */
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && b[j] < b[j - 1]; j--) {
+            double tmp = b[j]; b[j] = b[j - 1]; b[j - 1] = tmp;
+        }
+    /* Breakpoints closer than TOW_MIN_INTERVAL_S merge: CVODE cannot step
+     * across a vanishing interval, and a value held that briefly moves
+     * nothing measurably. The end T stands alone for the same reason. */
+    int u = 0;
+    for (int i = 0; i < n; i++)
+        if ((u == 0 || b[i] > b[u - 1] + TOW_MIN_INTERVAL_S) && b[i] < T - TOW_MIN_INTERVAL_S)
+            b[u++] = b[i];
+    b[u++] = T;
+    *out = b;
+    return u;
+}
+
+static int trajectory_push(tow_trajectory *tr, const tow_sample *s)
+{
+    if (tr->count == tr->capacity) {
+        int cap = tr->capacity ? 2 * tr->capacity : 1024;
+        tow_sample *rows = realloc(tr->rows, (size_t)cap * sizeof *rows);
+        if (!rows)
+            return -1;
+        tr->rows = rows;
+        tr->capacity = cap;
+    }
+    tr->rows[tr->count++] = *s;
+    return 0;
+}
+
+/* Record one sample at (t, y) and update the peaks. */
+static int record(const sim_data *d, double t, const double *y, tow_sim_result *r, int keep)
+{
+    tow_sample s;
+    memset(&s, 0, sizeof s);
+    s.time_s = t;
+    s.x_m = block_position(d, t, y);
+    s.x_dot_m_s = block_velocity(d, y);
+    for (int i = 0; i < 2; i++) {
+        tow_muscle_eval ev;
+        eval_muscle(d, i, t, y, s.x_m, &ev);
+        if (!d->muscle[i])
+            continue;
+        s.excitation[i] = ev.excitation;
+        s.activation[i] = y[IA(i)];
+        s.activation_dot[i] = ev.activation_dot;
+        s.fiber_length_m[i] = y[IL(i)] * d->muscle[i]->optimal_fiber_length_m;
+        s.tendon_force_N[i] = ev.tendon_force_N;
+        s.work_J[i] = y[IW1 + i];
+        if (ev.tendon_force_N > r->peak_force_N[i])
+            r->peak_force_N[i] = ev.tendon_force_N;
+    }
+    if (!keep)
+        return 0;
+    if (r->trajectory.count > 0 && t <= r->trajectory.rows[r->trajectory.count - 1].time_s)
+        r->trajectory.rows[r->trajectory.count - 1] = s; /* same instant: right limit wins */
+    else if (trajectory_push(&r->trajectory, &s))
+        return -1;
+    return 0;
+}
+
+static void accumulate_stats(solver *s, tow_sim_result *r)
+{
+    long nst = 0, nfe = 0, nfeLS = 0;
+    if (CVodeGetNumSteps(s->cvode, &nst) == CV_SUCCESS) r->steps += nst;
+    if (CVodeGetNumRhsEvals(s->cvode, &nfe) == CV_SUCCESS) r->rhs_evals += nfe;
+    if (CVodeGetNumLinRhsEvals(s->cvode, &nfeLS) == CVLS_SUCCESS) r->rhs_evals += nfeLS;
+}
+
+/* Root directions for the phase: free -> faces moving into the supports;
+ * pinned left -> net force rising through 0; pinned right -> falling. */
+static int set_phase_roots(solver *s, const sim_data *d)
+{
+    if (d->opt->motion != TOW_MOTION_FREE)
+        return CV_SUCCESS;
+    int dir[2] = {-1, -1};
+    if (d->phase == PHASE_AT_LEFT) dir[0] = +1;
+    if (d->phase == PHASE_AT_RIGHT) dir[0] = -1;
+    return CVodeSetRootDirection(s->cvode, dir);
+}
+
+/* A root was found at t: impact on a support or release from it. */
+static void handle_root(sim_data *d, solver *s, double t, double *y, tow_sim_result *r)
+{
+    int found[2] = {0, 0};
+    if (CVodeGetRootInfo(s->cvode, found) != CV_SUCCESS)
+        return;
+    if (d->phase == PHASE_FREE) {
+        int left = found[0] != 0;
+        r->support_hits++;
+        y[IX] = left ? -TOW_SUPPORT_GAP_M : TOW_SUPPORT_GAP_M;
+        y[IV] = 0.0; /* perfectly inelastic */
+        d->phase = left ? PHASE_AT_LEFT : PHASE_AT_RIGHT;
+        double F = net_force_N(d, t, y);
+        /* It rests there only while the net force presses it on the support. */
+        if ((left && F > 0.0) || (!left && F < 0.0))
+            d->phase = PHASE_FREE;
+    } else if (found[0]) {
+        d->phase = PHASE_FREE; /* the net force turned: the block leaves */
+    }
+}
+
+int tow_simulate(const tow_muscle *m1, const tow_muscle *m2, const tow_sim_options *opt,
+                 tow_sim_result *r, tow_diag_list *diag)
+{
+    memset(r, 0, sizeof *r);
+    sim_data d = {{m1, m2}, opt, PHASE_FREE, 0.0};
+    solver s;
+    memset(&s, 0, sizeof s);
+    double *bp = NULL;
+    int flag;
+    const double T = opt->duration_s;
+    if (!(T > 0.0) || !(opt->rtol > 0.0) || !(opt->atol_x_m > 0.0) ||
+        !isfinite(opt->start_m) || !isfinite(opt->speed_m_s) ||
+        (opt->motion == TOW_MOTION_FREE && fabs(opt->start_m) > TOW_SUPPORT_GAP_M)) {
+        snprintf(r->failure, sizeof r->failure,
+                 "duration and tolerances must be positive, the start finite and, "
+                 "for free motion, between the supports (|x0| <= %g m)", TOW_SUPPORT_GAP_M);
+        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
+        return -1;
+    }
+
+    if ((flag = SUNContext_Create(TOW_SUN_COMM, &s.ctx)) != 0)
+        return fail(r, diag, "SUNContext_Create", flag, 0.0);
+    s.y = N_VNew_Serial(NSTATE, s.ctx);
+    s.abstol = N_VNew_Serial(NSTATE, s.ctx);
+    if (!s.y || !s.abstol) {
+        solver_free(&s);
+        return fail(r, diag, "N_VNew_Serial", 0, 0.0);
+    }
+    double *y = N_VGetArrayPointer(s.y), *atol = N_VGetArrayPointer(s.abstol);
+
+    /* Initial state: block at x0 at rest (or at its prescribed speed), muscles
+     * at zero activation with the fiber in static equilibrium (SPEC 2.9). */
+    memset(y, 0, NSTATE * sizeof *y);
+    y[IX] = opt->start_m;
+    y[IV] = opt->motion == TOW_MOTION_SPEED ? opt->speed_m_s : 0.0;
+    for (int i = 0; i < 2; i++) {
+        const tow_muscle *m = d.muscle[i];
+        if (!m)
+            continue;
+        double x = block_position(&d, 0.0, y);
+        double mt = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
+        y[IL(i)] = tow_initial_fiber_length_norm(m, mt, opt->passive_on);
+        r->excitation_integral[i] = tow_muscle_excitation_integral(m, 0.0, T);
+    }
+    /* Absolute tolerances scaled from the block's: a metre-scale position,
+     * a unit-scale activation and normalized fiber length. */
+    atol[IX] = opt->atol_x_m;
+    atol[IV] = opt->atol_x_m * 10.0;
+    atol[IXINT] = opt->atol_x_m;
+    atol[IW1] = atol[IW2] = opt->atol_x_m * 1e3;
+    for (int i = 0; i < 2; i++) {
+        atol[IA(i)] = opt->atol_x_m;
+        atol[IL(i)] = opt->atol_x_m;
+    }
+
+    s.cvode = CVodeCreate(CV_BDF, s.ctx);
+    if (!s.cvode) {
+        solver_free(&s);
+        return fail(r, diag, "CVodeCreate", 0, 0.0);
+    }
+#define CHECK(call, name, t)                                                     \
+    do {                                                                         \
+        if ((flag = (call)) < 0) {                                               \
+            accumulate_stats(&s, r);                                             \
+            fail(r, diag, name, flag, t);                                        \
+            goto done;                                                           \
+        }                                                                        \
+    } while (0)
+    CHECK(CVodeInit(s.cvode, rhs, 0.0, s.y), "CVodeInit", 0.0);
+    CHECK(CVodeSetUserData(s.cvode, &d), "CVodeSetUserData", 0.0);
+    CHECK(CVodeSVtolerances(s.cvode, opt->rtol, s.abstol), "CVodeSVtolerances", 0.0);
+    CHECK(CVodeSetMaxNumSteps(s.cvode, opt->max_steps > 0 ? opt->max_steps : 100000),
+          "CVodeSetMaxNumSteps", 0.0);
+    s.A = SUNDenseMatrix(NSTATE, NSTATE, s.ctx);
+    s.LS = s.A ? SUNLinSol_Dense(s.y, s.A, s.ctx) : NULL;
+    if (!s.LS) {
+        fail(r, diag, "SUNLinSol_Dense", 0, 0.0);
+        goto done;
+    }
+    CHECK(CVodeSetLinearSolver(s.cvode, s.LS, s.A), "CVodeSetLinearSolver", 0.0);
+    if (opt->motion == TOW_MOTION_FREE) {
+        CHECK(CVodeRootInit(s.cvode, 2, roots), "CVodeRootInit", 0.0);
+        CHECK(CVodeSetNoInactiveRootWarn(s.cvode), "CVodeSetNoInactiveRootWarn", 0.0);
+        CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", 0.0);
+    }
+
+    int nbp = breakpoints(d.muscle, T, &bp);
+    if (nbp < 0) {
+        fail(r, diag, "breakpoints", 0, 0.0);
+        goto done;
+    }
+    const double dt = opt->sample_interval_s;
+    const int keep = dt > 0.0;
+    long next_sample = 0; /* index k of the next grid sample k*dt */
+    double t = 0.0;
+    for (int k = 0; k < nbp; k++) {
+        double t_stop = bp[k];
+        if (k > 0) {
+            accumulate_stats(&s, r);
+            CHECK(CVodeReInit(s.cvode, t, s.y), "CVodeReInit", t);
+            CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", t);
+            r->restarts++;
+        }
+        d.interval_start_s = t;
+        CHECK(CVodeSetStopTime(s.cvode, t_stop), "CVodeSetStopTime", t);
+        if (record(&d, t, y, r, keep)) { /* row at the interval start: right limit */
+            fail(r, diag, "trajectory", 0, t);
+            goto done;
+        }
+        while (keep && next_sample * dt <= t + 1e-12)
+            next_sample++;
+        while (t < t_stop) {
+            double t_sample = next_sample * dt;
+            double tout = keep && t_sample < t_stop - 1e-12 ? t_sample : t_stop;
+            double t_reached = t;
+            flag = CVode(s.cvode, tout, s.y, &t_reached, CV_NORMAL);
+            if (flag < 0) {
+                accumulate_stats(&s, r);
+                fail(r, diag, "CVode", flag, t_reached);
+                goto done;
+            }
+            t = t_reached;
+            if (flag == CV_ROOT_RETURN) {
+                handle_root(&d, &s, t, y, r);
+                accumulate_stats(&s, r);
+                CHECK(CVodeReInit(s.cvode, t, s.y), "CVodeReInit", t);
+                CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", t);
+                CHECK(CVodeSetStopTime(s.cvode, t_stop), "CVodeSetStopTime", t);
+                r->restarts++;
+                continue;
+            }
+            if (flag == CV_TSTOP_RETURN)
+                t = t_stop; /* CVODE returns exactly tstop; make it so bitwise */
+            if (keep && t >= t_sample && t < t_stop) {
+                if (record(&d, t, y, r, keep)) {
+                    fail(r, diag, "trajectory", 0, t);
+                    goto done;
+                }
+                next_sample++;
+            }
+        }
+    }
+    /* The end: left limits at T. */
+    d.interval_start_s = -1.0;
+    if (record(&d, T, y, r, keep)) {
+        fail(r, diag, "trajectory", 0, T);
+        goto done;
+    }
+    accumulate_stats(&s, r);
+    r->ok = 1;
+    r->x_final_m = block_position(&d, T, y);
+    r->x_dot_final_m_s = block_velocity(&d, y);
+    r->x_integral_m_s = y[IXINT];
+    if (opt->motion == TOW_MOTION_SPEED)
+        r->x_integral_m_s = opt->start_m * T + 0.5 * opt->speed_m_s * T * T;
+    else if (opt->motion == TOW_MOTION_FIXED)
+        r->x_integral_m_s = opt->start_m * T;
+    r->work_J[0] = y[IW1];
+    r->work_J[1] = y[IW2];
+    {
+        tow_muscle_eval ev;
+        for (int i = 0; i < 2; i++) {
+            eval_muscle(&d, i, T, y, r->x_final_m, &ev);
+            r->final_force_N[i] = ev.tendon_force_N;
+        }
+    }
+#undef CHECK
+done:
+    free(bp);
+    solver_free(&s);
+    return r->ok ? 0 : -1;
+}
+
+void tow_sim_result_free(tow_sim_result *r)
+{
+    if (!r)
+        return;
+    free(r->trajectory.rows);
+    r->trajectory.rows = NULL;
+    r->trajectory.count = r->trajectory.capacity = 0;
+}

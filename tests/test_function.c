@@ -1,0 +1,155 @@
+/* test_function.c - the FMM spline, linear and step functions, and the exact
+ * clamped integral, against closed-form values. */
+#include "testutil.h"
+#include "tow_function.h"
+
+/* A cubic: the FMM end conditions reproduce any cubic exactly (the third
+ * derivatives at the ends are those of the cubics through four points). */
+static double cubic(double x) { return 0.3 - 1.2 * x + 0.7 * x * x + 0.25 * x * x * x; }
+static double cubic_slope(double x) { return -1.2 + 1.4 * x + 0.75 * x * x; }
+
+static void spline_reproduces_cubic(void **state)
+{
+    (void)state;
+    double x[] = {-1.0, -0.3, 0.2, 0.9, 1.5, 2.6}, y[6];
+    for (int i = 0; i < 6; i++)
+        y[i] = cubic(x[i]);
+    tow_function f;
+    assert_int_equal(tow_function_init(&f, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_SLOPE, x, y, 6), 0);
+    for (double t = -1.0; t <= 2.6; t += 0.01)
+        assert_close(tow_function_eval(&f, t), cubic(t), 1e-11);
+    /* Outside: straight lines with the end slopes. */
+    assert_close(tow_function_eval(&f, -2.0), cubic(-1.0) - cubic_slope(-1.0), 1e-10);
+    assert_close(tow_function_eval(&f, 3.6), cubic(2.6) + cubic_slope(2.6), 1e-10);
+    assert_close(tow_function_slope(&f, 5.0), cubic_slope(2.6), 1e-10);
+    tow_function_free(&f);
+}
+
+static void spline_interpolates_points(void **state)
+{
+    (void)state;
+    double x[] = {0.0, 0.401, 0.402, 0.4035, 0.52725, 0.62875, 0.71875, 0.86125, 1.045};
+    double y[] = {0.0, 0.0, 0.0, 0.0, 0.226667, 0.636667, 0.856667, 0.95, 0.993333};
+    tow_function f;
+    tow_function_init(&f, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_SLOPE, x, y, 9);
+    for (int i = 0; i < 9; i++)
+        assert_close(tow_function_eval(&f, x[i]), y[i], 1e-12);
+    tow_function_free(&f);
+}
+
+static void two_points_are_a_line(void **state)
+{
+    (void)state;
+    double x[] = {1.0, 3.0}, y[] = {2.0, 6.0};
+    tow_function f;
+    tow_function_init(&f, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_SLOPE, x, y, 2);
+    assert_close(tow_function_eval(&f, 2.0), 4.0, 1e-14);
+    assert_close(tow_function_eval(&f, 0.0), 0.0, 1e-14);
+    assert_close(tow_function_eval(&f, 10.0), 20.0, 1e-13);
+    tow_function_free(&f);
+}
+
+/* Three points, no end correction: FMM's end rows force equal second
+ * derivatives at the first two and the last two knots, so the spline is the
+ * parabola through the three points (Lagrange). */
+static void three_points_are_the_parabola(void **state)
+{
+    (void)state;
+    double x[] = {0.0, 1.0, 3.0}, y[] = {1.0, 0.0, 4.0};
+    tow_function f;
+    tow_function_init(&f, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_SLOPE, x, y, 3);
+    for (double t = 0.0; t <= 3.0; t += 0.05) {
+        double L = 1.0 * (t - 1) * (t - 3) / ((0 - 1) * (0 - 3)) +
+                   4.0 * (t - 0) * (t - 1) / ((3 - 0) * (3 - 1));
+        assert_close(tow_function_eval(&f, t), L, 1e-12);
+    }
+    tow_function_free(&f);
+}
+
+static void coincident_knots_are_guarded(void **state)
+{
+    (void)state;
+    double x[] = {0.0, 0.5, 0.5, 1.0}, y[] = {0.0, 0.0, 1.0, 1.0};
+    tow_function f;
+    tow_function_init(&f, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_HOLD, x, y, 4);
+    for (double t = -0.5; t <= 1.5; t += 0.01)
+        assert_true(isfinite(tow_function_eval(&f, t)));
+    tow_function_free(&f);
+}
+
+static void step_and_linear(void **state)
+{
+    (void)state;
+    double x[] = {0.2, 0.5, 0.8}, y[] = {0.0, 1.0, 0.25};
+    tow_function s, l;
+    tow_function_init(&s, TOW_FN_STEP, TOW_EXTEND_HOLD, x, y, 3);
+    tow_function_init(&l, TOW_FN_LINEAR, TOW_EXTEND_HOLD, x, y, 3);
+    assert_close(tow_function_eval(&s, 0.0), 0.0, 0);   /* held before the first point */
+    assert_close(tow_function_eval(&s, 0.5), 1.0, 0);   /* the last point at or before t */
+    assert_close(tow_function_eval(&s, 0.4999), 0.0, 0);
+    assert_close(tow_function_eval(&s, 2.0), 0.25, 0);  /* held after the last */
+    assert_close(tow_function_eval(&l, 0.35), 0.5, 1e-15);
+    assert_close(tow_function_eval(&l, 0.65), 0.625, 1e-15);
+    assert_close(tow_function_eval(&l, 5.0), 0.25, 0);
+    /* Integrals on [0, 1]: step 0.3*1 + 0.2*0.25; linear 0.15 + 0.1875 + 0.05. */
+    assert_close(tow_function_integral_clamped(&s, 0, 1, 0, 1), 0.35, 1e-15);
+    assert_close(tow_function_integral_clamped(&l, 0, 1, 0, 1), 0.15 + 0.1875 + 0.05, 1e-15);
+    tow_function_free(&s);
+    tow_function_free(&l);
+}
+
+/* Clamping: a line from -1 to 2 over [0, 1], clamped to [0, 1], has
+ * integral = the area of the part between 1/3 and 2/3 (1/6) + 1 * 1/3 = 1/2.
+ * Its worst excursion is the larger of 1 below and 1 above: both are 1, so
+ * the line from -1 to 2.5 is used for that (1.5 above wins). */
+static void clamped_integral_of_a_line(void **state)
+{
+    (void)state;
+    double x[] = {0.0, 1.0}, y[] = {-1.0, 2.0};
+    tow_function f;
+    tow_function_init(&f, TOW_FN_LINEAR, TOW_EXTEND_HOLD, x, y, 2);
+    assert_close(tow_function_integral_clamped(&f, 0, 1, 0, 1), 0.5, 1e-14);
+    tow_function_free(&f);
+    double y2[] = {-1.0, 2.5}, where, extreme;
+    tow_function_init(&f, TOW_FN_LINEAR, TOW_EXTEND_HOLD, x, y2, 2);
+    assert_true(tow_function_find_excursion(&f, 0, 1, 0, 1, &where, &extreme));
+    assert_close(extreme, 2.5, 1e-15);
+    assert_close(where, 1.0, 1e-15);
+    tow_function_free(&f);
+}
+
+/* A spline through points in [0,1] that overshoots 1 between them: the exact
+ * clamped integral against a fine midpoint sum of the clamped values. */
+static void clamped_integral_of_an_overshooting_spline(void **state)
+{
+    (void)state;
+    double x[] = {0.0, 0.1, 0.2, 0.5, 0.55, 1.0}, y[] = {0.0, 1.0, 1.0, 0.0, 1.0, 0.0};
+    tow_function f;
+    tow_function_init(&f, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_HOLD, x, y, 6);
+    const int N = 2000000;
+    double sum = 0.0;
+    for (int i = 0; i < N; i++) {
+        double v = tow_function_eval(&f, (i + 0.5) / N);
+        sum += (v < 0 ? 0 : v > 1 ? 1 : v) / N;
+    }
+    assert_close(tow_function_integral_clamped(&f, 0, 1, 0, 1), sum, 1e-9);
+    double where, extreme;
+    assert_true(tow_function_find_excursion(&f, 0, 1, 0, 1, &where, &extreme));
+    assert_true(extreme > 1.0 || extreme < 0.0);
+    tow_function_free(&f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(spline_reproduces_cubic),
+        cmocka_unit_test(spline_interpolates_points),
+        cmocka_unit_test(two_points_are_a_line),
+        cmocka_unit_test(three_points_are_the_parabola),
+        cmocka_unit_test(coincident_knots_are_guarded),
+        cmocka_unit_test(step_and_linear),
+        cmocka_unit_test(clamped_integral_of_a_line),
+        cmocka_unit_test(clamped_integral_of_an_overshooting_spline),
+    };
+    return cmocka_run_group_tests_name("function", tests, NULL, NULL);
+}
