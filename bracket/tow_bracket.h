@@ -1,0 +1,335 @@
+/* tow_bracket.h - the class tournament and league (SPEC section 5).
+ *
+ * Orchestration only: who meets whom, in which order, and who wins. The
+ * physics is the engine's (tow_simulate); the report stage (report.c) only
+ * reads the match results held here. The layers:
+ *   match.c     one match: simulate, mirror to the requested orientation, decide
+ *   parallel.c  many independent matches on worker threads, results by index
+ *   seeding.c   seed order: qualifying pull against the house muscle, random, list, name
+ *   bracket.c   single elimination: standard seeding order, byes, rounds, champion
+ *   league.c    every pair, standings, margin matrix
+ *   report.c    results.json, bracket.txt, index.html (atomic writes)
+ *
+ * Determinism: a match result depends only on the two entries (never on
+ * thread count, scheduling or which entry was asked for on the left), so every
+ * output is byte-identical whatever --jobs is. */
+#ifndef TOW_BRACKET_H
+#define TOW_BRACKET_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tow.h"
+
+/* ---- Rule constants of a match (SPEC section 5) ---- */
+
+#define TOW_MATCH_DURATION_S       1.0    /* one second of pulling */
+#define TOW_MATCH_TIE_X_M          1e-6   /* |x(1)| at or below this is a tie */
+/* The tie-break quantities are compared with a dead band too: identical
+ * entries give values that differ only by rounding, and rounding must not
+ * decide a match. */
+#define TOW_MATCH_TIE_X_INTEGRAL_M_S 1e-9 /* |integral of x| at or below this: no side */
+#define TOW_MATCH_TIE_EXCITATION_S 1e-9   /* excitation integrals closer than this are equal */
+#define TOW_MATCH_REPLAY_RTOL_FACTOR 0.01 /* a failed match is replayed at rtol times this */
+#define TOW_MATCH_SAMPLE_S         0.001  /* trajectory sample spacing for .mot files, s */
+
+#define TOW_BRACKET_ID_MAX         64     /* entry id buffer, bytes incl. NUL */
+#define TOW_BRACKET_FILE_MAX       256    /* entry file name buffer, bytes incl. NUL */
+
+/* ---- Entries ---- */
+
+typedef struct {
+    char id[TOW_BRACKET_ID_MAX];     /* output-safe identifier: [A-Za-z0-9._-] only, never
+                                        starting with '.', unique within a run; from the file name */
+    char file[TOW_BRACKET_FILE_MAX]; /* file name as found in the entries folder (display only;
+                                        may hold any bytes: escape before showing) */
+    char muscle_name[TOW_NAME_MAX];  /* name after beginmuscle (display only; untrusted) */
+    int reference;                   /* 1 for the house muscle (qualifying pull only), else 0 */
+    int seed;                        /* 1 = best; 0 until seeded */
+    double qualifying_pull_m;        /* how far it pulled the block toward its own side at
+                                        t = 1 s against the house muscle, m; NAN if not run */
+    const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */
+} tow_bracket_entry;
+
+/* Turn a file name into an entry id: the stem without ".msl", every byte
+ * outside [A-Za-z0-9._-] replaced by '_', leading dots replaced, at most
+ * TOW_BRACKET_ID_MAX - 8 bytes (room for a "-N" suffix), "entry" if empty. */
+void tow_bracket_make_id(const char *file_name, char *id, size_t id_size);
+
+/* Make ids unique in place: a repeated id gets "-2", "-3", ... in array order. */
+void tow_bracket_unique_ids(char (*ids)[TOW_BRACKET_ID_MAX], int n);
+
+/* ---- One match (match.c) ---- */
+
+typedef enum {
+    TOW_MATCH_TIEBREAK_NONE = 0,       /* decided by the side of x(1) */
+    TOW_MATCH_TIEBREAK_X_INTEGRAL,     /* tie: the side the block spent more of the match on */
+    TOW_MATCH_TIEBREAK_EXCITATION,     /* then: the smaller excitation integral */
+    TOW_MATCH_TIEBREAK_SEED            /* then: the better (lower) seed, then the smaller id */
+} tow_match_tiebreak;
+
+/* "none", "x_integral", "excitation_integral", "seed" (the results.json words). */
+const char *tow_match_tiebreak_name(tow_match_tiebreak t);
+
+/* Everything a match leaves behind, in the requested orientation: index 0 is
+ * the left entry (muscle 1), index 1 the right entry (muscle 2). */
+typedef struct {
+    int ok;                          /* 1: simulated to t = 1 s (perhaps after a replay);
+                                        0: both simulations failed, the failure rule decided */
+    int replayed;                    /* 1 if the first simulation failed and it was run again
+                                        at tighter tolerance */
+    char *failure;                   /* why the simulation failed (first failure), NULL if it
+                                        never did (owned) */
+    double x1_m;                     /* block position at t = 1 s, m (+ = right); 0 on failure */
+    double margin_m;                 /* |x1_m|, m */
+    double x_dot1_m_s;               /* block velocity at t = 1 s, m/s */
+    double x_integral_m_s;           /* integral of x over the match, m s (tie-break 1) */
+    double excitation_integral_s[2]; /* integral of the clamped excitation per side, s (tie-break 2) */
+    double peak_force_N[2];          /* largest tendon force per side, N */
+    int support_hits;                /* times the block met a support */
+    long steps;                      /* integrator steps (both runs if replayed) */
+    int winner_side;                 /* 0: left (muscle 1) won, 1: right won */
+    tow_match_tiebreak tiebreak;     /* which rule decided */
+    tow_trajectory trajectory;       /* samples, sides as above (empty without trajectory) */
+} tow_match_result;
+
+/* Simulation options of a tournament match: free motion from x = 0 for 1 s,
+ * passive force off (the rules), the engine's default tolerances; samples
+ * every TOW_MATCH_SAMPLE_S when with_trajectory, none otherwise. */
+void tow_match_sim_options(tow_sim_options *opt, int with_trajectory);
+
+/* Play one match. The pair is always simulated in one canonical orientation
+ * (house muscle first, then the smaller id on the left) and mirrored when the
+ * request is the other way round, so swapping left and right negates x1_m
+ * exactly and names the same winner. A failed simulation is replayed once at
+ * rtol * TOW_MATCH_REPLAY_RTOL_FACTOR; if that fails too the match is a tie
+ * with x1 = 0 and x integral 0, decided by the rest of the chain (excitation
+ * integrals computed from the models, then seed), ok = 0 and failure set.
+ * Never fails itself: out is always decided (out of memory only loses the
+ * trajectory). */
+void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *right,
+                    int with_trajectory, tow_match_result *out);
+
+/* Apply the SPEC 5 decision chain to the numbers already in r (x1_m,
+ * x_integral_m_s, excitation_integral_s) and the entries' seeds: sets
+ * margin_m, winner_side and tiebreak. Pure; the unit tests call it directly. */
+void tow_match_decide(tow_match_result *r, const tow_bracket_entry *left,
+                      const tow_bracket_entry *right);
+
+/* Swap the orientation in place: negate x, velocity and x integral, exchange
+ * every per-side value (also in the trajectory), flip winner_side. */
+void tow_match_mirror(tow_match_result *r);
+
+/* Keep only trajectory samples at multiples of interval_s (plus the last),
+ * to embed a light copy in the page after the .mot is written. 0 or -1. */
+int tow_match_thin_trajectory(tow_match_result *r, double interval_s);
+
+/* How far the entry on `side` (0 left, 1 right) pulled the block toward its
+ * own side at t = 1 s, m: -x1 for the left, +x1 for the right. */
+double tow_match_pull_m(const tow_match_result *r, int side);
+
+void tow_match_result_free(tow_match_result *r);
+
+/* ---- Many matches in parallel (parallel.c) ---- */
+
+/* How a batch plays one match; tow_match_play_fn is the real one, tests
+ * pass synthetic ones. Must be thread-safe and fill *out completely. */
+typedef void (*tow_match_fn)(const tow_bracket_entry *left, const tow_bracket_entry *right,
+                             int with_trajectory, tow_match_result *out, void *ctx);
+
+/* The tow_match_fn that calls tow_match_play (ctx unused). */
+void tow_match_play_fn(const tow_bracket_entry *left, const tow_bracket_entry *right,
+                       int with_trajectory, tow_match_result *out, void *ctx);
+
+typedef struct {
+    const tow_bracket_entry *left;   /* muscle 1 */
+    const tow_bracket_entry *right;  /* muscle 2 */
+} tow_match_job;
+
+/* Number of online processors (sysconf), at least 1: the --jobs default. */
+int tow_match_default_threads(void);
+
+/* Play jobs[0..n) on up to `threads` worker threads; out[i] receives the
+ * result of jobs[i], whatever thread ran it, so the outcome cannot depend on
+ * the thread count. Falls back to the calling thread if threads cannot be
+ * started. Returns 0. */
+int tow_match_run_all(const tow_match_job *jobs, int n, int threads, int with_trajectory,
+                      tow_match_fn fn, void *ctx, tow_match_result *out);
+
+/* ---- A played match placed in a competition ---- */
+
+typedef struct {
+    int round;                       /* 1-based round (tournament); 0 in a league or qualifying */
+    int index;                       /* 0-based match number within its round (or the league) */
+    int left;                        /* entry index of muscle 1 */
+    int right;                       /* entry index of muscle 2 */
+    int winner;                      /* entry index of the winner */
+    char *mot_file;                  /* motion file relative to the output folder, NULL if none (owned) */
+    tow_match_result result;         /* the match itself */
+} tow_bracket_match;
+
+/* Called on the main thread after each batch, for every match in order
+ * (e.g. to write its .mot and thin its trajectory). May be NULL. */
+typedef void (*tow_bracket_match_hook)(tow_bracket_match *m, void *ctx);
+
+/* Called on the main thread to report progress ("round 2: 4 matches"). May be NULL. */
+typedef void (*tow_bracket_progress)(const char *message, void *ctx);
+
+typedef struct {
+    int threads;                     /* worker threads (>= 1) */
+    int with_trajectory;             /* 1: keep samples for .mot files and the page */
+    tow_match_fn play;               /* how to play a match (tow_match_play_fn normally) */
+    void *play_ctx;                  /* its context */
+    tow_bracket_match_hook on_match; /* after each batch, per match, in order */
+    void *hook_ctx;                  /* its context (also passed to progress) */
+    tow_bracket_progress progress;   /* progress lines */
+} tow_bracket_run_options;
+
+/* ---- Seeding (seeding.c) ---- */
+
+typedef enum {
+    TOW_BRACKET_SEEDING_PULL = 0,    /* qualifying pull against the house muscle (default) */
+    TOW_BRACKET_SEEDING_RANDOM,      /* random:SEED, splitmix64 + Fisher-Yates over name order */
+    TOW_BRACKET_SEEDING_LIST,        /* list:FILE, one entry id or file name per line */
+    TOW_BRACKET_SEEDING_NAME         /* by entry id, byte order */
+} tow_bracket_seeding_kind;
+
+typedef struct {
+    tow_bracket_seeding_kind kind;   /* method */
+    uint64_t random_seed;            /* SEED of random:SEED */
+    char list_path[4096];            /* FILE of list:FILE */
+} tow_bracket_seeding;
+
+/* Parse "pull", "random:SEED", "list:FILE" or "name". 0, or -1 with a message in err. */
+int tow_bracket_seeding_parse(const char *arg, tow_bracket_seeding *out, char *err, size_t err_size);
+
+/* "pull", "random", "list", "name". */
+const char *tow_bracket_seeding_name(tow_bracket_seeding_kind k);
+
+/* splitmix64 (Steele, Lea & Flood 2014; Vigna's constants): advance *state, return the next value. */
+uint64_t tow_bracket_splitmix64(uint64_t *state);
+
+/* Seed entries[0..n) (given in name order): sets entries[i].seed (1..n) and,
+ * for pull seeding, qualifying_pull_m (house must then be non-NULL). Pull
+ * ties fall back to id order. Writes seed_order[s - 1] = entry index of seed
+ * s. Returns 0, or -1 with an error in diag (unreadable list, no house). */
+int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seeding *how,
+                     const tow_bracket_entry *house, const tow_bracket_run_options *run,
+                     int *seed_order, tow_diag_list *diag);
+
+/* ---- Single elimination (bracket.c) ---- */
+
+/* Bracket size: the next power of two >= n (0 for n <= 0). */
+int tow_bracket_size(int n);
+
+/* Standard seeding order of a bracket of `size` slots (a power of two):
+ * slots[i] = the seed placed in slot i; slots 2k and 2k+1 meet in round 1.
+ * 1 v size, size/2 v size/2+1, ... so seeds 1 and 2 meet only in the final.
+ * Returns 0, or -1 if size is not a power of two >= 1. */
+int tow_bracket_seed_slots(int size, int *slots);
+
+typedef struct {
+    int entrant_count;               /* seeded entrants n */
+    int size;                        /* slots in round 1: next power of two >= n */
+    int rounds;                      /* log2(size); 0 when n <= 1 */
+    int *slots;                      /* (rounds + 1) levels, level r (0-based) has size >> r
+                                        slots, laid out level after level; each an entry index,
+                                        -1 for a bye (level 0) or not yet decided (owned) */
+    int match_count;                 /* matches played so far */
+    tow_bracket_match *matches;      /* played matches, round by round, in slot order (owned) */
+    int champion;                    /* entry index of the winner, -1 if none (n = 0) */
+} tow_bracket;
+
+/* Lay out the bracket for n entrants: seed_order[s - 1] = entry index of seed s.
+ * Byes are the seeds above n, so they face the top seeds. 0 or -1 (memory). */
+int tow_bracket_init(tow_bracket *b, const int *seed_order, int n);
+
+/* Slot level r (0 = round-1 slots, rounds = the champion) as a pointer into b->slots. */
+int *tow_bracket_level(const tow_bracket *b, int r);
+
+/* Play every round (matches of a round in parallel); a bye advances its
+ * opponent without a match. 0, or -1 (memory). */
+int tow_bracket_run(tow_bracket *b, const tow_bracket_entry *entries,
+                    const tow_bracket_run_options *run);
+
+void tow_bracket_free(tow_bracket *b);
+
+/* ---- League (league.c) ---- */
+
+typedef struct {
+    int entry;                       /* entry index */
+    double points;                   /* 1 per win, 0.5 per tie (|x1| <= 1e-6 m), 0 per loss */
+    double head_to_head;             /* points against the entries level on points with it */
+    double total_margin_m;           /* sum of its pulls toward its own side over all matches, m */
+    int wins, ties, losses;          /* counts by the position of the block */
+    int rank;                        /* 1-based place in the standings */
+} tow_league_standing;
+
+typedef struct {
+    int n;                           /* entrants */
+    int match_count;                 /* n (n - 1) / 2 */
+    tow_bracket_match *matches;      /* pair (i, j), i < j in seed order, row after row (owned) */
+    double *pull_m;                  /* n x n, pull_m[i * n + j] = how far entry i pulled the
+                                        block toward its side against j, m; 0 on the diagonal;
+                                        pull_m[j * n + i] = -pull_m[i * n + j] (owned) */
+    tow_league_standing *standings;  /* best first (owned) */
+} tow_league;
+
+/* Every pair of entries[0..n) (index order: entry i is on the left against j > i),
+ * played in batches of at most batch matches (0: all at once), then standings.
+ * 0, or -1 (memory). */
+int tow_league_run(tow_league *lg, const tow_bracket_entry *entries, int n,
+                   const tow_bracket_run_options *run, int batch);
+
+/* Standings from the filled pull_m (points, then head-to-head among entries
+ * level on points, then total margin, then seed, then id). Called by
+ * tow_league_run; public for tests with synthetic results. 0 or -1. */
+int tow_league_rank(tow_league *lg, const tow_bracket_entry *entries);
+
+void tow_league_free(tow_league *lg);
+
+/* ---- Report (report.c) ---- */
+
+typedef struct {
+    char id[TOW_BRACKET_ID_MAX];     /* sanitized id of the file */
+    char file[TOW_BRACKET_FILE_MAX]; /* file name as found */
+    int reason_count;                /* reasons it was disqualified */
+    char **reasons;                  /* "file:line: message" lines (owned) */
+} tow_bracket_disq;
+
+typedef struct {
+    const char *kind;                /* "tournament" or "league" */
+    const tow_bracket_entry *entries;/* qualified entrants; match left/right index this */
+    int entry_count;                 /* their number */
+    const tow_bracket_disq *disq;    /* disqualified files */
+    int disq_count;                  /* their number */
+    const char *seeding;             /* seeding method name */
+    const char *rules;               /* rules file as given, or NULL (built-in / load only) */
+    const char *house;               /* house muscle file name, or NULL when not used */
+    const tow_bracket *bracket;      /* when kind is "tournament" */
+    const tow_league *league;        /* when kind is "league" */
+    int motion;                      /* 1 if the matches/ motion files were written */
+} tow_bracket_report;
+
+/* results.json text (caller frees). NULL on memory failure. Contains nothing
+ * that depends on the run's timing or thread count. */
+char *tow_bracket_results_json(const tow_bracket_report *rep);
+
+/* The text bracket (or league table) and the champion (caller frees). */
+char *tow_bracket_text(const tow_bracket_report *rep);
+
+/* The self-contained page (caller frees). */
+char *tow_bracket_html(const tow_bracket_report *rep);
+
+/* Write len bytes to dir/name through a temporary name in dir and rename:
+ * readers see the old file or the whole new one, never half. 0 or -1 (diag). */
+int tow_bracket_write_atomic(const char *dir, const char *name, const char *data,
+                             size_t len, tow_diag_list *diag);
+
+/* Copy s into a freshly allocated valid UTF-8 string (invalid bytes become
+ * U+FFFD, control characters '?'), so untrusted names can go into JSON. */
+char *tow_bracket_utf8_clean(const char *s);
+
+void tow_bracket_disq_free(tow_bracket_disq *d);
+
+#endif
