@@ -1,0 +1,476 @@
+/* report.c - results.json and bracket.txt, and the atomic writer.
+ *
+ * Reads the finished competition only. Untrusted text (file and muscle
+ * names) is made valid UTF-8 before it reaches JSON and never reaches a file
+ * path (ids do, and ids are sanitized). Nothing here depends on timing or
+ * thread count, so the same entries give byte-identical files. The page
+ * itself is report_html.c. */
+#include "report_internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <jansson.h>
+
+/* ---- Growing string ---- */
+
+void sbuf_add(sbuf *b, const char *s, size_t n)
+{
+    if (b->failed)
+        return;
+    if (b->len + n + 1 > b->cap) {
+        size_t cap = b->cap ? b->cap : 4096;
+        while (b->len + n + 1 > cap)
+            cap *= 2;
+        char *p = realloc(b->data, cap);
+        if (!p) {
+            b->failed = 1;
+            return;
+        }
+        b->data = p;
+        b->cap = cap;
+    }
+    memcpy(b->data + b->len, s, n);
+    b->len += n;
+    b->data[b->len] = '\0';
+}
+
+void sbuf_puts(sbuf *b, const char *s)
+{
+    sbuf_add(b, s, strlen(s));
+}
+
+void sbuf_printf(sbuf *b, const char *fmt, ...)
+{
+    char small[512];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (n < 0) {
+        b->failed = 1;
+        return;
+    }
+    if ((size_t)n < sizeof small) {
+        sbuf_add(b, small, (size_t)n);
+        return;
+    }
+    char *big = malloc((size_t)n + 1);
+    if (!big) {
+        b->failed = 1;
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(big, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    sbuf_add(b, big, (size_t)n);
+    free(big);
+}
+
+char *sbuf_finish(sbuf *b)
+{
+    if (b->failed || !b->data) {
+        free(b->data);
+        if (b->failed)
+            return NULL;
+        char *empty = malloc(1);
+        if (empty)
+            empty[0] = '\0';
+        return empty;
+    }
+    return b->data;
+}
+
+/* ---- UTF-8 ---- */
+
+/* Length of the valid UTF-8 sequence at s (1..4), or 0 if invalid. */
+static int utf8_seq(const unsigned char *s)
+{
+    unsigned c = s[0];
+    if (c < 0x80)
+        return 1;
+    int n;
+    unsigned min;
+    if (c >= 0xc2 && c <= 0xdf) { n = 2; min = 0x80; }
+    else if (c >= 0xe0 && c <= 0xef) { n = 3; min = 0x800; }
+    else if (c >= 0xf0 && c <= 0xf4) { n = 4; min = 0x10000; }
+    else return 0;
+    unsigned cp = c & (0x3f >> (n - 1));
+    for (int i = 1; i < n; i++) {
+        if ((s[i] & 0xc0) != 0x80)
+            return 0;
+        cp = (cp << 6) | (s[i] & 0x3f);
+    }
+    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
+        return 0;
+    return n;
+}
+
+char *tow_bracket_utf8_clean(const char *s)
+{
+    sbuf b = {0};
+    const unsigned char *p = (const unsigned char *)(s ? s : "");
+    while (*p) {
+        int n = utf8_seq(p);
+        if (n == 0) {
+            sbuf_puts(&b, "\xef\xbf\xbd");      /* U+FFFD replacement character */
+            p++;
+        } else if (n == 1 && (*p < 0x20 || *p == 0x7f)) {
+            sbuf_puts(&b, "?");                  /* no terminal escapes, tabs or newlines */
+            p++;
+        } else {
+            sbuf_add(&b, (const char *)p, (size_t)n);
+            p += n;
+        }
+    }
+    return sbuf_finish(&b);
+}
+
+/* ---- JSON helpers ---- */
+
+/* A string that jansson accepts whatever bytes s holds. */
+json_t *jstr(const char *s)
+{
+    char *clean = tow_bracket_utf8_clean(s);
+    json_t *j = clean ? json_string(clean) : NULL;
+    free(clean);
+    return j ? j : json_null();
+}
+
+/* A number; JSON has no NaN or infinity, they become null. */
+json_t *jnum(double v)
+{
+    return isfinite(v) ? json_real(v) : json_null();
+}
+
+static const char *entry_id(const tow_bracket_report *rep, int i)
+{
+    return i >= 0 && i < rep->entry_count ? rep->entries[i].id : "";
+}
+
+json_t *report_match_json(const tow_bracket_report *rep, const tow_bracket_match *m)
+{
+    const tow_match_result *r = &m->result;
+    json_t *o = json_object();
+    json_object_set_new(o, "round", json_integer(m->round));
+    json_object_set_new(o, "index", json_integer(m->index));
+    json_object_set_new(o, "left", json_string(entry_id(rep, m->left)));
+    json_object_set_new(o, "right", json_string(entry_id(rep, m->right)));
+    json_object_set_new(o, "x1", jnum(r->x1_m));
+    json_object_set_new(o, "margin", jnum(r->margin_m));
+    json_object_set_new(o, "winner", json_string(entry_id(rep, m->winner)));
+    json_object_set_new(o, "loser", json_string(entry_id(rep, m->winner == m->left ? m->right
+                                                                                   : m->left)));
+    json_object_set_new(o, "tiebreak", json_string(tow_match_tiebreak_name(r->tiebreak)));
+    json_object_set_new(o, "x_dot1", jnum(r->x_dot1_m_s));
+    json_object_set_new(o, "x_integral", jnum(r->x_integral_m_s));
+    json_t *ex = json_array();
+    json_array_append_new(ex, jnum(r->excitation_integral_s[0]));
+    json_array_append_new(ex, jnum(r->excitation_integral_s[1]));
+    json_object_set_new(o, "excitation_integral", ex);
+    json_t *pk = json_array();
+    json_array_append_new(pk, jnum(r->peak_force_N[0]));
+    json_array_append_new(pk, jnum(r->peak_force_N[1]));
+    json_object_set_new(o, "peak_force", pk);
+    json_object_set_new(o, "support_hits", json_integer(r->support_hits));
+    json_object_set_new(o, "ok", json_boolean(r->ok));
+    json_object_set_new(o, "replayed", json_boolean(r->replayed));
+    json_object_set_new(o, "failure", r->failure ? jstr(r->failure) : json_null());
+    json_object_set_new(o, "motion_file", m->mot_file ? json_string(m->mot_file) : json_null());
+    return o;
+}
+
+static json_t *entrants_json(const tow_bracket_report *rep)
+{
+    /* In seed order, which is the order people read a draw in. */
+    json_t *a = json_array();
+    for (int s = 1; s <= rep->entry_count; s++) {
+        for (int i = 0; i < rep->entry_count; i++) {
+            const tow_bracket_entry *e = &rep->entries[i];
+            if (e->seed != s)
+                continue;
+            json_t *o = json_object();
+            json_object_set_new(o, "id", json_string(e->id));
+            json_object_set_new(o, "file", jstr(e->file));
+            json_object_set_new(o, "muscle", jstr(e->muscle_name));
+            json_object_set_new(o, "seed", json_integer(e->seed));
+            json_object_set_new(o, "qualifying_pull", jnum(e->qualifying_pull_m));
+            json_array_append_new(a, o);
+        }
+    }
+    return a;
+}
+
+static json_t *disq_json(const tow_bracket_report *rep)
+{
+    json_t *a = json_array();
+    for (int i = 0; i < rep->disq_count; i++) {
+        const tow_bracket_disq *d = &rep->disq[i];
+        json_t *o = json_object(), *rs = json_array();
+        json_object_set_new(o, "id", json_string(d->id));
+        json_object_set_new(o, "file", jstr(d->file));
+        for (int k = 0; k < d->reason_count; k++)
+            json_array_append_new(rs, jstr(d->reasons[k]));
+        json_object_set_new(o, "reasons", rs);
+        json_array_append_new(a, o);
+    }
+    return a;
+}
+
+char *tow_bracket_results_json(const tow_bracket_report *rep)
+{
+    json_t *root = json_object();
+    if (!root)
+        return NULL;
+    json_object_set_new(root, "format", json_string("tow-results"));
+    json_object_set_new(root, "format_version", json_integer(1));
+    json_object_set_new(root, "kind", json_string(rep->kind));
+    json_object_set_new(root, "units", json_string("SI: m, m s, s, N"));
+    json_object_set_new(root, "rules", rep->rules ? jstr(rep->rules) : json_null());
+    json_object_set_new(root, "seeding", json_string(rep->seeding ? rep->seeding : "name"));
+    json_object_set_new(root, "house", rep->house ? jstr(rep->house) : json_null());
+    json_object_set_new(root, "motion", json_boolean(rep->motion));
+    json_object_set_new(root, "entrants", entrants_json(rep));
+    json_object_set_new(root, "disqualified", disq_json(rep));
+
+    json_t *ms = json_array();
+    int champion = -1;
+    if (rep->bracket) {
+        const tow_bracket *b = rep->bracket;
+        json_object_set_new(root, "size", json_integer(b->size));
+        json_object_set_new(root, "rounds", json_integer(b->rounds));
+        json_t *byes = json_array();
+        int *l0 = b->size ? tow_bracket_level(b, 0) : NULL;
+        for (int k = 0; l0 && b->size > 1 && k < b->size / 2; k++) {
+            int a = l0[2 * k], c = l0[2 * k + 1];
+            if ((a < 0) != (c < 0)) {
+                json_t *o = json_object();
+                json_object_set_new(o, "round", json_integer(1));
+                json_object_set_new(o, "entry", json_string(entry_id(rep, a >= 0 ? a : c)));
+                json_array_append_new(byes, o);
+            }
+        }
+        json_object_set_new(root, "byes", byes);
+        for (int i = 0; i < b->match_count; i++)
+            json_array_append_new(ms, report_match_json(rep, &b->matches[i]));
+        champion = b->champion;
+    }
+    if (rep->league) {
+        const tow_league *lg = rep->league;
+        for (int i = 0; i < lg->match_count; i++)
+            json_array_append_new(ms, report_match_json(rep, &lg->matches[i]));
+        json_t *st = json_array();
+        for (int i = 0; i < lg->n && lg->standings; i++) {
+            const tow_league_standing *s = &lg->standings[i];
+            json_t *o = json_object();
+            json_object_set_new(o, "rank", json_integer(s->rank));
+            json_object_set_new(o, "id", json_string(entry_id(rep, s->entry)));
+            json_object_set_new(o, "points", jnum(s->points));
+            json_object_set_new(o, "wins", json_integer(s->wins));
+            json_object_set_new(o, "ties", json_integer(s->ties));
+            json_object_set_new(o, "losses", json_integer(s->losses));
+            json_object_set_new(o, "head_to_head", jnum(s->head_to_head));
+            json_object_set_new(o, "total_margin", jnum(s->total_margin_m));
+            json_array_append_new(st, o);
+        }
+        json_object_set_new(root, "standings", st);
+        /* The margin matrix: rows and columns in entry (name) order. */
+        json_t *mx = json_object(), *ids = json_array(), *rows = json_array();
+        for (int i = 0; i < lg->n; i++) {
+            json_array_append_new(ids, json_string(entry_id(rep, i)));
+            json_t *row = json_array();
+            for (int j = 0; j < lg->n; j++)
+                json_array_append_new(row, jnum(lg->pull_m[(size_t)i * lg->n + j]));
+            json_array_append_new(rows, row);
+        }
+        json_object_set_new(mx, "ids", ids);
+        json_object_set_new(mx, "meaning", json_string(
+            "pull[i][j]: how far ids[i] pulled the block toward its own side at t = 1 s "
+            "against ids[j], m"));
+        json_object_set_new(mx, "pull", rows);
+        json_object_set_new(root, "margin_matrix", mx);
+        champion = lg->n > 0 && lg->standings ? lg->standings[0].entry : -1;
+    }
+    json_object_set_new(root, "matches", ms);
+    json_object_set_new(root, "champion", champion >= 0 ? json_string(entry_id(rep, champion))
+                                                         : json_null());
+    char *text = json_dumps(root, JSON_INDENT(1) | JSON_REAL_PRECISION(17));
+    json_decref(root);
+    if (!text)
+        return NULL;
+    /* json_dumps has no final newline; a text file should. */
+    size_t n = strlen(text);
+    char *withnl = realloc(text, n + 2);
+    if (!withnl) {
+        free(text);
+        return NULL;
+    }
+    withnl[n] = '\n';
+    withnl[n + 1] = '\0';
+    return withnl;
+}
+
+/* ---- bracket.txt ---- */
+
+static const char *round_name(int r, int rounds, char *buf, size_t size)
+{
+    if (r == rounds)
+        return "Final";
+    if (r == rounds - 1)
+        return "Semifinals";
+    if (r == rounds - 2)
+        return "Quarterfinals";
+    snprintf(buf, size, "Round %d", r);
+    return buf;
+}
+
+static void text_disq(sbuf *b, const tow_bracket_report *rep)
+{
+    if (rep->disq_count == 0)
+        return;
+    sbuf_printf(b, "\nDisqualified (%d):\n", rep->disq_count);
+    for (int i = 0; i < rep->disq_count; i++) {
+        const tow_bracket_disq *d = &rep->disq[i];
+        char *f = tow_bracket_utf8_clean(d->file);
+        sbuf_printf(b, "  %s (%s)\n", d->id, f ? f : "?");
+        free(f);
+        for (int k = 0; k < d->reason_count; k++) {
+            char *why = tow_bracket_utf8_clean(d->reasons[k]);
+            sbuf_printf(b, "    - %s\n", why ? why : "?");
+            free(why);
+        }
+    }
+}
+
+char *tow_bracket_text(const tow_bracket_report *rep)
+{
+    sbuf b = {0};
+    if (rep->bracket) {
+        const tow_bracket *br = rep->bracket;
+        sbuf_printf(&b, "Tug of war tournament: %d entrant%s, bracket of %d, seeding %s\n",
+                    rep->entry_count, rep->entry_count == 1 ? "" : "s", br->size,
+                    rep->seeding ? rep->seeding : "name");
+        for (int r = 1; r <= br->rounds; r++) {
+            char buf[32];
+            sbuf_printf(&b, "\n%s\n", round_name(r, br->rounds, buf, sizeof buf));
+            int *lv = tow_bracket_level(br, r - 1);
+            int pairs = (br->size >> (r - 1)) / 2;
+            for (int k = 0; k < pairs; k++) {
+                int l = lv[2 * k], rt = lv[2 * k + 1];
+                if (l < 0 || rt < 0) {
+                    int who = l >= 0 ? l : rt;
+                    if (who >= 0)
+                        sbuf_printf(&b, "  (%d) %-24s bye\n", rep->entries[who].seed,
+                                    rep->entries[who].id);
+                    continue;
+                }
+                const tow_bracket_match *m = NULL;
+                for (int q = 0; q < br->match_count && !m; q++)
+                    if (br->matches[q].round == r && br->matches[q].left == l &&
+                        br->matches[q].right == rt)
+                        m = &br->matches[q];
+                if (!m)
+                    continue;
+                sbuf_printf(&b, "  (%d) %-20s vs (%d) %-20s x(1) = %+9.3f mm  -> %s",
+                            rep->entries[l].seed, rep->entries[l].id, rep->entries[rt].seed,
+                            rep->entries[rt].id, 1000.0 * m->result.x1_m,
+                            rep->entries[m->winner].id);
+                if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
+                    sbuf_printf(&b, " (tie-break: %s)", tow_match_tiebreak_name(m->result.tiebreak));
+                if (!m->result.ok)
+                    sbuf_puts(&b, " (simulation failed: failure rule)");
+                sbuf_puts(&b, "\n");
+            }
+        }
+        if (br->champion >= 0)
+            sbuf_printf(&b, "\nChampion: %s (seed %d)\n", rep->entries[br->champion].id,
+                        rep->entries[br->champion].seed);
+        else
+            sbuf_puts(&b, "\nChampion: none (no qualified entries)\n");
+    }
+    if (rep->league) {
+        const tow_league *lg = rep->league;
+        sbuf_printf(&b, "Tug of war league: %d entrant%s, %d match%s\n\n", lg->n,
+                    lg->n == 1 ? "" : "s", lg->match_count, lg->match_count == 1 ? "" : "es");
+        sbuf_printf(&b, "  %4s  %-24s %6s %4s %4s %4s %14s\n", "rank", "entry", "points", "won",
+                    "tied", "lost", "total margin");
+        for (int i = 0; i < lg->n; i++) {
+            const tow_league_standing *s = &lg->standings[i];
+            sbuf_printf(&b, "  %4d  %-24s %6.1f %4d %4d %4d %11.3f mm\n", s->rank,
+                        rep->entries[s->entry].id, s->points, s->wins, s->ties, s->losses,
+                        1000.0 * s->total_margin_m);
+        }
+        if (lg->n > 0)
+            sbuf_printf(&b, "\nChampion: %s\n", rep->entries[lg->standings[0].entry].id);
+        else
+            sbuf_puts(&b, "\nChampion: none (no qualified entries)\n");
+    }
+    text_disq(&b, rep);
+    return sbuf_finish(&b);
+}
+
+/* ---- Files ---- */
+
+int tow_bracket_write_atomic(const char *dir, const char *name, const char *data,
+                             size_t len, tow_diag_list *diag)
+{
+    char path[4096], tmp[4200];
+    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "output path too long");
+        return -1;
+    }
+    /* Same folder, so rename is atomic; a leading dot keeps a leftover
+     * (from a kill -9) out of globs like matches/ *.mot. */
+    const char *slash = strrchr(name, '/');
+    size_t dirpart = slash ? (size_t)(slash - name + 1) : 0;
+    snprintf(tmp, sizeof tmp, "%s/%.*s.%s.tmp.%ld", dir, (int)dirpart, name,
+             name + dirpart, (long)getpid());
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, tmp, 0, "cannot create: %s", strerror(errno));
+        return -1;
+    }
+    size_t off = 0;
+    while (off < len) {
+        ssize_t w = write(fd, data + off, len - off);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0) {
+            tow_diag_add(diag, TOW_DIAG_ERROR, tmp, 0, "write failed: %s", strerror(errno));
+            close(fd);
+            unlink(tmp);
+            return -1;
+        }
+        off += (size_t)w;
+    }
+    if (fsync(fd) != 0 && errno != EINVAL) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, tmp, 0, "fsync failed: %s", strerror(errno));
+        close(fd);
+        unlink(tmp);
+        return -1;
+    }
+    if (close(fd) != 0 || rename(tmp, path) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot write: %s", strerror(errno));
+        unlink(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+void tow_bracket_disq_free(tow_bracket_disq *d)
+{
+    if (!d)
+        return;
+    for (int i = 0; i < d->reason_count; i++)
+        free(d->reasons[i]);
+    free(d->reasons);
+    d->reasons = NULL;
+    d->reason_count = 0;
+}
