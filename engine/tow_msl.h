@@ -38,6 +38,9 @@ typedef struct {
     double *x, *y;              /* the points, in file order (owned) */
     tow_srcloc where;           /* the begin... line, or the `... fN` reference line */
     char *function_name;        /* "f3" when given as a named function, else NULL (owned) */
+    int gcv;                    /* 1 when SIMM would fit a GCV smoothing spline (a begingcvspline
+                                   function, or an excitation with excitation_format gcv_spline):
+                                   kind then says natural cubic, and the model builder refuses it */
 } tow_msl_curve;
 
 typedef enum {
