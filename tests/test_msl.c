@@ -281,6 +281,23 @@ static void test_preprocessor_errors(void **state)
     free(big);
 }
 
+static void test_limits_and_directive_warnings(void **state)
+{
+    (void)state;
+    tow_msl_file f;
+    tow_diag_list d = { 0 };
+    /* the size is checked before the text is looked at */
+    assert_int_equal(tow_msl_parse("big.msl", "", TOW_MSL_MAX_FILE_BYTES + 1, NULL, &f, &d), -1);
+    assert_non_null(find(&d, TOW_DIAG_ERROR, "file larger than"));
+    tow_msl_free(&f);
+    tow_diag_free(&d);
+    assert_int_equal(parse("\n#pragma once\n#define X 1\n#define X 2\n", &f, &d), 0);
+    expect_diag(&d, TOW_DIAG_WARNING, "unknown directive #pragma ignored", "t.msl", 2);
+    expect_diag(&d, TOW_DIAG_WARNING, "macro X redefined (was '1', now '2')", "t.msl", 4);
+    tow_msl_free(&f);
+    tow_diag_free(&d);
+}
+
 static void test_crlf_and_tabs(void **state)
 {
     (void)state;
@@ -694,6 +711,7 @@ int main(void)
         cmocka_unit_test(test_include_refused),
         cmocka_unit_test(test_recursive_define),
         cmocka_unit_test(test_preprocessor_errors),
+        cmocka_unit_test(test_limits_and_directive_warnings),
         cmocka_unit_test(test_crlf_and_tabs),
         cmocka_unit_test(test_lab_file),
         cmocka_unit_test(test_every_muscle_keyword),
