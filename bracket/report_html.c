@@ -229,7 +229,7 @@ static void side_html(sbuf *b, const tow_bracket_report *rep, int e, int win)
 {
     sbuf_printf(b, "<div class=\"side%s\">", win ? " win" : "");
     if (e < 0) {
-        sbuf_puts(b, "<i>bye</i></div>");
+        sbuf_puts(b, "<span class=\"byeside\">bye</span></div>");
         return;
     }
     sbuf_printf(b, "(%d) ", rep->entries[e].seed);
