@@ -1,0 +1,195 @@
+/* tow_rules.h - the class rules (SPEC section 5) and the entry check.
+ *
+ * Stage between the reader and the model: a parsed .msl description
+ * (tow_msl_file) is judged against a rules file and turned into a report
+ * that lists every rule with the entry's value, the limit and the verdict,
+ * plus the derived quantities (area, volume, vmax, power, excitation
+ * integral). Nothing here prints: the command line decides how a report is
+ * shown (text or JSON), the tournament uses it to disqualify entries.
+ *
+ * Every limit is data, read from a rules file (constraints/rules.txt is the
+ * default, docs/rules.md its format), so next year's class can change them
+ * without touching code. */
+#ifndef TOW_RULES_H
+#define TOW_RULES_H
+
+#include <stddef.h>
+
+#include "tow_diag.h"
+#include "tow_msl.h"
+
+/* ---- The rules ---------------------------------------------------------- */
+
+/* A lower and/or upper limit. A side that is `off` in the rules file does
+ * not apply. Values are in the unit the field name says. */
+typedef struct {
+    int has_min;        /* 1 when the lower limit applies */
+    double min;         /* lower limit (inclusive, with the boundary tolerance) */
+    int line_min;       /* rules-file line of the `_min` key (0: not read from a file) */
+    int has_max;        /* 1 when the upper limit applies */
+    double max;         /* upper limit (inclusive, with the boundary tolerance) */
+    int line_max;       /* rules-file line of the `_max` key */
+} tow_rules_range;
+
+typedef struct {
+    char *path;                         /* the rules file read (owned) */
+
+    /* Boundary tolerance: a value v passes an upper limit L when
+     * v <= L + tolerance_relative * |L| + tolerance_absolute (and the mirror
+     * for lower limits), so a value exactly at a limit passes whatever binary
+     * rounding did to it, and one 1e-6 relative past it fails. */
+    double tolerance_relative;          /* fraction of |limit|, 0 <= it <= 1e-7 */
+    double tolerance_absolute;          /* in the limit's own unit (m, s, deg, cm^3, W, l0/s) */
+
+    double sigma0_N_per_cm2;            /* max isometric stress: area A = F0 / sigma0, cm^2 */
+    tow_rules_range volume_cm3;         /* rule `volume`: V = A l0, cm^3 */
+    tow_rules_range fiber_length_m;     /* rule `fiber_length`: l0, m */
+    tow_rules_range tendon_slack_length_m; /* rule `tendon_slack_length`: lsT, m */
+    tow_rules_range pennation_deg;      /* rule `pennation`: alpha0, degrees */
+    tow_rules_range vmax_per_s;         /* rule `vmax`: 1/timescale, optimal fiber lengths per s */
+    tow_rules_range power_W;            /* rule `power`: F0 vmax l0, W */
+
+    double excitation_from_s;           /* the excitation integral runs from here ... */
+    double excitation_to_s;             /* ... to here (the match), s */
+    tow_rules_range excitation_integral_s; /* rule `excitation_integral`: integral of the
+                                           clamped excitation, s (excitation is unitless) */
+    tow_rules_range excitation_value;   /* rule `excitation_range`: every point's value, unitless */
+    int has_excitation_points_max;      /* 1 when the point count is limited */
+    int excitation_points_max;          /* rule `excitation_points`: most points allowed */
+
+    tow_rules_range tau_act_s;          /* rule `tau_act`: activation time constant, s */
+    tow_rules_range tau_deact_s;        /* rule `tau_deact`: deactivation time constant, s */
+    tow_rules_range tau_gap_s;          /* rule `tau_gap`: tau_deact - tau_act, s */
+
+    int has_fixed_damping;              /* 1: damping must be absent or equal to ... */
+    double fixed_damping_norm;          /* ... this (rule `fixed_damping`), normalized */
+    int line_fixed_damping;             /* its rules-file line */
+    int has_fixed_model;                /* 1: muscle_model must be absent or equal to ... */
+    int fixed_muscle_model;             /* ... this (rule `fixed_model`) */
+    int line_fixed_model;               /* its rules-file line */
+    int tendon_curve_default;           /* 1: tendon curve absent or the default (rule `fixed_curve`) */
+    int active_curve_default;           /* 1: active curve absent or the default (rule `fixed_curve`) */
+    int passive_curve_absent;           /* 1: no passive curve allowed (rule `fixed_curve`) */
+} tow_rules;
+
+/* Read a rules file. Returns 0, or -1 with errors naming file:line in diag
+ * (unknown, duplicate or missing key, bad number, wrong unit, min > max...).
+ * On -1 *out is still safe to pass to tow_rules_free. */
+int tow_rules_read(const char *path, tow_rules *out, tow_diag_list *diag);
+
+/* The same from memory; name is used in messages. */
+int tow_rules_parse(const char *name, const char *text, size_t length,
+                    tow_rules *out, tow_diag_list *diag);
+
+void tow_rules_free(tow_rules *r);
+
+/* Find a file shipped beside the default rules (NAME = "rules.txt" or
+ * "house.msl"): $TOW_DATA_DIR/NAME, then next to the running program
+ * (../constraints/NAME for a build tree, ../share/tow/NAME installed).
+ * Writes the path to buf and returns 0, or -1 when none exists. */
+int tow_rules_find_data(const char *name, char *buf, size_t size);
+
+/* Does value pass limit on this side, with the rules' boundary tolerance? */
+int tow_rules_within_max(const tow_rules *r, double value, double max);
+int tow_rules_within_min(const tow_rules *r, double value, double min);
+
+/* ---- The check report --------------------------------------------------- */
+
+/* Rule ids, as they appear in reports and JSON (tow_rule_name). */
+typedef enum {
+    TOW_RULE_VOLUME = 0,
+    TOW_RULE_FIBER_LENGTH,
+    TOW_RULE_TENDON_SLACK_LENGTH,
+    TOW_RULE_PENNATION,
+    TOW_RULE_VMAX,
+    TOW_RULE_POWER,
+    TOW_RULE_EXCITATION_INTEGRAL,
+    TOW_RULE_EXCITATION_RANGE,
+    TOW_RULE_EXCITATION_POINTS,
+    TOW_RULE_EXCITATION_FUNCTION,   /* excitation usable at all: over time, supported
+                                       format, strictly increasing times */
+    TOW_RULE_TAU_ACT,
+    TOW_RULE_TAU_DEACT,
+    TOW_RULE_TAU_GAP,
+    TOW_RULE_FIXED_DAMPING,
+    TOW_RULE_FIXED_CURVE,
+    TOW_RULE_FIXED_MODEL,
+    TOW_RULE_VMAX_CONSISTENCY,
+    TOW_RULE_ONE_MUSCLE,
+    TOW_RULE_MISSING_PARAMETER,
+    TOW_RULE_UNREADABLE,
+    TOW_RULE_COUNT
+} tow_rule_id;
+
+/* "volume", "fiber_length", ... ; "?" for an id out of range. */
+const char *tow_rule_name(tow_rule_id id);
+
+typedef enum {
+    TOW_CHECK_PASS = 0,     /* the entry keeps the rule */
+    TOW_CHECK_FAIL,         /* the entry breaks the rule: a violation */
+    TOW_CHECK_SKIPPED,      /* not checked: a value it needs is missing or already broken */
+    TOW_CHECK_OFF           /* the rules file switches this rule off */
+} tow_check_status;
+
+const char *tow_check_status_name(tow_check_status s);   /* "pass", "fail", "skipped", "off" */
+
+/* One rule applied to the entry. A rule may appear more than once (one
+ * `missing_parameter` per missing keyword, one `fixed_curve` per curve). */
+typedef struct {
+    tow_rule_id rule;           /* which rule */
+    tow_check_status status;    /* the verdict */
+    double value;               /* the entry's value, in unit; NAN when there is none */
+    double min, max;            /* the limits that apply, in unit; NAN for a side without one */
+    double limit;               /* for a failure the limit broken, else NAN */
+    const char *unit;           /* unit of value and limits ("cm^3", "m", "s", ...; "" unitless) */
+    char *file;                 /* source of the value (owned; NULL when not tied to a file) */
+    int line;                   /* its 1-based line; 0 when not tied to a line */
+    char *message;              /* one line explaining the verdict with the numbers (owned) */
+} tow_check_result;
+
+/* Values computed from the entry; NAN when they cannot be computed. */
+typedef struct {
+    double area_cm2;            /* A = F0 / sigma0 */
+    double volume_cm3;          /* V = A l0 */
+    double vmax_per_s;          /* 1 / timescale, optimal fiber lengths per second */
+    double power_W;             /* F0 vmax l0 */
+    double excitation_integral_s; /* integral of the clamped excitation over the match */
+    int excitation_points;      /* points in the excitation (0 without one) */
+} tow_check_derived;
+
+typedef struct {
+    char *path;                 /* the entry file (owned) */
+    char *muscle;               /* the entry's muscle name (owned; NULL when none or several) */
+    int read_failed;            /* 1: the reader refused the file (rule `unreadable`) */
+    int file_count;             /* files the reader used: the entry and its #includes */
+    int valid;                  /* 1: read, and no rule broken */
+    int violation_count;        /* results with status TOW_CHECK_FAIL */
+    int result_count;           /* entries in results */
+    int result_capacity;        /* allocated slots */
+    tow_check_result *results;  /* every rule applied, in a fixed order (owned) */
+    tow_diag_list warnings;     /* reader and checker warnings (never make an entry illegal) */
+    tow_check_derived derived;  /* area, volume, vmax, power, excitation integral */
+} tow_check_report;
+
+/* Judge a parsed entry. Pure: reads only rules and file. Returns 0, or -1
+ * when memory runs out (the report is then incomplete and not valid). */
+int tow_check_msl(const tow_rules *rules, const tow_msl_file *file,
+                  tow_check_report *out);
+
+/* Read the entry at path with tow_msl_read and judge it. A file the reader
+ * refuses gives a report with read_failed = 1 and one `unreadable` violation
+ * per reader error. Returns 0, or -1 when memory runs out. */
+int tow_check_path(const tow_rules *rules, const char *path, tow_check_report *out);
+
+/* The same for entry text already in memory (what `tow submit` stores is
+ * exactly what was checked). name is used in messages; base_dir resolves
+ * #include (NULL refuses includes). */
+int tow_check_text(const tow_rules *rules, const char *name, const char *text,
+                   long length, const char *base_dir, tow_check_report *out);
+
+/* Results of one rule: the first one at or after *index, or NULL. */
+const tow_check_result *tow_check_find(const tow_check_report *r, tow_rule_id rule, int *index);
+
+void tow_check_report_free(tow_check_report *r);
+
+#endif
