@@ -113,6 +113,12 @@ static int build_curve(build_ctx *b, const tow_msl_curve *c, const char *what,
         fail_at(b, c->where, "%s has no points", what, 0);
         return -1;
     }
+    if (c->gcv) {
+        fail_at(b, c->where,
+                "%s is a GCV smoothing spline, which is not supported: use a natural cubic "
+                "spline, linear or step function", what, 0);
+        return -1;
+    }
     for (int i = 0; i < c->n; i++)
         if (!isfinite(c->x[i]) || !isfinite(c->y[i])) {
             fail_at(b, c->where, "%s has a point that is not a finite number", what, 0);
@@ -140,7 +146,7 @@ static void build_excitation(build_ctx *b, tow_muscle *m)
         m->has_excitation = 0;
         return;
     }
-    if (s->excitation_format == TOW_EXC_FORMAT_GCV) {
+    if (s->excitation_format == TOW_EXC_FORMAT_GCV || e->gcv) {
         fail_at(b, s->excitation_format_where.line ? s->excitation_format_where : e->where,
                 "%s excitations are not supported: use step_function, linear or spline_fit",
                 "gcv_spline", 0);
