@@ -42,7 +42,8 @@ static const char *page_css =
     "h1{margin:0 0 .2em}h2{margin-top:1.5em;border-bottom:1px solid #ccc}"
     ".champion{font-size:1.3em;margin:.5em 0}"
     ".bracket{display:flex;gap:1.2em;align-items:stretch;overflow-x:auto;padding:.5em 0}"
-    ".round{display:flex;flex-direction:column;justify-content:space-around;min-width:13em}"
+    ".round{display:flex;flex-direction:column;min-width:13em}"
+    ".col{display:flex;flex-direction:column;justify-content:space-around;flex:1}"
     ".round h3{margin:0 0 .4em;font-size:.95em;color:#555}"
     ".match{border:1px solid #999;border-radius:4px;background:#fff;margin:.35em 0;cursor:pointer}"
     ".match:hover,.match.sel{border-color:#c00;box-shadow:0 0 0 2px #fcc}"
@@ -73,11 +74,12 @@ static const char *page_js =
     " var lo=Infinity,hi=-Infinity;series.forEach(function(s){s.y.forEach(function(v){if(v<lo)lo=v;if(v>hi)hi=v;});});\n"
     " if(!(hi>lo)){hi=lo+1;lo=lo-1;} var t0=t[0],t1=t[t.length-1]||1;\n"
     " function X(v){return L+(W-L-R)*(v-t0)/((t1-t0)||1);} function Y(v){return T+(H-T-B)*(hi-v)/(hi-lo);}\n"
-    " el('text',{x:L,y:14,'font-size':12,'font-weight':'bold'},svg).textContent=title+' ('+unit+')';\n"
+    " el('text',{x:L,y:14,'font-size':12,'font-weight':'bold'},svg).textContent=title+(unit?' ('+unit+')':'');\n"
     " el('line',{x1:L,y1:T,x2:L,y2:H-B,stroke:'#888'},svg);el('line',{x1:L,y1:H-B,x2:W-R,y2:H-B,stroke:'#888'},svg);\n"
     " [lo,hi].forEach(function(v){el('text',{x:L-4,y:Y(v)+4,'font-size':10,'text-anchor':'end'},svg).textContent=v.toPrecision(3);});\n"
     " if(lo<0&&hi>0)el('line',{x1:L,y1:Y(0),x2:W-R,y2:Y(0),stroke:'#ccc','stroke-dasharray':'3,3'},svg);\n"
     " el('text',{x:W-R,y:H-8,'font-size':10,'text-anchor':'end'},svg).textContent='t (s)';\n"
+    " [t0,t1].forEach(function(v){el('text',{x:X(v),y:H-B+12,'font-size':10,'text-anchor':'middle'},svg).textContent=v.toFixed(2);});\n"
     " series.forEach(function(s,i){var p=[];for(var j=0;j<t.length;j++)p.push(X(t[j]).toFixed(1)+','+Y(s.y[j]).toFixed(1));\n"
     "  el('polyline',{points:p.join(' '),fill:'none',stroke:s.c,'stroke-width':1.5},svg);\n"
     "  el('text',{x:L+6+i*130,y:T+12,'font-size':10,fill:s.c},svg).textContent=s.n;});\n"
@@ -249,7 +251,8 @@ static void bracket_html(sbuf *b, const tow_bracket_report *rep)
             snprintf(name, sizeof name, "Semifinals");
         else
             snprintf(name, sizeof name, "Round %d", r);
-        sbuf_printf(b, "<div class=\"round\" data-round=\"%d\"><h3>%s</h3>\n", r, name);
+        sbuf_printf(b, "<div class=\"round\" data-round=\"%d\"><h3>%s</h3><div class=\"col\">\n",
+                    r, name);
         int *lv = tow_bracket_level(br, r - 1);
         int pairs = (br->size >> (r - 1)) / 2;
         for (int k = 0; k < pairs; k++) {
@@ -274,14 +277,15 @@ static void bracket_html(sbuf *b, const tow_bracket_report *rep)
                 sbuf_puts(b, ", simulation failed");
             sbuf_puts(b, "</div></div>\n");
         }
-        sbuf_puts(b, "</div>\n");
+        sbuf_puts(b, "</div></div>\n");
     }
-    sbuf_puts(b, "<div class=\"round\"><h3>Champion</h3><div class=\"final\" id=\"champion-box\">");
+    sbuf_puts(b, "<div class=\"round\"><h3>Champion</h3><div class=\"col\">"
+                 "<div class=\"final\" id=\"champion-box\">");
     if (br->champion >= 0)
         esc(b, rep->entries[br->champion].id);
     else
         sbuf_puts(b, "none");
-    sbuf_puts(b, "</div></div>\n</div>\n");
+    sbuf_puts(b, "</div></div></div>\n</div>\n");
 }
 
 /* Diverging colour of a pull: green when the row entry won, red when it lost. */
