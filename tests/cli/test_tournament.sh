@@ -1,0 +1,163 @@
+#!/usr/bin/env bash
+# test_tournament.sh - `tow tournament` and `tow league` end to end: a
+# disqualified entry is listed and absent from the bracket, hostile names are
+# harmless, --jobs does not change results.json, the page loads in headless
+# Chromium and shows the bracket.
+. "$(dirname "$0")/lib.sh"
+
+E=$ROOT/entries
+D=$TMP/entries
+mkdir -p "$D"
+cp "$E/sprinter.msl" "$E/feather.msl" "$E/steady.msl" "$E/early_bird.msl" "$D/"
+# Breaks the volume and power rules (F0 2000 N x l0 10 cm / 35 N/cm^2 > 100 cm^3).
+sed 's/^max_force 350 /max_force 2000 /' "$E/steady.msl" > "$D/toostrong.msl"
+# Not a muscle file at all.
+printf 'garbage\n\001\002\377\n' > "$D/garbage.msl"
+# Hostile names: in the file name and as the muscle name.
+sed 's/^beginmuscle steady/beginmuscle <script>alert(1)<\/script>/' "$E/steady.msl" \
+    > "$D/<script>alert(2)<b>.msl"
+sed 's/^beginmuscle steady/beginmuscle ..\/..\/x/' "$E/steady.msl" > "$D/..x\"q'.msl"
+
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); $2" "$1"; }
+
+# ---- tournament, one thread ----
+snapshot() { (cd "$TMP" && find . -path ./out1 -prune -o -print | sort); }
+snapshot > "$TMP/before.lst"
+"$TOW" tournament "$D" --out "$TMP/out1" --jobs 1 > "$TMP/stdout1" 2> "$TMP/stderr1"
+rc=$?
+[ "$rc" -eq 0 ] && ok "tournament runs (exit 0)" || not_ok "tournament runs (exit $rc)"
+for f in results.json bracket.txt index.html; do
+  [ -s "$TMP/out1/$f" ] && ok "writes $f" || not_ok "writes $f"
+done
+cmp -s "$TMP/stdout1" "$TMP/out1/bracket.txt" && ok "bracket.txt is what was printed" \
+  || not_ok "bracket.txt is what was printed"
+check_grep "progress on stderr" 'round 1 of' "$TMP/stderr1"
+
+# 6 files: 4 good + 2 hostile-named good, 2 disqualified.
+json "$TMP/out1/results.json" '
+ids = {e["id"] for e in d["entrants"]}
+dq = {x["id"]: x for x in d["disqualified"]}
+assert len(d["entrants"]) == 6, len(d["entrants"])
+assert set(dq) == {"toostrong", "garbage"}, dq.keys()
+assert any("volume" in r for r in dq["toostrong"]["reasons"]), dq["toostrong"]
+assert all(x["reasons"] for x in dq.values())
+for m in d["matches"]:
+    for k in ("round", "left", "right", "x1", "winner", "tiebreak", "margin", "motion_file"):
+        assert k in m, k
+    assert m["left"] in ids and m["right"] in ids and m["winner"] in (m["left"], m["right"])
+    assert "toostrong" not in (m["left"], m["right"])
+    assert (m["x1"] < 0) == (m["winner"] == m["left"]) or abs(m["x1"]) <= 1e-6
+    assert abs(m["margin"] - abs(m["x1"])) == 0
+    assert m["tiebreak"] in ("none", "x_integral", "excitation_integral", "seed")
+# 6 entrants: bracket of 8, 2 byes to seeds 1 and 2, 5 matches.
+assert d["size"] == 8 and len(d["matches"]) == 5, (d["size"], len(d["matches"]))
+seed = {e["id"]: e["seed"] for e in d["entrants"]}
+assert sorted(seed[b["entry"]] for b in d["byes"]) == [1, 2]
+assert d["champion"] == d["matches"][-1]["winner"]
+' && ok "results.json: entrants, disqualifications with reasons, match fields, byes" \
+  || not_ok "results.json: entrants, disqualifications with reasons, match fields, byes"
+
+# Identical muscles (steady and the two hostile-named copies of it) tie exactly
+# at x(1) = 0 by symmetry, so any match between two of them uses the chain.
+json "$TMP/out1/results.json" '
+same = {"steady"} | {e["id"] for e in d["entrants"] if "alert" in e["id"] or e["id"].startswith("_")}
+for m in d["matches"]:
+    if m["left"] in same and m["right"] in same:
+        assert abs(m["x1"]) <= 1e-6 and m["tiebreak"] != "none", m
+' && ok "identical entries go to the tie-break chain" || not_ok "identical entries go to the tie-break chain"
+
+grep -q 'toostrong' "$TMP/out1/bracket.txt" && ! sed -n '/^Disqualified/q;p' "$TMP/out1/bracket.txt" | grep -q toostrong \
+  && ok "disqualified entry listed, absent from the text bracket" \
+  || not_ok "disqualified entry listed, absent from the text bracket"
+
+# ---- hostile names ----
+! grep -q '<script>alert' "$TMP/out1/index.html" && ! grep -q 'alert(2)<b>' "$TMP/out1/index.html" \
+  && grep -q 'alert(2)&lt;b&gt;' "$TMP/out1/index.html" \
+  && ok "names are escaped in the page" || not_ok "names are escaped in the page"
+[ "$(grep -o '<script' "$TMP/out1/index.html" | wc -l)" -eq 2 ] \
+  && ok "only the page's own two script elements" || not_ok "only the page's own two script elements"
+# Every file stays in the output folder: nothing new anywhere else under TMP
+# (stdout1, stderr1 and the listing are the test's own).
+snapshot | grep -v -e '^\./stdout1$' -e '^\./stderr1$' -e '^\./before\.lst$' -e '^\./after\.lst$' > "$TMP/after.lst"
+grep -v -e '^\./before\.lst$' "$TMP/before.lst" > "$TMP/before2.lst"
+cmp -s "$TMP/before2.lst" "$TMP/after.lst" && ok "nothing written outside --out" \
+  || not_ok "nothing written outside --out ($(diff "$TMP/before2.lst" "$TMP/after.lst" | head -3))"
+bad=$(cd "$TMP/out1" && find . -name '*..*' -o -name '*<*' -o -name '*.tmp.*' | head -1)
+[ -z "$bad" ] && ok "output file names sanitized, no temporary leftovers" \
+  || not_ok "output file names sanitized, no temporary leftovers ($bad)"
+n_mot=$(ls "$TMP/out1/matches" | grep -c '\.mot$')
+[ "$n_mot" -eq 5 ] && ok "one motion file per match" || not_ok "one motion file per match ($n_mot)"
+head -6 "$TMP/out1/matches/$(ls "$TMP/out1/matches" | head -1)" | grep -q '^endheader$' \
+  && ok "motion files are OpenSim storage" || not_ok "motion files are OpenSim storage"
+
+# ---- determinism over --jobs ----
+"$TOW" tournament "$D" --out "$TMP/out2" --jobs 2 > /dev/null 2>&1
+cmp -s "$TMP/out1/results.json" "$TMP/out2/results.json" \
+  && ok "results.json byte-identical for --jobs 1 and --jobs 2" \
+  || not_ok "results.json byte-identical for --jobs 1 and --jobs 2"
+cmp -s "$TMP/out1/index.html" "$TMP/out2/index.html" \
+  && ok "index.html byte-identical for --jobs 1 and --jobs 2" \
+  || not_ok "index.html byte-identical for --jobs 1 and --jobs 2"
+
+# ---- league ----
+"$TOW" league "$D" --out "$TMP/lg1" --jobs 1 --seeding name > /dev/null 2>&1
+"$TOW" league "$D" --out "$TMP/lg2" --jobs 2 --seeding name > /dev/null 2>&1
+cmp -s "$TMP/lg1/results.json" "$TMP/lg2/results.json" \
+  && ok "league results.json byte-identical for --jobs 1 and --jobs 2" \
+  || not_ok "league results.json byte-identical for --jobs 1 and --jobs 2"
+json "$TMP/lg1/results.json" '
+n = len(d["entrants"])
+assert len(d["matches"]) == n * (n - 1) // 2
+pts = sum(s["points"] for s in d["standings"])
+assert pts == n * (n - 1) // 2, pts          # one point per match, however split
+P = d["margin_matrix"]["pull"]
+assert all(P[i][j] == -P[j][i] for i in range(n) for j in range(n))
+assert [s["rank"] for s in d["standings"]] == list(range(1, n + 1))
+' && ok "league: every pair once, points sum, antisymmetric margins" \
+  || not_ok "league: every pair once, points sum, antisymmetric margins"
+check_grep "league page has the heat map" 'id="heatmap"' "$TMP/lg1/index.html"
+
+# ---- refusals and options ----
+before=$(ls -A "$D" | wc -l)
+check_exit "refuses --out equal to the entries folder" 1 "$TOW" tournament "$D" --out "$D"
+[ "$(ls -A "$D" | wc -l)" -eq "$before" ] && ok "entries folder untouched" || not_ok "entries folder untouched"
+check_exit "--help" 0 "$TOW" tournament --help
+check_exit "league --help" 0 "$TOW" league --help
+check_exit "unknown option" 2 "$TOW" tournament "$D" --bogus
+check_exit "bad seeding" 2 "$TOW" tournament "$D" --seeding best
+check_exit "missing folder" 1 "$TOW" tournament "$TMP/nonexistent" --out "$TMP/o3"
+"$TOW" tournament "$D" --out "$TMP/o4" --seeding random:7 --no-motion > /dev/null 2>&1 \
+  && [ -z "$(ls "$TMP/o4/matches")" ] && ok "--seeding random, --no-motion writes no .mot" \
+  || not_ok "--seeding random, --no-motion writes no .mot"
+printf 'feather\nsprinter\n' > "$TMP/seeds.txt"
+"$TOW" tournament "$D" --out "$TMP/o5" --seeding "list:$TMP/seeds.txt" > /dev/null 2>&1
+json "$TMP/o5/results.json" '
+s = {e["id"]: e["seed"] for e in d["entrants"]}
+assert s["feather"] == 1 and s["sprinter"] == 2, s
+' && ok "--seeding list:FILE" || not_ok "--seeding list:FILE"
+
+# ---- the page in a browser ----
+CHROME=$(command -v chromium || command -v chromium-browser || true)
+if [ -z "$CHROME" ]; then
+  echo "ok # skip no chromium"
+else
+  prof=$(mktemp -d)
+  timeout 90 "$CHROME" --headless --no-sandbox --disable-gpu --disable-background-networking \
+    --disable-component-update --disable-sync --no-first-run --user-data-dir="$prof" \
+    --dump-dom "file://$TMP/out1/index.html" > "$TMP/dom.html" 2> /dev/null
+  rm -rf "$prof"
+  champ=$(json "$TMP/out1/results.json" 'print(d["champion"])')
+  python3 - "$TMP/dom.html" "$champ" <<'EOF' && ok "page loads in Chromium and shows the bracket" || not_ok "page loads in Chromium and shows the bracket"
+import sys, re
+dom = open(sys.argv[1], encoding="utf-8", errors="replace").read()
+champ = sys.argv[2]
+assert 'data-ready="1"' in dom, "script did not finish"
+bracket = dom[dom.index('id="bracket"'):dom.index('Match viewer')]
+assert len(re.findall(r'class="round"', bracket)) == 4, "3 rounds + champion column"
+assert len(re.findall(r'data-match="', bracket)) == 5, "5 played matches"
+assert 'toostrong' not in bracket and 'garbage' not in bracket
+assert re.search(r'id="champion-box">' + re.escape(champ) + '<', bracket)
+assert dom.count('<polyline') >= 5, "curves drawn"
+assert '<script>alert' not in dom
+EOF
+fi
