@@ -45,9 +45,9 @@ void tow_bracket_unique_ids(char (*ids)[TOW_BRACKET_ID_MAX], int n)
             continue;
         char base[TOW_BRACKET_ID_MAX];
         memcpy(base, ids[i], sizeof base);
-        base[TOW_BRACKET_ID_MAX - 9] = '\0';   /* room for "-NNNNNNN" */
         for (int k = 2; clash; k++) {
-            snprintf(ids[i], TOW_BRACKET_ID_MAX, "%s-%d", base, k);
+            /* At most ID_MAX - 13 bytes of the base: room for "-" and any int. */
+            snprintf(ids[i], TOW_BRACKET_ID_MAX, "%.*s-%d", TOW_BRACKET_ID_MAX - 13, base, k);
             clash = 0;
             for (int j = 0; j < n && !clash; j++)
                 clash = j != i && !strcmp(ids[i], ids[j]);
