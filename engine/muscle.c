@@ -105,6 +105,7 @@ void tow_muscle_evaluate(const tow_muscle *m, double t, double mt_length_m, doub
     double F = out->tendon_force_norm / out->cos_alpha - out->passive_force_norm;
     double A = a * out->active_fl_norm;
     double v = tow_fiber_velocity_norm(F, A, m->damping_norm);
+    out->fiber_velocity_free_norm = v;
     if (l <= m->fiber_length_min_norm && v < 0.0)
         v = 0.0; /* the fiber never gets shorter than its floor */
     out->fiber_velocity_norm = v;

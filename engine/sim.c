@@ -31,6 +31,12 @@
 
 enum { IX = 0, IV = 1, IXINT = 2, IW1 = 3, IW2 = 4, IM = 5, NSTATE = 9 };
 #define TOW_MIN_INTERVAL_S 1e-10 /* shortest stop interval */
+/* Release thresholds. A root function that sits at exactly zero (a block at
+ * rest between two slack tendons; a slack fiber at its floor with zero
+ * activation) is switched off by CVODE and would miss the later crossing, so
+ * the release functions are offset by amounts far below anything measurable. */
+#define TOW_RELEASE_FORCE_N 1e-9        /* net force that pulls the block off a support */
+#define TOW_RELEASE_VELOCITY_NORM 1e-12 /* fiber velocity that lifts a fiber off its floor */
 #define IA(i) (IM + 2 * (i))
 #define IL(i) (IM + 2 * (i) + 1)
 
@@ -45,7 +51,9 @@ typedef struct {
     const tow_muscle *muscle[2];    /* NULL when a side has no muscle */
     const tow_sim_options *opt;
     block_phase phase;
+    int fiber_at_floor[2];          /* 1 while muscle i's fiber rests at l~min */
     double interval_start_s;        /* the current stop interval begins here */
+    char solver_message[200];       /* CVODE's last error text (kept, not printed) */
 } sim_data;
 
 void tow_sim_options_default(tow_sim_options *opt)
@@ -104,6 +112,11 @@ static void eval_muscle(const sim_data *d, int i, double t, const double *y, dou
         t_exc = nextafter(t, -INFINITY);
     }
     tow_muscle_evaluate(m, t_exc, mt_length, y[IA(i)], y[IL(i)], d->opt->passive_on, ev);
+    /* The fiber floor is a mode, entered and left at roots (see roots()),
+     * so the right-hand side stays smooth within each step: clamping inside
+     * it makes the Newton iteration chatter at tight tolerances. */
+    ev->fiber_velocity_norm = d->fiber_at_floor[i] ? 0.0 : ev->fiber_velocity_free_norm;
+    ev->fiber_length_dot = ev->fiber_velocity_norm / m->timescale_s;
 }
 
 static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
@@ -137,21 +150,63 @@ static double net_force_N(const sim_data *d, double t, const double *y)
     return ev[1].tendon_force_N - ev[0].tendon_force_N;
 }
 
-/* Root functions. Free: the faces meeting the supports. At a support: the
- * net force turning away from it (the second function is inert). */
+/* Root functions.
+ * 0, 1 (free motion only): free block -> the faces meeting the supports;
+ *       at a support -> the net force turning away from it (1 is inert).
+ * 2, 3: muscle i's fiber -> reaching its floor l~min; at the floor -> the
+ *       force-velocity inverse turning non-negative (the fiber lengthens). */
+#define NROOTS 4
 static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
 {
     const sim_data *d = user;
     const double *y = N_VGetArrayPointer(yv);
-    if (d->phase == PHASE_FREE) {
+    if (d->opt->motion != TOW_MOTION_FREE) {
+        g[0] = g[1] = 1.0;
+    } else if (d->phase == PHASE_FREE) {
         g[0] = y[IX] + TOW_SUPPORT_GAP_M;
         g[1] = TOW_SUPPORT_GAP_M - y[IX];
-    } else {
-        g[0] = net_force_N(d, t, y);
+    } else if (d->phase == PHASE_AT_LEFT) {
+        g[0] = net_force_N(d, t, y) - TOW_RELEASE_FORCE_N;
         g[1] = 1.0;
+    } else {
+        g[0] = net_force_N(d, t, y) + TOW_RELEASE_FORCE_N;
+        g[1] = 1.0;
+    }
+    double x = block_position(d, t, y);
+    for (int i = 0; i < 2; i++) {
+        const tow_muscle *m = d->muscle[i];
+        if (!m) {
+            g[2 + i] = 1.0;
+        } else if (!d->fiber_at_floor[i]) {
+            g[2 + i] = y[IL(i)] - m->fiber_length_min_norm;
+        } else {
+            tow_muscle_eval ev;
+            eval_muscle(d, i, t, y, x, &ev);
+            g[2 + i] = ev.fiber_velocity_free_norm - TOW_RELEASE_VELOCITY_NORM;
+        }
     }
     return 0;
 }
+
+/* CVODE would print its errors on stderr; keep the text for the failure
+ * message instead, so a tournament's output is not interleaved with it. */
+#if SUNDIALS_VERSION_MAJOR >= 7
+static void keep_error(int line, const char *func, const char *file, const char *msg,
+                       SUNErrCode code, void *user, SUNContext ctx)
+{
+    sim_data *d = user;
+    snprintf(d->solver_message, sizeof d->solver_message, "%s", msg ? msg : "");
+}
+#else
+static void keep_error(int code, const char *module, const char *func, char *msg, void *user)
+{
+    (void)code;
+    (void)module;
+    sim_data *d = user;
+    snprintf(d->solver_message, sizeof d->solver_message, "%s: %s", func ? func : "",
+             msg ? msg : "");
+}
+#endif
 
 /* ---- Driver -------------------------------------------------------------- */
 
@@ -276,19 +331,61 @@ static void accumulate_stats(solver *s, tow_sim_result *r)
  * pinned left -> net force rising through 0; pinned right -> falling. */
 static int set_phase_roots(solver *s, const sim_data *d)
 {
-    if (d->opt->motion != TOW_MOTION_FREE)
-        return CV_SUCCESS;
-    int dir[2] = {-1, -1};
+    int dir[NROOTS] = {-1, -1, -1, -1};
     if (d->phase == PHASE_AT_LEFT) dir[0] = +1;
     if (d->phase == PHASE_AT_RIGHT) dir[0] = -1;
+    for (int i = 0; i < 2; i++)
+        dir[2 + i] = d->fiber_at_floor[i] ? +1 : -1;
     return CVodeSetRootDirection(s->cvode, dir);
+}
+
+/* Decide whether muscle i's fiber sits at its floor at (t, y): at or below
+ * l~min and about to shorten. Entering the floor puts it exactly there. */
+static void update_floor(sim_data *d, int i, double t, double *y)
+{
+    const tow_muscle *m = d->muscle[i];
+    if (!m)
+        return;
+    d->fiber_at_floor[i] = 0;
+    if (y[IL(i)] > m->fiber_length_min_norm * (1.0 + 1e-12))
+        return;
+    tow_muscle_eval ev;
+    y[IL(i)] = m->fiber_length_min_norm;
+    eval_muscle(d, i, t, y, block_position(d, t, y), &ev);
+    /* <= 0: a fiber resting at the floor with zero drive (a = 0 at t = 0)
+     * must stay there once activation makes it want to shorten; the root
+     * could not see that crossing, as it starts at exactly zero. */
+    d->fiber_at_floor[i] = ev.fiber_velocity_free_norm <= TOW_RELEASE_VELOCITY_NORM;
+}
+
+/* At a restart where the excitations jump, the roots cannot see a mode
+ * change (the root functions jump rather than cross): decide afresh. */
+static void refresh_modes(sim_data *d, double t, double *y)
+{
+    for (int i = 0; i < 2; i++)
+        update_floor(d, i, t, y);
+    if (d->phase != PHASE_FREE) {
+        double F = net_force_N(d, t, y);
+        if ((d->phase == PHASE_AT_LEFT && F > TOW_RELEASE_FORCE_N) ||
+            (d->phase == PHASE_AT_RIGHT && F < -TOW_RELEASE_FORCE_N))
+            d->phase = PHASE_FREE;
+    }
 }
 
 /* A root was found at t: impact on a support or release from it. */
 static void handle_root(sim_data *d, solver *s, double t, double *y, tow_sim_result *r)
 {
-    int found[2] = {0, 0};
+    int found[NROOTS] = {0, 0, 0, 0};
     if (CVodeGetRootInfo(s->cvode, found) != CV_SUCCESS)
+        return;
+    for (int i = 0; i < 2; i++)
+        if (found[2 + i]) {
+            if (d->fiber_at_floor[i])
+                d->fiber_at_floor[i] = 0; /* the fiber lengthens again */
+            else
+                update_floor(d, i, t, y);
+        }
+    if (!found[0] && !found[1])
         return;
     if (d->phase == PHASE_FREE) {
         int left = found[0] != 0;
@@ -298,7 +395,7 @@ static void handle_root(sim_data *d, solver *s, double t, double *y, tow_sim_res
         d->phase = left ? PHASE_AT_LEFT : PHASE_AT_RIGHT;
         double F = net_force_N(d, t, y);
         /* It rests there only while the net force presses it on the support. */
-        if ((left && F > 0.0) || (!left && F < 0.0))
+        if ((left && F > TOW_RELEASE_FORCE_N) || (!left && F < -TOW_RELEASE_FORCE_N))
             d->phase = PHASE_FREE;
     } else if (found[0]) {
         d->phase = PHASE_FREE; /* the net force turned: the block leaves */
@@ -310,7 +407,12 @@ static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
                              tow_diag_list *diag)
 {
     memset(r, 0, sizeof *r);
-    sim_data d = {{m1, m2}, opt, PHASE_FREE, 0.0};
+    sim_data d;
+    memset(&d, 0, sizeof d);
+    d.muscle[0] = m1;
+    d.muscle[1] = m2;
+    d.opt = opt;
+    d.phase = PHASE_FREE;
     solver s;
     memset(&s, 0, sizeof s);
     double *bp = NULL;
@@ -374,8 +476,16 @@ static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
             goto done;                                                           \
         }                                                                        \
     } while (0)
+    d.interval_start_s = 0.0;
+    refresh_modes(&d, 0.0, y); /* a path shorter than the tendon starts at the floor */
     CHECK(CVodeInit(s.cvode, rhs, 0.0, s.y), "CVodeInit", 0.0);
     CHECK(CVodeSetUserData(s.cvode, &d), "CVodeSetUserData", 0.0);
+#if SUNDIALS_VERSION_MAJOR >= 7
+    CHECK(SUNContext_ClearErrHandlers(s.ctx), "SUNContext_ClearErrHandlers", 0.0);
+    CHECK(SUNContext_PushErrHandler(s.ctx, keep_error, &d), "SUNContext_PushErrHandler", 0.0);
+#else
+    CHECK(CVodeSetErrHandlerFn(s.cvode, keep_error, &d), "CVodeSetErrHandlerFn", 0.0);
+#endif
     CHECK(CVodeSVtolerances(s.cvode, opt->rtol, s.abstol), "CVodeSVtolerances", 0.0);
     CHECK(CVodeSetMaxNumSteps(s.cvode, opt->max_steps > 0 ? opt->max_steps : 100000),
           "CVodeSetMaxNumSteps", 0.0);
@@ -386,11 +496,9 @@ static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
         goto done;
     }
     CHECK(CVodeSetLinearSolver(s.cvode, s.LS, s.A), "CVodeSetLinearSolver", 0.0);
-    if (opt->motion == TOW_MOTION_FREE) {
-        CHECK(CVodeRootInit(s.cvode, 2, roots), "CVodeRootInit", 0.0);
-        CHECK(CVodeSetNoInactiveRootWarn(s.cvode), "CVodeSetNoInactiveRootWarn", 0.0);
-        CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", 0.0);
-    }
+    CHECK(CVodeRootInit(s.cvode, NROOTS, roots), "CVodeRootInit", 0.0);
+    CHECK(CVodeSetNoInactiveRootWarn(s.cvode), "CVodeSetNoInactiveRootWarn", 0.0);
+    CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", 0.0);
 
     int nbp = breakpoints(d.muscle, T, &bp);
     if (nbp < 0) {
@@ -405,6 +513,7 @@ static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
         double t_stop = bp[k];
         if (k > 0) {
             accumulate_stats(&s, r);
+            refresh_modes(&d, t, y); /* the excitations jumped: modes may change */
             CHECK(CVodeReInit(s.cvode, t, s.y), "CVodeReInit", t);
             CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", t);
             r->restarts++;
@@ -425,6 +534,9 @@ static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
             if (flag < 0) {
                 accumulate_stats(&s, r);
                 fail(r, diag, "CVode", flag, t_reached);
+                if (d.solver_message[0]) /* CVODE's own words, after the code's name */
+                    snprintf(r->failure + strlen(r->failure),
+                             sizeof r->failure - strlen(r->failure), " (%s)", d.solver_message);
                 goto done;
             }
             t = t_reached;

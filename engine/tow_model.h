@@ -98,7 +98,9 @@ typedef struct {
     double tendon_force_N;      /* FT~ F0, the force on the block */
     double active_fl_norm;      /* FA~ = max(0, fAL(l~)) */
     double passive_force_norm;  /* FP~ (0 when passive force is off) */
-    double fiber_velocity_norm; /* v~ in l0 / tau_c */
+    double fiber_velocity_free_norm; /* v~ from the force-velocity inverse alone */
+    double fiber_velocity_norm; /* v~ in l0 / tau_c: the above, 0 when the fiber
+                                   is at its floor and would shorten (SPEC 2.3) */
     double fiber_length_dot;    /* dl~/dt = v~ / tau_c, 1/s */
 } tow_muscle_eval;
 

@@ -310,6 +310,25 @@ static void support_release(void **state)
     tow_muscle_free(&a); tow_muscle_free(&b);
 }
 
+/* A fiber resting at its floor on a slack tendon, with no excitation, must
+ * lift off when the moving block pulls the tendon taut: the fiber then
+ * lengthens with the path (its damper gives way), ending near path - lsT. */
+static void slack_fiber_lifts_off_floor(void **state)
+{
+    (void)state;
+    tow_muscle m;
+    fixture_muscle(&m, "m", 300, 0.1, 0.35, 0, 5, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
+    tow_sim_options o = opts(TOW_MOTION_SPEED, 1.0, 0);
+    o.speed_m_s = -0.2; /* muscle 2's path grows from 0.3 m to 0.5 m */
+    tow_sim_result r;
+    assert_int_equal(tow_simulate(NULL, &m, &o, &r, NULL), 0);
+    const tow_sample *end = &r.trajectory.rows[r.trajectory.count - 1];
+    assert_close(r.trajectory.rows[0].fiber_length_m[1], 0.01 * 0.1, 1e-15);
+    assert_true(end->fiber_length_m[1] > 0.12 && end->fiber_length_m[1] < 0.15);
+    tow_sim_result_free(&r);
+    tow_muscle_free(&m);
+}
+
 /* Isokinetic: the block follows x0 + v t exactly. */
 static void isokinetic_prescription(void **state)
 {
@@ -344,6 +363,7 @@ int main(void)
         cmocka_unit_test(step_times_are_rows),
         cmocka_unit_test(support_stops_the_block),
         cmocka_unit_test(support_release),
+        cmocka_unit_test(slack_fiber_lifts_off_floor),
         cmocka_unit_test(isokinetic_prescription),
     };
     return cmocka_run_group_tests_name("engine", tests, NULL, NULL);
