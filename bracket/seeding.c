@@ -201,6 +201,8 @@ int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seedin
         break;
     }
     case TOW_BRACKET_SEEDING_PULL: {
+        if (n == 0)
+            break;                          /* nobody to pull: no house needed */
         if (!house || !house->muscle) {
             tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0,
                          "qualifying pull needs the house muscle (--house FILE), "

@@ -337,10 +337,26 @@ static int prepare_out(const args *a)
 }
 
 /* Remove motion files of an earlier run that this run did not write (so the
- * folder describes one run), and temporary leftovers of a killed run. Only
- * in OUT/matches, only *.mot and *.tmp.* names. */
+ * folder describes one run), and temporary leftovers of a killed run: in
+ * OUT/matches only *.mot and *.tmp.* names, in OUT only the report's own
+ * temporary names. */
 static void prune_matches(const args *a, char **keep, int keep_count)
 {
+    /* Our own temporaries in OUT itself (report.c names them .NAME.tmp.PID). */
+    static const char *const ours[] = {".results.json.tmp.", ".bracket.txt.tmp.",
+                                       ".index.html.tmp."};
+    DIR *top = opendir(a->out);
+    struct dirent *te;
+    while (top && (te = readdir(top))) {
+        for (size_t i = 0; i < sizeof ours / sizeof ours[0]; i++) {
+            char p[PATH_MAX];
+            if (!strncmp(te->d_name, ours[i], strlen(ours[i])) &&
+                (size_t)snprintf(p, sizeof p, "%s/%s", a->out, te->d_name) < sizeof p)
+                unlink(p);
+        }
+    }
+    if (top)
+        closedir(top);
     char m[PATH_MAX];
     snprintf(m, sizeof m, "%s/matches", a->out);
     DIR *d = opendir(m);

@@ -129,6 +129,10 @@ check_exit "missing folder" 1 "$TOW" tournament "$TMP/nonexistent" --out "$TMP/o
 "$TOW" tournament "$D" --out "$TMP/o4" --seeding random:7 --no-motion > /dev/null 2>&1 \
   && [ -z "$(ls "$TMP/o4/matches")" ] && ok "--seeding random, --no-motion writes no .mot" \
   || not_ok "--seeding random, --no-motion writes no .mot"
+mkdir -p "$TMP/empty"
+check_exit "empty folder: exit 1" 1 "$TOW" tournament "$TMP/empty" --out "$TMP/o6"
+json "$TMP/o6/results.json" 'assert d["champion"] is None and d["matches"] == []' \
+  && ok "empty folder: a report with no champion" || not_ok "empty folder: a report with no champion"
 printf 'feather\nsprinter\n' > "$TMP/seeds.txt"
 "$TOW" tournament "$D" --out "$TMP/o5" --seeding "list:$TMP/seeds.txt" > /dev/null 2>&1
 json "$TMP/o5/results.json" '
