@@ -167,7 +167,8 @@ static int list_entries(const char *dir, field *f)
         f->file_count++;
     }
     closedir(d);
-    qsort(f->names, (size_t)f->file_count, sizeof *f->names, by_name);
+    if (f->file_count > 1)      /* qsort's array must not be NULL, even for 0 items */
+        qsort(f->names, (size_t)f->file_count, sizeof *f->names, by_name);
     return 0;
 }
 
