@@ -32,14 +32,17 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
 TOW      := bin/tow
 
-.PHONY: all check test-unit test-cli tournament install clean bench deps
+.PHONY: all check tournament install clean bench deps fuzz
 
 all: $(TOW)
 
-deps:
+# The Debian packages, installed when missing (quick when they are there).
+DEPS_STAMP := build/.deps-ok
+deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
+	@mkdir -p build && touch $(DEPS_STAMP)
 
-$(BUILD)/%.o: %.c $(wildcard engine/*.h constraints/*.h bracket/*.h cli/*.h)
+$(BUILD)/%.o: %.c $(wildcard engine/*.h constraints/*.h bracket/*.h cli/*.h) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
