@@ -98,20 +98,31 @@ void tow_cli_print_report(FILE *out, const tow_check_report *r, int detailed)
     fprintf(out, "%s%d excitation points\n", first ? "" : ", ", d->excitation_points);
 }
 
-/* One line per entry, for a folder of them. */
+/* One line per entry, for a folder of them; columns as wide as their longest value. */
 static void print_summary(FILE *out, tow_check_report *reports, int n)
 {
     int legal = 0, illegal = 0, unreadable = 0;
-    fprintf(out, "\n%-40s %-20s %-10s %s\n", "entry", "muscle", "verdict", "rules broken");
+    int wpath = (int)strlen("entry"), wmuscle = (int)strlen("muscle");
+    for (int i = 0; i < n; i++) {
+        int lp = (int)strlen(reports[i].path);
+        int lm = reports[i].muscle ? (int)strlen(reports[i].muscle) : 1;
+        wpath = lp > wpath ? lp : wpath;
+        wmuscle = lm > wmuscle ? lm : wmuscle;
+    }
+    fprintf(out, "\n%-*s  %-*s  %-10s  %s\n", wpath, "entry", wmuscle, "muscle", "verdict",
+            "rules broken");
     for (int i = 0; i < n; i++) {
         const tow_check_report *r = &reports[i];
-        fprintf(out, "%-40s %-20s %-10s", r->path, r->muscle ? r->muscle : "-", verdict(r));
+        fprintf(out, "%-*s  %-*s  %s", wpath, r->path, wmuscle, r->muscle ? r->muscle : "-",
+                verdict(r));
         /* each broken rule once, in report order */
         int listed[TOW_RULE_COUNT] = {0};
-        const char *sep = " ";
+        const char *sep = "";
         for (int k = 0; k < r->result_count; k++) {
             const tow_check_result *x = &r->results[k];
             if (x->status == TOW_CHECK_FAIL && !listed[x->rule]) {
+                if (!*sep)
+                    fprintf(out, "%*s", 12 - (int)strlen(verdict(r)), "");
                 listed[x->rule] = 1;
                 fprintf(out, "%s%s", sep, tow_rule_name(x->rule));
                 sep = ", ";

@@ -1,0 +1,103 @@
+# test_check.sh - `tow check` and `tow submit` from the command line:
+# exit codes, messages with file:line, rules as data, and submissions that
+# are refused, stored atomically and never lose an earlier one.
+. "$(dirname "$0")/lib.sh"
+R=$ROOT/tests/rules
+cd "$ROOT" || exit 1
+
+# ---- tow check: exit codes ----
+check_exit "check house legal exits 0"          0 "$TOW" check constraints/house.msl
+check_exit "check boundary entry exits 0"       0 "$TOW" check "$R/tau_gap_pass.msl"
+check_exit "check illegal exits 1"              1 "$TOW" check "$R/volume_fail.msl"
+check_exit "check unreadable exits 2"           2 "$TOW" check "$R/unreadable_fail.msl"
+check_exit "check missing file exits 2"         2 "$TOW" check "$TMP/none.msl"
+check_exit "check unreadable wins over illegal" 2 "$TOW" check "$R/volume_fail.msl" "$R/unreadable_fail.msl"
+check_exit "check no argument exits 2"          2 "$TOW" check
+check_exit "check bad option exits 2"           2 "$TOW" check --frobnicate constraints/house.msl
+check_exit "check --help exits 0"               0 "$TOW" check --help
+mkdir "$TMP/empty"
+check_exit "check empty folder exits 2"         2 "$TOW" check "$TMP/empty"
+if ls entries/*.msl >/dev/null 2>&1; then
+  check_exit "sample entries all legal"         0 "$TOW" check entries
+fi
+
+# ---- the message names the line and the numbers ----
+"$TOW" check "$R/volume_fail.msl" > "$TMP/vol.txt" 2>&1
+line=$(grep -n '^max_force' "$R/volume_fail.msl" | cut -d: -f1)
+check_grep "volume message with file:line" \
+  "volume_fail\.msl:$line: volume 102\.9 cm\^3 > 100 cm\^3 \(max_force 360 N x optimal_fiber_length 10 cm / 35 N/cm\^2\)" \
+  "$TMP/vol.txt"
+check_grep "every rule listed with its verdict" "pass +power +power 144 W <= 175 W" "$TMP/vol.txt"
+check_grep "derived values shown" "area A 10\.29 cm\^2, volume V 102\.9 cm\^3" "$TMP/vol.txt"
+
+"$TOW" check "$R/excitation_integral_fail_spline.msl" > "$TMP/spl.txt" 2>&1
+check_grep "spline integral over 0.5 fails" "excitation integral 0\.533[0-9]* s > 0\.5 s" "$TMP/spl.txt"
+
+"$TOW" check entries/spline_pulse.msl constraints/house.msl "$R/volume_fail.msl" > "$TMP/many.txt" 2>&1
+check_grep "summary table for several files" "^3 entries: 2 legal, 1 illegal, 0 unreadable" "$TMP/many.txt"
+check_grep "summary lists the broken rule" "volume_fail\.msl +volume_fail +ILLEGAL +volume$" "$TMP/many.txt"
+
+# ---- rules are data: another rules file changes the verdict ----
+sed 's/^volume_max .*/volume_max 110 cm^3/' constraints/rules.txt > "$TMP/lax.txt"
+check_exit "--rules with a larger volume passes"  0 "$TOW" check --rules "$TMP/lax.txt" "$R/volume_fail.msl"
+sed 's/^power_max .*/power_max 170 W/' constraints/rules.txt > "$TMP/strict.txt"
+check_exit "--rules with a lower power fails house" 1 "$TOW" check --rules "$TMP/strict.txt" constraints/house.msl
+sed 's/^sigma0 .*/sigma0 35 N\/m^2/' constraints/rules.txt > "$TMP/bad.txt"
+"$TOW" check --rules "$TMP/bad.txt" constraints/house.msl > /dev/null 2> "$TMP/bad.err"; rc=$?
+[ "$rc" -eq 2 ] && ok "malformed rules exit 2" || not_ok "malformed rules exit 2 (exit $rc)"
+bad_line=$(grep -n '^sigma0' "$TMP/bad.txt" | cut -d: -f1)
+check_grep "malformed rules name file:line" "bad\.txt:$bad_line: .*unit" "$TMP/bad.err"
+
+# ---- JSON is one document even for a folder ----
+"$TOW" check --json "$R" > "$TMP/all.json" 2>/dev/null
+if command -v jq >/dev/null; then
+  n=$(jq length "$TMP/all.json"); want=$(ls "$R"/*.msl | wc -l)
+  [ "$n" -eq "$want" ] && ok "json: one object per entry" || not_ok "json: $n objects, $want entries"
+fi
+
+# ---- tow submit ----
+S=$TMP/subs; mkdir "$S"
+check_exit "submit illegal exits 1"       1 "$TOW" submit "$R/volume_fail.msl" --to "$S"
+check_exit "submit unreadable exits 2"    2 "$TOW" submit "$R/unreadable_fail.msl" --to "$S"
+[ -z "$(ls -A "$S")" ] && ok "refused entries write nothing" || not_ok "refused entries wrote $(ls -A "$S")"
+check_exit "submit without --to exits 2"  2 "$TOW" submit constraints/house.msl
+check_exit "submit to a missing folder"   2 "$TOW" submit constraints/house.msl --to "$TMP/nope"
+check_exit "submit --as with a slash"     2 "$TOW" submit constraints/house.msl --to "$S" --as ../evil
+check_exit "submit --as hidden name"      2 "$TOW" submit constraints/house.msl --to "$S" --as .x
+
+"$TOW" submit constraints/house.msl --to "$S" --as alice > "$TMP/s1.txt" 2>&1; rc=$?
+[ "$rc" -eq 0 ] && ok "submit legal exits 0" || not_ok "submit legal exits 0 (exit $rc)"
+cmp -s constraints/house.msl "$S/alice.msl" && ok "stored bytes equal the entry" || not_ok "stored bytes equal the entry"
+sum=$(sha256sum constraints/house.msl | cut -d' ' -f1)
+check_grep "prints the SHA-256 of what was stored" "stored .*alice\.msl .*sha256 $sum" "$TMP/s1.txt"
+
+cp "$R/tau_gap_pass.msl" "$TMP/alice_v2.msl"
+"$TOW" submit "$TMP/alice_v2.msl" --to "$S" --as alice > "$TMP/s2.txt" 2>&1; rc=$?
+[ "$rc" -eq 0 ] && ok "resubmission exits 0" || not_ok "resubmission exits 0 (exit $rc)"
+cmp -s "$TMP/alice_v2.msl" "$S/alice.msl" && ok "resubmission replaces" || not_ok "resubmission replaces"
+cmp -s constraints/house.msl "$S/alice.msl.~1~" && ok "earlier submission kept as .~1~" || not_ok "earlier submission kept as .~1~"
+check_grep "says where the earlier one went" "previous submission kept as .*alice\.msl\.~1~" "$TMP/s2.txt"
+"$TOW" submit constraints/house.msl --to "$S" --as alice > /dev/null 2>&1
+cmp -s "$TMP/alice_v2.msl" "$S/alice.msl.~2~" && ok "second backup is .~2~" || not_ok "second backup is .~2~"
+check_exit "illegal resubmission refused"  1 "$TOW" submit "$R/power_fail.msl" --to "$S" --as alice
+cmp -s constraints/house.msl "$S/alice.msl" && ok "refused resubmission leaves the stored one" || not_ok "refused resubmission leaves the stored one"
+[ "$(ls -A "$S" | wc -l)" -eq 3 ] && ok "no temporary files left" || not_ok "files left: $(ls -A "$S")"
+
+# default name: the file's own, cleaned
+cp constraints/house.msl "$TMP/bob smith.msl"
+check_exit "submit with a space in the file name" 0 "$TOW" submit "$TMP/bob smith.msl" --to "$S"
+[ -f "$S/bob_smith.msl" ] && ok "name sanitized to bob_smith.msl" || not_ok "name sanitized ($(ls "$S"))"
+
+# an entry that #includes another file cannot be stored alone
+mkdir "$TMP/inc"
+sed -n '/^beginmuscle/,$p' constraints/house.msl > "$TMP/inc/body.msl"
+printf '#include "body.msl"\n' > "$TMP/inc/main.msl"
+check_exit "entry with #include is legal to check" 0 "$TOW" check "$TMP/inc/main.msl"
+check_exit "entry with #include refused by submit" 1 "$TOW" submit "$TMP/inc/main.msl" --to "$S"
+[ ! -e "$S/main.msl" ] && ok "included entry not stored" || not_ok "included entry stored"
+
+"$TOW" submit --json "$R/house_copy.msl" --to "$S" > "$TMP/s.json" 2>/dev/null
+if command -v jq >/dev/null; then
+  got=$(jq -r '.sha256' "$TMP/s.json"); want=$(sha256sum "$R/house_copy.msl" | cut -d' ' -f1)
+  [ "$got" = "$want" ] && ok "submit --json gives the checksum" || not_ok "submit --json sha256 $got"
+fi
