@@ -7,12 +7,12 @@ PREFIX  ?= /usr/local
 OPT     ?= -O2 -g
 # SUNDIALS 7 headers also want MPI's include path; harmless when absent.
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
-PKGS    := nlopt jansson
+PKGS    := nlopt jansson nettle
 CFLAGS  += -std=c11 $(OPT) -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
            -Iengine -Iconstraints -Ibracket -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson) -lpthread -lm
+LDLIBS  += -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle) -lpthread -lm
 
 ifeq ($(SANITIZE),1)
   OPT     = -O1 -g -fno-omit-frame-pointer
@@ -72,7 +72,7 @@ bench: $(TOW)
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
 	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
-	cp -r constraints/rules.txt entries examples $(DESTDIR)$(PREFIX)/share/tow/ 2>/dev/null || true
+	cp -r constraints/rules.txt constraints/house.msl entries examples $(DESTDIR)$(PREFIX)/share/tow/ 2>/dev/null || true
 
 clean:
 	rm -rf build bin out
