@@ -1,0 +1,146 @@
+/* plot_render.c - see plot_render.h. */
+#include "plot_render.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <spawn.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char **environ;
+
+int plot_begin(plot_session *s, const char *cmd)
+{
+    memset(s, 0, sizeof *s);
+    s->cmd = cmd;
+    s->keep = 0;
+    const char *tmp = getenv("TMPDIR");
+    if (!tmp || !*tmp)
+        tmp = "/tmp";
+    snprintf(s->dir, sizeof s->dir, "%s/tow_plot_XXXXXX", tmp);
+    if (!mkdtemp(s->dir)) {
+        fprintf(stderr, "tow %s: cannot create a temporary folder in %s for the plot data: %s "
+                        "(set TMPDIR to a writable folder)\n", cmd, tmp, strerror(errno));
+        s->dir[0] = '\0';
+        return -1;
+    }
+    return 0;
+}
+
+void plot_path(const plot_session *s, const char *name, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/%s", s->dir, name);
+}
+
+void plot_quote(FILE *out, const char *str)
+{
+    fputc('\'', out);
+    for (const char *p = str; *p; p++) {
+        if (*p == '\'')
+            fputc('\'', out);
+        fputc(*p, out);
+    }
+    fputc('\'', out);
+}
+
+/* Run gnuplot on a script file; 0 when it exited with status 0. */
+static int run_gnuplot(const plot_session *s, const char *script)
+{
+    const char *prog = getenv("TOW_GNUPLOT");
+    if (!prog || !*prog)
+        prog = "gnuplot";
+    char *argv[] = {(char *)prog, (char *)script, NULL};
+    pid_t pid;
+    int err = posix_spawnp(&pid, prog, NULL, NULL, argv, environ);
+    if (err) {
+        if (err == ENOENT)
+            fprintf(stderr, "tow %s: '%s' not found: install gnuplot (Debian: apt-get install "
+                            "gnuplot-nox) or set TOW_GNUPLOT to its path\n", s->cmd, prog);
+        else
+            fprintf(stderr, "tow %s: cannot start '%s': %s\n", s->cmd, prog, strerror(err));
+        return -1;
+    }
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) {
+            fprintf(stderr, "tow %s: waiting for gnuplot: %s\n", s->cmd, strerror(errno));
+            return -1;
+        }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        return 0;
+    if (WIFEXITED(status))
+        fprintf(stderr, "tow %s: gnuplot failed (exit status %d) on %s; its messages are above\n",
+                s->cmd, WEXITSTATUS(status), script);
+    else
+        fprintf(stderr, "tow %s: gnuplot was killed by signal %d on %s\n", s->cmd,
+                WIFSIGNALED(status) ? WTERMSIG(status) : 0, script);
+    return -1;
+}
+
+static int non_empty(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0;
+}
+
+int plot_render(plot_session *s, const char *prefix, int width, int height, const char *body)
+{
+    char script[300], png[4096], svg[4096];
+    plot_path(s, "plot.gp", script, sizeof script);
+    if (snprintf(png, sizeof png, "%s.png", prefix) >= (int)sizeof png ||
+        snprintf(svg, sizeof svg, "%s.svg", prefix) >= (int)sizeof svg) {
+        fprintf(stderr, "tow %s: output name too long: %s\n", s->cmd, prefix);
+        return -1;
+    }
+    FILE *f = fopen(script, "w");
+    if (!f) {
+        fprintf(stderr, "tow %s: cannot write %s: %s\n", s->cmd, script, strerror(errno));
+        return -1;
+    }
+    /* noenhanced: column names like muscle_2_force must not turn into subscripts. */
+    fprintf(f, "set terminal pngcairo size %d,%d noenhanced font 'sans,10' background rgb 'white'\n"
+               "set output ", width, height);
+    plot_quote(f, png);
+    fprintf(f, "\nreset\n%s\nunset output\n", body);
+    fprintf(f, "set terminal svg size %d,%d noenhanced font 'sans,10' background rgb 'white'\n"
+               "set output ", width, height);
+    plot_quote(f, svg);
+    fprintf(f, "\nreset\n%s\nunset output\n", body);
+    if (fclose(f)) {
+        fprintf(stderr, "tow %s: cannot write %s: %s\n", s->cmd, script, strerror(errno));
+        return -1;
+    }
+    if (run_gnuplot(s, script)) {
+        s->keep = 1;
+        fprintf(stderr, "tow %s: the script and its data are kept in %s\n", s->cmd, s->dir);
+        return -1;
+    }
+    if (!non_empty(png) || !non_empty(svg)) {
+        fprintf(stderr, "tow %s: gnuplot exited normally but %s or %s is missing or empty "
+                        "(is the output folder writable?)\n", s->cmd, png, svg);
+        return -1;
+    }
+    return 0;
+}
+
+void plot_end(plot_session *s)
+{
+    if (!s->dir[0] || s->keep)
+        return;
+    DIR *d = opendir(s->dir);
+    if (d) {
+        struct dirent *e;
+        char path[600];
+        while ((e = readdir(d)))
+            if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
+                snprintf(path, sizeof path, "%s/%s", s->dir, e->d_name);
+                unlink(path);
+            }
+        closedir(d);
+    }
+    rmdir(s->dir);
+    s->dir[0] = '\0';
+}

@@ -1,0 +1,38 @@
+/* plot_render.h - figures through gnuplot, shared by `tow plot` and the
+ * experiments. The caller writes its data into a private temporary folder
+ * and a gnuplot script body (plot commands only); plot_render adds the
+ * terminals and runs gnuplot once for PREFIX.png (pngcairo) and PREFIX.svg.
+ *
+ * gnuplot runs as a subprocess (posix_spawnp of $TOW_GNUPLOT, default
+ * "gnuplot") and its exit status is checked, so a broken script or a missing
+ * program is an error with a message, never a silently absent figure. */
+#ifndef TOW_PLOT_RENDER_H
+#define TOW_PLOT_RENDER_H
+
+#include <stdio.h>
+
+typedef struct {
+    const char *cmd;            /* subcommand name for messages ("plot", "isometric") */
+    char dir[256];              /* temporary folder for data files and the script */
+    int keep;                   /* 1: leave dir in place (set when gnuplot failed) */
+} plot_session;
+
+/* Create the temporary folder. 0, or -1 after printing why. */
+int plot_begin(plot_session *s, const char *cmd);
+
+/* Path of a file NAME inside the session folder (into buf of size n). */
+void plot_path(const plot_session *s, const char *name, char *buf, size_t n);
+
+/* Print s as a gnuplot single-quoted string literal ('' doubles a quote). */
+void plot_quote(FILE *out, const char *s);
+
+/* Render body to prefix.png and prefix.svg, width x height pixels. body is
+ * gnuplot commands that draw one figure (multiplot allowed); it runs once per
+ * terminal after a `reset`. 0, or -1 after printing what went wrong and what
+ * to do. */
+int plot_render(plot_session *s, const char *prefix, int width, int height, const char *body);
+
+/* Remove the temporary folder (unless keep). */
+void plot_end(plot_session *s);
+
+#endif
