@@ -205,9 +205,9 @@ static void ratio_muscle_is_built_from_base(void **state)
     assert_close(tow_muscle_excitation(&m, 0.3), 1.0, 0);
     assert_close(tow_muscle_excitation(&base, 0.3), 0.0, 0);
     assert_close(base.optimal_fiber_length_m, 0.1, 0);
+    tow_muscle_free(&m);
     assert_int_equal(tow_ratio_muscle(&base, 0.0, 0.3, &m, NULL), -1);
     assert_int_equal(tow_ratio_muscle(&base, 1.0, -0.3, &m, NULL), -1);
-    tow_muscle_free(&m);
     tow_muscle_free(&base);
 }
 
