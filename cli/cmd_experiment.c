@@ -342,9 +342,9 @@ static void print_table(const ratio_args *a, const tow_muscle *base, const tow_r
     else
         printf("block from x = %g m at %g m/s, full excitation from t = 0, %g s recorded\n",
                a->opt.start_m, a->opt.speed_m_s, a->opt.duration_s);
-    printf("%7s %8s %8s %11s %11s %10s %9s %9s  %s\n", "lsT/l0", "l0 (m)", "lsT (m)",
+    printf("%7s %8s %8s %11s %11s %10s %9s %9s%s\n", "lsT/l0", "l0 (m)", "lsT (m)",
            iso ? "steady (N)" : "final (N)", "peak (N)", "t_peak (s)", "t50 (s)", "t90 (s)",
-           iso ? "" : "(t50, t90: of the peak)");
+           iso ? "" : "  (t50, t90: of the peak)");
     for (int i = 0; i < a->ratio_count; i++) {
         const tow_ratio_result *r = &res[i];
         char t50[32] = "-", t90[32] = "-";
@@ -706,7 +706,8 @@ static int sweep_plot(const sweep_args *a, const tow_muscle *entry, const tow_mu
     if (!f)
         goto out;
     const char *name = tow_sweep_param_name(a->param), *unit = tow_sweep_param_unit(a->param);
-    fputs("set grid\nset key top left\nset title ", f);
+    fputs("set grid\nset autoscale xfix\nset offsets 0, 0, graph 0.05, graph 0.05\n"
+          "set key top left\nset title ", f);
     char title[512];
     snprintf(title, sizeof title, "%s against %s: %s swept%s", entry->name, opp->name, name,
              a->coupled ? " (coupled quantities kept)" : " alone");
@@ -799,8 +800,8 @@ int cmd_sweep(int argc, char **argv)
     printf("tow sweep: %s (left, muscle 1) against %s (right), %s from %g to %g %s in %d "
            "values, %s\n", entry.name, opp.name, name, a.lo, a.hi, unit, a.n,
            a.coupled ? "coupled quantities kept" : "nothing else changed");
-    printf("as submitted: x(1) = %+.6f m, margin %+.6f m (%s)\n", base.x_final_m,
-           -base.x_final_m, verdict(-base.x_final_m));
+    printf("as submitted: x(1) = %+.6f m, margin %+.6f m (%s)\n", base.x_final_m + 0.0,
+           0.0 - base.x_final_m, verdict(-base.x_final_m));
     tow_sim_result_free(&base);
     char path[4096];
     snprintf(path, sizeof path, "%s/sweep_%s.csv", a.out_dir, name);
@@ -830,7 +831,7 @@ int cmd_sweep(int argc, char **argv)
                 p->x_final_m, p->margin_m, verdict(p->margin_m));
         printf("%12.6g %10.3f %10.4f %10.4f %11.3f %9.3f %6s %+11.6f %+11.6f  %s\n", p->value,
                p->max_force_N, p->optimal_fiber_length_m, p->timescale_s, volume, power,
-               legal ? "yes" : "no", p->x_final_m, p->margin_m, verdict(p->margin_m));
+               legal ? "yes" : "no", p->x_final_m + 0.0, p->margin_m + 0.0, verdict(p->margin_m));
     }
     if (fclose(f)) {
         fprintf(stderr, "tow sweep: cannot write %s: %s\n", path, strerror(errno));

@@ -299,6 +299,8 @@ static char *make_body(const plot_args *a, const tow_mot_table *t, int time_col,
             fprintf(f, " using 1:%d with lines", s + 2);
             if (colour)
                 fprintf(f, " lt %d", colour);
+            else if (q < NQ && quantities[q].name)
+                fputs(" lt -1", f); /* x, x_dot: the block, in black */
             if (q < NQ && !strcmp(quantities[q].suffix ? quantities[q].suffix : "", "_excitation"))
                 fputs(" dt 2 lw 1", f);
             else
