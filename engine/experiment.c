@@ -57,6 +57,8 @@ void tow_ratio_options_default(tow_ratio_options *opt)
     opt->settle_rel_tol = 1e-7;
     opt->rtol = sim.rtol;
     opt->atol_x_m = sim.atol_x_m;
+    opt->settle_rtol = 1e-10;
+    opt->settle_atol_x_m = 1e-12;
 }
 
 int tow_ratio_muscle(const tow_muscle *base, double ratio, double sum_length_m,
@@ -129,6 +131,8 @@ static int settle(const tow_muscle *m, const tow_ratio_options *opt, tow_ratio_r
 {
     tow_sim_options sim;
     sim_options_for(opt, &sim);
+    sim.rtol = opt->settle_rtol;
+    sim.atol_x_m = opt->settle_atol_x_m;
     double T = opt->settle_s > opt->duration_s ? opt->settle_s : opt->duration_s;
     for (;;) {
         sim.duration_s = T;

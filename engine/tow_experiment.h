@@ -46,13 +46,18 @@ typedef struct {
     double settle_max_s;        /* isometric: longest settling run tried */
     double settle_rel_tol;      /* isometric: settled when the force changed by at most this
                                    fraction over the last 10 % of the settling run */
-    double rtol;                /* CVODE relative tolerance (both runs) */
-    double atol_x_m;            /* CVODE absolute tolerance on x (both runs) */
+    double rtol;                /* solver relative tolerance of the recorded run */
+    double atol_x_m;            /* solver absolute tolerance on x of the recorded run */
+    double settle_rtol;         /* the same for the settling run: tighter, because at
+                                   steady state the solver takes long steps and a stiff
+                                   tendon turns fiber-length error into ~100x the force
+                                   error (1e-8 gives ~1e-6 N/N of noise, 1e-10 ~1e-8) */
+    double settle_atol_x_m;     /* absolute tolerance on x of the settling run */
 } tow_ratio_options;
 
 /* Lab defaults: isometric at x0 = 0 for 1 s, sum 0.3 m, passive on, 1 ms
- * samples, settling from 10 s up to 160 s to 1e-9 relative, the engine's
- * tolerances. Callers change motion, start and speed for isokinetic runs. */
+ * samples, settling from 10 s up to 160 s to 1e-7 relative at rtol 1e-10,
+ * the engine's default tolerances for the recorded run. Callers change motion, start and speed for isokinetic runs. */
 void tow_ratio_options_default(tow_ratio_options *opt);
 
 typedef struct {

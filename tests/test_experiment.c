@@ -84,7 +84,7 @@ static void check_isometric_equilibrium(const tow_muscle *base, int passive_on)
             printf("ratio %g passive %d: steady %.9f N, equilibrium %.9f N, rel %.2e\n",
                    LAB_RATIOS[i], passive_on, r.steady_force_N, expect,
                    fabs(r.steady_force_N - expect) / expect);
-        assert_close(r.steady_force_N, expect, 5e-7 * expect);
+        assert_close(r.steady_force_N, expect, 1e-7 * expect);
         assert_close(r.rise_reference_N, r.steady_force_N, 0);
         tow_ratio_result_free(&r);
     }
