@@ -165,8 +165,9 @@ static void ratio_usage(const char *cmd, FILE *out)
     if (iso)
         fputs("steady_force_N is the isometric equilibrium: the force at the end of a\n"
               "separate settling run of 10 s, doubled up to 160 s until the force changes\n"
-              "by at most 1e-7 of itself over its last tenth (settled = 1; compliant\n"
-              "tendons settle slowly, so the 1 s run's final force can be below it).\n"
+              "by at most 1e-7 of itself over its last tenth, at solver tolerance 1e-10\n"
+              "(settled = 1; compliant tendons settle slowly, so the 1 s run's final\n"
+              "force can be below it).\n"
               "t50_s and t90_s: first time the force of the recorded run reaches 50 % and\n"
               "90 % of steady_force_N, interpolated linearly between samples; blank when it\n"
               "does not within --duration. peak_*: the largest sample and its time.\n", out);
