@@ -125,13 +125,26 @@ static char *dup_str(const char *s)
     return d;
 }
 
+/* Solver memory of this thread, kept from match to match (a league plays
+ * hundreds of thousands); tow_match_thread_done() gives it back. */
+static _Thread_local tow_sim_workspace *thread_ws;
+
+void tow_match_thread_done(void)
+{
+    tow_sim_workspace_free(thread_ws);
+    thread_ws = NULL;
+}
+
 /* One simulation attempt; 0 when it reached t = 1 s with finite numbers. */
 static int attempt(const tow_muscle *m1, const tow_muscle *m2, const tow_sim_options *opt,
                    tow_sim_result *res, char *why, size_t why_size)
 {
     tow_diag_list diag = {0};
     memset(res, 0, sizeof *res);
-    int rc = tow_simulate(m1, m2, opt, res, &diag);
+    if (!thread_ws)
+        thread_ws = tow_sim_workspace_create();
+    int rc = thread_ws ? tow_simulate_in(thread_ws, m1, m2, opt, res, &diag)
+                       : tow_simulate(m1, m2, opt, res, &diag);
     int ok = rc == 0 && res->ok && isfinite(res->x_final_m) &&
              isfinite(res->x_integral_m_s) && isfinite(res->excitation_integral[0]) &&
              isfinite(res->excitation_integral[1]);

@@ -3,7 +3,7 @@
  * Each worker takes the next unplayed job index under a mutex and writes its
  * result into out[index]. Nothing a worker produces depends on which worker
  * it is or on the order the jobs finish, so --jobs changes only the wall time.
- * The models are immutable and each tow_simulate owns its solver memory, so
+ * The models are immutable and each thread keeps its own solver memory, so
  * workers share nothing but the job counter. */
 #include "tow_bracket.h"
 
@@ -28,8 +28,10 @@ static void *worker(void *arg)
         pthread_mutex_lock(&p->lock);
         int i = p->next < p->n ? p->next++ : -1;
         pthread_mutex_unlock(&p->lock);
-        if (i < 0)
+        if (i < 0) {
+            tow_match_thread_done();
             return NULL;
+        }
         p->fn(p->jobs[i].left, p->jobs[i].right, p->with_trajectory, &p->out[i], p->ctx);
     }
 }

@@ -130,6 +130,9 @@ double tow_match_pull_m(const tow_match_result *r, int side);
 
 void tow_match_result_free(tow_match_result *r);
 
+/* Free the calling thread's solver memory (matches keep one per thread). */
+void tow_match_thread_done(void);
+
 /* ---- Many matches in parallel (parallel.c) ---- */
 
 /* How a batch plays one match; tow_match_play_fn is the real one, tests

@@ -201,7 +201,19 @@ static int piece_of(const tow_function *f, double t)
 
 double tow_function_eval(const tow_function *f, double t)
 {
-    if (f->n < 1)
+    /* The hot path of the right-hand side: inside the points, evaluate the
+     * segment directly; the ends go through get_piece like everything else. */
+    int n = f->n;
+    if (n >= 2 && t >= f->x[0] && t < f->x[n - 1]) {
+        int k = last_at_or_before(f, t);
+        double dx = t - f->x[k];
+        switch (f->kind) {
+        case TOW_FN_NATURAL_CUBIC: return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
+        case TOW_FN_LINEAR: return f->y[k] + dx * f->b[k];
+        default: return f->y[k];
+        }
+    }
+    if (n < 1)
         return 0.0;
     fn_piece pc;
     get_piece(f, piece_of(f, t), &pc);

@@ -1,35 +1,29 @@
-/* sim.c - the tug-of-war system integrated with CVODE (tow_sim.h).
+/* sim.c - the tug-of-war system and its integration (tow_sim.h).
  *
- * Shape of the driver (after SUNDIALS' cvRoberts_dns.c): create the context,
- * vector, solver, dense matrix and linear solver once; integrate interval by
- * interval between the excitation breakpoints (CVodeSetStopTime, then
- * CVodeReInit, so no step straddles a jump); let CVODE's root finding place
- * the block's impacts on the supports and its release exactly. Every return
+ * The driver integrates interval by interval between the excitation
+ * breakpoints (stop time, then restart, so no step straddles a jump) and
+ * lets the solver's root finding place the events exactly: the block meeting
+ * and leaving a support, a fiber reaching and leaving its floor. The solver
+ * itself (ARKODE ERKStep or CVODE BDF) sits behind integrator.h; every return
  * code is checked and reported by name.
  *
  * State vector (free or prescribed motion alike):
  *   0 x (m)   1 x_dot (m/s)   2 integral of x (m s)
- *   3 work of muscle 1 on the block (J)   4 work of muscle 2 (J)
- *   5 + 2i activation of muscle i   6 + 2i normalized fiber length of muscle i
+ *   3 + 2i activation of muscle i   4 + 2i normalized fiber length of muscle i
+ *   7, 8 work of muscle 1 and 2 on the block (J), with track_work only
  * Absent muscles keep their slots (constant zeros) so indices stay fixed. */
 #include "tow_sim.h"
 
-#include <cvode/cvode.h>
+#include "integrator.h"
+
 #include <math.h>
-#include <nvector/nvector_serial.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
-#if SUNDIALS_VERSION_MAJOR >= 7
-#define TOW_SUN_COMM SUN_COMM_NULL
-#else
-#define TOW_SUN_COMM NULL
-#endif
-
-enum { IX = 0, IV = 1, IXINT = 2, IW1 = 3, IW2 = 4, IM = 5, NSTATE = 9 };
+enum { IX = 0, IV = 1, IXINT = 2, IM = 3, IW1 = 7, IW2 = 8 };
+#define NSTATE_CORE 7   /* x, x_dot, integral of x, two (activation, fiber length) */
+#define NSTATE_WORK 9   /* ... and the two tendons' work (track_work) */
 #define TOW_MIN_INTERVAL_S 1e-10 /* shortest stop interval */
 /* Release thresholds. A root function that sits at exactly zero (a block at
  * rest between two slack tendons; a slack fiber at its floor with zero
@@ -48,12 +42,12 @@ typedef enum {
 
 /* Mutable per-run data; the muscle models are only read. */
 typedef struct {
+    int nstate;                     /* NSTATE_CORE or NSTATE_WORK */
     const tow_muscle *muscle[2];    /* NULL when a side has no muscle */
     const tow_sim_options *opt;
     block_phase phase;
     int fiber_at_floor[2];          /* 1 while muscle i's fiber rests at l~min */
     double interval_start_s;        /* the current stop interval begins here */
-    char solver_message[200];       /* CVODE's last error text (kept, not printed) */
 } sim_data;
 
 void tow_sim_options_default(tow_sim_options *opt)
@@ -66,6 +60,8 @@ void tow_sim_options_default(tow_sim_options *opt)
     opt->atol_x_m = 1e-10;
     opt->sample_interval_s = 0.001;
     opt->max_steps = 100000;
+    opt->solver = TOW_SOLVER_ERK;
+    opt->track_work = 0;
 }
 
 /* ---- Evaluation of the system at (t, y) -------------------------------- */
@@ -119,11 +115,9 @@ static void eval_muscle(const sim_data *d, int i, double t, const double *y, dou
     ev->fiber_length_dot = ev->fiber_velocity_norm / m->timescale_s;
 }
 
-static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
+static int rhs(double t, const double *y, double *yd, void *user)
 {
     const sim_data *d = user;
-    const double *y = N_VGetArrayPointer(yv);
-    double *yd = N_VGetArrayPointer(ydotv);
     double x = block_position(d, t, y), v = block_velocity(d, y);
     tow_muscle_eval ev[2];
     for (int i = 0; i < 2; i++) {
@@ -136,8 +130,10 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
     yd[IX] = free_block ? y[IV] : (d->opt->motion == TOW_MOTION_SPEED ? d->opt->speed_m_s : 0.0);
     yd[IV] = free_block ? (F2 - F1) / TOW_BLOCK_MASS_KG : 0.0;
     yd[IXINT] = x;
-    yd[IW1] = -F1 * v; /* muscle 1 pulls toward -x */
-    yd[IW2] = F2 * v;
+    if (d->nstate == NSTATE_WORK) {
+        yd[IW1] = -F1 * v; /* muscle 1 pulls toward -x */
+        yd[IW2] = F2 * v;
+    }
     return 0;
 }
 
@@ -156,10 +152,9 @@ static double net_force_N(const sim_data *d, double t, const double *y)
  * 2, 3: muscle i's fiber -> reaching its floor l~min; at the floor -> the
  *       force-velocity inverse turning non-negative (the fiber lengthens). */
 #define NROOTS 4
-static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+static int roots(double t, const double *y, double *g, void *user)
 {
     const sim_data *d = user;
-    const double *y = N_VGetArrayPointer(yv);
     if (d->opt->motion != TOW_MOTION_FREE) {
         g[0] = g[1] = 1.0;
     } else if (d->phase == PHASE_FREE) {
@@ -188,51 +183,17 @@ static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
     return 0;
 }
 
-/* CVODE would print its errors on stderr; keep the text for the failure
- * message instead, so a tournament's output is not interleaved with it. */
-#if SUNDIALS_VERSION_MAJOR >= 7
-static void keep_error(int line, const char *func, const char *file, const char *msg,
-                       SUNErrCode code, void *user, SUNContext ctx)
+static int fail(tow_sim_result *r, tow_diag_list *diag, const tow_integrator *it,
+                const char *what, int flag, double t)
 {
-    sim_data *d = user;
-    snprintf(d->solver_message, sizeof d->solver_message, "%s", msg ? msg : "");
-}
-#else
-static void keep_error(int code, const char *module, const char *func, char *msg, void *user)
-{
-    (void)code;
-    (void)module;
-    sim_data *d = user;
-    snprintf(d->solver_message, sizeof d->solver_message, "%s: %s", func ? func : "",
-             msg ? msg : "");
-}
-#endif
-
-/* ---- Driver -------------------------------------------------------------- */
-
-typedef struct {
-    SUNContext ctx;
-    N_Vector y, abstol;
-    SUNMatrix A;
-    SUNLinearSolver LS;
-    void *cvode;
-} solver;
-
-static void solver_free(solver *s)
-{
-    if (s->cvode) CVodeFree(&s->cvode);
-    if (s->LS) SUNLinSolFree(s->LS);
-    if (s->A) SUNMatDestroy(s->A);
-    if (s->abstol) N_VDestroy(s->abstol);
-    if (s->y) N_VDestroy(s->y);
-    if (s->ctx) SUNContext_Free(&s->ctx);
-    memset(s, 0, sizeof *s);
-}
-
-static int fail(tow_sim_result *r, tow_diag_list *diag, const char *what, long flag, double t)
-{
-    snprintf(r->failure, sizeof r->failure, "%s failed with %s at t = %.9g s", what,
-             flag ? CVodeGetReturnFlagName(flag) : "no memory", t);
+    char name[64] = "no memory";
+    if (flag && it)
+        tow_integ_flag_name(it, flag, name, sizeof name);
+    snprintf(r->failure, sizeof r->failure, "%s failed with %s at t = %.9g s", what, name, t);
+    const char *msg = it ? tow_integ_message(it) : "";
+    if (msg[0]) /* SUNDIALS' own words, after the code's name */
+        snprintf(r->failure + strlen(r->failure), sizeof r->failure - strlen(r->failure),
+                 " (%s)", msg);
     tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
     r->ok = 0;
     return -1;
@@ -306,7 +267,7 @@ static int record(const sim_data *d, double t, const double *y, tow_sim_result *
         s.activation_dot[i] = ev.activation_dot;
         s.fiber_length_m[i] = y[IL(i)] * d->muscle[i]->optimal_fiber_length_m;
         s.tendon_force_N[i] = ev.tendon_force_N;
-        s.work_J[i] = y[IW1 + i];
+        s.work_J[i] = d->nstate == NSTATE_WORK ? y[IW1 + i] : 0.0;
         if (ev.tendon_force_N > r->peak_force_N[i])
             r->peak_force_N[i] = ev.tendon_force_N;
     }
@@ -319,24 +280,16 @@ static int record(const sim_data *d, double t, const double *y, tow_sim_result *
     return 0;
 }
 
-static void accumulate_stats(solver *s, tow_sim_result *r)
-{
-    long nst = 0, nfe = 0, nfeLS = 0;
-    if (CVodeGetNumSteps(s->cvode, &nst) == CV_SUCCESS) r->steps += nst;
-    if (CVodeGetNumRhsEvals(s->cvode, &nfe) == CV_SUCCESS) r->rhs_evals += nfe;
-    if (CVodeGetNumLinRhsEvals(s->cvode, &nfeLS) == CVLS_SUCCESS) r->rhs_evals += nfeLS;
-}
-
 /* Root directions for the phase: free -> faces moving into the supports;
  * pinned left -> net force rising through 0; pinned right -> falling. */
-static int set_phase_roots(solver *s, const sim_data *d)
+static int set_phase_roots(tow_integrator *it, const sim_data *d)
 {
     int dir[NROOTS] = {-1, -1, -1, -1};
     if (d->phase == PHASE_AT_LEFT) dir[0] = +1;
     if (d->phase == PHASE_AT_RIGHT) dir[0] = -1;
     for (int i = 0; i < 2; i++)
         dir[2 + i] = d->fiber_at_floor[i] ? +1 : -1;
-    return CVodeSetRootDirection(s->cvode, dir);
+    return tow_integ_set_root_directions(it, dir);
 }
 
 /* Decide whether muscle i's fiber sits at its floor at (t, y): at or below
@@ -373,10 +326,11 @@ static void refresh_modes(sim_data *d, double t, double *y)
 }
 
 /* A root was found at t: impact on a support or release from it. */
-static void handle_root(sim_data *d, solver *s, double t, double *y, tow_sim_result *r)
+static void handle_root(sim_data *d, tow_integrator *it, double t, double *y,
+                        tow_sim_result *r)
 {
     int found[NROOTS] = {0, 0, 0, 0};
-    if (CVodeGetRootInfo(s->cvode, found) != CV_SUCCESS)
+    if (tow_integ_roots_found(it, found) < 0)
         return;
     for (int i = 0; i < 2; i++)
         if (found[2 + i]) {
@@ -402,126 +356,153 @@ static void handle_root(sim_data *d, solver *s, double t, double *y, tow_sim_res
     }
 }
 
-static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
-                             const tow_sim_options *opt, tow_sim_result *r,
-                             tow_diag_list *diag)
+/* ---- Workspaces ---------------------------------------------------------------- */
+
+struct tow_sim_workspace {
+    tow_integrator *integ[2][2];    /* [solver kind][track_work]: created on first use */
+};
+
+tow_sim_workspace *tow_sim_workspace_create(void) { return calloc(1, sizeof(tow_sim_workspace)); }
+
+void tow_sim_workspace_free(tow_sim_workspace *ws)
+{
+    if (!ws)
+        return;
+    for (int k = 0; k < 2; k++)
+        for (int w = 0; w < 2; w++)
+            tow_integ_free(ws->integ[k][w]);
+    free(ws);
+}
+
+static int options_valid(const tow_sim_options *opt)
+{
+    return opt->duration_s > 0.0 && opt->rtol > 0.0 && opt->atol_x_m > 0.0 &&
+           isfinite(opt->duration_s) && isfinite(opt->start_m) && isfinite(opt->speed_m_s) &&
+           (opt->solver == TOW_SOLVER_ERK || opt->solver == TOW_SOLVER_BDF) &&
+           !(opt->motion == TOW_MOTION_FREE && fabs(opt->start_m) > TOW_SUPPORT_GAP_M);
+}
+
+/* Initial state: block at x0 at rest (or at its prescribed speed), muscles
+ * at zero activation with the fiber in static equilibrium (SPEC 2.9). */
+static void initial_state(sim_data *d, double *y, tow_sim_result *r)
+{
+    const tow_sim_options *opt = d->opt;
+    memset(y, 0, (size_t)d->nstate * sizeof *y);
+    y[IX] = opt->start_m;
+    y[IV] = opt->motion == TOW_MOTION_SPEED ? opt->speed_m_s : 0.0;
+    for (int i = 0; i < 2; i++) {
+        const tow_muscle *m = d->muscle[i];
+        if (!m)
+            continue;
+        double x = block_position(d, 0.0, y);
+        double mt = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
+        y[IL(i)] = tow_initial_fiber_length_norm(m, mt, opt->passive_on);
+        r->excitation_integral[i] = tow_muscle_excitation_integral(m, 0.0, opt->duration_s);
+    }
+}
+
+/* Absolute tolerances scaled from the block's: a metre-scale position, a
+ * unit-scale activation and normalized fiber length; the work (J) is a
+ * by-product and gets a looser one. */
+static void tolerances(const sim_data *d, double *atol)
+{
+    double a = d->opt->atol_x_m;
+    atol[IX] = a;
+    atol[IV] = a * 10.0;
+    atol[IXINT] = a;
+    for (int i = 0; i < 2; i++)
+        atol[IA(i)] = atol[IL(i)] = a;
+    if (d->nstate == NSTATE_WORK)
+        atol[IW1] = atol[IW2] = a * 1e3;
+}
+
+static void finish(sim_data *d, const double *y, tow_sim_result *r)
+{
+    const tow_sim_options *opt = d->opt;
+    const double T = opt->duration_s;
+    r->ok = 1;
+    r->x_final_m = block_position(d, T, y);
+    r->x_dot_final_m_s = block_velocity(d, y);
+    r->x_integral_m_s = y[IXINT];
+    if (opt->motion == TOW_MOTION_SPEED) /* prescribed: the exact integral */
+        r->x_integral_m_s = opt->start_m * T + 0.5 * opt->speed_m_s * T * T;
+    else if (opt->motion == TOW_MOTION_FIXED)
+        r->x_integral_m_s = opt->start_m * T;
+    if (d->nstate == NSTATE_WORK) {
+        r->work_J[0] = y[IW1];
+        r->work_J[1] = y[IW2];
+    }
+    for (int i = 0; i < 2; i++) {
+        tow_muscle_eval ev;
+        eval_muscle(d, i, T, y, r->x_final_m, &ev);
+        r->final_force_N[i] = ev.tendon_force_N;
+    }
+}
+
+static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
+                             const tow_muscle *m2, const tow_sim_options *opt,
+                             tow_sim_result *r, tow_diag_list *diag)
 {
     memset(r, 0, sizeof *r);
-    sim_data d;
-    memset(&d, 0, sizeof d);
-    d.muscle[0] = m1;
-    d.muscle[1] = m2;
-    d.opt = opt;
-    d.phase = PHASE_FREE;
-    solver s;
-    memset(&s, 0, sizeof s);
-    double *bp = NULL;
-    int flag;
-    const double T = opt->duration_s;
-    if (!(T > 0.0) || !(opt->rtol > 0.0) || !(opt->atol_x_m > 0.0) ||
-        !isfinite(opt->start_m) || !isfinite(opt->speed_m_s) ||
-        (opt->motion == TOW_MOTION_FREE && fabs(opt->start_m) > TOW_SUPPORT_GAP_M)) {
+    if (!options_valid(opt)) {
         snprintf(r->failure, sizeof r->failure,
                  "duration and tolerances must be positive, the start finite and, "
                  "for free motion, between the supports (|x0| <= %g m)", TOW_SUPPORT_GAP_M);
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
         return -1;
     }
+    sim_data d;
+    memset(&d, 0, sizeof d);
+    d.nstate = opt->track_work ? NSTATE_WORK : NSTATE_CORE;
+    d.muscle[0] = m1;
+    d.muscle[1] = m2;
+    d.opt = opt;
+    d.phase = PHASE_FREE;
+    tow_integrator **slot = &ws->integ[opt->solver][opt->track_work ? 1 : 0];
+    if (!*slot && !(*slot = tow_integ_create(opt->solver, d.nstate, NROOTS)))
+        return fail(r, diag, NULL, "creating the solver", 0, 0.0);
+    tow_integrator *it = *slot;
+    double *y = tow_integ_state(it), atol[NSTATE_WORK];
+    double *bp = NULL;
+    int flag;
+    double t = 0.0;
+    const double T = opt->duration_s;
 
-    if ((flag = SUNContext_Create(TOW_SUN_COMM, &s.ctx)) != 0)
-        return fail(r, diag, "SUNContext_Create", flag, 0.0);
-    s.y = N_VNew_Serial(NSTATE, s.ctx);
-    s.abstol = N_VNew_Serial(NSTATE, s.ctx);
-    if (!s.y || !s.abstol) {
-        solver_free(&s);
-        return fail(r, diag, "N_VNew_Serial", 0, 0.0);
-    }
-    double *y = N_VGetArrayPointer(s.y), *atol = N_VGetArrayPointer(s.abstol);
-
-    /* Initial state: block at x0 at rest (or at its prescribed speed), muscles
-     * at zero activation with the fiber in static equilibrium (SPEC 2.9). */
-    memset(y, 0, NSTATE * sizeof *y);
-    y[IX] = opt->start_m;
-    y[IV] = opt->motion == TOW_MOTION_SPEED ? opt->speed_m_s : 0.0;
-    for (int i = 0; i < 2; i++) {
-        const tow_muscle *m = d.muscle[i];
-        if (!m)
-            continue;
-        double x = block_position(&d, 0.0, y);
-        double mt = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
-        y[IL(i)] = tow_initial_fiber_length_norm(m, mt, opt->passive_on);
-        r->excitation_integral[i] = tow_muscle_excitation_integral(m, 0.0, T);
-    }
-    /* Absolute tolerances scaled from the block's: a metre-scale position,
-     * a unit-scale activation and normalized fiber length. */
-    atol[IX] = opt->atol_x_m;
-    atol[IV] = opt->atol_x_m * 10.0;
-    atol[IXINT] = opt->atol_x_m;
-    atol[IW1] = atol[IW2] = opt->atol_x_m * 1e3;
-    for (int i = 0; i < 2; i++) {
-        atol[IA(i)] = opt->atol_x_m;
-        atol[IL(i)] = opt->atol_x_m;
-    }
-
-    s.cvode = CVodeCreate(CV_BDF, s.ctx);
-    if (!s.cvode) {
-        solver_free(&s);
-        return fail(r, diag, "CVodeCreate", 0, 0.0);
-    }
-#define CHECK(call, name, t)                                                     \
+#define CHECK(call, name)                                                        \
     do {                                                                         \
         if ((flag = (call)) < 0) {                                               \
-            accumulate_stats(&s, r);                                             \
-            fail(r, diag, name, flag, t);                                        \
+            fail(r, diag, it, name, flag, t);                                    \
             goto done;                                                           \
         }                                                                        \
     } while (0)
+    initial_state(&d, y, r);
+    tolerances(&d, atol);
     d.interval_start_s = 0.0;
     refresh_modes(&d, 0.0, y); /* a path shorter than the tendon starts at the floor */
-    CHECK(CVodeInit(s.cvode, rhs, 0.0, s.y), "CVodeInit", 0.0);
-    CHECK(CVodeSetUserData(s.cvode, &d), "CVodeSetUserData", 0.0);
-#if SUNDIALS_VERSION_MAJOR >= 7
-    CHECK(SUNContext_ClearErrHandlers(s.ctx), "SUNContext_ClearErrHandlers", 0.0);
-    CHECK(SUNContext_PushErrHandler(s.ctx, keep_error, &d), "SUNContext_PushErrHandler", 0.0);
-#else
-    CHECK(CVodeSetErrHandlerFn(s.cvode, keep_error, &d), "CVodeSetErrHandlerFn", 0.0);
-#endif
-    CHECK(CVodeSVtolerances(s.cvode, opt->rtol, s.abstol), "CVodeSVtolerances", 0.0);
-    CHECK(CVodeSetMaxNumSteps(s.cvode, opt->max_steps > 0 ? opt->max_steps : 100000),
-          "CVodeSetMaxNumSteps", 0.0);
-    s.A = SUNDenseMatrix(NSTATE, NSTATE, s.ctx);
-    s.LS = s.A ? SUNLinSol_Dense(s.y, s.A, s.ctx) : NULL;
-    if (!s.LS) {
-        fail(r, diag, "SUNLinSol_Dense", 0, 0.0);
-        goto done;
-    }
-    CHECK(CVodeSetLinearSolver(s.cvode, s.LS, s.A), "CVodeSetLinearSolver", 0.0);
-    CHECK(CVodeRootInit(s.cvode, NROOTS, roots), "CVodeRootInit", 0.0);
-    CHECK(CVodeSetNoInactiveRootWarn(s.cvode), "CVodeSetNoInactiveRootWarn", 0.0);
-    CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", 0.0);
+    CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, opt->max_steps > 0 ? opt->max_steps : 100000,
+                          rhs, roots, &d), "starting the solver");
+    CHECK(set_phase_roots(it, &d), "setting root directions");
 
     int nbp = breakpoints(d.muscle, T, &bp);
     if (nbp < 0) {
-        fail(r, diag, "breakpoints", 0, 0.0);
+        fail(r, diag, NULL, "breakpoints", 0, 0.0);
         goto done;
     }
     const double dt = opt->sample_interval_s;
     const int keep = dt > 0.0;
     long next_sample = 0; /* index k of the next grid sample k*dt */
-    double t = 0.0;
     for (int k = 0; k < nbp; k++) {
         double t_stop = bp[k];
         if (k > 0) {
-            accumulate_stats(&s, r);
             refresh_modes(&d, t, y); /* the excitations jumped: modes may change */
-            CHECK(CVodeReInit(s.cvode, t, s.y), "CVodeReInit", t);
-            CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", t);
+            CHECK(tow_integ_restart(it, t), "restarting at a breakpoint");
+            CHECK(set_phase_roots(it, &d), "setting root directions");
             r->restarts++;
         }
         d.interval_start_s = t;
-        CHECK(CVodeSetStopTime(s.cvode, t_stop), "CVodeSetStopTime", t);
+        CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
         if (record(&d, t, y, r, keep)) { /* row at the interval start: right limit */
-            fail(r, diag, "trajectory", 0, t);
+            fail(r, diag, NULL, "recording the trajectory", 0, t);
             goto done;
         }
         while (keep && next_sample * dt <= t + 1e-12)
@@ -530,30 +511,26 @@ static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
             double t_sample = next_sample * dt;
             double tout = keep && t_sample < t_stop - 1e-12 ? t_sample : t_stop;
             double t_reached = t;
-            flag = CVode(s.cvode, tout, s.y, &t_reached, CV_NORMAL);
+            flag = tow_integ_advance(it, tout, &t_reached);
             if (flag < 0) {
-                accumulate_stats(&s, r);
-                fail(r, diag, "CVode", flag, t_reached);
-                if (d.solver_message[0]) /* CVODE's own words, after the code's name */
-                    snprintf(r->failure + strlen(r->failure),
-                             sizeof r->failure - strlen(r->failure), " (%s)", d.solver_message);
+                t = t_reached;
+                fail(r, diag, it, "integration", flag, t);
                 goto done;
             }
             t = t_reached;
-            if (flag == CV_ROOT_RETURN) {
-                handle_root(&d, &s, t, y, r);
-                accumulate_stats(&s, r);
-                CHECK(CVodeReInit(s.cvode, t, s.y), "CVodeReInit", t);
-                CHECK(set_phase_roots(&s, &d), "CVodeSetRootDirection", t);
-                CHECK(CVodeSetStopTime(s.cvode, t_stop), "CVodeSetStopTime", t);
+            if (flag == TOW_INTEG_ROOT) {
+                handle_root(&d, it, t, y, r);
+                CHECK(tow_integ_restart(it, t), "restarting at an event");
+                CHECK(set_phase_roots(it, &d), "setting root directions");
+                CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
                 r->restarts++;
                 continue;
             }
-            if (flag == CV_TSTOP_RETURN)
-                t = t_stop; /* CVODE returns exactly tstop; make it so bitwise */
+            if (flag == TOW_INTEG_TSTOP)
+                t = t_stop; /* the solver returns exactly tstop; make it so bitwise */
             if (keep && t >= t_sample && t < t_stop) {
                 if (record(&d, t, y, r, keep)) {
-                    fail(r, diag, "trajectory", 0, t);
+                    fail(r, diag, NULL, "recording the trajectory", 0, t);
                     goto done;
                 }
                 next_sample++;
@@ -563,31 +540,14 @@ static int simulate_oriented(const tow_muscle *m1, const tow_muscle *m2,
     /* The end: left limits at T. */
     d.interval_start_s = -1.0;
     if (record(&d, T, y, r, keep)) {
-        fail(r, diag, "trajectory", 0, T);
+        fail(r, diag, NULL, "recording the trajectory", 0, T);
         goto done;
     }
-    accumulate_stats(&s, r);
-    r->ok = 1;
-    r->x_final_m = block_position(&d, T, y);
-    r->x_dot_final_m_s = block_velocity(&d, y);
-    r->x_integral_m_s = y[IXINT];
-    if (opt->motion == TOW_MOTION_SPEED)
-        r->x_integral_m_s = opt->start_m * T + 0.5 * opt->speed_m_s * T * T;
-    else if (opt->motion == TOW_MOTION_FIXED)
-        r->x_integral_m_s = opt->start_m * T;
-    r->work_J[0] = y[IW1];
-    r->work_J[1] = y[IW2];
-    {
-        tow_muscle_eval ev;
-        for (int i = 0; i < 2; i++) {
-            eval_muscle(&d, i, T, y, r->x_final_m, &ev);
-            r->final_force_N[i] = ev.tendon_force_N;
-        }
-    }
+    finish(&d, y, r);
 #undef CHECK
 done:
+    tow_integ_stats(it, &r->steps, &r->rhs_evals);
     free(bp);
-    solver_free(&s);
     return r->ok ? 0 : -1;
 }
 
@@ -653,16 +613,31 @@ static void mirror_result(tow_sim_result *r)
     }
 }
 
-int tow_simulate(const tow_muscle *m1, const tow_muscle *m2, const tow_sim_options *opt,
-                 tow_sim_result *r, tow_diag_list *diag)
+int tow_simulate_in(tow_sim_workspace *ws, const tow_muscle *m1, const tow_muscle *m2,
+                    const tow_sim_options *opt, tow_sim_result *r, tow_diag_list *diag)
 {
     if (cmp_muscle(m1, m2) <= 0)
-        return simulate_oriented(m1, m2, opt, r, diag);
+        return simulate_oriented(ws, m1, m2, opt, r, diag);
     tow_sim_options mirrored = *opt;
     mirrored.start_m = -opt->start_m;
     mirrored.speed_m_s = -opt->speed_m_s;
-    int rc = simulate_oriented(m2, m1, &mirrored, r, diag);
+    int rc = simulate_oriented(ws, m2, m1, &mirrored, r, diag);
     mirror_result(r);
+    return rc;
+}
+
+int tow_simulate(const tow_muscle *m1, const tow_muscle *m2, const tow_sim_options *opt,
+                 tow_sim_result *r, tow_diag_list *diag)
+{
+    tow_sim_workspace *ws = tow_sim_workspace_create();
+    if (!ws) {
+        memset(r, 0, sizeof *r);
+        snprintf(r->failure, sizeof r->failure, "out of memory");
+        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: out of memory");
+        return -1;
+    }
+    int rc = tow_simulate_in(ws, m1, m2, opt, r, diag);
+    tow_sim_workspace_free(ws);
     return rc;
 }
 

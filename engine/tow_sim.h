@@ -20,6 +20,12 @@ typedef enum {
     TOW_MOTION_SPEED = 2        /* x = x0 + v t (isokinetic) */
 } tow_motion_kind;
 
+typedef enum {
+    TOW_SOLVER_ERK = 0,         /* ARKODE ERKStep, Dormand-Prince 5(4): the default (fastest
+                                   at the required accuracy, README "Performance") */
+    TOW_SOLVER_BDF = 1          /* CVODE BDF with a dense direct linear solver */
+} tow_solver_kind;
+
 typedef struct {
     tow_motion_kind motion;     /* free, fixed or constant speed */
     double start_m;             /* x0: initial (or fixed) block position */
@@ -29,7 +35,10 @@ typedef struct {
     double rtol;                /* CVODE relative tolerance */
     double atol_x_m;            /* absolute tolerance on block position (other states scaled from it) */
     double sample_interval_s;   /* trajectory sample spacing; 0 = no trajectory */
-    long max_steps;             /* CVODE step limit per stop-interval (mxstep) */
+    long max_steps;             /* solver step limit per call (mxstep) */
+    tow_solver_kind solver;     /* which SUNDIALS integrator */
+    int track_work;             /* 1: integrate each tendon's work on the block (two more
+                                   states; tow_sample.work_J and result.work_J) */
 } tow_sim_options;
 
 /* Defaults: free motion from x = 0 for 1 s, passive on, tolerances from the
@@ -62,13 +71,24 @@ typedef struct {
     double excitation_integral[2]; /* integral of clamped excitation per side */
     double peak_force_N[2];     /* largest tendon force seen at samples and stops, per side */
     double final_force_N[2];    /* tendon force at the end */
-    double work_J[2];           /* work done on the block by each tendon (free motion) */
+    double work_J[2];           /* work done on the block by each tendon (with track_work) */
     int support_hits;           /* times the block met a support */
-    long steps;                 /* CVODE internal steps, summed over restarts */
+    long steps;                 /* solver steps, summed over restarts */
     long rhs_evals;             /* right-hand-side evaluations, incl. Jacobian differencing */
-    long restarts;              /* CVodeReInit calls (step times, impacts, releases) */
+    long restarts;              /* solver restarts (step times, impacts, releases, floor) */
     tow_trajectory trajectory;  /* samples (empty when sample_interval_s == 0) */
 } tow_sim_result;
+
+/* Solver memory kept between simulations (one per thread): reusing it
+ * means a match allocates nothing but its result. */
+typedef struct tow_sim_workspace tow_sim_workspace;
+tow_sim_workspace *tow_sim_workspace_create(void);
+void tow_sim_workspace_free(tow_sim_workspace *ws);
+
+/* tow_simulate with a workspace (not shared between threads). */
+int tow_simulate_in(tow_sim_workspace *ws, const tow_muscle *muscle1,
+                    const tow_muscle *muscle2, const tow_sim_options *opt,
+                    tow_sim_result *result, tow_diag_list *diag);
 
 /* Run one simulation. Either muscle may be NULL (absent: no force). Returns 0
  * when the run finished; -1 when CVODE failed (result->ok = 0, failure says

@@ -8,10 +8,15 @@
 
 static const double ON_T[] = {0.0}, ON_U[] = {1.0};
 
+/* Every test runs under both integrators (see main). */
+static tow_solver_kind g_solver = TOW_SOLVER_ERK;
+
 static tow_sim_options opts(tow_motion_kind motion, double duration, int passive)
 {
     tow_sim_options o;
     tow_sim_options_default(&o);
+    o.solver = g_solver;
+    o.track_work = 1;
     o.motion = motion;
     o.duration_s = duration;
     o.passive_on = passive;
@@ -329,6 +334,32 @@ static void slack_fiber_lifts_off_floor(void **state)
     tow_muscle_free(&m);
 }
 
+/* A workspace reused across runs gives bit-for-bit the result of a fresh
+ * one: nothing of one match (step-size history, counters) leaks into the
+ * next, which is what makes tournament results independent of --jobs. */
+static void workspace_reuse_is_exact(void **state)
+{
+    (void)state;
+    tow_muscle a, b;
+    two_muscles(&a, &b);
+    static const double t[] = {0.0, 0.1}, u[] = {1.0, 0.3};
+    tow_muscle c;
+    fixture_muscle(&c, "c", 500, 0.07, 0.23, 5, 5, 0.01, 0.04, TOW_FN_STEP, t, u, 2);
+    tow_sim_options o = opts(TOW_MOTION_FREE, 1.0, 0);
+    o.sample_interval_s = 0;
+    tow_sim_workspace *ws = tow_sim_workspace_create();
+    assert_non_null(ws);
+    tow_sim_result warm, fresh;
+    assert_int_equal(tow_simulate_in(ws, &c, &a, &o, &warm, NULL), 0); /* history */
+    assert_int_equal(tow_simulate_in(ws, &a, &b, &o, &warm, NULL), 0);
+    assert_int_equal(tow_simulate(&a, &b, &o, &fresh, NULL), 0);
+    assert_true(warm.x_final_m == fresh.x_final_m);
+    assert_int_equal(warm.steps, fresh.steps);
+    assert_int_equal(warm.rhs_evals, fresh.rhs_evals);
+    tow_sim_workspace_free(ws);
+    tow_muscle_free(&a); tow_muscle_free(&b); tow_muscle_free(&c);
+}
+
 /* Isokinetic: the block follows x0 + v t exactly. */
 static void isokinetic_prescription(void **state)
 {
@@ -365,6 +396,11 @@ int main(void)
         cmocka_unit_test(support_release),
         cmocka_unit_test(slack_fiber_lifts_off_floor),
         cmocka_unit_test(isokinetic_prescription),
+        cmocka_unit_test(workspace_reuse_is_exact),
     };
-    return cmocka_run_group_tests_name("engine", tests, NULL, NULL);
+    g_solver = TOW_SOLVER_ERK;
+    int failed = cmocka_run_group_tests_name("engine (ARKODE ERK)", tests, NULL, NULL);
+    g_solver = TOW_SOLVER_BDF;
+    failed += cmocka_run_group_tests_name("engine (CVODE BDF)", tests, NULL, NULL);
+    return failed;
 }

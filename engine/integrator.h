@@ -1,0 +1,57 @@
+/* integrator.h - the ODE solvers behind the simulation (private to engine/).
+ *
+ * A thin interface over two SUNDIALS integrators, so the driver in sim.c is
+ * written once and the integrator is chosen by measurement (README,
+ * "Performance"): ARKODE's explicit Dormand-Prince 5(4) (ERKStep) and CVODE's
+ * BDF with a dense direct solver. Both give root finding, stop times and
+ * dense output; every SUNDIALS return code is passed back for the caller to
+ * report by name. An integrator is created once and restarted for each run,
+ * so a workspace reused across matches allocates nothing per match. */
+#ifndef TOW_INTEGRATOR_H
+#define TOW_INTEGRATOR_H
+
+#include "tow_sim.h"
+
+typedef int (*tow_integ_rhs)(double t, const double *y, double *ydot, void *user);
+typedef int (*tow_integ_roots)(double t, const double *y, double *g, void *user);
+
+typedef struct tow_integrator tow_integrator;
+
+/* Result of tow_integ_advance (negative values are SUNDIALS error codes). */
+enum { TOW_INTEG_OK = 0, TOW_INTEG_TSTOP = 1, TOW_INTEG_ROOT = 2 };
+
+/* A solver for n states and nroots root functions; NULL when out of memory. */
+tow_integrator *tow_integ_create(tow_solver_kind kind, int n, int nroots);
+void tow_integ_free(tow_integrator *it);
+
+/* The state vector the solver integrates (n values, owned by the solver). */
+double *tow_integ_state(tow_integrator *it);
+
+/* Start a run at t0 from the current state: (re)initialize, tolerances
+ * (rtol and one absolute tolerance per state), step limit, callbacks. The
+ * step and evaluation counters start from zero. */
+int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *atol,
+                    long max_steps, tow_integ_rhs rhs, tow_integ_roots roots, void *user);
+
+/* Restart at t from the current state (after a jump or a mode change). */
+int tow_integ_restart(tow_integrator *it, double t);
+
+int tow_integ_set_stop_time(tow_integrator *it, double t_stop);
+int tow_integ_set_root_directions(tow_integrator *it, int *directions);
+
+/* Integrate toward tout (never past the stop time); *t_reached is where it
+ * stopped; the state is updated. Returns TOW_INTEG_* or a negative code. */
+int tow_integ_advance(tow_integrator *it, double tout, double *t_reached);
+
+/* After TOW_INTEG_ROOT: found[i] != 0 for each root function that fired. */
+int tow_integ_roots_found(tow_integrator *it, int *found);
+
+/* Steps and right-hand-side evaluations since tow_integ_start. */
+void tow_integ_stats(tow_integrator *it, long *steps, long *rhs_evals);
+
+/* Name of a return code (e.g. "CV_CONV_FAILURE") into buf, and SUNDIALS'
+ * last message. */
+void tow_integ_flag_name(const tow_integrator *it, int flag, char *buf, size_t size);
+const char *tow_integ_message(const tow_integrator *it);
+
+#endif

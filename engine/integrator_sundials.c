@@ -1,0 +1,281 @@
+/* integrator_sundials.c - tow_integrator on ARKODE ERKStep and CVODE BDF.
+ *
+ * The two back ends differ only in creation and in the names of their
+ * calls; everything else (contexts, vectors, error capture, counters) is
+ * shared here, after the shape of SUNDIALS' serial examples. */
+#include "integrator.h"
+
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#if SUNDIALS_VERSION_MAJOR >= 7
+#define TOW_SUN_COMM SUN_COMM_NULL
+#else
+#define TOW_SUN_COMM NULL
+#endif
+
+_Static_assert(CV_SUCCESS == TOW_INTEG_OK && ARK_SUCCESS == TOW_INTEG_OK, "success codes");
+_Static_assert(CV_TSTOP_RETURN == TOW_INTEG_TSTOP && ARK_TSTOP_RETURN == TOW_INTEG_TSTOP, "tstop");
+_Static_assert(CV_ROOT_RETURN == TOW_INTEG_ROOT && ARK_ROOT_RETURN == TOW_INTEG_ROOT, "root");
+
+struct tow_integrator {
+    tow_solver_kind kind;       /* which SUNDIALS integrator */
+    int n;                      /* number of states */
+    int nroots;                 /* number of root functions */
+    SUNContext ctx;
+    N_Vector y;                 /* the state */
+    N_Vector atol;              /* absolute tolerances */
+    SUNMatrix A;                /* BDF only: Newton matrix */
+    SUNLinearSolver LS;         /* BDF only: dense direct solver */
+    void *mem;                  /* CVODE or ERKStep memory */
+    int started;                /* mem has been initialized once */
+    tow_integ_rhs rhs;          /* the caller's right-hand side */
+    tow_integ_roots roots;      /* the caller's root functions */
+    void *user;                 /* their data */
+    long total[3];              /* steps, RHS and linear-solver RHS evaluations this run */
+    long seen[3];               /* the libraries' counters when last read */
+    char message[200];          /* SUNDIALS' last error text */
+};
+
+/* ---- Callbacks: array views of the vectors ---------------------------------- */
+
+static int rhs_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *p)
+{
+    tow_integrator *it = p;
+    return it->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->user);
+}
+
+static int roots_adapter(sunrealtype t, N_Vector y, sunrealtype *g, void *p)
+{
+    tow_integrator *it = p;
+    return it->roots(t, N_VGetArrayPointer(y), g, it->user);
+}
+
+/* SUNDIALS prints its errors on stderr by default; keep the text instead so
+ * the caller reports it once, with the match it belongs to. */
+#if SUNDIALS_VERSION_MAJOR >= 7
+static void keep_error(int line, const char *func, const char *file, const char *msg,
+                       SUNErrCode code, void *p, SUNContext ctx)
+{
+    (void)line; (void)file; (void)code; (void)ctx;
+    tow_integrator *it = p;
+    snprintf(it->message, sizeof it->message, "%s: %s", func ? func : "", msg ? msg : "");
+}
+#else
+static void keep_error(int code, const char *module, const char *func, char *msg, void *p)
+{
+    (void)code; (void)module;
+    tow_integrator *it = p;
+    snprintf(it->message, sizeof it->message, "%s: %s", func ? func : "", msg ? msg : "");
+}
+#endif
+
+/* ---- Life cycle ------------------------------------------------------------- */
+
+tow_integrator *tow_integ_create(tow_solver_kind kind, int n, int nroots)
+{
+    tow_integrator *it = calloc(1, sizeof *it);
+    if (!it)
+        return NULL;
+    it->kind = kind;
+    it->n = n;
+    it->nroots = nroots;
+    if (SUNContext_Create(TOW_SUN_COMM, &it->ctx) != 0)
+        goto fail;
+#if SUNDIALS_VERSION_MAJOR >= 7
+    if (SUNContext_ClearErrHandlers(it->ctx) || SUNContext_PushErrHandler(it->ctx, keep_error, it))
+        goto fail;
+#endif
+    it->y = N_VNew_Serial(n, it->ctx);
+    it->atol = N_VNew_Serial(n, it->ctx);
+    if (!it->y || !it->atol)
+        goto fail;
+    N_VConst(0.0, it->y);
+    /* Fused vector operations: with 7-9 states, the per-call overhead of
+     * separate N_VLinearSum calls is most of an explicit step's cost. The
+     * solvers' work vectors are clones of y and inherit the setting. */
+    if (N_VEnableFusedOps_Serial(it->y, SUNTRUE) != 0)
+        goto fail;
+    if (kind == TOW_SOLVER_BDF) {
+        it->A = SUNDenseMatrix(n, n, it->ctx);
+        it->LS = it->A ? SUNLinSol_Dense(it->y, it->A, it->ctx) : NULL;
+        if (!it->LS)
+            goto fail;
+        it->mem = CVodeCreate(CV_BDF, it->ctx);
+    } else {
+        it->mem = ERKStepCreate(rhs_adapter, 0.0, it->y, it->ctx);
+    }
+    if (!it->mem)
+        goto fail;
+    return it;
+fail:
+    tow_integ_free(it);
+    return NULL;
+}
+
+void tow_integ_free(tow_integrator *it)
+{
+    if (!it)
+        return;
+    if (it->mem) {
+        if (it->kind == TOW_SOLVER_BDF)
+            CVodeFree(&it->mem);
+        else
+            ERKStepFree(&it->mem);
+    }
+    if (it->LS) SUNLinSolFree(it->LS);
+    if (it->A) SUNMatDestroy(it->A);
+    if (it->atol) N_VDestroy(it->atol);
+    if (it->y) N_VDestroy(it->y);
+    if (it->ctx) SUNContext_Free(&it->ctx);
+    free(it);
+}
+
+double *tow_integ_state(tow_integrator *it) { return N_VGetArrayPointer(it->y); }
+
+/* ---- Counters: the totals since tow_integ_start are folded in at every
+ * restart and at the end, each counter on its own (see tow_integ_restart
+ * for what CVODE resets when). ------------------------------------------ */
+
+enum { COUNT_STEPS, COUNT_RHS, COUNT_LS_RHS, NCOUNT };
+
+static void read_counts(tow_integrator *it, long c[NCOUNT])
+{
+    c[COUNT_STEPS] = c[COUNT_RHS] = c[COUNT_LS_RHS] = 0;
+    if (it->kind == TOW_SOLVER_BDF) {
+        if (CVodeGetNumSteps(it->mem, &c[COUNT_STEPS]) != CV_SUCCESS) c[COUNT_STEPS] = 0;
+        if (CVodeGetNumRhsEvals(it->mem, &c[COUNT_RHS]) != CV_SUCCESS) c[COUNT_RHS] = 0;
+        if (CVodeGetNumLinRhsEvals(it->mem, &c[COUNT_LS_RHS]) != CVLS_SUCCESS) c[COUNT_LS_RHS] = 0;
+    } else {
+        if (ERKStepGetNumSteps(it->mem, &c[COUNT_STEPS]) != ARK_SUCCESS) c[COUNT_STEPS] = 0;
+        if (ERKStepGetNumRhsEvals(it->mem, &c[COUNT_RHS]) != ARK_SUCCESS) c[COUNT_RHS] = 0;
+    }
+}
+
+/* Fold the counters' movement since the last look into the totals. */
+static void update_counts(tow_integrator *it)
+{
+    long c[NCOUNT];
+    read_counts(it, c);
+    for (int k = 0; k < NCOUNT; k++) {
+        /* a counter that went back was reset: all of its new value is new work */
+        it->total[k] += c[k] >= it->seen[k] ? c[k] - it->seen[k] : c[k];
+        it->seen[k] = c[k];
+    }
+}
+
+void tow_integ_stats(tow_integrator *it, long *steps, long *rhs_evals)
+{
+    update_counts(it);
+    *steps = it->total[COUNT_STEPS];
+    *rhs_evals = it->total[COUNT_RHS] + it->total[COUNT_LS_RHS];
+}
+
+/* ---- Runs -------------------------------------------------------------------- */
+
+int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *atol,
+                    long max_steps, tow_integ_rhs rhs, tow_integ_roots roots, void *user)
+{
+    int flag;
+    it->rhs = rhs;
+    it->roots = roots;
+    it->user = user;
+    it->message[0] = 0;
+    memcpy(N_VGetArrayPointer(it->atol), atol, (size_t)it->n * sizeof *atol);
+    if (it->kind == TOW_SOLVER_BDF) {
+        if (!it->started) {
+            if ((flag = CVodeInit(it->mem, rhs_adapter, t0, it->y)) < 0) return flag;
+            if ((flag = CVodeSetLinearSolver(it->mem, it->LS, it->A)) < 0) return flag;
+            if ((flag = CVodeRootInit(it->mem, it->nroots, roots_adapter)) < 0) return flag;
+            if ((flag = CVodeSetNoInactiveRootWarn(it->mem)) < 0) return flag;
+#if SUNDIALS_VERSION_MAJOR < 7
+            if ((flag = CVodeSetErrHandlerFn(it->mem, keep_error, it)) < 0) return flag;
+#endif
+        } else if ((flag = CVodeReInit(it->mem, t0, it->y)) < 0) {
+            return flag;
+        }
+        if ((flag = CVodeSetUserData(it->mem, it)) < 0) return flag;
+        if ((flag = CVodeSVtolerances(it->mem, rtol, it->atol)) < 0) return flag;
+        if ((flag = CVodeSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
+    } else {
+        if (!it->started) {
+            if ((flag = ERKStepSetTableNum(it->mem, ARKODE_DORMAND_PRINCE_7_4_5)) < 0) return flag;
+            if ((flag = ERKStepRootInit(it->mem, it->nroots, roots_adapter)) < 0) return flag;
+            if ((flag = ERKStepSetNoInactiveRootWarn(it->mem)) < 0) return flag;
+#if SUNDIALS_VERSION_MAJOR < 7
+            if ((flag = ERKStepSetErrHandlerFn(it->mem, keep_error, it)) < 0) return flag;
+#endif
+        }
+        /* ReInit, not Reset: a run must not inherit the step-size
+         * controller's history from the previous run on this workspace, or
+         * results would depend on which match a thread played before. */
+        if ((flag = ERKStepReInit(it->mem, rhs_adapter, t0, it->y)) < 0) return flag;
+        if ((flag = ERKStepSetUserData(it->mem, it)) < 0) return flag;
+        if ((flag = ERKStepSVtolerances(it->mem, rtol, it->atol)) < 0) return flag;
+        if ((flag = ERKStepSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
+    }
+    it->started = 1;
+    read_counts(it, it->seen); /* counters that survive a reset start from here */
+    if (it->kind == TOW_SOLVER_BDF) /* ... which CVODE's do not (see tow_integ_restart) */
+        memset(it->seen, 0, sizeof it->seen);
+    memset(it->total, 0, sizeof it->total);
+    return 0;
+}
+
+int tow_integ_restart(tow_integrator *it, double t)
+{
+    update_counts(it);
+    int flag = it->kind == TOW_SOLVER_BDF ? CVodeReInit(it->mem, t, it->y)
+                                          : ERKStepReset(it->mem, t, it->y);
+    /* CVodeReInit zeroes its counters now and the linear solver's at the
+     * next integration call, before anything is counted again. */
+    if (it->kind == TOW_SOLVER_BDF)
+        memset(it->seen, 0, sizeof it->seen);
+    return flag;
+}
+
+int tow_integ_set_stop_time(tow_integrator *it, double t_stop)
+{
+    return it->kind == TOW_SOLVER_BDF ? CVodeSetStopTime(it->mem, t_stop)
+                                      : ERKStepSetStopTime(it->mem, t_stop);
+}
+
+int tow_integ_set_root_directions(tow_integrator *it, int *directions)
+{
+    return it->kind == TOW_SOLVER_BDF ? CVodeSetRootDirection(it->mem, directions)
+                                      : ERKStepSetRootDirection(it->mem, directions);
+}
+
+int tow_integ_advance(tow_integrator *it, double tout, double *t_reached)
+{
+    sunrealtype t = *t_reached;
+    int flag = it->kind == TOW_SOLVER_BDF ? CVode(it->mem, tout, it->y, &t, CV_NORMAL)
+                                          : ERKStepEvolve(it->mem, tout, it->y, &t, ARK_NORMAL);
+    *t_reached = t;
+    /* Both libraries number their successes alike: 0 success, 1 stop time, 2 root. */
+    return flag;
+}
+
+int tow_integ_roots_found(tow_integrator *it, int *found)
+{
+    return it->kind == TOW_SOLVER_BDF ? CVodeGetRootInfo(it->mem, found)
+                                      : ERKStepGetRootInfo(it->mem, found);
+}
+
+void tow_integ_flag_name(const tow_integrator *it, int flag, char *buf, size_t size)
+{
+    /* SUNDIALS allocates the name; copy it and give it back. */
+    char *name = it->kind == TOW_SOLVER_BDF ? CVodeGetReturnFlagName(flag)
+                                            : ERKStepGetReturnFlagName(flag);
+    snprintf(buf, size, "%s", name ? name : "unknown");
+    free(name);
+}
+
+const char *tow_integ_message(const tow_integrator *it) { return it->message; }
