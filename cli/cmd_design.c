@@ -1,9 +1,467 @@
-/* cmd_design.c - placeholder until the subcommand lands (exits 2). */
+/* cmd_design.c - `tow design`: search for a strong legal muscle (issue 6).
+ *
+ * The command line of the design stage (bracket/tow_design.h): load the
+ * rules and the opponent field, run the search, write the answer as a
+ * commented entry, check the written file as `tow check` would, and report
+ * the margins, the search and a sensitivity table. The output file depends
+ * only on the inputs, the seed and the budget (never on timing or --jobs),
+ * so the same seed gives the same bytes; timings go to stdout only. */
+#include "cli_util.h"
 #include "commands.h"
+#include "check_report.h"
+#include "design_output.h"
+
+#include <dirent.h>
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+static void usage(FILE *out)
+{
+    fputs("usage: tow design [options]\n\n"
+          "Search the rules' design space (F0, l0, lsT, alpha0, vmax, tau_act, tau_deact and a\n"
+          "K-pulse step excitation) for the muscle that pulls the block furthest toward its own\n"
+          "side at t = 1 s against an opponent field: structured starts, NLopt ISRES (global),\n"
+          "then NLopt COBYLA (local) from the best starts, then a polish. See docs/design.md.\n\n"
+          "options:\n"
+          "  --against PATH...  opponents: .msl files and folders of them (default: entries/\n"
+          "                     and the house muscle); illegal ones are skipped with a warning\n"
+          "  --objective O      worst (default: the smallest pull over the field), mean, or\n"
+          "                     wins (matches won, the mean pull ordering equal counts)\n"
+          "  --evals N          search budget in evaluations (default 2000; one evaluation\n"
+          "                     plays every opponent once)\n"
+          "  --seed S           random seed of the global stage (default 1): same seed, same file\n"
+          "  --pulses K         excitation pulses (default 4; 1 to 8)\n"
+          "  --start FILE.msl   also start from this muscle (repaired into the rules if needed)\n"
+          "  --out FILE         the entry to write (default designed.msl)\n"
+          "  --name NAME        its muscle name (default designed)\n"
+          "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
+          "  --jobs N           matches of one evaluation in parallel (default: all cores)\n"
+          "  --json             print the report as JSON\n"
+          "  --quiet            no progress line on stderr\n",
+          out);
+}
+
+static int parse(int argc, char **argv, design_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->evals = 2000;
+    a->seed = 1;
+    a->pulses = TOW_DESIGN_PULSES_DEFAULT;
+    a->out = "designed.msl";
+    a->name = "designed";
+    a->threads = tow_match_default_threads();
+    a->objective = TOW_DESIGN_OBJ_WORST;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v;
+        long n;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            usage(stdout);
+            return 1;
+        } else if (!strcmp(o, "--json")) {
+            a->json = 1;
+        } else if (!strcmp(o, "--quiet")) {
+            a->quiet = 1;
+        } else if (!strcmp(o, "--against")) {
+            int before = a->against_count;
+            while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
+                if (a->against_count == DESIGN_AGAINST_MAX) {
+                    fprintf(stderr, "tow design: at most %d --against paths\n", DESIGN_AGAINST_MAX);
+                    return -1;
+                }
+                a->against[a->against_count++] = argv[++i];
+            }
+            if (a->against_count == before) {
+                fprintf(stderr, "tow design: --against needs at least one file or folder\n");
+                return -1;
+            }
+        } else if (!strcmp(o, "--objective")) {
+            if (!(v = cli_value("design", argc, argv, &i)))
+                return -1;
+            if (tow_design_objective_parse(v, &a->objective) != 0) {
+                fprintf(stderr, "tow design: --objective takes worst, mean or wins, found '%s'\n", v);
+                return -1;
+            }
+        } else if (!strcmp(o, "--evals") || !strcmp(o, "--seed") || !strcmp(o, "--pulses") ||
+                   !strcmp(o, "--jobs")) {
+            long lo = 1, hi = !strcmp(o, "--pulses") ? TOW_DESIGN_PULSES_MAX
+                            : !strcmp(o, "--jobs") ? 1024 : 100000000L;
+            if (!strcmp(o, "--seed"))
+                lo = 0, hi = 2147483647L;
+            if (!(v = cli_value("design", argc, argv, &i)) || cli_long("design", o, v, lo, hi, &n))
+                return -1;
+            if (!strcmp(o, "--evals")) a->evals = n;
+            else if (!strcmp(o, "--seed")) a->seed = (unsigned long)n;
+            else if (!strcmp(o, "--pulses")) a->pulses = (int)n;
+            else a->threads = (int)n;
+        } else if (!strcmp(o, "--out") || !strcmp(o, "--name") || !strcmp(o, "--rules") ||
+                   !strcmp(o, "--start")) {
+            if (!(v = cli_value("design", argc, argv, &i)))
+                return -1;
+            if (!*v) {
+                fprintf(stderr, "tow design: %s needs a non-empty value\n", o);
+                return -1;
+            }
+            if (!strcmp(o, "--out")) a->out = v;
+            else if (!strcmp(o, "--name")) a->name = v;
+            else if (!strcmp(o, "--rules")) a->rules = v;
+            else a->start = v;
+        } else {
+            fprintf(stderr, "tow design: unexpected argument '%s' (see tow design --help)\n", o);
+            return -1;
+        }
+    }
+    /* The name becomes a keyword argument in the file: keep it one plain token. */
+    for (const char *c = a->name; *c; c++)
+        if (!((*c >= 'A' && *c <= 'Z') || (*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') ||
+              *c == '_' || *c == '-' || *c == '.')) {
+            fprintf(stderr, "tow design: --name may hold only letters, digits, '_', '-' and '.'\n");
+            return -1;
+        }
+    if (!strcmp(a->name, "defaultmuscle")) {
+        fprintf(stderr, "tow design: --name defaultmuscle is SIMM's inherited-values muscle\n");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- The opponent field ---- */
+
+static void field_free(design_field *f)
+{
+    for (int i = 0; i < f->count; i++)
+        tow_muscle_free(&f->models[i]);
+    free(f->models);
+    free(f->entries);
+    memset(f, 0, sizeof *f);
+}
+
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    return a && b && stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+/* Add one entry file: checked against the rules (an illegal opponent would be
+ * disqualified from a tournament, so it is no opponent), then built. */
+static int field_add(design_field *f, const tow_rules *rules, const char *path, const char *house)
+{
+    tow_check_report rep;
+    if (tow_check_path(rules, path, &rep) != 0) {
+        tow_check_report_free(&rep);
+        fprintf(stderr, "tow design: out of memory\n");
+        return -1;
+    }
+    if (!rep.valid) {
+        fprintf(stderr, "tow design: warning: opponent %s skipped: it breaks the rules "
+                        "(see tow check %s)\n", path, path);
+        tow_check_report_free(&rep);
+        return 0;
+    }
+    tow_check_report_free(&rep);
+    tow_diag_list diag = {0};
+    tow_muscle *models = NULL;
+    int n = cli_load_models(path, &models, &diag);
+    if (n != 1) {
+        tow_diag_print(&diag, stderr);
+        fprintf(stderr, "tow design: opponent %s skipped: it does not load as one muscle\n", path);
+        tow_diag_free(&diag);
+        cli_free_models(models, n > 0 ? n : 0);
+        return 0;
+    }
+    tow_diag_free(&diag);
+    if (f->count == f->cap) {
+        int cap = f->cap ? 2 * f->cap : 16;
+        tow_muscle *m = realloc(f->models, (size_t)cap * sizeof *m);
+        if (m) f->models = m;
+        tow_bracket_entry *e = realloc(f->entries, (size_t)cap * sizeof *e);
+        if (e) f->entries = e;
+        if (!m || !e) {
+            cli_free_models(models, 1);
+            fprintf(stderr, "tow design: out of memory\n");
+            return -1;
+        }
+        f->cap = cap;
+    }
+    f->models[f->count] = models[0];     /* take over the model, free only the array */
+    free(models);
+    tow_bracket_entry *e = &f->entries[f->count];
+    memset(e, 0, sizeof *e);
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    tow_bracket_make_id(base, e->id, sizeof e->id);
+    snprintf(e->file, sizeof e->file, "%s", base);
+    snprintf(e->muscle_name, sizeof e->muscle_name, "%s", f->models[f->count].name);
+    e->reference = same_file(path, house);   /* oriented as in a tournament's qualifying pull */
+    e->qualifying_pull_m = NAN;
+    f->count++;
+    return 0;
+}
+
+static int by_name(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Every .msl file of a folder, in name order (the order of a tournament). */
+static int field_add_dir(design_field *f, const tow_rules *rules, const char *dir,
+                         const char *house)
+{
+    DIR *d = opendir(dir);
+    if (!d) {
+        fprintf(stderr, "tow design: cannot open folder %s\n", dir);
+        return -1;
+    }
+    char **names = NULL;
+    int n = 0, cap = 0, rc = 0;
+    struct dirent *de;
+    while ((de = readdir(d))) {
+        size_t len = strlen(de->d_name);
+        if (de->d_name[0] == '.' || len < 5 || strcmp(de->d_name + len - 4, ".msl"))
+            continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 32;
+            char **g = realloc(names, (size_t)cap * sizeof *g);
+            if (!g) { rc = -1; break; }
+            names = g;
+        }
+        if (!(names[n] = strdup(de->d_name))) { rc = -1; break; }
+        n++;
+    }
+    closedir(d);
+    if (n > 1)
+        qsort(names, (size_t)n, sizeof *names, by_name);
+    for (int i = 0; i < n; i++) {
+        char path[PATH_MAX];
+        if (rc == 0 && snprintf(path, sizeof path, "%s/%s", dir, names[i]) < (int)sizeof path)
+            rc = field_add(f, rules, path, house);
+        free(names[i]);
+    }
+    free(names);
+    return rc;
+}
+
+static int is_dir(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+static int load_field(const design_args *a, const tow_rules *rules, design_field *f)
+{
+    char house[PATH_MAX] = "";
+    int have_house = tow_rules_find_data("house.msl", house, sizeof house) == 0;
+    if (a->against_count == 0) {
+        /* Default: the class's entries (here, or beside the shipped rules) and the house. */
+        char dir[PATH_MAX + 16] = "entries";
+        char rules_path[PATH_MAX];
+        if (!is_dir(dir) && tow_rules_find_data("rules.txt", rules_path, sizeof rules_path) == 0) {
+            char *slash = strrchr(rules_path, '/');
+            if (slash)
+                *slash = '\0';
+            snprintf(dir, sizeof dir, "%s/../entries", slash ? rules_path : ".");
+        }
+        if (is_dir(dir) && field_add_dir(f, rules, dir, house) != 0)
+            return -1;
+        if (have_house && field_add(f, rules, house, house) != 0)
+            return -1;
+    } else {
+        for (int i = 0; i < a->against_count; i++) {
+            int rc = is_dir(a->against[i]) ? field_add_dir(f, rules, a->against[i], house)
+                                           : field_add(f, rules, a->against[i], house);
+            if (rc)
+                return -1;
+        }
+    }
+    if (f->count == 0) {
+        fprintf(stderr, "tow design: no legal opponent to design against (give --against)\n");
+        return -1;
+    }
+    char (*ids)[TOW_BRACKET_ID_MAX] = malloc((size_t)f->count * sizeof *ids);
+    if (!ids)
+        return -1;
+    for (int i = 0; i < f->count; i++) {
+        memcpy(ids[i], f->entries[i].id, sizeof ids[i]);
+        f->entries[i].muscle = &f->models[i];    /* the array no longer moves */
+    }
+    tow_bracket_unique_ids(ids, f->count);
+    for (int i = 0; i < f->count; i++)
+        memcpy(f->entries[i].id, ids[i], sizeof ids[i]);
+    free(ids);
+    return 0;
+}
+
+/* ---- Progress ---- */
+
+typedef struct {
+    int tty;                    /* stderr is a terminal: one line rewritten in place */
+    double last_s;              /* when the line was last written (monotonic), s */
+    long last_tenth;            /* last tenth of the budget reported (not a terminal) */
+    const char *last_stage;     /* stage of the last line */
+} progress_state;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void on_progress(const tow_design_progress *p, void *ctx)
+{
+    progress_state *ps = ctx;
+    double t = now_s();
+    long tenth = p->budget > 0 ? 10 * p->evals / p->budget : 0;
+    int stage_changed = ps->last_stage != p->stage;
+    if (ps->tty ? !(stage_changed || t - ps->last_s >= 0.2) : !(stage_changed || tenth != ps->last_tenth))
+        return;
+    ps->last_s = t;
+    ps->last_tenth = tenth;
+    ps->last_stage = p->stage;
+    fprintf(stderr, "%sdesign: %5ld/%ld evaluations  %-22.22s %-26.26s best %+.6f%s",
+            ps->tty ? "\r" : "", p->evals, p->budget, p->stage, p->start ? p->start : "",
+            p->best_objective, ps->tty ? "" : "\n");
+    fflush(stderr);
+}
+
+/* ---- Writing ---- */
+
+static int write_file(const char *path, const char *text)
+{
+    char tmp[PATH_MAX + 32];
+    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+    FILE *fp = fopen(tmp, "w");
+    if (!fp) {
+        fprintf(stderr, "tow design: cannot write %s\n", tmp);
+        return -1;
+    }
+    int bad = fputs(text, fp) < 0;
+    bad |= fclose(fp) != 0;
+    if (bad || rename(tmp, path) != 0) {
+        remove(tmp);
+        fprintf(stderr, "tow design: cannot write %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+/* A --start file as a design point (architecture and step excitation). */
+static int load_start(const design_args *a, const tow_design_space *sp, tow_design_point *p)
+{
+    tow_diag_list diag = {0};
+    tow_muscle *models = NULL;
+    int n = cli_load_models(a->start, &models, &diag);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    if (n != 1) {
+        fprintf(stderr, "tow design: --start %s must load as exactly one muscle\n", a->start);
+        cli_free_models(models, n > 0 ? n : 0);
+        return -1;
+    }
+    char why[256];
+    int clamped = tow_design_point_from_model(sp, &models[0], p, why, sizeof why);
+    cli_free_models(models, 1);
+    if (clamped < 0) {
+        fprintf(stderr, "tow design: --start %s: %s\n", a->start, why);
+        return -1;
+    }
+    if (clamped > 0)
+        fprintf(stderr, "tow design: warning: --start %s: %d variable%s moved into the rules' "
+                        "ranges\n", a->start, clamped, clamped == 1 ? "" : "s");
+    return 0;
+}
+
 int cmd_design(int argc, char **argv)
 {
-    (void)argc; (void)argv;
-    fprintf(stderr, "tow design: not implemented yet\n");
-    return 2;
+    design_args a;
+    int rc = parse(argc, argv, &a);
+    if (rc)
+        return rc > 0 ? 0 : 2;
+    tow_rules rules;
+    if (tow_cli_load_rules("tow design", a.rules, &rules) != 0)
+        return 2;
+    int status = 2;
+    design_field field = {0};
+    tow_design_result res;
+    memset(&res, 0, sizeof res);
+    tow_design_sensitivity rows[TOW_DESIGN_VARS_MAX];
+    char *text = NULL, *comment = NULL;
+    tow_diag_list diag = {0};
+    tow_design_space space;
+    if (tow_design_space_init(&space, &rules, a.pulses, &diag) != 0) {
+        tow_diag_print(&diag, stderr);
+        goto out;
+    }
+    if (load_field(&a, &rules, &field) != 0)
+        goto out;
+    tow_design_point start;
+    if (a.start && load_start(&a, &space, &start) != 0)
+        goto out;
+
+    tow_design_problem pb = {&space, field.entries, field.count, a.objective, a.threads, a.name};
+    tow_design_options opt;
+    tow_design_options_default(&opt);
+    opt.evals = a.evals;
+    opt.seed = a.seed;
+    opt.start = a.start ? &start : NULL;
+    progress_state ps = {isatty(fileno(stderr)), 0.0, -1, NULL};
+    if (!a.quiet) {
+        opt.progress = on_progress;
+        opt.progress_ctx = &ps;
+    }
+    double t0 = now_s();
+    int run = tow_design_run(&pb, &opt, &res, &diag);
+    double search_s = now_s() - t0;
+    if (!a.quiet && ps.tty)
+        fputc('\n', stderr);
+    tow_diag_print(&diag, stderr);
+    if (run != 0) {
+        status = 1;
+        goto out;
+    }
+    long sens_evals = tow_design_sensitivity_table(&pb, &res.best, res.best_eval.objective, rows);
+    if (sens_evals < 0) {
+        fprintf(stderr, "tow design: out of memory\n");
+        goto out;
+    }
+
+    design_report rep = {&a, &rules, &space, &field, &res, rows, search_s, sens_evals, NULL};
+    comment = design_comment(&rep);
+    text = comment ? tow_design_msl_text(&res.best, a.name, comment) : NULL;
+    if (!text) {
+        fprintf(stderr, "tow design: out of memory\n");
+        goto out;
+    }
+    if (write_file(a.out, text) != 0)
+        goto out;
+    /* The written file, judged exactly as `tow check` judges it. */
+    tow_check_report chk;
+    if (tow_check_path(&rules, a.out, &chk) != 0 || !chk.valid) {
+        fprintf(stderr, "tow design: internal error: the written entry %s does not pass the "
+                        "check (see tow check %s)\n", a.out, a.out);
+        tow_check_report_free(&chk);
+        status = 1;
+        goto out;
+    }
+    rep.check = &chk;
+    if (a.json)
+        design_print_json(&rep, stdout);
+    else
+        design_print_text(&rep, stdout);
+    tow_check_report_free(&chk);
+    status = 0;
+out:
+    free(text);
+    free(comment);
+    tow_design_result_free(&res);
+    field_free(&field);
+    tow_diag_free(&diag);
+    tow_rules_free(&rules);
+    return status;
 }

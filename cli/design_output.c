@@ -1,0 +1,255 @@
+/* design_output.c - the designed entry's comment and the reports of `tow design`. */
+#include "design_output.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *unit_of(int i)
+{
+    static const char *u[TOW_DV_ARCH_COUNT] = {"N", "m", "m", "deg", "l0/s", "s", "s"};
+    return i < TOW_DV_ARCH_COUNT ? u[i] : "";
+}
+
+/* Which bound variable i sits at, or NULL. */
+static const char *at_bound(const tow_design_space *s, const tow_design_point *p, int i)
+{
+    double w = s->hi[i] - s->lo[i];
+    if (w <= 0)
+        return "fixed";
+    if (p->v[i] - s->lo[i] <= DESIGN_ACTIVE_TOL * w)
+        return "min";
+    if (s->hi[i] - p->v[i] <= DESIGN_ACTIVE_TOL * w)
+        return "max";
+    return NULL;
+}
+
+static int active(const tow_design_space *s, const tow_design_point *p, int c)
+{
+    return tow_design_constraint_value(s, p, c) >= -DESIGN_ACTIVE_TOL;
+}
+
+static void print_start_line(FILE *f, const char *indent, const tow_design_start *st)
+{
+    fprintf(f, "%s%-26s %+.6f", indent, st->name, st->objective);
+    if (st->local_run)
+        fprintf(f, " -> %+.6f  (%ld evaluations, COBYLA code %d)", st->local_objective,
+                st->local_evals, st->nlopt_code);
+    else
+        fprintf(f, "    (no local search)");
+    fputs(st->legal ? "\n" : "  [broke a rule as given]\n", f);
+}
+
+char *design_comment(const design_report *r)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f)
+        return NULL;
+    const tow_design_result *res = r->res;
+    const tow_design_space *sp = r->space;
+    const tow_design_point *p = &res->best;
+    const tow_design_eval *e = &res->best_eval;
+    const char *obj = tow_design_objective_name(r->args->objective);
+    const char *base = strrchr(r->args->out, '/');
+    fprintf(f, "   %s - a tug-of-war entry designed by `tow design` (see docs/design.md).\n\n",
+            base ? base + 1 : r->args->out);
+    fprintf(f, "   Objective (%s): %s pull toward this muscle's own side at t = 1 s over\n"
+               "   %d opponent%s = %+.6f; %d of %d matches won. Rules: %s.\n\n",
+            obj, !strcmp(obj, "worst") ? "the smallest" : !strcmp(obj, "mean") ? "the mean"
+                                                                              : "wins + scaled mean",
+            e->opponent_count, e->opponent_count == 1 ? "" : "s", e->objective, e->wins,
+            e->opponent_count, r->args->rules ? r->args->rules : "the shipped constraints/rules.txt");
+    fprintf(f, "   Against each opponent (pull toward this muscle's side at t = 1 s, m; the\n"
+               "   engine mirrors matches exactly, so the same as muscle 1 or muscle 2):\n");
+    for (int i = 0; i < e->opponent_count; i++)
+        fprintf(f, "     %-28s %+.6f  %s\n", r->field->entries[i].id, e->pull_m[i],
+                e->won[i] ? "won" : "lost");
+    fprintf(f, "\n   Active constraints at the optimum (within %g of the limit):\n",
+            DESIGN_ACTIVE_TOL);
+    int any = 0;
+    for (int c = 0; c < sp->constraint_count; c++)
+        if (active(sp, p, c)) {
+            const tow_design_constraint *k = &sp->constraints[c];
+            fprintf(f, "     %s = %.9g %s (%s %g)\n", k->name,
+                    tow_design_quantity_value(sp, p, k->quantity), k->unit,
+                    k->is_max ? "max" : "min", k->limit);
+            any = 1;
+        }
+    if (!any)
+        fprintf(f, "     none\n");
+    fprintf(f, "   Variables at a bound of the search box:\n");
+    any = 0;
+    for (int i = 0; i < TOW_DV_ARCH_COUNT; i++) {
+        const char *b = at_bound(sp, p, i);
+        char name[32];
+        if (b) {
+            fprintf(f, "     %s = %.9g %s (%s)\n", tow_design_var_name(sp, i, name, sizeof name),
+                    p->v[i], unit_of(i), b);
+            any = 1;
+        }
+    }
+    if (!any)
+        fprintf(f, "     none\n");
+    fprintf(f, "   Derived: area %.6g cm^2, volume %.6g cm^3, power %.6g W, excitation\n"
+               "   integral %.6g s.\n\n",
+            p->max_force_N / r->rules->sigma0_N_per_cm2,
+            tow_design_quantity_value(sp, p, TOW_DQ_VOLUME),
+            tow_design_quantity_value(sp, p, TOW_DQ_POWER),
+            tow_design_quantity_value(sp, p, TOW_DQ_EXCITATION_INTEGRAL));
+    fprintf(f, "   How it was found: %s.\n", res->found_by);
+    fprintf(f, "   Excitation: %d step pulses (%d switching times sorted and paired, %d levels);\n"
+               "   %d variables scaled to [0, 1] for NLopt.\n",
+            sp->pulse_count, 2 * sp->pulse_count, sp->pulse_count, sp->var_count);
+    if (res->global_ran)
+        fprintf(f, "   Global stage: NLopt ISRES, %ld evaluations (code %d).\n", res->evals_global,
+                res->global_code);
+    else
+        fprintf(f, "   Global stage: skipped (budget too small).\n");
+    fprintf(f, "   Starts (score as given -> best legal score of the local search from it):\n");
+    for (int i = 0; i < res->start_count; i++)
+        print_start_line(f, "     ", &res->starts[i]);
+    fprintf(f, "   Polish: %ld evaluations.\n", res->evals_polish);
+    fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", r->args->seed, r->args->evals,
+            res->evals);
+    fprintf(f, "   Check it with: tow check %s\n", r->args->out);
+    if (fclose(f) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+void design_print_text(const design_report *r, FILE *out)
+{
+    const tow_design_result *res = r->res;
+    const tow_design_eval *e = &res->best_eval;
+    const tow_design_space *sp = r->space;
+    fprintf(out, "%s: legal (%s), objective %s = %+.6f, %d of %d won\n", r->args->out,
+            r->check->valid ? "passes tow check" : "FAILS tow check",
+            tow_design_objective_name(r->args->objective), e->objective, e->wins,
+            e->opponent_count);
+    fprintf(out, "search: %ld evaluations in %.2f s = %.1f evaluations/s (%d opponent%s, %d "
+                 "thread%s); %s\n",
+            res->evals, r->search_s, r->search_s > 0 ? (double)res->evals / r->search_s : 0.0,
+            e->opponent_count, e->opponent_count == 1 ? "" : "s", r->args->threads, r->args->threads == 1 ? "" : "s", res->found_by);
+    fprintf(out, "\nagainst each opponent (pull toward own side at t = 1 s):\n");
+    for (int i = 0; i < e->opponent_count; i++)
+        fprintf(out, "  %-28s %+.6f m  %s\n", r->field->entries[i].id, e->pull_m[i],
+                e->won[i] ? "won" : "lost");
+    fprintf(out, "\nstarts (as given -> after local search):\n");
+    for (int i = 0; i < res->start_count; i++)
+        print_start_line(out, "  ", &res->starts[i]);
+    if (res->winning_start >= 0)
+        fprintf(out, "winning start: %s\n", res->starts[res->winning_start].name);
+    fprintf(out, "\nactive constraints:");
+    int any = 0;
+    for (int c = 0; c < sp->constraint_count; c++)
+        if (active(sp, &res->best, c)) {
+            fprintf(out, " %s", sp->constraints[c].name);
+            any = 1;
+        }
+    fprintf(out, "%s\n", any ? "" : " none");
+    fprintf(out, "\nsensitivity: objective change when one variable moves -5 %% / +5 %% "
+                 "(%ld evaluations)\n", r->sensitivity_evals);
+    fprintf(out, "  %-12s %14s %14s %14s\n", "variable", "value", "-5%", "+5%");
+    for (int i = 0; i < sp->var_count; i++) {
+        const tow_design_sensitivity *row = &r->rows[i];
+        fprintf(out, "  %-12s %14.6g", row->name, row->value);
+        for (int d = 0; d < 2; d++) {
+            static const char *word[] = {"", "(zero)", "(bound)", "(illegal)"};
+            if (row->status[d] == TOW_SENS_LEGAL)
+                fprintf(out, " %+14.6f", row->delta[d]);
+            else
+                fprintf(out, " %14s", word[row->status[d]]);
+        }
+        fputc('\n', out);
+    }
+    for (int i = 0; i < sp->var_count; i++)
+        for (int d = 0; d < 2; d++)
+            if (r->rows[i].status[d] == TOW_SENS_ILLEGAL || r->rows[i].status[d] == TOW_SENS_BOUND)
+                fprintf(out, "  %s %s5 %%: %s\n", r->rows[i].name, d ? "+" : "-", r->rows[i].why[d]);
+    fprintf(out, "wrote %s\n", r->args->out);
+}
+
+void design_print_json(const design_report *r, FILE *out)
+{
+    const tow_design_result *res = r->res;
+    const tow_design_eval *e = &res->best_eval;
+    const tow_design_space *sp = r->space;
+    const tow_design_point *p = &res->best;
+    json_t *o = json_object();
+    json_object_set_new(o, "file", json_string(r->args->out));
+    json_object_set_new(o, "legal", json_boolean(r->check->valid));
+    json_object_set_new(o, "objective", json_string(tow_design_objective_name(r->args->objective)));
+    json_object_set_new(o, "objective_value", json_real(e->objective));
+    json_object_set_new(o, "wins", json_integer(e->wins));
+    json_t *opp = json_array();
+    for (int i = 0; i < e->opponent_count; i++) {
+        json_t *x = json_object();
+        json_object_set_new(x, "id", json_string(r->field->entries[i].id));
+        json_object_set_new(x, "pull_m", json_real(e->pull_m[i]));
+        json_object_set_new(x, "won", json_boolean(e->won[i]));
+        json_array_append_new(opp, x);
+    }
+    json_object_set_new(o, "opponents", opp);
+    json_t *vars = json_object();
+    char name[32];
+    for (int i = 0; i < sp->var_count; i++)
+        json_object_set_new(vars, tow_design_var_name(sp, i, name, sizeof name), json_real(p->v[i]));
+    json_object_set_new(o, "variables", vars);
+    json_t *exc = json_array();
+    for (int i = 0; i < p->point_count; i++)
+        json_array_append_new(exc, json_pack("[f,f]", p->point_t_s[i], p->point_u[i]));
+    json_object_set_new(o, "excitation", exc);
+    json_t *act = json_array();
+    for (int c = 0; c < sp->constraint_count; c++)
+        if (active(sp, p, c))
+            json_array_append_new(act, json_string(sp->constraints[c].name));
+    json_object_set_new(o, "active_constraints", act);
+    json_t *starts = json_array();
+    for (int i = 0; i < res->start_count; i++) {
+        const tow_design_start *st = &res->starts[i];
+        json_t *x = json_object();
+        json_object_set_new(x, "name", json_string(st->name));
+        json_object_set_new(x, "objective", json_real(st->objective));
+        json_object_set_new(x, "legal", json_boolean(st->legal));
+        json_object_set_new(x, "local_objective",
+                            st->local_run && isfinite(st->local_objective)
+                                ? json_real(st->local_objective) : json_null());
+        json_object_set_new(x, "local_evals", json_integer(st->local_evals));
+        json_array_append_new(starts, x);
+    }
+    json_object_set_new(o, "starts", starts);
+    json_object_set_new(o, "winning_start", res->winning_start >= 0
+                                                ? json_string(res->starts[res->winning_start].name)
+                                                : json_null());
+    json_object_set_new(o, "found_by", json_string(res->found_by));
+    json_object_set_new(o, "seed", json_integer((json_int_t)r->args->seed));
+    json_object_set_new(o, "evals_budget", json_integer(r->args->evals));
+    json_object_set_new(o, "evals", json_integer(res->evals));
+    json_object_set_new(o, "evals_global", json_integer(res->evals_global));
+    json_object_set_new(o, "evals_polish", json_integer(res->evals_polish));
+    json_object_set_new(o, "seconds", json_real(r->search_s));
+    json_object_set_new(o, "evals_per_s",
+                        json_real(r->search_s > 0 ? (double)res->evals / r->search_s : 0.0));
+    json_object_set_new(o, "threads", json_integer(r->args->threads));
+    json_t *sens = json_array();
+    for (int i = 0; i < sp->var_count; i++) {
+        const tow_design_sensitivity *row = &r->rows[i];
+        json_t *x = json_object();
+        json_object_set_new(x, "variable", json_string(row->name));
+        json_object_set_new(x, "value", json_real(row->value));
+        for (int d = 0; d < 2; d++)
+            json_object_set_new(x, d ? "plus5" : "minus5",
+                                row->status[d] == TOW_SENS_LEGAL ? json_real(row->delta[d])
+                                                                 : json_string(row->why[d]));
+        json_array_append_new(sens, x);
+    }
+    json_object_set_new(o, "sensitivity", sens);
+    json_dumpf(o, out, JSON_INDENT(2) | JSON_REAL_PRECISION(12));
+    fputc('\n', out);
+    json_decref(o);
+}
