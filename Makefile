@@ -32,7 +32,7 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
 TOW      := bin/tow
 
-.PHONY: all check tournament install clean bench deps fuzz
+.PHONY: all check tournament install clean bench sweep deps fuzz
 
 all: $(TOW)
 
@@ -66,8 +66,20 @@ check: $(TOW) $(TEST_BIN)
 tournament: $(TOW)
 	$(TOW) tournament entries --out out
 
-bench: $(TOW)
-	bash scripts/bench
+BENCH_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/bench_*.c))
+
+$(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixture.h $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
+# Benchmarks print `name: value` figures (issue 7); they are not tests.
+bench: $(TOW) $(BENCH_BIN)
+	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
+
+# The randomized robustness sweep over the legal design space (issue 8).
+PAIRS ?= 100000
+sweep: $(BENCH_BIN)
+	$(BUILD)/tests/bench_sweep $(PAIRS)
 
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow

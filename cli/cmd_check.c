@@ -359,7 +359,7 @@ int cmd_check(int argc, char **argv)
     int json = 0, summary = 0, c;
     opterr = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "+r:jsh", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "r:jsh", opts, NULL)) != -1) {
         switch (c) {
         case 'r': rules_path = optarg; break;
         case 'j': json = 1; break;

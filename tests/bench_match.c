@@ -1,0 +1,113 @@
+/* bench_match.c - per-match cost and accuracy on random legal pairs
+ * (issue 7). A benchmark, not a test: it prints `name: value` lines.
+ *
+ *   match_us_median, match_us_p95   wall time of tow_match_play (everything a
+ *                                   tournament does per match but writing files),
+ *                                   one core, default tolerances
+ *   x1_error_max_m                  largest |x(1) - x_tight(1)|, x_tight at rtol 1e-10
+ *   steps_median, rhs_evals_median  integrator work per match
+ *
+ * Usage: bench_match [PAIRS] [SEED] [bdf|erk] */
+#include "random_entry.h"
+#include "tow_bracket.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double now_us(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
+}
+
+static double percentile(double *v, int n, double p)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    int k = (int)(p * (n - 1) + 0.5);
+    return v[k];
+}
+
+int main(int argc, char **argv)
+{
+    int n = argc > 1 ? atoi(argv[1]) : 200;
+    unsigned long long seed = argc > 2 ? strtoull(argv[2], NULL, 10) : 20261214ull;
+    tow_solver_kind solver = argc > 3 && !strcmp(argv[3], "bdf") ? TOW_SOLVER_BDF : TOW_SOLVER_ERK;
+    if (n < 1)
+        n = 200;
+    tow_muscle *m = calloc((size_t)2 * n, sizeof *m);
+    tow_bracket_entry *e = calloc((size_t)2 * n, sizeof *e);
+    double *us = malloc((size_t)n * sizeof *us), *steps = malloc((size_t)n * sizeof *steps);
+    double *rhs = malloc((size_t)n * sizeof *rhs);
+    rnd_state r = {seed};
+    for (int i = 0; i < 2 * n; i++) {
+        random_legal_muscle(&m[i], "m", &r);
+        e[i].muscle = &m[i];
+        snprintf(e[i].id, sizeof e[i].id, "e%04d", i);
+    }
+    /* Accuracy reference: the same engine at rtol 1e-10. */
+    tow_sim_workspace *ws = tow_sim_workspace_create();
+    tow_sim_options tight;
+    tow_match_sim_options(&tight, 0);
+    tight.rtol = 1e-10;
+    tight.atol_x_m = 1e-12;
+    tight.solver = solver;
+    tow_sim_options opt;
+    tow_match_sim_options(&opt, 0);
+    opt.solver = solver;
+    double err_max = 0.0;
+    int failures = 0, hits = 0;
+    for (int i = 0; i < n; i++) {
+        tow_sim_result ref, res;
+        if (tow_simulate_in(ws, e[2 * i].muscle, e[2 * i + 1].muscle, &tight, &ref, NULL))
+            failures++;
+        if (tow_simulate_in(ws, e[2 * i].muscle, e[2 * i + 1].muscle, &opt, &res, NULL))
+            failures++;
+        double err = fabs(res.x_final_m - ref.x_final_m);
+        if (err > err_max)
+            err_max = err;
+        hits += res.support_hits > 0;
+        steps[i] = (double)res.steps;
+        rhs[i] = (double)res.rhs_evals;
+    }
+    tow_sim_workspace_free(ws);
+    /* Timing: the tournament's own match function (default solver). */
+    if (solver == TOW_SOLVER_ERK)
+        for (int i = 0; i < n; i++) {
+            tow_match_result mr;
+            double t0 = now_us();
+            tow_match_play(&e[2 * i], &e[2 * i + 1], 0, &mr);
+            us[i] = now_us() - t0;
+            tow_match_result_free(&mr);
+        }
+    else
+        for (int i = 0; i < n; i++) { /* the same work through tow_simulate_in */
+            tow_sim_result res;
+            static tow_sim_workspace *w;
+            if (!w) w = tow_sim_workspace_create();
+            double t0 = now_us();
+            tow_simulate_in(w, e[2 * i].muscle, e[2 * i + 1].muscle, &opt, &res, NULL);
+            us[i] = now_us() - t0;
+        }
+    tow_match_thread_done();
+    printf("solver: %s\n", solver == TOW_SOLVER_BDF ? "cvode-bdf" : "arkode-erk-dp45");
+    printf("pairs: %d\n", n);
+    printf("pairs_with_support_hits: %d\n", hits);
+    printf("solver_failures: %d\n", failures);
+    printf("match_us_median: %.0f\n", percentile(us, n, 0.5));
+    printf("match_us_p95: %.0f\n", percentile(us, n, 0.95));
+    printf("x1_error_max_m: %.3g\n", err_max);
+    printf("steps_median: %.0f\n", percentile(steps, n, 0.5));
+    printf("rhs_evals_median: %.0f\n", percentile(rhs, n, 0.5));
+    for (int i = 0; i < 2 * n; i++)
+        tow_muscle_free(&m[i]);
+    free(m); free(e); free(us); free(steps); free(rhs);
+    return failures ? 1 : 0;
+}
