@@ -8,8 +8,8 @@
  *      constraints;
  *   2. runs NLopt ISRES (stochastic ranking handles the inequality
  *      constraints) on a share of the budget, from the best start;
- *   3. runs NLopt COBYLA from the best starts and the global result, with
- *      the budget split between them;
+ *   3. runs NLopt COBYLA from the starts and the global result by successive
+ *      halving (all get a short run, the better half continues, ...);
  *   4. polishes the winner with COBYLA at shrinking steps while budget remains.
  * NLopt sees the variables scaled to [0, 1]. The answer is the best candidate
  * that passed the entry check in any stage (NLopt's own final point may sit a
@@ -37,7 +37,7 @@ void tow_design_options_default(tow_design_options *o)
     memset(o, 0, sizeof *o);
     o->evals = 2000;
     o->seed = 1;
-    o->global_fraction = 0.25;
+    o->global_fraction = 0.15;
 }
 
 /* The search's running state, shared with the NLopt callbacks. */
@@ -50,6 +50,8 @@ typedef struct {
     int start_index;            /* start of the current local run, -1 outside one */
     int have_best;              /* 1 once a legal candidate was seen */
     double run_best;            /* best legal score within the current NLopt run */
+    int run_has_best;           /* 1 once the current run saw a legal candidate */
+    tow_design_point run_best_point; /* that candidate */
     int oom;                    /* 1 after memory ran out (the search stops) */
     nlopt_opt current;          /* the running optimizer (to stop it at the budget) */
 } search;
@@ -99,8 +101,11 @@ static double evaluate(search *s, const tow_design_point *p, int *legal)
     } else {
         tow_design_eval_free(&e);
     }
-    if (e.legal && f > s->run_best)
+    if (e.legal && (!s->run_has_best || f > s->run_best)) {
         s->run_best = f;
+        s->run_best_point = *p;
+        s->run_has_best = 1;
+    }
     progress(s);
     return f;
 }
@@ -179,6 +184,7 @@ static int run_optimizer(search *s, nlopt_opt o, double *u, long maxeval, int *c
     double f;
     s->current = o;
     s->run_best = -INFINITY;
+    s->run_has_best = 0;
     r = nlopt_optimize(o, u, &f);
     s->current = NULL;
     *code = (int)r;
@@ -305,21 +311,27 @@ static int add_start(tow_design_result *res, const char *name)
     return res->start_count++;
 }
 
-static int by_objective_desc(const void *a, const void *b, const tow_design_result *res)
+/* Order of starts: legal first, then the higher score (as given, or after
+ * the local runs when by_local), then the earlier start. */
+static int start_before(const tow_design_result *res, int a, int b, int by_local)
 {
-    const tow_design_start *x = &res->starts[*(const int *)a], *y = &res->starts[*(const int *)b];
+    const tow_design_start *x = &res->starts[a], *y = &res->starts[b];
     if (x->legal != y->legal)
-        return y->legal - x->legal;
-    if (x->objective != y->objective)
-        return x->objective > y->objective ? -1 : 1;
-    return *(const int *)a - *(const int *)b;    /* stable: the earlier start first */
+        return x->legal;
+    double fx = by_local ? x->local_objective : x->objective;
+    double fy = by_local ? y->local_objective : y->objective;
+    fx = isnan(fx) ? -INFINITY : fx;
+    fy = isnan(fy) ? -INFINITY : fy;
+    if (fx != fy)
+        return fx > fy;
+    return a < b;
 }
 
-/* Insertion sort with the comparator above (qsort has no context argument in C11). */
-static void sort_starts(int *order, int n, const tow_design_result *res)
+/* Insertion sort of order[0..n) (stable, and C11's qsort has no context). */
+static void sort_starts(int *order, int n, const tow_design_result *res, int by_local)
 {
     for (int i = 1; i < n; i++)
-        for (int j = i; j > 0 && by_objective_desc(&order[j], &order[j - 1], res) < 0; j--) {
+        for (int j = i; j > 0 && start_before(res, order[j], order[j - 1], by_local); j--) {
             int t = order[j];
             order[j] = order[j - 1];
             order[j - 1] = t;
@@ -333,7 +345,15 @@ int tow_design_run(const tow_design_problem *pb, const tow_design_options *opt,
     out->winning_start = -1;
     const tow_design_space *sp = pb->space;
     int n = sp->var_count;
-    search s = {pb, opt, out, opt->evals, "starts", -1, 0, -INFINITY, 0, NULL};
+    search s;
+    memset(&s, 0, sizeof s);
+    s.pb = pb;
+    s.opt = opt;
+    s.res = out;
+    s.budget = opt->evals;
+    s.stage = "starts";
+    s.start_index = -1;
+    s.run_best = -INFINITY;
     tow_design_point start_pts[TOW_DESIGN_STARTS_MAX];
     double start_u[TOW_DESIGN_STARTS_MAX][TOW_DESIGN_VARS_MAX];
     constraint_ctx cctx[TOW_DESIGN_CONSTRAINTS_MAX];
@@ -405,44 +425,63 @@ int tow_design_run(const tow_design_problem *pb, const tow_design_options *opt,
         }
     }
 
-    /* 3. Local: COBYLA from the best starts, the budget split evenly (what a
-     * run leaves unused goes to the ones after it). */
+    /* 3. Local: COBYLA by successive halving. Every start (as many as the
+     * budget allows a real run for) gets a run from half the local budget;
+     * the better half continues from where it got to with half of what is
+     * left, and so on until one remains, which gets the rest. So budget flows
+     * to the starts that lead somewhere, and every start is still tried. */
     int order[TOW_DESIGN_STARTS_MAX];
     for (int i = 0; i < out->start_count; i++)
         order[i] = i;
-    sort_starts(order, out->start_count, out);
+    sort_starts(order, out->start_count, out, 0);
     remaining = s.budget - out->evals;
     long min_run = 2L * (n + 1);          /* a simplex and a few steps */
-    int runs = (int)(remaining / min_run);
-    runs = runs < 1 ? 1 : runs > out->start_count ? out->start_count : runs;
+    int alive = (int)(remaining / (2 * min_run));
+    alive = alive < 1 ? 1 : alive > out->start_count ? out->start_count : alive;
     s.stage = "local search (COBYLA)";
-    for (int r = 0; r < runs; r++) {
+    for (int round = 0;; round++) {
         long left = s.budget - out->evals;
-        long share = left / (runs - r);
-        if (share < 2)
+        long round_budget = alive > 1 ? left / 2 : left, spent = 0;
+        if (round > 0 && left < n + 2)
             break;
-        int k = order[r];
-        nlopt_opt o = make_optimizer(&s, NLOPT_LN_COBYLA, cctx, diag);
-        if (!o)
-            return -1;
-        if (nlopt_set_initial_step1(o, LOCAL_STEP_UNIT) != NLOPT_SUCCESS ||
-            nlopt_set_xtol_abs1(o, LOCAL_XTOL_UNIT) != NLOPT_SUCCESS) {
-            tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "design: COBYLA refused its step settings");
+        for (int r = 0; r < alive; r++) {
+            long share = (round_budget - spent) / (alive - r);
+            if (share < 2)
+                break;
+            int k = order[r];
+            nlopt_opt o = make_optimizer(&s, NLOPT_LN_COBYLA, cctx, diag);
+            if (!o)
+                return -1;
+            if (nlopt_set_initial_step1(o, LOCAL_STEP_UNIT / (1 << (round < 3 ? round : 3))) !=
+                    NLOPT_SUCCESS ||
+                nlopt_set_xtol_abs1(o, LOCAL_XTOL_UNIT) != NLOPT_SUCCESS) {
+                tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0,
+                             "design: COBYLA refused its step settings");
+                nlopt_destroy(o);
+                return -1;
+            }
+            double u[TOW_DESIGN_VARS_MAX];
+            memcpy(u, start_u[k], sizeof u);
+            s.start_index = k;
+            long before = out->evals;
+            int rc = run_optimizer(&s, o, u, share, &out->starts[k].nlopt_code, diag);
             nlopt_destroy(o);
-            return -1;
+            tow_design_start *st = &out->starts[k];
+            st->local_run = 1;
+            st->local_evals += out->evals - before;
+            spent += out->evals - before;
+            if (s.run_has_best && !(s.run_best <= st->local_objective)) {
+                st->local_objective = s.run_best;
+                tow_design_encode_unit(sp, &s.run_best_point, start_u[k]); /* continue from here */
+            }
+            s.start_index = -1;
+            if (rc)
+                return -1;
         }
-        double u[TOW_DESIGN_VARS_MAX];
-        memcpy(u, start_u[k], sizeof u);
-        s.start_index = k;
-        long before = out->evals;
-        int rc = run_optimizer(&s, o, u, share, &out->starts[k].nlopt_code, diag);
-        nlopt_destroy(o);
-        out->starts[k].local_run = 1;
-        out->starts[k].local_evals = out->evals - before;
-        out->starts[k].local_objective = isfinite(s.run_best) ? s.run_best : NAN;
-        s.start_index = -1;
-        if (rc)
-            return -1;
+        if (alive == 1)
+            break;
+        sort_starts(order, alive, out, 1);
+        alive = (alive + 1) / 2;
     }
 
     /* 4. Polish the winner at shrinking steps while the budget lasts. */

@@ -9,8 +9,8 @@
  *                   checker -> model -> matches against the opponent field
  *                   (in parallel) -> one objective value
  *   design.c        the search: structured starts, NLopt ISRES (global), then
- *                   NLopt COBYLA (local) from the best starts, a polish, and
- *                   the sensitivity table
+ *                   NLopt COBYLA (local) from the starts by successive halving,
+ *                   a polish, and the sensitivity table
  * docs/design.md explains the choices and the traps.
  *
  * Every candidate is simulated from the very .msl text that would be written
@@ -241,9 +241,9 @@ typedef struct {
     double objective;           /* its score as given (after repair) */
     int legal;                  /* it passed the check */
     int local_run;              /* 1 if a local search started from it */
-    double local_objective;     /* best legal score of that local search (NAN if none) */
-    long local_evals;           /* evaluations it used */
-    int nlopt_code;             /* COBYLA's return code (nlopt_result) */
+    double local_objective;     /* best legal score of its local runs (NAN if none) */
+    long local_evals;           /* evaluations its local runs used, all rounds */
+    int nlopt_code;             /* COBYLA's return code of its last run (nlopt_result) */
 } tow_design_start;
 
 typedef struct {

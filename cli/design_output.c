@@ -114,7 +114,7 @@ char *design_comment(const design_report *r)
     fprintf(f, "   Polish: %ld evaluations.\n", res->evals_polish);
     fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", r->args->seed, r->args->evals,
             res->evals);
-    fprintf(f, "   Check it with: tow check %s\n", r->args->out);
+    fprintf(f, "   Check it with: tow check %s\n", base ? base + 1 : r->args->out);
     if (fclose(f) != 0) {
         free(buf);
         return NULL;
