@@ -1,0 +1,61 @@
+# test_design.sh - `tow design` from the command line: the written entry
+# passes `tow check`, a seed gives the same bytes, the report and JSON say
+# what the file says, a start that breaks the rules is repaired, and wrong
+# calls fail with a message. Small budgets against the house muscle only.
+. "$(dirname "$0")/lib.sh"
+cd "$ROOT" || exit 1
+H=constraints/house.msl
+
+# ---- the entry is legal ----
+check "design runs"  "$TOW" design --evals 40 --against "$H" --out "$TMP/d.msl" --quiet
+check "designed entry passes tow check" "$TOW" check "$TMP/d.msl"
+check_grep "comment gives the pull against each opponent" "^ +house +[-+][0-9.]+ +(won|lost)$" "$TMP/d.msl"
+check_grep "comment names the seed and the budget" "Seed 1, budget 40 evaluations" "$TMP/d.msl"
+check_grep "comment says how it was found" "How it was found: " "$TMP/d.msl"
+
+# ---- determinism: same seed, same bytes (also with another thread count) ----
+# (the file names itself, so the copies go to folders of their own)
+mkdir "$TMP/a" "$TMP/b" "$TMP/c"
+"$TOW" design --evals 40 --against "$H" --out "$TMP/a/d.msl" --quiet >/dev/null 2>&1
+"$TOW" design --evals 40 --against "$H" --out "$TMP/b/d.msl" --quiet --jobs 1 >/dev/null 2>&1
+check "same seed gives a byte-identical file" cmp -s "$TMP/a/d.msl" "$TMP/b/d.msl"
+# a budget large enough for the random global stage (ISRES) to run
+"$TOW" design --evals 600 --against "$H" --out "$TMP/a/g.msl" --quiet --seed 5 >/dev/null 2>&1
+"$TOW" design --evals 600 --against "$H" --out "$TMP/b/g.msl" --quiet --seed 5 --jobs 1 >/dev/null 2>&1
+check_grep "global stage ran" "Global stage: NLopt ISRES" "$TMP/a/g.msl"
+check "same seed, byte-identical after ISRES" cmp -s "$TMP/a/g.msl" "$TMP/b/g.msl"
+
+# ---- the report: the file's own score, JSON that parses ----
+"$TOW" design --evals 40 --against "$H" --out "$TMP/j.msl" --quiet --json > "$TMP/j.json" 2>"$TMP/j.err"
+check "json parses" python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$TMP/j.json"
+check "json is legal and evals within budget" python3 -c "
+import json,sys; d=json.load(open(sys.argv[1]))
+assert d['legal'] and d['evals'] <= 40 and len(d['opponents']) == 1
+assert len(d['sensitivity']) == 19" "$TMP/j.json"
+# The pull the report claims is what tow simulate finds for the written file.
+claimed=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['opponents'][0]['pull_m'])" "$TMP/j.json")
+"$TOW" simulate "$TMP/j.msl" "$H" --passive off --out - --json > "$TMP/sim.json" 2>/dev/null
+check "claimed pull matches tow simulate" python3 -c "
+import json,sys; x1=json.load(open(sys.argv[1]))['x1']
+assert abs(-x1 - float(sys.argv[2])) < 1e-6, (x1, sys.argv[2])" "$TMP/sim.json" "$claimed"
+
+# ---- text report: sensitivity table and progress line ----
+"$TOW" design --evals 40 --against "$H" --out "$TMP/t.msl" > "$TMP/t.txt" 2>"$TMP/t.err"
+check_grep "sensitivity table printed" "^  F0_N +[0-9.e+-]+ " "$TMP/t.txt"
+check_grep "progress on stderr" "design: +[0-9]+/40 evaluations" "$TMP/t.err"
+
+# ---- an illegal start is repaired ----
+sed -e 's/^max_force .*/max_force 700/' -e 's/^timescale .*/timescale 0.1/' \
+    -e "s/^(0.5, 1.0)/(0.2, 1.0)/" "$H" > "$TMP/greedy.msl"
+check_exit "the start really breaks the rules" 1 "$TOW" check "$TMP/greedy.msl"
+check "design from an illegal start" "$TOW" design --evals 40 --against "$H" --start "$TMP/greedy.msl" --out "$TMP/g.msl" --quiet
+check "its answer passes tow check" "$TOW" check "$TMP/g.msl"
+check_grep "the given start is listed" "given start" "$TMP/g.msl"
+
+# ---- wrong calls ----
+check_exit "unknown objective exits 2"  2 "$TOW" design --objective best --against "$H" --out "$TMP/x.msl"
+check_exit "zero evals exits 2"         2 "$TOW" design --evals 0 --against "$H" --out "$TMP/x.msl"
+check_exit "bad name exits 2"           2 "$TOW" design --name "a b" --against "$H" --out "$TMP/x.msl"
+check_exit "missing opponent exits 2"   2 "$TOW" design --evals 10 --against "$TMP/none.msl" --out "$TMP/x.msl"
+check_exit "--help exits 0"             0 "$TOW" design --help
+[ ! -e "$TMP/x.msl" ] && ok "no file written on a wrong call" || not_ok "no file written on a wrong call"
