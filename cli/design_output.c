@@ -67,21 +67,17 @@ char *design_comment(const design_report *r)
     for (int i = 0; i < e->opponent_count; i++)
         fprintf(f, "     %-28s %+.6f  %s\n", r->field->entries[i].id, e->pull_m[i],
                 e->won[i] ? "won" : "lost");
-    fprintf(f, "\n   Active constraints at the optimum (within %g of the limit):\n",
-            DESIGN_ACTIVE_TOL);
-    int any = 0;
-    for (int c = 0; c < sp->constraint_count; c++)
-        if (active(sp, p, c)) {
-            const tow_design_constraint *k = &sp->constraints[c];
-            fprintf(f, "     %s = %.9g %s (%s %g)\n", k->name,
-                    tow_design_quantity_value(sp, p, k->quantity), k->unit,
-                    k->is_max ? "max" : "min", k->limit);
-            any = 1;
-        }
-    if (!any)
-        fprintf(f, "     none\n");
+    fprintf(f, "\n   Constraints at the optimum (active: within %g %% of the limit):\n",
+            100 * DESIGN_ACTIVE_TOL);
+    for (int c = 0; c < sp->constraint_count; c++) {
+        const tow_design_constraint *k = &sp->constraints[c];
+        fprintf(f, "     %-20s %.9g %s (%s %g): %s, slack %.3g %%\n", k->name,
+                tow_design_quantity_value(sp, p, k->quantity), k->unit,
+                k->is_max ? "max" : "min", k->limit, active(sp, p, c) ? "ACTIVE" : "inactive",
+                -100 * tow_design_constraint_value(sp, p, c));
+    }
     fprintf(f, "   Variables at a bound of the search box:\n");
-    any = 0;
+    int any = 0;
     for (int i = 0; i < TOW_DV_ARCH_COUNT; i++) {
         const char *b = at_bound(sp, p, i);
         char name[32];

@@ -9,8 +9,9 @@
 #include "tow_design.h"
 
 #define DESIGN_AGAINST_MAX 256      /* --against paths */
-#define DESIGN_ACTIVE_TOL 1e-6      /* a constraint within this (scaled) of its limit is
-                                       active; a variable within this fraction of its range
+#define DESIGN_ACTIVE_TOL 1e-3      /* a constraint within this fraction of its limit is
+                                       active (a finite local search stops near, not on, a
+                                       limit); a variable within this fraction of its range
                                        from a bound is at the bound */
 
 /* The command line of `tow design`. */
