@@ -25,13 +25,23 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
-/* Private bounds (the public ones are in tow_msl.h). */
+/* Private bounds (the public ones are in tow_msl.h). Each keeps one hostile
+ * entry from costing the tournament more than a fraction of a second or a
+ * few hundred MB: without them a file could include itself in a tree,
+ * nest parentheses until the stack overflows, or define a million macros. */
 #define PP_MAX_EXPANDED_CHARS (16 * TOW_MSL_MAX_LINE_CHARS) /* one line after expansion */
-#define PP_MAX_OUTPUT_BYTES   (64L * 1024 * 1024)           /* all output together */
+#define PP_MAX_OUTPUT_BYTES   (2 * TOW_MSL_MAX_FILE_BYTES)  /* all output together */
+#define PP_MAX_INPUT_BYTES    (4 * TOW_MSL_MAX_FILE_BYTES)  /* the entry and all its includes */
+#define PP_MAX_FILES          256                           /* the entry and its includes */
+#define PP_MAX_MACROS         10000                         /* distinct #define names */
 #define PP_MAX_MACRO_NESTING  256                           /* macro inside macro inside ... */
 #define PP_MAX_COND_DEPTH     256                           /* nested #if in one file */
+#define PP_MAX_EXPR_DEPTH     100                           /* ( and unary operators in one expression */
+#define PP_MAX_WARNINGS       100                           /* then one "further warnings" note */
 
 /* ---- growable byte buffer with a size cap ---------------------------- */
 
@@ -66,7 +76,7 @@ static int sb_puts(strbuf *b, const char *s) { return sb_putn(b, s, strlen(s)); 
 
 typedef struct {
     char *name;
-    char *value;
+    char *value;                /* NULL after #undef (the name keeps its hash slot) */
 } pp_macro;
 
 typedef struct {
@@ -84,8 +94,14 @@ typedef struct {
     int origin_cap;
     pp_macro *macros;
     int macro_count, macro_cap;
+    int *slots;                 /* hash table of indices into macros, -1 empty: a
+                                   linear search made a file of many macros quadratic */
+    size_t slot_count;          /* a power of two, at least twice macro_count */
     char *root;                 /* realpath of the entry's folder; NULL: includes refused */
     long expansions;            /* macro replacements so far (budget) */
+    long input_bytes;           /* bytes read: the entry and its includes (budget) */
+    int warnings;               /* warnings added (capped at PP_MAX_WARNINGS) */
+    int utf8_warned;            /* 1 once the file's first non-UTF-8 line was reported */
 } pp_state;
 
 static char *xstrdup(const char *s)
@@ -107,6 +123,15 @@ static char *xstrndup(const char *s, size_t n)
     return d;
 }
 
+/* Control characters from the file (an escape sequence in a macro name,
+ * say) must not reach the user's terminal through a message. */
+static void scrub_controls(char *msg)
+{
+    for (unsigned char *c = (unsigned char *)msg; *c; c++)
+        if (*c < 0x20 || *c == 0x7f)
+            *c = '?';
+}
+
 /* All diagnostics name the file (by index) and the line. */
 static int pp_error(pp_state *st, int fi, int line, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
@@ -117,6 +142,7 @@ static int pp_error(pp_state *st, int fi, int line, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    scrub_controls(msg);
     const char *file = fi >= 0 && fi < st->out->file_count ? st->out->files[fi] : NULL;
     tow_diag_add(st->diag, TOW_DIAG_ERROR, file, line, "%s", msg);
     return -1;
@@ -126,11 +152,19 @@ static void pp_warning(pp_state *st, int fi, int line, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 static void pp_warning(pp_state *st, int fi, int line, const char *fmt, ...)
 {
+    if (st->warnings >= PP_MAX_WARNINGS)
+        return;
     char msg[768];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
+    if (++st->warnings == PP_MAX_WARNINGS) {
+        snprintf(msg, sizeof msg, "more than %d preprocessor warnings: the rest are not "
+                 "shown; fix these first", PP_MAX_WARNINGS - 1);
+    } else {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(msg, sizeof msg, fmt, ap);
+        va_end(ap);
+        scrub_controls(msg);
+    }
     tow_diag_add(st->diag, TOW_DIAG_WARNING, st->out->files[fi], line, "%s", msg);
 }
 
@@ -160,7 +194,8 @@ static int emit_line(pp_state *st, const char *s, size_t n, int fi, int line)
     }
     if (sb_putn(&st->text, s, n) || sb_putn(&st->text, "\n", 1))
         return pp_error(st, fi, line, "the preprocessed text is larger than %ld bytes "
-                        "(or memory ran out)", PP_MAX_OUTPUT_BYTES);
+                        "(or memory ran out): do macros or includes repeat the same text "
+                        "many times?", PP_MAX_OUTPUT_BYTES);
     out->origin[out->line_count].file = fi;
     out->origin[out->line_count].line = line;
     out->line_count++;
@@ -169,57 +204,112 @@ static int emit_line(pp_state *st, const char *s, size_t n, int fi, int line)
 
 /* ---- macros ------------------------------------------------------------- */
 
+/* FNV-1a: the names are short, any decent spread will do. */
+static size_t hash_name(const char *name, size_t n)
+{
+    size_t h = 2166136261u;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ (unsigned char)name[i]) * 16777619u;
+    return h;
+}
+
+/* The slot holding name, or the empty slot where it would go. */
+static size_t find_slot(const pp_state *st, const char *name, size_t n)
+{
+    size_t mask = st->slot_count - 1;
+    for (size_t i = hash_name(name, n) & mask;; i = (i + 1) & mask) {
+        int k = st->slots[i];
+        if (k < 0 || (strlen(st->macros[k].name) == n && memcmp(st->macros[k].name, name, n) == 0))
+            return i;
+    }
+}
+
+/* The macro called name (n bytes), or NULL when it is not defined. */
 static pp_macro *find_macro(pp_state *st, const char *name, size_t n)
 {
-    for (int i = 0; i < st->macro_count; i++)
-        if (strlen(st->macros[i].name) == n && memcmp(st->macros[i].name, name, n) == 0)
-            return &st->macros[i];
-    return NULL;
+    if (st->slot_count == 0)
+        return NULL;
+    int k = st->slots[find_slot(st, name, n)];
+    return k >= 0 && st->macros[k].value ? &st->macros[k] : NULL;
+}
+
+/* Doubles the hash table (kept at most half full, so probes stay short). */
+static int grow_slots(pp_state *st)
+{
+    size_t count = st->slot_count ? 2 * st->slot_count : 64;
+    int *slots = malloc(count * sizeof *slots);
+    if (!slots)
+        return -1;
+    for (size_t i = 0; i < count; i++)
+        slots[i] = -1;
+    free(st->slots);
+    st->slots = slots;
+    st->slot_count = count;
+    for (int k = 0; k < st->macro_count; k++) {
+        const char *name = st->macros[k].name;
+        slots[find_slot(st, name, strlen(name))] = k;
+    }
+    return 0;
 }
 
 static int define_macro(pp_state *st, const char *name, const char *value, int fi, int line)
 {
-    pp_macro *m = find_macro(st, name, strlen(name));
-    if (m) {
+    size_t n = strlen(name);
+    int k = st->slot_count ? st->slots[find_slot(st, name, n)] : -1;
+    char *v = xstrdup(value);
+    if (!v)
+        return pp_error(st, fi, line, "out of memory");
+    if (k >= 0) {
+        pp_macro *m = &st->macros[k];
         /* cpp warns on a changed redefinition; the new value wins. */
-        if (strcmp(m->value, value) != 0)
-            pp_warning(st, fi, line, "macro %s redefined (was '%s', now '%s')", name,
+        if (m->value && strcmp(m->value, value) != 0)
+            pp_warning(st, fi, line, "macro %s redefined (was '%.200s', now '%.200s')", name,
                        m->value, value);
-        char *v = xstrdup(value);
-        if (!v)
-            return pp_error(st, fi, line, "out of memory");
         free(m->value);
         m->value = v;
         return 0;
     }
+    if (st->macro_count >= PP_MAX_MACROS) {
+        free(v);
+        return pp_error(st, fi, line, "more than %d different macros defined: a muscle file "
+                        "needs a few dozen; define fewer names", PP_MAX_MACROS);
+    }
     if (st->macro_count == st->macro_cap) {
         int cap = st->macro_cap ? 2 * st->macro_cap : 16;
         pp_macro *ms = realloc(st->macros, (size_t)cap * sizeof *ms);
-        if (!ms)
+        if (!ms) {
+            free(v);
             return pp_error(st, fi, line, "out of memory");
+        }
         st->macros = ms;
         st->macro_cap = cap;
     }
-    char *n = xstrdup(name), *v = xstrdup(value);
-    if (!n || !v) {
-        free(n);
+    char *nm = xstrdup(name);
+    if (!nm) {
         free(v);
         return pp_error(st, fi, line, "out of memory");
     }
-    st->macros[st->macro_count].name = n;
+    st->macros[st->macro_count].name = nm;
     st->macros[st->macro_count].value = v;
     st->macro_count++;
+    if ((size_t)st->macro_count * 2 > st->slot_count) {
+        if (grow_slots(st))     /* rehashes every macro, the new one included */
+            return pp_error(st, fi, line, "out of memory");
+    } else {
+        st->slots[find_slot(st, nm, n)] = st->macro_count - 1;
+    }
     return 0;
 }
 
+/* The name keeps its slot (open addressing has no cheap delete); only the
+ * value goes, which find_macro reads as "not defined". */
 static void undef_macro(pp_state *st, const char *name)
 {
     pp_macro *m = find_macro(st, name, strlen(name));
     if (!m)
         return;
-    free(m->name);
     free(m->value);
-    *m = st->macros[--st->macro_count];
+    m->value = NULL;
 }
 
 static int is_ident_start(int c) { return isalpha(c) || c == '_'; }
@@ -262,8 +352,10 @@ static int expand(pp_state *st, const char *s, size_t n, strbuf *out,
                 blocked |= active[k] == m->name;
             if (m && !blocked) {
                 if (++st->expansions > TOW_MSL_MAX_MACRO_EXPANSIONS)
-                    return pp_error(st, fi, line, "more than %d macro expansions: is a "
-                                    "macro defined in terms of itself?",
+                    return pp_error(st, fi, line, "more than %d macro expansions in all "
+                                    "(TOW_MSL_MAX_MACRO_EXPANSIONS): is a macro defined in "
+                                    "terms of itself, or does each define double the one "
+                                    "before? Write the values out",
                                     TOW_MSL_MAX_MACRO_EXPANSIONS);
                 if (nactive >= PP_MAX_MACRO_NESTING)
                     return pp_error(st, fi, line, "macros nested more than %d deep "
@@ -279,7 +371,8 @@ static int expand(pp_state *st, const char *s, size_t n, strbuf *out,
         }
         if (sb_putn(out, s + i, j - i))
             return pp_error(st, fi, line, "line longer than %d characters after macro "
-                            "expansion", PP_MAX_EXPANDED_CHARS);
+                            "expansion: does each define double the one before? Write the "
+                            "values out", PP_MAX_EXPANDED_CHARS);
         i = j;
     }
     return 0;
@@ -296,6 +389,7 @@ static int expand_line(pp_state *st, const char *s, size_t n, strbuf *out, int f
 typedef struct {
     const char *p;
     const char *err;            /* first problem found, NULL if none */
+    int depth;                  /* recursion depth: "((((...1" must not overflow the stack */
 } fexpr;
 
 static void fx_skip(fexpr *e) { while (isspace((unsigned char)*e->p)) e->p++; }
@@ -333,12 +427,23 @@ static double fx_primary(fexpr *e)
     return 0;
 }
 
+/* Every recursion (parentheses, unary signs) passes through here. */
 static double fx_unary(fexpr *e)
 {
+    if (e->err)
+        return 0;
+    if (e->depth >= PP_MAX_EXPR_DEPTH) {
+        e->err = "nested more than 100 levels deep (parentheses or signs); simplify it";
+        return 0;
+    }
+    e->depth++;
+    double v;
     fx_skip(e);
-    if (*e->p == '-') { e->p++; return -fx_unary(e); }
-    if (*e->p == '+') { e->p++; return fx_unary(e); }
-    return fx_primary(e);
+    if (*e->p == '-') { e->p++; v = -fx_unary(e); }
+    else if (*e->p == '+') { e->p++; v = fx_unary(e); }
+    else v = fx_primary(e);
+    e->depth--;
+    return v;
 }
 
 static double fx_product(fexpr *e)
@@ -385,7 +490,7 @@ static int eval_braces(pp_state *st, const strbuf *in, strbuf *out, int fi, int 
         char *expr = xstrndup(open + 1, (size_t)(close - open - 1));
         if (!expr)
             return pp_error(st, fi, line, "out of memory");
-        fexpr e = { expr, NULL };
+        fexpr e = { expr, NULL, 0 };
         double v = fx_sum(&e);
         fx_skip(&e);
         if (!e.err && *e.p)
@@ -413,6 +518,7 @@ static int eval_braces(pp_state *st, const strbuf *in, strbuf *out, int fi, int 
 typedef struct {
     const char *p;
     const char *err;
+    int depth;                  /* recursion depth, bounded like fexpr's */
 } iexpr;
 
 static void ix_skip(iexpr *e) { while (isspace((unsigned char)*e->p)) e->p++; }
@@ -433,6 +539,20 @@ static int ix_eat(iexpr *e, const char *op)
 }
 
 static long long ix_or(iexpr *e, int live);
+
+/* #if arithmetic wraps around in two's complement (as gcc's cpp does)
+ * instead of overflowing, which is undefined behaviour for signed types. */
+static long long wrap_add(long long a, long long b)
+{
+    return (long long)((unsigned long long)a + (unsigned long long)b);
+}
+
+static long long wrap_mul(long long a, long long b)
+{
+    return (long long)((unsigned long long)a * (unsigned long long)b);
+}
+
+static long long wrap_neg(long long a) { return (long long)(0ULL - (unsigned long long)a); }
 
 static long long ix_primary(iexpr *e, int live)
 {
@@ -468,12 +588,23 @@ static long long ix_primary(iexpr *e, int live)
     return 0;
 }
 
+/* Every recursion (parentheses, unary operators) passes through here. */
 static long long ix_unary(iexpr *e, int live)
 {
-    if (ix_eat(e, "!")) return !ix_unary(e, live);
-    if (ix_eat(e, "-")) return -ix_unary(e, live);
-    if (ix_eat(e, "+")) return ix_unary(e, live);
-    return ix_primary(e, live);
+    if (e->err)
+        return 0;
+    if (e->depth >= PP_MAX_EXPR_DEPTH) {
+        e->err = "nested more than 100 levels deep (parentheses or operators); simplify it";
+        return 0;
+    }
+    e->depth++;
+    long long v;
+    if (ix_eat(e, "!")) v = !ix_unary(e, live);
+    else if (ix_eat(e, "-")) v = wrap_neg(ix_unary(e, live));
+    else if (ix_eat(e, "+")) v = ix_unary(e, live);
+    else v = ix_primary(e, live);
+    e->depth--;
+    return v;
 }
 
 static long long ix_product(iexpr *e, int live)
@@ -484,7 +615,7 @@ static long long ix_product(iexpr *e, int live)
         if (!op)
             return v;
         long long r = ix_unary(e, live);
-        if (op == '*') { v *= r; continue; }
+        if (op == '*') { v = wrap_mul(v, r); continue; }
         if (r == 0) {
             /* only an evaluated division is an error: `0 && 1/0` is fine in C */
             if (live && !e->err) e->err = "division by zero";
@@ -501,8 +632,8 @@ static long long ix_sum(iexpr *e, int live)
 {
     long long v = ix_product(e, live);
     for (;;) {
-        if (ix_eat(e, "+")) v += ix_product(e, live);
-        else if (ix_eat(e, "-")) v -= ix_product(e, live);
+        if (ix_eat(e, "+")) v = wrap_add(v, ix_product(e, live));
+        else if (ix_eat(e, "-")) v = wrap_add(v, wrap_neg(ix_product(e, live)));
         else return v;
     }
 }
@@ -604,7 +735,7 @@ static int eval_condition(pp_state *st, const char *expr, int *value, int fi, in
     int rc = -1;
     if (replace_defined(st, expr, &a, fi, line) == 0 &&
         expand_line(st, a.data ? a.data : "", a.len, &b, fi, line) == 0) {
-        iexpr e = { b.data ? b.data : "", NULL };
+        iexpr e = { b.data ? b.data : "", NULL, 0 };
         long long v = ix_or(&e, 1);
         ix_skip(&e);
         if (!e.err && *e.p)
@@ -648,26 +779,69 @@ static void strip_comments(const char *line, size_t n, char *out, int *in_commen
     out[o] = '\0';
 }
 
+/* Reports the first line of text (comments removed) that is not UTF-8:
+ * the reader takes the bytes as they are, but names and messages will show
+ * them as '?' in JSON and on the page. Once per run, not once per line. */
+static void check_utf8(pp_state *st, const char *s, int fi, int line)
+{
+    if (st->utf8_warned)
+        return;
+    const unsigned char *c = (const unsigned char *)s;
+    while (*c) {
+        int len = *c < 0x80 ? 1 : (*c & 0xe0) == 0xc0 && *c >= 0xc2 ? 2
+                : (*c & 0xf0) == 0xe0 ? 3 : (*c & 0xf8) == 0xf0 && *c <= 0xf4 ? 4 : 0;
+        int ok = len > 0;
+        for (int k = 1; ok && k < len; k++)
+            ok = (c[k] & 0xc0) == 0x80;
+        /* overlong 3-byte forms and UTF-16 surrogates are not UTF-8 either */
+        if (ok && len == 3)
+            ok = !(c[0] == 0xe0 && c[1] < 0xa0) && !(c[0] == 0xed && c[1] >= 0xa0);
+        if (ok && len == 4)
+            ok = !(c[0] == 0xf0 && c[1] < 0x90) && !(c[0] == 0xf4 && c[1] >= 0x90);
+        if (!ok) {
+            st->utf8_warned = 1;
+            pp_warning(st, fi, line, "bytes that are not UTF-8 at column %d: names and "
+                       "messages show them as '?'; save the file as UTF-8",
+                       (int)((const char *)c - s) + 1);
+            return;
+        }
+        c += len;
+    }
+}
+
 /* ---- files ------------------------------------------------------------------ */
 
 /* (see msl_internal.h) */
 int tow_msl_read_text(const char *path, char **text, long *length, const char **why)
 {
     *text = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
+    *length = 0;
+    /* O_NONBLOCK: opening a FIFO dropped among the entries must not wait
+     * forever for a writer; it is refused below as not a regular file. */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
         *why = strerror(errno);
         return -1;
     }
     struct stat sb;
-    if (fstat(fileno(fp), &sb) != 0 || !S_ISREG(sb.st_mode)) {
-        fclose(fp);
-        *why = "not a regular file";
+    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        close(fd);
+        *why = "not a regular file (a muscle file is plain text)";
         return -1;
     }
     if (sb.st_size > TOW_MSL_MAX_FILE_BYTES) {
-        fclose(fp);
-        *why = "file larger than " "the 8 MiB limit (TOW_MSL_MAX_FILE_BYTES)";
+        close(fd);
+        *why = "file larger than the 8 MiB limit (TOW_MSL_MAX_FILE_BYTES): a muscle file "
+               "is a few kilobytes, remove generated data";
+        return -1;
+    }
+    /* back to blocking reads; a regular file never blocks anyway */
+    int flags = fcntl(fd, F_GETFL);
+    FILE *fp = flags < 0 || fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) < 0 ? NULL
+                                                                         : fdopen(fd, "rb");
+    if (!fp) {
+        *why = strerror(errno);
+        close(fd);
         return -1;
     }
     char *buf = malloc((size_t)sb.st_size + 1);
@@ -750,7 +924,11 @@ static int do_include(pp_state *st, const char *args, const char *dir, int depth
                  "including file's folder", name);
     else if (depth + 1 > TOW_MSL_MAX_INCLUDE_DEPTH)
         pp_error(st, fi, line, "#include \"%s\" refused: includes nested more than %d deep "
-                 "(does a file include itself?)", name, TOW_MSL_MAX_INCLUDE_DEPTH);
+                 "(TOW_MSL_MAX_INCLUDE_DEPTH); does a file include itself? Remove the loop",
+                 name, TOW_MSL_MAX_INCLUDE_DEPTH);
+    else if (st->out->file_count >= PP_MAX_FILES)
+        pp_error(st, fi, line, "#include \"%s\" refused: more than %d files included in "
+                 "all; include each shared file once", name, PP_MAX_FILES - 1);
     else if (!(joined = join_path(dir, name)))
         pp_error(st, fi, line, "out of memory");
     else if (!(real = realpath(joined, NULL)))
@@ -761,6 +939,10 @@ static int do_include(pp_state *st, const char *args, const char *dir, int depth
                  "entry's folder %s", name, real, st->root);
     else if (tow_msl_read_text(real, &text, &length, &why))
         pp_error(st, fi, line, "cannot read #include \"%s\" (%s: %s)", name, joined, why);
+    else if ((st->input_bytes += length) > PP_MAX_INPUT_BYTES)
+        pp_error(st, fi, line, "#include \"%s\" refused: the entry and its includes "
+                 "exceed %ld bytes in all; include each shared file once", name,
+                 PP_MAX_INPUT_BYTES);
     else {
         int sub = add_file(st->out, joined);
         if (sub < 0 || !(subdir = dir_of(joined)))
@@ -931,12 +1113,14 @@ static int process_text(pp_state *st, int fi, const char *text, long length,
         if (n > 0 && start[n - 1] == '\r')
             n--;    /* DOS line ends */
         if (memchr(start, '\0', n)) {
-            rc = pp_error(st, fi, line, "the file contains a NUL byte: not a text file?");
+            rc = pp_error(st, fi, line, "the file contains a NUL byte: a muscle file is "
+                          "plain text; save it as text (UTF-8 or ASCII)");
             break;
         }
         if (n > TOW_MSL_MAX_LINE_CHARS) {
-            rc = pp_error(st, fi, line, "line longer than %d characters",
-                          TOW_MSL_MAX_LINE_CHARS);
+            rc = pp_error(st, fi, line, "line longer than %d characters (%zu; the limit is "
+                          "TOW_MSL_MAX_LINE_CHARS): break it into shorter lines",
+                          TOW_MSL_MAX_LINE_CHARS, n);
             break;
         }
         strip_comments(start, n, clean, &in_comment, &comment_line, line);
@@ -957,6 +1141,7 @@ static int process_text(pp_state *st, int fi, const char *text, long length,
         }
         if (!active || !*p)
             continue;
+        check_utf8(st, clean, fi, line);
         expanded.len = evaluated.len = 0;
         if (expand_line(st, clean, strlen(clean), &expanded, fi, line) ||
             eval_braces(st, &expanded, &evaluated, fi, line))
@@ -997,9 +1182,11 @@ int tow_msl_preprocess(const char *name, const char *text, long length,
     if (!text || length < 0) {
         rc = pp_error(&st, 0, 0, "no text to read");
     } else if (length > TOW_MSL_MAX_FILE_BYTES) {
-        rc = pp_error(&st, 0, 0, "file larger than %ld bytes (TOW_MSL_MAX_FILE_BYTES)",
-                      TOW_MSL_MAX_FILE_BYTES);
+        rc = pp_error(&st, 0, 0, "file larger than %ld bytes (%ld; the limit is "
+                      "TOW_MSL_MAX_FILE_BYTES): a muscle file is a few kilobytes, remove "
+                      "generated data", TOW_MSL_MAX_FILE_BYTES, length);
     } else {
+        st.input_bytes = length;
         if (base_dir && !(st.root = realpath(*base_dir ? base_dir : ".", NULL)))
             tow_diag_add(diag, TOW_DIAG_WARNING, name, 0, "folder %s not found: #include "
                          "will be refused", base_dir);
@@ -1017,6 +1204,7 @@ int tow_msl_preprocess(const char *name, const char *text, long length,
         free(st.macros[i].value);
     }
     free(st.macros);
+    free(st.slots);
     free(st.root);
     return rc;
 }
