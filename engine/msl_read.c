@@ -21,6 +21,18 @@
 #include <string.h>
 
 #define PAIR_MAX_CHARS 256      /* one "(x, y)" written with generous spaces */
+
+/* Bounds on what one file may make the reader hold or say. Real SIMM files
+ * have at most a few hundred muscles and functions, tens of points per
+ * curve; these are far above that and far below what would let one hostile
+ * entry stall a tournament or fill its memory (a defaultmuscle curve is
+ * copied into every muscle, so copies count against the point budget). */
+#define PARSE_MAX_MUSCLES   1000        /* muscles besides defaultmuscle */
+#define PARSE_MAX_FUNCTIONS 1000        /* beginnaturalcubicspline fN ... blocks */
+#define PARSE_MAX_PARAMS    64          /* names in begindynamicparameters */
+#define PARSE_MAX_POINTS    2000000L    /* curve points held, copies included */
+#define PARSE_MAX_ERRORS    100         /* then reading stops */
+#define PARSE_MAX_WARNINGS  100         /* then one "further warnings" note */
 #define FV_WARNING "force-velocity curve is read and ignored: models 4 and 7 use the " \
                    "closed-form Hill relation"
 
@@ -47,7 +59,9 @@ typedef struct {
     int ntok, pos;
     fn_def *fns;
     int nfn;
-    int errors;                 /* errors this parse added (diag may be shared) */
+    int errors;                 /* errors this parse found (diag may be shared) */
+    int warnings;               /* warnings this parse found */
+    long points;                /* curve points held so far (PARSE_MAX_POINTS) */
     int muscle_cap;
 } parser;
 
@@ -72,14 +86,33 @@ static tow_srcloc loc_of(const parser *p, int t)
     return w;
 }
 
+/* Adds a diagnostic, at most PARSE_MAX_ERRORS errors and PARSE_MAX_WARNINGS
+ * warnings (a file of a million unknown keywords must not make a million
+ * messages), with control characters from the file made harmless. */
 static void vreport(parser *p, tow_diag_level lv, tow_srcloc w, const char *fmt, va_list ap)
 {
+    int error = lv == TOW_DIAG_ERROR;
+    int n = error ? ++p->errors : ++p->warnings;
+    int max = error ? PARSE_MAX_ERRORS : PARSE_MAX_WARNINGS;
+    if (n > max)
+        return;
     char msg[900];
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    if (n == max)
+        snprintf(msg, sizeof msg, "more than %d %s: the rest are not shown%s", max - 1,
+                 error ? "errors" : "warnings", error ? "; reading stops here" : "");
+    else
+        vsnprintf(msg, sizeof msg, fmt, ap);
+    for (unsigned char *c = (unsigned char *)msg; *c; c++)
+        if (*c < 0x20 || *c == 0x7f)
+            *c = '?';   /* an escape sequence in a name must not reach a terminal */
     tow_diag_add(p->diag, lv, w.file, w.line, "%s", msg);
-    if (lv == TOW_DIAG_ERROR)
-        p->errors++;
 }
+
+/* Has reading gone on long enough to be pointless? */
+static int too_many_errors(const parser *p) { return p->errors >= PARSE_MAX_ERRORS; }
+
+/* Counts n more points held; -1 (after an error at w) when over budget. */
+static int budget_points(parser *p, long n, tow_srcloc w);
 
 static void error_at(parser *p, tow_srcloc w, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
@@ -112,6 +145,16 @@ static const char *describe_line(const tow_srcloc *w, const tow_srcloc *here, ch
     return buf;
 }
 
+/* Does s hold a control character (ESC, BEL, ...)? Whitespace cannot be in
+ * a token, so any byte below 0x20 or DEL is one. */
+static int has_control(const char *s)
+{
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++)
+        if (*c < 0x20 || *c == 0x7f)
+            return 1;
+    return 0;
+}
+
 static char *xstrdup(const char *s)
 {
     size_t n = strlen(s) + 1;
@@ -119,6 +162,19 @@ static char *xstrdup(const char *s)
     if (d)
         memcpy(d, s, n);
     return d;
+}
+
+static int budget_points(parser *p, long n, tow_srcloc w)
+{
+    if (n <= PARSE_MAX_POINTS - p->points) {
+        p->points += n;
+        return 0;
+    }
+    error_at(p, w, "more than %ld curve points in this file (defaultmuscle's and named "
+             "functions' points count once for every muscle that uses them): an entry needs "
+             "tens; remove generated points", PARSE_MAX_POINTS);
+    p->points = PARSE_MAX_POINTS;   /* one message, whatever comes next */
+    return -1;
 }
 
 /* ---- tokens ---------------------------------------------------------------- */
@@ -315,6 +371,8 @@ static int read_pairs(parser *p, int begin, const char *end_tag, int *n, double 
                      "after %.17g", what, xv, (*x)[*n - 1]);
             rc = -1;
         }
+        if (budget_points(p, 1, loc_of(p, p->pos)))
+            return -2;
         if (push_point(n, &cap, x, y, xv, yv)) {
             error_at(p, loc_of(p, p->pos), "out of memory");
             return -2;
@@ -510,9 +568,13 @@ static int read_curve_reference(parser *p, tow_msl_muscle *m, tow_msl_curve *c, 
 
 static int set_abscissa(parser *p, tow_msl_muscle *m, const char *name, size_t n, int kw)
 {
-    if (n == 0 || n > TOW_MSL_MAX_NAME_CHARS) {
+    int control = 0;
+    for (size_t i = 0; i < n; i++)
+        control |= (unsigned char)name[i] < 0x20 || name[i] == 0x7f;
+    if (n == 0 || n > TOW_MSL_MAX_NAME_CHARS || control) {
         error_at(p, loc_of(p, kw), "expected the excitation's abscissa (time or a "
-                 "coordinate name of at most %d characters)", TOW_MSL_MAX_NAME_CHARS);
+                 "coordinate name of at most %d characters, no control characters)",
+                 TOW_MSL_MAX_NAME_CHARS);
         return -1;
     }
     free(m->excitation_abscissa);
@@ -657,10 +719,11 @@ static int read_muscle_keyword(parser *p, tow_msl_muscle *m, int kw)
             double v;
             if (read_number(p, kw, &v))
                 return -1;
+            /* later stages convert it to int: out of int's range that is undefined */
             if (number_fields[i].offset == offsetof(tow_msl_muscle, muscle_model) &&
-                v != floor(v)) {
-                error_at(p, loc_of(p, kw), "expected a whole number after muscle_model, "
-                         "found '%s'", p->toks[p->pos - 1].s);
+                (v != floor(v) || fabs(v) > 1e6)) {
+                error_at(p, loc_of(p, kw), "expected a model number after muscle_model "
+                         "(a whole number such as 7), found '%s'", p->toks[p->pos - 1].s);
                 return -1;
             }
             set_number(p, m, FIELD(m, tow_msl_number, number_fields[i].offset), kw, v);
@@ -731,7 +794,7 @@ static int read_muscle(parser *p, tow_msl_muscle *m)
         }
         p->pos++;
         int r = read_muscle_keyword(p, m, kw);
-        if (r == -2)
+        if (r == -2 || too_many_errors(p))
             return -2;
         if (r)
             rc = -1;
@@ -760,6 +823,10 @@ static int read_dynamic_parameters(parser *p, int kw)
         if (strlen(s) > TOW_MSL_MAX_NAME_CHARS) {
             error_at(p, loc_of(p, p->pos), "dynamic parameter name longer than %d "
                      "characters", TOW_MSL_MAX_NAME_CHARS);
+        } else if (f->dynamic_param_count >= PARSE_MAX_PARAMS && !is_declared(p, s)) {
+            error_at(p, loc_of(p, p->pos), "more than %d dynamic parameters declared: "
+                     "declare only the ones the muscles use", PARSE_MAX_PARAMS);
+            return -2;
         } else if (!is_declared(p, s)) {
             char **d = realloc(f->dynamic_params,
                                (size_t)(f->dynamic_param_count + 1) * sizeof *d);
@@ -838,13 +905,24 @@ static int read_beginmuscle(parser *p, int kw)
         return name ? -1 : -2;
     }
     if (strlen(name) > TOW_MSL_MAX_NAME_CHARS) {
-        error_at(p, loc_of(p, kw), "muscle name longer than %d characters",
-                 TOW_MSL_MAX_NAME_CHARS);
+        error_at(p, loc_of(p, kw), "muscle name longer than %d characters "
+                 "(TOW_MSL_MAX_NAME_CHARS): use a shorter name", TOW_MSL_MAX_NAME_CHARS);
+        return -1;
+    }
+    if (has_control(name)) {
+        /* the name is printed on terminals and in reports: no escape sequences */
+        error_at(p, loc_of(p, kw), "muscle name contains a control character: use "
+                 "letters, digits and _");
         return -1;
     }
     p->pos++;
     tow_msl_muscle scratch;
     memset(&scratch, 0, sizeof scratch);
+    if (p->f->muscle_count >= PARSE_MAX_MUSCLES && strcmp(name, "defaultmuscle") != 0) {
+        error_at(p, loc_of(p, kw), "more than %d muscles in one file: a tournament entry "
+                 "has one; split the model", PARSE_MAX_MUSCLES);
+        return -2;
+    }
     tow_msl_muscle *m = muscle_slot(p, name, kw, &scratch);
     if (!m || !(m->name = xstrdup(name))) {
         error_at(p, loc_of(p, kw), "out of memory");
@@ -881,6 +959,11 @@ static int read_function_block(parser *p, int kw, const function_block *fb)
                      p->fns[i].where.line);
             number = -1;
         }
+    }
+    if (number >= 0 && p->nfn >= PARSE_MAX_FUNCTIONS) {
+        error_at(p, d.where, "more than %d functions in one file: define only the ones the "
+                 "muscles use", PARSE_MAX_FUNCTIONS);
+        rc = -2;
     }
     if (number < 0 || rc == -2) {
         free(d.x);
@@ -941,7 +1024,7 @@ static int read_top_level(parser *p)
                     "of the line is skipped", s);
             skip_rest_of_line(p, kw);
         }
-        if (rc == -2)
+        if (rc == -2 || too_many_errors(p))
             return -2;
     }
     return 0;
@@ -986,6 +1069,8 @@ static void resolve_muscle(parser *p, tow_msl_muscle *m)
                      "linear or gcv function of that name)", fname, fname);
             continue;
         }
+        if (budget_points(p, d->n, c->where))
+            return;
         if (copy_points(c, d->n, d->x, d->y)) {
             error_at(p, c->where, "out of memory");
             continue;
@@ -1003,10 +1088,13 @@ static void inherit_number(tow_msl_number *dst, const tow_msl_number *src)
     dst->inherited = 1;
 }
 
-static int inherit_curve(tow_msl_curve *dst, const tow_msl_curve *src)
+static int inherit_curve(parser *p, tow_msl_curve *dst, const tow_msl_curve *src,
+                         tow_srcloc muscle)
 {
     if (dst->given || !src->given)
         return 0;
+    if (budget_points(p, src->n, muscle))
+        return -2;
     *dst = *src;
     dst->x = dst->y = NULL;
     dst->function_name = NULL;
@@ -1039,17 +1127,20 @@ static int inherit_extras(tow_msl_muscle *m, const tow_msl_muscle *d)
     return 0;
 }
 
-/* Every field a muscle does not set comes from defaultmuscle (a copy). */
-static int inherit(tow_msl_muscle *m, const tow_msl_muscle *d)
+/* Every field a muscle does not set comes from defaultmuscle (a copy).
+ * Returns 0, -1 (out of memory) or -2 (point budget spent, reported). */
+static int inherit(parser *p, tow_msl_muscle *m, const tow_msl_muscle *d)
 {
     for (int i = 0; i < NUMBER_FIELDS; i++)
         inherit_number(FIELD(m, tow_msl_number, number_fields[i].offset),
                        FIELD(d, tow_msl_number, number_fields[i].offset));
     int inherits_excitation = !m->excitation.given && d->excitation.given;
-    for (int i = 0; i < ALL_CURVES; i++)
-        if (inherit_curve(FIELD(m, tow_msl_curve, all_curves[i]),
-                          FIELD(d, tow_msl_curve, all_curves[i])))
-            return -1;
+    for (int i = 0; i < ALL_CURVES; i++) {
+        int rc = inherit_curve(p, FIELD(m, tow_msl_curve, all_curves[i]),
+                               FIELD(d, tow_msl_curve, all_curves[i]), m->where);
+        if (rc)
+            return rc;
+    }
     if (inherits_excitation && d->excitation_abscissa) {
         free(m->excitation_abscissa);
         if (!(m->excitation_abscissa = xstrdup(d->excitation_abscissa)))
@@ -1110,10 +1201,11 @@ static void finish(parser *p)
     for (int i = 0; i < f->muscle_count; i++)
         resolve_muscle(p, &f->muscles[i]);
     for (int i = 0; i < f->muscle_count; i++) {
-        if (f->has_default && inherit(&f->muscles[i], &f->defaultmuscle)) {
+        int rc = f->has_default ? inherit(p, &f->muscles[i], &f->defaultmuscle) : 0;
+        if (rc == -1)
             error_at(p, f->muscles[i].where, "out of memory");
+        if (rc)
             return;
-        }
         settle_excitation_kind(p, &f->muscles[i]);
     }
     if (f->has_default)
