@@ -436,7 +436,8 @@ static int check_excitation_function(ctx *c, const tow_msl_muscle *m)
     return 1;
 }
 
-static void check_excitation_points(ctx *c, const tow_msl_curve *e)
+/* Returns 1 when the point count is within the limit (or unlimited). */
+static int check_excitation_points(ctx *c, const tow_msl_curve *e)
 {
     const tow_rules *r = c->rules;
     if (!r->has_excitation_points_max) {
@@ -445,12 +446,16 @@ static void check_excitation_points(ctx *c, const tow_msl_curve *e)
     } else if (e->n > r->excitation_points_max) {
         add_result(c, TOW_RULE_EXCITATION_POINTS, TOW_CHECK_FAIL, e->n, NAN,
                    r->excitation_points_max, r->excitation_points_max, "", e->where,
-                   "%d excitation points > %d", e->n, r->excitation_points_max);
+                   "%d excitation points > %d: the rules bound the work one entry may cause; "
+                   "describe the excitation with fewer points", e->n,
+                   r->excitation_points_max);
+        return 0;
     } else {
         add_result(c, TOW_RULE_EXCITATION_POINTS, TOW_CHECK_PASS, e->n, NAN,
                    r->excitation_points_max, NAN, "", e->where, "%d excitation points <= %d",
                    e->n, r->excitation_points_max);
     }
+    return 1;
 }
 
 /* Every point's value within the rules' range. Returns 1 when all are. */
@@ -528,12 +533,25 @@ static void check_excitation(ctx *c, const tow_msl_muscle *m)
     }
     d->excitation_points = e->n;
     int usable = check_excitation_function(c, m);
-    check_excitation_points(c, e);
+    int few_enough = check_excitation_points(c, e);
     int in_range = check_excitation_range(c, e);
     if (!usable) {
         skip(c, TOW_RULE_EXCITATION_INTEGRAL, e->where, "the excitation cannot be simulated");
         return;
     }
+    /* An entry over the point limit is out anyway: building its function
+     * and integrating it would only let it cost time (issue 8). */
+    if (!few_enough) {
+        skip(c, TOW_RULE_EXCITATION_INTEGRAL, e->where, "too many excitation points");
+        return;
+    }
+    /* All points outside the match: legal (the end values hold), but rarely
+     * what the student meant. */
+    if (e->x[0] >= r->excitation_to_s || e->x[e->n - 1] <= r->excitation_from_s)
+        warn(c, e->where, "no excitation point lies inside the match (%g to %g s): the "
+             "excitation is %g throughout; move the points into the match",
+             r->excitation_from_s, r->excitation_to_s,
+             e->x[0] >= r->excitation_to_s ? e->y[0] : e->y[e->n - 1]);
 
     /* The simulator's own function: same points, same kind, ends held. */
     tow_function f;
