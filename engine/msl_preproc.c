@@ -498,8 +498,10 @@ static int eval_braces(pp_state *st, const strbuf *in, strbuf *out, int fi, int 
         if (!e.err && !isfinite(v))
             e.err = "the result is not a finite number";
         if (e.err) {
-            pp_error(st, fi, line, "bad { expression } '{%s}': %s%s%.40s%s", expr, e.err,
-                     *e.p ? " at '" : "", e.p, *e.p ? "'" : "");
+            /* the reason first: the expression may be thousands of characters */
+            pp_error(st, fi, line, "bad { expression }: %s%s%.40s%s in '{%.80s%s}'", e.err,
+                     *e.p ? " at '" : "", e.p, *e.p ? "'" : "", expr,
+                     strlen(expr) > 80 ? "..." : "");
             free(expr);
             return -1;
         }
@@ -741,7 +743,8 @@ static int eval_condition(pp_state *st, const char *expr, int *value, int fi, in
         if (!e.err && *e.p)
             e.err = "unexpected text";
         if (e.err) {
-            pp_error(st, fi, line, "bad #%s expression '%s': %s", directive, expr, e.err);
+            pp_error(st, fi, line, "bad #%s expression: %s in '%.80s%s'", directive, e.err,
+                     expr, strlen(expr) > 80 ? "..." : "");
         } else {
             *value = v != 0;
             rc = 0;
