@@ -424,6 +424,13 @@ static int check_excitation_function(ctx *c, const tow_msl_muscle *m)
                      e->x[i]);
             return 0;
         }
+        /* a spacing that overflows to infinity breaks every interpolation */
+        if (i > 0 && !isfinite(e->x[i] - e->x[i - 1])) {
+            add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_FAIL, e->where,
+                     "excitation points %d and %d (times %g and %g s) are too far apart to "
+                     "interpolate: use times near the match", i, i + 1, e->x[i - 1], e->x[i]);
+            return 0;
+        }
         if (i > 0 && !(e->x[i] > e->x[i - 1])) {
             add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_FAIL, e->where,
                      "excitation points %d and %d are at times %.17g and %.17g s: times must "
