@@ -1,0 +1,1 @@
+/* included many times by include_many.msl */
