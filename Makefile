@@ -30,7 +30,8 @@ LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
-TOW      := bin/tow
+# The sanitized build has its own program, so it never overwrites the release one.
+TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
 .PHONY: all check tournament install clean bench sweep deps fuzz
 
@@ -88,3 +89,33 @@ install: $(TOW)
 
 clean:
 	rm -rf build bin out
+
+# ---- Fuzzing (issue 8) --------------------------------------------------
+# `make fuzz SECONDS=N`: the libFuzzer target tests/fuzz/fuzz_msl.c (reader,
+# rules check, model builder) built with clang and ASan + UBSan, run for N
+# seconds in ONE process (one core). New inputs go to build/fuzz/corpus, a
+# crasher to tests/fuzz/regressions/ (commit it: test_hostile.sh replays
+# every file there). Needs clang and libclang-rt-dev; CI does not run it.
+FUZZ_CC   ?= clang
+SECONDS   ?= 60
+FUZZ_DIR  := build/fuzz
+FUZZ_SRC  := $(wildcard engine/*.c constraints/*.c)
+FUZZ_OBJ  := $(FUZZ_SRC:%.c=$(FUZZ_DIR)/%.o)
+FUZZ_BIN  := $(FUZZ_DIR)/fuzz_msl
+FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_SEED := $(wildcard entries examples tests/msl tests/rules tests/hostile tests/fuzz/regressions)
+FUZZ_ARGS ?= -max_len=16384 -timeout=10 -rss_limit_mb=2048
+
+$(FUZZ_DIR)/%.o: %.c $(wildcard engine/*.h constraints/*.h) | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
+
+$(FUZZ_BIN): tests/fuzz/fuzz_msl.c $(FUZZ_OBJ)
+	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer \
+	  -DTOW_FUZZ_RULES='"$(abspath constraints/rules.txt)"' -o $@ $^ $(LDLIBS)
+
+fuzz: $(FUZZ_BIN)
+	@mkdir -p $(FUZZ_DIR)/corpus tests/fuzz/regressions
+	$(FUZZ_BIN) $(FUZZ_ARGS) -dict=tests/fuzz/msl.dict -max_total_time=$(SECONDS) \
+	  -print_final_stats=1 -artifact_prefix=tests/fuzz/regressions/ \
+	  $(FUZZ_DIR)/corpus $(FUZZ_SEED)
