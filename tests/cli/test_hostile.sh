@@ -15,6 +15,9 @@
 . "$(dirname "$0")/lib.sh"
 H=$ROOT/tests/hostile
 LIMIT=10
+# Under SANITIZE=1 a sanitizer report must not pass for exit 1 ("illegal").
+export ASAN_OPTIONS=abort_on_error=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}
+export UBSAN_OPTIONS=abort_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}
 
 # run_check FILE: runs tow check; sets RC and OUT (the output file).
 run_check() {
@@ -31,7 +34,9 @@ judge() {
     *) not_ok "$name: unknown outcome '$outcome' in EXPECT"; return ;;
   esac
   if [ "$RC" -eq 124 ]; then not_ok "$name: no answer within ${LIMIT} s"; return; fi
-  if [ "$RC" -ge 128 ]; then not_ok "$name: crashed (signal $((RC - 128)))"; tail -3 "$OUT"; return; fi
+  if [ "$RC" -ge 128 ] || grep -qE 'Sanitizer|runtime error:' "$OUT"; then
+    not_ok "$name: crashed (exit $RC)"; grep -m3 -E 'Sanitizer|runtime error:' "$OUT"; return
+  fi
   if [ "$RC" -ne "$want" ]; then
     not_ok "$name: exit $RC, wanted $want ($outcome)"; head -4 "$OUT"; return
   fi
@@ -112,7 +117,8 @@ done < <(gen_expect)
 for f in "$ROOT"/tests/fuzz/regressions/*; do
   [ -f "$f" ] || continue
   run_check "$f"
-  if [ "$RC" -le 2 ]; then ok "fuzz regression $(basename "$f"): exit $RC"
+  if [ "$RC" -le 2 ] && ! grep -qE 'Sanitizer|runtime error:' "$OUT"; then
+    ok "fuzz regression $(basename "$f"): exit $RC"
   else not_ok "fuzz regression $(basename "$f"): exit $RC"; tail -3 "$OUT"; fi
 done
 
