@@ -904,20 +904,29 @@ static int read_beginmuscle(parser *p, int kw)
         error_at(p, loc_of(p, kw), "expected a muscle name after beginmuscle");
         return name ? -1 : -2;
     }
-    if (strlen(name) > TOW_MSL_MAX_NAME_CHARS) {
-        error_at(p, loc_of(p, kw), "muscle name longer than %d characters "
-                 "(TOW_MSL_MAX_NAME_CHARS): use a shorter name", TOW_MSL_MAX_NAME_CHARS);
-        return -1;
-    }
-    if (has_control(name)) {
-        /* the name is printed on terminals and in reports: no escape sequences */
-        error_at(p, loc_of(p, kw), "muscle name contains a control character: use "
-                 "letters, digits and _");
-        return -1;
-    }
-    p->pos++;
     tow_msl_muscle scratch;
     memset(&scratch, 0, sizeof scratch);
+    char bad[160] = "";
+    if (strlen(name) > TOW_MSL_MAX_NAME_CHARS)
+        snprintf(bad, sizeof bad, "muscle name longer than %d characters "
+                 "(TOW_MSL_MAX_NAME_CHARS): use a shorter name", TOW_MSL_MAX_NAME_CHARS);
+    else if (has_control(name))  /* names reach terminals and reports: no escape sequences */
+        snprintf(bad, sizeof bad, "muscle name contains a control character: use letters, "
+                 "digits and _");
+    p->pos++;
+    if (*bad) {
+        /* Read the body anyway, for its own messages, and throw it away:
+         * left unread, every keyword in it would be "outside any muscle". */
+        error_at(p, loc_of(p, kw), "%s", bad);
+        if (!(scratch.name = xstrdup("(bad name)"))) {
+            error_at(p, loc_of(p, kw), "out of memory");
+            return -2;
+        }
+        scratch.where = loc_of(p, kw);
+        int rc = read_muscle(p, &scratch);
+        free_muscle(&scratch);
+        return rc == -2 ? -2 : -1;
+    }
     if (p->f->muscle_count >= PARSE_MAX_MUSCLES && strcmp(name, "defaultmuscle") != 0) {
         error_at(p, loc_of(p, kw), "more than %d muscles in one file: a tournament entry "
                  "has one; split the model", PARSE_MAX_MUSCLES);
