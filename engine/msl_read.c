@@ -21,6 +21,7 @@
 #include <string.h>
 
 #define PAIR_MAX_CHARS 256      /* one "(x, y)" written with generous spaces */
+#define PAIR_MAX_TOKENS 8       /* "( x , y )" is 5 tokens at most */
 
 /* Bounds on what one file may make the reader hold or say. Real SIMM files
  * have at most a few hundred muscles and functions, tens of points per
@@ -284,19 +285,27 @@ static int parse_pair(const char *s, double *x, double *y)
 }
 
 /* Joins the tokens of one pair, from the '(' token to the one holding ')',
- * on the same line, into buf. Returns the token count, or 0 if no ')'. */
-static int gather_pair(parser *p, char *buf, size_t n)
+ * on the same line, into buf. Returns 1 when a ')' was found; *used gets
+ * the tokens taken either way (at least 1). At most PAIR_MAX_TOKENS are
+ * looked at, and never an end tag: a line of 2000 "(" must cost 2000
+ * steps, not 2000 squared. */
+static int gather_pair(parser *p, const char *end_tag, char *buf, size_t n, int *used)
 {
     int first = p->pos, k = 0;
     buf[0] = '\0';
-    while (first + k < p->ntok && same_line(p, first, first + k)) {
+    while (k < PAIR_MAX_TOKENS && first + k < p->ntok && same_line(p, first, first + k)) {
         const char *s = p->toks[first + k].s;
-        size_t used = strlen(buf);
-        snprintf(buf + used, n - used, "%s%s", k ? " " : "", s);
+        if (k > 0 && (strcmp(s, end_tag) == 0 || ends_muscle(s)))
+            break;
+        size_t len = strlen(buf);
+        snprintf(buf + len, n - len, "%s%s", k ? " " : "", s);
         k++;
-        if (strchr(s, ')'))
-            return k;
+        if (strchr(s, ')')) {
+            *used = k;
+            return 1;
+        }
     }
+    *used = k > 0 ? k : 1;
     return 0;
 }
 
@@ -356,13 +365,14 @@ static int read_pairs(parser *p, int begin, const char *end_tag, int *n, double 
                 rc = -1;
             continue;
         }
-        int k = s[0] == '(' ? gather_pair(p, buf, sizeof buf) : 0;
+        int k = 1;
+        int whole = s[0] == '(' && gather_pair(p, end_tag, buf, sizeof buf, &k);
         double xv, yv;
-        if (k == 0 || parse_pair(buf, &xv, &yv) != 0) {
+        if (!whole || parse_pair(buf, &xv, &yv) != 0) {
             if (!bad++)     /* one message per block: the rest is usually the same mistake */
                 error_at(p, loc_of(p, p->pos), "expected a number pair (x, y) in %s, "
-                         "found '%s'", what, k ? buf : s);
-            p->pos += k ? k : 1;
+                         "found '%s'", what, s[0] == '(' ? buf : s);
+            p->pos += k;
             rc = -1;
             continue;
         }

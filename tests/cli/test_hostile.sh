@@ -89,6 +89,9 @@ echo '/* the end of the chain */' > "$G/chain21.inc"
 { base; yes 'no_such_keyword 1' | head -n 200000; echo endmuscle; } > "$G/warning_flood.msl"
 { base; yes 'max_force abc' | head -n 200000; echo endmuscle; } > "$G/error_flood.msl"
 { base; echo endmuscle; printf 'x %.0s' $(seq 2000) | fold -w 4000; echo; } > "$G/long_lines.msl"
+# 1900 lines of 2000 "(": once quadratic (each "(" scanned the rest of its line)
+{ base; echo 'beginexcitation time'; yes "$(printf '( %.0s' $(seq 2000))" | head -n 1900
+  echo endexcitation; echo endmuscle; } > "$G/paren_flood.msl"
 mkfifo "$G/fifo.msl"
 
 gen_expect() {
@@ -103,6 +106,7 @@ default_copies.msl    error   more than 2000000 curve points
 warning_flood.msl     warning more than 99 warnings: the rest are not shown
 error_flood.msl       error   more than 99 errors: the rest are not shown
 long_lines.msl        ok      -
+paren_flood.msl       error   expected a number pair (x, y) in beginexcitation, found '( ( (
 fifo.msl              error   not a regular file
 EOF
 }
