@@ -42,6 +42,8 @@
 #define PP_MAX_COND_DEPTH     256                           /* nested #if in one file */
 #define PP_MAX_EXPR_DEPTH     100                           /* ( and unary operators in one expression */
 #define PP_MAX_WARNINGS       100                           /* then one "further warnings" note */
+#define PP_STR_(x) #x
+#define PP_STR(x) PP_STR_(x)                                /* a bound in a static message */
 
 /* ---- growable byte buffer with a size cap ---------------------------- */
 
@@ -433,7 +435,8 @@ static double fx_unary(fexpr *e)
     if (e->err)
         return 0;
     if (e->depth >= PP_MAX_EXPR_DEPTH) {
-        e->err = "nested more than 100 levels deep (parentheses or signs); simplify it";
+        e->err = "nested more than " PP_STR(PP_MAX_EXPR_DEPTH) " levels deep (parentheses "
+                 "or signs); simplify it";
         return 0;
     }
     e->depth++;
@@ -596,7 +599,8 @@ static long long ix_unary(iexpr *e, int live)
     if (e->err)
         return 0;
     if (e->depth >= PP_MAX_EXPR_DEPTH) {
-        e->err = "nested more than 100 levels deep (parentheses or operators); simplify it";
+        e->err = "nested more than " PP_STR(PP_MAX_EXPR_DEPTH) " levels deep (parentheses "
+                 "or operators); simplify it";
         return 0;
     }
     e->depth++;
