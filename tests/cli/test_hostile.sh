@@ -133,7 +133,7 @@ cp "$ROOT"/entries/sprinter.msl "$ROOT"/entries/feather.msl "$ROOT"/entries/stea
 cp "$H"/*.msl "$H"/*.inc "$T/entries/"
 rm "$G/fifo.msl"        # a FIFO would only test the listing, which check covers
 cp "$G"/*.msl "$G"/*.inc "$T/entries/"
-echo 'secret' > "$T/secret.txt"
+echo 'max_force 1e9 TOP-SECRET-8f3a' > "$T/secret.txt"     # include_secret.msl wants it
 (cd "$T" && find . -path ./out -prune -o -print | sort) > "$TMP/before.lst"
 start=$(date +%s)
 timeout 600 "$TOW" tournament "$T/entries" --out "$T/out" --jobs 2 > "$TMP/t.out" 2> "$TMP/t.err"
@@ -164,7 +164,7 @@ if grep -q '<script>alert' "$T/out/index.html"; then not_ok "the page escapes <s
 else ok "the page escapes <script> in names"; fi
 [ "$(grep -o '<script' "$T/out/index.html" | wc -l)" -eq 2 ] \
   && ok "only the page's own two script elements" || not_ok "only the page's own two script elements"
-! grep -rq 'secret' "$T/out" && ok "nothing outside the entries' folder leaks into the output" \
+! grep -rq 'TOP-SECRET' "$T/out" && ok "nothing outside the entries' folder leaks into the output" \
   || not_ok "nothing outside the entries' folder leaks into the output"
 
 # ---- 5. valgrind ----

@@ -167,6 +167,8 @@ entry brace_overflow.msl      error   "the result is not a finite number" F0="{1
 entry include_passwd.msl      error   "the path must be relative to the including file's folder" BEFORE='#include "/etc/passwd"' WHY="the system password file"
 entry include_passwd_up.msl   error   "outside the entry's folder" BEFORE='#include "../../../../../../../../../../../../etc/passwd"' WHY="the password file by ../"
 entry include_outside.msl     error   "outside the entry's folder" BEFORE='#include "../run-all"' WHY="a file beside the entry's folder"
+# test_hostile.sh puts a secret.txt beside the entries' folder of its tournament
+entry include_secret.msl      error   '#include "../secret.txt"' BEFORE='#include "../secret.txt"' WHY="a file beside the entries' folder"
 entry include_self.msl        error   "includes nested more than 16 deep" BEFORE='#include "include_self.msl"' WHY="includes itself"
 entry include_mutual_a.msl    error   "includes nested more than 16 deep" BEFORE='#include "include_mutual_b.msl"' WHY="a includes b"
 entry include_mutual_b.msl    error   "includes nested more than 16 deep" BEFORE='#include "include_mutual_a.msl"' WHY="b includes a"
