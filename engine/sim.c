@@ -25,6 +25,7 @@ enum { IX = 0, IV = 1, IXINT = 2, IM = 3, IW1 = 7, IW2 = 8 };
 #define NSTATE_CORE 7   /* x, x_dot, integral of x, two (activation, fiber length) */
 #define NSTATE_WORK 9   /* ... and the two tendons' work (track_work) */
 #define TOW_MIN_INTERVAL_S 1e-10 /* shortest stop interval */
+#define TOW_MAX_RESTARTS 10000  /* events in one run before it is declared stuck */
 /* Release thresholds. A root function that sits at exactly zero (a block at
  * rest between two slack tendons; a slack fiber at its floor with zero
  * activation) is switched off by CVODE and would miss the later crossing, so
@@ -294,21 +295,26 @@ static int set_phase_roots(tow_integrator *it, const sim_data *d)
 
 /* Decide whether muscle i's fiber sits at its floor at (t, y): at or below
  * l~min and about to shorten. Entering the floor puts it exactly there. */
-static void update_floor(sim_data *d, int i, double t, double *y)
+static int update_floor(sim_data *d, int i, double t, double *y)
 {
     const tow_muscle *m = d->muscle[i];
     if (!m)
-        return;
+        return 0;
+    int was = d->fiber_at_floor[i];
     d->fiber_at_floor[i] = 0;
     if (y[IL(i)] > m->fiber_length_min_norm * (1.0 + 1e-12))
-        return;
+        return was;
     tow_muscle_eval ev;
+    double l = y[IL(i)];
     y[IL(i)] = m->fiber_length_min_norm;
     eval_muscle(d, i, t, y, block_position(d, t, y), &ev);
     /* <= 0: a fiber resting at the floor with zero drive (a = 0 at t = 0)
      * must stay there once activation makes it want to shorten; the root
      * could not see that crossing, as it starts at exactly zero. */
     d->fiber_at_floor[i] = ev.fiber_velocity_free_norm <= TOW_RELEASE_VELOCITY_NORM;
+    if (!d->fiber_at_floor[i])
+        y[IL(i)] = l; /* not held: the state stays as integrated */
+    return d->fiber_at_floor[i] != was || y[IL(i)] != l;
 }
 
 /* At a restart where the excitations jump, the roots cannot see a mode
@@ -316,7 +322,7 @@ static void update_floor(sim_data *d, int i, double t, double *y)
 static void refresh_modes(sim_data *d, double t, double *y)
 {
     for (int i = 0; i < 2; i++)
-        update_floor(d, i, t, y);
+        (void)update_floor(d, i, t, y);
     if (d->phase != PHASE_FREE) {
         double F = net_force_N(d, t, y);
         if ((d->phase == PHASE_AT_LEFT && F > TOW_RELEASE_FORCE_N) ||
@@ -325,22 +331,31 @@ static void refresh_modes(sim_data *d, double t, double *y)
     }
 }
 
-/* A root was found at t: impact on a support or release from it. */
-static void handle_root(sim_data *d, tow_integrator *it, double t, double *y,
-                        tow_sim_result *r)
+/* A root was found at t: impact on a support or release from it, a fiber
+ * reaching or leaving its floor. Returns 1 when a mode or the state changed
+ * (the solver must restart), 0 when the event changes nothing: a fiber
+ * that meets its floor but is not shortening any more. Restarting there
+ * anyway made a fiber that settles just above its floor chatter: one
+ * restart per crossing, each a few ulps later than the last. */
+static int handle_root(sim_data *d, tow_integrator *it, double t, double *y,
+                       tow_sim_result *r)
 {
     int found[NROOTS] = {0, 0, 0, 0};
+    int changed = 0;
     if (tow_integ_roots_found(it, found) < 0)
-        return;
+        return 1;
     for (int i = 0; i < 2; i++)
         if (found[2 + i]) {
-            if (d->fiber_at_floor[i])
+            if (d->fiber_at_floor[i]) {
                 d->fiber_at_floor[i] = 0; /* the fiber lengthens again */
-            else
-                update_floor(d, i, t, y);
+                changed = 1;
+            } else {
+                changed |= update_floor(d, i, t, y);
+            }
         }
     if (!found[0] && !found[1])
-        return;
+        return changed;
+    changed = 1;
     if (d->phase == PHASE_FREE) {
         int left = found[0] != 0;
         r->support_hits++;
@@ -354,6 +369,7 @@ static void handle_root(sim_data *d, tow_integrator *it, double t, double *y,
     } else if (found[0]) {
         d->phase = PHASE_FREE; /* the net force turned: the block leaves */
     }
+    return changed;
 }
 
 /* ---- Workspaces ---------------------------------------------------------------- */
@@ -519,7 +535,15 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
             }
             t = t_reached;
             if (flag == TOW_INTEG_ROOT) {
-                handle_root(&d, it, t, y, r);
+                if (!handle_root(&d, it, t, y, r))
+                    continue; /* nothing changed: go on without a restart */
+                if (r->restarts >= TOW_MAX_RESTARTS) {
+                    snprintf(r->failure, sizeof r->failure,
+                             "more than %d events before t = %.9g s: the block or a fiber "
+                             "keeps meeting a support or its floor", TOW_MAX_RESTARTS, t);
+                    tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
+                    goto done;
+                }
                 CHECK(tow_integ_restart(it, t), "restarting at an event");
                 CHECK(set_phase_roots(it, &d), "setting root directions");
                 CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");

@@ -2,6 +2,7 @@
  * results, conservation of energy and symmetry (SPEC sections 1-2). */
 #include "testutil.h"
 #include "engine_fixture.h"
+#include "random_entry.h"
 
 #include <stdlib.h>
 #include <unistd.h>
@@ -360,6 +361,28 @@ static void workspace_reuse_is_exact(void **state)
     tow_muscle_free(&a); tow_muscle_free(&b); tow_muscle_free(&c);
 }
 
+/* Regression: a fiber settling just above its floor, at a loose tolerance,
+ * crossed l~min again and again; each crossing restarted the solver a few
+ * ulps later and the match never ended (pair 49 of seed 4242 under BDF at
+ * rtol 1e-5). An event that changes nothing must not restart the solver. */
+static void floor_crossings_do_not_chatter(void **state)
+{
+    (void)state;
+    rnd_state r = {4242};
+    tow_muscle m[100];
+    for (int i = 0; i < 100; i++)
+        random_legal_muscle(&m[i], "m", &r);
+    tow_sim_options o = opts(TOW_MOTION_FREE, 1.0, 0);
+    o.rtol = 1e-5;
+    o.atol_x_m = 1e-7;
+    o.sample_interval_s = 0;
+    tow_sim_result res;
+    assert_int_equal(tow_simulate(&m[98], &m[99], &o, &res, NULL), 0);
+    assert_true(res.restarts < 100);
+    for (int i = 0; i < 100; i++)
+        tow_muscle_free(&m[i]);
+}
+
 /* Isokinetic: the block follows x0 + v t exactly. */
 static void isokinetic_prescription(void **state)
 {
@@ -397,6 +420,7 @@ int main(void)
         cmocka_unit_test(slack_fiber_lifts_off_floor),
         cmocka_unit_test(isokinetic_prescription),
         cmocka_unit_test(workspace_reuse_is_exact),
+        cmocka_unit_test(floor_crossings_do_not_chatter),
     };
     g_solver = TOW_SOLVER_ERK;
     int failed = cmocka_run_group_tests_name("engine (ARKODE ERK)", tests, NULL, NULL);
