@@ -49,6 +49,7 @@ typedef struct {
     block_phase phase;
     int fiber_at_floor[2];          /* 1 while muscle i's fiber rests at l~min */
     double interval_start_s;        /* the current stop interval begins here */
+    double peak_force_N[2];         /* largest tendon force at the solver's steps so far */
 } sim_data;
 
 void tow_sim_options_default(tow_sim_options *opt)
@@ -155,7 +156,7 @@ static double net_force_N(const sim_data *d, double t, const double *y)
 #define NROOTS 4
 static int roots(double t, const double *y, double *g, void *user)
 {
-    const sim_data *d = user;
+    sim_data *d = user;
     if (d->opt->motion != TOW_MOTION_FREE) {
         g[0] = g[1] = 1.0;
     } else if (d->phase == PHASE_FREE) {
@@ -171,6 +172,15 @@ static int roots(double t, const double *y, double *g, void *user)
     double x = block_position(d, t, y);
     for (int i = 0; i < 2; i++) {
         const tow_muscle *m = d->muscle[i];
+        if (m) {
+            /* The solvers call this at the end of every accepted step (and
+             * at root-finding points), so it is where the peak tendon force
+             * is tracked when no trajectory is sampled. */
+            double mt = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
+            double F = tow_tendon_force_norm(m, mt, y[IL(i)], NULL, NULL) * m->max_force_N;
+            if (F > d->peak_force_N[i])
+                d->peak_force_N[i] = F;
+        }
         if (!m) {
             g[2 + i] = 1.0;
         } else if (!d->fiber_at_floor[i]) {
@@ -568,6 +578,9 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
         goto done;
     }
     finish(&d, y, r);
+    for (int i = 0; i < 2; i++)
+        if (d.peak_force_N[i] > r->peak_force_N[i])
+            r->peak_force_N[i] = d.peak_force_N[i];
 #undef CHECK
 done:
     tow_integ_stats(it, &r->steps, &r->rhs_evals);

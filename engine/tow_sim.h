@@ -69,7 +69,8 @@ typedef struct {
     double x_dot_final_m_s;     /* block velocity at the end */
     double x_integral_m_s;      /* integral of x over the run (tie-break 1) */
     double excitation_integral[2]; /* integral of clamped excitation per side */
-    double peak_force_N[2];     /* largest tendon force seen at samples and stops, per side */
+    double peak_force_N[2];     /* largest tendon force per side, N, over the samples, the
+                                   breakpoints and the end of every solver step */
     double final_force_N[2];    /* tendon force at the end */
     double work_J[2];           /* work done on the block by each tendon (with track_work) */
     int support_hits;           /* times the block met a support */

@@ -361,6 +361,32 @@ static void workspace_reuse_is_exact(void **state)
     tow_muscle_free(&a); tow_muscle_free(&b); tow_muscle_free(&c);
 }
 
+/* The peak tendon force is reported without a trajectory too (the league
+ * plays without one): it matches the largest force of a finely sampled run
+ * to 1 %, and is never below the forces at those samples by more than that. */
+static void peak_force_without_samples(void **state)
+{
+    (void)state;
+    tow_muscle a, b;
+    two_muscles(&a, &b);
+    tow_sim_options o = opts(TOW_MOTION_FREE, 1.0, 0);
+    o.sample_interval_s = 0.0002;
+    tow_sim_result fine, none;
+    assert_int_equal(tow_simulate(&a, &b, &o, &fine, NULL), 0);
+    o.sample_interval_s = 0;
+    assert_int_equal(tow_simulate(&a, &b, &o, &none, NULL), 0);
+    for (int i = 0; i < 2; i++) {
+        double sampled = 0;
+        for (int k = 0; k < fine.trajectory.count; k++)
+            if (fine.trajectory.rows[k].tendon_force_N[i] > sampled)
+                sampled = fine.trajectory.rows[k].tendon_force_N[i];
+        assert_true(sampled > 1.0);
+        assert_close(none.peak_force_N[i], sampled, 0.01 * sampled);
+    }
+    tow_sim_result_free(&fine);
+    tow_muscle_free(&a); tow_muscle_free(&b);
+}
+
 /* Regression: a fiber settling just above its floor, at a loose tolerance,
  * crossed l~min again and again; each crossing restarted the solver a few
  * ulps later and the match never ended (pair 49 of seed 4242 under BDF at
@@ -421,6 +447,7 @@ int main(void)
         cmocka_unit_test(isokinetic_prescription),
         cmocka_unit_test(workspace_reuse_is_exact),
         cmocka_unit_test(floor_crossings_do_not_chatter),
+        cmocka_unit_test(peak_force_without_samples),
     };
     g_solver = TOW_SOLVER_ERK;
     int failed = cmocka_run_group_tests_name("engine (ARKODE ERK)", tests, NULL, NULL);
