@@ -129,6 +129,11 @@ static int build_curve(build_ctx *b, const tow_msl_curve *c, const char *what,
             fail_at(b, c->where, "%s: points must be in increasing x order", what, 0);
             return -1;
         }
+    if (!isfinite(c->x[c->n - 1] - c->x[0]) || !isfinite(c->y[c->n - 1] - c->y[0])) {
+        /* the spline's spacings and slopes would overflow to inf and 0 */
+        fail_at(b, c->where, "%s spans too wide a range of values to interpolate", what, 0);
+        return -1;
+    }
     if (tow_function_init(out, c->kind, extend, c->x, c->y, c->n)) {
         fail_at(b, c->where, "out of memory building %s", what, 0);
         return -1;
@@ -172,8 +177,10 @@ int tow_model_build(const tow_msl_muscle *s, tow_muscle *m, tow_diag_list *diag)
 
     int model = 7;
     if (s->muscle_model.given) {
-        model = (int)s->muscle_model.value;
-        if (model != s->muscle_model.value || (model != 4 && model != 7)) {
+        double v = s->muscle_model.value;
+        /* compare before converting: a value outside int's range has no int */
+        model = v == 4.0 ? 4 : v == 7.0 ? 7 : 0;
+        if (model == 0) {
             fail_at(&b, s->muscle_model.where,
                     "%s %g is unsupported: this engine runs muscle_model 7 (lab) and 4 (Pipeline)",
                     "muscle_model", s->muscle_model.value);

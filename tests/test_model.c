@@ -83,6 +83,9 @@ static void refusals_name_the_line(void **state)
     (void)state;
     /* body line 1 = file line 5 */
     expect_refusal(MUSCLE("muscle_model 3\n"), "unsupported", 13);
+    expect_refusal(MUSCLE("muscle_model 1e300\n"), "muscle_model", 13); /* beyond int */
+    expect_refusal(MUSCLE("beginexcitation time\n(-1.7e308, 0) (1.7e308, 1)\nendexcitation\n"),
+                   "too wide a range", 13); /* the spacing overflows */
     expect_refusal("beginmuscle m\nmax_force 300\noptimal_fiber_length 0.1\n"
                    "tendon_slack_length 0.2\npennation_angle 0\ntimescale 0.2\n"
                    "deactivation_timeconstant 0.05\nendmuscle\n",

@@ -3,6 +3,9 @@
 # TOW is the program under test; ROOT the repository; TMP a fresh folder.
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 TOW=${TOW:-$ROOT/bin/tow}
+# A sanitizer report must abort (exit >= 128), never pass for an "illegal entry" exit 1.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-abort_on_error=1:print_stacktrace=1}
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 
