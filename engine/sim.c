@@ -305,14 +305,18 @@ static int set_phase_roots(tow_integrator *it, const sim_data *d)
 
 /* Decide whether muscle i's fiber sits at its floor at (t, y): at or below
  * l~min and about to shorten. Entering the floor puts it exactly there. */
-static int update_floor(sim_data *d, int i, double t, double *y)
+static int update_floor(sim_data *d, int i, double t, double *y, int at_root)
 {
     const tow_muscle *m = d->muscle[i];
     if (!m)
         return 0;
     int was = d->fiber_at_floor[i];
     d->fiber_at_floor[i] = 0;
-    if (y[IL(i)] > m->fiber_length_min_norm * (1.0 + 1e-12))
+    /* At its root the fiber has reached the floor, even if the located time
+     * leaves it a hair above: a fiber creeping down at a tiny velocity sat
+     * there and its root function stayed at zero ("root found at and very
+     * near t"). Elsewhere only a fiber at the floor can be held there. */
+    if (!at_root && y[IL(i)] > m->fiber_length_min_norm * (1.0 + 1e-12))
         return was;
     tow_muscle_eval ev;
     double l = y[IL(i)];
@@ -324,7 +328,12 @@ static int update_floor(sim_data *d, int i, double t, double *y)
     d->fiber_at_floor[i] = ev.fiber_velocity_free_norm <= TOW_RELEASE_VELOCITY_NORM;
     if (!d->fiber_at_floor[i])
         y[IL(i)] = l; /* not held: the state stays as integrated */
-    return d->fiber_at_floor[i] != was || y[IL(i)] != l;
+    /* A fiber left exactly on its floor keeps its root function at exactly
+     * zero; the solver would stop with "root found at and very near t" on
+     * the next step unless restarted (at a restart a zero root function is
+     * merely switched off until it moves). */
+    int on_floor_exactly = at_root && l == m->fiber_length_min_norm;
+    return d->fiber_at_floor[i] != was || y[IL(i)] != l || on_floor_exactly;
 }
 
 /* At a restart where the excitations jump, the roots cannot see a mode
@@ -332,7 +341,7 @@ static int update_floor(sim_data *d, int i, double t, double *y)
 static void refresh_modes(sim_data *d, double t, double *y)
 {
     for (int i = 0; i < 2; i++)
-        (void)update_floor(d, i, t, y);
+        (void)update_floor(d, i, t, y, 0);
     if (d->phase != PHASE_FREE) {
         double F = net_force_N(d, t, y);
         if ((d->phase == PHASE_AT_LEFT && F > TOW_RELEASE_FORCE_N) ||
@@ -360,7 +369,7 @@ static int handle_root(sim_data *d, tow_integrator *it, double t, double *y,
                 d->fiber_at_floor[i] = 0; /* the fiber lengthens again */
                 changed = 1;
             } else {
-                changed |= update_floor(d, i, t, y);
+                changed |= update_floor(d, i, t, y, 1);
             }
         }
     if (!found[0] && !found[1])

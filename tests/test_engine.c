@@ -409,6 +409,25 @@ static void floor_crossings_do_not_chatter(void **state)
         tow_muscle_free(&m[i]);
 }
 
+/* Regression from the 100,000-pair sweep (pair seed 1027606): a fiber
+ * released from its floor hovered exactly on it, its root function stayed
+ * at zero and ARKODE stopped with "root found at and very near t". */
+static void fiber_hovering_on_its_floor(void **state)
+{
+    (void)state;
+    rnd_state r = {1027606ull};
+    tow_muscle a, b;
+    random_legal_muscle(&a, "a", &r);
+    random_legal_muscle(&b, "b", &r);
+    tow_sim_options o = opts(TOW_MOTION_FREE, 1.0, 0);
+    o.sample_interval_s = 0;
+    tow_sim_result res;
+    assert_int_equal(tow_simulate(&a, &b, &o, &res, NULL), 0);
+    assert_true(res.ok && isfinite(res.x_final_m));
+    tow_muscle_free(&a);
+    tow_muscle_free(&b);
+}
+
 /* Isokinetic: the block follows x0 + v t exactly. */
 static void isokinetic_prescription(void **state)
 {
@@ -448,6 +467,7 @@ int main(void)
         cmocka_unit_test(workspace_reuse_is_exact),
         cmocka_unit_test(floor_crossings_do_not_chatter),
         cmocka_unit_test(peak_force_without_samples),
+        cmocka_unit_test(fiber_hovering_on_its_floor),
     };
     g_solver = TOW_SOLVER_ERK;
     int failed = cmocka_run_group_tests_name("engine (ARKODE ERK)", tests, NULL, NULL);
