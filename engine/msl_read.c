@@ -1172,9 +1172,12 @@ static int inherit(parser *p, tow_msl_muscle *m, const tow_msl_muscle *d)
     return inherit_extras(m, d);
 }
 
+/* No excitation_format anywhere (muscle or defaultmuscle) means a step
+ * function: SIMM's Pipeline sets that default (readmuscles.c,
+ * init_default_muscle) before it reads the first muscle. */
 static tow_fn_kind kind_of_format(tow_exc_format f)
 {
-    return f == TOW_EXC_FORMAT_STEP ? TOW_FN_STEP
+    return f == TOW_EXC_FORMAT_UNSET || f == TOW_EXC_FORMAT_STEP ? TOW_FN_STEP
          : f == TOW_EXC_FORMAT_LINEAR ? TOW_FN_LINEAR : TOW_FN_NATURAL_CUBIC;
 }
 
@@ -1185,8 +1188,8 @@ static tow_exc_format format_of_kind(tow_fn_kind k, int gcv)
          : k == TOW_FN_LINEAR ? TOW_EXC_FORMAT_LINEAR : TOW_EXC_FORMAT_SPLINE_FIT;
 }
 
-/* Inline excitations take excitation_format (unset: natural cubic, as
- * SIMM's spline_fit). A named function's own block decides; a disagreeing
+/* Inline excitations take excitation_format (unset: a step function, as
+ * SIMM's Pipeline). A named function's own block decides; a disagreeing
  * excitation_format is reported and then made to agree, so that later
  * stages can trust either field. */
 static void settle_excitation_kind(parser *p, tow_msl_muscle *m)

@@ -33,7 +33,7 @@ typedef struct {
     int inherited;              /* 1 if it came from defaultmuscle */
     tow_fn_kind kind;           /* interpolation: inline curves are natural cubic;
                                    named functions take the kind of their begin... block;
-                                   excitations take excitation_format */
+                                   inline excitations take excitation_format (unset: step) */
     int n;                      /* number of points */
     double *x, *y;              /* the points, in file order (owned) */
     tow_srcloc where;           /* the begin... line, or the `... fN` reference line */
@@ -44,7 +44,8 @@ typedef struct {
 } tow_msl_curve;
 
 typedef enum {
-    TOW_EXC_FORMAT_UNSET = 0,   /* no excitation_format keyword (natural cubic is used, as SIMM) */
+    TOW_EXC_FORMAT_UNSET = 0,   /* no excitation_format keyword: a step function, as SIMM's
+                                   Pipeline defaults it */
     TOW_EXC_FORMAT_SPLINE_FIT,  /* spline_fit or natural_cubic */
     TOW_EXC_FORMAT_STEP,        /* step_function */
     TOW_EXC_FORMAT_LINEAR,      /* linear */

@@ -464,7 +464,7 @@ static void test_excitation_formats(void **state)
         { "step_function", TOW_EXC_FORMAT_STEP, TOW_FN_STEP, 0 },
         { "linear", TOW_EXC_FORMAT_LINEAR, TOW_FN_LINEAR, 0 },
         { "gcv_spline", TOW_EXC_FORMAT_GCV, TOW_FN_NATURAL_CUBIC, 1 },
-        { NULL, TOW_EXC_FORMAT_UNSET, TOW_FN_NATURAL_CUBIC, 0 },
+        { NULL, TOW_EXC_FORMAT_UNSET, TOW_FN_STEP, 0 }, /* SIMM Pipeline default */
     };
     for (int i = 0; i < 6; i++) {
         char text[256];
