@@ -23,8 +23,8 @@ static void usage(FILE *out)
           "  --start X0        ... from X0 metres (also the free block's start; default 0)\n"
           "  --passive on|off  passive fiber force (default on, as the model; the\n"
           "                    tournament rules switch it off)\n"
-          "  --rtol R          CVODE relative tolerance (default 1e-8)\n"
-          "  --atol A          absolute tolerance on x in metres (default 1e-10)\n"
+          "  --rtol R          relative tolerance of the integrator (default 3e-8)\n"
+          "  --atol A          absolute tolerance on x in metres (default 3e-10)\n"
           "  --interval S      .mot sample spacing in seconds (default 0.001)\n"
           "  --side left|right where a lone muscle goes (default right)\n"
           "  --json            print the summary as JSON\n",

@@ -2,7 +2,7 @@
  *
  * A thin interface over two SUNDIALS integrators, so the driver in sim.c is
  * written once and the integrator is chosen by measurement (README,
- * "Performance"): ARKODE's explicit Dormand-Prince 5(4) (ERKStep) and CVODE's
+ * "Performance"): ARKODE's explicit Cash-Karp 5(4) (ERKStep) and CVODE's
  * BDF with a dense direct solver. Both give root finding, stop times and
  * dense output; every SUNDIALS return code is passed back for the caller to
  * report by name. An integrator is created once and restarted for each run,

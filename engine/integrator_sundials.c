@@ -206,7 +206,7 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
         if ((flag = CVodeSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
     } else {
         if (!it->started) {
-            if ((flag = ERKStepSetTableNum(it->mem, ARKODE_DORMAND_PRINCE_7_4_5)) < 0) return flag;
+            if ((flag = ERKStepSetTableNum(it->mem, ARKODE_CASH_KARP_6_4_5)) < 0) return flag;
             if ((flag = ERKStepRootInit(it->mem, it->nroots, roots_adapter)) < 0) return flag;
             if ((flag = ERKStepSetNoInactiveRootWarn(it->mem)) < 0) return flag;
 #if SUNDIALS_VERSION_MAJOR < 7

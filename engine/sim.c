@@ -58,8 +58,8 @@ void tow_sim_options_default(tow_sim_options *opt)
     opt->motion = TOW_MOTION_FREE;
     opt->duration_s = 1.0;
     opt->passive_on = 1;
-    opt->rtol = 1e-8;       /* convergence study: README, "Accuracy" */
-    opt->atol_x_m = 1e-10;
+    opt->rtol = 3e-8;       /* convergence study: README, "Accuracy" */
+    opt->atol_x_m = 3e-10;
     opt->sample_interval_s = 0.001;
     opt->max_steps = 100000;
     opt->solver = TOW_SOLVER_ERK;

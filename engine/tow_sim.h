@@ -21,7 +21,7 @@ typedef enum {
 } tow_motion_kind;
 
 typedef enum {
-    TOW_SOLVER_ERK = 0,         /* ARKODE ERKStep, Dormand-Prince 5(4): the default (fastest
+    TOW_SOLVER_ERK = 0,         /* ARKODE ERKStep, Cash-Karp 5(4): the default (fastest
                                    at the required accuracy, README "Performance") */
     TOW_SOLVER_BDF = 1          /* CVODE BDF with a dense direct linear solver */
 } tow_solver_kind;

@@ -97,7 +97,7 @@ int main(int argc, char **argv)
             us[i] = now_us() - t0;
         }
     tow_match_thread_done();
-    printf("solver: %s\n", solver == TOW_SOLVER_BDF ? "cvode-bdf" : "arkode-erk-dp45");
+    printf("solver: %s\n", solver == TOW_SOLVER_BDF ? "cvode-bdf" : "arkode-erk-cash-karp45");
     printf("pairs: %d\n", n);
     printf("pairs_with_support_hits: %d\n", hits);
     printf("solver_failures: %d\n", failures);

@@ -18,6 +18,10 @@ static tow_sim_options opts(tow_motion_kind motion, double duration, int passive
     tow_sim_options_default(&o);
     o.solver = g_solver;
     o.track_work = 1;
+    if (g_solver == TOW_SOLVER_BDF) { /* the tolerance BDF was validated at (README) */
+        o.rtol = 1e-8;
+        o.atol_x_m = 1e-10;
+    }
     o.motion = motion;
     o.duration_s = duration;
     o.passive_on = passive;
