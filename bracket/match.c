@@ -116,15 +116,6 @@ void tow_match_mirror(tow_match_result *r)
     }
 }
 
-static char *dup_str(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 /* Solver memory of this thread, kept from match to match (a league plays
  * hundreds of thousands); tow_match_thread_done() gives it back. */
 static _Thread_local tow_sim_workspace *thread_ws;
@@ -192,7 +183,7 @@ void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *righ
     if (attempt(a->muscle, b->muscle, &opt, &res, why, sizeof why) != 0) {
         /* Kinks in the right-hand side can trip the step-size control; a
          * tighter tolerance with more steps is the first remedy. */
-        out->failure = dup_str(why);
+        out->failure = strdup(why);
         out->replayed = 1;
         out->steps += res.steps;
         tow_sim_result_free(&res);

@@ -106,15 +106,6 @@ typedef struct {
     int utf8_warned;            /* 1 once the file's first non-UTF-8 line was reported */
 } pp_state;
 
-static char *xstrdup(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 static char *xstrndup(const char *s, size_t n)
 {
     char *d = malloc(n + 1);
@@ -177,7 +168,7 @@ static int add_file(tow_msl_pp_out *out, const char *path)
     if (!files)
         return -1;
     out->files = files;
-    if (!(files[out->file_count] = xstrdup(path)))
+    if (!(files[out->file_count] = strdup(path)))
         return -1;
     return out->file_count++;
 }
@@ -258,7 +249,7 @@ static int define_macro(pp_state *st, const char *name, const char *value, int f
 {
     size_t n = strlen(name);
     int k = st->slot_count ? st->slots[find_slot(st, name, n)] : -1;
-    char *v = xstrdup(value);
+    char *v = strdup(value);
     if (!v)
         return pp_error(st, fi, line, "out of memory");
     if (k >= 0) {
@@ -286,7 +277,7 @@ static int define_macro(pp_state *st, const char *name, const char *value, int f
         st->macros = ms;
         st->macro_cap = cap;
     }
-    char *nm = xstrdup(name);
+    char *nm = strdup(name);
     if (!nm) {
         free(v);
         return pp_error(st, fi, line, "out of memory");
@@ -875,13 +866,13 @@ int tow_msl_read_text(const char *path, char **text, long *length, const char **
 static char *dir_of(const char *path)
 {
     const char *slash = strrchr(path, '/');
-    return slash ? xstrndup(path, (size_t)(slash - path + (slash == path))) : xstrdup("");
+    return slash ? xstrndup(path, (size_t)(slash - path + (slash == path))) : strdup("");
 }
 
 static char *join_path(const char *dir, const char *name)
 {
     if (!*dir || strcmp(dir, ".") == 0)
-        return xstrdup(name);
+        return strdup(name);
     size_t a = strlen(dir), b = strlen(name);
     char *p = malloc(a + b + 2);
     if (p) {
@@ -1069,7 +1060,7 @@ static int do_directive(pp_state *st, const char *d, size_t dn, const char *args
         name[n] = '\0';
         const char *v = p + n;
         while (isspace((unsigned char)*v)) v++;
-        char *value = xstrdup(v);
+        char *value = strdup(v);
         if (!value)
             return pp_error(st, fi, line, "out of memory");
         trim_right(value);
@@ -1197,7 +1188,7 @@ int tow_msl_preprocess(const char *name, const char *text, long length,
         if (base_dir && !(st.root = realpath(*base_dir ? base_dir : ".", NULL)))
             tow_diag_add(diag, TOW_DIAG_WARNING, name, 0, "folder %s not found: #include "
                          "will be refused", base_dir);
-        char *dir = xstrdup(base_dir ? base_dir : "");
+        char *dir = strdup(base_dir ? base_dir : "");
         rc = dir ? process_text(&st, 0, text, length, dir, 0)
                  : pp_error(&st, 0, 0, "out of memory");
         free(dir);

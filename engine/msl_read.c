@@ -156,15 +156,6 @@ static int has_control(const char *s)
     return 0;
 }
 
-static char *xstrdup(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 static int budget_points(parser *p, long n, tow_srcloc w)
 {
     if (n <= PARSE_MAX_POINTS - p->points) {
@@ -569,7 +560,7 @@ static int read_curve_reference(parser *p, tow_msl_muscle *m, tow_msl_curve *c, 
     }
     start_curve(p, m, c, kw, p->toks[kw].s);
     p->pos++;
-    if (!(c->function_name = xstrdup(s))) {
+    if (!(c->function_name = strdup(s))) {
         error_at(p, loc_of(p, kw), "out of memory");
         return -2;
     }
@@ -710,7 +701,7 @@ static int read_extra_param(parser *p, tow_msl_muscle *m, int kw)
     m->extra_params = e;
     tow_msl_param *x = &e[m->extra_param_count];
     memset(x, 0, sizeof *x);
-    if (!(x->name = xstrdup(name))) {
+    if (!(x->name = strdup(name))) {
         error_at(p, loc_of(p, kw), "out of memory");
         return -2;
     }
@@ -840,7 +831,7 @@ static int read_dynamic_parameters(parser *p, int kw)
         } else if (!is_declared(p, s)) {
             char **d = realloc(f->dynamic_params,
                                (size_t)(f->dynamic_param_count + 1) * sizeof *d);
-            if (!d || !(d[f->dynamic_param_count] = xstrdup(s))) {
+            if (!d || !(d[f->dynamic_param_count] = strdup(s))) {
                 if (d)
                     f->dynamic_params = d;
                 error_at(p, loc_of(p, p->pos), "out of memory");
@@ -928,7 +919,7 @@ static int read_beginmuscle(parser *p, int kw)
         /* Read the body anyway, for its own messages, and throw it away:
          * left unread, every keyword in it would be "outside any muscle". */
         error_at(p, loc_of(p, kw), "%s", bad);
-        if (!(scratch.name = xstrdup("(bad name)"))) {
+        if (!(scratch.name = strdup("(bad name)"))) {
             error_at(p, loc_of(p, kw), "out of memory");
             return -2;
         }
@@ -943,7 +934,7 @@ static int read_beginmuscle(parser *p, int kw)
         return -2;
     }
     tow_msl_muscle *m = muscle_slot(p, name, kw, &scratch);
-    if (!m || !(m->name = xstrdup(name))) {
+    if (!m || !(m->name = strdup(name))) {
         error_at(p, loc_of(p, kw), "out of memory");
         return -2;
     }
@@ -1118,7 +1109,7 @@ static int inherit_curve(parser *p, tow_msl_curve *dst, const tow_msl_curve *src
     dst->x = dst->y = NULL;
     dst->function_name = NULL;
     dst->inherited = 1;
-    if (src->function_name && !(dst->function_name = xstrdup(src->function_name)))
+    if (src->function_name && !(dst->function_name = strdup(src->function_name)))
         return -1;
     return src->x ? copy_points(dst, src->n, src->x, src->y) : 0;
 }
@@ -1139,7 +1130,7 @@ static int inherit_extras(tow_msl_muscle *m, const tow_msl_muscle *d)
         tow_msl_param *x = &e[m->extra_param_count];
         x->number = d->extra_params[i].number;
         x->number.inherited = 1;
-        if (!(x->name = xstrdup(d->extra_params[i].name)))
+        if (!(x->name = strdup(d->extra_params[i].name)))
             return -1;
         m->extra_param_count++;
     }
@@ -1162,7 +1153,7 @@ static int inherit(parser *p, tow_msl_muscle *m, const tow_msl_muscle *d)
     }
     if (inherits_excitation && d->excitation_abscissa) {
         free(m->excitation_abscissa);
-        if (!(m->excitation_abscissa = xstrdup(d->excitation_abscissa)))
+        if (!(m->excitation_abscissa = strdup(d->excitation_abscissa)))
             return -1;
     }
     if (m->excitation_format == TOW_EXC_FORMAT_UNSET) {
@@ -1250,7 +1241,7 @@ int tow_msl_parse(const char *name, const char *text, long length,
     out->file_count = p.pp.file_count;
     p.pp.files = NULL;
     p.pp.file_count = 0;
-    if (!(out->path = xstrdup(name ? name : "(text)"))) {
+    if (!(out->path = strdup(name ? name : "(text)"))) {
         tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
         rc = -1;
     }
@@ -1290,7 +1281,7 @@ int tow_msl_read(const char *path, tow_msl_file *out, tow_diag_list *diag)
     }
     /* includes resolve relative to the entry's own folder */
     const char *slash = strrchr(path, '/');
-    char *dir = slash ? malloc((size_t)(slash - path) + 2) : xstrdup(".");
+    char *dir = slash ? malloc((size_t)(slash - path) + 2) : strdup(".");
     if (!dir) {
         free(text);
         tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "out of memory");
