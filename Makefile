@@ -85,7 +85,7 @@ sweep: $(BENCH_BIN)
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
 	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
-	cp -r constraints/rules.txt constraints/house.msl entries examples $(DESTDIR)$(PREFIX)/share/tow/ 2>/dev/null || true
+	cp -r constraints/rules.txt constraints/house.msl entries examples $(DESTDIR)$(PREFIX)/share/tow/
 
 clean:
 	rm -rf build bin out
