@@ -340,7 +340,9 @@ int cmd_submit(int argc, char **argv)
         return 2;
     snprintf(file, sizeof file, "%s.msl", name);
     if (stat(to, &st) < 0 || !S_ISDIR(st.st_mode)) {
-        fprintf(stderr, PROG ": --to %s: no such folder\n", to);
+        /* not created here: a mistyped path must not become a stray folder */
+        fprintf(stderr, PROG ": --to %s: no such folder (the instructor's submissions folder; "
+                        "check the path, or create it with mkdir)\n", to);
         return 2;
     }
 
