@@ -203,7 +203,10 @@ static int store(const char *dir, const char *file, const char *data, long len,
                  store_result *res)
 {
     memset(res, 0, sizeof *res);
-    if (snprintf(res->target, sizeof res->target, "%s/%s", dir, file) >=
+    size_t dir_len = strlen(dir);
+    while (dir_len > 1 && dir[dir_len - 1] == '/') /* "subs/" + "/" reads badly */
+        dir_len--;
+    if (snprintf(res->target, sizeof res->target, "%.*s/%s", (int)dir_len, dir, file) >=
         (int)sizeof res->target) {
         fprintf(stderr, PROG ": path too long\n");
         return -1;
