@@ -50,6 +50,22 @@ void cli_free_models(tow_muscle *models, int count)
     free(models);
 }
 
+int cli_load_one_muscle(const char *path, tow_muscle *out, tow_diag_list *diag)
+{
+    tow_muscle *models = NULL;
+    int n = cli_load_models(path, &models, diag);
+    if (n == 1) {
+        *out = models[0]; /* the model moves; only the array is freed */
+        free(models);
+        return 0;
+    }
+    if (n >= 0)
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0,
+                     "expected exactly one muscle besides defaultmuscle, found %d", n);
+    cli_free_models(models, n > 0 ? n : 0);
+    return -1;
+}
+
 int cli_load_models(const char *path, tow_muscle **models, tow_diag_list *diag)
 {
     *models = NULL;

@@ -23,4 +23,9 @@ const char *cli_value(const char *cmd, int argc, char **argv, int *i);
 int cli_load_models(const char *path, tow_muscle **models, tow_diag_list *diag);
 void cli_free_models(tow_muscle *models, int count);
 
+/* Read a file that must hold exactly one muscle (an entry, the house
+ * muscle, a design start) and move its model into *out. Returns 0, or -1
+ * with the reason in diag (the reader's, or how many muscles there were). */
+int cli_load_one_muscle(const char *path, tow_muscle *out, tow_diag_list *diag);
+
 #endif

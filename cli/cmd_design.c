@@ -166,13 +166,11 @@ static int field_add(design_field *f, const tow_rules *rules, const char *path, 
     }
     tow_check_report_free(&rep);
     tow_diag_list diag = {0};
-    tow_muscle *models = NULL;
-    int n = cli_load_models(path, &models, &diag);
-    if (n != 1) {
+    tow_muscle model;
+    if (cli_load_one_muscle(path, &model, &diag)) {
         tow_diag_print(&diag, stderr);
         fprintf(stderr, "tow design: opponent %s skipped: it does not load as one muscle\n", path);
         tow_diag_free(&diag);
-        cli_free_models(models, n > 0 ? n : 0);
         return 0;
     }
     tow_diag_free(&diag);
@@ -183,14 +181,13 @@ static int field_add(design_field *f, const tow_rules *rules, const char *path, 
         tow_bracket_entry *e = realloc(f->entries, (size_t)cap * sizeof *e);
         if (e) f->entries = e;
         if (!m || !e) {
-            cli_free_models(models, 1);
+            tow_muscle_free(&model);
             fprintf(stderr, "tow design: out of memory\n");
             return -1;
         }
         f->cap = cap;
     }
-    f->models[f->count] = models[0];     /* take over the model, free only the array */
-    free(models);
+    f->models[f->count] = model;         /* the model moves into the field */
     tow_bracket_entry *e = &f->entries[f->count];
     memset(e, 0, sizeof *e);
     const char *base = strrchr(path, '/');
@@ -355,18 +352,17 @@ static int write_file(const char *path, const char *text)
 static int load_start(const design_args *a, const tow_design_space *sp, tow_design_point *p)
 {
     tow_diag_list diag = {0};
-    tow_muscle *models = NULL;
-    int n = cli_load_models(a->start, &models, &diag);
+    tow_muscle start;
+    int rc = cli_load_one_muscle(a->start, &start, &diag);
     tow_diag_print(&diag, stderr);
     tow_diag_free(&diag);
-    if (n != 1) {
+    if (rc) {
         fprintf(stderr, "tow design: --start %s must load as exactly one muscle\n", a->start);
-        cli_free_models(models, n > 0 ? n : 0);
         return -1;
     }
     char why[256];
-    int clamped = tow_design_point_from_model(sp, &models[0], p, why, sizeof why);
-    cli_free_models(models, 1);
+    int clamped = tow_design_point_from_model(sp, &start, p, why, sizeof why);
+    tow_muscle_free(&start);
     if (clamped < 0) {
         fprintf(stderr, "tow design: --start %s: %s\n", a->start, why);
         return -1;

@@ -645,19 +645,9 @@ static int sweep_parse(int argc, char **argv, sweep_args *a)
 static int load_entry(const char *file, tow_muscle *out)
 {
     tow_diag_list diag = {0};
-    tow_muscle *models = NULL;
-    int n = cli_load_models(file, &models, &diag);
+    int rc = cli_load_one_muscle(file, out, &diag);
     tow_diag_print(&diag, stderr);
     tow_diag_free(&diag);
-    if (n < 0)
-        return -1;
-    int rc = -1;
-    if (n != 1)
-        fprintf(stderr, "%s: error: an entry holds exactly one muscle besides defaultmuscle; "
-                        "this file has %d\n", file, n);
-    else if ((rc = tow_muscle_copy(out, &models[0])))
-        fprintf(stderr, "tow sweep: out of memory\n");
-    cli_free_models(models, n);
     return rc;
 }
 

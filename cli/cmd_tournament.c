@@ -538,20 +538,15 @@ static int run(int argc, char **argv, int league)
             free_field(&f);
             return 1;
         }
-        tow_muscle *hm = NULL;
-        int n = cli_load_models(house_path, &hm, &diag);
-        if (n != 1) {
+        if (cli_load_one_muscle(house_path, &house_model, &diag)) {
             tow_diag_print(&diag, stderr);
             fprintf(stderr, "tow %s: the house muscle '%s' must load with exactly one muscle\n",
                     a.cmd, house_path);
             tow_diag_free(&diag);
-            cli_free_models(hm, n > 0 ? n : 0);
             free_field(&f);
             return 1;
         }
         tow_diag_free(&diag);
-        house_model = hm[0];        /* take over the one model, free only the array */
-        free(hm);
         have_house = 1;
         snprintf(house.id, sizeof house.id, "house");
         snprintf(house.file, sizeof house.file, "house.msl");
