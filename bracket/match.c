@@ -171,9 +171,10 @@ void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *righ
                     int with_trajectory, tow_match_result *out)
 {
     memset(out, 0, sizeof *out);
-    int flip = !canonical_left(left, right);
-    const tow_bracket_entry *a = flip ? right : left;   /* canonical muscle 1 */
-    const tow_bracket_entry *b = flip ? left : right;   /* canonical muscle 2 */
+    /* No orientation of our own: tow_simulate already runs every pair in one
+     * canonical orientation and mirrors it, so swapping left and right
+     * negates x(t) bit for bit. */
+    const tow_bracket_entry *a = left, *b = right;
 
     tow_sim_options opt;
     tow_match_sim_options(&opt, with_trajectory);
@@ -209,8 +210,6 @@ void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *righ
     }
     tow_sim_result_free(&res);
     tow_match_decide(out, a, b);
-    if (flip)
-        tow_match_mirror(out);
 }
 
 void tow_match_play_fn(const tow_bracket_entry *left, const tow_bracket_entry *right,

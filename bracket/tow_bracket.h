@@ -98,10 +98,9 @@ typedef struct {
  * every TOW_MATCH_SAMPLE_S when with_trajectory, none otherwise. */
 void tow_match_sim_options(tow_sim_options *opt, int with_trajectory);
 
-/* Play one match. The pair is always simulated in one canonical orientation
- * (house muscle first, then the smaller id on the left) and mirrored when the
- * request is the other way round, so swapping left and right negates x1_m
- * exactly and names the same winner. A failed simulation is replayed once at
+/* Play one match. The engine simulates every pair in one canonical
+ * orientation and mirrors it (tow_simulate), so swapping left and right
+ * negates x1_m exactly and names the same winner. A failed simulation is replayed once at
  * rtol * TOW_MATCH_REPLAY_RTOL_FACTOR; if that fails too the match is a tie
  * with x1 = 0 and x integral 0, decided by the rest of the chain (excitation
  * integrals computed from the models, then seed), ok = 0 and failure set.
