@@ -137,22 +137,50 @@ typedef struct {
     double a[4];        /* polynomial coefficients in s */
 } fn_piece;
 
-/* Index of the last point with x[k] <= t, in [0, n-1]; -1 if t < x[0]. */
-static int last_at_or_before(const tow_function *f, double t)
+/* Does point k come before t: x[k] <= t, or x[k] < t for a left limit? */
+static int before(const tow_function *f, int k, double t, int left_limit)
 {
-    if (t < f->x[0])
+    return left_limit ? f->x[k] < t : f->x[k] <= t;
+}
+
+/* Index of the last point that comes before t (see before()), in [0, n-1];
+ * -1 if none does. */
+static int last_before(const tow_function *f, double t, int left_limit)
+{
+    if (!before(f, 0, t, left_limit))
         return -1;
-    int lo = 0, hi = f->n - 1; /* invariant: x[lo] <= t */
-    if (t >= f->x[hi])
+    int lo = 0, hi = f->n - 1; /* invariant: point lo comes before t */
+    if (before(f, hi, t, left_limit))
         return hi;
     while (hi - lo > 1) {
         int mid = lo + (hi - lo) / 2;
-        if (f->x[mid] <= t)
+        if (before(f, mid, t, left_limit))
             lo = mid;
         else
             hi = mid;
     }
     return lo;
+}
+
+static int last_at_or_before(const tow_function *f, double t) { return last_before(f, t, 0); }
+
+/* The segment k (x[k] before t, x[k+1] not) for a t strictly inside the
+ * points. The right-hand side asks for nearby abscissae over and over, so
+ * the caller's remembered segment and the next one are tried first; the
+ * answer is the same as the search's whatever *segment held. */
+static int find_segment(const tow_function *f, double t, int *segment, int left_limit)
+{
+    int k = segment ? *segment : -1, last = f->n - 1;
+    if (k >= 0 && k < last && before(f, k, t, left_limit)) {
+        if (!before(f, k + 1, t, left_limit))
+            return k;
+        if (k + 1 < last && !before(f, k + 2, t, left_limit))
+            return *segment = k + 1;
+    }
+    k = last_before(f, t, left_limit);
+    if (segment)
+        *segment = k;
+    return k;
 }
 
 /* Piece number p: 0 = left extension, 1..n-1 = segments, n = right extension. */
@@ -199,13 +227,17 @@ static int piece_of(const tow_function *f, double t)
     return k + 1;
 }
 
-double tow_function_eval(const tow_function *f, double t)
+/* The hot path of the right-hand side. Inside the points: the segment's
+ * polynomial; outside: the end value, plus the end slope for a curve that
+ * extends with its slope (get_piece's extension pieces, written out). */
+static double eval_from(const tow_function *f, double t, int *segment, int left_limit)
 {
-    /* The hot path of the right-hand side: inside the points, evaluate the
-     * segment directly; the ends go through get_piece like everything else. */
     int n = f->n;
-    if (n >= 2 && t >= f->x[0] && t < f->x[n - 1]) {
-        int k = last_at_or_before(f, t);
+    if (n < 1)
+        return 0.0;
+    int inside = left_limit ? t > f->x[0] && t <= f->x[n - 1] : t >= f->x[0] && t < f->x[n - 1];
+    if (n >= 2 && inside) {
+        int k = find_segment(f, t, segment, left_limit);
         double dx = t - f->x[k];
         switch (f->kind) {
         case TOW_FN_NATURAL_CUBIC: return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
@@ -213,11 +245,25 @@ double tow_function_eval(const tow_function *f, double t)
         default: return f->y[k];
         }
     }
-    if (n < 1)
-        return 0.0;
-    fn_piece pc;
-    get_piece(f, piece_of(f, t), &pc);
-    return poly(pc.a, t - pc.origin);
+    int right = !before(f, 0, t, left_limit) ? 0 : 1; /* which extension */
+    int end = right ? n - 1 : 0;
+    if (f->extend == TOW_EXTEND_SLOPE && f->kind != TOW_FN_STEP && n >= 2)
+        return f->y[end] + (t - f->x[end]) * f->b[end];
+    return f->y[end];
+}
+
+double tow_function_eval(const tow_function *f, double t) { return eval_from(f, t, NULL, 0); }
+
+double tow_function_eval_from(const tow_function *f, double t, int *segment)
+{
+    return eval_from(f, t, segment, 0);
+}
+
+double tow_function_left_limit_from(const tow_function *f, double t, int *segment)
+{
+    /* Only a step function jumps; every other kind is continuous, and its
+     * value is returned as tow_function_eval computes it, bit for bit. */
+    return eval_from(f, t, segment, f->kind == TOW_FN_STEP);
 }
 
 double tow_function_slope(const tow_function *f, double t)

@@ -8,12 +8,18 @@
 /* s of the Hill curve: 0.13 kv / (kv + 1) (SPEC 2.7). */
 #define TOW_FV_S (0.13 * TOW_FV_KV / (TOW_FV_KV + 1.0))
 
-double tow_muscle_excitation(const tow_muscle *m, double t)
+double tow_muscle_excitation_from(const tow_muscle *m, double t, int left_limit, int *segment)
 {
     if (!m->has_excitation)
         return 0.0;
-    double u = tow_function_eval(&m->excitation, t);
+    double u = left_limit ? tow_function_left_limit_from(&m->excitation, t, segment)
+                          : tow_function_eval_from(&m->excitation, t, segment);
     return u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+}
+
+double tow_muscle_excitation(const tow_muscle *m, double t)
+{
+    return tow_muscle_excitation_from(m, t, 0, NULL);
 }
 
 double tow_muscle_excitation_integral(const tow_muscle *m, double t0, double t1)
@@ -48,8 +54,10 @@ double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm)
     return c > TOW_COS_ALPHA_MIN ? c : TOW_COS_ALPHA_MIN;
 }
 
-double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m, double fiber_length_norm,
-                             double *strain_out, double *cos_alpha_out)
+/* tow_tendon_force_norm with a segment cursor on the tendon curve. */
+static double tendon_force_norm_from(const tow_muscle *m, double mt_length_m,
+                                     double fiber_length_norm, int *segment,
+                                     double *strain_out, double *cos_alpha_out)
 {
     double cos_alpha = tow_cos_pennation(m, fiber_length_norm);
     double tendon_norm = mt_length_m / m->optimal_fiber_length_m - fiber_length_norm * cos_alpha;
@@ -58,14 +66,27 @@ double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m, double fib
         *strain_out = strain;
     if (cos_alpha_out)
         *cos_alpha_out = cos_alpha;
-    return strain > 0.0 ? tow_function_eval(&m->tendon_curve, strain) : 0.0;
+    return strain > 0.0 ? tow_function_eval_from(&m->tendon_curve, strain, segment) : 0.0;
+}
+
+double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m, double fiber_length_norm,
+                             double *strain_out, double *cos_alpha_out)
+{
+    return tendon_force_norm_from(m, mt_length_m, fiber_length_norm, NULL, strain_out,
+                                  cos_alpha_out);
+}
+
+static double passive_force_norm_from(const tow_muscle *m, double fiber_length_norm,
+                                      int *segment)
+{
+    if (m->passive_kind == TOW_PASSIVE_CURVE)
+        return tow_function_eval_from(&m->passive_curve, fiber_length_norm, segment);
+    return exp(8.0 * (fiber_length_norm - 1.0)) / exp(4.0);
 }
 
 double tow_passive_force_norm(const tow_muscle *m, double fiber_length_norm)
 {
-    if (m->passive_kind == TOW_PASSIVE_CURVE)
-        return tow_function_eval(&m->passive_curve, fiber_length_norm);
-    return exp(8.0 * (fiber_length_norm - 1.0)) / exp(4.0);
+    return passive_force_norm_from(m, fiber_length_norm, NULL);
 }
 
 double tow_force_velocity_g(double v)
@@ -91,17 +112,21 @@ double tow_fiber_velocity_norm(double F, double A, double d)
     return (-b + sqrt(b * b - 4.0 * c)) / 2.0;
 }
 
-void tow_muscle_evaluate(const tow_muscle *m, double t, double mt_length_m, double a,
-                         double l, int passive_on, tow_muscle_eval *out)
+void tow_muscle_evaluate(const tow_muscle *m, double u, double mt_length_m, double a,
+                         double l, int passive_on, tow_muscle_cursor *cursor,
+                         tow_muscle_eval *out)
 {
-    out->excitation = tow_muscle_excitation(m, t);
-    out->activation_dot = tow_activation_dot(m, out->excitation, a);
-    out->tendon_force_norm =
-        tow_tendon_force_norm(m, mt_length_m, l, &out->tendon_strain, &out->cos_alpha);
+    tow_muscle_cursor none = {0, 0, 0, 0};
+    if (!cursor)
+        cursor = &none;
+    out->excitation = u;
+    out->activation_dot = tow_activation_dot(m, u, a);
+    out->tendon_force_norm = tendon_force_norm_from(m, mt_length_m, l, &cursor->tendon,
+                                                    &out->tendon_strain, &out->cos_alpha);
     out->tendon_force_N = out->tendon_force_norm * m->max_force_N;
-    double fal = tow_function_eval(&m->active_curve, l);
+    double fal = tow_function_eval_from(&m->active_curve, l, &cursor->active);
     out->active_fl_norm = fal > 0.0 ? fal : 0.0;
-    out->passive_force_norm = passive_on ? tow_passive_force_norm(m, l) : 0.0;
+    out->passive_force_norm = passive_on ? passive_force_norm_from(m, l, &cursor->passive) : 0.0;
     double F = out->tendon_force_norm / out->cos_alpha - out->passive_force_norm;
     double A = a * out->active_fl_norm;
     double v = tow_fiber_velocity_norm(F, A, m->damping_norm);

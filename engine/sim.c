@@ -50,6 +50,7 @@ typedef struct {
     int fiber_at_floor[2];          /* 1 while muscle i's fiber rests at l~min */
     double interval_start_s;        /* the current stop interval begins here */
     double peak_force_N[2];         /* largest tendon force at the solver's steps so far */
+    tow_muscle_cursor cursor[2];    /* muscle i's curve segments last looked up (speed only) */
 } sim_data;
 
 void tow_sim_options_default(tow_sim_options *opt)
@@ -95,7 +96,7 @@ static double block_velocity(const sim_data *d, const double *y)
 /* Excitations are evaluated as right limits at the start of a stop interval
  * and as left limits inside it, so the RHS at a step time belongs to the
  * interval being integrated. Between breakpoints both are the same value. */
-static void eval_muscle(const sim_data *d, int i, double t, const double *y, double x,
+static void eval_muscle(sim_data *d, int i, double t, const double *y, double x,
                         tow_muscle_eval *ev)
 {
     memset(ev, 0, sizeof *ev);
@@ -103,13 +104,9 @@ static void eval_muscle(const sim_data *d, int i, double t, const double *y, dou
     if (!m)
         return;
     double mt_length = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
-    double t_exc = t;
-    if (t > d->interval_start_s && m->has_excitation &&
-        m->excitation.kind == TOW_FN_STEP) {
-        /* left limit: nudge below t by less than any step separation */
-        t_exc = nextafter(t, -INFINITY);
-    }
-    tow_muscle_evaluate(m, t_exc, mt_length, y[IA(i)], y[IL(i)], d->opt->passive_on, ev);
+    tow_muscle_cursor *cur = &d->cursor[i];
+    double u = tow_muscle_excitation_from(m, t, t > d->interval_start_s, &cur->excitation);
+    tow_muscle_evaluate(m, u, mt_length, y[IA(i)], y[IL(i)], d->opt->passive_on, cur, ev);
     /* The fiber floor is a mode, entered and left at roots (see roots()),
      * so the right-hand side stays smooth within each step: clamping inside
      * it makes the Newton iteration chatter at tight tolerances. */
@@ -119,7 +116,7 @@ static void eval_muscle(const sim_data *d, int i, double t, const double *y, dou
 
 static int rhs(double t, const double *y, double *yd, void *user)
 {
-    const sim_data *d = user;
+    sim_data *d = user;
     double x = block_position(d, t, y), v = block_velocity(d, y);
     tow_muscle_eval ev[2];
     for (int i = 0; i < 2; i++) {
@@ -139,7 +136,7 @@ static int rhs(double t, const double *y, double *yd, void *user)
     return 0;
 }
 
-static double net_force_N(const sim_data *d, double t, const double *y)
+static double net_force_N(sim_data *d, double t, const double *y)
 {
     double x = block_position(d, t, y);
     tow_muscle_eval ev[2];
@@ -261,7 +258,7 @@ static int trajectory_push(tow_trajectory *tr, const tow_sample *s)
 }
 
 /* Record one sample at (t, y) and update the peaks. */
-static int record(const sim_data *d, double t, const double *y, tow_sim_result *r, int keep)
+static int record(sim_data *d, double t, const double *y, tow_sim_result *r, int keep)
 {
     tow_sample s;
     memset(&s, 0, sizeof s);

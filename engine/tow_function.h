@@ -46,6 +46,18 @@ void tow_function_free(tow_function *f);
 /* Value at x. */
 double tow_function_eval(const tow_function *f, double x);
 
+/* Value at x, the search for x's segment starting from *segment, which is
+ * updated. The right-hand side evaluates each curve many times at nearby
+ * abscissae; a segment remembered between calls (in the caller's mutable
+ * data, never in the shared function) saves the binary search. Returns the
+ * same value as tow_function_eval whatever *segment holds. */
+double tow_function_eval_from(const tow_function *f, double x, int *segment);
+
+/* Left limit at x: the value just before x. The same as the value except for
+ * a step function exactly at one of its points, where it is the value before
+ * the jump. *segment as for tow_function_eval_from. */
+double tow_function_left_limit_from(const tow_function *f, double x, int *segment);
+
 /* First derivative at x (0 on held ends and on step functions). */
 double tow_function_slope(const tow_function *f, double x);
 

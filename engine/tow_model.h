@@ -124,14 +124,30 @@ double tow_fiber_velocity_norm(double force_norm, double active_norm, double dam
 /* Hill curve g(v) of SPEC 2.7 (for tests and plots). */
 double tow_force_velocity_g(double v_norm);
 
-/* All of the above at time t for musculotendon length lMT, activation a and
- * normalized fiber length; passive_on selects FP~. */
-void tow_muscle_evaluate(const tow_muscle *m, double t, double mt_length_m,
-                         double activation, double fiber_length_norm,
-                         int passive_on, tow_muscle_eval *out);
+/* Where the last lookups landed in one muscle's curves (segment indices,
+ * see tow_function_eval_from). Mutable, so it lives in the caller's
+ * simulation data, one per muscle and run, never in the shared model; it
+ * only saves searches and never changes a value. Start with zeros. */
+typedef struct {
+    int excitation;             /* segment of the excitation u(t) */
+    int tendon;                 /* segment of the tendon curve fT(strain) */
+    int active;                 /* segment of the active force-length curve */
+    int passive;                /* segment of the passive curve (when used) */
+} tow_muscle_cursor;
+
+/* All of the above for excitation u (clamped, from tow_muscle_excitation),
+ * musculotendon length lMT, activation a and normalized fiber length;
+ * passive_on selects FP~. cursor may be NULL. */
+void tow_muscle_evaluate(const tow_muscle *m, double excitation, double mt_length_m,
+                         double activation, double fiber_length_norm, int passive_on,
+                         tow_muscle_cursor *cursor, tow_muscle_eval *out);
 
 /* Excitation at time t, clamped to [0, 1] (0 without an excitation). */
 double tow_muscle_excitation(const tow_muscle *m, double t);
+
+/* The same with a cursor (NULL allowed); left_limit asks for the value just
+ * before t, which differs only where a step excitation jumps. */
+double tow_muscle_excitation_from(const tow_muscle *m, double t, int left_limit, int *segment);
 
 /* Initial fiber length (SPEC 2.9): static equilibrium at zero activation. */
 double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, int passive_on);

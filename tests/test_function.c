@@ -98,6 +98,62 @@ static void step_and_linear(void **state)
     tow_function_free(&l);
 }
 
+/* The segment cursor (tow_function_eval_from) only saves the search: from
+ * any starting segment, walking forward, backward or jumping, the values are
+ * those of tow_function_eval bit for bit, on every kind, with coincident
+ * points, at the points themselves and on both extensions. */
+static void cursor_gives_the_same_values(void **state)
+{
+    (void)state;
+    double x[] = {0.0, 0.1, 0.35, 0.35, 0.6, 0.9, 1.2}, y[] = {0.1, 0.8, 0.3, 0.5, 0.9, 0.2, 0.4};
+    const tow_fn_kind kinds[] = {TOW_FN_NATURAL_CUBIC, TOW_FN_LINEAR, TOW_FN_STEP};
+    const int counts[] = {1, 2, 7};
+    for (int ik = 0; ik < 3; ik++)
+        for (int e = 0; e < 2; e++)
+            for (int ic = 0; ic < 3; ic++) {
+                tow_function f;
+                assert_int_equal(tow_function_init(&f, kinds[ik], e ? TOW_EXTEND_HOLD
+                                                                    : TOW_EXTEND_SLOPE,
+                                                   x, y, counts[ic]), 0);
+                int walk = 0, starts[] = {-7, 0, 1, 3, 5, 6, 40};
+                for (int pass = 0; pass < 3; pass++)
+                    for (int j = 0; j <= 400; j++) {
+                        /* forward, backward, then scattered; every 25th t a point */
+                        int jj = pass == 0 ? j : pass == 1 ? 400 - j : (j * 137) % 401;
+                        double t = jj % 25 == 0 ? x[(jj / 25) % 7] : -0.5 + 2.2 * jj / 400.0;
+                        double want = tow_function_eval(&f, t);
+                        double got = tow_function_eval_from(&f, t, &walk);
+                        assert_memory_equal(&want, &got, sizeof want);
+                        int start = starts[jj % 7];
+                        got = tow_function_eval_from(&f, t, &start);
+                        assert_memory_equal(&want, &got, sizeof want);
+                        /* the left limit is the value just below t */
+                        double below = kinds[ik] == TOW_FN_STEP
+                                           ? tow_function_eval(&f, nextafter(t, -INFINITY))
+                                           : want;
+                        start = starts[(jj + 3) % 7];
+                        got = tow_function_left_limit_from(&f, t, &start);
+                        assert_memory_equal(&below, &got, sizeof below);
+                    }
+                tow_function_free(&f);
+            }
+    /* Known values: a step's left limit at a point is the level before it;
+     * a curve continues past its last point with its end slope. */
+    tow_function st, sp;
+    tow_function_init(&st, TOW_FN_STEP, TOW_EXTEND_HOLD, x, y, 7);
+    tow_function_init(&sp, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_SLOPE, x, y, 7);
+    int k = 0;
+    assert_close(tow_function_left_limit_from(&st, 0.6, &k), 0.5, 0);
+    assert_close(tow_function_eval_from(&st, 0.6, &k), 0.9, 0);
+    assert_close(tow_function_left_limit_from(&st, 0.0, &k), 0.1, 0); /* held before */
+    assert_close(tow_function_eval_from(&sp, 1.7, &k),
+                 0.4 + 0.5 * tow_function_slope(&sp, 1.2), 1e-15);
+    assert_close(tow_function_eval_from(&sp, -0.5, &k),
+                 0.1 - 0.5 * tow_function_slope(&sp, 0.0), 1e-15);
+    tow_function_free(&st);
+    tow_function_free(&sp);
+}
+
 /* Clamping: a line from -1 to 2 over [0, 1], clamped to [0, 1], has
  * integral = the area of the part between 1/3 and 2/3 (1/6) + 1 * 1/3 = 1/2.
  * Its worst excursion is the larger of 1 below and 1 above: both are 1, so
@@ -148,6 +204,7 @@ int main(void)
         cmocka_unit_test(three_points_are_the_parabola),
         cmocka_unit_test(coincident_knots_are_guarded),
         cmocka_unit_test(step_and_linear),
+        cmocka_unit_test(cursor_gives_the_same_values),
         cmocka_unit_test(clamped_integral_of_a_line),
         cmocka_unit_test(clamped_integral_of_an_overshooting_spline),
     };
