@@ -4,6 +4,7 @@
  * calls; everything else (contexts, vectors, error capture, counters) is
  * shared here, after the shape of SUNDIALS' serial examples. */
 #include "integrator.h"
+#include "integrator_vector.h"
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
@@ -102,6 +103,10 @@ tow_integrator *tow_integ_create(tow_solver_kind kind, int n, int nroots)
      * separate N_VLinearSum calls is most of an explicit step's cost. The
      * solvers' work vectors are clones of y and inherit the setting. */
     if (N_VEnableFusedOps_Serial(it->y, SUNTRUE) != 0)
+        goto fail;
+    /* ... and the hot kernels compiled with optimization (integrator_vector.c:
+     * Debian's SUNDIALS is built without), same values bit for bit. */
+    if (tow_vector_use_fast_kernels(it->y) || tow_vector_use_fast_kernels(it->atol))
         goto fail;
     if (kind == TOW_SOLVER_BDF) {
         it->A = SUNDenseMatrix(n, n, it->ctx);
