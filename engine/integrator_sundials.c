@@ -225,6 +225,10 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
         if ((flag = ERKStepSetUserData(it->mem, it)) < 0) return flag;
         if ((flag = ERKStepSVtolerances(it->mem, rtol, it->atol)) < 0) return flag;
         if ((flag = ERKStepSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
+        /* Let the step grow whenever the controller asks. ARKODE's default
+         * keeps h unless it can grow 1.5-fold, which for this problem costs
+         * 14 % more steps at the same accuracy (README, "Performance"). */
+        if ((flag = ERKStepSetFixedStepBounds(it->mem, 1.0, 1.0)) < 0) return flag;
     }
     it->started = 1;
     read_counts(it, it->seen); /* counters that survive a reset start from here */

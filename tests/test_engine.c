@@ -29,7 +29,9 @@ static tow_sim_options opts(tow_motion_kind motion, double duration, int passive
 }
 
 /* With u = 1 from a = 0, tau = tau_act: a(t) = 1 - exp(-t / tau_act). With
- * u = 0 afterwards, tau = tau_deact: a decays as exp(-(t - t0) / tau_deact). */
+ * u = 0 afterwards, tau = tau_deact: a decays as exp(-(t - t0) / tau_deact).
+ * The solver controls the local error per step to rtol; the global error
+ * over the run is held to 10 rtol (3e-7 for ERK at its default, 1e-7 BDF). */
 static void activation_closed_form(void **state)
 {
     (void)state;
@@ -39,16 +41,16 @@ static void activation_closed_form(void **state)
     tow_sim_options o = opts(TOW_MOTION_FIXED, 0.8, 0);
     tow_sim_result r;
     assert_int_equal(tow_simulate(NULL, &m, &o, &r, NULL), 0);
-    double a_off = NAN;
+    double a_off = NAN, tol = 10.0 * o.rtol;
     for (int k = 0; k < r.trajectory.count; k++) {
         const tow_sample *s = &r.trajectory.rows[k];
         if (s->time_s < 0.4 - 1e-12) {
-            assert_close(s->activation[1], 1.0 - exp(-s->time_s / 0.015), 1e-7);
+            assert_close(s->activation[1], 1.0 - exp(-s->time_s / 0.015), tol);
         } else if (s->time_s < 0.4 + 1e-12) {
             a_off = s->activation[1];
-            assert_close(a_off, 1.0 - exp(-0.4 / 0.015), 1e-7);
+            assert_close(a_off, 1.0 - exp(-0.4 / 0.015), tol);
         } else {
-            assert_close(s->activation[1], a_off * exp(-(s->time_s - 0.4) / 0.05), 1e-7);
+            assert_close(s->activation[1], a_off * exp(-(s->time_s - 0.4) / 0.05), tol);
         }
     }
     tow_sim_result_free(&r);
