@@ -3,7 +3,8 @@
  *
  *   match_us_median, match_us_p95   wall time of tow_match_play (everything a
  *                                   tournament does per match but writing files),
- *                                   one core, default tolerances
+ *                                   one core, default tolerances; per pair the
+ *                                   fastest of TIMING_REPEATS runs
  *   x1_error_max_m                  largest |x(1) - x_tight(1)|, x_tight at rtol 1e-10
  *   steps_median, rhs_evals_median  integrator work per match
  *
@@ -14,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#define TIMING_REPEATS 5 /* runs per pair; the fastest counts */
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -78,24 +81,30 @@ int main(int argc, char **argv)
         rhs[i] = (double)res.rhs_evals;
     }
     tow_sim_workspace_free(ws);
-    /* Timing: the tournament's own match function (default solver). */
-    if (solver == TOW_SOLVER_ERK)
-        for (int i = 0; i < n; i++) {
-            tow_match_result mr;
-            double t0 = now_us();
-            tow_match_play(&e[2 * i], &e[2 * i + 1], 0, &mr);
-            us[i] = now_us() - t0;
-            tow_match_result_free(&mr);
+    tow_sim_workspace *timing_ws = tow_sim_workspace_create();
+    /* Timing: the tournament's own match function (default solver). Each
+     * pair is played TIMING_REPEATS times and its fastest run kept: on a
+     * shared machine a single run picks up other processes' interference,
+     * which is not the match's cost. */
+    for (int i = 0; i < n; i++) {
+        us[i] = INFINITY;
+        for (int rep = 0; rep < TIMING_REPEATS; rep++) {
+            double t0 = now_us(), t1;
+            if (solver == TOW_SOLVER_ERK) {
+                tow_match_result mr;
+                tow_match_play(&e[2 * i], &e[2 * i + 1], 0, &mr);
+                t1 = now_us();
+                tow_match_result_free(&mr);
+            } else { /* the same work through tow_simulate_in */
+                tow_sim_result res;
+                tow_simulate_in(timing_ws, e[2 * i].muscle, e[2 * i + 1].muscle, &opt, &res, NULL);
+                t1 = now_us();
+            }
+            if (t1 - t0 < us[i])
+                us[i] = t1 - t0;
         }
-    else
-        for (int i = 0; i < n; i++) { /* the same work through tow_simulate_in */
-            tow_sim_result res;
-            static tow_sim_workspace *w;
-            if (!w) w = tow_sim_workspace_create();
-            double t0 = now_us();
-            tow_simulate_in(w, e[2 * i].muscle, e[2 * i + 1].muscle, &opt, &res, NULL);
-            us[i] = now_us() - t0;
-        }
+    }
+    tow_sim_workspace_free(timing_ws);
     tow_match_thread_done();
     printf("solver: %s\n", solver == TOW_SOLVER_BDF ? "cvode-bdf" : "arkode-erk-cash-karp45");
     printf("pairs: %d\n", n);
