@@ -49,6 +49,9 @@ typedef struct {
     block_phase phase;
     int fiber_at_floor[2];          /* 1 while muscle i's fiber rests at l~min */
     double interval_start_s;        /* the current stop interval begins here */
+    double interval_stop_s;         /* ... and ends here */
+    int excitation_held[2];         /* 1: muscle i's excitation is constant inside it */
+    double excitation_inside[2];    /* that constant (u on (start, stop]) */
     double peak_force_N[2];         /* largest tendon force at the solver's steps so far */
     tow_muscle_cursor cursor[2];    /* muscle i's curve segments last looked up (speed only) */
 } sim_data;
@@ -105,13 +108,38 @@ static void eval_muscle(sim_data *d, int i, double t, const double *y, double x,
         return;
     double mt_length = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
     tow_muscle_cursor *cur = &d->cursor[i];
-    double u = tow_muscle_excitation_from(m, t, t > d->interval_start_s, &cur->excitation);
+    int inside = t > d->interval_start_s;
+    double u = inside && d->excitation_held[i] && t <= d->interval_stop_s
+                   ? d->excitation_inside[i]
+                   : tow_muscle_excitation_from(m, t, inside, &cur->excitation);
     tow_muscle_evaluate(m, u, mt_length, y[IA(i)], y[IL(i)], d->opt->passive_on, cur, ev);
     /* The fiber floor is a mode, entered and left at roots (see roots()),
      * so the right-hand side stays smooth within each step: clamping inside
      * it makes the Newton iteration chatter at tight tolerances. */
     ev->fiber_velocity_norm = d->fiber_at_floor[i] ? 0.0 : ev->fiber_velocity_free_norm;
     ev->fiber_length_dot = ev->fiber_velocity_norm / m->timescale_s;
+}
+
+/* Start a stop interval [t_start, t_stop]. A step excitation (or none) with
+ * no point strictly inside it is constant there (its left limits on
+ * (t_start, t_stop]), so the right-hand side need not look it up; points
+ * inside an interval exist only where breakpoints() merged near ones. */
+static void begin_interval(sim_data *d, double t_start, double t_stop)
+{
+    d->interval_start_s = t_start;
+    d->interval_stop_s = t_stop;
+    for (int i = 0; i < 2; i++) {
+        const tow_muscle *m = d->muscle[i];
+        d->excitation_held[i] = 0;
+        if (!m || (m->has_excitation && m->excitation.kind != TOW_FN_STEP))
+            continue;
+        int held = 1;
+        for (int k = 0; m->has_excitation && k < m->excitation.n; k++)
+            if (m->excitation.x[k] > t_start && m->excitation.x[k] < t_stop)
+                held = 0;
+        d->excitation_held[i] = held;
+        d->excitation_inside[i] = tow_muscle_excitation_from(m, t_stop, 1, NULL);
+    }
 }
 
 static int rhs(double t, const double *y, double *yd, void *user)
@@ -531,7 +559,7 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
             CHECK(set_phase_roots(it, &d), "setting root directions");
             r->restarts++;
         }
-        d.interval_start_s = t;
+        begin_interval(&d, t, t_stop);
         CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
         if (record(&d, t, y, r, keep)) { /* row at the interval start: right limit */
             fail(r, diag, NULL, "recording the trajectory", 0, t);
@@ -579,6 +607,7 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
     }
     /* The end: left limits at T. */
     d.interval_start_s = -1.0;
+    d.excitation_held[0] = d.excitation_held[1] = 0;
     if (record(&d, T, y, r, keep)) {
         fail(r, diag, NULL, "recording the trajectory", 0, T);
         goto done;
