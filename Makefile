@@ -4,7 +4,7 @@
 
 CC      ?= cc
 PREFIX  ?= /usr/local
-OPT     ?= -O2 -g
+OPT     ?= -O3 -g
 # SUNDIALS 7 headers also want MPI's include path; harmless when absent.
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
 PKGS    := nlopt jansson nettle
