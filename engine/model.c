@@ -41,6 +41,9 @@ void tow_muscle_update_derived(tow_muscle *m)
     m->fiber_length_min_norm = floor_pennation > TOW_FIBER_MIN_NORM ? floor_pennation
                                                                    : TOW_FIBER_MIN_NORM;
     m->tendon_slack_norm = m->tendon_slack_length_m / m->optimal_fiber_length_m;
+    m->inv_optimal_fiber_length_per_m = 1.0 / m->optimal_fiber_length_m;
+    m->inv_tendon_slack_norm = 1.0 / m->tendon_slack_norm;
+    m->inv_timescale_per_s = 1.0 / m->timescale_s;
 }
 
 void tow_muscle_free(tow_muscle *m)

@@ -34,8 +34,8 @@ double tow_activation_dot(const tow_muscle *m, double u, double a)
     if (m->activation == TOW_ACTIVATION_MODEL4) {
         /* Pipeline model 4: rates c1 u + c2 (rising) and c2 (falling), over tau_c. */
         if (u >= a)
-            return (u - a) * (m->activation1 * u + m->activation2) / m->timescale_s;
-        return (u - a) * m->activation2 / m->timescale_s;
+            return (u - a) * (m->activation1 * u + m->activation2) * m->inv_timescale_per_s;
+        return (u - a) * m->activation2 * m->inv_timescale_per_s;
     }
     /* Lab eq. 1-2: the time constant moves from tau_deact toward tau_act with u. */
     double tau = u > a ? (m->tau_act_s - m->tau_deact_s) * u + m->tau_deact_s : m->tau_deact_s;
@@ -60,8 +60,9 @@ static double tendon_force_norm_from(const tow_muscle *m, double mt_length_m,
                                      double *strain_out, double *cos_alpha_out)
 {
     double cos_alpha = tow_cos_pennation(m, fiber_length_norm);
-    double tendon_norm = mt_length_m / m->optimal_fiber_length_m - fiber_length_norm * cos_alpha;
-    double strain = (tendon_norm - m->tendon_slack_norm) / m->tendon_slack_norm;
+    double tendon_norm = mt_length_m * m->inv_optimal_fiber_length_per_m -
+                         fiber_length_norm * cos_alpha;
+    double strain = (tendon_norm - m->tendon_slack_norm) * m->inv_tendon_slack_norm;
     if (strain_out)
         *strain_out = strain;
     if (cos_alpha_out)
@@ -100,16 +101,17 @@ double tow_fiber_velocity_norm(double F, double A, double d)
 {
     /* Closed-form inverse of F = A g(v) + d v (SPEC 2.7): a quadratic on each
      * side of v = 0, and the pure damper below v = -1 where g would be negative. */
+    double inv_d = 1.0 / d;
     if (F < -d)
-        return F / d;
+        return F * inv_d;
     if (F < A) {
-        double c = TOW_FV_KV * (F - A) / d;
-        double b = -TOW_FV_KV * (F / TOW_FV_KV + A + d) / d;
-        return (-b - sqrt(b * b - 4.0 * c)) / 2.0;
+        double c = TOW_FV_KV * (F - A) * inv_d;
+        double b = -(F + TOW_FV_KV * (A + d)) * inv_d;
+        return (-b - sqrt(b * b - 4.0 * c)) * 0.5;
     }
-    double c = -TOW_FV_S * (F - A) / d;
-    double b = -(F / d - TOW_FV_FMAX * A / d - TOW_FV_S);
-    return (-b + sqrt(b * b - 4.0 * c)) / 2.0;
+    double c = -TOW_FV_S * (F - A) * inv_d;
+    double b = -((F - TOW_FV_FMAX * A) * inv_d - TOW_FV_S);
+    return (-b + sqrt(b * b - 4.0 * c)) * 0.5;
 }
 
 void tow_muscle_evaluate(const tow_muscle *m, double u, double mt_length_m, double a,
@@ -134,7 +136,7 @@ void tow_muscle_evaluate(const tow_muscle *m, double u, double mt_length_m, doub
     if (l <= m->fiber_length_min_norm && v < 0.0)
         v = 0.0; /* the fiber never gets shorter than its floor */
     out->fiber_velocity_norm = v;
-    out->fiber_length_dot = v / m->timescale_s;
+    out->fiber_length_dot = v * m->inv_timescale_per_s;
 }
 
 double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, int passive_on)
@@ -148,6 +150,11 @@ double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, in
     double l_slack = sqrt(along * along + h * h);
     if (l_slack < l_min)
         l_slack = l_min;
+    /* In floating point the tendon at l_slack may come out a few ulps taut;
+     * lengthen the fiber by ulps until its force is exactly zero, as SPEC 2.9
+     * says it is at the start. */
+    for (int i = 0; i < 64 && tow_tendon_force_norm(m, mt_length_m, l_slack, NULL, NULL) > 0.0; i++)
+        l_slack = nextafter(l_slack, INFINITY);
     if (!passive_on)
         return l_slack;
     /* With passive force: tendon force = FP cos(alpha). The difference falls

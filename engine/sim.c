@@ -117,7 +117,7 @@ static void eval_muscle(sim_data *d, int i, double t, const double *y, double x,
      * so the right-hand side stays smooth within each step: clamping inside
      * it makes the Newton iteration chatter at tight tolerances. */
     ev->fiber_velocity_norm = d->fiber_at_floor[i] ? 0.0 : ev->fiber_velocity_free_norm;
-    ev->fiber_length_dot = ev->fiber_velocity_norm / m->timescale_s;
+    ev->fiber_length_dot = ev->fiber_velocity_norm * m->inv_timescale_per_s;
 }
 
 /* Start a stop interval [t_start, t_stop]. A step excitation (or none) with

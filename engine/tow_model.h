@@ -61,6 +61,11 @@ typedef struct {
     double thickness_norm;          /* h = sin(alpha0): fiber thickness / l0 */
     double fiber_length_min_norm;   /* l~min = max(0.01, h / sin(acos 0.1)) */
     double tendon_slack_norm;       /* l~sT = lsT / l0 */
+    /* Reciprocals, so the right-hand side multiplies instead of dividing
+     * (a division costs as much as a dozen multiplications). */
+    double inv_optimal_fiber_length_per_m; /* 1 / l0 */
+    double inv_tendon_slack_norm;   /* 1 / l~sT */
+    double inv_timescale_per_s;     /* 1 / tau_c = vmax, in l0 per second */
 } tow_muscle;
 
 /* Build a model from a parsed muscle. Units converted (degrees -> radians),
