@@ -44,6 +44,8 @@ void tow_muscle_update_derived(tow_muscle *m)
     m->inv_optimal_fiber_length_per_m = 1.0 / m->optimal_fiber_length_m;
     m->inv_tendon_slack_norm = 1.0 / m->tendon_slack_norm;
     m->inv_timescale_per_s = 1.0 / m->timescale_s;
+    m->inv_tau_deact_per_s = 1.0 / m->tau_deact_s;
+    m->inv_damping_norm = 1.0 / m->damping_norm;
 }
 
 void tow_muscle_free(tow_muscle *m)

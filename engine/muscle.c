@@ -38,43 +38,68 @@ double tow_activation_dot(const tow_muscle *m, double u, double a)
         return (u - a) * m->activation2 * m->inv_timescale_per_s;
     }
     /* Lab eq. 1-2: the time constant moves from tau_deact toward tau_act with u. */
-    double tau = u > a ? (m->tau_act_s - m->tau_deact_s) * u + m->tau_deact_s : m->tau_deact_s;
-    return (u - a) / tau;
+    if (u > a)
+        return (u - a) / ((m->tau_act_s - m->tau_deact_s) * u + m->tau_deact_s);
+    return (u - a) * m->inv_tau_deact_per_s;
+}
+
+/* Pennation at normalized fiber length l, with constant thickness
+ * h = l sin(alpha) and alpha never beyond acos(0.1): the fiber's length
+ * along the tendon, l cos(alpha) = sqrt(l^2 - h^2), and 1 / cos(alpha).
+ * Written so that the square root needs no division before it: the
+ * right-hand side waits for this on every evaluation. */
+static void pennation(const tow_muscle *m, double l, double *along_norm, double *inv_cos)
+{
+    double h = m->thickness_norm;
+    if (h <= 0.0) {
+        *along_norm = l;
+        *inv_cos = 1.0;
+        return;
+    }
+    double r2 = l * l - h * h;
+    double r = r2 > 0.0 ? sqrt(r2) : 0.0;
+    if (l > 0.0 && r > TOW_COS_ALPHA_MIN * l) {
+        *along_norm = r;
+        *inv_cos = l / r;
+    } else {
+        *along_norm = TOW_COS_ALPHA_MIN * l;
+        *inv_cos = 1.0 / TOW_COS_ALPHA_MIN;
+    }
 }
 
 double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm)
 {
-    /* Constant thickness h = l sin(alpha); alpha never beyond acos(0.1). */
-    double h = m->thickness_norm;
-    if (h <= 0.0)
-        return 1.0;
-    double sin_alpha = fiber_length_norm > 0.0 ? h / fiber_length_norm : 1.0;
-    double c2 = 1.0 - sin_alpha * sin_alpha;
-    double c = c2 > 0.0 ? sqrt(c2) : 0.0;
-    return c > TOW_COS_ALPHA_MIN ? c : TOW_COS_ALPHA_MIN;
+    double along, inv_cos;
+    pennation(m, fiber_length_norm, &along, &inv_cos);
+    return inv_cos == 1.0 / TOW_COS_ALPHA_MIN ? TOW_COS_ALPHA_MIN : 1.0 / inv_cos;
 }
 
-/* tow_tendon_force_norm with a segment cursor on the tendon curve. */
+/* tow_tendon_force_norm with a segment cursor on the tendon curve, and
+ * 1 / cos(alpha) for the caller. */
 static double tendon_force_norm_from(const tow_muscle *m, double mt_length_m,
                                      double fiber_length_norm, int *segment,
-                                     double *strain_out, double *cos_alpha_out)
+                                     double *strain_out, double *inv_cos_out)
 {
-    double cos_alpha = tow_cos_pennation(m, fiber_length_norm);
-    double tendon_norm = mt_length_m * m->inv_optimal_fiber_length_per_m -
-                         fiber_length_norm * cos_alpha;
+    double along, inv_cos;
+    pennation(m, fiber_length_norm, &along, &inv_cos);
+    double tendon_norm = mt_length_m * m->inv_optimal_fiber_length_per_m - along;
     double strain = (tendon_norm - m->tendon_slack_norm) * m->inv_tendon_slack_norm;
     if (strain_out)
         *strain_out = strain;
-    if (cos_alpha_out)
-        *cos_alpha_out = cos_alpha;
+    if (inv_cos_out)
+        *inv_cos_out = inv_cos;
     return strain > 0.0 ? tow_function_eval_from(&m->tendon_curve, strain, segment) : 0.0;
 }
 
 double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m, double fiber_length_norm,
                              double *strain_out, double *cos_alpha_out)
 {
-    return tendon_force_norm_from(m, mt_length_m, fiber_length_norm, NULL, strain_out,
-                                  cos_alpha_out);
+    double inv_cos;
+    double f = tendon_force_norm_from(m, mt_length_m, fiber_length_norm, NULL, strain_out,
+                                      &inv_cos);
+    if (cos_alpha_out)
+        *cos_alpha_out = tow_cos_pennation(m, fiber_length_norm);
+    return f;
 }
 
 static double passive_force_norm_from(const tow_muscle *m, double fiber_length_norm,
@@ -97,11 +122,11 @@ double tow_force_velocity_g(double v)
     return (TOW_FV_FMAX * v + TOW_FV_S) / (v + TOW_FV_S);
 }
 
-double tow_fiber_velocity_norm(double F, double A, double d)
+/* Closed-form inverse of F = A g(v) + d v (SPEC 2.7): a quadratic on each
+ * side of v = 0, and the pure damper below v = -1 where g would be negative.
+ * inv_d = 1 / d, from the model, so the hot path does not divide. */
+static double fiber_velocity(double F, double A, double d, double inv_d)
 {
-    /* Closed-form inverse of F = A g(v) + d v (SPEC 2.7): a quadratic on each
-     * side of v = 0, and the pure damper below v = -1 where g would be negative. */
-    double inv_d = 1.0 / d;
     if (F < -d)
         return F * inv_d;
     if (F < A) {
@@ -114,6 +139,11 @@ double tow_fiber_velocity_norm(double F, double A, double d)
     return (-b + sqrt(b * b - 4.0 * c)) * 0.5;
 }
 
+double tow_fiber_velocity_norm(double F, double A, double d)
+{
+    return fiber_velocity(F, A, d, 1.0 / d);
+}
+
 void tow_muscle_evaluate(const tow_muscle *m, double u, double mt_length_m, double a,
                          double l, int passive_on, tow_muscle_cursor *cursor,
                          tow_muscle_eval *out)
@@ -123,15 +153,16 @@ void tow_muscle_evaluate(const tow_muscle *m, double u, double mt_length_m, doub
         cursor = &none;
     out->excitation = u;
     out->activation_dot = tow_activation_dot(m, u, a);
+    double inv_cos;
     out->tendon_force_norm = tendon_force_norm_from(m, mt_length_m, l, &cursor->tendon,
-                                                    &out->tendon_strain, &out->cos_alpha);
+                                                    &out->tendon_strain, &inv_cos);
     out->tendon_force_N = out->tendon_force_norm * m->max_force_N;
     double fal = tow_function_eval_from(&m->active_curve, l, &cursor->active);
     out->active_fl_norm = fal > 0.0 ? fal : 0.0;
     out->passive_force_norm = passive_on ? passive_force_norm_from(m, l, &cursor->passive) : 0.0;
-    double F = out->tendon_force_norm / out->cos_alpha - out->passive_force_norm;
+    double F = out->tendon_force_norm * inv_cos - out->passive_force_norm;
     double A = a * out->active_fl_norm;
-    double v = tow_fiber_velocity_norm(F, A, m->damping_norm);
+    double v = fiber_velocity(F, A, m->damping_norm, m->inv_damping_norm);
     out->fiber_velocity_free_norm = v;
     if (l <= m->fiber_length_min_norm && v < 0.0)
         v = 0.0; /* the fiber never gets shorter than its floor */

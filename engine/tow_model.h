@@ -66,6 +66,8 @@ typedef struct {
     double inv_optimal_fiber_length_per_m; /* 1 / l0 */
     double inv_tendon_slack_norm;   /* 1 / l~sT */
     double inv_timescale_per_s;     /* 1 / tau_c = vmax, in l0 per second */
+    double inv_tau_deact_per_s;     /* 1 / tau_deact (model 7) */
+    double inv_damping_norm;        /* 1 / d */
 } tow_muscle;
 
 /* Build a model from a parsed muscle. Units converted (degrees -> radians),
@@ -97,7 +99,6 @@ extern const int tow_default_tendon_n, tow_default_active_n;
 typedef struct {
     double excitation;          /* u, clamped to [0, 1] */
     double activation_dot;      /* da/dt, 1/s */
-    double cos_alpha;           /* cosine of the pennation angle (>= 0.1) */
     double tendon_strain;       /* e = (l~T - l~sT) / l~sT */
     double tendon_force_norm;   /* FT~ */
     double tendon_force_N;      /* FT~ F0, the force on the block */
