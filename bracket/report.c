@@ -224,7 +224,99 @@ static json_t *disq_json(const tow_bracket_report *rep)
     return a;
 }
 
-char *tow_bracket_results_json(const tow_bracket_report *rep)
+/* ---- results.json ----
+ * A league of 1,000 entries has half a million matches and a million-number
+ * margin matrix. As one jansson tree they took 10 s to build, print and free
+ * (most of it freeing ten million small objects), an eighth of the league.
+ * So those two arrays are streamed: the document is printed by jansson with
+ * a placeholder string in their place, and each element (a match object, a
+ * matrix row) is built, printed by jansson and freed at once, one element per
+ * line. The placeholders are control-character tokens that cleaned user text
+ * cannot hold; should one appear twice anyway, the whole tree is printed the
+ * ordinary way instead. */
+
+#define STREAM_MATCHES "\x1ftow:matches\x1f"
+#define STREAM_PULL "\x1ftow:pull\x1f"
+#define STREAMED_MATCHES "\"\\u001Ftow:matches\\u001F\""    /* as jansson prints them */
+#define STREAMED_PULL "\"\\u001Ftow:pull\\u001F\""
+#define RESULTS_FLAGS (JSON_INDENT(1) | JSON_REAL_PRECISION(17))
+#define ELEMENT_FLAGS JSON_REAL_PRECISION(17)               /* one line each */
+
+static int append_text(const char *text, size_t size, void *data)
+{
+    sbuf *b = data;
+    sbuf_add(b, text, size);
+    return b->failed ? -1 : 0;
+}
+
+/* Append one element's text and free the element. */
+static void append_element(sbuf *b, json_t *e, int first, int depth)
+{
+    sbuf_puts(b, first ? "[\n" : ",\n");
+    for (int i = 0; i < depth + 1; i++)
+        sbuf_puts(b, " ");
+    if (!e || json_dump_callback(e, append_text, b, ELEMENT_FLAGS) != 0)
+        b->failed = 1;
+    json_decref(e);
+}
+
+static void close_array(sbuf *b, int count, int depth)
+{
+    if (count == 0) {
+        sbuf_puts(b, "[]");
+        return;
+    }
+    sbuf_puts(b, "\n");
+    for (int i = 0; i < depth; i++)
+        sbuf_puts(b, " ");
+    sbuf_puts(b, "]");
+}
+
+static void stream_matches(sbuf *b, const tow_bracket_report *rep, int depth)
+{
+    int count = 0;
+    if (rep->bracket)
+        for (int i = 0; i < rep->bracket->match_count; i++)
+            append_element(b, report_match_json(rep, &rep->bracket->matches[i]), count++ == 0, depth);
+    if (rep->league)
+        for (int i = 0; i < rep->league->match_count; i++)
+            append_element(b, report_match_json(rep, &rep->league->matches[i]), count++ == 0, depth);
+    close_array(b, count, depth);
+}
+
+static json_t *pull_row(const tow_league *lg, int i)
+{
+    json_t *row = json_array();
+    for (int j = 0; row && j < lg->n; j++)
+        json_array_append_new(row, jnum(lg->pull_m[(size_t)i * lg->n + j]));
+    return row;
+}
+
+static void stream_pull(sbuf *b, const tow_league *lg, int depth)
+{
+    for (int i = 0; i < lg->n; i++)
+        append_element(b, pull_row(lg, i), i == 0, depth);
+    close_array(b, lg->n, depth);
+}
+
+/* Where the only copy of a placeholder starts in text (its line gives the
+ * depth), or NULL when it is missing or not alone. */
+static const char *find_once(const char *text, const char *placeholder, int *depth)
+{
+    const char *at = strstr(text, placeholder);
+    if (!at || strstr(at + 1, placeholder))
+        return NULL;
+    const char *line = at;
+    while (line > text && line[-1] != '\n')
+        line--;
+    *depth = 0;
+    while (line[*depth] == ' ')
+        (*depth)++;
+    return at;
+}
+
+/* The document without the streamed arrays (placeholders in their place). */
+static json_t *results_root(const tow_bracket_report *rep, int streamed)
 {
     json_t *root = json_object();
     if (!root)
@@ -240,7 +332,6 @@ char *tow_bracket_results_json(const tow_bracket_report *rep)
     json_object_set_new(root, "entrants", entrants_json(rep));
     json_object_set_new(root, "disqualified", disq_json(rep));
 
-    json_t *ms = json_array();
     int champion = -1;
     if (rep->bracket) {
         const tow_bracket *b = rep->bracket;
@@ -258,14 +349,10 @@ char *tow_bracket_results_json(const tow_bracket_report *rep)
             }
         }
         json_object_set_new(root, "byes", byes);
-        for (int i = 0; i < b->match_count; i++)
-            json_array_append_new(ms, report_match_json(rep, &b->matches[i]));
         champion = b->champion;
     }
     if (rep->league) {
         const tow_league *lg = rep->league;
-        for (int i = 0; i < lg->match_count; i++)
-            json_array_append_new(ms, report_match_json(rep, &lg->matches[i]));
         json_t *st = json_array();
         for (int i = 0; i < lg->n && lg->standings; i++) {
             const tow_league_standing *s = &lg->standings[i];
@@ -285,36 +372,78 @@ char *tow_bracket_results_json(const tow_bracket_report *rep)
         json_t *mx = json_object(), *ids = json_array(), *rows = json_array();
         for (int i = 0; i < lg->n; i++) {
             json_array_append_new(ids, json_string(entry_id(rep, i)));
-            json_t *row = json_array();
-            for (int j = 0; j < lg->n; j++)
-                json_array_append_new(row, jnum(lg->pull_m[(size_t)i * lg->n + j]));
-            json_array_append_new(rows, row);
+            if (!streamed)
+                json_array_append_new(rows, pull_row(lg, i));
         }
         json_object_set_new(mx, "ids", ids);
         json_object_set_new(mx, "meaning", json_string(
             "pull[i][j]: how far ids[i] pulled the block toward its own side at t = 1 s "
             "against ids[j], m"));
+        if (streamed) {
+            json_decref(rows);
+            rows = json_string(STREAM_PULL);
+        }
         json_object_set_new(mx, "pull", rows);
         json_object_set_new(root, "margin_matrix", mx);
         champion = lg->n > 0 && lg->standings ? lg->standings[0].entry : -1;
     }
-    json_object_set_new(root, "matches", ms);
+    if (streamed) {
+        json_object_set_new(root, "matches", json_string(STREAM_MATCHES));
+    } else {
+        json_t *ms = json_array();
+        for (int i = 0; rep->bracket && i < rep->bracket->match_count; i++)
+            json_array_append_new(ms, report_match_json(rep, &rep->bracket->matches[i]));
+        for (int i = 0; rep->league && i < rep->league->match_count; i++)
+            json_array_append_new(ms, report_match_json(rep, &rep->league->matches[i]));
+        json_object_set_new(root, "matches", ms);
+    }
     json_object_set_new(root, "champion", champion >= 0 ? json_string(entry_id(rep, champion))
                                                          : json_null());
-    char *text = json_dumps(root, JSON_INDENT(1) | JSON_REAL_PRECISION(17));
+    return root;
+}
+
+/* The whole document as one tree, printed by jansson. */
+static char *results_as_tree(const tow_bracket_report *rep)
+{
+    json_t *root = results_root(rep, 0);
+    sbuf b = {0};
+    if (!root || json_dump_callback(root, append_text, &b, RESULTS_FLAGS) != 0)
+        b.failed = 1;
     json_decref(root);
+    sbuf_puts(&b, "\n"); /* jansson ends without a newline; a text file should not */
+    return sbuf_finish(&b);
+}
+
+char *tow_bracket_results_json(const tow_bracket_report *rep)
+{
+    json_t *root = results_root(rep, 1);
+    sbuf head = {0};
+    if (!root || json_dump_callback(root, append_text, &head, RESULTS_FLAGS) != 0)
+        head.failed = 1;
+    json_decref(root);
+    char *text = sbuf_finish(&head);
     if (!text)
         return NULL;
-    /* json_dumps has no final newline; a text file should. */
-    size_t n = strlen(text);
-    char *withnl = realloc(text, n + 2);
-    if (!withnl) {
-        free(text);
-        return NULL;
+    int depth_m = 0, depth_p = 0;
+    const char *at_m = find_once(text, STREAMED_MATCHES, &depth_m);
+    const char *at_p = rep->league ? find_once(text, STREAMED_PULL, &depth_p) : NULL;
+    if (!at_m || (rep->league && !at_p) || (at_p && at_p > at_m)) {
+        free(text); /* a placeholder not where it belongs: no streaming */
+        return results_as_tree(rep);
     }
-    withnl[n] = '\n';
-    withnl[n + 1] = '\0';
-    return withnl;
+    sbuf b = {0};
+    const char *rest = text;
+    if (at_p) {
+        sbuf_add(&b, rest, (size_t)(at_p - rest));
+        stream_pull(&b, rep->league, depth_p);
+        rest = at_p + strlen(STREAMED_PULL);
+    }
+    sbuf_add(&b, rest, (size_t)(at_m - rest));
+    stream_matches(&b, rep, depth_m);
+    sbuf_puts(&b, at_m + strlen(STREAMED_MATCHES));
+    sbuf_puts(&b, "\n");
+    free(text);
+    return sbuf_finish(&b);
 }
 
 /* ---- bracket.txt ---- */

@@ -254,7 +254,8 @@ static void engine_entry(tow_bracket_entry *e, tow_muscle *m, const char *id, in
     memset(e, 0, sizeof *e);
     snprintf(e->id, sizeof e->id, "%s", id);
     snprintf(e->file, sizeof e->file, "%s.msl", id);
-    snprintf(e->muscle_name, sizeof e->muscle_name, "%s", m->name);
+    snprintf(e->muscle_name, sizeof e->muscle_name, "%.*s", (int)sizeof e->muscle_name - 1,
+             m->name);
     e->seed = seed;
     e->muscle = m;
 }
@@ -634,6 +635,73 @@ static void test_report_escaping_and_json(void **state)
     tow_bracket_free(&b);
 }
 
+/* results.json of a league: the streamed matches and margin matrix hold
+ * exactly the league's numbers, one element per line; an entry id that
+ * happens to hold the streaming placeholder makes the writer print the
+ * ordinary tree instead, with the same content. */
+static void check_league_json(const char *js, const tow_league *lg, const tow_bracket_entry *e)
+{
+    json_error_t jerr;
+    json_t *root = json_loads(js, 0, &jerr);
+    if (!root)
+        fail_msg("results.json does not parse: %s (line %d)", jerr.text, jerr.line);
+    json_t *ms = json_object_get(root, "matches");
+    assert_int_equal(json_array_size(ms), (size_t)lg->match_count);
+    for (int k = 0; k < lg->match_count; k++) {
+        json_t *m = json_array_get(ms, (size_t)k);
+        assert_true(json_real_value(json_object_get(m, "x1")) == lg->matches[k].result.x1_m);
+        assert_string_equal(json_string_value(json_object_get(m, "left")),
+                            e[lg->matches[k].left].id);
+    }
+    json_t *pull = json_object_get(json_object_get(root, "margin_matrix"), "pull");
+    assert_int_equal(json_array_size(pull), (size_t)lg->n);
+    for (int i = 0; i < lg->n; i++)
+        for (int j = 0; j < lg->n; j++)
+            assert_true(json_number_value(json_array_get(json_array_get(pull, (size_t)i), (size_t)j)) ==
+                        lg->pull_m[i * lg->n + j]);
+    assert_string_equal(json_string_value(json_object_get(root, "champion")),
+                        e[lg->standings[0].entry].id);
+    json_decref(root);
+}
+
+static int count_lines_starting(const char *text, const char *prefix)
+{
+    int count = 0;
+    size_t n = strlen(prefix);
+    for (const char *p = text; p; p = strchr(p, '\n'), p = p ? p + 1 : NULL)
+        count += strncmp(p, prefix, n) == 0;
+    return count;
+}
+
+static void test_league_json_streamed(void **state)
+{
+    (void)state;
+    enum { N = 6 };
+    tow_bracket_entry e[N];
+    make_entries(e, N);
+    double strength[N] = {1, 5, 3, 2, 4, 3.5};
+    synth s = {e, strength};
+    tow_bracket_run_options run = run_with(synth_play, &s, 1);
+    tow_league lg;
+    assert_int_equal(tow_league_run(&lg, e, N, &run, 4), 0);
+    tow_bracket_report rep = {"league", e, N, NULL, 0, "name", NULL, NULL, NULL, &lg, 0};
+    char *js = tow_bracket_results_json(&rep);
+    assert_non_null(js);
+    check_league_json(js, &lg, e);
+    assert_int_equal(count_lines_starting(js, "  {\"round\": "), N * (N - 1) / 2);
+    assert_int_equal(count_lines_starting(js, "   [0.0, "), 1);   /* row 1: e01 vs itself first */
+    assert_true(js[strlen(js) - 1] == '\n');
+    free(js);
+    /* The placeholder inside an id: no streaming, same document content. */
+    snprintf(e[2].id, sizeof e[2].id, "\x1ftow:matches\x1f");
+    js = tow_bracket_results_json(&rep);
+    assert_non_null(js);
+    check_league_json(js, &lg, e);
+    assert_int_equal(count_lines_starting(js, "  {\"round\": "), 0);
+    free(js);
+    tow_league_free(&lg);
+}
+
 static void test_thin_trajectory(void **state)
 {
     (void)state;
@@ -667,6 +735,7 @@ int main(void)
         cmocka_unit_test(test_league_run_synthetic),
         cmocka_unit_test(test_ids),
         cmocka_unit_test(test_report_escaping_and_json),
+        cmocka_unit_test(test_league_json_streamed),
         cmocka_unit_test(test_thin_trajectory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

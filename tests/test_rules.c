@@ -209,7 +209,9 @@ static void expect_rules_error(const char *key, const char *repl, int want_line_
             strcat(out, repl);
             repl_line = line;
         } else {
-            strncat(out, p, n);
+            size_t used = strlen(out);
+            memcpy(out + used, p, n); /* the line without its newline */
+            out[used + n] = '\0';
         }
         strcat(out, "\n");
         p += n + (nl ? 1 : 0);
