@@ -236,16 +236,24 @@ static int fail(tow_sim_result *r, tow_diag_list *diag, const tow_integrator *it
 }
 
 /* Breakpoints in (0, T): every excitation point time (steps jump there,
- * linear pieces kink, splines start and stop holding). Sorted, unique. */
-static int breakpoints(const tow_muscle *m[2], double T, double **out)
+ * linear pieces kink, splines start and stop holding). Sorted, unique, then
+ * T itself, in *buf (grown as needed and kept by the workspace, so a match
+ * allocates nothing once its thread has played one like it). Returns the
+ * count, or -1 when out of memory. */
+static int breakpoints(const tow_muscle *m[2], double T, double **buf, int *cap)
 {
-    int cap = 2;
+    int need = 2;
     for (int i = 0; i < 2; i++)
         if (m[i] && m[i]->has_excitation)
-            cap += m[i]->excitation.n;
-    double *b = malloc((size_t)cap * sizeof *b);
-    if (!b)
-        return -1;
+            need += m[i]->excitation.n;
+    if (need > *cap) {
+        double *grown = realloc(*buf, (size_t)need * sizeof *grown);
+        if (!grown)
+            return -1;
+        *buf = grown;
+        *cap = need;
+    }
+    double *b = *buf;
     int n = 0;
     for (int i = 0; i < 2; i++)
         if (m[i] && m[i]->has_excitation)
@@ -267,7 +275,6 @@ static int breakpoints(const tow_muscle *m[2], double T, double **out)
         if ((u == 0 || b[i] > b[u - 1] + TOW_MIN_INTERVAL_S) && b[i] < T - TOW_MIN_INTERVAL_S)
             b[u++] = b[i];
     b[u++] = T;
-    *out = b;
     return u;
 }
 
@@ -420,6 +427,8 @@ static int handle_root(sim_data *d, tow_integrator *it, double t, double *y,
 
 struct tow_sim_workspace {
     tow_integrator *integ[2][2];    /* [solver kind][track_work]: created on first use */
+    double *breakpoint_s;           /* the run's stop times (see breakpoints()) */
+    int breakpoint_capacity;        /* entries allocated there */
 };
 
 tow_sim_workspace *tow_sim_workspace_create(void) { return calloc(1, sizeof(tow_sim_workspace)); }
@@ -431,6 +440,7 @@ void tow_sim_workspace_free(tow_sim_workspace *ws)
     for (int k = 0; k < 2; k++)
         for (int w = 0; w < 2; w++)
             tow_integ_free(ws->integ[k][w]);
+    free(ws->breakpoint_s);
     free(ws);
 }
 
@@ -523,7 +533,6 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
         return fail(r, diag, NULL, "creating the solver", 0, 0.0);
     tow_integrator *it = *slot;
     double *y = tow_integ_state(it), atol[NSTATE_WORK];
-    double *bp = NULL;
     int flag;
     double t = 0.0;
     const double T = opt->duration_s;
@@ -543,7 +552,8 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
                           rhs, roots, &d), "starting the solver");
     CHECK(set_phase_roots(it, &d), "setting root directions");
 
-    int nbp = breakpoints(d.muscle, T, &bp);
+    int nbp = breakpoints(d.muscle, T, &ws->breakpoint_s, &ws->breakpoint_capacity);
+    const double *bp = ws->breakpoint_s;
     if (nbp < 0) {
         fail(r, diag, NULL, "breakpoints", 0, 0.0);
         goto done;
@@ -619,7 +629,6 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
 #undef CHECK
 done:
     tow_integ_stats(it, &r->steps, &r->rhs_evals);
-    free(bp);
     return r->ok ? 0 : -1;
 }
 
