@@ -2,7 +2,7 @@
  * tolerances: the largest |x(1) - x_ref(1)| over random legal pairs for a
  * range of rtol (atol on x = rtol / 100), against the same engine at rtol
  * 1e-10, for each integrator. Prints `name: value` lines.
- * Usage: bench_convergence [PAIRS] */
+ * Usage: bench_convergence [PAIRS] [SEED] */
 #include "random_entry.h"
 #include "tow_bracket.h"
 
@@ -18,7 +18,7 @@ int main(int argc, char **argv)
         n = 100;
     tow_muscle *m = calloc((size_t)2 * n, sizeof *m);
     double *ref = calloc((size_t)n, sizeof *ref);
-    rnd_state r = {4242};
+    rnd_state r = {argc > 2 ? strtoull(argv[2], NULL, 10) : 4242u};
     for (int i = 0; i < 2 * n; i++)
         random_legal_muscle(&m[i], "m", &r);
     tow_sim_workspace *ws = tow_sim_workspace_create();
