@@ -48,10 +48,10 @@ typedef struct {
     const tow_sim_options *opt;
     block_phase phase;
     int fiber_at_floor[2];          /* 1 while muscle i's fiber rests at l~min */
-    double interval_start_s;        /* the current stop interval begins here */
-    double interval_stop_s;         /* ... and ends here */
-    int excitation_held[2];         /* 1: muscle i's excitation is constant inside it */
-    double excitation_inside[2];    /* that constant (u on (start, stop]) */
+    double excitation_from_s[2];    /* muscle i's excitation is read at times clamped */
+    double excitation_to_s[2];      /* to [from, to]: the stop interval (begin_interval) */
+    int excitation_held[2];         /* 1: it is constant on (from, to] */
+    double excitation_inside[2];    /* that constant */
     double peak_force_N[2];         /* largest tendon force at the solver's steps so far */
     tow_muscle_cursor cursor[2];    /* muscle i's curve segments last looked up (speed only) */
 } sim_data;
@@ -102,16 +102,19 @@ static double block_velocity(const sim_data *d, const double *y)
 static void eval_muscle(sim_data *d, int i, double t, const double *y, double x,
                         tow_muscle_eval *ev)
 {
-    memset(ev, 0, sizeof *ev);
     const tow_muscle *m = d->muscle[i];
-    if (!m)
+    if (!m) {
+        memset(ev, 0, sizeof *ev);
         return;
+    }
     double mt_length = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
     tow_muscle_cursor *cur = &d->cursor[i];
-    int inside = t > d->interval_start_s;
-    double u = inside && d->excitation_held[i] && t <= d->interval_stop_s
+    double from = d->excitation_from_s[i], to = d->excitation_to_s[i];
+    double te = t < from ? from : t > to ? to : t;
+    int inside = te > from;
+    double u = inside && d->excitation_held[i]
                    ? d->excitation_inside[i]
-                   : tow_muscle_excitation_from(m, t, inside, &cur->excitation);
+                   : tow_muscle_excitation_from(m, te, inside, &cur->excitation);
     tow_muscle_evaluate(m, u, mt_length, y[IA(i)], y[IL(i)], d->opt->passive_on, cur, ev);
     /* The fiber floor is a mode, entered and left at roots (see roots()),
      * so the right-hand side stays smooth within each step: clamping inside
@@ -120,25 +123,36 @@ static void eval_muscle(sim_data *d, int i, double t, const double *y, double x,
     ev->fiber_length_dot = ev->fiber_velocity_norm * m->inv_timescale_per_s;
 }
 
-/* Start a stop interval [t_start, t_stop]. A step excitation (or none) with
- * no point strictly inside it is constant there (its left limits on
- * (t_start, t_stop]), so the right-hand side need not look it up; points
- * inside an interval exist only where breakpoints() merged near ones. */
+/* Start a stop interval [t_start, t_stop]: where each excitation is read.
+ * Excitation points closer than TOW_MIN_INTERVAL_S to a breakpoint were
+ * merged into it (breakpoints()); a jump 1e-10 s after the interval's start
+ * or before the match's end would sit inside every step there, and no step
+ * size passes the error test across it. So the excitation is read at times
+ * clamped to [from, to]: from = the last point merged into the start, to =
+ * the first point dropped before the end. That moves a jump by less than
+ * 1e-10 s; without such points the window is the interval itself. A step
+ * excitation (or none) is then constant on (from, to], and the right-hand
+ * side takes that value without a lookup. */
 static void begin_interval(sim_data *d, double t_start, double t_stop)
 {
-    d->interval_start_s = t_start;
-    d->interval_stop_s = t_stop;
     for (int i = 0; i < 2; i++) {
         const tow_muscle *m = d->muscle[i];
-        d->excitation_held[i] = 0;
-        if (!m || (m->has_excitation && m->excitation.kind != TOW_FN_STEP))
-            continue;
-        int held = 1;
-        for (int k = 0; m->has_excitation && k < m->excitation.n; k++)
-            if (m->excitation.x[k] > t_start && m->excitation.x[k] < t_stop)
-                held = 0;
+        double from = t_start, to = t_stop;
+        const tow_function *f = m && m->has_excitation ? &m->excitation : NULL;
+        for (int k = 0; f && k < f->n; k++)
+            if (f->x[k] > from && f->x[k] <= t_start + TOW_MIN_INTERVAL_S && f->x[k] < t_stop)
+                from = f->x[k];
+        for (int k = 0; f && k < f->n; k++)
+            if (f->x[k] > from && f->x[k] < to && f->x[k] >= t_stop - TOW_MIN_INTERVAL_S)
+                to = f->x[k];
+        int held = m && (!f || f->kind == TOW_FN_STEP);
+        for (int k = 0; f && k < f->n; k++)
+            if (f->x[k] > from && f->x[k] < to)
+                held = 0; /* not expected: every point is a breakpoint or merged */
+        d->excitation_from_s[i] = from;
+        d->excitation_to_s[i] = to;
         d->excitation_held[i] = held;
-        d->excitation_inside[i] = tow_muscle_excitation_from(m, t_stop, 1, NULL);
+        d->excitation_inside[i] = m ? tow_muscle_excitation_from(m, to, 1, NULL) : 0.0;
     }
 }
 
@@ -546,7 +560,7 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
     } while (0)
     initial_state(&d, y, r);
     tolerances(&d, atol);
-    d.interval_start_s = 0.0;
+    begin_interval(&d, 0.0, 0.0); /* read the excitations at t = 0 */
     refresh_modes(&d, 0.0, y); /* a path shorter than the tendon starts at the floor */
     CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, opt->max_steps > 0 ? opt->max_steps : 100000,
                           rhs, roots, &d), "starting the solver");
@@ -563,13 +577,13 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
     long next_sample = 0; /* index k of the next grid sample k*dt */
     for (int k = 0; k < nbp; k++) {
         double t_stop = bp[k];
+        begin_interval(&d, t, t_stop);
         if (k > 0) {
             refresh_modes(&d, t, y); /* the excitations jumped: modes may change */
             CHECK(tow_integ_restart(it, t), "restarting at a breakpoint");
             CHECK(set_phase_roots(it, &d), "setting root directions");
             r->restarts++;
         }
-        begin_interval(&d, t, t_stop);
         CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
         if (record(&d, t, y, r, keep)) { /* row at the interval start: right limit */
             fail(r, diag, NULL, "recording the trajectory", 0, t);
@@ -615,9 +629,7 @@ static int simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1,
             }
         }
     }
-    /* The end: left limits at T. */
-    d.interval_start_s = -1.0;
-    d.excitation_held[0] = d.excitation_held[1] = 0;
+    /* The end: left limits at T (the last interval's window still holds). */
     if (record(&d, T, y, r, keep)) {
         fail(r, diag, NULL, "recording the trajectory", 0, T);
         goto done;

@@ -57,6 +57,40 @@ static void activation_closed_form(void **state)
     tow_muscle_free(&m);
 }
 
+/* Step points closer than the shortest stop interval to a breakpoint or to
+ * the end: u jumps 0 -> 1 at 0.3 s, 1 -> 0.5 at 0.3 s + 5e-11 s and 0.5 -> 0
+ * 5e-11 s before the end. A jump that close inside a step fails every error
+ * test, so the engine moves it onto the breakpoint (or past the end) by less
+ * than 1e-10 s. From a = 0 at 0.3 s with u = 0.5: tau = (tau_act - tau_deact)
+ * 0.5 + tau_deact, a(t) = 0.5 (1 - exp(-(t - 0.3) / tau)) to the end; the
+ * moved 5e-11 s change a by about 3e-9. */
+static void merged_step_points(void **state)
+{
+    (void)state;
+    static const double t[] = {0.0, 0.3, 0.3 + 5e-11, 0.6 - 5e-11}, u[] = {0.0, 1.0, 0.5, 0.0};
+    tow_muscle m;
+    fixture_muscle(&m, "m", 300, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP, t, u, 4);
+    tow_sim_options o = opts(TOW_MOTION_FIXED, 0.6, 0);
+    tow_sim_result r;
+    assert_int_equal(tow_simulate(NULL, &m, &o, &r, NULL), 0);
+    const double tau = (0.015 - 0.05) * 0.5 + 0.05;
+    int checked = 0;
+    for (int k = 0; k < r.trajectory.count; k++) {
+        const tow_sample *s = &r.trajectory.rows[k];
+        if (s->time_s < 0.3) {
+            assert_close(s->activation[1], 0.0, 0);
+        } else if (s->time_s > 0.31) {
+            assert_close(s->activation[1], 0.5 * (1.0 - exp(-(s->time_s - 0.3) / tau)),
+                         10.0 * o.rtol + 1e-8);
+            checked++;
+        }
+    }
+    assert_true(checked > 200);
+    assert_close(r.trajectory.rows[r.trajectory.count - 1].time_s, 0.6, 0);
+    tow_sim_result_free(&r);
+    tow_muscle_free(&m);
+}
+
 /* g with the damper-only region below v = -1, as SPEC 2.7 defines it. */
 static double hill_force(double v, double A, double d)
 {
@@ -459,6 +493,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(activation_closed_form),
+        cmocka_unit_test(merged_step_points),
         cmocka_unit_test(force_velocity_inverse),
         cmocka_unit_test(initial_state_at_slack),
         cmocka_unit_test(pennation_floor),
