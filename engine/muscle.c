@@ -71,6 +71,7 @@ double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm)
 {
     double along, inv_cos;
     pennation(m, fiber_length_norm, &along, &inv_cos);
+    /* The floor exactly (1 / (1 / 0.1) need not round back to 0.1). */
     return inv_cos == 1.0 / TOW_COS_ALPHA_MIN ? TOW_COS_ALPHA_MIN : 1.0 / inv_cos;
 }
 
@@ -91,15 +92,9 @@ static double tendon_force_norm_from(const tow_muscle *m, double mt_length_m,
     return strain > 0.0 ? tow_function_eval_from(&m->tendon_curve, strain, segment) : 0.0;
 }
 
-double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m, double fiber_length_norm,
-                             double *strain_out, double *cos_alpha_out)
+double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m, double fiber_length_norm)
 {
-    double inv_cos;
-    double f = tendon_force_norm_from(m, mt_length_m, fiber_length_norm, NULL, strain_out,
-                                      &inv_cos);
-    if (cos_alpha_out)
-        *cos_alpha_out = tow_cos_pennation(m, fiber_length_norm);
-    return f;
+    return tendon_force_norm_from(m, mt_length_m, fiber_length_norm, NULL, NULL, NULL);
 }
 
 static double passive_force_norm_from(const tow_muscle *m, double fiber_length_norm,
@@ -184,7 +179,7 @@ double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, in
     /* In floating point the tendon at l_slack may come out a few ulps taut;
      * lengthen the fiber by ulps until its force is exactly zero, as SPEC 2.9
      * says it is at the start. */
-    for (int i = 0; i < 64 && tow_tendon_force_norm(m, mt_length_m, l_slack, NULL, NULL) > 0.0; i++)
+    for (int i = 0; i < 64 && tow_tendon_force_norm(m, mt_length_m, l_slack) > 0.0; i++)
         l_slack = nextafter(l_slack, INFINITY);
     if (!passive_on)
         return l_slack;
@@ -192,13 +187,13 @@ double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, in
      * monotonically with l (the tendon shortens, the fiber stretches); at
      * l_slack the tendon is slack, so the root is in [l_min, l_slack]. */
     double lo = l_min, hi = l_slack;
-    double g_lo = tow_tendon_force_norm(m, mt_length_m, lo, NULL, NULL) -
+    double g_lo = tow_tendon_force_norm(m, mt_length_m, lo) -
                   tow_passive_force_norm(m, lo) * tow_cos_pennation(m, lo);
     if (g_lo <= 0.0)
         return lo;
     for (int i = 0; i < 200 && hi - lo > 1e-15; i++) {
         double mid = 0.5 * (lo + hi);
-        double g = tow_tendon_force_norm(m, mt_length_m, mid, NULL, NULL) -
+        double g = tow_tendon_force_norm(m, mt_length_m, mid) -
                    tow_passive_force_norm(m, mid) * tow_cos_pennation(m, mid);
         if (g > 0.0)
             lo = mid;

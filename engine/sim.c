@@ -216,7 +216,7 @@ static int roots(double t, const double *y, double *g, void *user)
              * at root-finding points), so it is where the peak tendon force
              * is tracked when no trajectory is sampled. */
             double mt = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
-            double F = tow_tendon_force_norm(m, mt, y[IL(i)], NULL, NULL) * m->max_force_N;
+            double F = tow_tendon_force_norm(m, mt, y[IL(i)]) * m->max_force_N;
             if (F > d->peak_force_N[i])
                 d->peak_force_N[i] = F;
         }

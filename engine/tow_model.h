@@ -118,8 +118,7 @@ double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm);
 
 /* Normalized tendon force for a musculotendon length and fiber length. */
 double tow_tendon_force_norm(const tow_muscle *m, double mt_length_m,
-                             double fiber_length_norm, double *strain_out,
-                             double *cos_alpha_out);
+                             double fiber_length_norm);
 
 /* Passive fiber force FP~ at l~ (model 4 exponential or the file's curve). */
 double tow_passive_force_norm(const tow_muscle *m, double fiber_length_norm);

@@ -128,7 +128,7 @@ static void initial_state_at_slack(void **state)
     double l = tow_initial_fiber_length_norm(&m, 0.3, 0);
     double h = sin(20 * M_PI / 180);
     assert_close(l, sqrt(1.0 * 1.0 + h * h), 1e-15); /* (0.3/0.1 - 2)^2 + h^2 */
-    assert_close(tow_tendon_force_norm(&m, 0.3, l, NULL, NULL), 0.0, 1e-15);
+    assert_close(tow_tendon_force_norm(&m, 0.3, l), 0.0, 1e-15);
     tow_sim_options o = opts(TOW_MOTION_FREE, 0.05, 0);
     tow_sim_result r;
     assert_int_equal(tow_simulate(&m, &m, &o, &r, NULL), 0);
@@ -169,7 +169,7 @@ static double steady_length(const tow_muscle *m, double mt)
     /* walk down from slack until the tendon out-pulls the fibers */
     for (;;) {
         lo = hi - 1e-3;
-        double g = tow_tendon_force_norm(m, mt, lo, NULL, NULL) -
+        double g = tow_tendon_force_norm(m, mt, lo) -
                    tow_function_eval(&m->active_curve, lo) * tow_cos_pennation(m, lo);
         if (g > 0)
             break;
@@ -177,7 +177,7 @@ static double steady_length(const tow_muscle *m, double mt)
     }
     for (int i = 0; i < 100; i++) {
         double mid = 0.5 * (lo + hi);
-        double g = tow_tendon_force_norm(m, mt, mid, NULL, NULL) -
+        double g = tow_tendon_force_norm(m, mt, mid) -
                    tow_function_eval(&m->active_curve, mid) * tow_cos_pennation(m, mid);
         if (g > 0) lo = mid; else hi = mid;
     }
