@@ -1,4 +1,4 @@
-/* report.c - results.json and bracket.txt, and the atomic writer.
+/* report.c - results.json and bracket.txt.
  *
  * Reads the finished competition only. Untrusted text (file and muscle
  * names) is made valid UTF-8 before it reaches JSON and never reaches a file
@@ -19,126 +19,12 @@
 
 #include <jansson.h>
 
-/* ---- Growing string ---- */
-
-void sbuf_add(sbuf *b, const char *s, size_t n)
-{
-    if (b->failed)
-        return;
-    if (b->len + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        while (b->len + n + 1 > cap)
-            cap *= 2;
-        char *p = realloc(b->data, cap);
-        if (!p) {
-            b->failed = 1;
-            return;
-        }
-        b->data = p;
-        b->cap = cap;
-    }
-    memcpy(b->data + b->len, s, n);
-    b->len += n;
-    b->data[b->len] = '\0';
-}
-
-void sbuf_puts(sbuf *b, const char *s)
-{
-    sbuf_add(b, s, strlen(s));
-}
-
-void sbuf_printf(sbuf *b, const char *fmt, ...)
-{
-    char small[512];
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(small, sizeof small, fmt, ap);
-    va_end(ap);
-    if (n < 0) {
-        b->failed = 1;
-        return;
-    }
-    if ((size_t)n < sizeof small) {
-        sbuf_add(b, small, (size_t)n);
-        return;
-    }
-    char *big = malloc((size_t)n + 1);
-    if (!big) {
-        b->failed = 1;
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(big, (size_t)n + 1, fmt, ap);
-    va_end(ap);
-    sbuf_add(b, big, (size_t)n);
-    free(big);
-}
-
-char *sbuf_finish(sbuf *b)
-{
-    if (b->failed || !b->data) {
-        free(b->data);
-        if (b->failed)
-            return NULL;
-        char *empty = malloc(1);
-        if (empty)
-            empty[0] = '\0';
-        return empty;
-    }
-    return b->data;
-}
-
-/* ---- UTF-8 ---- */
-
-/* Length of the valid UTF-8 sequence at s (1..4), or 0 if invalid. */
-static int utf8_seq(const unsigned char *s)
-{
-    unsigned c = s[0];
-    if (c < 0x80)
-        return 1;
-    int n;
-    unsigned min;
-    if (c >= 0xc2 && c <= 0xdf) { n = 2; min = 0x80; }
-    else if (c >= 0xe0 && c <= 0xef) { n = 3; min = 0x800; }
-    else if (c >= 0xf0 && c <= 0xf4) { n = 4; min = 0x10000; }
-    else return 0;
-    unsigned cp = c & (0x3f >> (n - 1));
-    for (int i = 1; i < n; i++) {
-        if ((s[i] & 0xc0) != 0x80)
-            return 0;
-        cp = (cp << 6) | (s[i] & 0x3f);
-    }
-    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
-        return 0;
-    return n;
-}
-
-char *tow_bracket_utf8_clean(const char *s)
-{
-    sbuf b = {0};
-    const unsigned char *p = (const unsigned char *)(s ? s : "");
-    while (*p) {
-        int n = utf8_seq(p);
-        if (n == 0) {
-            sbuf_puts(&b, "\xef\xbf\xbd");      /* U+FFFD replacement character */
-            p++;
-        } else if (n == 1 && (*p < 0x20 || *p == 0x7f)) {
-            sbuf_puts(&b, "?");                  /* no terminal escapes, tabs or newlines */
-            p++;
-        } else {
-            sbuf_add(&b, (const char *)p, (size_t)n);
-            p += n;
-        }
-    }
-    return sbuf_finish(&b);
-}
-
 /* ---- JSON helpers ---- */
 
 /* A string that jansson accepts whatever bytes s holds. */
 json_t *jstr(const char *s)
 {
-    char *clean = tow_bracket_utf8_clean(s);
+    char *clean = tow_utf8_clean(s);
     json_t *j = clean ? json_string(clean) : NULL;
     free(clean);
     return j ? j : json_null();
@@ -212,7 +98,7 @@ static json_t *disq_json(const tow_bracket_report *rep)
 {
     json_t *a = json_array();
     for (int i = 0; i < rep->disq_count; i++) {
-        const tow_bracket_disq *d = &rep->disq[i];
+        const tow_excluded *d = &rep->disq[i];
         json_t *o = json_object(), *rs = json_array();
         json_object_set_new(o, "id", json_string(d->id));
         json_object_set_new(o, "file", jstr(d->file));
@@ -244,35 +130,35 @@ static json_t *disq_json(const tow_bracket_report *rep)
 
 static int append_text(const char *text, size_t size, void *data)
 {
-    sbuf *b = data;
-    sbuf_add(b, text, size);
+    tow_strbuf *b = data;
+    tow_strbuf_add(b, text, size);
     return b->failed ? -1 : 0;
 }
 
 /* Append one element's text and free the element. */
-static void append_element(sbuf *b, json_t *e, int first, int depth)
+static void append_element(tow_strbuf *b, json_t *e, int first, int depth)
 {
-    sbuf_puts(b, first ? "[\n" : ",\n");
+    tow_strbuf_puts(b, first ? "[\n" : ",\n");
     for (int i = 0; i < depth + 1; i++)
-        sbuf_puts(b, " ");
+        tow_strbuf_puts(b, " ");
     if (!e || json_dump_callback(e, append_text, b, ELEMENT_FLAGS) != 0)
         b->failed = 1;
     json_decref(e);
 }
 
-static void close_array(sbuf *b, int count, int depth)
+static void close_array(tow_strbuf *b, int count, int depth)
 {
     if (count == 0) {
-        sbuf_puts(b, "[]");
+        tow_strbuf_puts(b, "[]");
         return;
     }
-    sbuf_puts(b, "\n");
+    tow_strbuf_puts(b, "\n");
     for (int i = 0; i < depth; i++)
-        sbuf_puts(b, " ");
-    sbuf_puts(b, "]");
+        tow_strbuf_puts(b, " ");
+    tow_strbuf_puts(b, "]");
 }
 
-static void stream_matches(sbuf *b, const tow_bracket_report *rep, int depth)
+static void stream_matches(tow_strbuf *b, const tow_bracket_report *rep, int depth)
 {
     int count = 0;
     if (rep->bracket)
@@ -292,7 +178,7 @@ static json_t *pull_row(const tow_league *lg, int i)
     return row;
 }
 
-static void stream_pull(sbuf *b, const tow_league *lg, int depth)
+static void stream_pull(tow_strbuf *b, const tow_league *lg, int depth)
 {
     for (int i = 0; i < lg->n; i++)
         append_element(b, pull_row(lg, i), i == 0, depth);
@@ -406,22 +292,22 @@ static json_t *results_root(const tow_bracket_report *rep, int streamed)
 static char *results_as_tree(const tow_bracket_report *rep)
 {
     json_t *root = results_root(rep, 0);
-    sbuf b = {0};
+    tow_strbuf b = {0};
     if (!root || json_dump_callback(root, append_text, &b, RESULTS_FLAGS) != 0)
         b.failed = 1;
     json_decref(root);
-    sbuf_puts(&b, "\n"); /* jansson ends without a newline; a text file should not */
-    return sbuf_finish(&b);
+    tow_strbuf_puts(&b, "\n"); /* jansson ends without a newline; a text file should not */
+    return tow_strbuf_finish(&b);
 }
 
 char *tow_bracket_results_json(const tow_bracket_report *rep)
 {
     json_t *root = results_root(rep, 1);
-    sbuf head = {0};
+    tow_strbuf head = {0};
     if (!root || json_dump_callback(root, append_text, &head, RESULTS_FLAGS) != 0)
         head.failed = 1;
     json_decref(root);
-    char *text = sbuf_finish(&head);
+    char *text = tow_strbuf_finish(&head);
     if (!text)
         return NULL;
     int depth_m = 0, depth_p = 0;
@@ -431,19 +317,19 @@ char *tow_bracket_results_json(const tow_bracket_report *rep)
         free(text); /* a placeholder not where it belongs: no streaming */
         return results_as_tree(rep);
     }
-    sbuf b = {0};
+    tow_strbuf b = {0};
     const char *rest = text;
     if (at_p) {
-        sbuf_add(&b, rest, (size_t)(at_p - rest));
+        tow_strbuf_add(&b, rest, (size_t)(at_p - rest));
         stream_pull(&b, rep->league, depth_p);
         rest = at_p + strlen(STREAMED_PULL);
     }
-    sbuf_add(&b, rest, (size_t)(at_m - rest));
+    tow_strbuf_add(&b, rest, (size_t)(at_m - rest));
     stream_matches(&b, rep, depth_m);
-    sbuf_puts(&b, at_m + strlen(STREAMED_MATCHES));
-    sbuf_puts(&b, "\n");
+    tow_strbuf_puts(&b, at_m + strlen(STREAMED_MATCHES));
+    tow_strbuf_puts(&b, "\n");
     free(text);
-    return sbuf_finish(&b);
+    return tow_strbuf_finish(&b);
 }
 
 /* ---- bracket.txt ---- */
@@ -460,19 +346,19 @@ static const char *round_name(int r, int rounds, char *buf, size_t size)
     return buf;
 }
 
-static void text_disq(sbuf *b, const tow_bracket_report *rep)
+static void text_disq(tow_strbuf *b, const tow_bracket_report *rep)
 {
     if (rep->disq_count == 0)
         return;
-    sbuf_printf(b, "\nDisqualified (%d):\n", rep->disq_count);
+    tow_strbuf_printf(b, "\nDisqualified (%d):\n", rep->disq_count);
     for (int i = 0; i < rep->disq_count; i++) {
-        const tow_bracket_disq *d = &rep->disq[i];
-        char *f = tow_bracket_utf8_clean(d->file);
-        sbuf_printf(b, "  %s (%s)\n", d->id, f ? f : "?");
+        const tow_excluded *d = &rep->disq[i];
+        char *f = tow_utf8_clean(d->file);
+        tow_strbuf_printf(b, "  %s (%s)\n", d->id, f ? f : "?");
         free(f);
         for (int k = 0; k < d->reason_count; k++) {
-            char *why = tow_bracket_utf8_clean(d->reasons[k]);
-            sbuf_printf(b, "    - %s\n", why ? why : "?");
+            char *why = tow_utf8_clean(d->reasons[k]);
+            tow_strbuf_printf(b, "    - %s\n", why ? why : "?");
             free(why);
         }
     }
@@ -480,15 +366,15 @@ static void text_disq(sbuf *b, const tow_bracket_report *rep)
 
 char *tow_bracket_text(const tow_bracket_report *rep)
 {
-    sbuf b = {0};
+    tow_strbuf b = {0};
     if (rep->bracket) {
         const tow_bracket *br = rep->bracket;
-        sbuf_printf(&b, "Tug of war tournament: %d entrant%s, bracket of %d, seeding %s\n",
+        tow_strbuf_printf(&b, "Tug of war tournament: %d entrant%s, bracket of %d, seeding %s\n",
                     rep->entry_count, rep->entry_count == 1 ? "" : "s", br->size,
                     rep->seeding ? rep->seeding : "name");
         for (int r = 1; r <= br->rounds; r++) {
             char buf[32];
-            sbuf_printf(&b, "\n%s\n", round_name(r, br->rounds, buf, sizeof buf));
+            tow_strbuf_printf(&b, "\n%s\n", round_name(r, br->rounds, buf, sizeof buf));
             int *lv = tow_bracket_level(br, r - 1);
             int pairs = (br->size >> (r - 1)) / 2;
             for (int k = 0; k < pairs; k++) {
@@ -496,7 +382,7 @@ char *tow_bracket_text(const tow_bracket_report *rep)
                 if (l < 0 || rt < 0) {
                     int who = l >= 0 ? l : rt;
                     if (who >= 0)
-                        sbuf_printf(&b, "  (%d) %-24s bye\n", rep->entries[who].seed,
+                        tow_strbuf_printf(&b, "  (%d) %-24s bye\n", rep->entries[who].seed,
                                     rep->entries[who].id);
                     continue;
                 }
@@ -507,99 +393,42 @@ char *tow_bracket_text(const tow_bracket_report *rep)
                         m = &br->matches[q];
                 if (!m)
                     continue;
-                sbuf_printf(&b, "  (%d) %-20s vs (%d) %-20s x(1) = %+9.3f mm  -> %s",
+                tow_strbuf_printf(&b, "  (%d) %-20s vs (%d) %-20s x(1) = %+9.3f mm  -> %s",
                             rep->entries[l].seed, rep->entries[l].id, rep->entries[rt].seed,
                             rep->entries[rt].id, 1000.0 * m->result.x1_m,
                             rep->entries[m->winner].id);
                 if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
-                    sbuf_printf(&b, " (tie-break: %s)", tow_match_tiebreak_name(m->result.tiebreak));
+                    tow_strbuf_printf(&b, " (tie-break: %s)", tow_match_tiebreak_name(m->result.tiebreak));
                 if (!m->result.ok)
-                    sbuf_puts(&b, " (simulation failed: failure rule)");
-                sbuf_puts(&b, "\n");
+                    tow_strbuf_puts(&b, " (simulation failed: failure rule)");
+                tow_strbuf_puts(&b, "\n");
             }
         }
         if (br->champion >= 0)
-            sbuf_printf(&b, "\nChampion: %s (seed %d)\n", rep->entries[br->champion].id,
+            tow_strbuf_printf(&b, "\nChampion: %s (seed %d)\n", rep->entries[br->champion].id,
                         rep->entries[br->champion].seed);
         else
-            sbuf_puts(&b, "\nChampion: none (no qualified entries)\n");
+            tow_strbuf_puts(&b, "\nChampion: none (no qualified entries)\n");
     }
     if (rep->league) {
         const tow_league *lg = rep->league;
-        sbuf_printf(&b, "Tug of war league: %d entrant%s, %d match%s\n\n", lg->n,
+        tow_strbuf_printf(&b, "Tug of war league: %d entrant%s, %d match%s\n\n", lg->n,
                     lg->n == 1 ? "" : "s", lg->match_count, lg->match_count == 1 ? "" : "es");
-        sbuf_printf(&b, "  %4s  %-24s %6s %4s %4s %4s %14s\n", "rank", "entry", "points", "won",
+        tow_strbuf_printf(&b, "  %4s  %-24s %6s %4s %4s %4s %14s\n", "rank", "entry", "points", "won",
                     "tied", "lost", "total margin");
         for (int i = 0; i < lg->n; i++) {
             const tow_league_standing *s = &lg->standings[i];
-            sbuf_printf(&b, "  %4d  %-24s %6.1f %4d %4d %4d %11.3f mm\n", s->rank,
+            tow_strbuf_printf(&b, "  %4d  %-24s %6.1f %4d %4d %4d %11.3f mm\n", s->rank,
                         rep->entries[s->entry].id, s->points, s->wins, s->ties, s->losses,
                         1000.0 * s->total_margin_m);
         }
         if (lg->n > 0)
-            sbuf_printf(&b, "\nChampion: %s\n", rep->entries[lg->standings[0].entry].id);
+            tow_strbuf_printf(&b, "\nChampion: %s\n", rep->entries[lg->standings[0].entry].id);
         else
-            sbuf_puts(&b, "\nChampion: none (no qualified entries)\n");
+            tow_strbuf_puts(&b, "\nChampion: none (no qualified entries)\n");
     }
     text_disq(&b, rep);
-    return sbuf_finish(&b);
+    return tow_strbuf_finish(&b);
 }
 
 /* ---- Files ---- */
-
-int tow_bracket_write_atomic(const char *dir, const char *name, const char *data,
-                             size_t len, tow_diag_list *diag)
-{
-    char path[4096], tmp[4200];
-    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "output path too long");
-        return -1;
-    }
-    /* Same folder, so rename is atomic; a leading dot keeps a leftover
-     * (from a kill -9) out of globs like matches/ *.mot. */
-    const char *slash = strrchr(name, '/');
-    size_t dirpart = slash ? (size_t)(slash - name + 1) : 0;
-    snprintf(tmp, sizeof tmp, "%s/%.*s.%s.tmp.%ld", dir, (int)dirpart, name,
-             name + dirpart, (long)getpid());
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, tmp, 0, "cannot create: %s", strerror(errno));
-        return -1;
-    }
-    size_t off = 0;
-    while (off < len) {
-        ssize_t w = write(fd, data + off, len - off);
-        if (w < 0 && errno == EINTR)
-            continue;
-        if (w <= 0) {
-            tow_diag_add(diag, TOW_DIAG_ERROR, tmp, 0, "write failed: %s", strerror(errno));
-            close(fd);
-            unlink(tmp);
-            return -1;
-        }
-        off += (size_t)w;
-    }
-    if (fsync(fd) != 0 && errno != EINVAL) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, tmp, 0, "fsync failed: %s", strerror(errno));
-        close(fd);
-        unlink(tmp);
-        return -1;
-    }
-    if (close(fd) != 0 || rename(tmp, path) != 0) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot write: %s", strerror(errno));
-        unlink(tmp);
-        return -1;
-    }
-    return 0;
-}
-
-void tow_bracket_disq_free(tow_bracket_disq *d)
-{
-    if (!d)
-        return;
-    for (int i = 0; i < d->reason_count; i++)
-        free(d->reasons[i]);
-    free(d->reasons);
-    d->reasons = NULL;
-    d->reason_count = 0;
-}

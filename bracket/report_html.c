@@ -21,17 +21,17 @@
 #define PAGE_MAX_HEATMAP_ENTRIES 200
 
 /* Escaped text of untrusted s. */
-static void esc(sbuf *b, const char *s)
+static void esc(tow_strbuf *b, const char *s)
 {
-    char *clean = tow_bracket_utf8_clean(s);
+    char *clean = tow_utf8_clean(s);
     for (const char *p = clean ? clean : "?"; *p; p++) {
         switch (*p) {
-        case '&':  sbuf_puts(b, "&amp;"); break;
-        case '<':  sbuf_puts(b, "&lt;"); break;
-        case '>':  sbuf_puts(b, "&gt;"); break;
-        case '"':  sbuf_puts(b, "&quot;"); break;
-        case '\'': sbuf_puts(b, "&#39;"); break;
-        default:   sbuf_add(b, p, 1);
+        case '&':  tow_strbuf_puts(b, "&amp;"); break;
+        case '<':  tow_strbuf_puts(b, "&lt;"); break;
+        case '>':  tow_strbuf_puts(b, "&gt;"); break;
+        case '"':  tow_strbuf_puts(b, "&quot;"); break;
+        case '\'': tow_strbuf_puts(b, "&#39;"); break;
+        default:   tow_strbuf_add(b, p, 1);
         }
     }
     free(clean);
@@ -149,7 +149,7 @@ static void match_title(char *buf, size_t size, const tow_bracket_report *rep,
 
 /* The embedded data; '<', '>' and '&' escaped so the text cannot end the
  * script element or start a comment, whatever the names are. */
-static void page_data(sbuf *b, const tow_bracket_report *rep)
+static void page_data(tow_strbuf *b, const tow_bracket_report *rep)
 {
     json_t *root = json_object(), *ents = json_array(), *ms = json_array();
     for (int i = 0; i < rep->entry_count; i++) {
@@ -205,13 +205,13 @@ static void page_data(sbuf *b, const tow_bracket_report *rep)
     }
     for (const char *p = text; *p; p++) {
         if (*p == '<')
-            sbuf_puts(b, "\\u003c");
+            tow_strbuf_puts(b, "\\u003c");
         else if (*p == '>')
-            sbuf_puts(b, "\\u003e");
+            tow_strbuf_puts(b, "\\u003e");
         else if (*p == '&')
-            sbuf_puts(b, "\\u0026");
+            tow_strbuf_puts(b, "\\u0026");
         else
-            sbuf_add(b, p, 1);
+            tow_strbuf_add(b, p, 1);
     }
     free(text);
 }
@@ -227,22 +227,22 @@ static const tow_bracket_match *find_match(const tow_bracket *br, int round, int
     return NULL;
 }
 
-static void side_html(sbuf *b, const tow_bracket_report *rep, int e, int win)
+static void side_html(tow_strbuf *b, const tow_bracket_report *rep, int e, int win)
 {
-    sbuf_printf(b, "<div class=\"side%s\">", win ? " win" : "");
+    tow_strbuf_printf(b, "<div class=\"side%s\">", win ? " win" : "");
     if (e < 0) {
-        sbuf_puts(b, "<span class=\"byeside\">bye</span></div>");
+        tow_strbuf_puts(b, "<span class=\"byeside\">bye</span></div>");
         return;
     }
-    sbuf_printf(b, "(%d) ", rep->entries[e].seed);
+    tow_strbuf_printf(b, "(%d) ", rep->entries[e].seed);
     esc(b, rep->entries[e].id);
-    sbuf_puts(b, "</div>");
+    tow_strbuf_puts(b, "</div>");
 }
 
-static void bracket_html(sbuf *b, const tow_bracket_report *rep)
+static void bracket_html(tow_strbuf *b, const tow_bracket_report *rep)
 {
     const tow_bracket *br = rep->bracket;
-    sbuf_puts(b, "<h2>Bracket</h2>\n<div id=\"bracket\" class=\"bracket\">\n");
+    tow_strbuf_puts(b, "<h2>Bracket</h2>\n<div id=\"bracket\" class=\"bracket\">\n");
     for (int r = 1; r <= br->rounds; r++) {
         char name[32];
         if (r == br->rounds)
@@ -251,41 +251,41 @@ static void bracket_html(sbuf *b, const tow_bracket_report *rep)
             snprintf(name, sizeof name, "Semifinals");
         else
             snprintf(name, sizeof name, "Round %d", r);
-        sbuf_printf(b, "<div class=\"round\" data-round=\"%d\"><h3>%s</h3><div class=\"col\">\n",
+        tow_strbuf_printf(b, "<div class=\"round\" data-round=\"%d\"><h3>%s</h3><div class=\"col\">\n",
                     r, name);
         int *lv = tow_bracket_level(br, r - 1);
         int pairs = (br->size >> (r - 1)) / 2;
         for (int k = 0; k < pairs; k++) {
             int l = lv[2 * k], rt = lv[2 * k + 1], idx = -1;
             if (l < 0 || rt < 0) {
-                sbuf_puts(b, "<div class=\"match bye\">");
+                tow_strbuf_puts(b, "<div class=\"match bye\">");
                 side_html(b, rep, l, l >= 0);
                 side_html(b, rep, rt, rt >= 0);
-                sbuf_puts(b, "<div class=\"x1\">bye</div></div>\n");
+                tow_strbuf_puts(b, "<div class=\"x1\">bye</div></div>\n");
                 continue;
             }
             const tow_bracket_match *m = find_match(br, r, l, rt, &idx);
             if (!m)
                 continue;
-            sbuf_printf(b, "<div class=\"match\" id=\"match-%d\" data-match=\"%d\">", idx, idx);
+            tow_strbuf_printf(b, "<div class=\"match\" id=\"match-%d\" data-match=\"%d\">", idx, idx);
             side_html(b, rep, l, m->winner == l);
             side_html(b, rep, rt, m->winner == rt);
-            sbuf_printf(b, "<div class=\"x1\">x(1) = %+.3f mm", 1000.0 * m->result.x1_m);
+            tow_strbuf_printf(b, "<div class=\"x1\">x(1) = %+.3f mm", 1000.0 * m->result.x1_m);
             if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
-                sbuf_printf(b, ", tie-break: %s", tow_match_tiebreak_name(m->result.tiebreak));
+                tow_strbuf_printf(b, ", tie-break: %s", tow_match_tiebreak_name(m->result.tiebreak));
             if (!m->result.ok)
-                sbuf_puts(b, ", simulation failed");
-            sbuf_puts(b, "</div></div>\n");
+                tow_strbuf_puts(b, ", simulation failed");
+            tow_strbuf_puts(b, "</div></div>\n");
         }
-        sbuf_puts(b, "</div></div>\n");
+        tow_strbuf_puts(b, "</div></div>\n");
     }
-    sbuf_puts(b, "<div class=\"round\"><h3>Champion</h3><div class=\"col\">"
+    tow_strbuf_puts(b, "<div class=\"round\"><h3>Champion</h3><div class=\"col\">"
                  "<div class=\"final\" id=\"champion-box\">");
     if (br->champion >= 0)
         esc(b, rep->entries[br->champion].id);
     else
-        sbuf_puts(b, "none");
-    sbuf_puts(b, "</div></div></div>\n</div>\n");
+        tow_strbuf_puts(b, "none");
+    tow_strbuf_puts(b, "</div></div></div>\n</div>\n");
 }
 
 /* Diverging colour of a pull: green when the row entry won, red when it lost. */
@@ -302,23 +302,23 @@ static void heat_colour(char *buf, size_t size, double pull, double scale)
         snprintf(buf, size, "rgb(255,%d,%d)", fade, fade);
 }
 
-static void league_html(sbuf *b, const tow_bracket_report *rep)
+static void league_html(tow_strbuf *b, const tow_bracket_report *rep)
 {
     const tow_league *lg = rep->league;
-    sbuf_puts(b, "<h2>Standings</h2>\n<table id=\"standings\"><tr><th>rank</th>"
+    tow_strbuf_puts(b, "<h2>Standings</h2>\n<table id=\"standings\"><tr><th>rank</th>"
                  "<th class=\"l\">entry</th><th>points</th><th>won</th><th>tied</th>"
                  "<th>lost</th><th>head-to-head</th><th>total margin (mm)</th></tr>\n");
     for (int i = 0; i < lg->n; i++) {
         const tow_league_standing *s = &lg->standings[i];
-        sbuf_printf(b, "<tr><td>%d</td><td class=\"l\">", s->rank);
+        tow_strbuf_printf(b, "<tr><td>%d</td><td class=\"l\">", s->rank);
         esc(b, rep->entries[s->entry].id);
-        sbuf_printf(b, "</td><td>%.1f</td><td>%d</td><td>%d</td><td>%d</td><td>%.1f</td>"
+        tow_strbuf_printf(b, "</td><td>%.1f</td><td>%d</td><td>%d</td><td>%d</td><td>%.1f</td>"
                        "<td>%.3f</td></tr>\n", s->points, s->wins, s->ties, s->losses,
                     s->head_to_head, 1000.0 * s->total_margin_m);
     }
-    sbuf_puts(b, "</table>\n<h2>Margins</h2>\n");
+    tow_strbuf_puts(b, "</table>\n<h2>Margins</h2>\n");
     if (lg->n > PAGE_MAX_HEATMAP_ENTRIES) {
-        sbuf_printf(b, "<p>%d entries: the heat map is left out (more than %d); the matrix is "
+        tow_strbuf_printf(b, "<p>%d entries: the heat map is left out (more than %d); the matrix is "
                        "in results.json.</p>\n", lg->n, PAGE_MAX_HEATMAP_ENTRIES);
         return;
     }
@@ -326,23 +326,23 @@ static void league_html(sbuf *b, const tow_bracket_report *rep)
     for (size_t i = 0; i < (size_t)lg->n * lg->n; i++)
         if (isfinite(lg->pull_m[i]) && fabs(lg->pull_m[i]) > scale)
             scale = fabs(lg->pull_m[i]);
-    sbuf_puts(b, "<p>Cell (row, column): how far the row entry pulled the block toward its own "
+    tow_strbuf_puts(b, "<p>Cell (row, column): how far the row entry pulled the block toward its own "
                  "side at t = 1 s against the column entry, in mm (green: row won).</p>\n"
                  "<table id=\"heatmap\" class=\"heat\"><tr><th></th>");
     for (int j = 0; j < lg->n; j++) {
-        sbuf_puts(b, "<th>");
+        tow_strbuf_puts(b, "<th>");
         esc(b, rep->entries[j].id);
-        sbuf_puts(b, "</th>");
+        tow_strbuf_puts(b, "</th>");
     }
-    sbuf_puts(b, "</tr>\n");
+    tow_strbuf_puts(b, "</tr>\n");
     /* Match index of pair (i, j), i < j, in league order. */
     for (int i = 0; i < lg->n; i++) {
-        sbuf_puts(b, "<tr><th class=\"l\">");
+        tow_strbuf_puts(b, "<tr><th class=\"l\">");
         esc(b, rep->entries[i].id);
-        sbuf_puts(b, "</th>");
+        tow_strbuf_puts(b, "</th>");
         for (int j = 0; j < lg->n; j++) {
             if (i == j) {
-                sbuf_puts(b, "<td></td>");
+                tow_strbuf_puts(b, "<td></td>");
                 continue;
             }
             int lo = i < j ? i : j, hi = i < j ? j : i;
@@ -350,17 +350,17 @@ static void league_html(sbuf *b, const tow_bracket_report *rep)
             double pull = lg->pull_m[(size_t)i * lg->n + j];
             char colour[48];
             heat_colour(colour, sizeof colour, pull, scale);
-            sbuf_printf(b, "<td data-match=\"%ld\" style=\"background:%s\">%.1f</td>", idx,
+            tow_strbuf_printf(b, "<td data-match=\"%ld\" style=\"background:%s\">%.1f</td>", idx,
                         colour, 1000.0 * pull);
         }
-        sbuf_puts(b, "</tr>\n");
+        tow_strbuf_puts(b, "</tr>\n");
     }
-    sbuf_puts(b, "</table>\n");
+    tow_strbuf_puts(b, "</table>\n");
 }
 
-static void entrants_html(sbuf *b, const tow_bracket_report *rep)
+static void entrants_html(tow_strbuf *b, const tow_bracket_report *rep)
 {
-    sbuf_printf(b, "<h2>Entrants</h2>\n<table id=\"entrants\"><tr><th>seed</th><th class=\"l\">"
+    tow_strbuf_printf(b, "<h2>Entrants</h2>\n<table id=\"entrants\"><tr><th>seed</th><th class=\"l\">"
                    "entry</th><th class=\"l\">file</th><th class=\"l\">muscle</th>"
                    "<th>qualifying pull (mm)</th></tr>\n");
     for (int s = 1; s <= rep->entry_count; s++)
@@ -368,80 +368,80 @@ static void entrants_html(sbuf *b, const tow_bracket_report *rep)
             const tow_bracket_entry *e = &rep->entries[i];
             if (e->seed != s)
                 continue;
-            sbuf_printf(b, "<tr><td>%d</td><td class=\"l\">", e->seed);
+            tow_strbuf_printf(b, "<tr><td>%d</td><td class=\"l\">", e->seed);
             esc(b, e->id);
-            sbuf_puts(b, "</td><td class=\"l\">");
+            tow_strbuf_puts(b, "</td><td class=\"l\">");
             esc(b, e->file);
-            sbuf_puts(b, "</td><td class=\"l\">");
+            tow_strbuf_puts(b, "</td><td class=\"l\">");
             esc(b, e->muscle_name);
             if (isfinite(e->qualifying_pull_m))
-                sbuf_printf(b, "</td><td>%.3f</td></tr>\n", 1000.0 * e->qualifying_pull_m);
+                tow_strbuf_printf(b, "</td><td>%.3f</td></tr>\n", 1000.0 * e->qualifying_pull_m);
             else
-                sbuf_puts(b, "</td><td>-</td></tr>\n");
+                tow_strbuf_puts(b, "</td><td>-</td></tr>\n");
         }
-    sbuf_puts(b, "</table>\n");
-    sbuf_printf(b, "<h2>Disqualified</h2>\n<ul id=\"disqualified\">\n");
+    tow_strbuf_puts(b, "</table>\n");
+    tow_strbuf_printf(b, "<h2>Disqualified</h2>\n<ul id=\"disqualified\">\n");
     if (rep->disq_count == 0)
-        sbuf_puts(b, "<li>none</li>\n");
+        tow_strbuf_puts(b, "<li>none</li>\n");
     for (int i = 0; i < rep->disq_count; i++) {
-        const tow_bracket_disq *d = &rep->disq[i];
-        sbuf_puts(b, "<li class=\"disq\"><b>");
+        const tow_excluded *d = &rep->disq[i];
+        tow_strbuf_puts(b, "<li class=\"disq\"><b>");
         esc(b, d->file);
-        sbuf_puts(b, "</b><ul>");
+        tow_strbuf_puts(b, "</b><ul>");
         for (int k = 0; k < d->reason_count; k++) {
-            sbuf_puts(b, "<li>");
+            tow_strbuf_puts(b, "<li>");
             esc(b, d->reasons[k]);
-            sbuf_puts(b, "</li>");
+            tow_strbuf_puts(b, "</li>");
         }
-        sbuf_puts(b, "</ul></li>\n");
+        tow_strbuf_puts(b, "</ul></li>\n");
     }
-    sbuf_puts(b, "</ul>\n");
+    tow_strbuf_puts(b, "</ul>\n");
 }
 
 char *tow_bracket_html(const tow_bracket_report *rep)
 {
-    sbuf b = {0};
+    tow_strbuf b = {0};
     int league = rep->league != NULL;
     int champion = rep->bracket ? rep->bracket->champion
                    : (league && rep->league->n > 0 ? rep->league->standings[0].entry : -1);
-    sbuf_puts(&b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+    tow_strbuf_puts(&b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
                   "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
                   "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n");
-    sbuf_printf(&b, "<title>Tug of war %s</title>\n<style>%s</style></head>\n<body>\n",
+    tow_strbuf_printf(&b, "<title>Tug of war %s</title>\n<style>%s</style></head>\n<body>\n",
                 league ? "league" : "tournament", page_css);
-    sbuf_printf(&b, "<h1>Virtual muscle tug of war: %s</h1>\n", league ? "league" : "tournament");
-    sbuf_printf(&b, "<p>%d entrant%s, %d disqualified, seeding: %s.</p>\n", rep->entry_count,
+    tow_strbuf_printf(&b, "<h1>Virtual muscle tug of war: %s</h1>\n", league ? "league" : "tournament");
+    tow_strbuf_printf(&b, "<p>%d entrant%s, %d disqualified, seeding: %s.</p>\n", rep->entry_count,
                 rep->entry_count == 1 ? "" : "s", rep->disq_count,
                 rep->seeding ? rep->seeding : "name");
-    sbuf_puts(&b, "<div class=\"champion\" id=\"champion\">Champion: <b>");
+    tow_strbuf_puts(&b, "<div class=\"champion\" id=\"champion\">Champion: <b>");
     if (champion >= 0)
         esc(&b, rep->entries[champion].id);
     else
-        sbuf_puts(&b, "none");
-    sbuf_puts(&b, "</b></div>\n");
+        tow_strbuf_puts(&b, "none");
+    tow_strbuf_puts(&b, "</b></div>\n");
     if (rep->bracket)
         bracket_html(&b, rep);
     if (league)
         league_html(&b, rep);
 
     match_list l = page_matches(rep);
-    sbuf_puts(&b, "<h2>Match viewer</h2>\n<div id=\"viewer\"><select id=\"match-select\">\n");
+    tow_strbuf_puts(&b, "<h2>Match viewer</h2>\n<div id=\"viewer\"><select id=\"match-select\">\n");
     for (int i = 0; i < l.count; i++) {
         char title[256];
         match_title(title, sizeof title, rep, &l.m[i]);
-        sbuf_printf(&b, "<option value=\"%d\">", i);
+        tow_strbuf_printf(&b, "<option value=\"%d\">", i);
         esc(&b, title);
-        sbuf_puts(&b, "</option>\n");
+        tow_strbuf_puts(&b, "</option>\n");
     }
-    sbuf_puts(&b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\"></div>\n"
+    tow_strbuf_puts(&b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\"></div>\n"
                   "<svg id=\"anim\" width=\"700\" height=\"160\" viewBox=\"0 0 700 160\"></svg>\n"
                   "<div id=\"controls\"><button id=\"play\" type=\"button\">play</button> "
                   "<input id=\"time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\"></div>\n"
                   "<p>Muscles are coloured by activation, blue at 0 to red at 1, as SIMM shows "
                   "them; the block is 0.1 m wide between supports 0.7 m apart.</p></div>\n");
     entrants_html(&b, rep);
-    sbuf_puts(&b, "<script type=\"application/json\" id=\"tow-data\">");
+    tow_strbuf_puts(&b, "<script type=\"application/json\" id=\"tow-data\">");
     page_data(&b, rep);
-    sbuf_printf(&b, "</script>\n<script>\n%s</script>\n</body></html>\n", page_js);
-    return sbuf_finish(&b);
+    tow_strbuf_printf(&b, "</script>\n<script>\n%s</script>\n</body></html>\n", page_js);
+    return tow_strbuf_finish(&b);
 }

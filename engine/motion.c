@@ -1,6 +1,7 @@
 /* motion.c - OpenSim Storage (.mot) files: write a trajectory, read one back
  * (SPEC section 6). Text, tab-separated, with the header OpenSim and SIMM read. */
 #include "tow_sim.h"
+#include "tow_util.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -21,51 +22,50 @@ static void column_prefixes(const char *n1, const char *n2, char p1[TOW_NAME_MAX
     if (n2) snprintf(p2, TOW_NAME_MAX + 8, same ? "%s_right" : "%s", n2);
 }
 
-int tow_mot_write(const char *path, const char *title, const tow_trajectory *tr,
-                  const char *name1, const char *name2, tow_diag_list *diag)
+char *tow_mot_text(const char *title, const tow_trajectory *tr, const char *name1,
+                   const char *name2)
 {
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "path too long");
-        return -1;
-    }
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot write motion file: %s", strerror(errno));
-        return -1;
-    }
+    tow_strbuf b = {0};
     char p1[TOW_NAME_MAX + 8] = "", p2[TOW_NAME_MAX + 8] = "";
     column_prefixes(name1, name2, p1, p2);
     int ncol = 3 + (name1 ? PER_MUSCLE : 0) + (name2 ? PER_MUSCLE : 0);
-    fprintf(f, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\n",
-            title && *title ? title : "tug_of_war", tr->count, ncol);
-    fputs("time\tx\tx_dot", f);
+    tow_strbuf_printf(&b, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\n",
+                      title && *title ? title : "tug_of_war", tr->count, ncol);
+    tow_strbuf_puts(&b, "time\tx\tx_dot");
     for (int side = 0; side < 2; side++) {
         const char *p = side ? p2 : p1;
         if (!(side ? name2 : name1))
             continue;
         for (int c = 0; c < PER_MUSCLE; c++)
-            fprintf(f, "\t%s_%s", p, per_muscle[c]);
+            tow_strbuf_printf(&b, "\t%s_%s", p, per_muscle[c]);
     }
-    fputc('\n', f);
+    tow_strbuf_puts(&b, "\n");
     for (int r = 0; r < tr->count; r++) {
         const tow_sample *s = &tr->rows[r];
-        fprintf(f, "%.10g\t%.12g\t%.12g", s->time_s, s->x_m, s->x_dot_m_s);
+        tow_strbuf_printf(&b, "%.10g\t%.12g\t%.12g", s->time_s, s->x_m, s->x_dot_m_s);
         for (int i = 0; i < 2; i++) {
             if (!(i ? name2 : name1))
                 continue;
-            fprintf(f, "\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g", s->excitation[i], s->activation[i],
-                    s->activation_dot[i], s->fiber_length_m[i], s->tendon_force_N[i]);
+            tow_strbuf_printf(&b, "\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g", s->excitation[i],
+                              s->activation[i], s->activation_dot[i], s->fiber_length_m[i],
+                              s->tendon_force_N[i]);
         }
-        fputc('\n', f);
+        tow_strbuf_puts(&b, "\n");
     }
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot write motion file: %s", strerror(errno));
-        remove(tmp);
+    return tow_strbuf_finish(&b);
+}
+
+int tow_mot_write(const char *path, const char *title, const tow_trajectory *tr,
+                  const char *name1, const char *name2, tow_diag_list *diag)
+{
+    char *text = tow_mot_text(title, tr, name1, name2);
+    if (!text) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "out of memory writing the motion file");
         return -1;
     }
-    return 0;
+    int rc = tow_write_file(path, text, strlen(text), TOW_REPLACE_FORCE, NULL, 0, NULL, diag);
+    free(text);
+    return rc;
 }
 
 /* ---- Reading -------------------------------------------------------------- */

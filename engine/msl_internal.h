@@ -36,8 +36,8 @@ int tow_msl_preprocess(const char *name, const char *text, long length,
 void tow_msl_pp_free(tow_msl_pp_out *out);
 
 /* Reads a whole regular file of at most TOW_MSL_MAX_FILE_BYTES into a
- * NUL-terminated buffer (owned by the caller). Returns 0, or -1 with *why
- * set to a static reason. */
-int tow_msl_read_text(const char *path, char **text, long *length, const char **why);
+ * NUL-terminated buffer (owned by the caller), with tow_read_file's rules.
+ * Returns 0, or -1 with the reason in why. */
+int tow_msl_read_text(const char *path, char **text, long *length, char *why, size_t why_size);
 
 #endif

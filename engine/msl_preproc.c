@@ -15,6 +15,7 @@
  * can report the real location. The first error stops the run: a file the
  * preprocessor cannot read faithfully is not worth parsing. */
 #include "msl_internal.h"
+#include "tow_util.h"
 #include "tow_msl.h"
 
 #include <ctype.h>
@@ -810,56 +811,11 @@ static void check_utf8(pp_state *st, const char *s, int fi, int line)
 /* ---- files ------------------------------------------------------------------ */
 
 /* (see msl_internal.h) */
-int tow_msl_read_text(const char *path, char **text, long *length, const char **why)
+int tow_msl_read_text(const char *path, char **text, long *length, char *why, size_t why_size)
 {
-    *text = NULL;
-    *length = 0;
-    /* O_NONBLOCK: opening a FIFO dropped among the entries must not wait
-     * forever for a writer; it is refused below as not a regular file. */
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) {
-        *why = strerror(errno);
-        return -1;
-    }
-    struct stat sb;
-    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
-        close(fd);
-        *why = "not a regular file (a muscle file is plain text)";
-        return -1;
-    }
-    if (sb.st_size > TOW_MSL_MAX_FILE_BYTES) {
-        close(fd);
-        *why = "file larger than the 8 MiB limit (TOW_MSL_MAX_FILE_BYTES): a muscle file "
-               "is a few kilobytes, remove generated data";
-        return -1;
-    }
-    /* back to blocking reads; a regular file never blocks anyway */
-    int flags = fcntl(fd, F_GETFL);
-    FILE *fp = flags < 0 || fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) < 0 ? NULL
-                                                                         : fdopen(fd, "rb");
-    if (!fp) {
-        *why = strerror(errno);
-        close(fd);
-        return -1;
-    }
-    char *buf = malloc((size_t)sb.st_size + 1);
-    if (!buf) {
-        fclose(fp);
-        *why = "out of memory";
-        return -1;
-    }
-    size_t got = fread(buf, 1, (size_t)sb.st_size, fp);
-    int bad = ferror(fp);
-    fclose(fp);
-    if (bad) {
-        free(buf);
-        *why = "read error";
-        return -1;
-    }
-    buf[got] = '\0';
-    *text = buf;
-    *length = (long)got;
-    return 0;
+    /* One bounded reader for every file the project reads: a FIFO dropped
+     * among the entries is refused, never waited on. */
+    return tow_read_file(path, TOW_MSL_MAX_FILE_BYTES, text, length, why, why_size);
 }
 
 /* The folder part of a display path ("" when it has none). */
@@ -912,7 +868,7 @@ static int do_include(pp_state *st, const char *args, const char *dir, int depth
         return pp_error(st, fi, line, "out of memory");
     int rc = -1;
     char *joined = NULL, *real = NULL, *text = NULL, *subdir = NULL;
-    const char *why = NULL;
+    char why[256] = "";
     long length = 0;
     if (!st->root)
         pp_error(st, fi, line, "#include \"%s\" refused: this text was given without a "
@@ -935,7 +891,7 @@ static int do_include(pp_state *st, const char *args, const char *dir, int depth
     else if (!inside_root(st->root, real))
         pp_error(st, fi, line, "#include \"%s\" refused: it resolves to %s, outside the "
                  "entry's folder %s", name, real, st->root);
-    else if (tow_msl_read_text(real, &text, &length, &why))
+    else if (tow_msl_read_text(real, &text, &length, why, sizeof why))
         pp_error(st, fi, line, "cannot read #include \"%s\" (%s: %s)", name, joined, why);
     else if ((st->input_bytes += length) > PP_MAX_INPUT_BYTES)
         pp_error(st, fi, line, "#include \"%s\" refused: the entry and its includes "
@@ -1102,6 +1058,13 @@ static int process_text(pp_state *st, int fi, const char *text, long length,
     if (!clean)
         return pp_error(st, fi, 0, "out of memory");
     long pos = 0;
+    /* A UTF-8 byte-order mark, as Windows editors write one: not part of
+     * the first keyword. */
+    if (length >= 3 && !memcmp(text, "\xef\xbb\xbf", 3)) {
+        pos = 3;
+        tow_diag_add(st->diag, TOW_DIAG_WARNING, st->out->files[fi], 1,
+                     "the file starts with a UTF-8 byte-order mark; ignored");
+    }
     while (rc == 0 && pos < length) {
         line++;
         const char *start = text + pos;

@@ -1270,12 +1270,12 @@ int tow_msl_read(const char *path, tow_msl_file *out, tow_diag_list *diag)
     memset(out, 0, sizeof *out);
     char *text = NULL;
     long length = 0;
-    const char *why = NULL;
+    char why[256] = "";
     if (!path) {
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "no muscle file given");
         return -1;
     }
-    if (tow_msl_read_text(path, &text, &length, &why)) {
+    if (tow_msl_read_text(path, &text, &length, why, sizeof why)) {
         tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot read the muscle file: %s", why);
         return -1;
     }

@@ -102,10 +102,16 @@ void tow_sim_result_free(tow_sim_result *r);
 
 /* ---- Motion files (engine/motion.c): OpenSim Storage text, SPEC section 6. ---- */
 
+/* A trajectory as .mot text (caller frees; NULL when out of memory), with
+ * the columns below. */
+char *tow_mot_text(const char *title, const tow_trajectory *traj, const char *name1,
+                   const char *name2);
+
 /* Write a trajectory as .mot with columns time, x, x_dot, then per present
  * muscle NAME_excitation, NAME_activation, NAME_activation_dot,
  * NAME_fiber_length, NAME_force. Equal names get suffixes _left / _right.
- * Written to a temporary name and renamed. Returns 0 or -1 (diag says why). */
+ * Written atomically (util's writer), replacing path. Returns 0 or -1 (diag
+ * says why). A caller that must not replace a user's file checks first. */
 int tow_mot_write(const char *path, const char *title, const tow_trajectory *traj,
                   const char *name1, const char *name2, tow_diag_list *diag);
 

@@ -1,0 +1,138 @@
+/* tow_util.h - the small helpers every layer shares, each written once.
+ *
+ * The bottom layer of the project (with tow_diag.h): no physics, no rules,
+ * no tournament. What lives here had grown copies in several folders; one
+ * copy each now:
+ *   strbuf.c   a growing string
+ *   text.c     bytes made safe for JSON and terminals, exact number text
+ *   file.c     bounded reads of regular files, SHA-256
+ *   outdir.c   writes confined to an output folder: atomic, no symlink
+ *              followed, a manifest of what a run made, numbered backups */
+#ifndef TOW_UTIL_H
+#define TOW_UTIL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tow_diag.h"
+
+/* ---- A growing string (strbuf.c) ---------------------------------------- */
+
+/* NUL-terminated text that grows as it is written. After a failed
+ * allocation every call is a no-op and tow_strbuf_finish returns NULL, so a
+ * writer checks once, at the end. Start with {0}. */
+typedef struct {
+    char *data;                 /* the text (owned until tow_strbuf_finish) */
+    size_t len;                 /* bytes used, without the NUL */
+    size_t cap;                 /* bytes allocated */
+    int failed;                 /* 1 after an allocation failure */
+} tow_strbuf;
+
+void tow_strbuf_add(tow_strbuf *b, const char *s, size_t n);
+void tow_strbuf_puts(tow_strbuf *b, const char *s);
+void tow_strbuf_printf(tow_strbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The text (caller frees; "" when nothing was written), or NULL after a failure. */
+char *tow_strbuf_finish(tow_strbuf *b);
+/* Drop the text without returning it. */
+void tow_strbuf_free(tow_strbuf *b);
+
+/* ---- Text (text.c) ----------------------------------------------------------- */
+
+/* A fresh copy of s that is valid UTF-8 (invalid bytes become U+FFFD) with
+ * control characters replaced by '?': untrusted names (file names, muscle
+ * names) can then go into JSON, HTML and terminals. NULL when out of memory. */
+char *tow_utf8_clean(const char *s);
+
+/* Write a number so that it reads back to the same double (the shortest
+ * %.*g of 1 to 17 digits that does), and -0 as 0: a mirrored tie is 0, not
+ * -0. Non-finite values as "nan", "inf", "-inf". Returns buf. */
+char *tow_format_exact(char *buf, size_t size, double v);
+
+/* The fewest digits (at least min_digits) that tell a and b apart, so a
+ * message never says "0.04 > 0.04": writes both. */
+void tow_format_pair(char *sa, char *sb, size_t size, double a, double b, int min_digits);
+
+/* ---- Files (file.c) -------------------------------------------------------------- */
+
+/* Read a whole regular file, at most max_bytes. Opens without blocking (a
+ * FIFO or a device is refused, never waited on), follows a symlink the user
+ * named. *text is NUL-terminated (caller frees). Returns 0, or -1 with the
+ * reason in err ("is a folder", "is a FIFO, not a file", "larger than ...",
+ * the system's message). */
+int tow_read_file(const char *path, long max_bytes, char **text, long *length, char *err,
+                  size_t err_size);
+
+/* SHA-256 of data as 64 lower-case hex digits and a NUL. */
+#define TOW_SHA256_HEX_SIZE 65
+void tow_sha256_hex(const void *data, size_t len, char hex[TOW_SHA256_HEX_SIZE]);
+
+/* SHA-256 of a whole file (read with tow_read_file's rules). 0 or -1. */
+int tow_sha256_file(const char *path, long max_bytes, char hex[TOW_SHA256_HEX_SIZE]);
+
+/* ---- Output folders (outdir.c) ------------------------------------------------------ */
+
+/* An output folder opened once: every later write is relative to its file
+ * descriptor, so a path component swapped for a symlink cannot redirect it,
+ * and no name written may be a symlink (O_NOFOLLOW) or leave the folder
+ * (names are single components). The folder keeps a manifest of the files
+ * it wrote (tow_outdir_finish), so a later run removes only what an earlier
+ * run made, never a file the user put there. */
+typedef struct tow_outdir tow_outdir;
+
+/* Open (creating one level when create is 1) the folder at path. The path
+ * itself may be a symlink the user made (followed once, here); what is
+ * opened is then fixed. NULL with the reason in diag. */
+tow_outdir *tow_outdir_open(const char *path, int create, tow_diag_list *diag);
+
+/* A subfolder (one name, no '/'), created when missing; refused when the
+ * name is a symlink or not a folder. Its writes are in the parent's manifest
+ * as "name/file". NULL with the reason in diag. */
+tow_outdir *tow_outdir_sub(tow_outdir *parent, const char *name, tow_diag_list *diag);
+
+/* The path the folder was opened with ("out", "out/matches"), for messages. */
+const char *tow_outdir_path(const tow_outdir *d);
+
+/* Write data as name (one component) atomically: a temporary file in the
+ * folder (O_EXCL, O_NOFOLLOW), fsync, rename over name, fsync the folder.
+ * Readers see the old file or the whole new one. An existing name that is
+ * a symlink or not a regular file is refused. Recorded in the manifest.
+ * 0, or -1 with the reason in diag (then nothing changed). */
+int tow_outdir_write(tow_outdir *d, const char *name, const void *data, size_t len,
+                     tow_diag_list *diag);
+
+/* Has this run written name (a manifest entry "name" or "sub/name")? */
+int tow_outdir_wrote(const tow_outdir *d, const char *name);
+
+/* For the top folder: remove the files that the previous run's manifest
+ * lists and this run did not write again (in the folder and its
+ * subfolders, only regular files, never through a symlink), remove
+ * temporary files of a killed run of ours, then write the new manifest
+ * (.tow-manifest) atomically. 0 or -1 (diag). */
+int tow_outdir_finish(tow_outdir *d, tow_diag_list *diag);
+
+/* Close (subfolders before their parent). NULL is allowed. */
+void tow_outdir_close(tow_outdir *d);
+
+/* The manifest's file name in an output folder. */
+#define TOW_OUTDIR_MANIFEST ".tow-manifest"
+
+/* ---- One file the user named (outdir.c) ------------------------------------------------ */
+
+/* How a command treats a file it is about to replace. */
+typedef enum {
+    TOW_REPLACE_BACKUP = 0,     /* keep the old one as NAME.~N~ (numbered, as GNU cp
+                                   --backup=numbered), unless its bytes are the same */
+    TOW_REPLACE_FORCE,          /* replace it (the user said --force) */
+    TOW_REPLACE_REFUSE          /* refuse: an error that says to use --force */
+} tow_replace_policy;
+
+/* Write data to path atomically (temporary file beside it, fsync, rename,
+ * fsync the folder). An existing file is handled by policy; a numbered
+ * backup is a hard link made before the rename, so the name exists at every
+ * instant and nothing is lost. backup (may be NULL) receives the backup's
+ * path or "". *unchanged (may be NULL) is set when the file already held
+ * these bytes (then nothing is written). 0, or -1 with the reason in diag. */
+int tow_write_file(const char *path, const void *data, size_t len, tow_replace_policy policy,
+                   char *backup, size_t backup_size, int *unchanged, tow_diag_list *diag);
+
+#endif
