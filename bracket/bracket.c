@@ -11,50 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ---- Entry ids ---- */
-
-void tow_bracket_make_id(const char *file_name, char *id, size_t id_size)
-{
-    size_t len = strlen(file_name);
-    if (len >= 4 && !strcmp(file_name + len - 4, ".msl"))
-        len -= 4;
-    /* Leave room for a "-NNNNNN" uniqueness suffix. */
-    size_t cap = id_size > 8 ? id_size - 8 : 1;
-    size_t k = 0;
-    for (size_t i = 0; i < len && k + 1 < cap; i++) {
-        unsigned char c = (unsigned char)file_name[i];
-        int safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                   (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
-        /* A leading dot would make a hidden file or "..": never. */
-        if (c == '.' && k == 0)
-            safe = 0;
-        id[k++] = safe ? (char)c : '_';
-    }
-    id[k] = '\0';
-    if (k == 0)
-        snprintf(id, id_size, "entry");
-}
-
-void tow_bracket_unique_ids(char (*ids)[TOW_BRACKET_ID_MAX], int n)
-{
-    for (int i = 1; i < n; i++) {
-        int clash = 0;
-        for (int j = 0; j < i && !clash; j++)
-            clash = !strcmp(ids[i], ids[j]);
-        if (!clash)
-            continue;
-        char base[TOW_BRACKET_ID_MAX];
-        memcpy(base, ids[i], sizeof base);
-        for (int k = 2; clash; k++) {
-            /* At most ID_MAX - 13 bytes of the base: room for "-" and any int. */
-            snprintf(ids[i], TOW_BRACKET_ID_MAX, "%.*s-%d", TOW_BRACKET_ID_MAX - 13, base, k);
-            clash = 0;
-            for (int j = 0; j < n && !clash; j++)
-                clash = j != i && !strcmp(ids[i], ids[j]);
-        }
-    }
-}
-
 /* ---- Layout ---- */
 
 int tow_bracket_size(int n)

@@ -100,7 +100,7 @@ static int play_field(const tow_design_problem *pb, const tow_muscle *model, tow
     int n = pb->opponent_count;
     tow_bracket_entry cand;
     memset(&cand, 0, sizeof cand);
-    tow_bracket_make_id(pb->name ? pb->name : "design", cand.id, sizeof cand.id);
+    tow_entry_make_id(pb->name ? pb->name : "design", cand.id, sizeof cand.id);
     snprintf(cand.file, sizeof cand.file, "%s.msl", cand.id);
     snprintf(cand.muscle_name, sizeof cand.muscle_name, "%s", model->name);
     cand.muscle = model;

@@ -20,6 +20,7 @@
 #include <stdint.h>
 
 #include "tow.h"
+#include "tow_entry.h"
 
 /* ---- Rule constants of a match (SPEC section 5) ---- */
 
@@ -33,7 +34,7 @@
 #define TOW_MATCH_REPLAY_RTOL_FACTOR 0.01 /* a failed match is replayed at rtol times this */
 #define TOW_MATCH_SAMPLE_S         0.001  /* trajectory sample spacing for .mot files, s */
 
-#define TOW_BRACKET_ID_MAX         64     /* entry id buffer, bytes incl. NUL */
+#define TOW_BRACKET_ID_MAX         TOW_ENTRY_ID_MAX /* entry id buffer, bytes incl. NUL */
 #define TOW_BRACKET_FILE_MAX       256    /* entry file name buffer, bytes incl. NUL */
 
 /* ---- Entries ---- */
@@ -50,14 +51,6 @@ typedef struct {
                                         t = 1 s against the house muscle, m; NAN if not run */
     const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */
 } tow_bracket_entry;
-
-/* Turn a file name into an entry id: the stem without ".msl", every byte
- * outside [A-Za-z0-9._-] replaced by '_', leading dots replaced, at most
- * TOW_BRACKET_ID_MAX - 8 bytes (room for a "-N" suffix), "entry" if empty. */
-void tow_bracket_make_id(const char *file_name, char *id, size_t id_size);
-
-/* Make ids unique in place: a repeated id gets "-2", "-3", ... in array order. */
-void tow_bracket_unique_ids(char (*ids)[TOW_BRACKET_ID_MAX], int n);
 
 /* ---- One match (match.c) ---- */
 
@@ -293,17 +286,11 @@ void tow_league_free(tow_league *lg);
 /* ---- Report (report.c) ---- */
 
 typedef struct {
-    char id[TOW_BRACKET_ID_MAX];     /* sanitized id of the file */
-    char file[TOW_BRACKET_FILE_MAX]; /* file name as found */
-    int reason_count;                /* reasons it was disqualified */
-    char **reasons;                  /* "file:line: message" lines (owned) */
-} tow_bracket_disq;
-
-typedef struct {
     const char *kind;                /* "tournament" or "league" */
     const tow_bracket_entry *entries;/* qualified entrants; match left/right index this */
     int entry_count;                 /* their number */
-    const tow_bracket_disq *disq;    /* disqualified files */
+    const tow_excluded *disq;        /* files that do not play (skipped or disqualified),
+                                        with their reasons (entry/tow_entry.h) */
     int disq_count;                  /* their number */
     const char *seeding;             /* seeding method name */
     const char *rules;               /* rules file as given, or NULL (built-in / load only) */
@@ -323,15 +310,5 @@ char *tow_bracket_text(const tow_bracket_report *rep);
 /* The self-contained page (caller frees). */
 char *tow_bracket_html(const tow_bracket_report *rep);
 
-/* Write len bytes to dir/name through a temporary name in dir and rename:
- * readers see the old file or the whole new one, never half. 0 or -1 (diag). */
-int tow_bracket_write_atomic(const char *dir, const char *name, const char *data,
-                             size_t len, tow_diag_list *diag);
-
-/* Copy s into a freshly allocated valid UTF-8 string (invalid bytes become
- * U+FFFD, control characters '?'), so untrusted names can go into JSON. */
-char *tow_bracket_utf8_clean(const char *s);
-
-void tow_bracket_disq_free(tow_bracket_disq *d);
 
 #endif

@@ -2,6 +2,7 @@
 #include "cli_util.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,56 +44,19 @@ const char *cli_value(const char *cmd, int argc, char **argv, int *i)
     return argv[++*i];
 }
 
-void cli_free_models(tow_muscle *models, int count)
+void cli_getopt_reset(void)
 {
-    for (int i = 0; models && i < count; i++)
-        tow_muscle_free(&models[i]);
-    free(models);
+    opterr = 0;
+    optind = 0;
 }
 
-int cli_load_one_muscle(const char *path, tow_muscle *out, tow_diag_list *diag)
+void cli_bad_option(const char *cmd, int c, int argc, char **argv)
 {
-    tow_muscle *models = NULL;
-    int n = cli_load_models(path, &models, diag);
-    if (n == 1) {
-        *out = models[0]; /* the model moves; only the array is freed */
-        free(models);
-        return 0;
-    }
-    if (n >= 0)
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0,
-                     "expected exactly one muscle besides defaultmuscle, found %d", n);
-    cli_free_models(models, n > 0 ? n : 0);
-    return -1;
-}
-
-int cli_load_models(const char *path, tow_muscle **models, tow_diag_list *diag)
-{
-    *models = NULL;
-    tow_msl_file file;
-    if (tow_msl_read(path, &file, diag) != 0) {
-        tow_msl_free(&file);
-        return -1;
-    }
-    int n = file.muscle_count;
-    tow_muscle *m = calloc(n > 0 ? (size_t)n : 1, sizeof *m);
-    if (!m) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "out of memory");
-        tow_msl_free(&file);
-        return -1;
-    }
-    int built = 0, bad = 0;
-    for (int i = 0; i < n; i++) {
-        if (tow_model_build(&file.muscles[i], &m[built], diag) == 0)
-            built++;
-        else
-            bad = 1;
-    }
-    tow_msl_free(&file);
-    if (bad) {
-        cli_free_models(m, built);
-        return -1;
-    }
-    *models = m;
-    return built;
+    const char *arg = optind >= 1 && optind <= argc ? argv[optind - 1] : "";
+    if (c == ':')
+        fprintf(stderr, "tow %s: %s needs a value; see 'tow %s --help'\n", cmd, arg, cmd);
+    else if (optopt)
+        fprintf(stderr, "tow %s: unknown option '-%c'; see 'tow %s --help'\n", cmd, optopt, cmd);
+    else
+        fprintf(stderr, "tow %s: unknown option '%s'; see 'tow %s --help'\n", cmd, arg, cmd);
 }

@@ -1,5 +1,5 @@
 /* cli_util.h - small helpers shared by the subcommands: option values and
- * loading muscles from .msl files (reader + model builder, diagnostics shown). */
+ * option errors. (Loading muscles is the entry pipeline's, entry/.) */
 #ifndef TOW_CLI_UTIL_H
 #define TOW_CLI_UTIL_H
 
@@ -16,16 +16,13 @@ int cli_long(const char *cmd, const char *opt, const char *text, long lo, long h
  * error and returns NULL when it is missing. */
 const char *cli_value(const char *cmd, int argc, char **argv, int *i);
 
-/* Read a .msl file and build a model for each of its muscles (defaultmuscle
- * excluded). *models is allocated (free with cli_free_models). Diagnostics
- * are appended to diag. Returns the number of muscles, or -1 if the file or
- * a muscle cannot be used. */
-int cli_load_models(const char *path, tow_muscle **models, tow_diag_list *diag);
-void cli_free_models(tow_muscle *models, int count);
+/* Before getopt_long: a fresh scan (glibc: optind 0), no messages of its
+ * own (ours name the command). Option strings start with ':' so that a
+ * missing value is told apart from an unknown option. */
+void cli_getopt_reset(void);
 
-/* Read a file that must hold exactly one muscle (an entry, the house
- * muscle, a design start) and move its model into *out. Returns 0, or -1
- * with the reason in diag (the reader's, or how many muscles there were). */
-int cli_load_one_muscle(const char *path, tow_muscle *out, tow_diag_list *diag);
+/* After getopt_long returned '?' or ':': "tow CMD: unknown option '--x'; see
+ * 'tow CMD --help'" or "tow CMD: --out needs a value". */
+void cli_bad_option(const char *cmd, int c, int argc, char **argv);
 
 #endif

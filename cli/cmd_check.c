@@ -7,8 +7,9 @@
  * wrong. Also home of the report printing shared with `tow submit`. */
 #include "check_report.h"
 #include "commands.h"
+#include "cli_util.h"
+#include "tow_entry.h"
 
-#include <dirent.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
@@ -99,21 +100,21 @@ void tow_cli_print_report(FILE *out, const tow_check_report *r, int detailed)
 }
 
 /* One line per entry, for a folder of them; columns as wide as their longest value. */
-static void print_summary(FILE *out, tow_check_report *reports, int n)
+static void print_summary(FILE *out, const tow_entry *entries, int n)
 {
     int legal = 0, illegal = 0, unreadable = 0;
     int wpath = (int)strlen("entry"), wmuscle = (int)strlen("muscle");
     for (int i = 0; i < n; i++) {
-        int lp = (int)strlen(reports[i].path);
-        int lm = reports[i].muscle ? (int)strlen(reports[i].muscle) : 1;
+        int lp = (int)strlen(entries[i].spec);
+        int lm = entries[i].report.muscle ? (int)strlen(entries[i].report.muscle) : 1;
         wpath = lp > wpath ? lp : wpath;
         wmuscle = lm > wmuscle ? lm : wmuscle;
     }
     fprintf(out, "\n%-*s  %-*s  %-10s  %s\n", wpath, "entry", wmuscle, "muscle", "verdict",
             "rules broken");
     for (int i = 0; i < n; i++) {
-        const tow_check_report *r = &reports[i];
-        fprintf(out, "%-*s  %-*s  %s", wpath, r->path, wmuscle, r->muscle ? r->muscle : "-",
+        const tow_check_report *r = &entries[i].report;
+        fprintf(out, "%-*s  %-*s  %s", wpath, entries[i].spec, wmuscle, r->muscle ? r->muscle : "-",
                 verdict(r));
         /* each broken rule once, in report order */
         int listed[TOW_RULE_COUNT] = {0};
@@ -140,189 +141,92 @@ static void print_summary(FILE *out, tow_check_report *reports, int n)
             legal, illegal, unreadable);
 }
 
-/* ---- JSON ------------------------------------------------------------------------ */
-
-/* A JSON string even from bytes that are not UTF-8 (student file names). */
-static json_t *jstr(const char *s)
-{
-    if (!s)
-        return json_null();
-    json_t *j = json_string(s);
-    if (j)
-        return j;
-    char *copy = strdup(s);
-    if (!copy)
-        return NULL;
-    for (char *p = copy; *p; p++)
-        if ((unsigned char)*p >= 0x80)
-            *p = '?';
-    j = json_string(copy);
-    free(copy);
-    return j;
-}
-
-/* Numbers that are not finite (no value, no limit) become null. */
-static json_t *jnum(double v)
-{
-    return isfinite(v) ? json_real(v) : json_null();
-}
-
-/* json_object_set_new / json_array_append_new with NULL checks folded in:
- * a failure anywhere makes the whole object fail. */
-static int set(json_t *obj, const char *key, json_t *value)
-{
-    return value && obj && json_object_set_new(obj, key, value) == 0 ? 0 : -1;
-}
-
+/* json_array_append_new with the NULL check folded in. */
 static int append(json_t *arr, json_t *value)
 {
     return value && arr && json_array_append_new(arr, value) == 0 ? 0 : -1;
 }
 
-json_t *tow_cli_report_json(const tow_check_report *r)
-{
-    json_t *o = json_object(), *viol = json_array(), *warn = json_array(),
-           *rules = json_array(), *derived = json_object();
-    int bad = !o || !viol || !warn || !rules || !derived;
-    for (int i = 0; !bad && i < r->result_count; i++) {
-        const tow_check_result *x = &r->results[i];
-        json_t *e = json_object();
-        bad |= set(e, "rule", json_string(tow_rule_name(x->rule)));
-        bad |= set(e, "status", json_string(tow_check_status_name(x->status)));
-        bad |= set(e, "file", jstr(x->file));
-        bad |= set(e, "line", json_integer(x->line));
-        bad |= set(e, "value", jnum(x->value));
-        bad |= set(e, "min", jnum(x->min));
-        bad |= set(e, "max", jnum(x->max));
-        bad |= set(e, "unit", json_string(x->unit));
-        bad |= set(e, "message", jstr(x->message));
-        if (x->status == TOW_CHECK_FAIL) {
-            json_t *v = json_object();
-            bad |= set(v, "rule", json_string(tow_rule_name(x->rule)));
-            bad |= set(v, "file", jstr(x->file));
-            bad |= set(v, "line", json_integer(x->line));
-            bad |= set(v, "value", jnum(x->value));
-            bad |= set(v, "limit", jnum(x->limit));
-            bad |= set(v, "unit", json_string(x->unit));
-            bad |= set(v, "message", jstr(x->message));
-            bad |= append(viol, v);
-        }
-        bad |= append(rules, e);
-    }
-    for (int i = 0; !bad && i < r->warnings.count; i++) {
-        const tow_diag *d = &r->warnings.items[i];
-        json_t *w = json_object();
-        bad |= set(w, "file", jstr(d->file));
-        bad |= set(w, "line", json_integer(d->line));
-        bad |= set(w, "message", jstr(d->message));
-        bad |= append(warn, w);
-    }
-    const tow_check_derived *d = &r->derived;
-    if (!bad) {
-        bad |= set(derived, "area_cm2", jnum(d->area_cm2));
-        bad |= set(derived, "volume_cm3", jnum(d->volume_cm3));
-        bad |= set(derived, "vmax_per_s", jnum(d->vmax_per_s));
-        bad |= set(derived, "power_W", jnum(d->power_W));
-        bad |= set(derived, "excitation_integral_s", jnum(d->excitation_integral_s));
-        bad |= set(derived, "excitation_points", json_integer(d->excitation_points));
-        bad |= set(o, "file", jstr(r->path));
-        bad |= set(o, "muscle", jstr(r->muscle));
-        bad |= set(o, "valid", json_boolean(r->valid));
-        bad |= set(o, "readable", json_boolean(!r->read_failed));
-        bad |= set(o, "violations", json_incref(viol));
-        bad |= set(o, "warnings", json_incref(warn));
-        bad |= set(o, "derived", json_incref(derived));
-        bad |= set(o, "rules", json_incref(rules));
-    }
-    json_decref(viol);
-    json_decref(warn);
-    json_decref(rules);
-    json_decref(derived);
-    if (bad) {
-        json_decref(o);
-        return NULL;
-    }
-    return o;
-}
-
 /* ---- Collecting the entries --------------------------------------------------------- */
 
+/* What to check: entry specs (FILE or FILE:NAME), and files of a folder
+ * that do not play, with the scanner's reason. */
 typedef struct {
-    char **paths;   /* entry files, in the order they will be checked (owned) */
-    int count;      /* number of paths */
-    int capacity;   /* allocated slots */
-} path_list;
+    char **specs;       /* entries, in the order they are checked (owned) */
+    int count;
+    int capacity;
+    tow_scan_item *skipped; /* files of the folders that are not entrants (owned) */
+    int skipped_count;
+} spec_list;
 
-static int push_path(path_list *l, const char *path)
+static int push_spec(spec_list *l, const char *spec)
 {
     if (l->count == l->capacity) {
         int cap = l->capacity ? 2 * l->capacity : 16;
-        char **p = realloc(l->paths, (size_t)cap * sizeof *p);
+        char **p = realloc(l->specs, (size_t)cap * sizeof *p);
         if (!p)
             return -1;
-        l->paths = p;
+        l->specs = p;
         l->capacity = cap;
     }
-    if (!(l->paths[l->count] = strdup(path)))
+    if (!(l->specs[l->count] = strdup(spec)))
         return -1;
     l->count++;
     return 0;
 }
 
-static int by_name(const void *a, const void *b)
-{
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-static int ends_with_msl(const char *name)
-{
-    size_t n = strlen(name);
-    return n > 4 && !strcmp(name + n - 4, ".msl");
-}
-
-/* A directory contributes its *.msl files (not hidden ones, not recursive),
- * sorted so reports come out in the same order everywhere. Anything else is
- * taken as an entry file (a missing one is then reported unreadable). */
-static int add_argument(path_list *l, const char *arg)
+/* A folder contributes its entrants as the tournament's scanner finds
+ * them (entry/scan.c), in name order; the files it skips are listed with
+ * their reasons. Anything else is an entry spec (a missing file is then
+ * reported unreadable). */
+static int add_argument(spec_list *l, const char *arg)
 {
     struct stat st;
     if (stat(arg, &st) < 0 || !S_ISDIR(st.st_mode))
-        return push_path(l, arg);
-    DIR *dir = opendir(arg);
-    if (!dir) {
-        fprintf(stderr, "tow check: cannot open folder %s\n", arg);
+        return push_spec(l, arg);
+    tow_scan scan;
+    tow_diag_list diag = {0};
+    if (tow_entry_scan(arg, &scan, &diag) != 0) {
+        tow_diag_print(&diag, stderr);
+        tow_diag_free(&diag);
         return -2;
     }
-    int first = l->count, rc = 0;
-    struct dirent *e;
-    while (rc == 0 && (e = readdir(dir))) {
-        if (e->d_name[0] == '.' || !ends_with_msl(e->d_name))
+    tow_diag_free(&diag);
+    int rc = 0;
+    for (int i = 0; rc == 0 && i < scan.count; i++) {
+        tow_scan_item *it = &scan.items[i];
+        if (!it->skip_reason) {
+            rc = push_spec(l, it->path);
             continue;
-        size_t len = strlen(arg) + strlen(e->d_name) + 2;
-        char *p = malloc(len);
+        }
+        tow_scan_item *p = realloc(l->skipped, (size_t)(l->skipped_count + 1) * sizeof *p);
         if (!p) {
             rc = -1;
             break;
         }
-        snprintf(p, len, "%s%s%s", arg, arg[strlen(arg) - 1] == '/' ? "" : "/", e->d_name);
-        if (stat(p, &st) == 0 && S_ISREG(st.st_mode))
-            rc = push_path(l, p);
-        free(p);
+        l->skipped = p;
+        l->skipped[l->skipped_count++] = *it;     /* the item moves */
+        memset(it, 0, sizeof *it);
     }
-    closedir(dir);
-    if (rc == 0 && l->count == first) {
+    if (rc == 0 && scan.count == 0) {
         fprintf(stderr, "tow check: no .msl files in %s\n", arg);
-        return -2;
+        rc = -2;
     }
-    qsort(l->paths + first, (size_t)(l->count - first), sizeof *l->paths, by_name);
+    tow_scan_free(&scan);
     return rc;
 }
 
-static void free_paths(path_list *l)
+static void free_specs(spec_list *l)
 {
     for (int i = 0; i < l->count; i++)
-        free(l->paths[i]);
-    free(l->paths);
+        free(l->specs[i]);
+    free(l->specs);
+    for (int i = 0; i < l->skipped_count; i++) {
+        free(l->skipped[i].name);
+        free(l->skipped[i].path);
+        free(l->skipped[i].skip_reason);
+    }
+    free(l->skipped);
 }
 
 /* ---- The command ----------------------------------------------------------------------- */
@@ -330,11 +234,16 @@ static void free_paths(path_list *l)
 static void usage(FILE *out)
 {
     fprintf(out,
-            "usage: tow check [--rules FILE] [--json] [--summary] ENTRY.msl|DIR...\n\n"
+            "usage: tow check [--rules FILE] [--json] [--summary] ENTRY.msl[:NAME]|DIR...\n\n"
             "Check tug-of-war entries against the class rules. For each entry: every\n"
             "rule with the entry's value, the limit and the verdict, with the source\n"
             "lines, and the derived area, volume, vmax, power and excitation integral.\n"
-            "A folder stands for its *.msl files; several entries end with a table.\n\n"
+            "A folder stands for the files a tournament over it would play (the same\n"
+            "scanner: *.msl in any letter case, not hidden, regular files, symlinks only\n"
+            "inside the folder); the files it skips are listed with the reason. The\n"
+            "verdict is the tournament's: a legal entry always builds and plays.\n"
+            "FILE.msl:NAME checks the muscle NAME of a file with many (a SIMM model).\n"
+            "Several entries end with a table.\n\n"
             "  --rules FILE  rules file (default: constraints/rules.txt beside the program)\n"
             "  --json        a JSON array, one object per entry: file, muscle, valid,\n"
             "                violations [{rule, line, value, limit, message}], warnings,\n"
@@ -357,17 +266,15 @@ int cmd_check(int argc, char **argv)
     };
     const char *rules_path = NULL;
     int json = 0, summary = 0, c;
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, "r:jsh", opts, NULL)) != -1) {
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
         switch (c) {
         case 'r': rules_path = optarg; break;
         case 'j': json = 1; break;
         case 's': summary = 1; break;
         case 'h': usage(stdout); return 0;
         default:
-            fprintf(stderr, "tow check: bad option '%s'\n", argv[optind - 1]);
-            usage(stderr);
+            cli_bad_option("check", c, argc, argv);
             return 2;
         }
     }
@@ -382,38 +289,48 @@ int cmd_check(int argc, char **argv)
         tow_rules_free(&rules);
         return 2;
     }
-    path_list paths = {0};
+    spec_list specs = {0};
     int status = 0;
     for (int i = optind; i < argc && status == 0; i++) {
-        int rc = add_argument(&paths, argv[i]);
+        int rc = add_argument(&specs, argv[i]);
         if (rc == -1)
             fprintf(stderr, "tow check: out of memory\n");
         if (rc < 0)
             status = 2;
     }
-    tow_check_report *reports = NULL;
-    if (status == 0 && !(reports = calloc((size_t)paths.count, sizeof *reports))) {
+    tow_entry *entries = NULL;
+    if (status == 0 && !(entries = calloc((size_t)specs.count + 1, sizeof *entries))) {
         fprintf(stderr, "tow check: out of memory\n");
         status = 2;
     }
+    tow_entry_options opt = {&rules};
     int checked = 0, any_unreadable = 0, any_illegal = 0;
-    for (; status == 0 && checked < paths.count; checked++) {
-        tow_check_report *r = &reports[checked];
-        if (tow_check_path(&rules, paths.paths[checked], r) < 0) {
-            fprintf(stderr, "tow check: out of memory checking %s\n", paths.paths[checked]);
+    for (; status == 0 && checked < specs.count; checked++) {
+        tow_entry *e = &entries[checked];
+        if (tow_entry_load(specs.specs[checked], &opt, e) < 0) {
+            fprintf(stderr, "tow check: out of memory checking %s\n", specs.specs[checked]);
             status = 2;
         }
-        any_unreadable |= r->read_failed;
-        any_illegal |= !r->valid;
+        any_unreadable |= e->report.read_failed;
+        any_illegal |= !e->report.valid;
     }
     if (status == 0) {
         if (json) {
             json_t *arr = json_array();
             for (int i = 0; arr && i < checked; i++)
-                if (append(arr, tow_cli_report_json(&reports[i])) < 0) {
+                if (append(arr, tow_entry_json(&entries[i])) < 0) {
                     json_decref(arr);
                     arr = NULL;
                 }
+            for (int i = 0; arr && i < specs.skipped_count; i++) {
+                json_t *o = json_pack("{s:s, s:b, s:b, s:s}", "file", specs.skipped[i].path,
+                                      "valid", 0, "entrant", 0, "skipped",
+                                      specs.skipped[i].skip_reason);
+                if (append(arr, o) < 0) {
+                    json_decref(arr);
+                    arr = NULL;
+                }
+            }
             if (!arr || json_dumpf(arr, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) < 0) {
                 fprintf(stderr, "tow check: cannot write the JSON report\n");
                 status = 2;
@@ -424,12 +341,15 @@ int cmd_check(int argc, char **argv)
         } else {
             printf("rules: %s\n", rules.path);
             for (int i = 0; i < checked; i++) {
-                tow_cli_print_report(stdout, &reports[i], !summary);
+                tow_cli_print_report(stdout, &entries[i].report, !summary);
                 if (!summary && i + 1 < checked)
                     putchar('\n');
             }
+            for (int i = 0; i < specs.skipped_count; i++)
+                printf("%s%s: not an entrant: %s\n", i == 0 && checked ? "\n" : "",
+                       specs.skipped[i].path, specs.skipped[i].skip_reason);
             if (checked > 1 || summary)
-                print_summary(stdout, reports, checked);
+                print_summary(stdout, entries, checked);
         }
     }
     if (status == 0)
@@ -437,9 +357,9 @@ int cmd_check(int argc, char **argv)
     if (fflush(stdout) != 0 && status == 0)
         status = 2;
     for (int i = 0; i < checked; i++)
-        tow_check_report_free(&reports[i]);
-    free(reports);
-    free_paths(&paths);
+        tow_entry_free(&entries[i]);
+    free(entries);
+    free_specs(&specs);
     tow_rules_free(&rules);
     return status;
 }

@@ -7,11 +7,11 @@
  * only on the inputs, the seed and the budget (never on timing or --jobs),
  * so the same seed gives the same bytes; timings go to stdout only. */
 #include "cli_util.h"
+#include "tow_entry.h"
 #include "commands.h"
 #include "check_report.h"
 #include "design_output.h"
 
-#include <dirent.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -148,32 +148,9 @@ static int same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
-/* Add one entry file: checked against the rules (an illegal opponent would be
- * disqualified from a tournament, so it is no opponent), then built. */
-static int field_add(design_field *f, const tow_rules *rules, const char *path, const char *house)
+/* Add one built entry (its model moves into the field). */
+static int field_push(design_field *f, tow_entry *en, const char *id, const char *house)
 {
-    tow_check_report rep;
-    if (tow_check_path(rules, path, &rep) != 0) {
-        tow_check_report_free(&rep);
-        fprintf(stderr, "tow design: out of memory\n");
-        return -1;
-    }
-    if (!rep.valid) {
-        fprintf(stderr, "tow design: warning: opponent %s skipped: it breaks the rules "
-                        "(see tow check %s)\n", path, path);
-        tow_check_report_free(&rep);
-        return 0;
-    }
-    tow_check_report_free(&rep);
-    tow_diag_list diag = {0};
-    tow_muscle model;
-    if (cli_load_one_muscle(path, &model, &diag)) {
-        tow_diag_print(&diag, stderr);
-        fprintf(stderr, "tow design: opponent %s skipped: it does not load as one muscle\n", path);
-        tow_diag_free(&diag);
-        return 0;
-    }
-    tow_diag_free(&diag);
     if (f->count == f->cap) {
         int cap = f->cap ? 2 * f->cap : 16;
         tow_muscle *m = realloc(f->models, (size_t)cap * sizeof *m);
@@ -181,66 +158,72 @@ static int field_add(design_field *f, const tow_rules *rules, const char *path, 
         tow_bracket_entry *e = realloc(f->entries, (size_t)cap * sizeof *e);
         if (e) f->entries = e;
         if (!m || !e) {
-            tow_muscle_free(&model);
             fprintf(stderr, "tow design: out of memory\n");
             return -1;
         }
         f->cap = cap;
     }
-    f->models[f->count] = model;         /* the model moves into the field */
+    tow_entry_take_model(en, &f->models[f->count]);
     tow_bracket_entry *e = &f->entries[f->count];
     memset(e, 0, sizeof *e);
-    const char *base = strrchr(path, '/');
-    base = base ? base + 1 : path;
-    tow_bracket_make_id(base, e->id, sizeof e->id);
+    const char *base = strrchr(en->path, '/');
+    base = base ? base + 1 : en->path;
+    snprintf(e->id, sizeof e->id, "%s", id);
     snprintf(e->file, sizeof e->file, "%s", base);
     snprintf(e->muscle_name, sizeof e->muscle_name, "%s", f->models[f->count].name);
-    e->reference = same_file(path, house);   /* oriented as in a tournament's qualifying pull */
+    e->reference = same_file(en->path, house);  /* oriented as in a tournament's qualifying pull */
     e->qualifying_pull_m = NAN;
     f->count++;
     return 0;
 }
 
-static int by_name(const void *a, const void *b)
+/* An opponent is what a tournament would play: the entry pipeline's
+ * verdict decides (an illegal opponent would be disqualified, so it is no
+ * opponent), for a file (FILE or FILE:NAME) and for every file of a folder
+ * (the tournament's scanner). */
+static int field_add(design_field *f, const tow_rules *rules, const char *spec, const char *house)
 {
-    return strcmp(*(char *const *)a, *(char *const *)b);
+    tow_entry_options opt = {rules};
+    tow_entry en;
+    if (tow_entry_load(spec, &opt, &en) != 0) {
+        tow_entry_free(&en);
+        fprintf(stderr, "tow design: out of memory\n");
+        return -1;
+    }
+    int rc = 0;
+    if (!en.report.valid) {
+        fprintf(stderr, "tow design: warning: opponent %s skipped: it breaks the rules "
+                        "(see tow check %s)\n", spec, spec);
+    } else {
+        char id[TOW_ENTRY_ID_MAX];
+        const char *base = strrchr(en.path, '/');
+        tow_entry_make_id(base ? base + 1 : en.path, id, sizeof id);
+        rc = field_push(f, &en, id, house);
+    }
+    tow_entry_free(&en);
+    return rc;
 }
 
-/* Every .msl file of a folder, in name order (the order of a tournament). */
 static int field_add_dir(design_field *f, const tow_rules *rules, const char *dir,
                          const char *house)
 {
-    DIR *d = opendir(dir);
-    if (!d) {
-        fprintf(stderr, "tow design: cannot open folder %s\n", dir);
+    tow_entry_options opt = {rules};
+    tow_field fd;
+    tow_diag_list diag = {0};
+    if (tow_field_load(dir, &opt, NULL, NULL, &fd, &diag) != 0) {
+        tow_diag_print(&diag, stderr);
+        tow_diag_free(&diag);
         return -1;
     }
-    char **names = NULL;
-    int n = 0, cap = 0, rc = 0;
-    struct dirent *de;
-    while ((de = readdir(d))) {
-        size_t len = strlen(de->d_name);
-        if (de->d_name[0] == '.' || len < 5 || strcmp(de->d_name + len - 4, ".msl"))
-            continue;
-        if (n == cap) {
-            cap = cap ? 2 * cap : 32;
-            char **g = realloc(names, (size_t)cap * sizeof *g);
-            if (!g) { rc = -1; break; }
-            names = g;
-        }
-        if (!(names[n] = strdup(de->d_name))) { rc = -1; break; }
-        n++;
-    }
-    closedir(d);
-    if (n > 1)
-        qsort(names, (size_t)n, sizeof *names, by_name);
-    for (int i = 0; i < n; i++) {
-        char path[PATH_MAX];
-        if (rc == 0 && snprintf(path, sizeof path, "%s/%s", dir, names[i]) < (int)sizeof path)
-            rc = field_add(f, rules, path, house);
-        free(names[i]);
-    }
-    free(names);
+    tow_diag_free(&diag);
+    int rc = 0;
+    for (int i = 0; i < fd.excluded_count; i++)
+        fprintf(stderr, "tow design: warning: opponent %s/%s skipped: %s\n", dir,
+                fd.excluded[i].file, fd.excluded[i].reason_count ? fd.excluded[i].reasons[0]
+                                                                 : "it does not play");
+    for (int i = 0; rc == 0 && i < fd.entrant_count; i++)
+        rc = field_push(f, &fd.entrants[i].entry, fd.entrants[i].id, house);
+    tow_field_free(&fd);
     return rc;
 }
 
@@ -287,7 +270,7 @@ static int load_field(const design_args *a, const tow_rules *rules, design_field
         memcpy(ids[i], f->entries[i].id, sizeof ids[i]);
         f->entries[i].muscle = &f->models[i];    /* the array no longer moves */
     }
-    tow_bracket_unique_ids(ids, f->count);
+    tow_entry_unique_ids(ids, f->count);
     for (int i = 0; i < f->count; i++)
         memcpy(f->entries[i].id, ids[i], sizeof ids[i]);
     free(ids);
@@ -327,33 +310,13 @@ static void on_progress(const tow_design_progress *p, void *ctx)
     fflush(stderr);
 }
 
-/* ---- Writing ---- */
-
-static int write_file(const char *path, const char *text)
-{
-    char tmp[PATH_MAX + 32];
-    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
-    FILE *fp = fopen(tmp, "w");
-    if (!fp) {
-        fprintf(stderr, "tow design: cannot write %s\n", tmp);
-        return -1;
-    }
-    int bad = fputs(text, fp) < 0;
-    bad |= fclose(fp) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        remove(tmp);
-        fprintf(stderr, "tow design: cannot write %s\n", path);
-        return -1;
-    }
-    return 0;
-}
 
 /* A --start file as a design point (architecture and step excitation). */
 static int load_start(const design_args *a, const tow_design_space *sp, tow_design_point *p)
 {
     tow_diag_list diag = {0};
     tow_muscle start;
-    int rc = cli_load_one_muscle(a->start, &start, &diag);
+    int rc = tow_entry_load_one(a->start, &start, &diag);
     tow_diag_print(&diag, stderr);
     tow_diag_free(&diag);
     if (rc) {
@@ -434,23 +397,31 @@ int cmd_design(int argc, char **argv)
         fprintf(stderr, "tow design: out of memory\n");
         goto out;
     }
-    if (write_file(a.out, text) != 0)
+    /* Never destroy a user's file: an existing --out is kept as FILE.~N~. */
+    char kept[4400] = "";
+    if (tow_write_file(a.out, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept, NULL,
+                       &diag) != 0) {
+        tow_diag_print(&diag, stderr);
         goto out;
+    }
+    if (kept[0])
+        fprintf(stderr, "tow design: the previous %s is kept as %s\n", a.out, kept);
     /* The written file, judged exactly as `tow check` judges it. */
-    tow_check_report chk;
-    if (tow_check_path(&rules, a.out, &chk) != 0 || !chk.valid) {
+    tow_entry chk;
+    tow_entry_options judge = {&rules};
+    if (tow_entry_load(a.out, &judge, &chk) != 0 || !chk.report.valid) {
         fprintf(stderr, "tow design: internal error: the written entry %s does not pass the "
                         "check (see tow check %s)\n", a.out, a.out);
-        tow_check_report_free(&chk);
+        tow_entry_free(&chk);
         status = 1;
         goto out;
     }
-    rep.check = &chk;
+    rep.check = &chk.report;
     if (a.json)
         design_print_json(&rep, stdout);
     else
         design_print_text(&rep, stdout);
-    tow_check_report_free(&chk);
+    tow_entry_free(&chk);
     status = 0;
 out:
     free(text);

@@ -5,6 +5,7 @@
  * The runs are engine/experiment.c; this file parses options, writes the
  * .mot files, the CSV tables and the overlay figures, and prints the table. */
 #include "cli_util.h"
+#include "tow_entry.h"
 #include "commands.h"
 #include "plot_render.h"
 #include "tow_experiment.h"
@@ -270,7 +271,7 @@ static int load_base(const char *cmd, const char *file, tow_muscle *base)
     }
     tow_diag_list diag = {0};
     tow_muscle *models = NULL;
-    int n = cli_load_models(file, &models, &diag);
+    int n = tow_entry_load_models(file, &models, &diag);
     tow_diag_print(&diag, stderr);
     tow_diag_free(&diag);
     if (n < 0)
@@ -284,7 +285,7 @@ static int load_base(const char *cmd, const char *file, tow_muscle *base)
         fprintf(stderr, "%s: error: expected one muscle (or two: the second is used), found %d\n",
                 file, n);
     }
-    cli_free_models(models, n);
+    tow_entry_free_models(models, n);
     return rc;
 }
 
@@ -645,7 +646,7 @@ static int sweep_parse(int argc, char **argv, sweep_args *a)
 static int load_entry(const char *file, tow_muscle *out)
 {
     tow_diag_list diag = {0};
-    int rc = cli_load_one_muscle(file, out, &diag);
+    int rc = tow_entry_load_one(file, out, &diag);
     tow_diag_print(&diag, stderr);
     tow_diag_free(&diag);
     return rc;

@@ -1,10 +1,14 @@
 /* cmd_simulate.c - `tow simulate`: one simulation, a summary, a .mot file. */
 #include "cli_util.h"
 #include "commands.h"
+#include "tow_bracket.h"
+#include "tow_entry.h"
 
+#include <getopt.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void usage(FILE *out)
@@ -13,10 +17,15 @@ static void usage(FILE *out)
           "                                                 first is muscle 1, on the left)\n"
           "       tow simulate LEFT.msl RIGHT.msl [options] (two entries, one muscle each)\n"
           "A file with a single muscle is simulated alone, as muscle 2 (the lab's\n"
-          "exploration muscle) unless --side left.\n\n"
+          "exploration muscle) unless --side left. FILE.msl:NAME takes the muscle NAME\n"
+          "out of a file with many (a whole SIMM model).\n\n"
+          "The model runs as its file describes it: passive force ON by default (the\n"
+          "lab's experiments); --passive off gives tournament conditions.\n\n"
           "options:\n"
-          "  --out FILE        motion file to write (OpenSim .mot; default forward.mot,\n"
-          "                    '-' for none)\n"
+          "  --out FILE        motion file to write (OpenSim .mot); without it no file is\n"
+          "                    written. An existing FILE is kept as FILE.~N~ (numbered\n"
+          "                    backup) unless --force\n"
+          "  --force           replace an existing --out file without a backup\n"
           "  --duration S      simulated time in seconds (default 1)\n"
           "  --fixed X0        isometric: the block held at X0 metres\n"
           "  --speed V         isokinetic: the block moves at V m/s ...\n"
@@ -27,7 +36,9 @@ static void usage(FILE *out)
           "  --atol A          absolute tolerance on x in metres (default 3e-10)\n"
           "  --interval S      .mot sample spacing in seconds (default 0.001)\n"
           "  --side left|right where a lone muscle goes (default right)\n"
-          "  --json            print the summary as JSON\n",
+          "  --json            print the summary as JSON\n\n"
+          "Exit status: 0 simulated, 1 the simulation failed, 2 wrong call, a file that\n"
+          "cannot be used, or a motion file that cannot be written.\n",
           out);
 }
 
@@ -35,6 +46,7 @@ typedef struct {
     const char *files[2];       /* one or two .msl paths */
     int file_count;
     const char *out_path;       /* .mot to write, NULL for none */
+    int force;                  /* --force: replace out_path without a backup */
     int lone_left;              /* a single muscle goes left */
     int json;                   /* summary as JSON */
     tow_sim_options sim;
@@ -42,54 +54,69 @@ typedef struct {
 
 static int parse(int argc, char **argv, sim_args *a)
 {
+    static const struct option opts[] = {
+        {"out", required_argument, NULL, 'o'},
+        {"force", no_argument, NULL, 'F'},
+        {"duration", required_argument, NULL, 'd'},
+        {"fixed", required_argument, NULL, 'x'},
+        {"speed", required_argument, NULL, 'v'},
+        {"start", required_argument, NULL, 's'},
+        {"rtol", required_argument, NULL, 'r'},
+        {"atol", required_argument, NULL, 'a'},
+        {"interval", required_argument, NULL, 'i'},
+        {"passive", required_argument, NULL, 'p'},
+        {"side", required_argument, NULL, 'S'},
+        {"json", no_argument, NULL, 'j'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
     memset(a, 0, sizeof *a);
     tow_sim_options_default(&a->sim);
-    a->out_path = "forward.mot";
-    int have_speed = 0, have_fixed = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 1;
-        } else if (!strcmp(o, "--json")) {
-            a->json = 1;
-        } else if (!strcmp(o, "--out")) {
-            if (!(v = cli_value("simulate", argc, argv, &i))) return -1;
-            a->out_path = strcmp(v, "-") ? v : NULL;
-        } else if (!strcmp(o, "--duration") || !strcmp(o, "--fixed") || !strcmp(o, "--speed") ||
-                   !strcmp(o, "--start") || !strcmp(o, "--rtol") || !strcmp(o, "--atol") ||
-                   !strcmp(o, "--interval")) {
-            double x;
-            if (!(v = cli_value("simulate", argc, argv, &i)) || cli_double("simulate", o, v, &x))
-                return -1;
-            if (!strcmp(o, "--duration")) a->sim.duration_s = x;
-            else if (!strcmp(o, "--fixed")) { a->sim.start_m = x; have_fixed = 1; }
-            else if (!strcmp(o, "--speed")) { a->sim.speed_m_s = x; have_speed = 1; }
-            else if (!strcmp(o, "--start")) a->sim.start_m = x;
-            else if (!strcmp(o, "--rtol")) a->sim.rtol = x;
-            else if (!strcmp(o, "--atol")) a->sim.atol_x_m = x;
-            else a->sim.sample_interval_s = x;
-        } else if (!strcmp(o, "--passive")) {
-            if (!(v = cli_value("simulate", argc, argv, &i))) return -1;
+    a->out_path = NULL;
+    int have_speed = 0, have_fixed = 0, c, idx;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        const char *v = optarg;
+        double x = 0;
+        if (strchr("dxvsrai", c) && c && cli_double("simulate", opts[idx].name, v, &x))
+            return -1;
+        switch (c) {
+        case 'h': usage(stdout); return 1;
+        case 'j': a->json = 1; break;
+        case 'F': a->force = 1; break;
+        case 'o': a->out_path = strcmp(v, "-") ? v : NULL; break;
+        case 'd': a->sim.duration_s = x; break;
+        case 'x': a->sim.start_m = x; have_fixed = 1; break;
+        case 'v': a->sim.speed_m_s = x; have_speed = 1; break;
+        case 's': a->sim.start_m = x; break;
+        case 'r': a->sim.rtol = x; break;
+        case 'a': a->sim.atol_x_m = x; break;
+        case 'i': a->sim.sample_interval_s = x; break;
+        case 'p':
             if (strcmp(v, "on") && strcmp(v, "off")) {
                 fprintf(stderr, "tow simulate: --passive takes on or off, found '%s'\n", v);
                 return -1;
             }
             a->sim.passive_on = !strcmp(v, "on");
-        } else if (!strcmp(o, "--side")) {
-            if (!(v = cli_value("simulate", argc, argv, &i))) return -1;
+            break;
+        case 'S':
             if (strcmp(v, "left") && strcmp(v, "right")) {
                 fprintf(stderr, "tow simulate: --side takes left or right, found '%s'\n", v);
                 return -1;
             }
             a->lone_left = !strcmp(v, "left");
-        } else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "tow simulate: unknown option '%s' (see tow simulate --help)\n", o);
+            break;
+        default:
+            cli_bad_option("simulate", c, argc, argv);
             return -1;
-        } else if (a->file_count < 2) {
-            a->files[a->file_count++] = o;
+        }
+    }
+    for (int i = optind; i < argc; i++) {
+        if (a->file_count < 2) {
+            a->files[a->file_count++] = argv[i];
         } else {
-            fprintf(stderr, "tow simulate: at most two .msl files, found a third: '%s'\n", o);
+            fprintf(stderr, "tow simulate: at most two .msl files, found a third: '%s'\n",
+                    argv[i]);
             return -1;
         }
     }
@@ -117,21 +144,39 @@ static int parse(int argc, char **argv, sim_args *a)
     return 0;
 }
 
-/* Load the muscles: side[0] left (muscle 1), side[1] right (muscle 2). */
+/* The muscle names of a file, for the message that asks to pick some. */
+static void list_names(const tow_muscle *m, int n, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    for (int i = 0; i < n; i++) {
+        size_t used = strlen(buf);
+        if (used + 8 >= size) {
+            snprintf(buf + used, size - used, ", ...");
+            return;
+        }
+        snprintf(buf + used, size - used, "%s%s", i ? ", " : "", m[i].name);
+    }
+}
+
+/* Load the muscles (the entry pipeline without rules): side[0] left
+ * (muscle 1), side[1] right (muscle 2). */
 static int load(const sim_args *a, tow_muscle *side[2], tow_muscle *store[2], int counts[2],
                 tow_diag_list *diag)
 {
+    char names[1024];
     for (int f = 0; f < a->file_count; f++) {
-        counts[f] = cli_load_models(a->files[f], &store[f], diag);
+        counts[f] = tow_entry_load_models(a->files[f], &store[f], diag);
         if (counts[f] < 0)
             return -1;
     }
     if (a->file_count == 2) {
         for (int f = 0; f < 2; f++)
             if (counts[f] != 1) {
+                list_names(store[f], counts[f], names, sizeof names);
                 tow_diag_add(diag, TOW_DIAG_ERROR, a->files[f], 0,
                              "an entry file must hold exactly one muscle besides defaultmuscle; "
-                             "this one has %d", counts[f]);
+                             "this one has %d%s%s%s: name one as %s:NAME", counts[f],
+                             counts[f] ? " (" : "", names, counts[f] ? ")" : "", a->files[f]);
                 return -1;
             }
         side[0] = &store[0][0];
@@ -139,8 +184,11 @@ static int load(const sim_args *a, tow_muscle *side[2], tow_muscle *store[2], in
         return 0;
     }
     if (counts[0] == 0 || counts[0] > 2) {
+        list_names(store[0], counts[0], names, sizeof names);
         tow_diag_add(diag, TOW_DIAG_ERROR, a->files[0], 0,
-                     "expected one or two muscles besides defaultmuscle, found %d", counts[0]);
+                     "expected one or two muscles besides defaultmuscle, found %d%s%s%s: pick "
+                     "them as %s:NAME [%s:NAME]", counts[0], counts[0] ? " (" : "", names,
+                     counts[0] ? ")" : "", a->files[0], a->files[0]);
         return -1;
     }
     if (counts[0] == 2) {
@@ -164,7 +212,7 @@ static void print_text(const sim_args *a, tow_muscle *side[2], const tow_sim_res
     printf("motion: %s, %g s, passive force %s, rtol %g\n", motion_name(a->sim.motion),
            a->sim.duration_s, a->sim.passive_on ? "on" : "off", a->sim.rtol);
     double x1 = r->x_final_m;
-    const char *verdict = fabs(x1) <= 1e-6 ? "a tie (|x| <= 1e-6 m)"
+    const char *verdict = fabs(x1) <= TOW_MATCH_TIE_X_M ? "a tie (|x| <= 1e-6 m)"
                           : x1 < 0        ? "left side: muscle 1 wins"
                                           : "right side: muscle 2 wins";
     printf("x(%g s) = %+.9f m   %s\n", a->sim.duration_s, x1,
@@ -187,7 +235,7 @@ static void print_json(const sim_args *a, tow_muscle *side[2], const tow_sim_res
     json_object_set_new(o, "duration", json_real(a->sim.duration_s));
     json_object_set_new(o, "motion", json_string(motion_name(a->sim.motion)));
     json_object_set_new(o, "passive", json_boolean(a->sim.passive_on));
-    const char *winner = fabs(r->x_final_m) <= 1e-6 ? "tie" : r->x_final_m < 0 ? "left" : "right";
+    const char *winner = fabs(r->x_final_m) <= TOW_MATCH_TIE_X_M ? "tie" : r->x_final_m < 0 ? "left" : "right";
     json_object_set_new(o, "winner_side", json_string(winner));
     for (int i = 0; i < 2; i++) {
         json_t *m = json_null();
@@ -242,18 +290,28 @@ int cmd_simulate(int argc, char **argv)
     else
         print_text(&a, side, &r);
     if (a.out_path) {
-        if (tow_mot_write(a.out_path, "tug_of_war", &r.trajectory, side[0] ? side[0]->name : NULL,
-                          side[1] ? side[1]->name : NULL, &diag)) {
+        char *text = tow_mot_text("tug_of_war", &r.trajectory, side[0] ? side[0]->name : NULL,
+                                  side[1] ? side[1]->name : NULL);
+        char kept[4400] = "";
+        if (!text || tow_write_file(a.out_path, text, strlen(text),
+                                    a.force ? TOW_REPLACE_FORCE : TOW_REPLACE_BACKUP, kept,
+                                    sizeof kept, NULL, &diag)) {
+            if (!text)
+                fprintf(stderr, "tow simulate: out of memory\n");
             tow_diag_print(&diag, stderr);
             status = 2;
         } else if (!a.json) {
-            printf("wrote %s (%d rows)\n", a.out_path, r.trajectory.count);
+            printf("wrote %s (%d rows)%s%s\n", a.out_path, r.trajectory.count,
+                   kept[0] ? "; the previous file is kept as " : "", kept);
         }
+        free(text);
+    } else if (!a.json) {
+        printf("no motion file written (give --out FILE.mot for one)\n");
     }
     tow_sim_result_free(&r);
 out:
     for (int f = 0; f < 2; f++)
-        cli_free_models(store[f], counts[f] > 0 ? counts[f] : 0);
+        tow_entry_free_models(store[f], counts[f] > 0 ? counts[f] : 0);
     tow_diag_free(&diag);
     return status;
 }

@@ -21,11 +21,8 @@
 
 #include "tow_function.h"
 #include "tow_model.h"
+#include "tow_util.h"
 
-/* The simulator clamps every excitation to [0, 1] (SPEC section 3): this is
- * the model's physics, not a rule, so it is not in the rules file. */
-#define SIM_EXCITATION_LO 0.0
-#define SIM_EXCITATION_HI 1.0
 
 static const char *const rule_names[TOW_RULE_COUNT] = {
     [TOW_RULE_VOLUME] = "volume",
@@ -48,6 +45,8 @@ static const char *const rule_names[TOW_RULE_COUNT] = {
     [TOW_RULE_ONE_MUSCLE] = "one_muscle",
     [TOW_RULE_MISSING_PARAMETER] = "missing_parameter",
     [TOW_RULE_UNREADABLE] = "unreadable",
+    [TOW_RULE_SELF_CONTAINED] = "self_contained",
+    [TOW_RULE_MODEL] = "model",
 };
 
 const char *tow_rule_name(tow_rule_id id)
@@ -151,17 +150,16 @@ static void warn(ctx *c, tow_srcloc where, const char *fmt, ...)
     tow_diag_add(&c->report->warnings, TOW_DIAG_WARNING, where.file, where.line, "%s", buf);
 }
 
-/* Print a and b with the fewest digits (at least 4) that tell them apart,
- * so "0.0400000004 > 0.04" never shows as "0.04 > 0.04". */
+/* a and b with the fewest digits (at least 4) that tell them apart, so
+ * "0.0400000004 > 0.04" never shows as "0.04 > 0.04". */
 static void format_pair(char *sa, char *sb, size_t size, double a, double b)
 {
-    for (int digits = 4; digits <= 17; digits++) {
-        snprintf(sa, size, "%.*g", digits, a);
-        snprintf(sb, size, "%.*g", digits, b);
-        if (a == b || strcmp(sa, sb))
-            return;
-    }
+    tow_format_pair(sa, sb, size, a, b, 4);
 }
+
+/* v as the shortest text that reads back to it ("0.1", "0.10000001"):
+ * inputs in messages are shown exactly, never rounded to 6 digits. */
+#define EXACT(v) tow_format_exact((char[40]){0}, 40, (v))
 
 /* ---- Range rules ---------------------------------------------------------- */
 
@@ -266,6 +264,22 @@ static int check_one_muscle(ctx *c)
     return 0;
 }
 
+/* An entry is one file: what is stored and played is that file alone, so an
+ * #include (which `tow submit` could not store with it) breaks a rule. */
+static void check_self_contained(ctx *c)
+{
+    const tow_msl_file *f = c->file;
+    tow_srcloc where = {f->path, 0};
+    if (f->file_count <= 1) {
+        add_note(c, TOW_RULE_SELF_CONTAINED, TOW_CHECK_PASS, where, "one self-contained file");
+        return;
+    }
+    add_note(c, TOW_RULE_SELF_CONTAINED, TOW_CHECK_FAIL, where,
+             "the entry #includes %d other file%s (%s%s): an entry is one self-contained "
+             "file; paste the included text into it", f->file_count - 1,
+             f->file_count == 2 ? "" : "s", f->files[1], f->file_count > 2 ? ", ..." : "");
+}
+
 /* Every design parameter must be given by the muscle or its defaultmuscle. */
 static void check_missing(ctx *c, const tow_msl_muscle *m)
 {
@@ -314,12 +328,12 @@ static void check_architecture(ctx *c, const tow_msl_muscle *m)
         skip(c, TOW_RULE_VOLUME, m->where, "needs max_force and optimal_fiber_length");
     } else if (!force_ok) {
         add_result(c, TOW_RULE_VOLUME, TOW_CHECK_FAIL, NAN, NAN, NAN, NAN, "cm^3", f0->where,
-                   "max_force %g N: a muscle needs a positive, finite force", f0->value);
+                   "max_force %s N: a muscle needs a positive, finite force", EXACT(f0->value));
     } else {
-        d->area_cm2 = f0->value / r->sigma0_N_per_cm2;
-        d->volume_cm3 = d->area_cm2 * (l0->value * 100.0);
-        snprintf(detail, sizeof detail, "max_force %g N x optimal_fiber_length %g cm / %g N/cm^2",
-                 f0->value, l0->value * 100.0, r->sigma0_N_per_cm2);
+        d->area_cm2 = tow_rules_area_cm2(r, f0->value);
+        d->volume_cm3 = tow_rules_volume_cm3(r, f0->value, l0->value);
+        snprintf(detail, sizeof detail, "max_force %s N x optimal_fiber_length %.12g cm / %s N/cm^2",
+                 EXACT(f0->value), l0->value * 100.0, EXACT(r->sigma0_N_per_cm2));
         check_range(c, &R_VOLUME, &r->volume_cm3, d->volume_cm3, f0->where, detail);
     }
 
@@ -347,17 +361,18 @@ static void check_architecture(ctx *c, const tow_msl_muscle *m)
         double from_ts = 1.0 / ts->value;
         char a[64], b[64];
         format_pair(a, b, sizeof a, mcv->value, from_ts);
-        if (tow_rules_within_max(r, mcv->value, from_ts) &&
-            tow_rules_within_min(r, mcv->value, from_ts)) {
+        if (tow_vmax_agrees(mcv->value, ts->value)) {
             add_result(c, TOW_RULE_VMAX_CONSISTENCY, TOW_CHECK_PASS, mcv->value, NAN, NAN, NAN,
                        "l0/s", mcv->where, "max_contraction_velocity %s l0/s = 1 / timescale "
-                       "(%g s)", a, ts->value);
+                       "(%s s)", a, EXACT(ts->value));
             vmax_known = 1;
         } else {
             add_result(c, TOW_RULE_VMAX_CONSISTENCY, TOW_CHECK_FAIL, mcv->value, NAN, NAN,
                        from_ts, "l0/s", mcv->where,
                        "max_contraction_velocity %s l0/s disagrees with 1 / timescale = %s l0/s "
-                       "(timescale %g s, line %d)", a, b, ts->value, ts->where.line);
+                       "(timescale %s s, line %d): give one of the two, or make "
+                       "vmax x timescale = 1 within %g", a, b, EXACT(ts->value), ts->where.line,
+                       TOW_VMAX_AGREEMENT_REL);
         }
     } else {
         add_note(c, TOW_RULE_VMAX_CONSISTENCY, TOW_CHECK_PASS, ts->given ? ts->where : mcv->where,
@@ -372,12 +387,12 @@ static void check_architecture(ctx *c, const tow_msl_muscle *m)
              : "timescale (or max_contraction_velocity) missing");
     } else if (ts->given && !(ts->value > 0 && isfinite(ts->value))) {
         add_result(c, TOW_RULE_VMAX, TOW_CHECK_FAIL, NAN, NAN, NAN, NAN, "l0/s", ts->where,
-                   "timescale %g s: must be positive and finite (vmax = 1 / timescale)",
-                   ts->value);
+                   "timescale %s s: must be positive and finite (vmax = 1 / timescale)",
+                   EXACT(ts->value));
     } else {
-        d->vmax_per_s = ts->given ? 1.0 / ts->value : mcv->value;
+        d->vmax_per_s = ts->given ? tow_rules_vmax_per_s(ts->value) : mcv->value;
         if (ts->given)
-            snprintf(detail, sizeof detail, "1 / timescale %g s", ts->value);
+            snprintf(detail, sizeof detail, "1 / timescale %s s", EXACT(ts->value));
         check_range(c, &R_VMAX, &r->vmax_per_s, d->vmax_per_s, vmax_where,
                     ts->given ? detail : NULL);
         vmax_ok = d->vmax_per_s > 0 && isfinite(d->vmax_per_s);
@@ -388,9 +403,9 @@ static void check_architecture(ctx *c, const tow_msl_muscle *m)
         skip(c, TOW_RULE_POWER, f0->where,
              "needs a valid max_force, optimal_fiber_length and vmax");
     } else {
-        d->power_W = f0->value * d->vmax_per_s * l0->value;
-        snprintf(detail, sizeof detail, "max_force %g N x vmax %g l0/s x optimal_fiber_length %g m",
-                 f0->value, d->vmax_per_s, l0->value);
+        d->power_W = tow_rules_power_W(f0->value, d->vmax_per_s, l0->value);
+        snprintf(detail, sizeof detail, "max_force %s N x vmax %s l0/s x optimal_fiber_length %s m",
+                 EXACT(f0->value), EXACT(d->vmax_per_s), EXACT(l0->value));
         check_range(c, &R_POWER, &r->power_W, d->power_W, f0->where, detail);
     }
 }
@@ -417,21 +432,15 @@ static int check_excitation_function(ctx *c, const tow_msl_muscle *m)
                  "spline_fit)");
         return 0;
     }
-    for (int i = 0; i < e->n; i++) {
-        if (!isfinite(e->x[i])) {
-            add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_FAIL, e->where,
-                     "excitation point %d has time %g: times must be finite numbers", i + 1,
-                     e->x[i]);
-            return 0;
-        }
-        /* a spacing that overflows to infinity breaks every interpolation */
-        if (i > 0 && !isfinite(e->x[i] - e->x[i - 1])) {
-            add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_FAIL, e->where,
-                     "excitation points %d and %d (times %g and %g s) are too far apart to "
-                     "interpolate: use times near the match", i, i + 1, e->x[i - 1], e->x[i]);
-            return 0;
-        }
-        if (i > 0 && !(e->x[i] > e->x[i - 1])) {
+    /* What the model builder requires of any curve (the same function). */
+    char why[256];
+    if (!tow_function_points_usable(e->x, e->y, e->n, why, sizeof why)) {
+        add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_FAIL, e->where,
+                 "excitation: %s", why);
+        return 0;
+    }
+    for (int i = 1; i < e->n; i++) {
+        if (!(e->x[i] > e->x[i - 1])) {
             add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_FAIL, e->where,
                      "excitation points %d and %d are at times %.17g and %.17g s: times must "
                      "increase strictly", i, i + 1, e->x[i - 1], e->x[i]);
@@ -566,10 +575,7 @@ static void check_excitation(ctx *c, const tow_msl_muscle *m)
         c->out_of_memory = 1;
         return;
     }
-    d->excitation_integral_s = tow_function_integral_clamped(&f, r->excitation_from_s,
-                                                             r->excitation_to_s,
-                                                             SIM_EXCITATION_LO,
-                                                             SIM_EXCITATION_HI);
+    d->excitation_integral_s = tow_rules_excitation_integral_s(r, &f);
     check_range(c, &R_INTEGRAL, &r->excitation_integral_s, d->excitation_integral_s, e->where,
                 detail);
 
@@ -578,7 +584,7 @@ static void check_excitation(ctx *c, const tow_msl_muscle *m)
      * drew is not the one that runs. */
     double where_s, extreme;
     if (in_range && tow_function_find_excursion(&f, r->excitation_from_s, r->excitation_to_s,
-                                                SIM_EXCITATION_LO, SIM_EXCITATION_HI, &where_s,
+                                                TOW_EXCITATION_MIN, TOW_EXCITATION_MAX, &where_s,
                                                 &extreme))
         warn(c, e->where, "the excitation (%s) leaves [0, 1] between its points: it reaches "
              "%.4g at t = %.4g s; the simulator clamps it to [0, 1] and the integral counts "
@@ -603,9 +609,10 @@ static void check_time_constants(ctx *c, const tow_msl_muscle *m)
     if (ta->given && td->given) {
         char detail[256];
         snprintf(detail, sizeof detail,
-                 "deactivation_timeconstant %g ms - activation_timeconstant %g ms",
-                 td->value * 1000, ta->value * 1000);
-        check_range(c, &R_TAU_GAP, &r->tau_gap_s, td->value - ta->value, td->where, detail);
+                 "deactivation_timeconstant %s ms - activation_timeconstant %s ms",
+                 EXACT(td->value * 1000), EXACT(ta->value * 1000));
+        check_range(c, &R_TAU_GAP, &r->tau_gap_s, tow_rules_tau_gap_s(ta->value, td->value),
+                    td->where, detail);
     } else {
         skip(c, TOW_RULE_TAU_GAP, m->where, "needs both time constants");
     }
@@ -641,9 +648,12 @@ static void check_default_curve(ctx *c, const char *what, const tow_msl_curve *c
     }
     for (int i = 0; i < n; i++)
         if (!same_number(c->rules, cv->x[i], x[i]) || !same_number(c->rules, cv->y[i], y[i])) {
+            char ax[64], bx[64], ay[64], by[64];
+            format_pair(ax, bx, sizeof ax, cv->x[i], x[i]);
+            format_pair(ay, by, sizeof ay, cv->y[i], y[i]);
             add_note(c, TOW_RULE_FIXED_CURVE, TOW_CHECK_FAIL, cv->where,
-                     "%s curve point %d is (%g, %g); the rules fix SIMM's default (%g, %g)",
-                     what, i + 1, cv->x[i], cv->y[i], x[i], y[i]);
+                     "%s curve point %d is (%s, %s); the rules fix SIMM's default (%s, %s)",
+                     what, i + 1, ax, ay, bx, by);
             return;
         }
     add_note(c, TOW_RULE_FIXED_CURVE, TOW_CHECK_PASS, cv->where,
@@ -663,12 +673,16 @@ static void check_fixed(ctx *c, const tow_msl_muscle *m)
                    "damping not given: the engine's default applies");
     else if (same_number(r, dmp->value, r->fixed_damping_norm))
         add_result(c, TOW_RULE_FIXED_DAMPING, TOW_CHECK_PASS, dmp->value, r->fixed_damping_norm,
-                   r->fixed_damping_norm, NAN, "", dmp->where, "damping %g = %g", dmp->value,
-                   r->fixed_damping_norm);
-    else
+                   r->fixed_damping_norm, NAN, "", dmp->where, "damping %s = %s", EXACT(dmp->value),
+                   EXACT(r->fixed_damping_norm));
+    else {
+        char sv[64], sl[64];
+        format_pair(sv, sl, sizeof sv, dmp->value, r->fixed_damping_norm);
         add_result(c, TOW_RULE_FIXED_DAMPING, TOW_CHECK_FAIL, dmp->value, r->fixed_damping_norm,
                    r->fixed_damping_norm, r->fixed_damping_norm, "", dmp->where,
-                   "damping %g: the rules fix it at %g", dmp->value, r->fixed_damping_norm);
+                   "damping %s: the rules fix it at %s (leave damping out, or give %s)", sv, sl,
+                   sl);
+    }
 
     if (!r->has_fixed_model)
         add_note(c, TOW_RULE_FIXED_MODEL, TOW_CHECK_OFF, mdl->where, "muscle_model: free");
@@ -680,7 +694,7 @@ static void check_fixed(ctx *c, const tow_msl_muscle *m)
     else
         add_result(c, TOW_RULE_FIXED_MODEL, TOW_CHECK_FAIL, mdl->value, r->fixed_muscle_model,
                    r->fixed_muscle_model, r->fixed_muscle_model, "", mdl->where,
-                   "muscle_model %g: the rules fix model %d", mdl->value,
+                   "muscle_model %s: the rules fix model %d", EXACT(mdl->value),
                    r->fixed_muscle_model);
     if ((m->activation1.given || m->activation2.given) &&
         (!mdl->given || mdl->value != TOW_ACTIVATION_MODEL4))
@@ -745,6 +759,7 @@ int tow_check_msl(const tow_rules *rules, const tow_msl_file *file, tow_check_re
     out->file_count = file->file_count;
     if (!check_one_muscle(&c))
         return finish(&c);
+    check_self_contained(&c);
     const tow_msl_muscle *m = &file->muscles[0];
     if (m->name && !(out->muscle = strdup(m->name)))
         c.out_of_memory = 1;
@@ -754,76 +769,6 @@ int tow_check_msl(const tow_rules *rules, const tow_msl_file *file, tow_check_re
     check_time_constants(&c, m);
     check_fixed(&c, m);
     return finish(&c);
-}
-
-/* Report for a file the reader refused: its errors become the violations. */
-static int unreadable_report(const char *path, const tow_diag_list *diag,
-                             tow_check_report *out)
-{
-    ctx c = {NULL, NULL, out, 0};
-    init_report(out, path, &c);
-    out->read_failed = 1;
-    for (int i = 0; i < diag->count; i++) {
-        const tow_diag *d = &diag->items[i];
-        tow_srcloc where = {d->file ? d->file : path, d->line};
-        if (d->level == TOW_DIAG_ERROR)
-            add_note(&c, TOW_RULE_UNREADABLE, TOW_CHECK_FAIL, where, "%s", d->message);
-        else
-            tow_diag_add(&out->warnings, TOW_DIAG_WARNING, where.file, where.line, "%s",
-                         d->message);
-    }
-    if (out->violation_count == 0) { /* the reader failed without saying why */
-        tow_srcloc whole = {path, 0};
-        add_note(&c, TOW_RULE_UNREADABLE, TOW_CHECK_FAIL, whole, "the file cannot be read");
-    }
-    return finish(&c);
-}
-
-/* Reader warnings first, then the checker's own. */
-static void prepend_warnings(tow_check_report *out, const tow_diag_list *reader)
-{
-    tow_diag_list merged = {0};
-    for (int i = 0; i < reader->count; i++) {
-        const tow_diag *d = &reader->items[i];
-        if (d->level == TOW_DIAG_WARNING)
-            tow_diag_add(&merged, TOW_DIAG_WARNING, d->file, d->line, "%s", d->message);
-    }
-    tow_diag_move(&merged, &out->warnings);
-    out->warnings = merged;
-}
-
-static int check_parsed(const tow_rules *rules, const char *path, int read_rc,
-                        tow_msl_file *f, tow_diag_list *diag, tow_check_report *out)
-{
-    int rc;
-    if (read_rc < 0) {
-        rc = unreadable_report(path, diag, out);
-    } else {
-        rc = tow_check_msl(rules, f, out);
-        prepend_warnings(out, diag);
-    }
-    tow_msl_free(f);
-    tow_diag_free(diag);
-    return rc;
-}
-
-int tow_check_path(const tow_rules *rules, const char *path, tow_check_report *out)
-{
-    tow_msl_file f;
-    memset(&f, 0, sizeof f);
-    tow_diag_list diag = {0};
-    int rc = tow_msl_read(path, &f, &diag);
-    return check_parsed(rules, path, rc, &f, &diag, out);
-}
-
-int tow_check_text(const tow_rules *rules, const char *name, const char *text, long length,
-                   const char *base_dir, tow_check_report *out)
-{
-    tow_msl_file f;
-    memset(&f, 0, sizeof f);
-    tow_diag_list diag = {0};
-    int rc = tow_msl_parse(name, text, length, base_dir, &f, &diag);
-    return check_parsed(rules, name, rc, &f, &diag, out);
 }
 
 const tow_check_result *tow_check_find(const tow_check_report *r, tow_rule_id rule, int *index)

@@ -461,6 +461,12 @@ int tow_rules_within_min(const tow_rules *r, double value, double min)
     return value >= min - slack(r, min);
 }
 
+int tow_rules_in_range(const tow_rules *r, const tow_rules_range *range, double value)
+{
+    return (!range->has_min || tow_rules_within_min(r, value, range->min)) &&
+           (!range->has_max || tow_rules_within_max(r, value, range->max));
+}
+
 static int file_exists(const char *path)
 {
     return access(path, R_OK) == 0;

@@ -93,6 +93,28 @@ int tow_rules_find_data(const char *name, char *buf, size_t size);
 int tow_rules_within_max(const tow_rules *r, double value, double max);
 int tow_rules_within_min(const tow_rules *r, double value, double min);
 
+/* Does value keep the range (each side that applies, with the boundary
+ * tolerance)? The one test behind every verdict on a number. */
+int tow_rules_in_range(const tow_rules *r, const tow_rules_range *range, double value);
+
+/* ---- The quantities the rules limit (quantities.c) ------------------------ */
+
+/* Each formula once, used by the checker, the design search and the sweep,
+ * so a design at the limit is legal for all of them or for none. */
+double tow_rules_area_cm2(const tow_rules *r, double max_force_N);            /* A = F0 / sigma0 */
+double tow_rules_volume_cm3(const tow_rules *r, double max_force_N,
+                            double optimal_fiber_length_m);                   /* V = A l0 */
+double tow_rules_vmax_per_s(double timescale_s);                              /* 1 / tau_c */
+double tow_rules_power_W(double max_force_N, double vmax_per_s,
+                         double optimal_fiber_length_m);                      /* F0 vmax l0 */
+double tow_rules_tau_gap_s(double tau_act_s, double tau_deact_s);             /* tau_deact - tau_act */
+
+/* The integral over the rules' window (excitation_from_s .. excitation_to_s)
+ * of an excitation exactly as the simulator evaluates it: ends held,
+ * clamped to [0, 1] (SPEC 3), for any finite point times. f may be NULL (no
+ * excitation: 0). */
+double tow_rules_excitation_integral_s(const tow_rules *r, const tow_function *f);
+
 /* ---- The check report --------------------------------------------------- */
 
 /* Rule ids, as they appear in reports and JSON (tow_rule_name). */
@@ -118,6 +140,9 @@ typedef enum {
     TOW_RULE_ONE_MUSCLE,
     TOW_RULE_MISSING_PARAMETER,
     TOW_RULE_UNREADABLE,
+    TOW_RULE_SELF_CONTAINED,        /* an entry is one file: no #include */
+    TOW_RULE_MODEL,                 /* the engine's model builder refuses the muscle
+                                       (added by the entry pipeline, entry/) */
     TOW_RULE_COUNT
 } tow_rule_id;
 
@@ -172,20 +197,12 @@ typedef struct {
 } tow_check_report;
 
 /* Judge a parsed entry. Pure: reads only rules and file. Returns 0, or -1
- * when memory runs out (the report is then incomplete and not valid). */
+ * when memory runs out (the report is then incomplete and not valid).
+ * Commands do not call this directly: the entry pipeline (entry/tow_entry.h)
+ * reads, checks and builds in one path, so its verdict includes what the
+ * model builder refuses. */
 int tow_check_msl(const tow_rules *rules, const tow_msl_file *file,
                   tow_check_report *out);
-
-/* Read the entry at path with tow_msl_read and judge it. A file the reader
- * refuses gives a report with read_failed = 1 and one `unreadable` violation
- * per reader error. Returns 0, or -1 when memory runs out. */
-int tow_check_path(const tow_rules *rules, const char *path, tow_check_report *out);
-
-/* The same for entry text already in memory (what `tow submit` stores is
- * exactly what was checked). name is used in messages; base_dir resolves
- * #include (NULL refuses includes). */
-int tow_check_text(const tow_rules *rules, const char *name, const char *text,
-                   long length, const char *base_dir, tow_check_report *out);
 
 /* Results of one rule: the first one at or after *index, or NULL. */
 const tow_check_result *tow_check_find(const tow_check_report *r, tow_rule_id rule, int *index);

@@ -8,6 +8,7 @@
 #include "tow_function.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -98,6 +99,29 @@ int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
     return 0;
 }
 
+int tow_function_points_usable(const double *x, const double *y, int n, char *why,
+                               unsigned long why_size)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(x[i]) || !isfinite(y[i])) {
+            snprintf(why, why_size, "point %d (%g, %g) is not a pair of finite numbers", i + 1,
+                     x[i], y[i]);
+            return 0;
+        }
+    for (int i = 1; i < n; i++)
+        if (x[i] < x[i - 1]) {
+            snprintf(why, why_size, "points %d and %d are not in increasing x order (%.17g, "
+                     "%.17g)", i, i + 1, x[i - 1], x[i]);
+            return 0;
+        }
+    if (n > 0 && (!isfinite(x[n - 1] - x[0]) || !isfinite(y[n - 1] - y[0]))) {
+        snprintf(why, why_size, "the points span too wide a range to interpolate (from %g to "
+                 "%g); keep them within about 1e300 of each other", x[0], x[n - 1]);
+        return 0;
+    }
+    return 1;
+}
+
 int tow_function_copy(tow_function *dst, const tow_function *src)
 {
     memset(dst, 0, sizeof *dst);
@@ -128,14 +152,36 @@ void tow_function_free(tow_function *f)
 
 /* ---- Pieces -------------------------------------------------------------
  * The function is a sequence of polynomial pieces p(s) = a0 + a1 s + a2 s^2 +
- * a3 s^3, s = t - origin, valid on [lo, hi): the left extension, one piece per
- * segment, the right extension. Evaluation, the integral and the excursion
- * search all walk these pieces, so they agree by construction. */
+ * a3 s^3, s = t - origin, valid on [lo, hi): the left extension, one or two
+ * pieces per segment, the right extension. Evaluation, the integral and the
+ * excursion search all walk these pieces, so they agree by construction.
+ *
+ * Why two pieces: an excitation's points may lie anywhere in time, and a
+ * spline segment from a point far before the match (t = -1e6 s) to one inside
+ * it, evaluated from its left knot, adds terms of size |b| s, |c| s^2 ... that
+ * cancel to a value near 1: every digit of that cancellation is lost, and so
+ * is the excitation the muscle sees. So a spline excitation's segment is
+ * evaluated from its nearer knot: the left half from x[k] with the left
+ * knot's coefficients, the right half from x[k+1] with the right knot's
+ * (value y[k+1], slope b[k+1], half curvature c[k+1], the segment's own
+ * third-derivative term d[k]: the same cubic in exact arithmetic, as the
+ * spline is twice continuously differentiable). A segment whose spacing was
+ * guarded (closer than TOW_SPLINE_MIN_DX) keeps its left form: its two forms
+ * are not the same cubic. Curves (extended by slope) keep SIMM's SEVAL form. */
 typedef struct {
     double t_lo, t_hi;  /* validity interval (may be infinite at the ends) */
     double origin;      /* s = t - origin */
     double a[4];        /* polynomial coefficients in s */
 } fn_piece;
+
+/* Is segment k of f evaluated from its right knot when dx = t - x[k]? */
+static int from_right(const tow_function *f, int k, double dx)
+{
+    if (f->kind != TOW_FN_NATURAL_CUBIC || f->extend != TOW_EXTEND_HOLD)
+        return 0;
+    double h = f->x[k + 1] - f->x[k];
+    return h > TOW_SPLINE_MIN_DX && dx + dx > h;
+}
 
 /* Does point k come before t: x[k] <= t, or x[k] < t for a left limit? */
 static int before(const tow_function *f, int k, double t, int left_limit)
@@ -183,8 +229,13 @@ static int find_segment(const tow_function *f, double t, int *segment, int left_
     return k;
 }
 
-/* Piece number p: 0 = left extension, 1..n-1 = segments, n = right extension. */
-static void get_piece(const tow_function *f, int p, fn_piece *out)
+/* Pieces are numbered 0 = left extension, 1 + 2k + half for segment k
+ * (half 0 from its left knot, half 1 from its right knot, empty when the
+ * segment is not split), 2n - 1 = right extension: 2n in all. Returns 0 when
+ * piece p is empty. */
+static int piece_count(const tow_function *f) { return 2 * f->n; }
+
+static int get_piece(const tow_function *f, int p, fn_piece *out)
 {
     int n = f->n;
     memset(out, 0, sizeof *out);
@@ -193,38 +244,51 @@ static void get_piece(const tow_function *f, int p, fn_piece *out)
         out->a[0] = f->y[0];
         if (f->extend == TOW_EXTEND_SLOPE && f->kind != TOW_FN_STEP && n >= 2)
             out->a[1] = f->b[0];
-        return;
+        return 1;
     }
-    if (p >= n) {
+    if (p >= 2 * n - 1) {
         out->t_lo = f->x[n - 1]; out->t_hi = INFINITY; out->origin = f->x[n - 1];
         out->a[0] = f->y[n - 1];
         if (f->extend == TOW_EXTEND_SLOPE && f->kind != TOW_FN_STEP && n >= 2)
             out->a[1] = f->b[n - 1];
-        return;
+        return 1;
     }
-    int k = p - 1;
-    out->t_lo = f->x[k]; out->t_hi = f->x[k + 1]; out->origin = f->x[k];
-    out->a[0] = f->y[k];
+    int k = (p - 1) / 2, half = (p - 1) % 2;
+    double h = f->x[k + 1] - f->x[k];
+    int split = from_right(f, k, h);    /* dx = h: split iff the segment is split at all */
+    /* The split point: the first t with dx + dx > h, as from_right decides. */
+    double mid = f->x[k] + 0.5 * h;
+    if (split)
+        while (!from_right(f, k, mid - f->x[k]) && mid < f->x[k + 1])
+            mid = nextafter(mid, INFINITY);
+    if (half == 1 && !split)
+        return 0;
+    out->t_lo = half ? mid : f->x[k];
+    out->t_hi = split && !half ? mid : f->x[k + 1];
+    out->origin = half ? f->x[k + 1] : f->x[k];
+    int j = half ? k + 1 : k;
+    out->a[0] = f->y[j];
     if (f->kind == TOW_FN_NATURAL_CUBIC) {
-        out->a[1] = f->b[k]; out->a[2] = f->c[k]; out->a[3] = f->d[k];
+        out->a[1] = f->b[j]; out->a[2] = f->c[j]; out->a[3] = f->d[k];
     } else if (f->kind == TOW_FN_LINEAR) {
         out->a[1] = f->b[k];
     }
+    return out->t_hi > out->t_lo;
 }
 
 static double poly(const double a[4], double s) { return a[0] + s * (a[1] + s * (a[2] + s * a[3])); }
 static double poly_slope(const double a[4], double s) { return a[1] + s * (2.0 * a[2] + 3.0 * s * a[3]); }
 
-/* Piece containing t: the last point at or before t starts it; at or past the
- * last point, the right extension. */
+/* Piece containing t: the last point at or before t starts its segment; at
+ * or past the last point, the right extension. */
 static int piece_of(const tow_function *f, double t)
 {
     int k = last_at_or_before(f, t);
     if (k < 0)
         return 0;
     if (k >= f->n - 1)
-        return f->n;
-    return k + 1;
+        return 2 * f->n - 1;
+    return 1 + 2 * k + from_right(f, k, t - f->x[k]);
 }
 
 /* The hot path of the right-hand side. Inside the points: the segment's
@@ -240,7 +304,12 @@ static double eval_from(const tow_function *f, double t, int *segment, int left_
         int k = find_segment(f, t, segment, left_limit);
         double dx = t - f->x[k];
         switch (f->kind) {
-        case TOW_FN_NATURAL_CUBIC: return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
+        case TOW_FN_NATURAL_CUBIC:
+            if (from_right(f, k, dx)) {
+                double r = t - f->x[k + 1];
+                return f->y[k + 1] + r * (f->b[k + 1] + r * (f->c[k + 1] + r * f->d[k]));
+            }
+            return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
         case TOW_FN_LINEAR: return f->y[k] + dx * f->b[k];
         default: return f->y[k];
         }
@@ -276,15 +345,17 @@ double tow_function_slope(const tow_function *f, double t)
 }
 
 /* ---- Clamped integral ---------------------------------------------------
- * On each piece the cubic is split at its critical points into monotone
- * runs; in each run the crossings of lo and hi are found by bisection to
- * machine precision; between crossings the clamped function is either a
- * constant or the polynomial itself, integrated in closed form. */
+ * Exact piece by piece, in time t rather than in s = t - origin: a piece
+ * whose origin is far from the match (a point at t = -1e17 s) would lose
+ * every digit of t - origin, so lengths are always differences of times
+ * inside [t0, t1]. On each piece the cubic is split at its critical points
+ * into monotone runs; in each run the crossings of lo and hi are found by
+ * bisection (in t, to adjacent doubles) on the value the simulator computes;
+ * between crossings the clamped function is a constant, or the cubic itself,
+ * integrated by three-point Gauss-Legendre, which is exact for cubics and,
+ * unlike differences of an antiderivative, never cancels. */
 
-static double poly_antideriv(const double a[4], double s)
-{
-    return s * (a[0] + s * (a[1] / 2.0 + s * (a[2] / 3.0 + s * a[3] / 4.0)));
-}
+static double piece_value(const fn_piece *pc, double t) { return poly(pc->a, t - pc->origin); }
 
 /* Critical points of the cubic in (s0, s1), sorted; returns their count (<= 2). */
 static int critical_points(const double a[4], double s0, double s1, double out[2])
@@ -315,22 +386,21 @@ static int critical_points(const double a[4], double s0, double s1, double out[2
     return k;
 }
 
-/* Root of p(s) = level in [s0, s1] where p is monotone and changes side. */
-static double bisect_level(const double a[4], double level, double s0, double s1)
+/* A t in [t0, t1] where the piece's value crosses level (it is on one side
+ * at t0 and on the other at t1). */
+static double bisect_level(const fn_piece *pc, double level, double t0, double t1)
 {
-    double f0 = poly(a, s0) - level;
-    for (int it = 0; it < 200; it++) {
-        double mid = 0.5 * (s0 + s1);
-        if (mid <= s0 || mid >= s1)
+    int below0 = piece_value(pc, t0) < level;
+    for (int it = 0; it < 2100; it++) {     /* enough halvings for any two doubles */
+        double mid = 0.5 * (t0 + t1);
+        if (mid <= t0 || mid >= t1)
             break;
-        double fm = poly(a, mid) - level;
-        if ((fm < 0) == (f0 < 0)) {
-            s0 = mid; f0 = fm;
-        } else {
-            s1 = mid;
-        }
+        if ((piece_value(pc, mid) < level) == below0)
+            t0 = mid;
+        else
+            t1 = mid;
     }
-    return 0.5 * (s0 + s1);
+    return t1;
 }
 
 static int cmp_double(const void *pa, const void *pb)
@@ -339,43 +409,60 @@ static int cmp_double(const void *pa, const void *pb)
     return (a > b) - (a < b);
 }
 
-/* Integral of clamp(p(s), lo, hi) for s in [s0, s1] (finite). */
-static double clamped_poly_integral(const double a[4], double s0, double s1, double lo,
-                                    double hi)
+/* Three-point Gauss-Legendre on [u, v]: exact for polynomials of degree 5. */
+static double gauss3(const fn_piece *pc, double u, double v)
 {
-    double cuts[16];
-    int nc = 0;
-    double crit[2];
-    int ncrit = critical_points(a, s0, s1, crit);
+    static const double node = 0.7745966692414833770359;  /* sqrt(3/5) */
+    double mid = 0.5 * (u + v), half = 0.5 * (v - u);
+    return half * ((5.0 / 9.0) * piece_value(pc, mid - half * node) +
+                   (8.0 / 9.0) * piece_value(pc, mid) +
+                   (5.0 / 9.0) * piece_value(pc, mid + half * node));
+}
+
+/* Integral of clamp(piece, lo, hi) over [u, v] (finite, u < v). */
+static double clamped_piece_integral(const fn_piece *pc, double u, double v, double lo,
+                                     double hi)
+{
+    if (pc->a[1] == 0.0 && pc->a[2] == 0.0 && pc->a[3] == 0.0) {  /* a constant */
+        double y = pc->a[0];
+        return (y < lo ? lo : y > hi ? hi : y) * (v - u);
+    }
     double run[4];
     int nrun = 0;
-    run[nrun++] = s0;
-    for (int i = 0; i < ncrit; i++)
-        run[nrun++] = crit[i];
-    run[nrun++] = s1;
-    cuts[nc++] = s0;
+    run[nrun++] = u;
+    double crit[2];
+    int ncrit = critical_points(pc->a, u - pc->origin, v - pc->origin, crit);
+    for (int i = 0; i < ncrit; i++) {
+        double t = pc->origin + crit[i];
+        if (t > run[nrun - 1] && t < v)
+            run[nrun++] = t;
+    }
+    run[nrun++] = v;
+    double cuts[16];
+    int nc = 0;
+    cuts[nc++] = u;
     for (int r = 0; r + 1 < nrun; r++) {
         double levels[2] = {lo, hi};
         for (int l = 0; l < 2; l++) {
-            double fa = poly(a, run[r]) - levels[l], fb = poly(a, run[r + 1]) - levels[l];
-            if ((fa < 0) != (fb < 0))
-                cuts[nc++] = bisect_level(a, levels[l], run[r], run[r + 1]);
+            int a = piece_value(pc, run[r]) < levels[l], b = piece_value(pc, run[r + 1]) < levels[l];
+            if (a != b)
+                cuts[nc++] = bisect_level(pc, levels[l], run[r], run[r + 1]);
         }
         cuts[nc++] = run[r + 1];
     }
     qsort(cuts, (size_t)nc, sizeof cuts[0], cmp_double);
     double sum = 0.0;
     for (int i = 0; i + 1 < nc; i++) {
-        double u = cuts[i], v = cuts[i + 1];
-        if (v <= u)
+        double a = cuts[i], b = cuts[i + 1];
+        if (!(b > a))
             continue;
-        double mid = poly(a, 0.5 * (u + v));
+        double mid = piece_value(pc, 0.5 * (a + b));
         if (mid <= lo)
-            sum += lo * (v - u);
+            sum += lo * (b - a);
         else if (mid >= hi)
-            sum += hi * (v - u);
+            sum += hi * (b - a);
         else
-            sum += poly_antideriv(a, v) - poly_antideriv(a, u);
+            sum += gauss3(pc, a, b);
     }
     return sum;
 }
@@ -388,13 +475,14 @@ double tow_function_integral_clamped(const tow_function *f, double t0, double t1
     if (f->n < 1) /* no function: the value 0, clamped */
         return (0.0 < lo ? lo : 0.0 > hi ? hi : 0.0) * (t1 - t0);
     double sum = 0.0;
-    for (int p = 0; p <= f->n; p++) {
+    for (int p = 0; p < piece_count(f); p++) {
         fn_piece pc;
-        get_piece(f, p, &pc);
+        if (!get_piece(f, p, &pc))
+            continue;
         double u = pc.t_lo > t0 ? pc.t_lo : t0;
         double v = pc.t_hi < t1 ? pc.t_hi : t1;
         if (v > u)
-            sum += clamped_poly_integral(pc.a, u - pc.origin, v - pc.origin, lo, hi);
+            sum += clamped_piece_integral(&pc, u, v, lo, hi);
     }
     return sum;
 }
@@ -404,28 +492,31 @@ int tow_function_find_excursion(const tow_function *f, double t0, double t1,
 {
     int found = 0;
     double worst = 0.0; /* distance outside the band */
-    for (int p = 0; f->n >= 1 && p <= f->n; p++) {
+    for (int p = 0; f->n >= 1 && p < piece_count(f); p++) {
         fn_piece pc;
-        get_piece(f, p, &pc);
+        if (!get_piece(f, p, &pc))
+            continue;
         double u = pc.t_lo > t0 ? pc.t_lo : t0;
         double v = pc.t_hi < t1 ? pc.t_hi : t1;
         if (!(v >= u))
             continue;
         double cand[4];
         int nc = 0;
-        cand[nc++] = u - pc.origin;
-        cand[nc++] = v - pc.origin;
+        cand[nc++] = u;
+        cand[nc++] = v;
         double crit[2];
         int k = critical_points(pc.a, u - pc.origin, v - pc.origin, crit);
-        for (int i = 0; i < k; i++)
-            cand[nc++] = crit[i];
+        for (int i = 0; i < k; i++) {
+            double t = pc.origin + crit[i];
+            cand[nc++] = t < u ? u : t > v ? v : t;
+        }
         for (int i = 0; i < nc; i++) {
-            double y = poly(pc.a, cand[i]);
+            double y = piece_value(&pc, cand[i]);
             double out = y < lo ? lo - y : y > hi ? y - hi : 0.0;
             if (out > worst) {
                 worst = out;
                 found = 1;
-                if (where_x) *where_x = cand[i] + pc.origin;
+                if (where_x) *where_x = cand[i];
                 if (extreme_y) *extreme_y = y;
             }
         }

@@ -124,19 +124,10 @@ static int build_curve(build_ctx *b, const tow_msl_curve *c, const char *what,
                 "spline, linear or step function", what, 0);
         return -1;
     }
-    for (int i = 0; i < c->n; i++)
-        if (!isfinite(c->x[i]) || !isfinite(c->y[i])) {
-            fail_at(b, c->where, "%s has a point that is not a finite number", what, 0);
-            return -1;
-        }
-    for (int i = 1; i < c->n; i++)
-        if (c->x[i] < c->x[i - 1]) {
-            fail_at(b, c->where, "%s: points must be in increasing x order", what, 0);
-            return -1;
-        }
-    if (!isfinite(c->x[c->n - 1] - c->x[0]) || !isfinite(c->y[c->n - 1] - c->y[0])) {
-        /* the spline's spacings and slopes would overflow to inf and 0 */
-        fail_at(b, c->where, "%s spans too wide a range of values to interpolate", what, 0);
+    char why[256], msg[400];
+    if (!tow_function_points_usable(c->x, c->y, c->n, why, sizeof why)) {
+        snprintf(msg, sizeof msg, "%%s: %s", why);
+        fail_at(b, c->where, msg, what, 0);
         return -1;
     }
     if (tow_function_init(out, c->kind, extend, c->x, c->y, c->n)) {
@@ -150,9 +141,12 @@ static void build_excitation(build_ctx *b, tow_muscle *m)
 {
     const tow_msl_muscle *s = b->src;
     const tow_msl_curve *e = &s->excitation;
-    if (!e->given) {
+    if (!e->given || e->n == 0) {
+        /* An empty beginexcitation block is no excitation (SPEC 3: 0, and a
+         * warning), as the rules check reads it too. */
         tow_diag_add(b->diag, TOW_DIAG_WARNING, s->where.file, s->where.line,
-                     "muscle '%s' has no excitation: its excitation is 0 throughout", s->name);
+                     "muscle '%s' has no excitation%s: its excitation is 0 throughout", s->name,
+                     e->given ? " (its excitation block has no points)" : "");
         m->has_excitation = 0;
         return;
     }
@@ -172,6 +166,11 @@ static void build_excitation(build_ctx *b, tow_muscle *m)
     /* The reader resolved the kind (excitation_format, or the named function's own). */
     if (build_curve(b, e, "the excitation", TOW_EXTEND_HOLD, &m->excitation) == 0)
         m->has_excitation = 1;
+}
+
+int tow_vmax_agrees(double vmax_per_s, double timescale_s)
+{
+    return fabs(vmax_per_s * timescale_s - 1.0) <= TOW_VMAX_AGREEMENT_REL;
 }
 
 int tow_model_build(const tow_msl_muscle *s, tow_muscle *m, tow_diag_list *diag)
@@ -212,7 +211,7 @@ int tow_model_build(const tow_msl_muscle *s, tow_muscle *m, tow_diag_list *diag)
         m->timescale_s = need(&b, &s->timescale, "timescale", 0);
         if (s->max_contraction_velocity.given && isfinite(m->timescale_s)) {
             double vmax = need(&b, &s->max_contraction_velocity, "max_contraction_velocity", 0);
-            if (isfinite(vmax) && fabs(vmax * m->timescale_s - 1.0) > 1e-9)
+            if (isfinite(vmax) && !tow_vmax_agrees(vmax, m->timescale_s))
                 fail_at(&b, s->max_contraction_velocity.where,
                         "%s %g disagrees with timescale (must equal 1/timescale)",
                         "max_contraction_velocity", vmax);

@@ -14,7 +14,7 @@ double tow_muscle_excitation_from(const tow_muscle *m, double t, int left_limit,
         return 0.0;
     double u = left_limit ? tow_function_left_limit_from(&m->excitation, t, segment)
                           : tow_function_eval_from(&m->excitation, t, segment);
-    return u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+    return u < TOW_EXCITATION_MIN ? TOW_EXCITATION_MIN : u > TOW_EXCITATION_MAX ? TOW_EXCITATION_MAX : u;
 }
 
 double tow_muscle_excitation(const tow_muscle *m, double t)
@@ -26,7 +26,8 @@ double tow_muscle_excitation_integral(const tow_muscle *m, double t0, double t1)
 {
     if (!m->has_excitation)
         return 0.0;
-    return tow_function_integral_clamped(&m->excitation, t0, t1, 0.0, 1.0);
+    return tow_function_integral_clamped(&m->excitation, t0, t1, TOW_EXCITATION_MIN,
+                                         TOW_EXCITATION_MAX);
 }
 
 double tow_activation_dot(const tow_muscle *m, double u, double a)

@@ -19,6 +19,8 @@
 #define TOW_COS_ALPHA_MIN  0.1    /* pennation never beyond acos(0.1) */
 #define TOW_FIBER_MIN_NORM 0.01   /* absolute floor of the normalized fiber length */
 #define TOW_DEFAULT_DAMPING 0.1
+#define TOW_EXCITATION_MIN 0.0   /* the excitation used is clamped to [MIN, MAX] (SPEC 3) */
+#define TOW_EXCITATION_MAX 1.0
 
 typedef enum {
     TOW_ACTIVATION_MODEL7 = 7,  /* lab eq. 1-2: tau_act / tau_deact */
@@ -77,6 +79,12 @@ typedef struct {
  * max_contraction_velocity that disagree, non-positive lengths...). Returns 0
  * or -1. The model owns copies of everything; the parsed muscle can be freed. */
 int tow_model_build(const tow_msl_muscle *src, tow_muscle *out, tow_diag_list *diag);
+
+/* Do max_contraction_velocity vmax and timescale tau_c say the same thing
+ * (vmax tau_c = 1 within 1e-9)? The builder and the rules check both ask
+ * this (rule vmax_consistency), so they cannot disagree. */
+int tow_vmax_agrees(double vmax_per_s, double timescale_s);
+#define TOW_VMAX_AGREEMENT_REL 1e-9
 
 /* Deep copy (e.g. to vary one parameter in a sweep). 0 or -1. */
 int tow_muscle_copy(tow_muscle *dst, const tow_muscle *src);

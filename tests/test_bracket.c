@@ -541,23 +541,23 @@ static void test_ids(void **state)
 {
     (void)state;
     char id[TOW_BRACKET_ID_MAX];
-    tow_bracket_make_id("alice.msl", id, sizeof id);
+    tow_entry_make_id("alice.msl", id, sizeof id);
     assert_string_equal(id, "alice");
-    tow_bracket_make_id("<script>.msl", id, sizeof id);
+    tow_entry_make_id("<script>.msl", id, sizeof id);
     assert_string_equal(id, "_script_");
-    tow_bracket_make_id("..msl", id, sizeof id);
+    tow_entry_make_id("..msl", id, sizeof id);
     assert_string_equal(id, "_");
-    tow_bracket_make_id(".msl", id, sizeof id);
+    tow_entry_make_id(".msl", id, sizeof id);
     assert_string_equal(id, "entry");
-    tow_bracket_make_id("a b/c\xff.msl", id, sizeof id);
+    tow_entry_make_id("a b/c\xff.msl", id, sizeof id);
     assert_string_equal(id, "a_b_c_");
     char longname[300];
     memset(longname, 'x', sizeof longname - 1);
     longname[sizeof longname - 1] = '\0';
-    tow_bracket_make_id(longname, id, sizeof id);
+    tow_entry_make_id(longname, id, sizeof id);
     assert_true(strlen(id) < TOW_BRACKET_ID_MAX - 7);
     char ids[3][TOW_BRACKET_ID_MAX] = {"a_b", "a_b", "a_b"};
-    tow_bracket_unique_ids(ids, 3);
+    tow_entry_unique_ids(ids, 3);
     assert_string_equal(ids[0], "a_b");
     assert_string_equal(ids[1], "a_b-2");
     assert_string_equal(ids[2], "a_b-3");
@@ -580,7 +580,7 @@ static void test_report_escaping_and_json(void **state)
     tow_bracket_run_options run = run_with(synth_play, &s, 1);
     tow_bracket_run(&b, e, &run);
     char *reason = strdup("x.msl:3: error: expected </script><!-- here");
-    tow_bracket_disq dq = {"x", "x<i>.msl", 1, &reason};
+    tow_excluded dq = {"x", "x<i>.msl", 1, &reason};
     tow_bracket_report rep = {"tournament", e, N, &dq, 1, "name", NULL, NULL, &b, NULL, 0};
 
     char *html = tow_bracket_html(&rep);

@@ -13,6 +13,7 @@
 
 #include "engine_fixture.h"
 #include "tow_design.h"
+#include "tow_entry.h"
 
 #include <nlopt.h>
 #include <stdlib.h>
@@ -61,7 +62,12 @@ static int check_text(const tow_rules *rules, const tow_design_point *p, tow_che
 {
     char *text = tow_design_msl_text(p, "designed", "a comment with */ inside");
     assert_non_null(text);
-    int rc = tow_check_text(rules, "designed.msl", text, (long)strlen(text), NULL, rep);
+    tow_entry e;
+    tow_entry_options opt = {rules};
+    int rc = tow_entry_load_text("designed.msl", text, (long)strlen(text), NULL, NULL, &opt, &e);
+    *rep = e.report;        /* the report moves out of the entry */
+    memset(&e.report, 0, sizeof e.report);
+    tow_entry_free(&e);
     free(text);
     return rc;
 }

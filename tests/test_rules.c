@@ -15,6 +15,7 @@
 
 #include "tow.h"
 #include "tow_rules.h"
+#include "tow_entry.h"
 
 #define RULES_PATH TOW_SOURCE_ROOT "/constraints/rules.txt"
 #define FIXTURES TOW_SOURCE_ROOT "/tests/rules"
@@ -844,8 +845,12 @@ static int check_folder(const char *dir, int need_expect, int *count)
             bad++;
             continue;
         }
-        tow_check_report rep;
-        assert_int_equal(tow_check_path(&r, path, &rep), 0);
+        tow_entry ent_;
+        tow_entry_options opt = {&r};
+        assert_int_equal(tow_entry_load(path, &opt, &ent_), 0);
+        tow_check_report rep = ent_.report;     /* the report moves out of the ent_ */
+        memset(&ent_.report, 0, sizeof ent_.report);
+        tow_entry_free(&ent_);
         broken_rules(&rep, got, sizeof got);
         if (strcmp(want, got)) {
             fprintf(stderr, "%s: expected [%s], broke [%s]\n", path, want, got);

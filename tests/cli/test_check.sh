@@ -92,7 +92,9 @@ check_exit "submit with a space in the file name" 0 "$TOW" submit "$TMP/bob smit
 mkdir "$TMP/inc"
 sed -n '/^beginmuscle/,$p' constraints/house.msl > "$TMP/inc/body.msl"
 printf '#include "body.msl"\n' > "$TMP/inc/main.msl"
-check_exit "entry with #include is legal to check" 0 "$TOW" check "$TMP/inc/main.msl"
+check_exit "entry with #include is illegal to check too (rule self_contained)" 1 "$TOW" check "$TMP/inc/main.msl"
+"$TOW" check "$TMP/inc/main.msl" > "$TMP/inc.out" 2>&1
+check_grep "check names the self_contained rule and the included file" 'includes 1 other file.*body.msl' "$TMP/inc.out"
 check_exit "entry with #include refused by submit" 1 "$TOW" submit "$TMP/inc/main.msl" --to "$S"
 [ ! -e "$S/main.msl" ] && ok "included entry not stored" || not_ok "included entry stored"
 

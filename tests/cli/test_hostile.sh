@@ -96,7 +96,7 @@ mkfifo "$G/fifo.msl"
 
 gen_expect() {
   cat <<'EOF'
-big_20mb.msl          error   file larger than the 8 MiB limit
+big_20mb.msl          error   larger than the limit of 8388608 bytes
 million_points.msl    illegal 1000000 excitation points > 1000
 many_macros.msl       error   more than 10000 different macros
 many_muscles.msl      error   more than 1000 muscles in one file
@@ -107,7 +107,7 @@ warning_flood.msl     warning more than 99 warnings: the rest are not shown
 error_flood.msl       error   more than 99 errors: the rest are not shown
 long_lines.msl        ok      -
 paren_flood.msl       error   expected a number pair (x, y) in beginexcitation, found '( ( (
-fifo.msl              error   not a regular file
+fifo.msl              error   is a FIFO (named pipe), not a file
 EOF
 }
 while read -r file outcome pattern; do

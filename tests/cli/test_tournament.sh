@@ -16,7 +16,7 @@ printf 'garbage\n\001\002\377\n' > "$D/garbage.msl"
 # Hostile names: in the file name and as the muscle name.
 sed 's/^beginmuscle steady/beginmuscle <script>alert(1)<\/script>/' "$E/steady.msl" \
     > "$D/<script>alert(2)<b>.msl"
-sed 's/^beginmuscle steady/beginmuscle ..\/..\/x/' "$E/steady.msl" > "$D/..x\"q'.msl"
+sed 's/^beginmuscle steady/beginmuscle ..\/..\/x/' "$E/steady.msl" > "$D/q\"x'.msl"
 
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); $2" "$1"; }
 

@@ -213,4 +213,27 @@ house; F0="abc"
 entry unreadable_fail unreadable "max_force is not a number"
 house; EXTRA="a_keyword_nobody_knows 3"
 entry unreadable_pass legal "an unknown keyword is a warning, not an error"
+# vmax_consistency at the model builder's own criterion (vmax x timescale = 1
+# within 1e-9): the rules check asks the same function, so this is refused
+# at check time, not only on the day
+house; MCV="max_contraction_velocity 5.0000000050005"
+entry vmax_consistency_fail_builder vmax_consistency "vmax x timescale = 1.0000000010001"
+
+# self_contained: an entry is one file, no #include
+house; EXTRA='#include "self_contained_body.inc"'
+entry self_contained_fail self_contained "includes a file (which holds a comment only)"
+printf '/* included by self_contained_fail.msl */\n' > self_contained_body.inc
+house
+entry self_contained_pass legal "one file"
+
+# model: anything the model builder refuses is illegal at check time
+house; PENN="-1e-12"
+entry model_fail model "pennation -1e-12 deg passes the rules' boundary tolerance, the builder refuses a negative angle"
+house; PENN="0"
+entry model_pass legal "pennation exactly 0"
+
+# an empty excitation block is no excitation (0 and a warning), as the
+# builder reads it too
+house; EXC="" EXTRA=$'excitation_format step_function\nbeginexcitation time\nendexcitation'
+entry excitation_function_pass_empty legal "an empty excitation block: excitation 0, a warning"
 echo "fixtures written: $(ls *.msl | wc -l)"

@@ -1,0 +1,150 @@
+/* field.c - the entrants of a folder, loaded (tow_entry.h).
+ *
+ * The scanner decides which files are entrants; each goes through the
+ * entry pipeline; what does not play is excluded with every reason. The
+ * tournament, the league and the design search's opponents are all fields. */
+#include "tow_entry.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+void tow_entry_make_id(const char *file_name, char *id, size_t id_size)
+{
+    size_t len = strlen(file_name);
+    if (len >= 4 && !strcasecmp(file_name + len - 4, ".msl"))
+        len -= 4;
+    /* Leave room for a "-NNNNNN" uniqueness suffix. */
+    size_t cap = id_size > 8 ? id_size - 8 : 1;
+    size_t k = 0;
+    for (size_t i = 0; i < len && k + 1 < cap; i++) {
+        unsigned char c = (unsigned char)file_name[i];
+        int safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                   (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+        /* A leading dot would make a hidden file or "..": never. */
+        if (c == '.' && k == 0)
+            safe = 0;
+        id[k++] = safe ? (char)c : '_';
+    }
+    id[k] = '\0';
+    if (k == 0)
+        snprintf(id, id_size, "entry");
+}
+
+void tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n)
+{
+    for (int i = 1; i < n; i++) {
+        int clash = 0;
+        for (int j = 0; j < i && !clash; j++)
+            clash = !strcmp(ids[i], ids[j]);
+        if (!clash)
+            continue;
+        char base[TOW_ENTRY_ID_MAX];
+        memcpy(base, ids[i], sizeof base);
+        for (int k = 2; clash; k++) {
+            /* At most ID_MAX - 13 bytes of the base: room for "-" and any int. */
+            snprintf(ids[i], TOW_ENTRY_ID_MAX, "%.*s-%d", TOW_ENTRY_ID_MAX - 13, base, k);
+            clash = 0;
+            for (int j = 0; j < n && !clash; j++)
+                clash = j != i && !strcmp(ids[i], ids[j]);
+        }
+    }
+}
+
+/* Exclude file k with the reasons of its verdict (or one reason). */
+static int exclude(tow_field *f, const char *id, const char *file, const tow_entry *e,
+                   const char *reason)
+{
+    tow_excluded *x = &f->excluded[f->excluded_count];
+    memset(x, 0, sizeof *x);
+    snprintf(x->id, sizeof x->id, "%s", id);
+    if (!(x->file = strdup(file)))
+        return -1;
+    tow_diag_list d = {0};
+    if (e)
+        tow_entry_errors(e, &d);
+    else
+        tow_diag_add(&d, TOW_DIAG_ERROR, NULL, 0, "%s", reason);
+    x->reasons = calloc((size_t)d.count + 1, sizeof *x->reasons);
+    for (int i = 0; x->reasons && i < d.count; i++) {
+        const tow_diag *g = &d.items[i];
+        char line[1600];
+        if (g->file && g->line > 0)
+            snprintf(line, sizeof line, "%s:%d: %s", g->file, g->line, g->message);
+        else if (g->file)
+            snprintf(line, sizeof line, "%s: %s", g->file, g->message);
+        else
+            snprintf(line, sizeof line, "%s", g->message);
+        if ((x->reasons[x->reason_count] = strdup(line)))
+            x->reason_count++;
+    }
+    tow_diag_free(&d);
+    f->excluded_count++;
+    return x->reasons ? 0 : -1;
+}
+
+int tow_field_load(const char *dir, const tow_entry_options *opt, tow_field_progress progress,
+                   void *ctx, tow_field *out, tow_diag_list *diag)
+{
+    memset(out, 0, sizeof *out);
+    tow_scan scan;
+    if (tow_entry_scan(dir, &scan, diag) != 0)
+        return -1;
+    int n = scan.count;
+    char (*ids)[TOW_ENTRY_ID_MAX] = calloc((size_t)n + 1, sizeof *ids);
+    out->dir = strdup(dir);
+    out->file_count = n;
+    out->entrants = calloc((size_t)n + 1, sizeof *out->entrants);
+    out->excluded = calloc((size_t)n + 1, sizeof *out->excluded);
+    int rc = ids && out->dir && out->entrants && out->excluded ? 0 : -1;
+    for (int k = 0; rc == 0 && k < n; k++)
+        tow_entry_make_id(scan.items[k].name, ids[k], sizeof ids[k]);
+    if (rc == 0)
+        tow_entry_unique_ids(ids, n);
+    for (int k = 0; rc == 0 && k < n; k++) {
+        const tow_scan_item *it = &scan.items[k];
+        int plays = 0;
+        if (it->skip_reason) {
+            rc = exclude(out, ids[k], it->name, NULL, it->skip_reason);
+        } else {
+            tow_field_entrant *en = &out->entrants[out->entrant_count];
+            if (tow_entry_load(it->path, opt, &en->entry) != 0) {
+                tow_entry_free(&en->entry);
+                rc = -1;
+            } else if (!en->entry.report.valid) {
+                rc = exclude(out, ids[k], it->name, &en->entry, NULL);
+                tow_entry_free(&en->entry);
+            } else {
+                snprintf(en->id, sizeof en->id, "%s", ids[k]);
+                out->entrant_count++;
+                plays = 1;
+            }
+        }
+        if (progress && rc == 0)
+            progress(it->name, k, n, plays, ctx);
+    }
+    if (rc != 0)
+        tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "out of memory loading the entries");
+    free(ids);
+    tow_scan_free(&scan);
+    return rc;
+}
+
+void tow_field_free(tow_field *f)
+{
+    if (!f)
+        return;
+    for (int i = 0; i < f->entrant_count; i++)
+        tow_entry_free(&f->entrants[i].entry);
+    free(f->entrants);
+    for (int i = 0; i < f->excluded_count; i++) {
+        for (int k = 0; k < f->excluded[i].reason_count; k++)
+            free(f->excluded[i].reasons[k]);
+        free(f->excluded[i].reasons);
+        free(f->excluded[i].file);
+    }
+    free(f->excluded);
+    free(f->dir);
+    memset(f, 0, sizeof *f);
+}

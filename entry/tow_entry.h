@@ -1,0 +1,207 @@
+/* tow_entry.h - the one path from a file to a playable entry.
+ *
+ * Every command that takes a muscle file goes this way, and none repeats a
+ * step of it (check, submit, tournament, league, design, sweep, serve,
+ * simulate, the experiments):
+ *
+ *   load     the file's bytes: a regular file, bounded, never blocking
+ *            (util/file.c); its SHA-256
+ *   read     the reader (engine/msl_*.c): the parsed description; a UTF-8
+ *            byte-order mark is skipped with a warning
+ *   select   FILE.msl:NAME takes one muscle out of a whole model (Delp's
+ *            leg, an arm); a file of several muscles without NAME lists them
+ *   check    the rules (constraints/): every rule with value, limit,
+ *            verdict, file and line
+ *   build    the model builder (engine/model.c); anything it refuses is a
+ *            violation of rule `model` with its file and line, so a file
+ *            `tow check` calls legal always builds and plays
+ *
+ * and one verdict, tow_entry. The folder scanner decides, once for every
+ * command, which files of a folder are entrants and why each other file that
+ * looks like one is not; a field is a scanned folder loaded entry by entry.
+ * The store keeps a submission the way `tow submit` and `tow serve` do. */
+#ifndef TOW_ENTRY_H
+#define TOW_ENTRY_H
+
+#include <jansson.h>
+#include <stddef.h>
+
+#include "tow.h"
+#include "tow_rules.h"
+#include "tow_util.h"
+
+/* ---- One entry ------------------------------------------------------------ */
+
+typedef struct {
+    const tow_rules *rules;     /* judge by these; NULL: no rules (a SIMM muscle simulated
+                                   as its file says: read, select and build only) */
+} tow_entry_options;
+
+typedef struct {
+    char *spec;                 /* as given: "FILE" or "FILE:NAME" (owned) */
+    char *path;                 /* the file (owned) */
+    char *select;               /* NAME of FILE:NAME, or NULL (owned) */
+    char *text;                 /* the bytes read, NUL-terminated: what was checked is what
+                                   `tow submit` stores (owned; NULL when unreadable) */
+    long bytes;                 /* their number */
+    char sha256[TOW_SHA256_HEX_SIZE]; /* SHA-256 of the bytes ("" when unreadable) */
+    tow_check_report report;    /* the verdict: valid, every rule, violations with rule id,
+                                   file and line, warnings, derived quantities. Without
+                                   rules: only reader and builder problems (rules "unreadable",
+                                   "one_muscle", "model") */
+    int built;                  /* 1: model holds the built muscle (report.valid) */
+    tow_muscle model;           /* the immutable model, when built (owned) */
+} tow_entry;
+
+/* Split "FILE.msl:NAME" into the file and the muscle name. The part after
+ * the last ':' is a name when the part before it ends in .msl (any letter
+ * case) and the whole spec is not itself an existing file. Writes the file
+ * to path (and NAME to name, "" when none). 0, or -1 when a buffer is too small. */
+int tow_entry_split_spec(const char *spec, char *path, size_t path_size, char *name,
+                         size_t name_size);
+
+/* Load, read, select, check and build the entry at spec. Always fills out
+ * (free it with tow_entry_free); the verdict is out->report (read_failed
+ * for a file that cannot be read or parsed). Returns 0, or -1 when memory
+ * ran out (then the verdict is not valid). */
+int tow_entry_load(const char *spec, const tow_entry_options *opt, tow_entry *out);
+
+/* The same for bytes already in memory (a design candidate, an upload).
+ * name is used in messages; base_dir resolves #include (NULL refuses it;
+ * an entry may not #include anyway when judged by rules); select may be NULL. */
+int tow_entry_load_text(const char *name, const char *text, long length, const char *base_dir,
+                        const char *select, const tow_entry_options *opt, tow_entry *out);
+
+/* Move the built model out of the entry (the caller owns it then). 0, or -1
+ * when the entry was not built. */
+int tow_entry_take_model(tow_entry *e, tow_muscle *model);
+
+void tow_entry_free(tow_entry *e);
+
+/* Every error of the verdict as "file:line: rule: message" diagnostics. */
+void tow_entry_errors(const tow_entry *e, tow_diag_list *diag);
+
+/* The verdict as one JSON object: file, muscle, valid, readable, sha256,
+ * bytes, violations [{rule, file, line, value, limit, unit, message}],
+ * warnings [{file, line, message}], derived, rules (every rule with its
+ * status). What `tow check --json` prints per entry and `tow serve`
+ * answers. New reference; NULL when memory runs out. */
+json_t *tow_entry_json(const tow_entry *e);
+
+/* ---- Every muscle of a file (no rules) -------------------------------------- */
+
+/* Read spec and build each of its muscles (the selected one for
+ * FILE:NAME), as `tow simulate` uses a SIMM file with two muscles.
+ * *models is allocated (tow_entry_free_models). Returns the number of
+ * muscles, or -1 with the reasons in diag. Warnings go to diag either way. */
+int tow_entry_load_models(const char *spec, tow_muscle **models, tow_diag_list *diag);
+void tow_entry_free_models(tow_muscle *models, int count);
+
+/* A file that must hold exactly one muscle (or FILE:NAME): the house
+ * muscle, a design start, a sweep entry without rules. 0 or -1 (diag). */
+int tow_entry_load_one(const char *spec, tow_muscle *model, tow_diag_list *diag);
+
+/* ---- The folder scanner (scan.c) ------------------------------------------------ */
+
+/* One file of a folder that looks like an entry (its name ends in .msl,
+ * in any letter case). */
+typedef struct {
+    char *name;                 /* the file name in the folder (owned; any bytes) */
+    char *path;                 /* folder/name (owned) */
+    char *skip_reason;          /* why it is not an entrant (owned), NULL for an entrant */
+} tow_scan_item;
+
+typedef struct {
+    int count;                  /* files that look like entries */
+    tow_scan_item *items;       /* sorted by name, byte order (owned) */
+    int entrant_count;          /* items without a skip reason */
+} tow_scan;
+
+/* The one set of rules for what in a folder is an entrant:
+ *   - a name ending in .msl, .MSL or any other letter case of it;
+ *   - not hidden (a name starting with '.' is listed, skipped);
+ *   - a regular file (folders, FIFOs, devices, sockets are listed, skipped);
+ *   - a symbolic link is followed only when its target stays inside the
+ *     folder and is a regular file (else listed, skipped), as #include is
+ *     confined;
+ *   - not recursive.
+ * (An entry that #includes another file is an entrant that breaks rule
+ * `self_contained`: the pipeline says so, not the scanner.)
+ * 0, or -1 when the folder cannot be read (diag). */
+int tow_entry_scan(const char *dir, tow_scan *out, tow_diag_list *diag);
+void tow_scan_free(tow_scan *s);
+
+/* ---- A field: the entrants of a folder, loaded (field.c) ---------------------------- */
+
+#define TOW_ENTRY_ID_MAX 64     /* entrant id buffer, bytes incl. NUL */
+
+/* A file of the folder that does not play, with every reason. */
+typedef struct {
+    char id[TOW_ENTRY_ID_MAX];  /* sanitized id of the file name */
+    char *file;                 /* file name as found (owned; any bytes) */
+    int reason_count;
+    char **reasons;             /* "file:line: rule: message" lines (owned) */
+} tow_excluded;
+
+/* One entrant that plays. */
+typedef struct {
+    char id[TOW_ENTRY_ID_MAX];  /* output-safe id: [A-Za-z0-9._-], never starting with '.',
+                                   unique in the field; from the file name */
+    tow_entry entry;            /* its verdict (valid) and built model */
+} tow_field_entrant;
+
+typedef struct {
+    char *dir;                  /* the folder (owned) */
+    int file_count;             /* files that looked like entries */
+    int entrant_count;
+    tow_field_entrant *entrants;/* in file-name order (owned; the array never moves after
+                                   tow_field_load, so models can be shared by pointer) */
+    int excluded_count;
+    tow_excluded *excluded;     /* skipped and disqualified files, in file-name order (owned) */
+} tow_field;
+
+/* Called after each file is judged (progress); may be NULL. */
+typedef void (*tow_field_progress)(const char *file, int index, int count, int plays, void *ctx);
+
+/* Scan dir and load every entrant with opt (rules required). Files that are
+ * skipped or break a rule are excluded with their reasons. 0, or -1 when
+ * the folder cannot be read or memory runs out (diag). */
+int tow_field_load(const char *dir, const tow_entry_options *opt, tow_field_progress progress,
+                   void *ctx, tow_field *out, tow_diag_list *diag);
+void tow_field_free(tow_field *f);
+
+/* Entrant ids from file names: the stem without ".msl", every byte outside
+ * [A-Za-z0-9._-] replaced by '_', leading dots replaced, at most
+ * TOW_ENTRY_ID_MAX - 8 bytes (room for a "-N" suffix), "entry" if empty. */
+void tow_entry_make_id(const char *file_name, char *id, size_t id_size);
+
+/* Make ids unique in place: a repeated id gets "-2", "-3", ... in array order. */
+void tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n);
+
+/* ---- The submission store (store.c) ---------------------------------------------------- */
+
+#define TOW_STORE_NAME_MAX 100  /* longest submission name, without .msl */
+
+/* Is name a valid submission name: 1 to TOW_STORE_NAME_MAX characters of
+ * letters, digits, '_', '-', '.', not starting with '.'? */
+int tow_store_name_valid(const char *name);
+
+/* A submission name from a file name: its last component without .msl,
+ * other bytes replaced by '_', a leading '.' replaced. 0, or -1 when empty
+ * or too long. */
+int tow_store_name_from_file(const char *file, char *name, size_t size);
+
+typedef struct {
+    char path[4200];            /* DIR/NAME.msl */
+    char backup[4300];          /* DIR/NAME.msl.~N~ when an earlier version was kept, else "" */
+    int unchanged;              /* 1: the same bytes were already stored; nothing written */
+} tow_store_result;
+
+/* Store the bytes of a checked entry as dir/NAME.msl: atomic (temporary
+ * file, fsync, rename, folder fsync), an earlier different version kept as
+ * NAME.msl.~N~. The caller has judged the entry (tow_entry_load_text of
+ * these very bytes). 0, or -1 with the reason in diag (nothing changed). */
+int tow_store_submission(const char *dir, const char *name, const char *text, long length,
+                         tow_store_result *out, tow_diag_list *diag);
+
+#endif

@@ -1,0 +1,1 @@
+/* included by self_contained_fail.msl */
