@@ -263,9 +263,9 @@ static void on_match(tow_bracket_match *m, void *ctx)
         } else {
             if (!text)
                 tow_diag_add(&diag, TOW_DIAG_ERROR, name, 0, "out of memory");
-            tow_diag_print(&diag, stderr);
             h->failures++;
         }
+        tow_diag_print(&diag, stderr);
         free(text);
         tow_diag_free(&diag);
     }
@@ -289,10 +289,9 @@ static int write_outputs(const args *a, tow_outdir *out, const tow_bracket_repor
     if (rc == 0 && (tow_outdir_write(out, "bracket.txt", text, strlen(text), &diag) ||
                     tow_outdir_write(out, "index.html", html, strlen(html), &diag) ||
                     tow_outdir_write(out, "results.json", json, strlen(json), &diag) ||
-                    tow_outdir_finish(out, &diag))) {
-        tow_diag_print(&diag, stderr);
+                    tow_outdir_finish(out, &diag)))
         rc = -1;
-    }
+    tow_diag_print(&diag, stderr);      /* errors, and files of the user's kept as backups */
     if (rc == 0)
         fputs(text, stdout);
     tow_diag_free(&diag);

@@ -36,6 +36,8 @@ struct tow_outdir {
     char **written;             /* "name" or "sub/name", in the order written (owned) */
     int sub_count, sub_cap;
     tow_outdir **subs;          /* subfolders opened (owned by the top) */
+    int old_count;
+    char **old;                 /* the previous run's manifest, as read at open (top only) */
 };
 
 /* One path component we are willing to create: not empty, no '/', not "."
@@ -81,6 +83,8 @@ static int stale_temp(const char *name)
         return 0;
     return pid != (long)getpid() && kill((pid_t)pid, 0) != 0 && errno == ESRCH;
 }
+
+static int keep_backup(int dfd, const char *name, char *kept, size_t size);
 
 /* The atomic write itself, in folder dfd. show is the path for messages. */
 static int write_at(int dfd, const char *name, const char *show, const void *data, size_t len,
@@ -143,6 +147,65 @@ static tow_outdir *outdir_new(int fd, const char *path, const char *prefix, tow_
     return d;
 }
 
+static int push_name(char ***list, int *count, int *cap, char *s)
+{
+    if (!s)
+        return -1;
+    if (*count == *cap) {
+        int n = *cap ? 2 * *cap : 64;
+        char **p = realloc(*list, (size_t)n * sizeof *p);
+        if (!p) {
+            free(s);
+            return -1;
+        }
+        *list = p;
+        *cap = n;
+    }
+    (*list)[(*count)++] = s;
+    return 0;
+}
+
+/* The entries of the manifest in folder fd (none when there is none). */
+static void read_manifest(int fd, char ***list, int *count)
+{
+    *list = NULL;
+    *count = 0;
+    int mfd = openat(fd, TOW_OUTDIR_MANIFEST, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (mfd < 0)
+        return;
+    struct stat st;
+    char *text = NULL;
+    size_t used = 0;
+    if (fstat(mfd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size < MANIFEST_MAX_BYTES)
+        text = malloc((size_t)st.st_size + 1);
+    while (text && used < (size_t)st.st_size) {
+        ssize_t r = read(mfd, text + used, (size_t)st.st_size - used);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            break;
+        used += (size_t)r;
+    }
+    close(mfd);
+    if (!text)
+        return;
+    text[used] = '\0';
+    int cap = 0;
+    char *save = NULL;
+    for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save))
+        if (line[0] != '#' && push_name(list, count, &cap, strdup(line)) != 0)
+            break;
+    free(text);
+}
+
+static int listed(char *const *list, int count, const char *entry)
+{
+    for (int i = 0; i < count; i++)
+        if (!strcmp(list[i], entry))
+            return 1;
+    return 0;
+}
+
 tow_outdir *tow_outdir_open(const char *path, int create, tow_diag_list *diag)
 {
     if (create && mkdir(path, 0777) != 0 && errno != EEXIST) {
@@ -160,26 +223,10 @@ tow_outdir *tow_outdir_open(const char *path, int create, tow_diag_list *diag)
     if (!d) {
         close(fd);
         tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "out of memory");
+        return NULL;
     }
+    read_manifest(fd, &d->old, &d->old_count);
     return d;
-}
-
-static int push_name(char ***list, int *count, int *cap, char *s)
-{
-    if (!s)
-        return -1;
-    if (*count == *cap) {
-        int n = *cap ? 2 * *cap : 64;
-        char **p = realloc(*list, (size_t)n * sizeof *p);
-        if (!p) {
-            free(s);
-            return -1;
-        }
-        *list = p;
-        *cap = n;
-    }
-    (*list)[(*count)++] = s;
-    return 0;
 }
 
 tow_outdir *tow_outdir_sub(tow_outdir *parent, const char *name, tow_diag_list *diag)
@@ -241,15 +288,38 @@ int tow_outdir_write(tow_outdir *d, const char *name, const void *data, size_t l
 {
     char show[4096];
     snprintf(show, sizeof show, "%s/%s", d->path, name ? name : "");
-    /* The folder is synced once at the end (tow_outdir_finish), not per
-     * file: a league writes thousands of motion files. */
-    if (write_at(d->fd, name, show, data, len, 0, diag) != 0)
-        return -1;
-    d->dirty = 1;
     size_t n = strlen(d->prefix) + strlen(name) + 1;
     char *entry = malloc(n);
-    if (entry)
-        snprintf(entry, n, "%s%s", d->prefix, name);
+    if (!entry) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, show, 0, "out of memory");
+        return -1;
+    }
+    snprintf(entry, n, "%s%s", d->prefix, name);
+    /* A file this folder's earlier runs did not make is the user's: it is
+     * kept as NAME.~N~ before ours takes its name. */
+    struct stat st;
+    char kept[600] = "";
+    if (plain_name(name) && fstatat(d->fd, name, &st, AT_SYMLINK_NOFOLLOW) == 0 &&
+        S_ISREG(st.st_mode) && !listed(d->top->old, d->top->old_count, entry) &&
+        !tow_outdir_wrote(d, name)) {
+        if (keep_backup(d->fd, name, kept, sizeof kept) != 0) {
+            tow_diag_add(diag, TOW_DIAG_ERROR, show, 0, "exists and was not made by tow; it "
+                         "cannot be kept as a backup (%s), so nothing was written", strerror(errno));
+            free(entry);
+            return -1;
+        }
+        tow_diag_add(diag, TOW_DIAG_WARNING, show, 0, "was not made by an earlier run: kept "
+                     "as %s/%s", d->path, kept);
+    }
+    /* The folder is synced once at the end (tow_outdir_finish), not per
+     * file: a league writes thousands of motion files. */
+    if (write_at(d->fd, name, show, data, len, 0, diag) != 0) {
+        if (kept[0])
+            unlinkat(d->fd, kept, 0);
+        free(entry);
+        return -1;
+    }
+    d->dirty = 1;
     if (tow_outdir_wrote(d, name)) {
         free(entry);
         return 0;
@@ -335,30 +405,9 @@ int tow_outdir_finish(tow_outdir *d, tow_diag_list *diag)
 {
     tow_outdir *top = d->top;
     /* What the previous run made and this one did not make again. */
-    int mfd = openat(top->fd, TOW_OUTDIR_MANIFEST, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
-    if (mfd >= 0) {
-        struct stat st;
-        if (fstat(mfd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size < MANIFEST_MAX_BYTES) {
-            char *text = malloc((size_t)st.st_size + 1);
-            size_t used = 0;
-            while (text && used < (size_t)st.st_size) {
-                ssize_t r = read(mfd, text + used, (size_t)st.st_size - used);
-                if (r < 0 && errno == EINTR)
-                    continue;
-                if (r <= 0)
-                    break;
-                used += (size_t)r;
-            }
-            if (text) {
-                text[used] = '\0';
-                for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n"))
-                    if (line[0] != '#' && !top_wrote(top, line))
-                        remove_entry(top->fd, line);
-            }
-            free(text);
-        }
-        close(mfd);
-    }
+    for (int i = 0; i < top->old_count; i++)
+        if (!top_wrote(top, top->old[i]))
+            remove_entry(top->fd, top->old[i]);
     remove_stale_temps(top->fd);
     for (int i = 0; i < top->sub_count; i++)
         remove_stale_temps(top->subs[i]->fd);
@@ -404,6 +453,9 @@ void tow_outdir_close(tow_outdir *d)
     for (int i = 0; i < d->written_count; i++)
         free(d->written[i]);
     free(d->written);
+    for (int i = 0; i < d->old_count; i++)
+        free(d->old[i]);
+    free(d->old);
     free(d->subs);
     free(d->path);
     free(d->prefix);
@@ -464,6 +516,23 @@ static long last_backup(int dfd, const char *name)
     return best;
 }
 
+/* Hard-link name to the next free NAME.~N~ in dfd (written to kept). The
+ * old bytes keep a name and name exists at every instant. Another writer
+ * may take the same number at the same time: linkat fails with EEXIST
+ * then, and the next is tried. 0, or -1 with errno set. */
+static int keep_backup(int dfd, const char *name, char *kept, size_t size)
+{
+    for (long k = last_backup(dfd, name) + 1; k <= BACKUP_MAX; k++) {
+        snprintf(kept, size, "%s.~%ld~", name, k);
+        if (linkat(dfd, name, dfd, kept, 0) == 0)
+            return 0;
+        if (errno != EEXIST)
+            break;
+    }
+    kept[0] = '\0';
+    return -1;
+}
+
 int tow_write_file(const char *path, const void *data, size_t len, tow_replace_policy policy,
                    char *backup, size_t backup_size, int *unchanged, tow_diag_list *diag)
 {
@@ -516,18 +585,7 @@ int tow_write_file(const char *path, const void *data, size_t len, tow_replace_p
     }
     char kept[4096] = "";
     if (exists && policy == TOW_REPLACE_BACKUP) {
-        /* A hard link: the old bytes keep a name, and path exists at every
-         * instant. Another writer may take the same number at the same
-         * time: linkat fails with EEXIST then, and the next is tried. */
-        int linked = 0;
-        for (long k = last_backup(dfd, name) + 1; k <= BACKUP_MAX && !linked; k++) {
-            snprintf(kept, sizeof kept, "%s.~%ld~", name, k);
-            if (linkat(dfd, name, dfd, kept, 0) == 0)
-                linked = 1;
-            else if (errno != EEXIST)
-                break;
-        }
-        if (!linked) {
+        if (keep_backup(dfd, name, kept, sizeof kept) != 0) {
             tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot keep the existing file as a "
                          "backup: %s; nothing written", strerror(errno));
             close(dfd);

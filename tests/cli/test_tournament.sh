@@ -165,3 +165,60 @@ assert dom.count('<polyline') >= 5, "curves drawn"
 assert '<script>alert' not in dom
 EOF
 fi
+
+# ---- one scanner: what in a folder plays (issue 12) ----
+F=$TMP/scan
+mkdir -p "$F" "$TMP/elsewhere"
+cp "$E/sprinter.msl" "$E/feather.msl" "$F/"
+cp "$E/steady.msl" "$F/.hidden.msl"            # hidden: listed, does not play
+cp "$E/early_bird.msl" "$F/UPPER.MSL"          # any letter case of .msl plays
+cp "$E/pennate30.msl" "$TMP/elsewhere/outside.msl"
+ln -s "$TMP/elsewhere/outside.msl" "$F/link_out.msl"   # leaves the folder: listed
+ln -s "sprinter.msl" "$F/link_in.msl"                  # stays inside: plays
+mkdir "$F/folder.msl"                                  # a folder: listed
+mkfifo "$F/pipe.msl"                                   # a FIFO: listed, never waited on
+printf '#include "sprinter.msl"\n' > "$F/includer.msl" # #include: rule self_contained
+timeout 60 "$TOW" tournament "$F" --out "$TMP/scan_out" --seeding name > /dev/null 2> "$TMP/scan.err"
+rc=$?
+[ "$rc" -eq 0 ] && ok "tournament over a folder with a FIFO finishes (exit 0)" \
+  || not_ok "tournament over a folder with a FIFO finishes (exit $rc)"
+json "$TMP/scan_out/results.json" '
+ids = sorted(e["id"] for e in d["entrants"])
+assert ids == ["UPPER", "feather", "link_in", "sprinter"], ids
+dq = {x["file"]: " ".join(x["reasons"]) for x in d["disqualified"]}
+assert "hidden" in dq[".hidden.msl"], dq
+assert "outside the folder" in dq["link_out.msl"], dq
+assert "folder" in dq["folder.msl"] and "FIFO" in dq["pipe.msl"], dq
+assert "self_contained" in dq["includer.msl"], dq
+' && ok "scanner: case, hidden, symlinks, folders, FIFOs, #include listed with reasons" \
+  || not_ok "scanner: case, hidden, symlinks, folders, FIFOs, #include listed with reasons"
+"$TOW" check "$F" > "$TMP/scan_check.txt" 2>&1
+grep -q '\.hidden\.msl: not an entrant: hidden' "$TMP/scan_check.txt" \
+  && grep -q 'pipe\.msl: not an entrant: a FIFO' "$TMP/scan_check.txt" \
+  && grep -q 'UPPER.MSL: early_bird: legal' "$TMP/scan_check.txt" \
+  && grep -q 'includer.msl: .*ILLEGAL' "$TMP/scan_check.txt" \
+  && ok "tow check DIR sees the tournament's entrants and skips" \
+  || not_ok "tow check DIR sees the tournament's entrants and skips"
+
+# ---- output confined to --out (issue 12) ----
+O=$TMP/conf
+mkdir -p "$O" "$TMP/victim"
+echo "keep me" > "$TMP/victim/keep.mot"
+ln -s "$TMP/victim" "$O/matches"
+check_exit "a symlinked OUT/matches is refused" 1 "$TOW" tournament "$D" --out "$O"
+[ "$(ls "$TMP/victim")" = "keep.mot" ] && ok "nothing written or removed through the symlink" \
+  || not_ok "nothing written or removed through the symlink ($(ls "$TMP/victim" | head -3))"
+rm "$O/matches"
+echo "my notes" > "$O/index.html"
+mkdir "$O/matches" && echo "mine" > "$O/matches/mine.mot"
+"$TOW" tournament "$D" --out "$O" > /dev/null 2>&1
+grep -q "my notes" "$O/index.html.~1~" && ok "a user's file in OUT is kept as a numbered backup" \
+  || not_ok "a user's file in OUT is kept as a numbered backup"
+[ -f "$O/matches/mine.mot" ] && ok "a file the run did not make is never removed" \
+  || not_ok "a file the run did not make is never removed"
+"$TOW" tournament "$D" --out "$O" --no-motion > /dev/null 2>&1
+[ "$(ls "$O/matches")" = "mine.mot" ] && ok "a later run removes only the motion files it made" \
+  || not_ok "a later run removes only the motion files it made ($(ls "$O/matches" | head -3))"
+[ ! -e "$O/index.html.~2~" ] && ok "the run's own earlier files are replaced, not backed up" \
+  || not_ok "the run's own earlier files are replaced, not backed up"
+check_exit "--out=DIR form" 0 "$TOW" tournament "$D" --out="$TMP/eq" --no-motion
