@@ -35,15 +35,6 @@ int cli_long(const char *cmd, const char *opt, const char *text, long lo, long h
     return 0;
 }
 
-const char *cli_value(const char *cmd, int argc, char **argv, int *i)
-{
-    if (*i + 1 >= argc) {
-        fprintf(stderr, "tow %s: %s needs a value\n", cmd, argv[*i]);
-        return NULL;
-    }
-    return argv[++*i];
-}
-
 void cli_getopt_reset(void)
 {
     opterr = 0;

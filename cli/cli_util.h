@@ -12,10 +12,6 @@ int cli_double(const char *cmd, const char *opt, const char *text, double *out);
 /* Parse an integer in [lo, hi]; same contract. */
 int cli_long(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 
-/* Value of an option that takes one: argv[*i + 1], advancing *i; prints an
- * error and returns NULL when it is missing. */
-const char *cli_value(const char *cmd, int argc, char **argv, int *i);
-
 /* Before getopt_long: a fresh scan (glibc: optind 0), no messages of its
  * own (ours name the command). Option strings start with ':' so that a
  * missing value is told apart from an unknown option. */

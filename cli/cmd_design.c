@@ -12,6 +12,7 @@
 #include "check_report.h"
 #include "design_output.h"
 
+#include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -43,7 +44,9 @@ static void usage(FILE *out)
           "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
           "  --jobs N           matches of one evaluation in parallel (default: all cores)\n"
           "  --json             print the report as JSON\n"
-          "  --quiet            no progress line on stderr\n",
+          "  --quiet            no progress line on stderr\n\n"
+          "Exit status: 0 a legal design was written; 1 the search failed (or found\n"
+          "nothing legal); 2 a wrong call or a file that cannot be used.\n",
           out);
 }
 
@@ -57,69 +60,88 @@ static int parse(int argc, char **argv, design_args *a)
     a->name = "designed";
     a->threads = tow_match_default_threads();
     a->objective = TOW_DESIGN_OBJ_WORST;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v;
+    static const struct option opts[] = {
+        {"against", required_argument, NULL, 'A'},
+        {"objective", required_argument, NULL, 'O'},
+        {"evals", required_argument, NULL, 'e'},
+        {"seed", required_argument, NULL, 's'},
+        {"pulses", required_argument, NULL, 'p'},
+        {"jobs", required_argument, NULL, 'j'},
+        {"out", required_argument, NULL, 'o'},
+        {"name", required_argument, NULL, 'n'},
+        {"rules", required_argument, NULL, 'r'},
+        {"start", required_argument, NULL, 'S'},
+        {"json", no_argument, NULL, 'J'},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    int c, idx;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        const char *v = optarg;
         long n;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 1;
-        } else if (!strcmp(o, "--json")) {
-            a->json = 1;
-        } else if (!strcmp(o, "--quiet")) {
-            a->quiet = 1;
-        } else if (!strcmp(o, "--against")) {
-            int before = a->against_count;
-            while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
+        switch (c) {
+        case 'h': usage(stdout); return 1;
+        case 'J': a->json = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'A':
+            /* --against PATH [PATH...]: the paths up to the next option. */
+            for (;;) {
                 if (a->against_count == DESIGN_AGAINST_MAX) {
                     fprintf(stderr, "tow design: at most %d --against paths\n", DESIGN_AGAINST_MAX);
                     return -1;
                 }
-                a->against[a->against_count++] = argv[++i];
+                a->against[a->against_count++] = v;
+                if (optind >= argc || argv[optind][0] == '-')
+                    break;
+                v = argv[optind++];
             }
-            if (a->against_count == before) {
-                fprintf(stderr, "tow design: --against needs at least one file or folder\n");
-                return -1;
-            }
-        } else if (!strcmp(o, "--objective")) {
-            if (!(v = cli_value("design", argc, argv, &i)))
-                return -1;
+            break;
+        case 'O':
             if (tow_design_objective_parse(v, &a->objective) != 0) {
                 fprintf(stderr, "tow design: --objective takes worst, mean or wins, found '%s'\n", v);
                 return -1;
             }
-        } else if (!strcmp(o, "--evals") || !strcmp(o, "--seed") || !strcmp(o, "--pulses") ||
-                   !strcmp(o, "--jobs")) {
-            long lo = 1, hi = !strcmp(o, "--pulses") ? TOW_DESIGN_PULSES_MAX
-                            : !strcmp(o, "--jobs") ? 1024 : 100000000L;
-            if (!strcmp(o, "--seed"))
+            break;
+        case 'e': case 's': case 'p': case 'j': {
+            long lo = 1, hi = c == 'p' ? TOW_DESIGN_PULSES_MAX : c == 'j' ? 1024 : 100000000L;
+            char opt[32];
+            snprintf(opt, sizeof opt, "--%s", opts[idx].name);
+            if (c == 's')
                 lo = 0, hi = 2147483647L;
-            if (!(v = cli_value("design", argc, argv, &i)) || cli_long("design", o, v, lo, hi, &n))
+            if (cli_long("design", opt, v, lo, hi, &n))
                 return -1;
-            if (!strcmp(o, "--evals")) a->evals = n;
-            else if (!strcmp(o, "--seed")) a->seed = (unsigned long)n;
-            else if (!strcmp(o, "--pulses")) a->pulses = (int)n;
+            if (c == 'e') a->evals = n;
+            else if (c == 's') a->seed = (unsigned long)n;
+            else if (c == 'p') a->pulses = (int)n;
             else a->threads = (int)n;
-        } else if (!strcmp(o, "--out") || !strcmp(o, "--name") || !strcmp(o, "--rules") ||
-                   !strcmp(o, "--start")) {
-            if (!(v = cli_value("design", argc, argv, &i)))
-                return -1;
+            break;
+        }
+        case 'o': case 'n': case 'r': case 'S':
             if (!*v) {
-                fprintf(stderr, "tow design: %s needs a non-empty value\n", o);
+                fprintf(stderr, "tow design: --%s needs a non-empty value\n", opts[idx].name);
                 return -1;
             }
-            if (!strcmp(o, "--out")) a->out = v;
-            else if (!strcmp(o, "--name")) a->name = v;
-            else if (!strcmp(o, "--rules")) a->rules = v;
+            if (c == 'o') a->out = v;
+            else if (c == 'n') a->name = v;
+            else if (c == 'r') a->rules = v;
             else a->start = v;
-        } else {
-            fprintf(stderr, "tow design: unexpected argument '%s' (see tow design --help)\n", o);
+            break;
+        default:
+            cli_bad_option("design", c, argc, argv);
             return -1;
         }
     }
+    if (optind < argc) {
+        fprintf(stderr, "tow design: unexpected argument '%s' (see tow design --help)\n",
+                argv[optind]);
+        return -1;
+    }
     /* The name becomes a keyword argument in the file: keep it one plain token. */
-    for (const char *c = a->name; *c; c++)
-        if (!((*c >= 'A' && *c <= 'Z') || (*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') ||
-              *c == '_' || *c == '-' || *c == '.')) {
+    for (const char *ch = a->name; *ch; ch++)
+        if (!((*ch >= 'A' && *ch <= 'Z') || (*ch >= 'a' && *ch <= 'z') || (*ch >= '0' && *ch <= '9') ||
+              *ch == '_' || *ch == '-' || *ch == '.')) {
             fprintf(stderr, "tow design: --name may hold only letters, digits, '_', '-' and '.'\n");
             return -1;
         }

@@ -5,13 +5,15 @@
  * The runs are engine/experiment.c; this file parses options, writes the
  * .mot files, the CSV tables and the overlay figures, and prints the table. */
 #include "cli_util.h"
-#include "tow_entry.h"
 #include "commands.h"
+#include "tow_bracket.h"
+#include "tow_entry.h"
 #include "plot_render.h"
 #include "tow_experiment.h"
 #include "tow_rules.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -139,6 +141,7 @@ static void ratio_usage(const char *cmd, FILE *out)
           "The muscle is muscle 2 (the right side, the lab's muscle_2): path 0.3 m - x.\n\n"
           "options:\n"
           "  --muscle FILE     base muscle (.msl with one muscle, or two: the second,\n"
+          "                    or FILE.msl:NAME for one muscle of a whole model;\n"
           "                    muscle_2, is used). Default: muscle_2, model 7, F0 350 N,\n"
           "                    alpha0 0 deg, timescale 0.2 s (vmax 5 l0/s), tau_act 15 ms,\n"
           "                    tau_deact 50 ms, damping 0.1, SIMM's default curves.\n"
@@ -156,12 +159,16 @@ static void ratio_usage(const char *cmd, FILE *out)
           "                    file's curve (default on; off is the tournament's setting)\n"
           "  --duration S      recorded run in seconds (default 1)\n"
           "  --interval S      sample spacing of the .mot files (default 0.001)\n"
+          "  --rtol R          relative tolerance of the recorded run (default 3e-8)\n"
+          "  --atol A          absolute tolerance on x of the recorded run, m (default 3e-10)\n"
           "  --out DIR         output folder (default %s; created if missing)\n"
           "  --no-plot         skip the figure (no gnuplot needed)\n\n"
           "writes DIR/%s_ratio_R.mot per ratio R (OpenSim Storage), DIR/%s.csv and\n"
           "DIR/%s_force.png/.svg (force and l/l0 against time, one curve per ratio).\n\n"
           "columns: ratio, l0_m, lsT_m, steady_force_N, final_force_N, peak_force_N,\n"
-          "peak_time_s, t50_s, t90_s, rise_reference_N, settled, settle_time_s, mot.\n",
+          "peak_time_s, t50_s, t90_s, rise_reference_N, settled, settle_time_s, mot.\n"
+          "Exit status: 0 done; 1 a run failed or the plot could not be made; 2 a wrong\n"
+          "call, a muscle file that cannot be used or an output that cannot be written.\n",
           cmd, cmd, cmd, cmd);
     if (iso)
         fputs("steady_force_N is the isometric equilibrium: the force at the end of a\n"
@@ -198,48 +205,69 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
         a->opt.speed_m_s = 0.1;
         a->opt.start_m = -0.05;
     }
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            ratio_usage(cmd, stdout);
-            return 1;
-        } else if (!strcmp(o, "--no-plot")) {
-            a->plot = 0;
-        } else if (!strcmp(o, "--muscle") || !strcmp(o, "--out")) {
-            if (!(v = cli_value(cmd, argc, argv, &i)))
-                return -1;
-            if (!strcmp(o, "--muscle")) a->muscle_file = v;
-            else a->out_dir = v;
-        } else if (!strcmp(o, "--ratios")) {
-            if (!(v = cli_value(cmd, argc, argv, &i)) ||
-                parse_ratios(cmd, v, a->ratios, &a->ratio_count))
-                return -1;
-        } else if (!strcmp(o, "--passive")) {
-            if (!(v = cli_value(cmd, argc, argv, &i)) ||
-                parse_on_off(cmd, o, v, &a->opt.passive_on))
-                return -1;
-        } else if (!strcmp(o, "--sum") || !strcmp(o, "--start") || !strcmp(o, "--duration") ||
-                   !strcmp(o, "--interval") || (!iso && !strcmp(o, "--speed"))) {
-            double x;
-            if (!(v = cli_value(cmd, argc, argv, &i)) || cli_double(cmd, o, v, &x))
-                return -1;
-            if (!strcmp(o, "--sum")) a->opt.sum_length_m = x;
-            else if (!strcmp(o, "--start")) a->opt.start_m = x;
-            else if (!strcmp(o, "--duration")) a->opt.duration_s = x;
-            else if (!strcmp(o, "--interval")) a->opt.sample_interval_s = x;
-            else a->opt.speed_m_s = x;
-        } else if (iso && !strcmp(o, "--speed")) {
-            fprintf(stderr, "tow isometric: the block is held still; for a moving block use "
-                            "tow isokinetic --speed\n");
+    static const struct option opts[] = {
+        {"muscle", required_argument, NULL, 'm'},
+        {"out", required_argument, NULL, 'o'},
+        {"ratios", required_argument, NULL, 'R'},
+        {"passive", required_argument, NULL, 'p'},
+        {"sum", required_argument, NULL, 'S'},
+        {"start", required_argument, NULL, 's'},
+        {"duration", required_argument, NULL, 'd'},
+        {"interval", required_argument, NULL, 'i'},
+        {"speed", required_argument, NULL, 'v'},
+        {"rtol", required_argument, NULL, 'r'},
+        {"atol", required_argument, NULL, 'a'},
+        {"no-plot", no_argument, NULL, 'n'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    int c, idx;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        const char *v = optarg;
+        double x = 0;
+        if (c && strchr("Ssdivra", c) && cli_double(cmd, opts[idx].name, v, &x))
             return -1;
-        } else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "tow %s: unknown option '%s' (see tow %s --help)\n", cmd, o, cmd);
-            return -1;
-        } else {
-            fprintf(stderr, "tow %s: unexpected argument '%s'; give the muscle with --muscle "
-                            "FILE\n", cmd, o);
+        switch (c) {
+        case 'h': ratio_usage(cmd, stdout); return 1;
+        case 'n': a->plot = 0; break;
+        case 'm': a->muscle_file = v; break;
+        case 'o': a->out_dir = v; break;
+        case 'R':
+            if (parse_ratios(cmd, v, a->ratios, &a->ratio_count))
+                return -1;
+            break;
+        case 'p':
+            if (parse_on_off(cmd, "--passive", v, &a->opt.passive_on))
+                return -1;
+            break;
+        case 'S': a->opt.sum_length_m = x; break;
+        case 's': a->opt.start_m = x; break;
+        case 'd': a->opt.duration_s = x; break;
+        case 'i': a->opt.sample_interval_s = x; break;
+        case 'r': a->opt.rtol = x; break;
+        case 'a': a->opt.atol_x_m = x; break;
+        case 'v':
+            if (iso) {
+                fprintf(stderr, "tow isometric: the block is held still; for a moving block use "
+                                "tow isokinetic --speed\n");
+                return -1;
+            }
+            a->opt.speed_m_s = x;
+            break;
+        default:
+            cli_bad_option(cmd, c, argc, argv);
             return -1;
         }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "tow %s: unexpected argument '%s'; give the muscle with --muscle "
+                        "FILE[:NAME]\n", cmd, argv[optind]);
+        return -1;
+    }
+    if (!(a->opt.rtol > 0) || !(a->opt.atol_x_m > 0)) {
+        fprintf(stderr, "tow %s: --rtol and --atol must be > 0\n", cmd);
+        return -1;
     }
     if (!(a->opt.sum_length_m > 0) || !(a->opt.duration_s > 0) ||
         !(a->opt.sample_interval_s > 0) || a->opt.sample_interval_s > a->opt.duration_s) {
@@ -533,7 +561,9 @@ static void sweep_usage(FILE *out)
           "  --no-plot         skip the figure\n\n"
           "writes DIR/sweep_NAME.csv (columns parameter, value, unit, max_force_N, l0_m,\n"
           "timescale_s, volume_cm3, power_W, within_rules, x1_m, margin_m, result) and\n"
-          "DIR/sweep_NAME.png/.svg (margin against the value).\n",
+          "DIR/sweep_NAME.png/.svg (margin against the value).\n\n"
+          "Exit status: 0 done; 1 a match failed or the plot could not be made; 2 a wrong\n"
+          "call, a file that cannot be used or an output that cannot be written.\n",
           out);
 }
 
@@ -547,6 +577,8 @@ typedef struct {
     tow_sweep_param param;      /* from --param */
     double lo, hi;              /* range, in the parameter's unit */
     int n;                      /* number of values */
+    double rtol;                /* --rtol, or 0 for the tournament's */
+    double atol_x_m;            /* --atol, m, or 0 for the tournament's */
 } sweep_args;
 
 static int parse_param(const char *text, sweep_args *a)
@@ -599,38 +631,62 @@ static int sweep_parse(int argc, char **argv, sweep_args *a)
     a->plot = 1;
     a->coupled = 1;
     int have_param = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            sweep_usage(stdout);
-            return 1;
-        } else if (!strcmp(o, "--no-plot")) {
-            a->plot = 0;
-        } else if (!strcmp(o, "--param")) {
-            if (!(v = cli_value("sweep", argc, argv, &i)) || parse_param(v, a))
+    static const struct option opts[] = {
+        {"param", required_argument, NULL, 'P'},
+        {"coupling", required_argument, NULL, 'c'},
+        {"against", required_argument, NULL, 'A'},
+        {"out", required_argument, NULL, 'o'},
+        {"rules", required_argument, NULL, 'R'},
+        {"rtol", required_argument, NULL, 'r'},
+        {"atol", required_argument, NULL, 'a'},
+        {"no-plot", no_argument, NULL, 'n'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    int c, idx;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        const char *v = optarg;
+        switch (c) {
+        case 'h': sweep_usage(stdout); return 1;
+        case 'n': a->plot = 0; break;
+        case 'P':
+            if (parse_param(v, a))
                 return -1;
             have_param = 1;
-        } else if (!strcmp(o, "--coupling")) {
-            if (!(v = cli_value("sweep", argc, argv, &i)))
-                return -1;
+            break;
+        case 'c':
             if (strcmp(v, "rules") && strcmp(v, "none")) {
                 fprintf(stderr, "tow sweep: --coupling takes rules or none, found '%s'\n", v);
                 return -1;
             }
             a->coupled = !strcmp(v, "rules");
-        } else if (!strcmp(o, "--against") || !strcmp(o, "--out") || !strcmp(o, "--rules")) {
-            if (!(v = cli_value("sweep", argc, argv, &i)))
+            break;
+        case 'A': a->opponent_file = v; break;
+        case 'o': a->out_dir = v; break;
+        case 'R': a->rules_file = v; break;
+        case 'r': case 'a': {
+            double x;
+            if (cli_double("sweep", opts[idx].name, v, &x))
                 return -1;
-            if (!strcmp(o, "--against")) a->opponent_file = v;
-            else if (!strcmp(o, "--out")) a->out_dir = v;
-            else a->rules_file = v;
-        } else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "tow sweep: unknown option '%s' (see tow sweep --help)\n", o);
+            if (!(x > 0)) {
+                fprintf(stderr, "tow sweep: --%s must be > 0\n", opts[idx].name);
+                return -1;
+            }
+            if (c == 'r') a->rtol = x;
+            else a->atol_x_m = x;
+            break;
+        }
+        default:
+            cli_bad_option("sweep", c, argc, argv);
             return -1;
-        } else if (!a->entry_file) {
-            a->entry_file = o;
+        }
+    }
+    for (int i = optind; i < argc; i++) {
+        if (!a->entry_file) {
+            a->entry_file = argv[i];
         } else {
-            fprintf(stderr, "tow sweep: one entry at a time, found a second: '%s'\n", o);
+            fprintf(stderr, "tow sweep: one entry at a time, found a second: '%s'\n", argv[i]);
             return -1;
         }
     }
@@ -652,28 +708,10 @@ static int load_entry(const char *file, tow_muscle *out)
     return rc;
 }
 
-static int in_range(const tow_rules *r, const tow_rules_range *g, double v)
-{
-    return (!g->has_min || tow_rules_within_min(r, v, g->min)) &&
-           (!g->has_max || tow_rules_within_max(r, v, g->max));
-}
-
-/* The rules that a sweep can move: architecture, vmax, power, time constants. */
-static int within_rules(const tow_rules *r, const tow_muscle *m, double volume_cm3, double power_W)
-{
-    double vmax = 1.0 / m->timescale_s;
-    return in_range(r, &r->volume_cm3, volume_cm3) &&
-           in_range(r, &r->fiber_length_m, m->optimal_fiber_length_m) &&
-           in_range(r, &r->tendon_slack_length_m, m->tendon_slack_length_m) &&
-           in_range(r, &r->pennation_deg, m->pennation_angle_rad * 180.0 / M_PI) &&
-           in_range(r, &r->vmax_per_s, vmax) && in_range(r, &r->power_W, power_W) &&
-           in_range(r, &r->tau_act_s, m->tau_act_s) && in_range(r, &r->tau_deact_s, m->tau_deact_s) &&
-           in_range(r, &r->tau_gap_s, m->tau_deact_s - m->tau_act_s);
-}
-
 static const char *verdict(double margin_m)
 {
-    return margin_m > 1e-6 ? "entry" : margin_m < -1e-6 ? "opponent" : "tie";
+    return margin_m > TOW_MATCH_TIE_X_M ? "entry" : margin_m < -TOW_MATCH_TIE_X_M ? "opponent"
+                                                                            : "tie";
 }
 
 static int sweep_plot(const sweep_args *a, const tow_muscle *entry, const tow_muscle *opp,
@@ -771,16 +809,20 @@ int cmd_sweep(int argc, char **argv)
     }
     if (make_dirs("sweep", a.out_dir))
         goto out;
-    if (tow_sweep_run(&entry, &opp, a.param, a.lo, a.hi, a.n, a.coupled, pts, &diag)) {
+    /* Tournament conditions (the one definition, bracket/match.c), with
+     * the tolerances the user asked for. */
+    tow_sim_options sim;
+    tow_match_sim_options(&sim, 0);
+    if (a.rtol > 0)
+        sim.rtol = a.rtol;
+    if (a.atol_x_m > 0)
+        sim.atol_x_m = a.atol_x_m;
+    if (tow_sweep_run(&entry, &opp, &sim, a.param, a.lo, a.hi, a.n, a.coupled, pts, &diag)) {
         tow_diag_print(&diag, stderr);
         status = 1;
         goto out;
     }
     /* The entry as submitted, for reference. */
-    tow_sim_options sim;
-    tow_sim_options_default(&sim);
-    sim.passive_on = 0;
-    sim.sample_interval_s = 0;
     tow_sim_result base;
     if (tow_simulate(&entry, &opp, &sim, &base, &diag)) {
         tow_diag_print(&diag, stderr);
@@ -814,9 +856,10 @@ int cmd_sweep(int argc, char **argv)
             goto out;
         }
         tow_sweep_apply(&v, a.param, p->value, a.coupled, NULL);
-        double volume = p->max_force_N / rules.sigma0_N_per_cm2 * p->optimal_fiber_length_m * 100.0;
-        double power = p->max_force_N * p->optimal_fiber_length_m / p->timescale_s;
-        int legal = within_rules(&rules, &v, volume, power);
+        /* The rules' own formulas and range test (constraints/quantities.c). */
+        tow_rules_quantities q;
+        int legal = tow_rules_model_breaks(&rules, &v, &q) < 0;
+        double volume = q.volume_cm3, power = q.power_W;
         tow_muscle_free(&v);
         fprintf(f, "%s,%.9g,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%s\n", name, p->value, unit,
                 p->max_force_N, p->optimal_fiber_length_m, p->timescale_s, volume, power, legal,

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "plot_render.h"
 
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,7 +38,9 @@ static void usage(FILE *out)
           "  --columns a,b,... columns to plot (names as in the file's header)\n"
           "  --out PREFIX      output name without extension (default: FILE without .mot)\n"
           "  --size WxH        pixels (default %d wide, %d per panel, at least %d high)\n"
-          "  --title T         figure title (default: the file's name line)\n",
+          "  --title T         figure title (default: the file's name line)\n\n"
+          "Exit status: 0 written; 1 gnuplot failed; 2 a wrong call or a file that\n"
+          "cannot be read.\n",
           PLOT_WIDTH_PX, PANEL_HEIGHT_PX, MIN_HEIGHT_PX);
 }
 
@@ -100,39 +103,49 @@ typedef struct {
 
 static int parse(int argc, char **argv, plot_args *a)
 {
+    static const struct option opts[] = {
+        {"columns", required_argument, NULL, 'c'},
+        {"out", required_argument, NULL, 'o'},
+        {"title", required_argument, NULL, 't'},
+        {"size", required_argument, NULL, 's'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
     memset(a, 0, sizeof *a);
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 1;
-        } else if (!strcmp(o, "--columns") || !strcmp(o, "--out") || !strcmp(o, "--title") ||
-                   !strcmp(o, "--size")) {
-            if (!(v = cli_value("plot", argc, argv, &i)))
+    int c;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
+        const char *v = optarg;
+        switch (c) {
+        case 'h': usage(stdout); return 1;
+        case 'c': a->columns = v; break;
+        case 'o': a->prefix = v; break;
+        case 't': a->title = v; break;
+        case 's': {
+            char *end;
+            long w = strtol(v, &end, 10), h = 0;
+            if (*end == 'x')
+                h = strtol(end + 1, &end, 10);
+            if (*end || w < 100 || h < 100 || w > 10000 || h > 10000) {
+                fprintf(stderr, "tow plot: --size expects WIDTHxHEIGHT in pixels, each from "
+                                "100 to 10000 (e.g. 900x900), found '%s'\n", v);
                 return -1;
-            if (!strcmp(o, "--columns")) a->columns = v;
-            else if (!strcmp(o, "--out")) a->prefix = v;
-            else if (!strcmp(o, "--title")) a->title = v;
-            else {
-                char *end;
-                long w = strtol(v, &end, 10), h = 0;
-                if (*end == 'x')
-                    h = strtol(end + 1, &end, 10);
-                if (*end || w < 100 || h < 100 || w > 10000 || h > 10000) {
-                    fprintf(stderr, "tow plot: --size expects WIDTHxHEIGHT in pixels, each from "
-                                    "100 to 10000 (e.g. 900x900), found '%s'\n", v);
-                    return -1;
-                }
-                a->width_px = (int)w;
-                a->height_px = (int)h;
             }
-        } else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "tow plot: unknown option '%s' (see tow plot --help)\n", o);
+            a->width_px = (int)w;
+            a->height_px = (int)h;
+            break;
+        }
+        default:
+            cli_bad_option("plot", c, argc, argv);
             return -1;
-        } else if (!a->file) {
-            a->file = o;
+        }
+    }
+    for (int i = optind; i < argc; i++) {
+        if (!a->file) {
+            a->file = argv[i];
         } else {
-            fprintf(stderr, "tow plot: one motion file at a time, found a second: '%s'\n", o);
+            fprintf(stderr, "tow plot: one motion file at a time, found a second: '%s'\n",
+                    argv[i]);
             return -1;
         }
     }

@@ -61,6 +61,8 @@ static void usage(FILE *out, const char *cmd)
             "                     are identical whatever N\n"
             "  --no-motion        no matches/*.mot and no curves in the page (faster)\n"
             "Progress goes to stderr; the text %s and the champion to stdout.\n"
+            "Exit status: 0 the report was written and someone won; 1 nothing qualified,\n"
+            "an input could not be read or an output could not be written; 2 a wrong call.\n"
             "See docs/tournament.md.\n",
             cmd,
             league ? "Every entry against every other (SPEC 5 matches): standings by points\n"

@@ -26,19 +26,34 @@ static const tow_command commands[] = {
 
 static void usage(FILE *out)
 {
-    fprintf(out, "usage: tow COMMAND [options]   (tow COMMAND --help for details)\n\n"
+    fprintf(out, "usage: tow COMMAND [options]   (tow COMMAND --help, or tow help COMMAND, for "
+                 "details)\n\n"
                  "Virtual muscle tug of war: Hill-type muscles from SIMM .msl files pull a\n"
                  "20 kg block for one second.\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(out, "  %-11s %s\n", commands[i].name, commands[i].summary);
+    fprintf(out, "\nA muscle file is FILE.msl, or FILE.msl:NAME for the muscle NAME of a file\n"
+                 "with many. Exit status: 0 success, 1 a negative result (an illegal entry, a\n"
+                 "failed run), 2 a wrong call or a file that cannot be used; each command's\n"
+                 "--help says which.\n");
 }
 
 int main(int argc, char **argv)
 {
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
-        !strcmp(argv[1], "help")) {
+        (!strcmp(argv[1], "help") && argc == 2)) {
         usage(argc < 2 ? stderr : stdout);
         return argc < 2 ? 2 : 0;
+    }
+    /* `tow help CMD` is `tow CMD --help`. */
+    if (!strcmp(argv[1], "help")) {
+        char help[] = "--help";
+        char *args[3] = {argv[2], help, NULL};
+        for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+            if (!strcmp(argv[2], commands[i].name))
+                return commands[i].run(2, args);
+        fprintf(stderr, "tow help: '%s' is not a command; see 'tow --help'\n", argv[2]);
+        return 2;
     }
     if (!strcmp(argv[1], "--version")) {
         printf("tow %s\n", TOW_VERSION);

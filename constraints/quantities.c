@@ -6,6 +6,8 @@
 #include "tow_rules.h"
 
 #include "tow_function.h"
+
+#include <math.h>
 #include "tow_model.h"
 
 
@@ -40,4 +42,33 @@ double tow_rules_excitation_integral_s(const tow_rules *r, const tow_function *f
         return 0.0;
     return tow_function_integral_clamped(f, r->excitation_from_s, r->excitation_to_s,
                                          TOW_EXCITATION_MIN, TOW_EXCITATION_MAX);
+}
+
+int tow_rules_model_breaks(const tow_rules *r, const tow_muscle *m, tow_rules_quantities *q)
+{
+    q->area_cm2 = tow_rules_area_cm2(r, m->max_force_N);
+    q->volume_cm3 = tow_rules_volume_cm3(r, m->max_force_N, m->optimal_fiber_length_m);
+    q->vmax_per_s = tow_rules_vmax_per_s(m->timescale_s);
+    q->power_W = tow_rules_power_W(m->max_force_N, q->vmax_per_s, m->optimal_fiber_length_m);
+    q->pennation_deg = m->pennation_angle_rad * (180.0 / M_PI);
+    q->tau_gap_s = tow_rules_tau_gap_s(m->tau_act_s, m->tau_deact_s);
+    const struct {
+        tow_rule_id rule;
+        const tow_rules_range *range;
+        double value;
+    } judged[] = {
+        {TOW_RULE_VOLUME, &r->volume_cm3, q->volume_cm3},
+        {TOW_RULE_FIBER_LENGTH, &r->fiber_length_m, m->optimal_fiber_length_m},
+        {TOW_RULE_TENDON_SLACK_LENGTH, &r->tendon_slack_length_m, m->tendon_slack_length_m},
+        {TOW_RULE_PENNATION, &r->pennation_deg, q->pennation_deg},
+        {TOW_RULE_VMAX, &r->vmax_per_s, q->vmax_per_s},
+        {TOW_RULE_POWER, &r->power_W, q->power_W},
+        {TOW_RULE_TAU_ACT, &r->tau_act_s, m->tau_act_s},
+        {TOW_RULE_TAU_DEACT, &r->tau_deact_s, m->tau_deact_s},
+        {TOW_RULE_TAU_GAP, &r->tau_gap_s, q->tau_gap_s},
+    };
+    for (size_t i = 0; i < sizeof judged / sizeof judged[0]; i++)
+        if (!tow_rules_in_range(r, judged[i].range, judged[i].value))
+            return (int)judged[i].rule;
+    return -1;
 }

@@ -16,6 +16,7 @@
 #include <stddef.h>
 
 #include "tow_diag.h"
+#include "tow_model.h"
 #include "tow_msl.h"
 
 /* ---- The rules ---------------------------------------------------------- */
@@ -114,6 +115,23 @@ double tow_rules_tau_gap_s(double tau_act_s, double tau_deact_s);             /*
  * clamped to [0, 1] (SPEC 3), for any finite point times. f may be NULL (no
  * excitation: 0). */
 double tow_rules_excitation_integral_s(const tow_rules *r, const tow_function *f);
+
+/* The quantities of a built model (what a sweep or a design search varies). */
+typedef struct {
+    double area_cm2;            /* A = F0 / sigma0 */
+    double volume_cm3;          /* V = A l0 */
+    double vmax_per_s;          /* 1 / timescale */
+    double power_W;             /* F0 vmax l0 */
+    double pennation_deg;       /* alpha0 */
+    double tau_gap_s;           /* tau_deact - tau_act */
+} tow_rules_quantities;
+
+/* Measure m into q and judge its numbers by the rules on them (volume,
+ * fiber_length, tendon_slack_length, pennation, vmax, power, tau_act,
+ * tau_deact, tau_gap) with the checker's formulas and range test. Returns
+ * the first rule broken, or -1 when it keeps them all. (The excitation and
+ * the fixed values are not a model's numbers: the checker judges them.) */
+int tow_rules_model_breaks(const tow_rules *r, const tow_muscle *m, tow_rules_quantities *q);
 
 /* ---- The check report --------------------------------------------------- */
 

@@ -303,22 +303,14 @@ int tow_sweep_apply(tow_muscle *m, tow_sweep_param p, double value, int coupled,
     return 0;
 }
 
-int tow_sweep_run(const tow_muscle *entry, const tow_muscle *opponent, tow_sweep_param p,
-                  double lo, double hi, int n, int coupled, tow_sweep_point *points,
-                  tow_diag_list *diag)
+int tow_sweep_run(const tow_muscle *entry, const tow_muscle *opponent,
+                  const tow_sim_options *sim, tow_sweep_param p, double lo, double hi, int n,
+                  int coupled, tow_sweep_point *points, tow_diag_list *diag)
 {
     if (n < 1) {
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "a sweep needs at least one value");
         return -1;
     }
-    /* Tournament conditions (SPEC section 5): 1 s, free block from rest at
-     * x = 0, passive force off. Only x(1) matters, so no trajectory. */
-    tow_sim_options sim;
-    tow_sim_options_default(&sim);
-    sim.motion = TOW_MOTION_FREE;
-    sim.duration_s = 1.0;
-    sim.passive_on = 0;
-    sim.sample_interval_s = 0.0;
     for (int i = 0; i < n; i++) {
         /* lo + i step, with the end exactly hi (no accumulated rounding) */
         double value = n == 1 ? lo : i == n - 1 ? hi : lo + (hi - lo) * i / (n - 1);
@@ -332,7 +324,7 @@ int tow_sweep_run(const tow_muscle *entry, const tow_muscle *opponent, tow_sweep
             return -1;
         }
         tow_sim_result r;
-        int rc = tow_simulate(&v, opponent, &sim, &r, diag);
+        int rc = tow_simulate(&v, opponent, sim, &r, diag);
         tow_sweep_point *pt = &points[i];
         pt->value = value;
         pt->max_force_N = v.max_force_N;

@@ -145,10 +145,11 @@ typedef struct {
 } tow_sweep_point;
 
 /* n values evenly from lo to hi (n = 1: lo alone); each variant of entry
- * (copied, entry unchanged) plays opponent under tournament conditions.
- * points has room for n. 0, or -1 (diag says why). */
-int tow_sweep_run(const tow_muscle *entry, const tow_muscle *opponent, tow_sweep_param p,
-                  double lo, double hi, int n, int coupled, tow_sweep_point *points,
-                  tow_diag_list *diag);
+ * (copied, entry unchanged) plays opponent with the simulation options sim
+ * (the caller passes tournament conditions: tow_match_sim_options). points
+ * has room for n. 0, or -1 (diag says why). */
+int tow_sweep_run(const tow_muscle *entry, const tow_muscle *opponent,
+                  const tow_sim_options *sim, tow_sweep_param p, double lo, double hi, int n,
+                  int coupled, tow_sweep_point *points, tow_diag_list *diag);
 
 #endif
