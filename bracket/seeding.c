@@ -6,6 +6,7 @@
  * order) and name. Every method yields a total order, so seeding never
  * depends on anything but the entries and the option. */
 #include "tow_bracket.h"
+#include "tow_util.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -106,15 +107,19 @@ static char *trim(char *s)
 static int seed_from_list(const tow_bracket_entry *entries, int n, const char *path,
                           int *order, tow_diag_list *diag)
 {
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot read the seeding list: %s",
-                     strerror(errno));
+    /* Bounded and never blocking (a FIFO is refused), like every file read. */
+    char *text, err[256];
+    long len;
+    if (tow_read_file(path, 16L * 1024 * 1024, &text, &len, err, sizeof err) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot read the seeding list: %s", err);
         return -1;
     }
-    char *placed = calloc((size_t)n + 1, 1);
+    FILE *f = fmemopen(text, (size_t)len, "r");
+    char *placed = f ? calloc((size_t)n + 1, 1) : NULL;
     if (!placed) {
-        fclose(f);
+        if (f)
+            fclose(f);
+        free(text);
         return -1;
     }
     int count = 0, line_no = 0;
@@ -140,6 +145,7 @@ static int seed_from_list(const tow_bracket_entry *entries, int n, const char *p
         }
     }
     fclose(f);
+    free(text);
     for (int i = 0; i < n; i++) {          /* entries[] are in name order already */
         if (!placed[i]) {
             tow_diag_add(diag, TOW_DIAG_WARNING, path, 0,

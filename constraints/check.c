@@ -434,7 +434,7 @@ static int check_excitation_function(ctx *c, const tow_msl_muscle *m)
     }
     /* What the model builder requires of any curve (the same function). */
     char why[256];
-    if (!tow_function_points_usable(e->x, e->y, e->n, why, sizeof why)) {
+    if (!tow_function_points_usable(e->kind, e->x, e->y, e->n, why, sizeof why)) {
         add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_FAIL, e->where,
                  "excitation: %s", why);
         return 0;

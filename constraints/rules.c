@@ -5,6 +5,7 @@
  * twice, a missing key or a unit that does not fit is an error with
  * file:line rather than a silently different tournament. */
 #include "tow_rules.h"
+#include "tow_util.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -409,30 +410,16 @@ int tow_rules_parse(const char *name, const char *text, size_t length,
 int tow_rules_read(const char *path, tow_rules *out, tow_diag_list *diag)
 {
     memset(out, 0, sizeof *out);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot open the rules file: %s",
-                     strerror(errno));
-        return -1;
-    }
-    /* A rules file is a page of text; refuse anything that is not. */
+    /* A rules file is a page of text; refuse anything that is not (a FIFO
+     * is refused, never waited on). */
     enum { MAX_BYTES = 1 << 20 };
-    char *text = malloc(MAX_BYTES + 1);
-    if (!text) {
-        fclose(f);
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "out of memory");
+    char *text, err[256];
+    long n;
+    if (tow_read_file(path, MAX_BYTES, &text, &n, err, sizeof err) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot read the rules file: %s", err);
         return -1;
     }
-    size_t n = fread(text, 1, MAX_BYTES + 1, f);
-    int failed = ferror(f);
-    fclose(f);
-    if (failed || n > MAX_BYTES) {
-        free(text);
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, failed ? "cannot read the rules file"
-                                                           : "rules file larger than 1 MiB");
-        return -1;
-    }
-    int rc = tow_rules_parse(path, text, n, out, diag);
+    int rc = tow_rules_parse(path, text, (size_t)n, out, diag);
     free(text);
     return rc;
 }

@@ -99,8 +99,8 @@ int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
     return 0;
 }
 
-int tow_function_points_usable(const double *x, const double *y, int n, char *why,
-                               unsigned long why_size)
+int tow_function_points_usable(tow_fn_kind kind, const double *x, const double *y, int n,
+                               char *why, unsigned long why_size)
 {
     for (int i = 0; i < n; i++)
         if (!isfinite(x[i]) || !isfinite(y[i])) {
@@ -119,7 +119,22 @@ int tow_function_points_usable(const double *x, const double *y, int n, char *wh
                  "%g); keep them within about 1e300 of each other", x[0], x[n - 1]);
         return 0;
     }
-    return 1;
+    if (kind == TOW_FN_STEP || n < 3)
+        return 1;
+    tow_function f;
+    if (tow_function_init(&f, kind, TOW_EXTEND_HOLD, x, y, n) != 0) {
+        snprintf(why, why_size, "out of memory");
+        return 0;
+    }
+    int finite = 1;
+    for (int i = 0; i < n && finite; i++)
+        finite = isfinite(f.b[i]) && isfinite(f.c[i]) && isfinite(f.d[i]);
+    tow_function_free(&f);
+    if (!finite)
+        snprintf(why, why_size, "the spline through these points cannot be computed (its "
+                 "coefficients overflow: the points span %g to %g); keep them closer together",
+                 x[0], x[n - 1]);
+    return finite;
 }
 
 int tow_function_copy(tow_function *dst, const tow_function *src)
@@ -160,27 +175,33 @@ void tow_function_free(tow_function *f)
  * spline segment from a point far before the match (t = -1e6 s) to one inside
  * it, evaluated from its left knot, adds terms of size |b| s, |c| s^2 ... that
  * cancel to a value near 1: every digit of that cancellation is lost, and so
- * is the excitation the muscle sees. So a spline excitation's segment is
- * evaluated from its nearer knot: the left half from x[k] with the left
- * knot's coefficients, the right half from x[k+1] with the right knot's
- * (value y[k+1], slope b[k+1], half curvature c[k+1], the segment's own
+ * is the excitation the muscle sees. So the right half of such a segment is
+ * evaluated from its right knot, with that knot's coefficients (value
+ * y[k+1], slope b[k+1], half curvature c[k+1], the segment's own
  * third-derivative term d[k]: the same cubic in exact arithmetic, as the
- * spline is twice continuously differentiable). A segment whose spacing was
- * guarded (closer than TOW_SPLINE_MIN_DX) keeps its left form: its two forms
- * are not the same cubic. Curves (extended by slope) keep SIMM's SEVAL form. */
+ * spline is twice continuously differentiable), when they are the better
+ * ones (from_right). A segment whose spacing was guarded (closer than
+ * TOW_SPLINE_MIN_DX) keeps its left form: its two forms are not the same
+ * cubic. Curves (extended by slope) keep SIMM's SEVAL form. */
 typedef struct {
     double t_lo, t_hi;  /* validity interval (may be infinite at the ends) */
     double origin;      /* s = t - origin */
     double a[4];        /* polynomial coefficients in s */
 } fn_piece;
 
-/* Is segment k of f evaluated from its right knot when dx = t - x[k]? */
+/* Is segment k of f evaluated from its right knot when dx = t - x[k]?
+ * FMM computes a knot's slope b[i] from segment i (its own spacing h_i:
+ * rounding error ~ eps h_i |c|), and the left form of segment k carries the
+ * error of b[k] times dx. So the right half of segment k is evaluated from
+ * knot k+1 when that knot's slope is the better one: segment k+1 is shorter
+ * than segment k (the last knot's slope comes from segment k itself, no
+ * gain). */
 static int from_right(const tow_function *f, int k, double dx)
 {
-    if (f->kind != TOW_FN_NATURAL_CUBIC || f->extend != TOW_EXTEND_HOLD)
+    if (f->kind != TOW_FN_NATURAL_CUBIC || f->extend != TOW_EXTEND_HOLD || k + 2 >= f->n)
         return 0;
     double h = f->x[k + 1] - f->x[k];
-    return h > TOW_SPLINE_MIN_DX && dx + dx > h;
+    return h > TOW_SPLINE_MIN_DX && f->x[k + 2] - f->x[k + 1] < h && dx + dx > h;
 }
 
 /* Does point k come before t: x[k] <= t, or x[k] < t for a left limit? */
@@ -256,11 +277,22 @@ static int get_piece(const tow_function *f, int p, fn_piece *out)
     int k = (p - 1) / 2, half = (p - 1) % 2;
     double h = f->x[k + 1] - f->x[k];
     int split = from_right(f, k, h);    /* dx = h: split iff the segment is split at all */
-    /* The split point: the first t with dx + dx > h, as from_right decides. */
-    double mid = f->x[k] + 0.5 * h;
-    if (split)
-        while (!from_right(f, k, mid - f->x[k]) && mid < f->x[k + 1])
-            mid = nextafter(mid, INFINITY);
+    /* The split point: the first t with dx + dx > h, as from_right decides
+     * (dx = t - x[k] in floating point, so it is found, not computed: a
+     * bisection between a t it rejects and one it accepts). */
+    double mid = f->x[k + 1];
+    if (split) {
+        double lo = f->x[k];                    /* from_right rejects it (dx = 0) */
+        for (int it = 0; it < 2100; it++) {     /* enough halvings for any two doubles */
+            double m = lo + 0.5 * (mid - lo);
+            if (m <= lo || m >= mid)
+                break;
+            if (from_right(f, k, m - f->x[k]))
+                mid = m;
+            else
+                lo = m;
+        }
+    }
     if (half == 1 && !split)
         return 0;
     out->t_lo = half ? mid : f->x[k];

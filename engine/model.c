@@ -125,7 +125,7 @@ static int build_curve(build_ctx *b, const tow_msl_curve *c, const char *what,
         return -1;
     }
     char why[256], msg[400];
-    if (!tow_function_points_usable(c->x, c->y, c->n, why, sizeof why)) {
+    if (!tow_function_points_usable(c->kind, c->x, c->y, c->n, why, sizeof why)) {
         snprintf(msg, sizeof msg, "%%s: %s", why);
         fail_at(b, c->where, msg, what, 0);
         return -1;

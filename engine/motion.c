@@ -104,9 +104,18 @@ static char *dup_trim(const char *s)
 int tow_mot_read(const char *path, tow_mot_table *t, tow_diag_list *diag)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "r");
+    /* Bounded and never blocking, like every file read; then read as a stream. */
+    char *text, err[256];
+    long len;
+    if (tow_read_file(path, TOW_MOT_MAX_FILE_BYTES, &text, &len, err, sizeof err) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot read the motion file: %s", err);
+        return -1;
+    }
+    FILE *f = len > 0 ? fmemopen(text, (size_t)len, "r") : NULL;
     if (!f) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot open: %s", strerror(errno));
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, len > 0 ? "cannot read: %s"
+                     : "the motion file is empty%s", len > 0 ? strerror(errno) : "");
+        free(text);
         return -1;
     }
     char *line = NULL;
@@ -179,12 +188,14 @@ int tow_mot_read(const char *path, tow_mot_table *t, tow_diag_list *diag)
                      rows_declared, t->row_count);
     free(line);
     fclose(f);
+    free(text);
     return 0;
 oom:
     tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "out of memory reading the motion file");
 bad:
     free(line);
     fclose(f);
+    free(text);
     tow_mot_free(t);
     return -1;
 }

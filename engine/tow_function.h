@@ -39,12 +39,13 @@ int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
                       const double *x, const double *y, int n);
 
 /* Can n points be interpolated at all: finite numbers, x non-decreasing,
- * spans that do not overflow (the spline's spacings over up to four points
- * and its slopes would become inf and 0)? 1, or 0 with the reason in why.
+ * spans that do not overflow, and (for a spline) finite coefficients (FMM's
+ * end conditions multiply spacings: points 1e300 apart overflow)? 1, or 0
+ * with the reason in why.
  * The model builder refuses what this refuses, and the rules check calls
  * the same function, so the two cannot disagree. */
-int tow_function_points_usable(const double *x, const double *y, int n, char *why,
-                               unsigned long why_size);
+int tow_function_points_usable(tow_fn_kind kind, const double *x, const double *y, int n,
+                               char *why, unsigned long why_size);
 
 /* Deep copy; returns 0 or -1 (out of memory). */
 int tow_function_copy(tow_function *dst, const tow_function *src);

@@ -125,6 +125,7 @@ typedef struct {
     int in_degrees;             /* inDegrees=yes */
 } tow_mot_table;
 
+#define TOW_MOT_MAX_FILE_BYTES (1024L * 1024 * 1024)  /* largest motion file read, bytes */
 int tow_mot_read(const char *path, tow_mot_table *out, tow_diag_list *diag);
 int tow_mot_column(const tow_mot_table *t, const char *name); /* index or -1 */
 void tow_mot_free(tow_mot_table *t);

@@ -5,6 +5,7 @@
  * exact interpolation on a made-up trajectory, and the rules' budgets. */
 #include "testutil.h"
 #include "engine_fixture.h"
+#include "tow_bracket.h"
 #include "tow_experiment.h"
 
 #include <stdlib.h>
@@ -271,8 +272,10 @@ static void sweep_margins(void **state)
     tow_muscle entry;
     fixture_house(&entry, "h");
     tow_sweep_point pts[5];
-    assert_int_equal(tow_sweep_run(&entry, &entry, TOW_SWEEP_MAX_FORCE, 350, 550, 5, 0, pts, NULL),
-                     0);
+    tow_sim_options sim;
+    tow_match_sim_options(&sim, 0);
+    assert_int_equal(tow_sweep_run(&entry, &entry, &sim, TOW_SWEEP_MAX_FORCE, 350, 550, 5, 0, pts,
+                                   NULL), 0);
     for (int i = 0; i < 5; i++)
         assert_close(pts[i].value, 350 + 50 * i, 1e-12);
     assert_true(fabs(pts[0].x_final_m) <= 1e-12);
@@ -281,8 +284,8 @@ static void sweep_margins(void **state)
         assert_close(pts[i].margin_m, -pts[i].x_final_m, 0);
         assert_true(pts[i].margin_m > pts[i - 1].margin_m); /* stronger pulls further */
     }
-    assert_int_equal(tow_sweep_run(&entry, &entry, TOW_SWEEP_MAX_FORCE, 350, 550, 0, 0, pts, NULL),
-                     -1);
+    assert_int_equal(tow_sweep_run(&entry, &entry, &sim, TOW_SWEEP_MAX_FORCE, 350, 550, 0, 0, pts,
+                                   NULL), -1);
     tow_muscle_free(&entry);
 }
 

@@ -1,0 +1,356 @@
+/* test_entry.c - the entry pipeline (entry/): one verdict for check,
+ * submit, tournament, league and design.
+ *
+ * Each case measured in issue 12 as an entry whose `tow check` verdict and
+ * tournament fate differed, or whose integral was wrong; each assertion
+ * here failed on the code before the pipeline (the checker passed what the
+ * builder refused, or the clamped integral lost the far points). The
+ * integral values are closed forms (a step held at 1 over [0, 1] s
+ * integrates to exactly 1). */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "tow.h"
+#include "tow_bracket.h"
+#include "tow_entry.h"
+#include "tow_rules.h"
+
+static tow_rules rules;
+
+static int setup(void **state)
+{
+    (void)state;
+    tow_diag_list d = {0};
+    int rc = tow_rules_read(TOW_SOURCE_ROOT "/constraints/rules.txt", &rules, &d);
+    tow_diag_print(&d, stderr);
+    tow_diag_free(&d);
+    return rc;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    tow_rules_free(&rules);
+    return 0;
+}
+
+/* The house muscle's text with its excitation block (and format) replaced,
+ * and extra lines inside the muscle. */
+static char *entry_text(const char *format, const char *points, const char *extra,
+                        const char *pennation, const char *prefix)
+{
+    static const char tmpl[] =
+        "%sbegindynamicparameters\ntimescale\nactivation_timeconstant\n"
+        "deactivation_timeconstant\nenddynamicparameters\n"
+        "beginmuscle probe\nmuscle_model 7\nmax_force 350.0\noptimal_fiber_length 0.1\n"
+        "tendon_slack_length 0.2\npennation_angle %s\ntimescale 0.2\n"
+        "activation_timeconstant 0.015\ndeactivation_timeconstant 0.05\n%s\n"
+        "excitation_format %s\nbeginexcitation time\n%s\nendexcitation\nendmuscle\n";
+    size_t n = sizeof tmpl + strlen(format) + strlen(points) + strlen(extra) +
+               strlen(pennation) + strlen(prefix) + 16;
+    char *s = malloc(n);
+    assert_non_null(s);
+    snprintf(s, n, tmpl, prefix, pennation, extra, format, points);
+    return s;
+}
+
+/* The verdict on text, as every command gets it. */
+static void judge(const char *text, tow_entry *e)
+{
+    tow_entry_options opt = {&rules};
+    assert_int_equal(tow_entry_load_text("probe.msl", text, (long)strlen(text), NULL, NULL, &opt, e), 0);
+}
+
+static int broke(const tow_entry *e, tow_rule_id rule)
+{
+    int i = 0;
+    const tow_check_result *r;
+    while ((r = tow_check_find(&e->report, rule, &i)))
+        if (r->status == TOW_CHECK_FAIL)
+            return 1;
+    return 0;
+}
+
+/* A legal verdict must come with a model that plays a match to the end. */
+static void assert_plays(tow_entry *e)
+{
+    assert_true(e->report.valid);
+    assert_true(e->built);
+    tow_entry house;
+    tow_entry_options opt = {&rules};
+    assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/constraints/house.msl", &opt, &house), 0);
+    assert_true(house.built);
+    tow_bracket_entry a, b;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    snprintf(a.id, sizeof a.id, "probe");
+    snprintf(b.id, sizeof b.id, "house");
+    a.muscle = &e->model;
+    b.muscle = &house.model;
+    tow_match_result r;
+    tow_match_play(&a, &b, 0, &r);
+    assert_true(r.ok);
+    tow_match_result_free(&r);
+    tow_entry_free(&house);
+}
+
+/* (-1e17, 1) (0.5, 1) is 1 for the whole match: integral 1 > 0.5, illegal.
+ * The old checker reported 0.5 and called it legal. */
+static void test_far_step_point_counts(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "(-1e17, 1)\n(0.5, 1)", "", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_close(e.report.derived.excitation_integral_s, 1.0, 1e-15);
+    assert_true(broke(&e, TOW_RULE_EXCITATION_INTEGRAL));
+    assert_false(e.report.valid);
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* One point (-1e300, 1): the excitation is 1 throughout (old: integral 0). */
+static void test_single_far_point_integral(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "(-1e300, 1)", "", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_close(e.report.derived.excitation_integral_s, 1.0, 0.0);
+    assert_false(e.report.valid);
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* Linear and spline excitations with far points: exact too. A line from
+ * (-1e6, 0) to (1e6, 1) is 0.5 + t / 2e6 on [0, 1]: integral 0.5 + 1/4e6. */
+static void test_far_linear_and_spline(void **state)
+{
+    (void)state;
+    char *text = entry_text("linear", "(-1e6, 0)\n(1e6, 1)", "", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_close(e.report.derived.excitation_integral_s, 0.5 + 0.25e-6, 1e-12);
+    tow_entry_free(&e);
+    free(text);
+    /* A two-point spline is the same line (SPEC 2). */
+    text = entry_text("natural_cubic", "(-1e6, 0)\n(1e6, 1)", "", "0.0", "");
+    judge(text, &e);
+    assert_close(e.report.derived.excitation_integral_s, 0.5 + 0.25e-6, 1e-12);
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* An empty excitation block: the checker called it "no excitation" and
+ * legal, the builder refused it. Now both read it as excitation 0 with a
+ * warning, and it plays. */
+static void test_empty_excitation_block_plays(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "", "", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_true(e.report.valid);
+    assert_close(e.report.derived.excitation_integral_s, 0.0, 0.0);
+    assert_true(e.report.warnings.count > 0);
+    assert_plays(&e);
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* pennation_angle -1e-12 passes the rules' boundary tolerance but no model
+ * has a negative angle: illegal at check time (rule model), file:line. */
+static void test_negative_pennation_is_illegal_at_check(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "-1e-12", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_false(e.report.valid);
+    assert_true(broke(&e, TOW_RULE_MODEL));
+    int i = 0;
+    const tow_check_result *r = tow_check_find(&e.report, TOW_RULE_MODEL, &i);
+    assert_non_null(r);
+    assert_int_equal(r->line, 11);          /* the pennation_angle line */
+    assert_non_null(strstr(r->message, "pennation_angle"));
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* Points (-1e308, 0) (0.5, 1) (1e308, 1): the builder cannot interpolate
+ * them; the checker now asks the builder's own question. */
+static void test_overflowing_span_is_illegal_at_check(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "(-1e308, 0)\n(0.5, 1)\n(1e308, 1)", "", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_false(e.report.valid);
+    assert_true(broke(&e, TOW_RULE_EXCITATION_FUNCTION));
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* max_contraction_velocity 5.0000000050005 with timescale 0.2: inside the
+ * rules' 1e-9 boundary tolerance, outside the builder's agreement test.
+ * One function decides both now: vmax_consistency fails at check. */
+static void test_vmax_consistency_is_the_builders(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "(0, 0)\n(0.5, 1)",
+                            "max_contraction_velocity 5.0000000050005", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_false(e.report.valid);
+    assert_true(broke(&e, TOW_RULE_VMAX_CONSISTENCY));
+    tow_entry_free(&e);
+    free(text);
+    /* 1/0.2 written exactly agrees, and plays. */
+    text = entry_text("step_function", "(0, 0)\n(0.5, 1)", "max_contraction_velocity 5", "0.0", "");
+    judge(text, &e);
+    assert_plays(&e);
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* A UTF-8 byte-order mark before the first keyword made a legal file "no
+ * muscle"; now it is skipped with a warning on line 1. */
+static void test_byte_order_mark_is_skipped(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "0.0", "\xef\xbb\xbf");
+    tow_entry e;
+    judge(text, &e);
+    assert_true(e.report.valid);
+    int warned = 0;
+    for (int i = 0; i < e.report.warnings.count; i++)
+        warned |= e.report.warnings.items[i].line == 1 &&
+                  strstr(e.report.warnings.items[i].message, "byte-order mark") != NULL;
+    assert_true(warned);
+    assert_plays(&e);
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* damping 0.10000001: the message shows the value that breaks the rule,
+ * not "damping 0.1: the rules fix it at 0.1". */
+static void test_messages_show_the_exact_value(void **state)
+{
+    (void)state;
+    char *text = entry_text("step_function", "(0, 0)\n(0.5, 1)", "damping 0.10000001", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    int i = 0;
+    const tow_check_result *r = tow_check_find(&e.report, TOW_RULE_FIXED_DAMPING, &i);
+    assert_non_null(r);
+    assert_int_equal(r->status, TOW_CHECK_FAIL);
+    assert_non_null(strstr(r->message, "0.10000001"));
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* An entry may not #include: the same rule for check as for submit and
+ * the tournament (text without a folder cannot include at all; from a
+ * file it breaks self_contained, see tests/rules/self_contained_fail.msl). */
+static void test_include_breaks_self_contained(void **state)
+{
+    (void)state;
+    tow_entry e;
+    tow_entry_options opt = {&rules};
+    assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/tests/rules/self_contained_fail.msl", &opt,
+                                    &e), 0);
+    assert_false(e.report.valid);
+    assert_true(broke(&e, TOW_RULE_SELF_CONTAINED));
+    tow_entry_free(&e);
+}
+
+/* FILE.msl:NAME takes one muscle out of a file with many; without NAME the
+ * error names them all. */
+static void test_select_a_muscle_of_a_whole_model(void **state)
+{
+    (void)state;
+    const char *model = TOW_SOURCE_ROOT "/tests/msl/whole_model.msl";
+    tow_entry e;
+    tow_entry_options opt = {&rules};
+    assert_int_equal(tow_entry_load(model, &opt, &e), 0);
+    assert_false(e.report.valid);
+    assert_true(broke(&e, TOW_RULE_ONE_MUSCLE));
+    int i = 0;
+    const tow_check_result *r = tow_check_find(&e.report, TOW_RULE_ONE_MUSCLE, &i);
+    assert_non_null(strstr(r->message, "soleus"));
+    assert_non_null(strstr(r->message, "tib_ant"));
+    assert_non_null(strstr(r->message, ":NAME"));
+    tow_entry_free(&e);
+
+    char spec[512];
+    snprintf(spec, sizeof spec, "%s:tib_ant", model);
+    assert_int_equal(tow_entry_load(spec, &opt, &e), 0);
+    assert_string_equal(e.report.muscle, "tib_ant");
+    assert_true(e.report.valid);
+    assert_string_equal(e.model.name, "tib_ant");
+    assert_plays(&e);
+    tow_entry_free(&e);
+
+    snprintf(spec, sizeof spec, "%s:nosuch", model);
+    assert_int_equal(tow_entry_load(spec, &opt, &e), 0);
+    assert_false(e.report.valid);
+    i = 0;
+    r = tow_check_find(&e.report, TOW_RULE_ONE_MUSCLE, &i);
+    assert_non_null(r);
+    assert_non_null(strstr(r->message, "no muscle named 'nosuch'"));
+    tow_entry_free(&e);
+
+    /* Without rules (tow simulate): every muscle of the file, or the one named. */
+    tow_diag_list d = {0};
+    tow_muscle *models = NULL;
+    int n = tow_entry_load_models(model, &models, &d);
+    assert_true(n >= 5);
+    tow_entry_free_models(models, n);
+    snprintf(spec, sizeof spec, "%s:soleus", model);
+    tow_muscle one;
+    assert_int_equal(tow_entry_load_one(spec, &one, &d), 0);
+    assert_string_equal(one.name, "soleus");
+    tow_muscle_free(&one);
+    assert_int_equal(tow_entry_load_one(model, &one, &d), -1);
+    tow_diag_free(&d);
+}
+
+/* The spec splits at the last ':' only after a .msl name. */
+static void test_split_spec(void **state)
+{
+    (void)state;
+    char path[256], name[64];
+    assert_int_equal(tow_entry_split_spec("a/b.msl:soleus", path, sizeof path, name, sizeof name), 0);
+    assert_string_equal(path, "a/b.msl");
+    assert_string_equal(name, "soleus");
+    assert_int_equal(tow_entry_split_spec("C:x.MSL:r", path, sizeof path, name, sizeof name), 0);
+    assert_string_equal(path, "C:x.MSL");
+    assert_string_equal(name, "r");
+    assert_int_equal(tow_entry_split_spec("plain.msl", path, sizeof path, name, sizeof name), 0);
+    assert_string_equal(path, "plain.msl");
+    assert_string_equal(name, "");
+    assert_int_equal(tow_entry_split_spec("dir:x/file", path, sizeof path, name, sizeof name), 0);
+    assert_string_equal(path, "dir:x/file");
+    assert_string_equal(name, "");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_far_step_point_counts),
+        cmocka_unit_test(test_single_far_point_integral),
+        cmocka_unit_test(test_far_linear_and_spline),
+        cmocka_unit_test(test_empty_excitation_block_plays),
+        cmocka_unit_test(test_negative_pennation_is_illegal_at_check),
+        cmocka_unit_test(test_overflowing_span_is_illegal_at_check),
+        cmocka_unit_test(test_vmax_consistency_is_the_builders),
+        cmocka_unit_test(test_byte_order_mark_is_skipped),
+        cmocka_unit_test(test_messages_show_the_exact_value),
+        cmocka_unit_test(test_include_breaks_self_contained),
+        cmocka_unit_test(test_select_a_muscle_of_a_whole_model),
+        cmocka_unit_test(test_split_spec),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
