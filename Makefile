@@ -56,13 +56,16 @@ $(TOW): $(CLI_OBJ) $(LIB)
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/testutil.h $(LIB)
+$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
 
 # Unit tests (cmocka) then command-line tests (tests/cli/*.sh); one summary line.
+# DIFF_FILES: size of the check-versus-tournament differential test (the full
+# 100,000 runs in `make sweep`); smaller under the sanitizers, which are slower.
+DIFF_FILES ?= $(if $(filter 1,$(SANITIZE)),4000,20000)
 check: $(TOW) $(TEST_BIN)
-	@TOW=$(abspath $(TOW)) bash tests/run-all $(TEST_BIN)
+	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) bash tests/run-all $(TEST_BIN)
 
 tournament: $(TOW)
 	$(TOW) tournament entries --out out
@@ -77,10 +80,13 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixtur
 bench: $(TOW) $(BENCH_BIN)
 	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
 
-# The randomized robustness sweep over the legal design space (issue 8).
+# The randomized robustness sweep over the legal design space (issue 8), and
+# the check-versus-tournament differential test at full size (issue 12).
 PAIRS ?= 100000
-sweep: $(BENCH_BIN)
+SWEEP_DIFF_FILES ?= 100000
+sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
 	$(BUILD)/tests/bench_sweep $(PAIRS)
+	TOW_DIFF_FILES=$(SWEEP_DIFF_FILES) $(BUILD)/tests/test_differential
 
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
