@@ -222,8 +222,8 @@ static void start_architecture(const tow_design_space *s, double *v, double l0)
     double vmax = geo_mid(s->lo[TOW_DV_VMAX], s->hi[TOW_DV_VMAX]);
     if (r->volume_cm3.has_max && r->power_W.has_max) {
         /* The vmax at which volume and power limit F0 together. */
-        double f_vol = r->volume_cm3.max * r->sigma0_N_per_cm2 / (l0 * 100.0);
-        vmax = r->power_W.max / (f_vol * l0);
+        double f_vol = tow_rules_force_at_volume_N(r, r->volume_cm3.max, l0);
+        vmax = r->power_W.max / (f_vol * l0);   /* power(f_vol, vmax, l0) = the power limit */
     }
     v[TOW_DV_VMAX] = vmax < s->lo[TOW_DV_VMAX] ? s->lo[TOW_DV_VMAX]
                      : vmax > s->hi[TOW_DV_VMAX] ? s->hi[TOW_DV_VMAX] : vmax;

@@ -1,12 +1,13 @@
 /* design_eval.c - one design candidate against the opponent field (tow_design.h).
  *
- * The candidate goes the way a submitted entry goes: its .msl text is parsed
- * by the reader, judged by the entry checker and built by the model builder,
+ * The candidate goes the way a submitted entry goes: its .msl text goes
+ * through the entry pipeline (entry/: reader, rules check, model builder),
  * and the matches are tournament matches (tow_match_play: canonical
  * orientation, replay at tighter tolerance, the decision chain). So the
  * score is the score of the file that would be written, and "legal" is the
  * verdict `tow check` would give it. */
 #include "tow_design.h"
+#include "tow_entry.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -84,16 +85,6 @@ static void first_violation(const tow_check_report *r, char *why, size_t size)
     snprintf(why, size, "the check did not complete");
 }
 
-static void first_error(const tow_diag_list *d, const char *what, char *why, size_t size)
-{
-    for (int i = 0; i < d->count; i++)
-        if (d->items[i].level == TOW_DIAG_ERROR) {
-            snprintf(why, size, "%s: %s", what, d->items[i].message);
-            return;
-        }
-    snprintf(why, size, "%s failed", what);
-}
-
 /* Play the candidate (muscle 1) against every opponent, in parallel. */
 static int play_field(const tow_design_problem *pb, const tow_muscle *model, tow_design_eval *out)
 {
@@ -139,33 +130,18 @@ int tow_design_evaluate(const tow_design_problem *pb, const tow_design_point *p,
     char *text = tow_design_msl_text(p, name, NULL);
     if (!text)
         return -1;
-    int rc = 0;
-    tow_diag_list diag = {0};
-    tow_msl_file file;
-    if (tow_msl_parse(name, text, (long)strlen(text), NULL, &file, &diag) != 0) {
-        first_error(&diag, "unreadable", out->why, sizeof out->why);
-    } else {
-        tow_check_report rep;
-        if (tow_check_msl(pb->space->rules, &file, &rep) != 0)
-            rc = -1;
-        out->legal = rc == 0 && rep.valid;
-        if (!out->legal)
-            first_violation(&rep, out->why, sizeof out->why);
-        tow_check_report_free(&rep);
-        tow_muscle model;
-        memset(&model, 0, sizeof model);
-        if (rc == 0 && file.muscle_count == 1 &&
-            tow_model_build(&file.muscles[0], &model, &diag) == 0) {
-            out->simulated = 1;
-            rc = play_field(pb, &model, out);
-            tow_muscle_free(&model);
-        } else if (rc == 0 && out->legal) {
-            out->legal = 0;     /* the checker passed what the builder refuses: not usable */
-            first_error(&diag, "model", out->why, sizeof out->why);
-        }
+    /* The entry pipeline, as for a submitted file: read, check, build. */
+    tow_entry e;
+    tow_entry_options opt = {pb->space->rules};
+    int rc = tow_entry_load_text(name, text, (long)strlen(text), NULL, NULL, &opt, &e);
+    out->legal = rc == 0 && e.report.valid;
+    if (!out->legal)
+        first_violation(&e.report, out->why, sizeof out->why);
+    if (rc == 0 && e.built) {
+        out->simulated = 1;
+        rc = play_field(pb, &e.model, out);
     }
-    tow_msl_free(&file);
-    tow_diag_free(&diag);
+    tow_entry_free(&e);
     free(text);
     if (!out->simulated) {          /* nothing to play: every match a loss */
         for (int i = 0; i < n; i++)

@@ -96,9 +96,9 @@ int tow_design_space_init(tow_design_space *s, const tow_rules *rules, int pulse
     double l0_lo = s->lo[TOW_DV_FIBER_LENGTH], vmax_lo = s->lo[TOW_DV_VMAX];
     double f_hi = BOX_F0_MAX_N;
     if (rules->volume_cm3.has_max && rules->sigma0_N_per_cm2 > 0)
-        f_hi = fmin(f_hi, rules->volume_cm3.max * rules->sigma0_N_per_cm2 / (l0_lo * 100.0));
+        f_hi = fmin(f_hi, tow_rules_force_at_volume_N(rules, rules->volume_cm3.max, l0_lo));
     if (rules->power_W.has_max)
-        f_hi = fmin(f_hi, rules->power_W.max / (vmax_lo * l0_lo));
+        f_hi = fmin(f_hi, tow_rules_force_at_power_N(rules->power_W.max, vmax_lo, l0_lo));
     s->hi[TOW_DV_MAX_FORCE] = f_hi;
     s->lo[TOW_DV_MAX_FORCE] = f_hi * F0_RANGE_RATIO;
 
@@ -197,7 +197,7 @@ void tow_design_decode(const tow_design_space *s, const double *v, tow_design_po
     /* The file gives timescale = 1/vmax and the checker inverts it again:
      * use that round trip here too, so both compute the same power. */
     p->timescale_s = 1.0 / p->v[TOW_DV_VMAX];
-    p->vmax_per_s = 1.0 / p->timescale_s;
+    p->vmax_per_s = tow_rules_vmax_per_s(p->timescale_s);
     p->tau_act_s = p->v[TOW_DV_TAU_ACT];
     p->tau_deact_s = p->v[TOW_DV_TAU_DEACT];
 
@@ -239,18 +239,20 @@ void tow_design_encode_unit(const tow_design_space *s, const tow_design_point *p
 
 /* Integral of the step excitation over [a, b], the value clamped to [0, 1]
  * as the engine uses it; before the first point the first value holds. */
-static double step_integral(const tow_design_point *p, double a, double b)
+/* The excitation integral of the point's step excitation: the rules' own
+ * integral (constraints/quantities.c) of the very function the written
+ * file describes, so the search and the checker agree at the limit. */
+static double step_integral(const tow_design_space *s, const tow_design_point *p)
 {
-    double sum = 0.0;
-    for (int i = 0; i < p->point_count; i++) {
-        double from = i == 0 ? -INFINITY : p->point_t_s[i];
-        double to = i + 1 < p->point_count ? p->point_t_s[i + 1] : INFINITY;
-        double lo = fmax(from, a), hi = fmin(to, b);
-        double u = fmin(1.0, fmax(0.0, p->point_u[i]));
-        if (hi > lo)
-            sum += u * (hi - lo);
-    }
-    return sum;
+    if (p->point_count < 1)
+        return 0.0;
+    tow_function f;
+    if (tow_function_init(&f, TOW_FN_STEP, TOW_EXTEND_HOLD, p->point_t_s, p->point_u,
+                          p->point_count) != 0)
+        return NAN;
+    double v = tow_rules_excitation_integral_s(s->rules, &f);
+    tow_function_free(&f);
+    return v;
 }
 
 double tow_design_quantity_value(const tow_design_space *s, const tow_design_point *p,
@@ -258,13 +260,13 @@ double tow_design_quantity_value(const tow_design_space *s, const tow_design_poi
 {
     switch (q) {
     case TOW_DQ_VOLUME:
-        return p->max_force_N / s->rules->sigma0_N_per_cm2 * (p->optimal_fiber_length_m * 100.0);
+        return tow_rules_volume_cm3(s->rules, p->max_force_N, p->optimal_fiber_length_m);
     case TOW_DQ_POWER:
-        return p->max_force_N * p->vmax_per_s * p->optimal_fiber_length_m;
+        return tow_rules_power_W(p->max_force_N, p->vmax_per_s, p->optimal_fiber_length_m);
     case TOW_DQ_EXCITATION_INTEGRAL:
-        return step_integral(p, s->rules->excitation_from_s, s->rules->excitation_to_s);
+        return step_integral(s, p);
     case TOW_DQ_TAU_GAP:
-        return p->tau_deact_s - p->tau_act_s;
+        return tow_rules_tau_gap_s(p->tau_act_s, p->tau_deact_s);
     }
     return NAN;
 }

@@ -91,7 +91,7 @@ char *design_comment(const design_report *r)
         fprintf(f, "     none\n");
     fprintf(f, "   Derived: area %.6g cm^2, volume %.6g cm^3, power %.6g W, excitation\n"
                "   integral %.6g s.\n\n",
-            p->max_force_N / r->rules->sigma0_N_per_cm2,
+            tow_rules_area_cm2(r->rules, p->max_force_N),
             tow_design_quantity_value(sp, p, TOW_DQ_VOLUME),
             tow_design_quantity_value(sp, p, TOW_DQ_POWER),
             tow_design_quantity_value(sp, p, TOW_DQ_EXCITATION_INTEGRAL));

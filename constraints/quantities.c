@@ -36,6 +36,17 @@ double tow_rules_tau_gap_s(double tau_act_s, double tau_deact_s)
     return tau_deact_s - tau_act_s;
 }
 
+double tow_rules_force_at_volume_N(const tow_rules *r, double volume_cm3,
+                                   double optimal_fiber_length_m)
+{
+    return volume_cm3 * r->sigma0_N_per_cm2 / (optimal_fiber_length_m * 100.0);
+}
+
+double tow_rules_force_at_power_N(double power_W, double vmax_per_s, double optimal_fiber_length_m)
+{
+    return power_W / (vmax_per_s * optimal_fiber_length_m);
+}
+
 double tow_rules_excitation_integral_s(const tow_rules *r, const tow_function *f)
 {
     if (!f || f->n < 1)

@@ -109,6 +109,12 @@ double tow_rules_vmax_per_s(double timescale_s);                              /*
 double tow_rules_power_W(double max_force_N, double vmax_per_s,
                          double optimal_fiber_length_m);                      /* F0 vmax l0 */
 double tow_rules_tau_gap_s(double tau_act_s, double tau_deact_s);             /* tau_deact - tau_act */
+/* The same formulas solved for F0: the force at which a fiber of length l0
+ * (and speed vmax) has the given volume (power). */
+double tow_rules_force_at_volume_N(const tow_rules *r, double volume_cm3,
+                                   double optimal_fiber_length_m);
+double tow_rules_force_at_power_N(double power_W, double vmax_per_s,
+                                  double optimal_fiber_length_m);
 
 /* The integral over the rules' window (excitation_from_s .. excitation_to_s)
  * of an excitation exactly as the simulator evaluates it: ends held,
