@@ -69,6 +69,18 @@ static void fmm_coefficients(int n, const double *x, const double *y, double *b,
     d[nm1] = d[nm2];
 }
 
+/* The slope at knot i from the segment on its left, FMM's formula for the
+ * last knot applied to any (c holds 3 sigma here): used where that segment
+ * is the shorter neighbour, whose rounding error is the smaller. */
+static void hold_slopes(int n, const double *x, const double *y, double *b, const double *c)
+{
+    for (int i = 1; i + 1 < n; i++) {
+        double hl = x[i] - x[i - 1], hr = x[i + 1] - x[i];
+        if (hl < hr && hl > TOW_SPLINE_MIN_DX && hr > TOW_SPLINE_MIN_DX)
+            b[i] = (y[i] - y[i - 1]) / hl + hl * (2.0 * c[i] + c[i - 1]) / 3.0;
+    }
+}
+
 int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
                       const double *x, const double *y, int n)
 {
@@ -91,6 +103,8 @@ int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
     f->n = n;
     if (n >= 2 && kind == TOW_FN_NATURAL_CUBIC) {
         fmm_coefficients(n, x, y, f->b, f->c, f->d);
+        if (extend == TOW_EXTEND_HOLD && n >= 3)
+            hold_slopes(n, x, y, f->b, f->c);
     } else if (n >= 2 && kind == TOW_FN_LINEAR) {
         for (int i = 0; i + 1 < n; i++)
             f->b[i] = (y[i + 1] - y[i]) / guard_dx(x[i + 1] - x[i]);
@@ -175,33 +189,32 @@ void tow_function_free(tow_function *f)
  * spline segment from a point far before the match (t = -1e6 s) to one inside
  * it, evaluated from its left knot, adds terms of size |b| s, |c| s^2 ... that
  * cancel to a value near 1: every digit of that cancellation is lost, and so
- * is the excitation the muscle sees. So the right half of such a segment is
- * evaluated from its right knot, with that knot's coefficients (value
- * y[k+1], slope b[k+1], half curvature c[k+1], the segment's own
- * third-derivative term d[k]: the same cubic in exact arithmetic, as the
- * spline is twice continuously differentiable), when they are the better
- * ones (from_right). A segment whose spacing was guarded (closer than
- * TOW_SPLINE_MIN_DX) keeps its left form: its two forms are not the same
- * cubic. Curves (extended by slope) keep SIMM's SEVAL form. */
+ * is the excitation the muscle sees. So each half of a spline excitation's
+ * segment is evaluated from its nearer knot: the right half from x[k+1]
+ * with that knot's coefficients (value y[k+1], slope b[k+1], half curvature
+ * c[k+1], the segment's own third-derivative term d[k]: the same cubic in
+ * exact arithmetic, as the spline is twice continuously differentiable).
+ * And each knot's slope comes from its shorter neighbouring segment
+ * (hold_slopes): FMM computes b[i] from segment i, whose rounding error
+ * grows with that segment's length, so a knot between a short segment and
+ * one 1e80 s long would get a slope that is pure rounding. A segment whose
+ * spacing was guarded (closer than TOW_SPLINE_MIN_DX) keeps its left form:
+ * its two forms are not the same cubic. Curves (extended by slope) keep
+ * SIMM's SEVAL form and FMM's slopes exactly. */
 typedef struct {
     double t_lo, t_hi;  /* validity interval (may be infinite at the ends) */
     double origin;      /* s = t - origin */
     double a[4];        /* polynomial coefficients in s */
 } fn_piece;
 
-/* Is segment k of f evaluated from its right knot when dx = t - x[k]?
- * FMM computes a knot's slope b[i] from segment i (its own spacing h_i:
- * rounding error ~ eps h_i |c|), and the left form of segment k carries the
- * error of b[k] times dx. So the right half of segment k is evaluated from
- * knot k+1 when that knot's slope is the better one: segment k+1 is shorter
- * than segment k (the last knot's slope comes from segment k itself, no
- * gain). */
+/* Is segment k of f evaluated from its right knot when dx = t - x[k]? (A
+ * spline excitation's half segment, from its nearer knot.) */
 static int from_right(const tow_function *f, int k, double dx)
 {
-    if (f->kind != TOW_FN_NATURAL_CUBIC || f->extend != TOW_EXTEND_HOLD || k + 2 >= f->n)
+    if (f->kind != TOW_FN_NATURAL_CUBIC || f->extend != TOW_EXTEND_HOLD)
         return 0;
     double h = f->x[k + 1] - f->x[k];
-    return h > TOW_SPLINE_MIN_DX && f->x[k + 2] - f->x[k + 1] < h && dx + dx > h;
+    return h > TOW_SPLINE_MIN_DX && dx + dx > h;
 }
 
 /* Does point k come before t: x[k] <= t, or x[k] < t for a left limit? */

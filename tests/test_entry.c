@@ -143,6 +143,34 @@ static void test_far_linear_and_spline(void **state)
     free(text);
 }
 
+/* A legal spline excitation whose last point is 2e84 s away: FMM's slope
+ * at the knot before it, computed from the 2e84 s segment, was rounding
+ * noise, the excitation jumped there and the match failed (found by the
+ * differential test). Each knot's slope now comes from its shorter
+ * neighbour, and the entry plays. */
+static void test_far_spline_point_plays(void **state)
+{
+    (void)state;
+    char *text = entry_text("spline_fit",
+                            "(0.26179714430967016, 0.3393311538916694)\n"
+                            "(0.36818630674418296, 0.09042246782031782)\n"
+                            "(0.46643019550020132, 0.23815733049734711)\n"
+                            "(0.49437468565734172, 0.49505813144916044)\n"
+                            "(0.55527685536486682, 0.022284189633070495)\n"
+                            "(0.62229464609296359, 0.37510688234790174)\n"
+                            "(0.73355468158556847, 0.49682894688888668)\n"
+                            "(2.1544963242231841e+84, 0.17145460528244028)", "", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    /* continuous at the knot before the far point */
+    double t6 = 0.73355468158556847;
+    assert_close(tow_muscle_excitation(&e.model, nextafter(t6, 0)),
+                 tow_muscle_excitation(&e.model, nextafter(t6, 1)), 1e-12);
+    assert_plays(&e);
+    tow_entry_free(&e);
+    free(text);
+}
+
 /* An empty excitation block: the checker called it "no excitation" and
  * legal, the builder refused it. Now both read it as excitation 0 with a
  * warning, and it plays. */
@@ -342,6 +370,7 @@ int main(void)
         cmocka_unit_test(test_far_step_point_counts),
         cmocka_unit_test(test_single_far_point_integral),
         cmocka_unit_test(test_far_linear_and_spline),
+        cmocka_unit_test(test_far_spline_point_plays),
         cmocka_unit_test(test_empty_excitation_block_plays),
         cmocka_unit_test(test_negative_pennation_is_illegal_at_check),
         cmocka_unit_test(test_overflowing_span_is_illegal_at_check),
