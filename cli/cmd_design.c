@@ -1,6 +1,6 @@
 /* cmd_design.c - `tow design`: search for a strong legal muscle (issue 6).
  *
- * The command line of the design stage (bracket/tow_design.h): load the
+ * The command line of the design stage (design/tow_design.h): load the
  * rules and the opponent field, run the search, write the answer as a
  * commented entry, check the written file as `tow check` would, and report
  * the margins, the search and a sensitivity table. The output file depends

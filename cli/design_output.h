@@ -1,6 +1,6 @@
 /* design_output.h - what `tow design` shows and writes: the comment at the
  * top of the designed entry, the text report and the JSON report
- * (cli/design_output.c; the search itself is bracket/tow_design.h). */
+ * (cli/design_output.c; the search itself is design/tow_design.h). */
 #ifndef TOW_DESIGN_OUTPUT_H
 #define TOW_DESIGN_OUTPUT_H
 
