@@ -6,12 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *unit_of(int i)
-{
-    static const char *u[TOW_DV_ARCH_COUNT] = {"N", "m", "m", "deg", "l0/s", "s", "s"};
-    return i < TOW_DV_ARCH_COUNT ? u[i] : "";
-}
-
 /* Which bound variable i sits at, or NULL. */
 static const char *at_bound(const tow_design_space *s, const tow_design_point *p, int i)
 {
@@ -32,13 +26,24 @@ static int active(const tow_design_space *s, const tow_design_point *p, int c)
 
 static void print_start_line(FILE *f, const char *indent, const tow_design_start *st)
 {
-    fprintf(f, "%s%-26s %+.6f", indent, st->name, st->objective);
+    fprintf(f, "%s%-34s %+.6f", indent, st->name, st->objective);
     if (st->local_run)
         fprintf(f, " -> %+.6f  (%ld evaluations, COBYLA code %d)", st->local_objective,
                 st->local_evals, st->nlopt_code);
-    else
-        fprintf(f, "    (no local search)");
     fputs(st->legal ? "\n" : "  [broke a rule as given]\n", f);
+}
+
+/* The validation field's summary line and rows (text). */
+static void print_validation(FILE *f, const char *indent, const design_report *r)
+{
+    const tow_design_eval *v = r->validation;
+    if (!v)
+        return;
+    fprintf(f, "%sValidation (never trained on): %d of %d won, worst pull %+.6f m, mean %+.6f m:\n",
+            indent, v->wins, v->opponent_count, v->nominal_worst_pull_m, v->mean_pull_m);
+    for (int i = 0; i < v->opponent_count; i++)
+        fprintf(f, "%s  %-28s %+.6f  %s\n", indent, r->validate->entries[i].id,
+                v->nominal_pull_m[i], v->won[i] ? "won" : "lost");
 }
 
 char *design_comment(const design_report *r)
@@ -49,24 +54,37 @@ char *design_comment(const design_report *r)
     if (!f)
         return NULL;
     const tow_design_result *res = r->res;
-    const tow_design_space *sp = r->space;
+    const tow_design_space *sp = r->pb->space;
     const tow_design_point *p = &res->best;
     const tow_design_eval *e = &res->best_eval;
-    const char *obj = tow_design_objective_name(r->args->objective);
+    const design_common *a = &r->args->c;
+    const char *obj = tow_design_objective_name(a->objective);
     const char *base = strrchr(r->args->out, '/');
     fprintf(f, "   %s - a tug-of-war entry designed by `tow design` (see docs/design.md).\n\n",
             base ? base + 1 : r->args->out);
     fprintf(f, "   Objective (%s): %s pull toward this muscle's own side at t = 1 s over\n"
-               "   %d opponent%s = %+.6f; %d of %d matches won. Rules: %s.\n\n",
+               "   %d opponent%s = %+.6f; %d of %d matches won as written. Rules: %s.\n",
             obj, !strcmp(obj, "worst") ? "the smallest" : !strcmp(obj, "mean") ? "the mean"
                                                                               : "wins + scaled mean",
             e->opponent_count, e->opponent_count == 1 ? "" : "s", e->objective, e->wins,
-            e->opponent_count, r->args->rules ? r->args->rules : "the shipped constraints/rules.txt");
-    fprintf(f, "   Against each opponent (pull toward this muscle's side at t = 1 s, m; the\n"
-               "   engine mirrors matches exactly, so the same as muscle 1 or muscle 2):\n");
-    for (int i = 0; i < e->opponent_count; i++)
-        fprintf(f, "     %-28s %+.6f  %s\n", r->field->entries[i].id, e->pull_m[i],
-                e->won[i] ? "won" : "lost");
+            e->opponent_count, a->rules ? a->rules : "the shipped constraints/rules.txt");
+    if (r->pb->variants > 0)
+        fprintf(f, "   Robust: each pull is the smallest of the entry as written and %d copies\n"
+                   "   moved by the precision a student writes (as written alone: worst %+.6f).\n",
+                r->pb->variants, e->nominal_worst_pull_m);
+    fprintf(f, "\n   Against each opponent (pull toward this muscle's side at t = 1 s, m, as\n"
+               "   written%s; the engine mirrors matches exactly, so the same as muscle 1 or 2):\n",
+            r->pb->variants > 0 ? ", then the robust pull" : "");
+    for (int i = 0; i < e->opponent_count; i++) {
+        fprintf(f, "     %-28s %+.6f", r->field->entries[i].id, e->nominal_pull_m[i]);
+        if (r->pb->variants > 0)
+            fprintf(f, " %+.6f", e->pull_m[i]);
+        fprintf(f, "  %s\n", e->won[i] ? "won" : "lost");
+    }
+    if (r->validation) {
+        fputc('\n', f);
+        print_validation(f, "   ", r);
+    }
     fprintf(f, "\n   Constraints at the optimum (active: within %g %% of the limit):\n",
             100 * DESIGN_ACTIVE_TOL);
     for (int c = 0; c < sp->constraint_count; c++) {
@@ -83,33 +101,34 @@ char *design_comment(const design_report *r)
         char name[32];
         if (b) {
             fprintf(f, "     %s = %.9g %s (%s)\n", tow_design_var_name(sp, i, name, sizeof name),
-                    p->v[i], unit_of(i), b);
+                    p->v[i], tow_design_var_unit(sp, i), b);
             any = 1;
         }
     }
     if (!any)
         fprintf(f, "     none\n");
     fprintf(f, "   Derived: area %.6g cm^2, volume %.6g cm^3, power %.6g W, excitation\n"
-               "   integral %.6g s.\n\n",
+               "   integral %.6g s, %d excitation points.\n\n",
             tow_rules_area_cm2(r->rules, p->max_force_N),
             tow_design_quantity_value(sp, p, TOW_DQ_VOLUME),
             tow_design_quantity_value(sp, p, TOW_DQ_POWER),
-            tow_design_quantity_value(sp, p, TOW_DQ_EXCITATION_INTEGRAL));
-    fprintf(f, "   How it was found: %s.\n", res->found_by);
-    fprintf(f, "   Excitation: %d step pulses (%d switching times sorted and paired, %d levels);\n"
-               "   %d variables scaled to [0, 1] for NLopt.\n",
-            sp->pulse_count, 2 * sp->pulse_count, sp->pulse_count, sp->var_count);
+            tow_design_quantity_value(sp, p, TOW_DQ_EXCITATION_INTEGRAL), p->point_count);
+    fprintf(f, "   Excitation variables (family %s, %d variables in all, scaled to [0, 1]\n"
+               "   for NLopt):", tow_design_family_name(sp->family), sp->var_count);
+    for (int i = TOW_DV_ARCH_COUNT; i < sp->var_count; i++) {
+        char name[32];
+        fprintf(f, "%s %s %.6g", (i - TOW_DV_ARCH_COUNT) % 4 == 0 ? "\n    " : "",
+                tow_design_var_name(sp, i, name, sizeof name), p->v[i]);
+    }
+    fprintf(f, "\n   How it was found: %s.\n", res->found_by);
     if (res->global_ran)
         fprintf(f, "   Global stage: NLopt ISRES, %ld evaluations (code %d).\n", res->evals_global,
                 res->global_code);
-    else
-        fprintf(f, "   Global stage: skipped (budget too small).\n");
     fprintf(f, "   Starts (score as given -> best legal score of the local search from it):\n");
     for (int i = 0; i < res->start_count; i++)
         print_start_line(f, "     ", &res->starts[i]);
     fprintf(f, "   Polish: %ld evaluations.\n", res->evals_polish);
-    fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", r->args->seed, r->args->evals,
-            res->evals);
+    fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", a->seed, a->evals, res->evals);
     fprintf(f, "   Check it with: tow check %s\n", base ? base + 1 : r->args->out);
     if (fclose(f) != 0) {
         free(buf);
@@ -122,22 +141,37 @@ void design_print_text(const design_report *r, FILE *out)
 {
     const tow_design_result *res = r->res;
     const tow_design_eval *e = &res->best_eval;
-    const tow_design_space *sp = r->space;
+    const tow_design_space *sp = r->pb->space;
+    const design_common *a = &r->args->c;
     fprintf(out, "%s: legal (%s), objective %s = %+.6f, %d of %d won\n", r->args->out,
             r->check->valid ? "passes tow check" : "FAILS tow check",
-            tow_design_objective_name(r->args->objective), e->objective, e->wins,
-            e->opponent_count);
-    fprintf(out, "search: %ld evaluations in %.2f s = %.1f evaluations/s (%d opponent%s, %d "
-                 "thread%s); %s\n",
-            res->evals, r->search_s, r->search_s > 0 ? (double)res->evals / r->search_s : 0.0,
-            e->opponent_count, e->opponent_count == 1 ? "" : "s", r->args->threads, r->args->threads == 1 ? "" : "s", res->found_by);
-    fprintf(out, "\nagainst each opponent (pull toward own side at t = 1 s):\n");
-    for (int i = 0; i < e->opponent_count; i++)
-        fprintf(out, "  %-28s %+.6f m  %s\n", r->field->entries[i].id, e->pull_m[i],
-                e->won[i] ? "won" : "lost");
+            tow_design_objective_name(a->objective), e->objective, e->wins, e->opponent_count);
+    long matches = res->evals * tow_design_matches_per_eval(r->pb);
+    fprintf(out, "search: %ld evaluations (%ld matches) in %.2f s = %.1f evaluations/s (%d "
+                 "opponent%s x %d, %d thread%s); %s\n",
+            res->evals, matches, r->search_s,
+            r->search_s > 0 ? (double)res->evals / r->search_s : 0.0, e->opponent_count,
+            e->opponent_count == 1 ? "" : "s", 1 + r->pb->variants, a->threads,
+            a->threads == 1 ? "" : "s", res->found_by);
+    fprintf(out, "\nagainst each opponent (pull toward own side at t = 1 s, as written%s):\n",
+            r->pb->variants > 0 ? "; robust" : "");
+    for (int i = 0; i < e->opponent_count; i++) {
+        fprintf(out, "  %-28s %+.6f m", r->field->entries[i].id, e->nominal_pull_m[i]);
+        if (r->pb->variants > 0)
+            fprintf(out, "  %+.6f m", e->pull_m[i]);
+        fprintf(out, "  %s\n", e->won[i] ? "won" : "lost");
+    }
+    if (r->validation) {
+        fputc('\n', out);
+        print_validation(out, "", r);
+    }
     fprintf(out, "\nstarts (as given -> after local search):\n");
     for (int i = 0; i < res->start_count; i++)
-        print_start_line(out, "  ", &res->starts[i]);
+        if (res->starts[i].local_run || i < 8)
+            print_start_line(out, "  ", &res->starts[i]);
+    if (res->start_count > 8)
+        fprintf(out, "  (%d starts in all; the entry's comment lists every one)\n",
+                res->start_count);
     if (res->winning_start >= 0)
         fprintf(out, "winning start: %s\n", res->starts[res->winning_start].name);
     fprintf(out, "\nactive constraints:");
@@ -167,30 +201,52 @@ void design_print_text(const design_report *r, FILE *out)
         for (int d = 0; d < 2; d++)
             if (r->rows[i].status[d] == TOW_SENS_ILLEGAL || r->rows[i].status[d] == TOW_SENS_BOUND)
                 fprintf(out, "  %s %s5 %%: %s\n", r->rows[i].name, d ? "+" : "-", r->rows[i].why[d]);
-    fprintf(out, "wrote %s\n", r->args->out);
+    fprintf(out, "wrote %s%s%s%s\n", r->args->out, r->args->plot ? " and " : "",
+            r->args->plot ? r->args->plot : "", r->args->plot ? ".png/.svg" : "");
+}
+
+static json_t *pulls_json(const tow_design_field *field, const tow_design_eval *e, int robust)
+{
+    json_t *opp = json_array();
+    for (int i = 0; i < e->opponent_count; i++) {
+        json_t *x = json_object();
+        json_object_set_new(x, "id", json_string(field->entries[i].id));
+        json_object_set_new(x, "pull_m", json_real(e->nominal_pull_m[i]));
+        if (robust)
+            json_object_set_new(x, "robust_pull_m", json_real(e->pull_m[i]));
+        json_object_set_new(x, "won", json_boolean(e->won[i]));
+        json_array_append_new(opp, x);
+    }
+    return opp;
 }
 
 void design_print_json(const design_report *r, FILE *out)
 {
     const tow_design_result *res = r->res;
     const tow_design_eval *e = &res->best_eval;
-    const tow_design_space *sp = r->space;
+    const tow_design_space *sp = r->pb->space;
     const tow_design_point *p = &res->best;
+    const design_common *a = &r->args->c;
     json_t *o = json_object();
     json_object_set_new(o, "file", json_string(r->args->out));
     json_object_set_new(o, "legal", json_boolean(r->check->valid));
-    json_object_set_new(o, "objective", json_string(tow_design_objective_name(r->args->objective)));
+    json_object_set_new(o, "objective", json_string(tow_design_objective_name(a->objective)));
     json_object_set_new(o, "objective_value", json_real(e->objective));
+    json_object_set_new(o, "worst_pull_m", json_real(e->nominal_worst_pull_m));
+    json_object_set_new(o, "robust_worst_pull_m", json_real(e->worst_pull_m));
     json_object_set_new(o, "wins", json_integer(e->wins));
-    json_t *opp = json_array();
-    for (int i = 0; i < e->opponent_count; i++) {
-        json_t *x = json_object();
-        json_object_set_new(x, "id", json_string(r->field->entries[i].id));
-        json_object_set_new(x, "pull_m", json_real(e->pull_m[i]));
-        json_object_set_new(x, "won", json_boolean(e->won[i]));
-        json_array_append_new(opp, x);
+    json_object_set_new(o, "family", json_string(tow_design_family_name(sp->family)));
+    json_object_set_new(o, "variants", json_integer(r->pb->variants));
+    json_object_set_new(o, "opponents", pulls_json(r->field, e, r->pb->variants > 0));
+    if (r->validation) {
+        json_t *v = json_object();
+        json_object_set_new(v, "wins", json_integer(r->validation->wins));
+        json_object_set_new(v, "count", json_integer(r->validation->opponent_count));
+        json_object_set_new(v, "worst_pull_m", json_real(r->validation->nominal_worst_pull_m));
+        json_object_set_new(v, "mean_pull_m", json_real(r->validation->mean_pull_m));
+        json_object_set_new(v, "opponents", pulls_json(r->validate, r->validation, 0));
+        json_object_set_new(o, "validation", v);
     }
-    json_object_set_new(o, "opponents", opp);
     json_t *vars = json_object();
     char name[32];
     for (int i = 0; i < sp->var_count; i++)
@@ -223,15 +279,17 @@ void design_print_json(const design_report *r, FILE *out)
                                                 ? json_string(res->starts[res->winning_start].name)
                                                 : json_null());
     json_object_set_new(o, "found_by", json_string(res->found_by));
-    json_object_set_new(o, "seed", json_integer((json_int_t)r->args->seed));
-    json_object_set_new(o, "evals_budget", json_integer(r->args->evals));
+    json_object_set_new(o, "seed", json_integer((json_int_t)a->seed));
+    json_object_set_new(o, "evals_budget", json_integer(a->evals));
     json_object_set_new(o, "evals", json_integer(res->evals));
+    json_object_set_new(o, "matches", json_integer(res->evals * tow_design_matches_per_eval(r->pb)));
+    json_object_set_new(o, "batches", json_integer(res->batches));
     json_object_set_new(o, "evals_global", json_integer(res->evals_global));
     json_object_set_new(o, "evals_polish", json_integer(res->evals_polish));
     json_object_set_new(o, "seconds", json_real(r->search_s));
     json_object_set_new(o, "evals_per_s",
                         json_real(r->search_s > 0 ? (double)res->evals / r->search_s : 0.0));
-    json_object_set_new(o, "threads", json_integer(r->args->threads));
+    json_object_set_new(o, "threads", json_integer(a->threads));
     json_t *sens = json_array();
     for (int i = 0; i < sp->var_count; i++) {
         const tow_design_sensitivity *row = &r->rows[i];

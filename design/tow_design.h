@@ -1,28 +1,44 @@
-/* tow_design.h - the design stage (issue 6): search the rules' design space
- * for a strong legal muscle and hand it back as a commented .msl entry.
+/* tow_design.h - the design stage (issues 6 and 13): search the rules'
+ * design space for a strong legal muscle, hand it back as a commented .msl
+ * entry, and play designers against each other (the metagame).
  *
- * Orchestration on top of matches, in three layers:
- *   design_space.c  the parameterization: variables and their bounds (from the
- *                   rules), decoding a vector into a muscle, the rule
- *                   constraints as numbers, repair, the .msl text
- *   design_eval.c   one candidate: .msl text -> tow_msl_parse -> the entry
- *                   checker -> model -> matches against the opponent field
- *                   (in parallel) -> one objective value
- *   design.c        the search: structured starts, NLopt ISRES (global), then
- *                   NLopt COBYLA (local) from the starts by successive halving,
- *                   a polish, and the sensitivity table
+ * Orchestration on top of matches, one concern per file:
+ *   design_space.c       the variables and their bounds (from the rules), decoding a
+ *                        vector into a muscle, names
+ *   design_excitation.c  the excitation families: a periodic pulse train with a duty
+ *                        envelope, K free pulses, a grid of slots; each decodes to a step
+ *   design_constraint.c  the rules' inequality constraints as numbers, and repair
+ *   design_text.c        a candidate as .msl text (what is scored is what is written)
+ *   design_robust.c      the perturbed copies a candidate is judged with (the precision
+ *                        a student writes), derived from the user's seed
+ *   design_eval.c        a batch of candidates: .msl text -> the entry pipeline ->
+ *                        models -> every match through tow_match_run_all -> scores
+ *   design_starts.c      structured starts at the corners of the constraint set
+ *   design_search.c      the search: starts, optional NLopt ISRES, multi-start NLopt
+ *                        COBYLA by successive halving, polish
+ *   design_sensitivity.c the objective change when one variable moves by +-5 %
+ *   design_field.c       an opponent field: files, folders, generated archetypes, the
+ *                        shipped strong designs
+ *   design_population.c  the archetypes: what a strong class submits, generated from
+ *                        the rules
+ *   design_metagame.c    iterated best responses over a population
  * docs/design.md explains the choices and the traps.
  *
- * Every candidate is simulated from the very .msl text that would be written
- * out, after it passed the same check as a submitted entry, so the file the
- * search returns is exactly the muscle it scored. Nothing here prints. */
+ * Determinism, and the seam for another backend: every batch of matches is one
+ * tow_match_run_all call whose results land by index and are reduced in a
+ * fixed order; the only random numbers come from the user's seed (ISRES,
+ * the perturbation signs). So a seed gives the same file whatever the
+ * thread count, and a backend that plays a batch elsewhere (MPI) gives the
+ * same bits as long as it fills the same slots. Nothing here prints. */
 #ifndef TOW_DESIGN_H
 #define TOW_DESIGN_H
+
+#include <stdint.h>
 
 #include "tow_bracket.h"
 #include "tow_rules.h"
 
-/* ---- Parameterization (design_space.c) ---- */
+/* ---- Parameterization (design_space.c, design_excitation.c) ---- */
 
 /* Architecture variables, in this order at the start of a design vector. */
 enum {
@@ -36,11 +52,35 @@ enum {
     TOW_DV_ARCH_COUNT           /* = 7; the excitation variables follow */
 };
 
-#define TOW_DESIGN_PULSES_DEFAULT 4    /* K: excitation pulses (2K switching times, K levels) */
+/* How the excitation variables describe the excitation (always written as a
+ * step function, the format whose integral and breakpoints are exact). */
+typedef enum {
+    TOW_EXC_TRAIN = 0,          /* a periodic pulse train: period (s), phase (fraction of a
+                                   period), level, and M duty knots spread evenly over the
+                                   match (duty = on-time / period, linear between knots) */
+    TOW_EXC_PULSES,             /* K pulses: 2K switching times (s), sorted and paired into
+                                   on-intervals, and K levels (issue 6's parameterization) */
+    TOW_EXC_GRID                /* M equal time slots, one level each: a staircase */
+} tow_design_family;
+
+#define TOW_EXC_FAMILY_COUNT 3
+
+/* "train", "pulses", "grid"; parse returns -1 for another word. */
+const char *tow_design_family_name(tow_design_family f);
+int tow_design_family_parse(const char *word, tow_design_family *out);
+
+#define TOW_DESIGN_PULSES_DEFAULT 4    /* K of the pulses family */
 #define TOW_DESIGN_PULSES_MAX     8
-#define TOW_DESIGN_VARS_MAX       (TOW_DV_ARCH_COUNT + 3 * TOW_DESIGN_PULSES_MAX)
-#define TOW_DESIGN_POINTS_MAX     (2 * TOW_DESIGN_PULSES_MAX + 1) /* excitation points */
+#define TOW_DESIGN_KNOTS_DEFAULT  6    /* M duty knots of the train family */
+#define TOW_DESIGN_SLOTS_DEFAULT  20   /* M slots of the grid family */
+#define TOW_DESIGN_SHAPE_MAX      48   /* most knots or slots */
+#define TOW_DESIGN_TRAIN_VARS     3    /* period, phase, level before the duty knots */
+#define TOW_DESIGN_VARS_MAX       (TOW_DV_ARCH_COUNT + TOW_DESIGN_TRAIN_VARS + TOW_DESIGN_SHAPE_MAX)
+#define TOW_DESIGN_POINTS_MAX     512  /* excitation points a decoded candidate may have */
 #define TOW_DESIGN_MIN_STEP_S     1e-3 /* shortest pulse or gap kept by the decoder, s */
+#define TOW_DESIGN_PERIOD_MIN_S   0.01 /* train period range, s: below 10 ms the ripple of */
+#define TOW_DESIGN_PERIOD_MAX_S   0.25 /* activation no longer changes (tau_act >= 10 ms)
+                                          while every breakpoint costs a solver restart */
 #define TOW_DESIGN_FAIL_PULL_M    (-2.0 * TOW_SUPPORT_GAP_M) /* a failed match: worse than
                                         any real loss (the block cannot go beyond 0.3 m) */
 #define TOW_DESIGN_CONSTRAINTS_MAX 10  /* min and max of volume, power, integral, gap, spare */
@@ -67,19 +107,24 @@ typedef struct {
 /* The search box and the constraints, all taken from a rules file. */
 typedef struct {
     const tow_rules *rules;     /* the rules (not owned; must outlive the space) */
-    int pulse_count;            /* K */
-    int var_count;              /* n = 7 + 3K */
+    tow_design_family family;   /* how the excitation variables read */
+    int shape_count;            /* K pulses (pulses), M duty knots (train) or M slots (grid) */
+    int var_count;              /* n: TOW_DV_ARCH_COUNT + the family's variables */
     double lo[TOW_DESIGN_VARS_MAX]; /* lower bound of each variable, in its unit */
     double hi[TOW_DESIGN_VARS_MAX]; /* upper bound of each variable, in its unit */
-    double duration_s;          /* the match: switching times lie in [0, duration_s] */
+    double duration_s;          /* the match: the excitation is designed over [0, duration_s] */
+    double level_min;           /* lowest excitation value allowed (the rules' range within
+                                   [0, 1]): the excitation between pulses */
+    int points_max;             /* most excitation points a candidate may have: the rules'
+                                   limit and TOW_DESIGN_POINTS_MAX */
     int constraint_count;       /* entries in constraints */
     tow_design_constraint constraints[TOW_DESIGN_CONSTRAINTS_MAX];
 } tow_design_space;
 
-/* A decoded candidate: the variables as given, and the muscle they mean. */
+/* A decoded candidate: the variables as given, and the muscle they mean.
+ * About 9 KB: hold many of them on the heap. */
 typedef struct {
-    double v[TOW_DESIGN_VARS_MAX]; /* the variables in their units (clamped to the box):
-                                      7 architecture, 2K switching times (s), K levels */
+    double v[TOW_DESIGN_VARS_MAX]; /* the variables in their units (clamped to the box) */
     double max_force_N;         /* F0 */
     double optimal_fiber_length_m; /* l0 */
     double tendon_slack_length_m;  /* lsT */
@@ -96,18 +141,27 @@ typedef struct {
 
 /* Build the space from the rules: bounds from the rules' ranges (a limit the
  * rules switch off falls back to a documented search box), F0's range from
- * the volume and power limits, the inequality constraints. pulses = K in
- * 1..TOW_DESIGN_PULSES_MAX. Returns 0, or -1 with the reason in diag (rules
- * that leave no room, too few excitation points allowed, K out of range). */
-int tow_design_space_init(tow_design_space *s, const tow_rules *rules, int pulses,
-                          tow_diag_list *diag);
+ * the volume and power limits, the inequality constraints. shape = K, or M
+ * (0: the family's default). Returns 0, or -1 with the reason in diag (rules
+ * that leave no room, too few excitation points allowed, shape out of range). */
+int tow_design_space_init(tow_design_space *s, const tow_rules *rules, tow_design_family family,
+                          int shape, tow_diag_list *diag);
 
-/* Name of variable i ("F0_N", "l0_m", ..., "switch3_s", "level2"). */
+/* Name of variable i ("F0_N", "l0_m", ..., "period_s", "duty3", "switch3_s", "level2"). */
 const char *tow_design_var_name(const tow_design_space *s, int i, char *buf, size_t size);
 
-/* Decode a vector of variables in their units (clamped to the box; the
- * switching times sorted and paired, pulses shorter than, and gaps shorter
- * than, TOW_DESIGN_MIN_STEP_S removed). Never fails. */
+/* Unit of variable i ("N", "m", "deg", "l0/s", "s", "" for fractions and levels). */
+const char *tow_design_var_unit(const tow_design_space *s, int i);
+
+/* Index of the first excitation variable whose total the excitation
+ * integral grows with (duties, levels) and their number: what repair
+ * scales to meet the integral limit. */
+void tow_design_amount_vars(const tow_design_space *s, int *first, int *count);
+
+/* Decode a vector of variables in their units: clamped to the box (NaN to
+ * the lower bound), the architecture copied, the excitation built by the
+ * family (design_excitation.c) as step points strictly increasing by at least
+ * TOW_DESIGN_MIN_STEP_S, at most points_max of them. Never fails. */
 void tow_design_decode(const tow_design_space *s, const double *v, tow_design_point *p);
 
 /* The same from a vector normalized to [0, 1]^n (what NLopt sees). */
@@ -116,7 +170,15 @@ void tow_design_decode_unit(const tow_design_space *s, const double *u, tow_desi
 /* The normalized vector of p's variables. */
 void tow_design_encode_unit(const tow_design_space *s, const tow_design_point *p, double *u);
 
-/* Value of a limited quantity for p, in the quantity's unit. */
+/* The step points of the excitation that variables v (in their units,
+ * already in the box) describe (design_excitation.c). */
+void tow_design_excitation_points(const tow_design_space *s, const double *v,
+                                  tow_design_point *p);
+
+/* ---- Constraints (design_constraint.c) ---- */
+
+/* Value of a limited quantity for p, in the quantity's unit: the rules' own
+ * formulas (constraints/quantities.c) on the numbers the file will hold. */
 double tow_design_quantity_value(const tow_design_space *s, const tow_design_point *p,
                                  tow_design_quantity q);
 
@@ -124,33 +186,54 @@ double tow_design_quantity_value(const tow_design_space *s, const tow_design_poi
 double tow_design_constraint_value(const tow_design_space *s, const tow_design_point *p,
                                    int c);
 
-/* Move p into the constraints: F0 lowered to meet volume and power, levels
- * scaled to meet the excitation integral, time constants moved to meet the
- * gap, each with a 1e-9 relative margin inside the limit. Returns the number
- * of variables changed, or -1 when no point of the box keeps the
- * constraints (e.g. a gap the time-constant ranges cannot make). */
+/* Move p into the constraints: F0 lowered to meet volume and power, the
+ * amount variables (duties or levels) scaled to meet the excitation integral,
+ * time constants moved to meet the gap, each with a 1e-9 relative margin
+ * inside the limit. Returns the number of variables changed, or -1 when no
+ * point of the box keeps the constraints (e.g. a gap the time-constant
+ * ranges cannot make). */
 int tow_design_repair(const tow_design_space *s, tow_design_point *p);
 
 /* A start from an existing muscle model (e.g. an entry to improve): its
- * architecture, and its excitation if that is a step function with at most
- * K pulses above the lowest level (each segment of the step is one pulse).
- * Values outside the search box are clamped; the constraints are not
- * enforced (tow_design_repair does that). Returns the number of clamped
- * variables, or -1 with the reason in why (an excitation the parameterization
- * cannot express). */
+ * architecture, and its excitation when the family can express it (pulses:
+ * a step function with at most K pulses; grid: any excitation sampled at the
+ * slot centres; train: a constant or step excitation's mean as duty). Values
+ * outside the box are clamped; the constraints are not enforced
+ * (tow_design_repair does that). Returns the number of clamped architecture
+ * variables, or -1 with the reason in why. */
 int tow_design_point_from_model(const tow_design_space *s, const tow_muscle *m,
                                 tow_design_point *p, char *why, size_t why_size);
+
+/* ---- The .msl text (design_text.c) ---- */
 
 /* The entry as .msl text (caller frees): one muscle NAME, the comment (may be
  * NULL; "* /" inside it is broken up) at the top, numbers written in the
  * shortest form that reads back exactly. NULL when memory runs out. */
 char *tow_design_msl_text(const tow_design_point *p, const char *name, const char *comment);
 
-/* ---- One candidate against the field (design_eval.c) ---- */
+/* ---- Robustness (design_robust.c) ---- */
+
+#define TOW_DESIGN_VARIANTS_MAX 8      /* perturbed copies judged with a candidate */
+#define TOW_DESIGN_VARIANTS_DEFAULT 2  /* one pair of opposite perturbations */
+
+/* How far variable i may be off in a student's file: the precision a
+ * student writes (lsT to a quarter millimetre, F0 to half a newton, a time
+ * to half a millisecond, ...), in the variable's unit. */
+double tow_design_precision(const tow_design_space *s, int i);
+
+/* Variant j (1..variants) of p: every variable moved by its precision,
+ * with signs from splitmix64 of the seed and the pair index; variant 2k is
+ * variant 2k-1 mirrored, so each pair brackets p. Clamped to the box and
+ * repaired into the constraints (a rounded student file must be legal too,
+ * and the pipeline plays no illegal file). */
+void tow_design_variant(const tow_design_space *s, const tow_design_point *p, uint64_t seed,
+                        int j, tow_design_point *out);
+
+/* ---- A batch of candidates against the field (design_eval.c) ---- */
 
 typedef enum {
     TOW_DESIGN_OBJ_WORST = 0,   /* the smallest pull over the field (default) */
-    TOW_DESIGN_OBJ_MEAN,        /* the mean pull */
+    TOW_DESIGN_OBJ_MEAN,        /* the (weighted) mean pull */
     TOW_DESIGN_OBJ_WINS         /* wins, plus the mean pull / (4 |FAIL pull|) to order
                                    equal win counts (|that| <= 0.25 < one win) */
 } tow_design_objective;
@@ -164,8 +247,13 @@ typedef struct {
     const tow_design_space *space;      /* variables and constraints */
     const tow_bracket_entry *opponents; /* the field (models not owned) */
     int opponent_count;                 /* >= 1 */
+    const double *weights;              /* per opponent weight of the mean (fictitious
+                                           play), NULL for equal weights; not owned */
     tow_design_objective objective;     /* how pulls become one number */
-    int threads;                        /* matches of one evaluation in parallel (>= 1) */
+    int variants;                       /* perturbed copies judged with each candidate
+                                           (0..TOW_DESIGN_VARIANTS_MAX; 0: as written only) */
+    uint64_t variant_seed;              /* their signs (from the user's seed) */
+    int threads;                        /* matches of one batch in parallel (>= 1) */
     const char *name;                   /* the candidate's muscle name (and entry id) */
 } tow_design_problem;
 
@@ -174,40 +262,55 @@ typedef struct {
     int legal;                  /* 1: the .msl text passed the entry check */
     char why[256];              /* when !legal: the first rule broken, with its numbers */
     int simulated;              /* 1: the matches were played (model built) */
-    double objective;           /* the score (higher is better); see tow_design_objective */
-    double worst_pull_m;        /* smallest pull over the field, m */
-    double mean_pull_m;         /* mean pull, m */
-    int wins;                   /* matches won (decided as in a tournament) */
-    int failures;               /* matches whose simulation failed (each scored as a loss) */
+    double objective;           /* the score (higher is better) of the robust pulls */
+    double worst_pull_m;        /* smallest robust pull over the field, m */
+    double mean_pull_m;         /* (weighted) mean robust pull, m */
+    double nominal_worst_pull_m;/* smallest pull of the candidate as written, m */
+    int wins;                   /* matches won as written (decided as in a tournament) */
+    int failures;               /* matches (any variant) whose simulation failed */
     int opponent_count;         /* entries in the arrays below */
-    double *pull_m;             /* per opponent: how far it pulled the block toward its own
-                                   side at t = 1 s, m; TOW_DESIGN_FAIL_PULL_M on failure (owned) */
-    int *won;                   /* per opponent: 1 won, 0 lost (owned) */
-    double *x_integral_m_s;     /* per opponent: integral of x, oriented like pull (owned) */
+    double *pull_m;             /* per opponent: the robust pull, the smallest over the
+                                   candidate and its variants, m (owned) */
+    double *nominal_pull_m;     /* per opponent: how far the candidate as written pulled the
+                                   block toward its own side at t = 1 s, m;
+                                   TOW_DESIGN_FAIL_PULL_M on failure (owned) */
+    int *won;                   /* per opponent: 1 won as written, 0 lost (owned) */
+    double *x_integral_m_s;     /* per opponent: integral of x as written, oriented like
+                                   pull (owned) */
 } tow_design_eval;
 
 /* Pull of the entry on `side` from a match, with a failed match a loss of
  * TOW_DESIGN_FAIL_PULL_M, never 0 (a 0 would be a tie the search could seek). */
 double tow_design_match_pull(const tow_match_result *r, int side);
 
-/* Score pulls and wins of n matches as objective o. */
-double tow_design_score(tow_design_objective o, const double *pull_m, const int *won, int n);
+/* Score pulls and wins of n matches as objective o (weights may be NULL).
+ * Sums run in opponent order, so a score never depends on scheduling. */
+double tow_design_score(tow_design_objective o, const double *pull_m, const int *won,
+                        const double *weights, int n);
 
-/* Evaluate p: write its text, parse it, check it against the rules, build
- * the model and play every opponent (in parallel), the candidate as muscle 1.
- * The engine mirrors matches exactly (tow_match_play), so as muscle 2 the
- * pulls would be identical: one side is played. A candidate that breaks a
- * rule is still simulated when its model builds (NLopt needs to see what the
- * constraint costs), but legal = 0 keeps it from being the answer; one that
- * does not build scores as losing every match. Returns 0, or -1 when memory
- * runs out. Free out with tow_design_eval_free. */
+/* Evaluate count candidates in one batch: each candidate's text and those of
+ * its variants go through the entry pipeline (read, check, build), then every
+ * (model, opponent) match is one job of a single tow_match_run_all call, the
+ * candidate as muscle 1 (the engine mirrors matches exactly, so as muscle 2
+ * the pulls would be identical). The pipeline builds no model for a file
+ * that breaks a rule, as a tournament plays none: such a candidate (legal =
+ * 0, why says which rule) loses every match by TOW_DESIGN_FAIL_PULL_M, and
+ * NLopt learns the limit from the constraint functions. out[0..count) are
+ * filled (free each with tow_design_eval_free). 0, or -1 when memory runs out. */
+int tow_design_evaluate_batch(const tow_design_problem *pb, const tow_design_point *pts,
+                              int count, tow_design_eval *out);
+
+/* A batch of one. */
 int tow_design_evaluate(const tow_design_problem *pb, const tow_design_point *p,
                         tow_design_eval *out);
+
+/* Matches one evaluation plays: opponents x (1 + variants). */
+long tow_design_matches_per_eval(const tow_design_problem *pb);
 
 int tow_design_eval_copy(tow_design_eval *dst, const tow_design_eval *src);
 void tow_design_eval_free(tow_design_eval *e);
 
-/* ---- The search (design.c) ---- */
+/* ---- The search (design_starts.c, design_search.c) ---- */
 
 /* Progress, reported after every evaluation (the callback decides how often to show it). */
 typedef struct {
@@ -220,24 +323,31 @@ typedef struct {
 
 typedef void (*tow_design_progress_fn)(const tow_design_progress *p, void *ctx);
 
+#define TOW_DESIGN_STARTS_MAX 40
+#define TOW_DESIGN_START_NAME_MAX 48
+#define TOW_DESIGN_EVALS_DEFAULT 1500  /* the budget of `tow design` without --evals */
+#define TOW_DESIGN_LOCAL_STARTS_DEFAULT 8 /* starts the successive halving begins with */
+
 typedef struct {
-    long evals;                 /* search budget: evaluations for starts + global + local */
-    unsigned long seed;         /* nlopt_srand: same seed, same file */
-    double global_fraction;     /* share of the budget for the global stage (0..1) */
-    const tow_design_point *start; /* an extra start (e.g. from --start), may break the
-                                      constraints (repaired first), or NULL */
+    long evals;                 /* search budget: evaluations of starts + global + local */
+    unsigned long seed;         /* nlopt_srand and the variants' signs: same seed, same file */
+    double global_fraction;     /* share of the budget for NLopt ISRES (0: no global stage,
+                                   the default: it never paid here, docs/design.md) */
+    int local_starts;           /* starts the successive halving begins with (0: as many as
+                                   give each a real run) */
+    const tow_design_point *starts; /* extra starts tried first (a --start file, the last
+                                   round's design), repaired first; may be NULL */
+    const char (*start_names)[TOW_DESIGN_START_NAME_MAX]; /* their names (NULL: "given start") */
+    int start_count;            /* entries in starts */
     tow_design_progress_fn progress; /* may be NULL */
     void *progress_ctx;         /* its context */
 } tow_design_options;
 
 void tow_design_options_default(tow_design_options *o);
 
-#define TOW_DESIGN_STARTS_MAX 12
-#define TOW_DESIGN_START_NAME_MAX 48
-
 /* One start of the local stage and what came of it. */
 typedef struct {
-    char name[TOW_DESIGN_START_NAME_MAX]; /* "constant 0.5", "late pulse", ... */
+    char name[TOW_DESIGN_START_NAME_MAX]; /* "corner l0 5 cm, train", ... */
     double objective;           /* its score as given (after repair) */
     int legal;                  /* it passed the check */
     int local_run;              /* 1 if a local search started from it */
@@ -252,7 +362,7 @@ typedef struct {
     char found_by[96];          /* which stage and start produced it */
     double best_start_objective;/* best score among the starts as given */
     int start_count;            /* entries in starts */
-    tow_design_start starts[TOW_DESIGN_STARTS_MAX];
+    tow_design_start starts[TOW_DESIGN_STARTS_MAX + 1]; /* + the global stage's result */
     int winning_start;          /* index in starts of the local run that found best, -1 if
                                    it came from the starts or the global stage directly */
     long evals;                 /* evaluations used by the search (<= options.evals) */
@@ -260,6 +370,7 @@ typedef struct {
     int global_code;            /* ISRES's return code (0 when the stage was skipped) */
     int global_ran;             /* 1 if the global stage ran */
     long evals_polish;          /* evaluations used by the final polish */
+    long batches;               /* tow_match_run_all calls the search made */
 } tow_design_result;
 
 /* Run the search. Returns 0 with a legal best, or -1 with the reason in diag
@@ -270,12 +381,12 @@ int tow_design_run(const tow_design_problem *pb, const tow_design_options *opt,
 
 void tow_design_result_free(tow_design_result *r);
 
-/* The structured starts (documented in docs/design.md): writes up to max
- * repaired points and their names, returns how many. */
+/* The structured starts (design_starts.c, documented in docs/design.md):
+ * writes up to max repaired points and their names, returns how many. */
 int tow_design_structured_starts(const tow_design_space *s, tow_design_point *pts,
                                  char (*names)[TOW_DESIGN_START_NAME_MAX], int max);
 
-/* ---- Sensitivity (design.c) ---- */
+/* ---- Sensitivity (design_sensitivity.c) ---- */
 
 typedef enum {
     TOW_SENS_LEGAL = 0,         /* moved, legal: delta holds the score change */
@@ -293,9 +404,138 @@ typedef struct {
     char why[2][96];            /* when not legal: the rule or bound it breaks */
 } tow_design_sensitivity;
 
-/* Rows for every variable (var_count of them, caller's array). Evaluations
- * are not counted against the search budget. Returns evaluations used, -1 on memory. */
+#define TOW_DESIGN_SENS_STEP 0.05  /* the relative move of the sensitivity table */
+
+/* Rows for every variable (var_count of them, caller's array), all moved
+ * candidates evaluated as one batch. Not counted against the search budget.
+ * Returns evaluations used, -1 on memory. */
 long tow_design_sensitivity_table(const tow_design_problem *pb, const tow_design_point *best,
                                   double best_objective, tow_design_sensitivity *rows);
+
+/* ---- An opponent field (design_field.c, design_population.c) ---- */
+
+/* Opponents loaded through the entry pipeline, with the text each came from. */
+typedef struct {
+    int count, cap;             /* members held, slots allocated */
+    tow_bracket_entry *entries; /* count entries; entries[i].muscle = &models[i] after
+                                   tow_design_field_finish (owned) */
+    tow_muscle *models;         /* their models (owned) */
+    char **texts;               /* each member's .msl text, as read or generated (owned) */
+    char **sources;             /* where each came from: a path, "archetype", "shipped",
+                                   "round 3" (owned) */
+    int skipped;                /* files that were not added: they break the rules */
+} tow_design_field;
+
+void tow_design_field_init(tow_design_field *f);
+void tow_design_field_free(tow_design_field *f);
+
+/* Add an entry from its text (id: output-safe, made unique by finish). One
+ * that breaks the rules is skipped with a warning in diag (a tournament would
+ * disqualify it): returns 1 then, 0 when added, -1 on memory. */
+int tow_design_field_add_text(tow_design_field *f, const tow_rules *rules, const char *id,
+                              const char *file, const char *text, const char *source,
+                              tow_diag_list *diag);
+
+/* Add a file (FILE or FILE:NAME) or every entrant of a folder (the
+ * tournament's scanner). house: the house muscle's path, which plays as the
+ * reference entry (oriented as in a qualifying pull), or NULL. 0, or -1
+ * when the path cannot be read at all or memory runs out (diag). */
+int tow_design_field_add_path(tow_design_field *f, const tow_rules *rules, const char *path,
+                              const char *house, tow_diag_list *diag);
+
+#define TOW_DESIGN_ARCHETYPES_DEFAULT 24
+
+/* Add the first count archetypes (design_population.c). 0 or -1 (diag). */
+int tow_design_field_add_archetypes(tow_design_field *f, const tow_rules *rules, int count,
+                                    tow_diag_list *diag);
+
+/* Add the shipped strong designs: every entrant of the data folder
+ * "population" beside the shipped rules (constraints/population/, designs
+ * found by `tow metagame` over the archetypes). Returns how many were added
+ * (0 when the folder is not there), or -1 (diag). */
+int tow_design_field_add_shipped(tow_design_field *f, const tow_rules *rules,
+                                 tow_diag_list *diag);
+
+/* The default training population of `tow design` and `tow metagame`: the
+ * default number of archetypes and the shipped strong designs. 0 or -1. */
+int tow_design_field_default(tow_design_field *f, const tow_rules *rules, tow_diag_list *diag);
+
+/* Point every entry at its model (the arrays no longer move until the next
+ * add) and make the ids unique. Call after adding and before playing. */
+void tow_design_field_finish(tow_design_field *f);
+
+/* Archetype i (0-based; any i >= 0 gives one, cycling through the habits
+ * with varied bodies) as .msl text (caller frees), its id into id. Legal by
+ * construction under the rules given (the field adds it only after the check
+ * agrees). NULL on memory, or when the rules leave no room for it. */
+char *tow_design_archetype_text(const tow_rules *rules, int i, char *id, size_t id_size);
+
+/* ---- The metagame (design_metagame.c) ---- */
+
+typedef enum {
+    TOW_META_POPULATION = 0,    /* each round best-responds to the whole current population
+                                   (worst case over everything before it) */
+    TOW_META_FICTITIOUS         /* fictitious play: the mean over the history, every round's
+                                   design weighted like the whole initial population */
+} tow_metagame_mode;
+
+const char *tow_metagame_mode_name(tow_metagame_mode m);
+int tow_metagame_mode_parse(const char *word, tow_metagame_mode *out);
+
+typedef struct {
+    int rounds;                 /* designs to add (>= 1) */
+    tow_metagame_mode mode;     /* who each round designs against, and how */
+    tow_design_options search;  /* budget and seed of each round (the round's seed is the
+                                   user's seed + round - 1) */
+    int warm_start;             /* 1: each round also starts from the previous design */
+} tow_metagame_options;
+
+/* One member's place in the league of the population after a round. */
+typedef struct {
+    int member;                 /* index in the population field */
+    int wins;                   /* matches won against the other members */
+    double worst_pull_m;        /* its smallest pull against the other members, m */
+    double mean_pull_m;         /* its mean pull against them, m */
+    int rank;                   /* 1-based: wins, then worst pull, then index */
+} tow_metagame_standing;
+
+typedef struct {
+    int round;                  /* 1-based */
+    int member;                 /* the new design's index in the population field */
+    int before_count;           /* members it was designed against (the population before it) */
+    int ok;                     /* 1: it beats every one of them as written (worst pull > the
+                                   tie band); 0: the round failed to find such a design */
+    double objective;           /* its training score (robust, the round's objective) */
+    double worst_pull_m;        /* its smallest pull as written against the population before
+                                   it, m: what `ok` is judged on */
+    double mean_pull_m;         /* its mean pull against them, m */
+    int wins;                   /* of before_count matches, won as written */
+    int worst_opponent;         /* member index of the opponent it pulls least against */
+    double previous_vs_new_m;   /* the previous round's design's pull against it, m (NAN in
+                                   round 1) */
+    long evals;                 /* evaluations its search used */
+    int standing_count;         /* members ranked after the round */
+    tow_metagame_standing *standings; /* best first (owned) */
+} tow_metagame_round;
+
+typedef void (*tow_metagame_round_fn)(const tow_metagame_round *r, const tow_design_field *pop,
+                                      void *ctx);
+
+typedef struct {
+    int round_count;            /* rounds played */
+    tow_metagame_round *rounds; /* (owned) */
+    int initial_count;          /* members of the population before round 1 */
+} tow_metagame_result;
+
+/* Play the rounds: the population pop (finished) grows by one design per
+ * round (its text added with source "round N"). template gives the space,
+ * objective, variants, threads and name stem (the opponents are set per
+ * round). on_round (may be NULL) is called after each round. 0, or -1 with
+ * the reason in diag (a round whose search fails outright). */
+int tow_metagame_run(tow_design_field *pop, const tow_design_problem *template,
+                     const tow_metagame_options *opt, tow_metagame_round_fn on_round,
+                     void *ctx, tow_metagame_result *out, tow_diag_list *diag);
+
+void tow_metagame_result_free(tow_metagame_result *r);
 
 #endif

@@ -34,7 +34,7 @@ static int setup(void **state)
     fixture *f = calloc(1, sizeof *f);
     tow_diag_list diag = {0};
     if (!f || tow_rules_read(RULES_PATH, &f->rules, &diag) != 0 ||
-        tow_design_space_init(&f->space, &f->rules, TOW_DESIGN_PULSES_DEFAULT, &diag) != 0) {
+        tow_design_space_init(&f->space, &f->rules, TOW_EXC_PULSES, TOW_DESIGN_PULSES_DEFAULT, &diag) != 0) {
         tow_diag_print(&diag, stderr);
         return -1;
     }
@@ -43,7 +43,7 @@ static int setup(void **state)
     snprintf(f->house.id, sizeof f->house.id, "house");
     f->house.reference = 1;
     f->house.muscle = &f->house_model;
-    f->pb = (tow_design_problem){&f->space, &f->house, 1, TOW_DESIGN_OBJ_WORST, 2, "designed"};
+    f->pb = (tow_design_problem){&f->space, &f->house, 1, NULL, TOW_DESIGN_OBJ_WORST, 0, 1, 2, "designed"};
     *state = f;
     return 0;
 }
@@ -116,10 +116,10 @@ static void test_rules_with_too_few_points_refused(void **state)
     r.excitation_points_max = 3;          /* 4 pulses need up to 9 points */
     tow_design_space s;
     tow_diag_list diag = {0};
-    assert_int_equal(tow_design_space_init(&s, &r, 4, &diag), -1);
+    assert_int_equal(tow_design_space_init(&s, &r, TOW_EXC_PULSES, 4, &diag), -1);
     assert_true(diag.error_count > 0);
     tow_diag_free(&diag);
-    assert_int_equal(tow_design_space_init(&s, &r, 1, &diag), 0);
+    assert_int_equal(tow_design_space_init(&s, &r, TOW_EXC_PULSES, 1, &diag), 0);
     tow_diag_free(&diag);
 }
 
@@ -136,11 +136,11 @@ static void test_decoded_excitation_is_well_formed(void **state)
             u[i] = lcg01(&seed);
         /* Every third trial: switching times that coincide or nearly do (the trap). */
         if (trial % 3 == 0)
-            for (int k = 1; k < 2 * s->pulse_count; k++)
+            for (int k = 1; k < 2 * s->shape_count; k++)
                 u[TOW_DV_ARCH_COUNT + k] = u[TOW_DV_ARCH_COUNT] + (k % 2) * 1e-4 * lcg01(&seed);
         tow_design_point p;
         tow_design_decode_unit(s, u, &p);
-        assert_true(p.point_count >= 1 && p.point_count <= 2 * s->pulse_count + 1);
+        assert_true(p.point_count >= 1 && p.point_count <= 2 * s->shape_count + 1);
         assert_true(p.point_t_s[0] == 0.0);
         for (int i = 1; i < p.point_count; i++) {
             assert_true(p.point_t_s[i] - p.point_t_s[i - 1] >= TOW_DESIGN_MIN_STEP_S);
@@ -240,7 +240,8 @@ static void test_infeasible_start_is_repaired(void **state)
     tow_design_point start;
     tow_design_point_from_model(&f->space, &m, &start, why, sizeof why);
     tow_muscle_free(&m);
-    opt.start = &start;
+    opt.starts = &start;
+    opt.start_count = 1;
     tow_design_result res;
     tow_diag_list diag = {0};
     assert_int_equal(tow_design_run(&f->pb, &opt, &res, &diag), 0);
@@ -281,13 +282,13 @@ static void test_failed_match_is_a_loss(void **state)
     /* One failure makes the worst case the failure, whatever else happened. */
     double pulls[3] = {0.05, pull, -0.2};
     int won[3] = {1, 0, 0};
-    assert_true(tow_design_score(TOW_DESIGN_OBJ_WORST, pulls, won, 3) == pull);
-    assert_true(tow_design_score(TOW_DESIGN_OBJ_MEAN, pulls, won, 3) < -0.2);
+    assert_true(tow_design_score(TOW_DESIGN_OBJ_WORST, pulls, won, NULL, 3) == pull);
+    assert_true(tow_design_score(TOW_DESIGN_OBJ_MEAN, pulls, won, NULL, 3) < -0.2);
     /* Wins: one win beats any mean pull with none. */
     double none_p[1] = {0.29}, one_p[1] = {-0.29};
     int none_w[1] = {0}, one_w[1] = {1};
-    assert_true(tow_design_score(TOW_DESIGN_OBJ_WINS, one_p, one_w, 1) >
-                tow_design_score(TOW_DESIGN_OBJ_WINS, none_p, none_w, 1));
+    assert_true(tow_design_score(TOW_DESIGN_OBJ_WINS, one_p, one_w, NULL, 1) >
+                tow_design_score(TOW_DESIGN_OBJ_WINS, none_p, none_w, NULL, 1));
 }
 
 /* One side is enough: as muscle 2 the pull is exactly the pull as muscle 1. */
@@ -369,8 +370,8 @@ static void test_same_seed_same_file(void **state)
     fixture *f = *state;
     tow_design_result a, b;
     /* A large global share so ISRES (the random stage) really runs. */
-    run_small(f, 110, 0.9, 7, &a);
-    run_small(f, 110, 0.9, 7, &b);
+    run_small(f, 150, 0.9, 7, &a);
+    run_small(f, 150, 0.9, 7, &b);
     assert_true(a.global_ran && b.global_ran);
     char *ta = tow_design_msl_text(&a.best, "designed", a.found_by);
     char *tb = tow_design_msl_text(&b.best, "designed", b.found_by);

@@ -9,7 +9,7 @@ H=constraints/house.msl
 # ---- the entry is legal ----
 check "design runs"  "$TOW" design --evals 40 --against "$H" --out "$TMP/d.msl" --quiet
 check "designed entry passes tow check" "$TOW" check "$TMP/d.msl"
-check_grep "comment gives the pull against each opponent" "^ +house +[-+][0-9.]+ +(won|lost)$" "$TMP/d.msl"
+check_grep "comment gives the pull against each opponent" "^ +house +[-+][0-9.]+( [-+][0-9.]+)? +(won|lost)$" "$TMP/d.msl"
 check_grep "comment names the seed and the budget" "Seed 1, budget 40 evaluations" "$TMP/d.msl"
 check_grep "comment says how it was found" "How it was found: " "$TMP/d.msl"
 
@@ -20,8 +20,8 @@ mkdir "$TMP/a" "$TMP/b" "$TMP/c"
 "$TOW" design --evals 40 --against "$H" --out "$TMP/b/d.msl" --quiet --jobs 1 >/dev/null 2>&1
 check "same seed gives a byte-identical file" cmp -s "$TMP/a/d.msl" "$TMP/b/d.msl"
 # a budget large enough for the random global stage (ISRES) to run
-"$TOW" design --evals 600 --against "$H" --out "$TMP/a/g.msl" --quiet --seed 5 >/dev/null 2>&1
-"$TOW" design --evals 600 --against "$H" --out "$TMP/b/g.msl" --quiet --seed 5 --jobs 1 >/dev/null 2>&1
+"$TOW" design --evals 600 --global 0.15 --against "$H" --out "$TMP/a/g.msl" --quiet --seed 5 >/dev/null 2>&1
+"$TOW" design --evals 600 --global 0.15 --against "$H" --out "$TMP/b/g.msl" --quiet --seed 5 --jobs 1 >/dev/null 2>&1
 check_grep "global stage ran" "Global stage: NLopt ISRES" "$TMP/a/g.msl"
 check "same seed, byte-identical after ISRES" cmp -s "$TMP/a/g.msl" "$TMP/b/g.msl"
 
@@ -31,7 +31,7 @@ check "json parses" python3 -c "import json,sys; json.load(open(sys.argv[1]))" "
 check "json is legal and evals within budget" python3 -c "
 import json,sys; d=json.load(open(sys.argv[1]))
 assert d['legal'] and d['evals'] <= 40 and len(d['opponents']) == 1
-assert len(d['sensitivity']) == 19" "$TMP/j.json"
+assert len(d['sensitivity']) == len(d['variables']) == 16" "$TMP/j.json"
 # The pull the report claims is what tow simulate finds for the written file.
 claimed=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['opponents'][0]['pull_m'])" "$TMP/j.json")
 "$TOW" simulate "$TMP/j.msl" "$H" --passive off --out - --json > "$TMP/sim.json" 2>/dev/null

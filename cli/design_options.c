@@ -1,0 +1,319 @@
+/* design_options.c - see design_options.h. */
+#include "design_options.h"
+
+#include "cli_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+/* Option codes above the printable range, so commands can add their own letters. */
+enum {
+    OPT_AGAINST = 1000, OPT_ARCHETYPES, OPT_VALIDATE, OPT_OBJECTIVE, OPT_EVALS, OPT_SEED,
+    OPT_FAMILY, OPT_PULSES, OPT_KNOTS, OPT_SLOTS, OPT_VARIANTS, OPT_GLOBAL, OPT_LOCAL_STARTS,
+    OPT_RULES, OPT_NAME, OPT_JOBS, OPT_JSON, OPT_QUIET
+};
+
+const struct option DESIGN_COMMON_OPTIONS[] = {
+    {"against", required_argument, NULL, OPT_AGAINST},
+    {"archetypes", required_argument, NULL, OPT_ARCHETYPES},
+    {"validate", required_argument, NULL, OPT_VALIDATE},
+    {"objective", required_argument, NULL, OPT_OBJECTIVE},
+    {"evals", required_argument, NULL, OPT_EVALS},
+    {"seed", required_argument, NULL, OPT_SEED},
+    {"family", required_argument, NULL, OPT_FAMILY},
+    {"pulses", required_argument, NULL, OPT_PULSES},
+    {"knots", required_argument, NULL, OPT_KNOTS},
+    {"slots", required_argument, NULL, OPT_SLOTS},
+    {"variants", required_argument, NULL, OPT_VARIANTS},
+    {"global", required_argument, NULL, OPT_GLOBAL},
+    {"local-starts", required_argument, NULL, OPT_LOCAL_STARTS},
+    {"rules", required_argument, NULL, OPT_RULES},
+    {"name", required_argument, NULL, OPT_NAME},
+    {"jobs", required_argument, NULL, OPT_JOBS},
+    {"json", no_argument, NULL, OPT_JSON},
+    {"quiet", no_argument, NULL, OPT_QUIET},
+    {NULL, 0, NULL, 0},
+};
+const int DESIGN_COMMON_COUNT = (int)(sizeof DESIGN_COMMON_OPTIONS / sizeof DESIGN_COMMON_OPTIONS[0]) - 1;
+
+void design_common_defaults(design_common *a)
+{
+    memset(a, 0, sizeof *a);
+    a->archetypes = -1;
+    a->objective = TOW_DESIGN_OBJ_WORST;
+    a->evals = TOW_DESIGN_EVALS_DEFAULT;
+    a->seed = 1;
+    a->family = TOW_EXC_TRAIN;
+    a->variants = TOW_DESIGN_VARIANTS_DEFAULT;
+    tow_design_options o;
+    tow_design_options_default(&o);
+    a->global_fraction = o.global_fraction;
+    a->local_starts = o.local_starts;
+    a->name = "designed";
+    a->threads = tow_match_default_threads();
+}
+
+/* --against PATH [PATH...]: the paths up to the next option. */
+static int take_paths(const char *cmd, const char *opt, const char *v, int argc, char **argv,
+                      const char **paths, int *count)
+{
+    for (;;) {
+        if (*count == DESIGN_PATHS_MAX) {
+            fprintf(stderr, "tow %s: at most %d %s paths\n", cmd, DESIGN_PATHS_MAX, opt);
+            return -1;
+        }
+        paths[(*count)++] = v;
+        if (optind >= argc || argv[optind][0] == '-')
+            return 0;
+        v = argv[optind++];
+    }
+}
+
+int design_common_option(const char *cmd, int c, const char *v, int argc, char **argv,
+                         design_common *a)
+{
+    long n;
+    double d;
+    switch (c) {
+    case OPT_AGAINST:
+        return take_paths(cmd, "--against", v, argc, argv, a->against, &a->against_count) ? -1 : 1;
+    case OPT_VALIDATE:
+        return take_paths(cmd, "--validate", v, argc, argv, a->validate, &a->validate_count) ? -1 : 1;
+    case OPT_OBJECTIVE:
+        if (tow_design_objective_parse(v, &a->objective) != 0) {
+            fprintf(stderr, "tow %s: --objective takes worst, mean or wins, found '%s'\n", cmd, v);
+            return -1;
+        }
+        return 1;
+    case OPT_FAMILY:
+        if (tow_design_family_parse(v, &a->family) != 0) {
+            fprintf(stderr, "tow %s: --family takes train, pulses or grid, found '%s'\n", cmd, v);
+            return -1;
+        }
+        a->family_given = 1;
+        return 1;
+    case OPT_ARCHETYPES:
+        if (cli_long(cmd, "--archetypes", v, 0, 10000, &n)) return -1;
+        a->archetypes = (int)n;
+        return 1;
+    case OPT_EVALS:
+        if (cli_long(cmd, "--evals", v, 1, 100000000L, &n)) return -1;
+        a->evals = n;
+        return 1;
+    case OPT_SEED:
+        if (cli_long(cmd, "--seed", v, 0, 2147483647L, &n)) return -1;
+        a->seed = (unsigned long)n;
+        return 1;
+    case OPT_PULSES: case OPT_KNOTS: case OPT_SLOTS: {
+        long hi = c == OPT_PULSES ? TOW_DESIGN_PULSES_MAX : TOW_DESIGN_SHAPE_MAX;
+        const char *opt = c == OPT_PULSES ? "--pulses" : c == OPT_KNOTS ? "--knots" : "--slots";
+        if (cli_long(cmd, opt, v, 1, hi, &n)) return -1;
+        a->shape = (int)n;
+        a->shape_option = c == OPT_PULSES ? 'p' : c == OPT_KNOTS ? 'k' : 'g';
+        return 1;
+    }
+    case OPT_VARIANTS:
+        if (cli_long(cmd, "--variants", v, 0, TOW_DESIGN_VARIANTS_MAX, &n)) return -1;
+        a->variants = (int)n;
+        return 1;
+    case OPT_GLOBAL:
+        if (cli_double(cmd, "--global", v, &d)) return -1;
+        if (d < 0 || d > 1) {
+            fprintf(stderr, "tow %s: --global takes a share of the budget from 0 to 1, found '%s'\n",
+                    cmd, v);
+            return -1;
+        }
+        a->global_fraction = d;
+        return 1;
+    case OPT_LOCAL_STARTS:
+        if (cli_long(cmd, "--local-starts", v, 1, TOW_DESIGN_STARTS_MAX + 1, &n)) return -1;
+        a->local_starts = (int)n;
+        return 1;
+    case OPT_JOBS:
+        if (cli_long(cmd, "--jobs", v, 1, 1024, &n)) return -1;
+        a->threads = (int)n;
+        return 1;
+    case OPT_RULES: case OPT_NAME:
+        if (!*v) {
+            fprintf(stderr, "tow %s: --%s needs a non-empty value\n", cmd,
+                    c == OPT_RULES ? "rules" : "name");
+            return -1;
+        }
+        if (c == OPT_RULES) a->rules = v;
+        else a->name = v;
+        return 1;
+    case OPT_JSON:  a->json = 1;  return 1;
+    case OPT_QUIET: a->quiet = 1; return 1;
+    }
+    return 0;
+}
+
+int design_common_finish(const char *cmd, design_common *a)
+{
+    /* A shape option names its family; given with another family it is a mistake. */
+    static const struct { char opt; tow_design_family family; const char *name; } shapes[] = {
+        {'p', TOW_EXC_PULSES, "--pulses"}, {'k', TOW_EXC_TRAIN, "--knots"},
+        {'g', TOW_EXC_GRID, "--slots"}};
+    for (int i = 0; i < 3; i++)
+        if (a->shape_option == shapes[i].opt) {
+            if (a->family_given && a->family != shapes[i].family) {
+                fprintf(stderr, "tow %s: %s belongs to --family %s, not %s\n", cmd, shapes[i].name,
+                        tow_design_family_name(shapes[i].family), tow_design_family_name(a->family));
+                return -1;
+            }
+            a->family = shapes[i].family;
+        }
+    /* The name becomes a keyword argument in the file: keep it one plain token. */
+    for (const char *ch = a->name; *ch; ch++)
+        if (!((*ch >= 'A' && *ch <= 'Z') || (*ch >= 'a' && *ch <= 'z') ||
+              (*ch >= '0' && *ch <= '9') || *ch == '_' || *ch == '-' || *ch == '.')) {
+            fprintf(stderr, "tow %s: --name may hold only letters, digits, '_', '-' and '.'\n", cmd);
+            return -1;
+        }
+    if (!strcmp(a->name, "defaultmuscle")) {
+        fprintf(stderr, "tow %s: --name defaultmuscle is SIMM's inherited-values muscle\n", cmd);
+        return -1;
+    }
+    return 0;
+}
+
+/* Print diag's messages prefixed by the command, then empty it. */
+static void flush_diag(tow_diag_list *diag)
+{
+    tow_diag_print(diag, stderr);
+    tow_diag_free(diag);
+}
+
+int design_load_fields(const char *cmd, const design_common *a, const tow_rules *rules,
+                       tow_design_field *train, tow_design_field *validate)
+{
+    char house[4096] = "";
+    int have_house = tow_rules_find_data("house.msl", house, sizeof house) == 0;
+    tow_diag_list diag = {0};
+    int rc = 0;
+    if (a->against_count == 0) {
+        rc = tow_design_field_add_archetypes(train, rules, a->archetypes >= 0
+                                                               ? a->archetypes
+                                                               : TOW_DESIGN_ARCHETYPES_DEFAULT, &diag);
+        if (rc == 0 && tow_design_field_add_shipped(train, rules, &diag) < 0)
+            rc = -1;
+    } else {
+        for (int i = 0; rc == 0 && i < a->against_count; i++)
+            rc = tow_design_field_add_path(train, rules, a->against[i], have_house ? house : NULL,
+                                           &diag);
+        if (rc == 0 && a->archetypes > 0)
+            rc = tow_design_field_add_archetypes(train, rules, a->archetypes, &diag);
+    }
+    for (int i = 0; rc == 0 && i < a->validate_count; i++)
+        rc = tow_design_field_add_path(validate, rules, a->validate[i], have_house ? house : NULL,
+                                       &diag);
+    flush_diag(&diag);
+    if (rc != 0)
+        return -1;
+    if (train->count == 0) {
+        fprintf(stderr, "tow %s: no legal opponent to design against (give --against)\n", cmd);
+        return -1;
+    }
+    if (a->validate_count > 0 && validate->count == 0) {
+        fprintf(stderr, "tow %s: no legal entry in the --validate field\n", cmd);
+        return -1;
+    }
+    tow_design_field_finish(train);
+    tow_design_field_finish(validate);
+    return 0;
+}
+
+void design_problem(const design_common *a, const tow_design_space *space,
+                    const tow_design_field *field, tow_design_problem *pb)
+{
+    memset(pb, 0, sizeof *pb);
+    pb->space = space;
+    pb->opponents = field->entries;
+    pb->opponent_count = field->count;
+    pb->objective = a->objective;
+    pb->variants = a->variants;
+    pb->variant_seed = (uint64_t)a->seed;
+    pb->threads = a->threads;
+    pb->name = a->name;
+}
+
+void design_search_options(const design_common *a, tow_design_options *opt)
+{
+    tow_design_options_default(opt);
+    opt->evals = a->evals;
+    opt->seed = a->seed;
+    opt->global_fraction = a->global_fraction;
+    opt->local_starts = a->local_starts;
+}
+
+void design_common_usage(FILE *out)
+{
+    fprintf(out,
+        "  --against PATH...  training opponents: .msl files and folders of them (default:\n"
+        "                     the training population: %d generated archetypes and the\n"
+        "                     shipped strong designs of constraints/population/); illegal\n"
+        "                     ones are skipped with a warning\n"
+        "  --archetypes N     generated archetypes in the training field (default %d without\n"
+        "                     --against, 0 with it)\n"
+        "  --validate PATH... also report the margins against this field (never trained on)\n"
+        "  --objective O      worst (default: the smallest pull over the field), mean, or\n"
+        "                     wins (matches won, the mean pull ordering equal counts)\n"
+        "  --evals N          search budget in evaluations (default %d; one evaluation plays\n"
+        "                     every opponent once per variant)\n"
+        "  --seed S           seed of the variants' signs and of --global (default 1): same\n"
+        "                     seed, same file\n"
+        "  --family F         excitation: train (default: a pulse train with a duty envelope),\n"
+        "                     pulses (K free pulses) or grid (M slots, one level each)\n"
+        "  --knots M          duty knots of a train (default %d; 1 to %d)\n"
+        "  --pulses K         pulses of the pulses family (default %d; 1 to %d)\n"
+        "  --slots M          slots of the grid family (default %d; 1 to %d)\n"
+        "  --variants N       perturbed copies a candidate is also judged as, moved by the\n"
+        "                     precision a student writes (default %d; 0 to %d; 0 = off)\n"
+        "  --global F         share of the budget for NLopt ISRES first (default 0)\n"
+        "  --local-starts N   starts the local search begins with (default %d)\n"
+        "  --name NAME        the muscle's name (default designed)\n"
+        "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
+        "  --jobs N           matches of one batch in parallel (default: all cores);\n"
+        "                     results are identical whatever N\n"
+        "  --json             print the report as JSON\n"
+        "  --quiet            no progress line on stderr\n",
+        TOW_DESIGN_ARCHETYPES_DEFAULT, TOW_DESIGN_ARCHETYPES_DEFAULT, TOW_DESIGN_EVALS_DEFAULT,
+        TOW_DESIGN_KNOTS_DEFAULT, TOW_DESIGN_SHAPE_MAX, TOW_DESIGN_PULSES_DEFAULT,
+        TOW_DESIGN_PULSES_MAX, TOW_DESIGN_SLOTS_DEFAULT, TOW_DESIGN_SHAPE_MAX,
+        TOW_DESIGN_VARIANTS_DEFAULT, TOW_DESIGN_VARIANTS_MAX, TOW_DESIGN_LOCAL_STARTS_DEFAULT);
+}
+
+double design_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void design_progress_init(design_progress *p, const char *prefix)
+{
+    memset(p, 0, sizeof *p);
+    p->prefix = prefix;
+    p->tty = isatty(fileno(stderr));
+    p->last_tenth = -1;
+}
+
+void design_on_progress(const tow_design_progress *p, void *ctx)
+{
+    design_progress *ps = ctx;
+    double t = design_now_s();
+    long tenth = p->budget > 0 ? 10 * p->evals / p->budget : 0;
+    int stage_changed = ps->last_stage != p->stage;
+    if (ps->tty ? !(stage_changed || t - ps->last_s >= 0.2)
+                : !(stage_changed || tenth != ps->last_tenth))
+        return;
+    ps->last_s = t;
+    ps->last_tenth = tenth;
+    ps->last_stage = p->stage;
+    fprintf(stderr, "%s%s: %5ld/%ld evaluations  %-22.22s %-26.26s best %+.6f%s",
+            ps->tty ? "\r" : "", ps->prefix, p->evals, p->budget, p->stage,
+            p->start ? p->start : "", p->best_objective, ps->tty ? "" : "\n");
+    fflush(stderr);
+}
