@@ -490,13 +490,16 @@ typedef struct {
     int warm_start;             /* 1: each round also starts from the previous design */
 } tow_metagame_options;
 
-/* One member's place in the league of the population after a round. */
+/* One member's place in the league of the population after a round
+ * (tow_league_run: every pair once, points 1 / 0.5 / 0, then head-to-head,
+ * then total margin). */
 typedef struct {
     int member;                 /* index in the population field */
-    int wins;                   /* matches won against the other members */
-    double worst_pull_m;        /* its smallest pull against the other members, m */
+    double points;              /* league points against the other members */
+    int wins;                   /* matches won against them (by the block's side) */
+    double worst_pull_m;        /* its smallest pull against them, m */
     double mean_pull_m;         /* its mean pull against them, m */
-    int rank;                   /* 1-based: wins, then worst pull, then index */
+    int rank;                   /* 1-based place in the league */
 } tow_metagame_standing;
 
 typedef struct {

@@ -1,0 +1,195 @@
+/* cmd_metagame.c - `tow metagame`: designers against each other (issue 13).
+ *
+ * The command line of design/design_metagame.c: parse, load the initial
+ * population (the training population of `tow design` by default), play the
+ * rounds (each a `tow design` against the population as it stands), print
+ * each round's row and standings as it ends, and write the folder. */
+#include "cli_util.h"
+#include "check_report.h"
+#include "commands.h"
+#include "metagame_output.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define METAGAME_ROUNDS_DEFAULT 5
+#define METAGAME_STANDINGS_SHOWN 5  /* standings rows printed per round */
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+        "usage: tow metagame [options]\n\n"
+        "Iterated best responses over a population: each round designs a muscle against the\n"
+        "population as it stands (as `tow design` does), adds it, and ranks every member in a\n"
+        "league. Each round's row says how its design does as written against every member\n"
+        "before it (status ok: it beats them all; FAILED: it could not) and how the previous\n"
+        "round's design does against it. See docs/design.md.\n\noptions:\n"
+        "  --rounds N         designs to add (default %d)\n"
+        "  --mode M           population (default: each round maximizes its worst case over\n"
+        "                     the whole population) or fictitious (fictitious play: the mean\n"
+        "                     over the history, the initial population weighted as one member)\n"
+        "  --cold             do not also start each round from the previous design\n"
+        "  --out DIR          output folder (default metagame): rounds.txt, rounds.csv,\n"
+        "                     standings.txt, metagame.json, population/*.msl, margins.png/.svg\n"
+        "  --no-plot          no margins.png/.svg (no gnuplot needed)\n",
+        METAGAME_ROUNDS_DEFAULT);
+    design_common_usage(out);
+    fputs("\n(--against gives the initial population; --name is the designs' name stem;\n"
+          "--evals is the budget of each round; round N uses seed + N - 1.)\n\n"
+          "Exit status: 0 every round played (a round that failed to beat everyone is\n"
+          "reported, not an error); 1 a round's search failed or the folder could not be\n"
+          "written; 2 a wrong call or a file that cannot be used.\n", out);
+}
+
+enum { OPT_ROUNDS = 1, OPT_MODE, OPT_COLD, OPT_OUT, OPT_NO_PLOT, OPT_HELP };
+
+static int parse(int argc, char **argv, metagame_args *a)
+{
+    memset(a, 0, sizeof *a);
+    design_common_defaults(&a->c);
+    a->rounds = METAGAME_ROUNDS_DEFAULT;
+    a->mode = TOW_META_POPULATION;
+    a->warm_start = 1;
+    a->plot = 1;
+    a->out = "metagame";
+    struct option opts[64];
+    int n = 0;
+    for (; n < DESIGN_COMMON_COUNT; n++)
+        opts[n] = DESIGN_COMMON_OPTIONS[n];
+    opts[n++] = (struct option){"rounds", required_argument, NULL, OPT_ROUNDS};
+    opts[n++] = (struct option){"mode", required_argument, NULL, OPT_MODE};
+    opts[n++] = (struct option){"cold", no_argument, NULL, OPT_COLD};
+    opts[n++] = (struct option){"out", required_argument, NULL, OPT_OUT};
+    opts[n++] = (struct option){"no-plot", no_argument, NULL, OPT_NO_PLOT};
+    opts[n++] = (struct option){"help", no_argument, NULL, OPT_HELP};
+    opts[n] = (struct option){NULL, 0, NULL, 0};
+    int c, idx;
+    long v;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        int handled = design_common_option("metagame", c, optarg, argc, argv, &a->c);
+        if (handled < 0)
+            return -1;
+        if (handled)
+            continue;
+        switch (c) {
+        case 'h': case OPT_HELP: usage(stdout); return 1;
+        case OPT_ROUNDS:
+            if (cli_long("metagame", "--rounds", optarg, 1, 1000, &v))
+                return -1;
+            a->rounds = (int)v;
+            break;
+        case OPT_MODE:
+            if (tow_metagame_mode_parse(optarg, &a->mode) != 0) {
+                fprintf(stderr, "tow metagame: --mode takes population or fictitious, found '%s'\n",
+                        optarg);
+                return -1;
+            }
+            break;
+        case OPT_COLD: a->warm_start = 0; break;
+        case OPT_NO_PLOT: a->plot = 0; break;
+        case OPT_OUT:
+            if (!*optarg) {
+                fprintf(stderr, "tow metagame: --out needs a non-empty value\n");
+                return -1;
+            }
+            a->out = optarg;
+            break;
+        default:
+            cli_bad_option("metagame", c, argc, argv);
+            return -1;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "tow metagame: unexpected argument '%s' (see tow metagame --help)\n",
+                argv[optind]);
+        return -1;
+    }
+    if (a->c.validate_count > 0) {
+        fprintf(stderr, "tow metagame: --validate is for tow design (check the written\n"
+                        "population with tow league instead)\n");
+        return -1;
+    }
+    return design_common_finish("metagame", &a->c);
+}
+
+typedef struct {
+    int printed_header;         /* the table header is out */
+    int quiet;                  /* --quiet */
+    design_progress progress;   /* the round's progress line */
+    char prefix[48];            /* its prefix */
+} round_printer;
+
+static void on_round(const tow_metagame_round *r, const tow_design_field *pop, void *ctx)
+{
+    round_printer *rp = ctx;
+    if (!rp->quiet && rp->progress.tty)
+        fputc('\n', stderr);
+    if (!rp->printed_header) {
+        metagame_table_header(stdout);
+        rp->printed_header = 1;
+    }
+    metagame_table_row(stdout, r, pop);
+    metagame_standings(stdout, r, pop, METAGAME_STANDINGS_SHOWN);
+    fflush(stdout);
+    snprintf(rp->prefix, sizeof rp->prefix, "metagame round %d", r->round + 1);
+    design_progress_init(&rp->progress, rp->prefix);
+}
+
+int cmd_metagame(int argc, char **argv)
+{
+    metagame_args a;
+    int rc = parse(argc, argv, &a);
+    if (rc)
+        return rc > 0 ? 0 : 2;
+    tow_rules rules;
+    if (tow_cli_load_rules("tow metagame", a.c.rules, &rules) != 0)
+        return 2;
+    int status = 2;
+    tow_design_field pop, none;
+    tow_design_field_init(&pop);
+    tow_design_field_init(&none);
+    tow_metagame_result res;
+    memset(&res, 0, sizeof res);
+    tow_diag_list diag = {0};
+    tow_design_space space;
+    if (tow_design_space_init(&space, &rules, a.c.family, a.c.shape, &diag) != 0) {
+        tow_diag_print(&diag, stderr);
+        goto out;
+    }
+    if (design_load_fields("metagame", &a.c, &rules, &pop, &none) != 0)
+        goto out;
+    tow_design_problem template;
+    design_problem(&a.c, &space, &pop, &template);
+    tow_metagame_options mo;
+    memset(&mo, 0, sizeof mo);
+    mo.rounds = a.rounds;
+    mo.mode = a.mode;
+    mo.warm_start = a.warm_start;
+    design_search_options(&a.c, &mo.search);
+    round_printer rp = {0, a.c.quiet, {0}, "metagame round 1"};
+    design_progress_init(&rp.progress, rp.prefix);
+    if (!a.c.quiet) {
+        mo.search.progress = design_on_progress;
+        mo.search.progress_ctx = &rp.progress;
+    }
+    printf("tow metagame: %d rounds, mode %s, %d initial members, %ld evaluations per round\n",
+           a.rounds, tow_metagame_mode_name(a.mode), pop.count, a.c.evals);
+    double t0 = design_now_s();
+    int run = tow_metagame_run(&pop, &template, &mo, on_round, &rp, &res, &diag);
+    tow_diag_print(&diag, stderr);
+    status = run == 0 ? 0 : 1;
+    /* Whatever rounds were played are written, also after a failed round. */
+    if (res.round_count > 0 && metagame_write(&a, &res, &pop) != 0)
+        status = 1;
+    else if (res.round_count > 0)
+        printf("wrote %s/ (%d rounds in %.1f s)\n", a.out, res.round_count, design_now_s() - t0);
+out:
+    tow_metagame_result_free(&res);
+    tow_design_field_free(&pop);
+    tow_design_field_free(&none);
+    tow_diag_free(&diag);
+    tow_rules_free(&rules);
+    return status;
+}
