@@ -59,3 +59,26 @@ check_exit "bad name exits 2"           2 "$TOW" design --name "a b" --against "
 check_exit "missing opponent exits 2"   2 "$TOW" design --evals 10 --against "$TMP/none.msl" --out "$TMP/x.msl"
 check_exit "--help exits 0"             0 "$TOW" design --help
 [ ! -e "$TMP/x.msl" ] && ok "no file written on a wrong call" || not_ok "no file written on a wrong call"
+
+# ---- issue 13: families, validation, the plot, shape options ----
+check "grid family runs" "$TOW" design --family grid --slots 8 --evals 30 --against "$H" --out "$TMP/grid.msl" --quiet
+check "grid design passes tow check" "$TOW" check "$TMP/grid.msl"
+check_grep "its comment names the family" "family grid" "$TMP/grid.msl"
+check_exit "a shape option of another family exits 2" 2 "$TOW" design --family train --slots 8 --against "$H" --out "$TMP/x.msl"
+check_exit "too many variants exits 2" 2 "$TOW" design --variants 99 --against "$H" --out "$TMP/x.msl"
+"$TOW" design --evals 30 --against "$H" --validate tests/heldout --out "$TMP/v.msl" --quiet --json > "$TMP/v.json" 2>/dev/null
+check "validation is reported against every held-out entry" python3 -c "
+import json,sys; d=json.load(open(sys.argv[1])); v=d['validation']
+assert v['count'] == 14 and len(v['opponents']) == 14 and 0 <= v['wins'] <= 14
+assert min(o['pull_m'] for o in v['opponents']) == v['worst_pull_m']" "$TMP/v.json"
+check_grep "the comment holds the validation" "Validation \(never trained on\): [0-9]+ of 14 won" "$TMP/v.msl"
+# The validation pull is what tow simulate finds for the written file.
+vp=$(python3 -c "import json,sys; o=json.load(open(sys.argv[1]))['validation']['opponents'][0]; print(o['pull_m'])" "$TMP/v.json")
+"$TOW" simulate "$TMP/v.msl" tests/heldout/hx01_metronome.msl --passive off --out - --json > "$TMP/vs.json" 2>/dev/null
+check "validation pull matches tow simulate" python3 -c "
+import json,sys; x1=json.load(open(sys.argv[1]))['x1']
+assert abs(-x1 - float(sys.argv[2])) < 1e-6, (x1, sys.argv[2])" "$TMP/vs.json" "$vp"
+if command -v gnuplot > /dev/null; then
+  check "sensitivity plot" "$TOW" design --evals 30 --against "$H" --out "$TMP/p.msl" --plot "$TMP/sens" --quiet
+  [ -s "$TMP/sens.png" ] && [ -s "$TMP/sens.svg" ] && ok "plot files written" || not_ok "plot files written"
+fi
