@@ -91,7 +91,7 @@ sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
 	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
-	cp -r constraints/rules.txt constraints/house.msl entries examples $(DESTDIR)$(PREFIX)/share/tow/
+	cp -r constraints/rules.txt constraints/house.msl constraints/population entries examples $(DESTDIR)$(PREFIX)/share/tow/
 
 clean:
 	rm -rf build bin out
