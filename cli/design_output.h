@@ -24,11 +24,11 @@ typedef struct {
 
 /* Everything a report shows. */
 typedef struct {
-    const design_args *args;
-    const tow_rules *rules;
+    const design_args *args;        /* the command line */
+    const tow_rules *rules;         /* the rules judged by */
     const tow_design_problem *pb;   /* what was searched (space, field, variants) */
     const tow_design_field *field;  /* the training field */
-    const tow_design_result *res;
+    const tow_design_result *res;   /* the search's answer and its starts */
     const tow_design_sensitivity *rows; /* space->var_count rows */
     const tow_design_field *validate;   /* the --validate field (count 0: none) */
     const tow_design_eval *validation;  /* the answer as written against it, or NULL */

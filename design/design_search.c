@@ -47,9 +47,9 @@ void tow_design_options_default(tow_design_options *o)
 
 /* The search's running state, shared with the NLopt callbacks. */
 typedef struct {
-    const tow_design_problem *pb;
-    const tow_design_options *opt;
-    tow_design_result *res;
+    const tow_design_problem *pb;   /* what is searched */
+    const tow_design_options *opt;  /* budget, seed, starts, progress */
+    tow_design_result *res;         /* filled as the search goes */
     long budget;                /* evaluations allowed in total */
     const char *stage;          /* current stage, for found_by and progress */
     int start_index;            /* start of the current local run, -1 outside one */
