@@ -1,14 +1,13 @@
 /* tow_bracket.h - the class tournament and league (SPEC section 5).
  *
  * Orchestration only: who meets whom, in which order, and who wins. The
- * physics is the engine's (tow_simulate); the report stage (report.c) only
- * reads the match results held here. The layers:
+ * physics is the engine's (tow_simulate); the report stage (report/,
+ * tow_report.h) only reads the match results held here. The layers:
  *   match.c     one match: simulate, mirror to the requested orientation, decide
  *   parallel.c  many independent matches on worker threads, results by index
  *   seeding.c   seed order: qualifying pull against the house muscle, random, list, name
  *   bracket.c   single elimination: standard seeding order, byes, rounds, champion
  *   league.c    every pair, standings, margin matrix
- *   report.c    results.json, bracket.txt, index.html (atomic writes)
  *
  * Determinism: a match result depends only on the two entries (never on
  * thread count, scheduling or which entry was asked for on the left), so every
@@ -49,6 +48,8 @@ typedef struct {
     int seed;                        /* 1 = best; 0 until seeded */
     double qualifying_pull_m;        /* how far it pulled the block toward its own side at
                                         t = 1 s against the house muscle, m; NAN if not run */
+    char sha256[TOW_SHA256_HEX_SIZE];/* SHA-256 of the entry file's bytes as checked, 64 hex
+                                        digits ("" when not known): provenance in the report */
     const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */
 } tow_bracket_entry;
 
@@ -282,33 +283,5 @@ int tow_league_run(tow_league *lg, const tow_bracket_entry *entries, int n,
 int tow_league_rank(tow_league *lg, const tow_bracket_entry *entries);
 
 void tow_league_free(tow_league *lg);
-
-/* ---- Report (report.c) ---- */
-
-typedef struct {
-    const char *kind;                /* "tournament" or "league" */
-    const tow_bracket_entry *entries;/* qualified entrants; match left/right index this */
-    int entry_count;                 /* their number */
-    const tow_excluded *disq;        /* files that do not play (skipped or disqualified),
-                                        with their reasons (entry/tow_entry.h) */
-    int disq_count;                  /* their number */
-    const char *seeding;             /* seeding method name */
-    const char *rules;               /* rules file as given, or NULL (built-in / load only) */
-    const char *house;               /* house muscle file name, or NULL when not used */
-    const tow_bracket *bracket;      /* when kind is "tournament" */
-    const tow_league *league;        /* when kind is "league" */
-    int motion;                      /* 1 if the matches/ motion files were written */
-} tow_bracket_report;
-
-/* results.json text (caller frees). NULL on memory failure. Contains nothing
- * that depends on the run's timing or thread count. */
-char *tow_bracket_results_json(const tow_bracket_report *rep);
-
-/* The text bracket (or league table) and the champion (caller frees). */
-char *tow_bracket_text(const tow_bracket_report *rep);
-
-/* The self-contained page (caller frees). */
-char *tow_bracket_html(const tow_bracket_report *rep);
-
 
 #endif

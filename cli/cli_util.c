@@ -60,3 +60,51 @@ void cli_bad_option(const char *cmd, int c, int argc, char **argv)
     else
         fprintf(stderr, "tow %s: unknown option '%s'; see 'tow %s --help'\n", cmd, arg, cmd);
 }
+
+/* Does a word need quotes for a shell to read it back as one word? */
+static int needs_quotes(const char *w)
+{
+    if (!*w)
+        return 1;
+    for (const char *p = w; *p; p++)
+        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./:=,+@%", *p))
+            return 1;
+    return 0;
+}
+
+/* Append s to buf (of size), never past its end. */
+static void append(char *buf, size_t size, size_t *len, const char *s)
+{
+    while (*s && *len + 1 < size)
+        buf[(*len)++] = *s++;
+    buf[*len] = '\0';
+}
+
+void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop)
+{
+    size_t len = 0, drop_len = drop ? strlen(drop) : 0;
+    if (size == 0)
+        return;
+    buf[0] = '\0';
+    append(buf, size, &len, "tow");
+    for (int i = 0; i < argc; i++) {
+        const char *w = argv[i];
+        if (drop && i > 0 && !strcmp(w, drop)) {
+            i++; /* and its value */
+            continue;
+        }
+        if (drop && i > 0 && !strncmp(w, drop, drop_len) && w[drop_len] == '=')
+            continue;
+        append(buf, size, &len, " ");
+        if (!needs_quotes(w)) {
+            append(buf, size, &len, w);
+            continue;
+        }
+        append(buf, size, &len, "'");
+        for (const char *p = w; *p; p++) {
+            char c[2] = {*p, '\0'};
+            append(buf, size, &len, *p == '\'' ? "'\\''" : c);
+        }
+        append(buf, size, &len, "'");
+    }
+}

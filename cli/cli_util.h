@@ -5,6 +5,8 @@
 
 #include "tow.h"
 
+#include <stddef.h>
+
 /* Parse a finite number given to option opt ("--duration"); on error print
  * "tow CMD: --duration expects a number, found 'x'" and return -1. */
 int cli_double(const char *cmd, const char *opt, const char *text, double *out);
@@ -24,5 +26,11 @@ void cli_getopt_reset(void);
 /* After getopt_long returned '?' or ':': "tow CMD: unknown option '--x'; see
  * 'tow CMD --help'" or "tow CMD: --out needs a value". */
 void cli_bad_option(const char *cmd, int c, int argc, char **argv);
+
+/* The command as typed, for a report's provenance: "tow " and the words of
+ * argv (argv[0] is the subcommand), each shell-quoted when it needs it,
+ * leaving out the option `drop` and its value (--jobs N or --jobs=N; NULL
+ * drops nothing). Truncated to size. */
+void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop);
 
 #endif

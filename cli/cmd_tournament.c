@@ -11,6 +11,7 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_bracket.h"
+#include "tow_report.h"
 #include "tow_entry.h"
 #include "tow_rules.h"
 
@@ -178,6 +179,7 @@ static int load_field(const args *a, const tow_rules *rules, field *f)
         snprintf(e->id, sizeof e->id, "%s", en->id);
         snprintf(e->file, sizeof e->file, "%s", slash ? slash + 1 : en->entry.path);
         snprintf(e->muscle_name, sizeof e->muscle_name, "%s", en->entry.model.name);
+        snprintf(e->sha256, sizeof e->sha256, "%s", en->entry.sha256);
         e->qualifying_pull_m = NAN;
         e->muscle = &en->entry.model;
     }
@@ -224,6 +226,7 @@ typedef struct {
     const tow_bracket_entry *entries;
     tow_outdir *matches;            /* where .mot files go; NULL: none are written */
     int failures;                   /* motion files that could not be written */
+    int rounds;                     /* rounds of the bracket, for the match names (0: league) */
 } hook_ctx;
 
 static void progress(const char *message, void *ctx)
@@ -236,10 +239,12 @@ static void on_match(tow_bracket_match *m, void *ctx)
 {
     hook_ctx *h = ctx;
     const tow_bracket_entry *l = &h->entries[m->left], *r = &h->entries[m->right];
+    char label[64], mm[32];
     if (m->round > 0)
-        fprintf(stderr, "tow %s:   %s beats %s, x(1) = %+.3f mm%s%s\n", h->a->cmd,
+        fprintf(stderr, "tow %s:   %s: %s beats %s, x(1) = %s mm%s%s\n", h->a->cmd,
+                tow_report_match_label(m->round, m->index, h->rounds, label, sizeof label),
                 h->entries[m->winner].id, m->winner == m->left ? r->id : l->id,
-                1000.0 * m->result.x1_m,
+                tow_report_mm(m->result.x1_m, mm, sizeof mm),
                 m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? ", tie-break " : "",
                 m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
                     ? tow_match_tiebreak_name(m->result.tiebreak) : "");
@@ -272,12 +277,51 @@ static void on_match(tow_bracket_match *m, void *ctx)
     tow_match_thin_trajectory(&m->result, PAGE_SAMPLE_S);
 }
 
-static int write_outputs(const args *a, tow_outdir *out, const tow_bracket_report *rep)
+/* What the report says about where its results come from: the command
+ * (without --jobs, which changes no result, so results.json stays the same
+ * whatever it is), the rules and house files' SHA-256, and the entrants'
+ * verdicts for the entry reports. The strings live in static buffers: one
+ * report per run. */
+static void report_provenance(const char *command, const tow_rules *rules, const field *f,
+                              const tow_bracket_entry *house, tow_report *rep)
+{
+    static char rules_sha[TOW_SHA256_HEX_SIZE], house_sha[TOW_SHA256_HEX_SIZE];
+    rep->command_line = command;
+    if (rules->path && tow_sha256_file(rules->path, 1L << 24, rules_sha) == 0)
+        rep->rules_sha256 = rules_sha;
+    if (rep->house && tow_sha256_file(rep->house, 1L << 24, house_sha) == 0)
+        rep->house_sha256 = house_sha;
+    rep->field = &f->field;
+    rep->rule_set = rules;
+    rep->house_entry = house;
+    rep->entry_link_dir = "entries";
+}
+
+/* OUT/entries/ID.msl: the bytes each entrant was judged by, so the page's
+ * links work when the folder is copied elsewhere. */
+static int write_entry_copies(tow_outdir *out, const field *f, tow_diag_list *diag)
+{
+    tow_outdir *dir = tow_outdir_sub(out, "entries", diag);
+    if (!dir)
+        return -1;
+    int rc = 0;
+    for (int k = 0; k < f->field.entrant_count && rc == 0; k++) {
+        const tow_field_entrant *en = &f->field.entrants[k];
+        char name[TOW_ENTRY_ID_MAX + 8];
+        snprintf(name, sizeof name, "%s.msl", en->id);
+        if (en->entry.text)
+            rc = tow_outdir_write(dir, name, en->entry.text, (size_t)en->entry.bytes, diag);
+    }
+    tow_outdir_close(dir);
+    return rc;
+}
+
+static int write_outputs(const args *a, tow_outdir *out, const tow_report *rep, const field *f)
 {
     tow_diag_list diag = {0};
-    char *text = tow_bracket_text(rep);
-    char *html = tow_bracket_html(rep);
-    char *json = tow_bracket_results_json(rep);
+    char *text = tow_report_text(rep);
+    char *html = tow_report_html(rep);
+    char *json = tow_report_results_json(rep);
     int rc = 0;
     if (!text || !html || !json) {
         fprintf(stderr, "tow %s: out of memory writing the report\n", a->cmd);
@@ -286,7 +330,8 @@ static int write_outputs(const args *a, tow_outdir *out, const tow_bracket_repor
     /* results.json last: it is the record of a finished run. Then the
      * manifest, which also removes what an earlier run made and this one
      * did not make again. */
-    if (rc == 0 && (tow_outdir_write(out, "bracket.txt", text, strlen(text), &diag) ||
+    if (rc == 0 && (write_entry_copies(out, f, &diag) ||
+                    tow_outdir_write(out, "bracket.txt", text, strlen(text), &diag) ||
                     tow_outdir_write(out, "index.html", html, strlen(html), &diag) ||
                     tow_outdir_write(out, "results.json", json, strlen(json), &diag) ||
                     tow_outdir_finish(out, &diag)))
@@ -306,6 +351,8 @@ static int write_outputs(const args *a, tow_outdir *out, const tow_bracket_repor
 static int run(int argc, char **argv, int league)
 {
     args a;
+    static char command[4096];  /* as typed: before getopt reorders argv */
+    cli_command_line(command, sizeof command, argc, argv, "--jobs");
     int p = parse(argc, argv, &a);
     if (p != 0)
         return p > 0 ? 0 : 2;
@@ -350,7 +397,9 @@ static int run(int argc, char **argv, int league)
         tow_rules_free(&rules);
         return 1;
     }
-    hook_ctx h = {&a, f.entries, matches, 0};
+    hook_ctx h = {&a, f.entries, matches, 0, 0};
+    for (int size = 1; !league && size < n; size *= 2)
+        h.rounds++;
     tow_bracket_run_options ro = {a.threads, motion, tow_match_play_fn, NULL,
                                   on_match, &h, progress};
 
@@ -412,12 +461,16 @@ static int run(int argc, char **argv, int league)
         }
     }
     if (rc == 0) {
-        tow_bracket_report rep = {league ? "league" : "tournament", f.entries, n,
-                                  f.field.excluded, f.field.excluded_count,
-                                  tow_bracket_seeding_name(a.seeding.kind), rules.path,
-                                  have_house ? house_path : NULL, league ? NULL : &bracket,
-                                  league ? &lg : NULL, motion};
-        if (write_outputs(&a, out, &rep) != 0 || h.failures > 0)
+        char date[32];
+        tow_report rep = {.kind = league ? "league" : "tournament", .entries = f.entries,
+                          .entry_count = n, .disq = f.field.excluded,
+                          .disq_count = f.field.excluded_count,
+                          .seeding = tow_bracket_seeding_name(a.seeding.kind),
+                          .rules = rules.path, .house = have_house ? house_path : NULL,
+                          .bracket = league ? NULL : &bracket, .league = league ? &lg : NULL,
+                          .motion = motion, .date_utc = tow_report_date_utc(date, sizeof date)};
+        report_provenance(command, &rules, &f, have_house ? &house : NULL, &rep);
+        if (write_outputs(&a, out, &rep, &f) != 0 || h.failures > 0)
             rc = 1;
         if (rc == 0 && n == 0) {
             fprintf(stderr, "%s: no qualified entries\n", prog);

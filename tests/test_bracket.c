@@ -11,6 +11,7 @@
 
 #include "engine_fixture.h"
 #include "tow_bracket.h"
+#include "tow_report.h"
 
 #include <jansson.h>
 #include <stdlib.h>
@@ -581,9 +582,10 @@ static void test_report_escaping_and_json(void **state)
     tow_bracket_run(&b, e, &run);
     char *reason = strdup("x.msl:3: error: expected </script><!-- here");
     tow_excluded dq = {"x", "x<i>.msl", 1, &reason};
-    tow_bracket_report rep = {"tournament", e, N, &dq, 1, "name", NULL, NULL, &b, NULL, 0};
+    tow_report rep = {.kind = "tournament", .entries = e, .entry_count = N, .disq = &dq,
+                      .disq_count = 1, .seeding = "name", .bracket = &b};
 
-    char *html = tow_bracket_html(&rep);
+    char *html = tow_report_html(&rep);
     assert_non_null(html);
     assert_null(strstr(html, "<script>alert"));
     assert_null(strstr(html, "<i>"));
@@ -606,7 +608,7 @@ static void test_report_escaping_and_json(void **state)
     assert_null(strstr(html, "href="));
     free(html);
 
-    char *js = tow_bracket_results_json(&rep);
+    char *js = tow_report_results_json(&rep);
     assert_non_null(js);
     json_error_t jerr;
     json_t *root = json_loads(js, 0, &jerr);
@@ -628,7 +630,7 @@ static void test_report_escaping_and_json(void **state)
     json_decref(root);
     free(js);
 
-    char *text = tow_bracket_text(&rep);
+    char *text = tow_report_text(&rep);
     assert_non_null(strstr(text, "Champion: e01"));
     free(text);
     free(reason);
@@ -684,8 +686,9 @@ static void test_league_json_streamed(void **state)
     tow_bracket_run_options run = run_with(synth_play, &s, 1);
     tow_league lg;
     assert_int_equal(tow_league_run(&lg, e, N, &run, 4), 0);
-    tow_bracket_report rep = {"league", e, N, NULL, 0, "name", NULL, NULL, NULL, &lg, 0};
-    char *js = tow_bracket_results_json(&rep);
+    tow_report rep = {.kind = "league", .entries = e, .entry_count = N, .seeding = "name",
+                      .league = &lg};
+    char *js = tow_report_results_json(&rep);
     assert_non_null(js);
     check_league_json(js, &lg, e);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), N * (N - 1) / 2);
@@ -694,7 +697,7 @@ static void test_league_json_streamed(void **state)
     free(js);
     /* The placeholder inside an id: no streaming, same document content. */
     snprintf(e[2].id, sizeof e[2].id, "\x1ftow:matches\x1f");
-    js = tow_bracket_results_json(&rep);
+    js = tow_report_results_json(&rep);
     assert_non_null(js);
     check_league_json(js, &lg, e);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), 0);

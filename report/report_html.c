@@ -123,7 +123,7 @@ typedef struct {
     int count;                      /* how many */
 } match_list;
 
-static match_list page_matches(const tow_bracket_report *rep)
+static match_list page_matches(const tow_report *rep)
 {
     match_list l = {NULL, 0};
     if (rep->bracket) {
@@ -136,7 +136,7 @@ static match_list page_matches(const tow_bracket_report *rep)
     return l;
 }
 
-static void match_title(char *buf, size_t size, const tow_bracket_report *rep,
+static void match_title(char *buf, size_t size, const tow_report *rep,
                         const tow_bracket_match *m)
 {
     if (m->round > 0)
@@ -149,7 +149,7 @@ static void match_title(char *buf, size_t size, const tow_bracket_report *rep,
 
 /* The embedded data; '<', '>' and '&' escaped so the text cannot end the
  * script element or start a comment, whatever the names are. */
-static void page_data(tow_strbuf *b, const tow_bracket_report *rep)
+static void page_data(tow_strbuf *b, const tow_report *rep)
 {
     json_t *root = json_object(), *ents = json_array(), *ms = json_array();
     for (int i = 0; i < rep->entry_count; i++) {
@@ -227,7 +227,7 @@ static const tow_bracket_match *find_match(const tow_bracket *br, int round, int
     return NULL;
 }
 
-static void side_html(tow_strbuf *b, const tow_bracket_report *rep, int e, int win)
+static void side_html(tow_strbuf *b, const tow_report *rep, int e, int win)
 {
     tow_strbuf_printf(b, "<div class=\"side%s\">", win ? " win" : "");
     if (e < 0) {
@@ -239,7 +239,7 @@ static void side_html(tow_strbuf *b, const tow_bracket_report *rep, int e, int w
     tow_strbuf_puts(b, "</div>");
 }
 
-static void bracket_html(tow_strbuf *b, const tow_bracket_report *rep)
+static void bracket_html(tow_strbuf *b, const tow_report *rep)
 {
     const tow_bracket *br = rep->bracket;
     tow_strbuf_puts(b, "<h2>Bracket</h2>\n<div id=\"bracket\" class=\"bracket\">\n");
@@ -302,7 +302,7 @@ static void heat_colour(char *buf, size_t size, double pull, double scale)
         snprintf(buf, size, "rgb(255,%d,%d)", fade, fade);
 }
 
-static void league_html(tow_strbuf *b, const tow_bracket_report *rep)
+static void league_html(tow_strbuf *b, const tow_report *rep)
 {
     const tow_league *lg = rep->league;
     tow_strbuf_puts(b, "<h2>Standings</h2>\n<table id=\"standings\"><tr><th>rank</th>"
@@ -358,7 +358,7 @@ static void league_html(tow_strbuf *b, const tow_bracket_report *rep)
     tow_strbuf_puts(b, "</table>\n");
 }
 
-static void entrants_html(tow_strbuf *b, const tow_bracket_report *rep)
+static void entrants_html(tow_strbuf *b, const tow_report *rep)
 {
     tow_strbuf_printf(b, "<h2>Entrants</h2>\n<table id=\"entrants\"><tr><th>seed</th><th class=\"l\">"
                    "entry</th><th class=\"l\">file</th><th class=\"l\">muscle</th>"
@@ -398,7 +398,7 @@ static void entrants_html(tow_strbuf *b, const tow_bracket_report *rep)
     tow_strbuf_puts(b, "</ul>\n");
 }
 
-char *tow_bracket_html(const tow_bracket_report *rep)
+char *tow_report_html(const tow_report *rep)
 {
     tow_strbuf b = {0};
     int league = rep->league != NULL;

@@ -36,20 +36,25 @@ json_t *jnum(double v)
     return isfinite(v) ? json_real(v) : json_null();
 }
 
-static const char *entry_id(const tow_bracket_report *rep, int i)
+static const char *entry_id(const tow_report *rep, int i)
 {
     return i >= 0 && i < rep->entry_count ? rep->entries[i].id : "";
 }
 
-json_t *report_match_json(const tow_bracket_report *rep, const tow_bracket_match *m)
+json_t *report_match_json(const tow_report *rep, const tow_bracket_match *m)
 {
     const tow_match_result *r = &m->result;
     json_t *o = json_object();
+    char label[64], mm[32];
+    int rounds = rep->bracket ? rep->bracket->rounds : 0;
     json_object_set_new(o, "round", json_integer(m->round));
     json_object_set_new(o, "index", json_integer(m->index));
+    json_object_set_new(o, "label", json_string(tow_report_match_label(m->round, m->index, rounds,
+                                                                       label, sizeof label)));
     json_object_set_new(o, "left", json_string(entry_id(rep, m->left)));
     json_object_set_new(o, "right", json_string(entry_id(rep, m->right)));
     json_object_set_new(o, "x1", jnum(r->x1_m));
+    json_object_set_new(o, "x1_mm", json_string(tow_report_mm(r->x1_m, mm, sizeof mm)));
     json_object_set_new(o, "margin", jnum(r->margin_m));
     json_object_set_new(o, "winner", json_string(entry_id(rep, m->winner)));
     json_object_set_new(o, "loser", json_string(entry_id(rep, m->winner == m->left ? m->right
@@ -73,7 +78,7 @@ json_t *report_match_json(const tow_bracket_report *rep, const tow_bracket_match
     return o;
 }
 
-static json_t *entrants_json(const tow_bracket_report *rep)
+static json_t *entrants_json(const tow_report *rep)
 {
     /* In seed order, which is the order people read a draw in. */
     json_t *a = json_array();
@@ -88,13 +93,14 @@ static json_t *entrants_json(const tow_bracket_report *rep)
             json_object_set_new(o, "muscle", jstr(e->muscle_name));
             json_object_set_new(o, "seed", json_integer(e->seed));
             json_object_set_new(o, "qualifying_pull", jnum(e->qualifying_pull_m));
+            json_object_set_new(o, "sha256", e->sha256[0] ? json_string(e->sha256) : json_null());
             json_array_append_new(a, o);
         }
     }
     return a;
 }
 
-static json_t *disq_json(const tow_bracket_report *rep)
+static json_t *disq_json(const tow_report *rep)
 {
     json_t *a = json_array();
     for (int i = 0; i < rep->disq_count; i++) {
@@ -158,7 +164,7 @@ static void close_array(tow_strbuf *b, int count, int depth)
     tow_strbuf_puts(b, "]");
 }
 
-static void stream_matches(tow_strbuf *b, const tow_bracket_report *rep, int depth)
+static void stream_matches(tow_strbuf *b, const tow_report *rep, int depth)
 {
     int count = 0;
     if (rep->bracket)
@@ -202,7 +208,7 @@ static const char *find_once(const char *text, const char *placeholder, int *dep
 }
 
 /* The document without the streamed arrays (placeholders in their place). */
-static json_t *results_root(const tow_bracket_report *rep, int streamed)
+static json_t *results_root(const tow_report *rep, int streamed)
 {
     json_t *root = json_object();
     if (!root)
@@ -211,9 +217,18 @@ static json_t *results_root(const tow_bracket_report *rep, int streamed)
     json_object_set_new(root, "format_version", json_integer(1));
     json_object_set_new(root, "kind", json_string(rep->kind));
     json_object_set_new(root, "units", json_string("SI: m, m s, s, N"));
+    json_object_set_new(root, "tool", json_string("tow " TOW_VERSION));
+    json_object_set_new(root, "command", rep->command_line ? jstr(rep->command_line) : json_null());
+    /* The one field that differs between two runs of the same command: on
+     * a line of its own, so a comparison can leave it out. */
+    json_object_set_new(root, "date", rep->date_utc ? json_string(rep->date_utc) : json_null());
     json_object_set_new(root, "rules", rep->rules ? jstr(rep->rules) : json_null());
+    json_object_set_new(root, "rules_sha256", rep->rules_sha256 ? json_string(rep->rules_sha256)
+                                                                : json_null());
     json_object_set_new(root, "seeding", json_string(rep->seeding ? rep->seeding : "name"));
     json_object_set_new(root, "house", rep->house ? jstr(rep->house) : json_null());
+    json_object_set_new(root, "house_sha256", rep->house_sha256 ? json_string(rep->house_sha256)
+                                                                : json_null());
     json_object_set_new(root, "motion", json_boolean(rep->motion));
     json_object_set_new(root, "entrants", entrants_json(rep));
     json_object_set_new(root, "disqualified", disq_json(rep));
@@ -289,7 +304,7 @@ static json_t *results_root(const tow_bracket_report *rep, int streamed)
 }
 
 /* The whole document as one tree, printed by jansson. */
-static char *results_as_tree(const tow_bracket_report *rep)
+static char *results_as_tree(const tow_report *rep)
 {
     json_t *root = results_root(rep, 0);
     tow_strbuf b = {0};
@@ -300,7 +315,7 @@ static char *results_as_tree(const tow_bracket_report *rep)
     return tow_strbuf_finish(&b);
 }
 
-char *tow_bracket_results_json(const tow_bracket_report *rep)
+char *tow_report_results_json(const tow_report *rep)
 {
     json_t *root = results_root(rep, 1);
     tow_strbuf head = {0};
@@ -334,19 +349,7 @@ char *tow_bracket_results_json(const tow_bracket_report *rep)
 
 /* ---- bracket.txt ---- */
 
-static const char *round_name(int r, int rounds, char *buf, size_t size)
-{
-    if (r == rounds)
-        return "Final";
-    if (r == rounds - 1)
-        return "Semifinals";
-    if (r == rounds - 2)
-        return "Quarterfinals";
-    snprintf(buf, size, "Round %d", r);
-    return buf;
-}
-
-static void text_disq(tow_strbuf *b, const tow_bracket_report *rep)
+static void text_disq(tow_strbuf *b, const tow_report *rep)
 {
     if (rep->disq_count == 0)
         return;
@@ -364,7 +367,7 @@ static void text_disq(tow_strbuf *b, const tow_bracket_report *rep)
     }
 }
 
-char *tow_bracket_text(const tow_bracket_report *rep)
+char *tow_report_text(const tow_report *rep)
 {
     tow_strbuf b = {0};
     if (rep->bracket) {
@@ -374,7 +377,7 @@ char *tow_bracket_text(const tow_bracket_report *rep)
                     rep->seeding ? rep->seeding : "name");
         for (int r = 1; r <= br->rounds; r++) {
             char buf[32];
-            tow_strbuf_printf(&b, "\n%s\n", round_name(r, br->rounds, buf, sizeof buf));
+            tow_strbuf_printf(&b, "\n%s\n", tow_report_round_name(r, br->rounds, buf, sizeof buf));
             int *lv = tow_bracket_level(br, r - 1);
             int pairs = (br->size >> (r - 1)) / 2;
             for (int k = 0; k < pairs; k++) {
@@ -393,9 +396,10 @@ char *tow_bracket_text(const tow_bracket_report *rep)
                         m = &br->matches[q];
                 if (!m)
                     continue;
-                tow_strbuf_printf(&b, "  (%d) %-20s vs (%d) %-20s x(1) = %+9.3f mm  -> %s",
+                char mm[32];
+                tow_strbuf_printf(&b, "  (%d) %-20s vs (%d) %-20s x(1) = %9s mm  -> %s",
                             rep->entries[l].seed, rep->entries[l].id, rep->entries[rt].seed,
-                            rep->entries[rt].id, 1000.0 * m->result.x1_m,
+                            rep->entries[rt].id, tow_report_mm(m->result.x1_m, mm, sizeof mm),
                             rep->entries[m->winner].id);
                 if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
                     tow_strbuf_printf(&b, " (tie-break: %s)", tow_match_tiebreak_name(m->result.tiebreak));
@@ -418,9 +422,10 @@ char *tow_bracket_text(const tow_bracket_report *rep)
                     "tied", "lost", "total margin");
         for (int i = 0; i < lg->n; i++) {
             const tow_league_standing *s = &lg->standings[i];
-            tow_strbuf_printf(&b, "  %4d  %-24s %6.1f %4d %4d %4d %11.3f mm\n", s->rank,
+            char mm[32];
+            tow_strbuf_printf(&b, "  %4d  %-24s %6.1f %4d %4d %4d %11s mm\n", s->rank,
                         rep->entries[s->entry].id, s->points, s->wins, s->ties, s->losses,
-                        1000.0 * s->total_margin_m);
+                        tow_report_mm(s->total_margin_m, mm, sizeof mm));
         }
         if (lg->n > 0)
             tow_strbuf_printf(&b, "\nChampion: %s\n", rep->entries[lg->standings[0].entry].id);

@@ -2,7 +2,7 @@
 #ifndef TOW_REPORT_INTERNAL_H
 #define TOW_REPORT_INTERNAL_H
 
-#include "tow_bracket.h"
+#include "tow_report.h"
 #include "tow_util.h"
 
 #include <jansson.h>
@@ -12,6 +12,6 @@ json_t *jstr(const char *s);    /* string from untrusted bytes (cleaned to UTF-8
 json_t *jnum(double v);         /* number, null when not finite */
 
 /* The results.json object of one match. */
-json_t *report_match_json(const tow_bracket_report *rep, const tow_bracket_match *m);
+json_t *report_match_json(const tow_report *rep, const tow_bracket_match *m);
 
 #endif
