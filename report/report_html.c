@@ -1,13 +1,13 @@
-/* report_html.c - index.html: one self-contained offline page.
+/* report_html.c - index.html: one self-contained offline page that a class
+ * reads at a glance.
  *
- * The bracket (or league table and margin heat map) is written as static
- * HTML, so it shows even without scripts; a small inline script draws, for
- * the chosen match, the curves (x, activations, forces) and an animation of
- * the block and the two muscles coloured by activation as SIMM does (blue at
- * 0 to red at 1). Safety: every untrusted string is made valid UTF-8 and
- * HTML-escaped; the embedded data is JSON with '<', '>' and '&' written as
- * \u escapes, so no entry name can close the script element; a Content
- * Security Policy forbids any network access. */
+ * Top to bottom: the placements (champion, runner-up, semifinalists), a
+ * legend that says how to read every number, the bracket (bracket_html.c)
+ * or the standings and heat map, the match viewer, the entrants with where
+ * each one went, an entry report per entrant (entry_analysis.c), the
+ * disqualified files with their reasons, and the provenance of the run.
+ * Everything but the charts is static HTML, so it shows without scripts;
+ * the scripts are report/page/ (html.c puts them in). */
 #include "report_internal.h"
 
 #include <math.h>
@@ -16,108 +16,13 @@
 #include <string.h>
 
 /* Page data: this many matches at most carry curves (a big league would
- * otherwise make a page no browser opens); heat map up to this many entries. */
+ * otherwise make a page no browser opens); heat map up to this many
+ * entries; entry reports up to this many entrants (each runs about twenty
+ * short simulations and adds ~10 kB). */
 #define PAGE_MAX_CURVE_MATCHES 2000
 #define PAGE_MAX_HEATMAP_ENTRIES 200
+#define PAGE_MAX_ENTRY_REPORTS 256
 
-/* Escaped text of untrusted s. */
-static void esc(tow_strbuf *b, const char *s)
-{
-    char *clean = tow_utf8_clean(s);
-    for (const char *p = clean ? clean : "?"; *p; p++) {
-        switch (*p) {
-        case '&':  tow_strbuf_puts(b, "&amp;"); break;
-        case '<':  tow_strbuf_puts(b, "&lt;"); break;
-        case '>':  tow_strbuf_puts(b, "&gt;"); break;
-        case '"':  tow_strbuf_puts(b, "&quot;"); break;
-        case '\'': tow_strbuf_puts(b, "&#39;"); break;
-        default:   tow_strbuf_add(b, p, 1);
-        }
-    }
-    free(clean);
-}
-
-static const char *page_css =
-    "body{font-family:system-ui,sans-serif;margin:1.5em;color:#222;background:#fafafa}"
-    "h1{margin:0 0 .2em}h2{margin-top:1.5em;border-bottom:1px solid #ccc}"
-    ".champion{font-size:1.3em;margin:.5em 0}"
-    ".bracket{display:flex;gap:1.2em;align-items:stretch;overflow-x:auto;padding:.5em 0}"
-    ".round{display:flex;flex-direction:column;min-width:13em}"
-    ".col{display:flex;flex-direction:column;justify-content:space-around;flex:1}"
-    ".round h3{margin:0 0 .4em;font-size:.95em;color:#555}"
-    ".match{border:1px solid #999;border-radius:4px;background:#fff;margin:.35em 0;cursor:pointer}"
-    ".match:hover,.match.sel{border-color:#c00;box-shadow:0 0 0 2px #fcc}"
-    ".match.bye{cursor:default;opacity:.75}"
-    ".side{padding:.15em .4em;white-space:nowrap;overflow:hidden;text-overflow:ellipsis}"
-    ".side+.side{border-top:1px solid #ddd}.side.win{font-weight:bold}"
-    ".x1{font-size:.75em;color:#666;padding:0 .4em .2em}"
-    ".final{font-weight:bold;border:2px solid #c90;padding:.4em;border-radius:4px;background:#fff8e0}"
-    "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.15em .45em;text-align:right}"
-    "th{background:#eee}td.l,th.l{text-align:left}"
-    ".heat td{font-size:.75em;min-width:3.2em}"
-    "#charts svg,#anim{background:#fff;border:1px solid #ccc;margin:.3em .3em 0 0}"
-    "#controls{margin:.5em 0}#controls input[type=range]{width:24em;vertical-align:middle}";
-
-/* The viewer script. Reads only the embedded JSON; builds nodes with
- * createElementNS and textContent, never innerHTML, so data stays data. */
-static const char *page_js =
-    "(function(){\n"
-    "var D=JSON.parse(document.getElementById('tow-data').textContent);\n"
-    "var NS='http://www.w3.org/2000/svg';\n"
-    "function el(n,a,p){var e=document.createElementNS(NS,n);for(var k in a)e.setAttribute(k,a[k]);if(p)p.appendChild(e);return e;}\n"
-    "function col(a){a=Math.max(0,Math.min(1,a));return 'rgb('+Math.round(255*a)+',0,'+Math.round(255*(1-a))+')';}\n"
-    "var sel=document.getElementById('match-select'),charts=document.getElementById('charts');\n"
-    "var anim=document.getElementById('anim'),slider=document.getElementById('time'),play=document.getElementById('play');\n"
-    "var info=document.getElementById('match-info'),cur=null,k=0,timer=null,cursors=[];\n"
-    "function chart(title,unit,t,series){\n"
-    " var W=330,H=190,L=52,R=8,T=20,B=28,svg=el('svg',{width:W,height:H,'class':'chart'},charts);\n"
-    " var lo=Infinity,hi=-Infinity;series.forEach(function(s){s.y.forEach(function(v){if(v<lo)lo=v;if(v>hi)hi=v;});});\n"
-    " if(!(hi>lo)){hi=lo+1;lo=lo-1;} var t0=t[0],t1=t[t.length-1]||1;\n"
-    " function X(v){return L+(W-L-R)*(v-t0)/((t1-t0)||1);} function Y(v){return T+(H-T-B)*(hi-v)/(hi-lo);}\n"
-    " el('text',{x:L,y:14,'font-size':12,'font-weight':'bold'},svg).textContent=title+(unit?' ('+unit+')':'');\n"
-    " el('line',{x1:L,y1:T,x2:L,y2:H-B,stroke:'#888'},svg);el('line',{x1:L,y1:H-B,x2:W-R,y2:H-B,stroke:'#888'},svg);\n"
-    " [lo,hi].forEach(function(v){el('text',{x:L-4,y:Y(v)+4,'font-size':10,'text-anchor':'end'},svg).textContent=v.toPrecision(3);});\n"
-    " if(lo<0&&hi>0)el('line',{x1:L,y1:Y(0),x2:W-R,y2:Y(0),stroke:'#ccc','stroke-dasharray':'3,3'},svg);\n"
-    " el('text',{x:W-R,y:H-8,'font-size':10,'text-anchor':'end'},svg).textContent='t (s)';\n"
-    " [t0,t1].forEach(function(v){el('text',{x:X(v),y:H-B+12,'font-size':10,'text-anchor':'middle'},svg).textContent=v.toFixed(2);});\n"
-    " series.forEach(function(s,i){var p=[];for(var j=0;j<t.length;j++)p.push(X(t[j]).toFixed(1)+','+Y(s.y[j]).toFixed(1));\n"
-    "  el('polyline',{points:p.join(' '),fill:'none',stroke:s.c,'stroke-width':1.5},svg);\n"
-    "  el('text',{x:L+6+i*130,y:T+12,'font-size':10,fill:s.c},svg).textContent=s.n;});\n"
-    " var c=el('line',{x1:L,y1:T,x2:L,y2:H-B,stroke:'#0a0'},svg);c.X=X;cursors.push(c);}\n"
-    "function frame(i){if(!cur)return;k=i;var m=cur,x=m.x[i],a0=m.a[0][i],a1=m.a[1][i],S=1000;\n"
-    " var bl=(0.3+x)*S,br=(0.4+x)*S;\n"
-    " m1.setAttribute('x2',bl);m1.setAttribute('stroke',col(a0));m2.setAttribute('x1',br);m2.setAttribute('stroke',col(a1));\n"
-    " blk.setAttribute('x',bl);lab.textContent='t = '+m.t[i].toFixed(3)+' s   x = '+(1000*x).toFixed(2)+' mm   a = '+a0.toFixed(2)+' / '+a1.toFixed(2);\n"
-    " cursors.forEach(function(c){var v=c.X(m.t[i]);c.setAttribute('x1',v);c.setAttribute('x2',v);});slider.value=i;}\n"
-    "var S=1000;el('rect',{x:0,y:20,width:8,height:100,fill:'#555'},anim);el('rect',{x:692,y:20,width:8,height:100,fill:'#555'},anim);\n"
-    "el('line',{x1:350,y1:10,x2:350,y2:130,stroke:'#bbb','stroke-dasharray':'4,4'},anim);\n"
-    "var m1=el('line',{x1:8,y1:70,x2:300,y2:70,stroke:col(0),'stroke-width':18,'stroke-linecap':'butt'},anim);\n"
-    "var m2=el('line',{x1:400,y1:70,x2:692,y2:70,stroke:col(0),'stroke-width':18},anim);\n"
-    "var blk=el('rect',{x:300,y:35,width:100,height:70,fill:'#d9b36c',stroke:'#7a5a1a'},anim);\n"
-    "var lab=el('text',{x:350,y:150,'font-size':13,'text-anchor':'middle'},anim);\n"
-    "var n1=el('text',{x:12,y:14,'font-size':12},anim),n2=el('text',{x:688,y:14,'font-size':12,'text-anchor':'end'},anim);\n"
-    "function show(i){var m=D.matches[i];if(!m)return;cur=m;while(charts.firstChild)charts.removeChild(charts.firstChild);cursors=[];\n"
-    " var L=D.entries[m.left],R=D.entries[m.right];\n"
-    " info.textContent=m.title+': x(1) = '+(1000*m.x1).toFixed(3)+' mm, winner '+D.entries[m.winner].id+(m.tiebreak!=='none'?' (tie-break: '+m.tiebreak+')':'');\n"
-    " n1.textContent='muscle 1: '+L.id;n2.textContent='muscle 2: '+R.id;\n"
-    " document.querySelectorAll('.match.sel').forEach(function(e){e.classList.remove('sel');});\n"
-    " var box=document.getElementById('match-'+i);if(box)box.classList.add('sel');\n"
-    " if(!m.t||!m.t.length){charts.textContent='(no curves: run without --no-motion)';cur=null;return;}\n"
-    " chart('block position x','m',m.t,[{n:'x',y:m.x,c:'#000'}]);\n"
-    " chart('activation','',m.t,[{n:L.id,y:m.a[0],c:'#06c'},{n:R.id,y:m.a[1],c:'#c60'}]);\n"
-    " chart('tendon force','N',m.t,[{n:L.id,y:m.f[0],c:'#06c'},{n:R.id,y:m.f[1],c:'#c60'}]);\n"
-    " slider.max=m.t.length-1;frame(0);}\n"
-    "function stop(){if(timer){clearInterval(timer);timer=null;}play.textContent='play';}\n"
-    "play.addEventListener('click',function(){if(timer){stop();return;}if(!cur)return;if(k>=cur.t.length-1)k=0;\n"
-    " play.textContent='pause';timer=setInterval(function(){if(k>=cur.t.length-1){stop();return;}frame(k+1);},20);});\n"
-    "slider.addEventListener('input',function(){stop();frame(+slider.value);});\n"
-    "sel.addEventListener('change',function(){stop();show(+sel.value);});\n"
-    "document.querySelectorAll('[data-match]').forEach(function(e){e.addEventListener('click',function(){stop();sel.value=e.getAttribute('data-match');show(+sel.value);});});\n"
-    "if(D.matches.length){show(D.matches.length-1);sel.value=D.matches.length-1;}\n"
-    "document.body.setAttribute('data-ready','1');\n"
-    "})();\n";
-
-/* The matches of the page, in results.json order. */
 typedef struct {
     const tow_bracket_match *m;     /* first match */
     int count;                      /* how many */
@@ -136,156 +41,225 @@ static match_list page_matches(const tow_report *rep)
     return l;
 }
 
-static void match_title(char *buf, size_t size, const tow_report *rep,
-                        const tow_bracket_match *m)
+static int rounds_of(const tow_report *rep)
 {
-    if (m->round > 0)
-        snprintf(buf, size, "round %d, match %d: %s vs %s", m->round, m->index + 1,
-                 rep->entries[m->left].id, rep->entries[m->right].id);
-    else
-        snprintf(buf, size, "match %d: %s vs %s", m->index + 1, rep->entries[m->left].id,
-                 rep->entries[m->right].id);
+    return rep->bracket ? rep->bracket->rounds : 0;
 }
 
-/* The embedded data; '<', '>' and '&' escaped so the text cannot end the
- * script element or start a comment, whatever the names are. */
-static void page_data(tow_strbuf *b, const tow_report *rep)
+static const char *label_of(const tow_report *rep, const tow_bracket_match *m, char *buf,
+                            size_t size)
 {
-    json_t *root = json_object(), *ents = json_array(), *ms = json_array();
-    for (int i = 0; i < rep->entry_count; i++) {
-        json_t *o = json_object();
-        json_object_set_new(o, "id", json_string(rep->entries[i].id));
-        json_object_set_new(o, "muscle", jstr(rep->entries[i].muscle_name));
-        json_object_set_new(o, "seed", json_integer(rep->entries[i].seed));
-        json_array_append_new(ents, o);
-    }
+    return tow_report_match_label(m->round, m->index, rounds_of(rep), buf, size);
+}
+
+/* ---- Where each entrant went ---- */
+
+/* Had a bye in round 1? */
+static int had_bye(const tow_report *rep, int e)
+{
+    const tow_bracket *b = rep->bracket;
+    if (!b || b->size < 2)
+        return 0;
+    int *l0 = tow_bracket_level(b, 0);
+    for (int k = 0; k < b->size / 2; k++)
+        if ((l0[2 * k] == e && l0[2 * k + 1] < 0) || (l0[2 * k + 1] == e && l0[2 * k] < 0))
+            return 1;
+    return 0;
+}
+
+/* The match in which entrant e went out (NULL: never lost). */
+static const tow_bracket_match *lost_in(const tow_report *rep, int e)
+{
     match_list l = page_matches(rep);
-    for (int i = 0; i < l.count; i++) {
-        const tow_bracket_match *m = &l.m[i];
-        const tow_trajectory *tr = &m->result.trajectory;
-        char title[256];
-        match_title(title, sizeof title, rep, m);
-        json_t *o = json_object();
-        json_object_set_new(o, "title", json_string(title));
-        json_object_set_new(o, "left", json_integer(m->left));
-        json_object_set_new(o, "right", json_integer(m->right));
-        json_object_set_new(o, "winner", json_integer(m->winner));
-        json_object_set_new(o, "x1", jnum(m->result.x1_m));
-        json_object_set_new(o, "tiebreak", json_string(tow_match_tiebreak_name(m->result.tiebreak)));
-        if (i < PAGE_MAX_CURVE_MATCHES && tr->count > 0) {
-            json_t *t = json_array(), *x = json_array(), *a = json_array(), *f = json_array();
-            json_t *a0 = json_array(), *a1 = json_array(), *f0 = json_array(), *f1 = json_array();
-            for (int k = 0; k < tr->count; k++) {
-                const tow_sample *s = &tr->rows[k];
-                json_array_append_new(t, jnum(s->time_s));
-                json_array_append_new(x, jnum(s->x_m));
-                json_array_append_new(a0, jnum(s->activation[0]));
-                json_array_append_new(a1, jnum(s->activation[1]));
-                json_array_append_new(f0, jnum(s->tendon_force_N[0]));
-                json_array_append_new(f1, jnum(s->tendon_force_N[1]));
-            }
-            json_array_append_new(a, a0);
-            json_array_append_new(a, a1);
-            json_array_append_new(f, f0);
-            json_array_append_new(f, f1);
-            json_object_set_new(o, "t", t);
-            json_object_set_new(o, "x", x);
-            json_object_set_new(o, "a", a);
-            json_object_set_new(o, "f", f);
-        }
-        json_array_append_new(ms, o);
-    }
-    json_object_set_new(root, "entries", ents);
-    json_object_set_new(root, "matches", ms);
-    char *text = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(6) | JSON_ENSURE_ASCII);
-    json_decref(root);
-    if (!text) {
-        b->failed = 1;
-        return;
-    }
-    for (const char *p = text; *p; p++) {
-        if (*p == '<')
-            tow_strbuf_puts(b, "\\u003c");
-        else if (*p == '>')
-            tow_strbuf_puts(b, "\\u003e");
-        else if (*p == '&')
-            tow_strbuf_puts(b, "\\u0026");
-        else
-            tow_strbuf_add(b, p, 1);
-    }
-    free(text);
-}
-
-static const tow_bracket_match *find_match(const tow_bracket *br, int round, int l, int r, int *idx)
-{
-    for (int q = 0; q < br->match_count; q++)
-        if (br->matches[q].round == round && br->matches[q].left == l &&
-            br->matches[q].right == r) {
-            *idx = q;
-            return &br->matches[q];
-        }
+    if (!rep->bracket)
+        return NULL;
+    for (int i = 0; i < l.count; i++)
+        if ((l.m[i].left == e || l.m[i].right == e) && l.m[i].winner != e)
+            return &l.m[i];
     return NULL;
 }
 
-static void side_html(tow_strbuf *b, const tow_report *rep, int e, int win)
+/* One line: "Champion", "Runner-up: lost the Final to X (x(1) = ... mm)",
+ * "eliminated in Quarterfinal 2 by X (...)"; for a league the rank. */
+static void result_text(tow_strbuf *b, const tow_report *rep, int e)
 {
-    tow_strbuf_printf(b, "<div class=\"side%s\">", win ? " win" : "");
-    if (e < 0) {
-        tow_strbuf_puts(b, "<span class=\"byeside\">bye</span></div>");
+    if (rep->league) {
+        const tow_league *lg = rep->league;
+        for (int i = 0; i < lg->n; i++)
+            if (lg->standings[i].entry == e) {
+                const tow_league_standing *s = &lg->standings[i];
+                tow_strbuf_printf(b, "rank %d of %d: %d won, %d tied, %d lost, %.1f points",
+                                  s->rank, lg->n, s->wins, s->ties, s->losses, s->points);
+            }
         return;
     }
-    tow_strbuf_printf(b, "(%d) ", rep->entries[e].seed);
-    esc(b, rep->entries[e].id);
-    tow_strbuf_puts(b, "</div>");
+    const tow_bracket *br = rep->bracket;
+    if (br->champion == e) {
+        tow_strbuf_puts(b, "Champion");
+        return;
+    }
+    const tow_bracket_match *m = lost_in(rep, e);
+    if (!m)
+        return;
+    char label[64], mm[32];
+    int winner = m->winner;
+    if (m->round == br->rounds)
+        tow_strbuf_puts(b, "Runner-up: lost the Final to ");
+    else if (m->round == br->rounds - 1)
+        tow_strbuf_printf(b, "Semifinalist: lost %s to ", label_of(rep, m, label, sizeof label));
+    else
+        tow_strbuf_printf(b, "eliminated in %s by ", label_of(rep, m, label, sizeof label));
+    tow_strbuf_printf(b, "%s (x(1) = %s mm)", rep->entries[winner].id,
+                      tow_report_mm(m->result.x1_m, mm, sizeof mm));
 }
 
-static void bracket_html(tow_strbuf *b, const tow_report *rep)
+/* The whole way: "Round 1: bye; Quarterfinal 1: beat X (x(1) = ...); ...". */
+static char *path_text(const tow_report *rep, int e)
 {
-    const tow_bracket *br = rep->bracket;
-    tow_strbuf_puts(b, "<h2>Bracket</h2>\n<div id=\"bracket\" class=\"bracket\">\n");
-    for (int r = 1; r <= br->rounds; r++) {
-        char name[32];
-        if (r == br->rounds)
-            snprintf(name, sizeof name, "Final");
-        else if (r == br->rounds - 1)
-            snprintf(name, sizeof name, "Semifinals");
-        else
-            snprintf(name, sizeof name, "Round %d", r);
-        tow_strbuf_printf(b, "<div class=\"round\" data-round=\"%d\"><h3>%s</h3><div class=\"col\">\n",
-                    r, name);
-        int *lv = tow_bracket_level(br, r - 1);
-        int pairs = (br->size >> (r - 1)) / 2;
-        for (int k = 0; k < pairs; k++) {
-            int l = lv[2 * k], rt = lv[2 * k + 1], idx = -1;
-            if (l < 0 || rt < 0) {
-                tow_strbuf_puts(b, "<div class=\"match bye\">");
-                side_html(b, rep, l, l >= 0);
-                side_html(b, rep, rt, rt >= 0);
-                tow_strbuf_puts(b, "<div class=\"x1\">bye</div></div>\n");
-                continue;
-            }
-            const tow_bracket_match *m = find_match(br, r, l, rt, &idx);
-            if (!m)
-                continue;
-            tow_strbuf_printf(b, "<div class=\"match\" id=\"match-%d\" data-match=\"%d\">", idx, idx);
-            side_html(b, rep, l, m->winner == l);
-            side_html(b, rep, rt, m->winner == rt);
-            tow_strbuf_printf(b, "<div class=\"x1\">x(1) = %+.3f mm", 1000.0 * m->result.x1_m);
-            if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
-                tow_strbuf_printf(b, ", tie-break: %s", tow_match_tiebreak_name(m->result.tiebreak));
-            if (!m->result.ok)
-                tow_strbuf_puts(b, ", simulation failed");
-            tow_strbuf_puts(b, "</div></div>\n");
-        }
-        tow_strbuf_puts(b, "</div></div>\n");
+    tow_strbuf b = {0};
+    if (had_bye(rep, e))
+        tow_strbuf_puts(&b, "Round 1: bye; ");
+    match_list l = page_matches(rep);
+    int shown = 0;
+    for (int i = 0; i < l.count && rep->bracket; i++) {
+        const tow_bracket_match *m = &l.m[i];
+        if (m->left != e && m->right != e)
+            continue;
+        char label[64], mm[32];
+        int other = m->left == e ? m->right : m->left;
+        tow_strbuf_printf(&b, "%s%s: %s %s (x(1) = %s mm)", shown++ ? "; " : "",
+                          label_of(rep, m, label, sizeof label), m->winner == e ? "beat" : "lost to",
+                          rep->entries[other].id, tow_report_mm(m->result.x1_m, mm, sizeof mm));
     }
-    tow_strbuf_puts(b, "<div class=\"round\"><h3>Champion</h3><div class=\"col\">"
-                 "<div class=\"final\" id=\"champion-box\">");
+    tow_strbuf_puts(&b, shown ? " - " : "");
+    result_text(&b, rep, e);
+    return tow_strbuf_finish(&b);
+}
+
+/* ---- Sections ---- */
+
+static void placements_html(tow_strbuf *b, const tow_report *rep)
+{
+    tow_strbuf_puts(b, "<div id=\"placements\">");
+    if (rep->league) {
+        const tow_league *lg = rep->league;
+        for (int i = 0; i < lg->n && i < 3; i++) {
+            static const char *place[] = {"League winner", "Second", "Third"};
+            tow_strbuf_printf(b, "<div class=\"place%s\"><span class=\"label\">%s</span><b>",
+                              i == 0 ? " gold" : "", place[i]);
+            html_esc(b, rep->entries[lg->standings[i].entry].id);
+            tow_strbuf_printf(b, "</b> %.1f points</div>", lg->standings[i].points);
+        }
+        if (lg->n == 0)
+            tow_strbuf_puts(b, "<div class=\"place\">No qualified entrants</div>");
+        tow_strbuf_puts(b, "</div>\n");
+        return;
+    }
+    const tow_bracket *br = rep->bracket;
+    tow_strbuf_puts(b, "<div class=\"place gold\" id=\"champion\"><span class=\"label\">Champion"
+                       "</span><b>");
     if (br->champion >= 0)
-        esc(b, rep->entries[br->champion].id);
+        html_esc(b, rep->entries[br->champion].id);
     else
         tow_strbuf_puts(b, "none");
-    tow_strbuf_puts(b, "</div></div></div>\n</div>\n");
+    tow_strbuf_puts(b, "</b></div>");
+    match_list l = page_matches(rep);
+    /* Runner-up first, then the semifinalists: the order of the podium. */
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < l.count; i++) {
+            const tow_bracket_match *m = &l.m[i];
+            int loser = m->winner == m->left ? m->right : m->left;
+            if (m->round != br->rounds - pass)
+                continue;
+            char label[64], mm[32];
+            tow_strbuf_printf(b, "<div class=\"place\"><span class=\"label\">%s</span><b>",
+                              pass == 0 ? "Runner-up" : "Semifinalist");
+            html_esc(b, rep->entries[loser].id);
+            tow_strbuf_printf(b, "</b> <a href=\"#match-%d\" data-match=\"%d\">%s, x(1) = %s mm"
+                                 "</a></div>", i, i, label_of(rep, m, label, sizeof label),
+                              tow_report_mm(m->result.x1_m, mm, sizeof mm));
+        }
+    tow_strbuf_puts(b, "</div>\n");
+}
+
+static void legend_html(tow_strbuf *b, const tow_report *rep)
+{
+    tow_strbuf_puts(b,
+        "<section id=\"legend\"><h2>How to read this page</h2><dl>\n"
+        "<dt>A match</dt><dd>One second of pulling a 20 kg block from rest at the centre, "
+        "passive fiber force off (the rules). The <b>upper</b> entrant of a box is muscle 1 "
+        "(<span class=\"sw left\"></span> left), the <b>lower</b> one muscle 2 "
+        "(<span class=\"sw right\"></span> right).</dd>\n"
+        "<dt>x(1)</dt><dd>Where the block is at t = 1 s, in mm. <b>x(1) &lt; 0</b>: the block "
+        "ended on the left, so the upper (left) entrant won; <b>x(1) &gt; 0</b>: the lower "
+        "(right) entrant won. Every number is rounded once, to 0.001 mm, the same on this "
+        "page, in bracket.txt, in results.json (x1_mm) and on the terminal.</dd>\n"
+        "<dt>A tie and the tie-break chain</dt><dd>|x(1)| &le; 0.001 mm (1e-6 m) is a tie, "
+        "decided in order by <ol><li><b>x_integral</b>: the side the block spent more of the "
+        "match on (the integral of x over the second);</li><li><b>excitation_integral</b>: "
+        "the entrant that used less excitation;</li><li><b>seed</b>: the better (lower) "
+        "seed.</li></ol> A box says which rule decided when it was not x(1).</dd>\n");
+    if (rep->bracket)
+        tow_strbuf_puts(b,
+            "<dt>Seeding</dt><dd><b>pull</b>: before the tournament every entrant pulls "
+            "against the house muscle (a legal reference muscle shipped with the rules); the "
+            "<b>qualifying pull</b> is how far, in mm, it drew the block toward its own side in "
+            "that one second. The largest pull is seed 1. Seeds are placed in the standard "
+            "order (1 and 2 can meet only in the Final); when the field is not a power of two "
+            "the top seeds get a <b>bye</b>: they go straight to round 2, shown as a dashed "
+            "chip.</dd>\n"
+            "<dt>Rounds</dt><dd>Round 1, Round 2, ... then Quarterfinals (8 left), Semifinals "
+            "(4 left) and the Final.</dd>\n");
+    else
+        tow_strbuf_puts(b,
+            "<dt>League</dt><dd>Every entrant meets every other once. A win is 1 point, a tie "
+            "(|x(1)| &le; 0.001 mm) half a point each. Ties on points: head-to-head points, then "
+            "total margin (the sum of an entrant's pulls toward its own side, mm). The heat map "
+            "cell (row, column) is how far the row entrant pulled the block toward itself "
+            "against the column entrant: green when the row entrant won.</dd>\n");
+    tow_strbuf_puts(b,
+        "<dt>The viewer</dt><dd>For the chosen match: the excitation each muscle file "
+        "defines, the activation that follows it, the fiber length over l0 (green band: where "
+        "the fiber can make active force; outside it a fully activated muscle pulls with no "
+        "active force), the tendon force, and the block position. The animation has a zoom "
+        "and a distance scale, so a 0.9 mm win is visible.</dd>\n"
+        "</dl></section>\n");
+}
+
+static void viewer_html(tow_strbuf *b, const tow_report *rep)
+{
+    match_list l = page_matches(rep);
+    tow_strbuf_puts(b, "<section id=\"viewer\"><h2>Match viewer</h2>\n");
+    if (l.count == 0) {
+        tow_strbuf_puts(b, "<p>No match was played.</p></section>\n");
+        return;
+    }
+    tow_strbuf_puts(b, "<select id=\"match-select\">\n");
+    for (int i = 0; i < l.count; i++) {
+        char label[64], mm[32];
+        tow_strbuf_printf(b, "<option value=\"%d\">%s: ", i, label_of(rep, &l.m[i], label,
+                                                                     sizeof label));
+        html_esc(b, rep->entries[l.m[i].left].id);
+        tow_strbuf_puts(b, " vs ");
+        html_esc(b, rep->entries[l.m[i].right].id);
+        tow_strbuf_printf(b, " (x(1) = %s mm)</option>\n",
+                          tow_report_mm(l.m[i].result.x1_m, mm, sizeof mm));
+    }
+    tow_strbuf_puts(b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\" class=\"charts\">"
+                       "</div>\n<div id=\"anim-wrap\"><svg id=\"anim\" width=\"720\" height=\"190\" "
+                       "viewBox=\"0 0 720 190\"></svg></div>\n"
+                       "<div id=\"controls\"><button id=\"play\" type=\"button\">play</button> "
+                       "<input id=\"time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" "
+                       "aria-label=\"time\"> <label>zoom <select id=\"zoom\">"
+                       "<option value=\"auto\">automatic</option>"
+                       "<option value=\"track\">whole track</option>"
+                       "<option value=\"fit\">fit this match</option>"
+                       "<option value=\"10\">10x</option><option value=\"100\">100x</option>"
+                       "<option value=\"1000\">1000x</option></select></label></div>\n"
+                       "<p class=\"note\">The block is 0.1 m wide between supports 0.7 m apart; "
+                       "the red line is its centre, the dashed line the track's centre (x = 0). "
+                       "Muscles are coloured by activation, blue at 0 to red at 1, as SIMM shows "
+                       "them.</p></section>\n");
 }
 
 /* Diverging colour of a pull: green when the row entry won, red when it lost. */
@@ -305,143 +279,295 @@ static void heat_colour(char *buf, size_t size, double pull, double scale)
 static void league_html(tow_strbuf *b, const tow_report *rep)
 {
     const tow_league *lg = rep->league;
-    tow_strbuf_puts(b, "<h2>Standings</h2>\n<table id=\"standings\"><tr><th>rank</th>"
-                 "<th class=\"l\">entry</th><th>points</th><th>won</th><th>tied</th>"
-                 "<th>lost</th><th>head-to-head</th><th>total margin (mm)</th></tr>\n");
+    tow_strbuf_puts(b, "<section id=\"standings-section\"><h2>Standings</h2>\n<table id=\"standings\">"
+                       "<tr><th>rank</th><th class=\"l\">entry</th><th>points</th><th>won</th>"
+                       "<th>tied</th><th>lost</th><th>head-to-head</th><th>total margin (mm)</th>"
+                       "</tr>\n");
     for (int i = 0; i < lg->n; i++) {
         const tow_league_standing *s = &lg->standings[i];
-        tow_strbuf_printf(b, "<tr><td>%d</td><td class=\"l\">", s->rank);
-        esc(b, rep->entries[s->entry].id);
+        char mm[32];
+        tow_strbuf_printf(b, "<tr data-entry=\"%s\"><td>%d</td><td class=\"l\">",
+                          rep->entries[s->entry].id, s->rank);
+        html_esc(b, rep->entries[s->entry].id);
         tow_strbuf_printf(b, "</td><td>%.1f</td><td>%d</td><td>%d</td><td>%d</td><td>%.1f</td>"
-                       "<td>%.3f</td></tr>\n", s->points, s->wins, s->ties, s->losses,
-                    s->head_to_head, 1000.0 * s->total_margin_m);
+                             "<td>%s</td></tr>\n", s->points, s->wins, s->ties, s->losses,
+                          s->head_to_head, tow_report_mm(s->total_margin_m, mm, sizeof mm));
     }
     tow_strbuf_puts(b, "</table>\n<h2>Margins</h2>\n");
     if (lg->n > PAGE_MAX_HEATMAP_ENTRIES) {
-        tow_strbuf_printf(b, "<p>%d entries: the heat map is left out (more than %d); the matrix is "
-                       "in results.json.</p>\n", lg->n, PAGE_MAX_HEATMAP_ENTRIES);
+        tow_strbuf_printf(b, "<p>%d entries: the heat map is left out (more than %d); the matrix "
+                             "is in results.json.</p></section>\n", lg->n, PAGE_MAX_HEATMAP_ENTRIES);
         return;
     }
     double scale = 0.0;
     for (size_t i = 0; i < (size_t)lg->n * lg->n; i++)
         if (isfinite(lg->pull_m[i]) && fabs(lg->pull_m[i]) > scale)
             scale = fabs(lg->pull_m[i]);
-    tow_strbuf_puts(b, "<p>Cell (row, column): how far the row entry pulled the block toward its own "
-                 "side at t = 1 s against the column entry, in mm (green: row won).</p>\n"
-                 "<table id=\"heatmap\" class=\"heat\"><tr><th></th>");
+    tow_strbuf_puts(b, "<p>Cell (row, column): how far the row entry pulled the block toward its "
+                       "own side at t = 1 s against the column entry, in mm (green: row won). "
+                       "Click a cell to watch the match.</p>\n<div class=\"bracket-wrap\">"
+                       "<table id=\"heatmap\" class=\"heat\"><tr><th></th>");
     for (int j = 0; j < lg->n; j++) {
         tow_strbuf_puts(b, "<th>");
-        esc(b, rep->entries[j].id);
+        html_esc(b, rep->entries[j].id);
         tow_strbuf_puts(b, "</th>");
     }
     tow_strbuf_puts(b, "</tr>\n");
-    /* Match index of pair (i, j), i < j, in league order. */
     for (int i = 0; i < lg->n; i++) {
         tow_strbuf_puts(b, "<tr><th class=\"l\">");
-        esc(b, rep->entries[i].id);
+        html_esc(b, rep->entries[i].id);
         tow_strbuf_puts(b, "</th>");
         for (int j = 0; j < lg->n; j++) {
             if (i == j) {
                 tow_strbuf_puts(b, "<td></td>");
                 continue;
             }
+            /* Match index of pair (lo, hi) in league order. */
             int lo = i < j ? i : j, hi = i < j ? j : i;
             long idx = (long)lo * (2L * lg->n - lo - 1) / 2 + (hi - lo - 1);
             double pull = lg->pull_m[(size_t)i * lg->n + j];
             char colour[48];
             heat_colour(colour, sizeof colour, pull, scale);
             tow_strbuf_printf(b, "<td data-match=\"%ld\" style=\"background:%s\">%.1f</td>", idx,
-                        colour, 1000.0 * pull);
+                              colour, 1000.0 * pull);
         }
         tow_strbuf_puts(b, "</tr>\n");
     }
-    tow_strbuf_puts(b, "</table>\n");
+    tow_strbuf_puts(b, "</table></div></section>\n");
 }
 
-static void entrants_html(tow_strbuf *b, const tow_report *rep)
+static void entrants_html(tow_strbuf *b, const tow_report *rep, char **paths)
 {
-    tow_strbuf_printf(b, "<h2>Entrants</h2>\n<table id=\"entrants\"><tr><th>seed</th><th class=\"l\">"
-                   "entry</th><th class=\"l\">file</th><th class=\"l\">muscle</th>"
-                   "<th>qualifying pull (mm)</th></tr>\n");
+    int links = rep->entry_link_dir != NULL;
+    tow_strbuf_puts(b, "<section id=\"entrants-section\"><h2>Entrants</h2>\n<table id=\"entrants\">"
+                       "<tr><th>seed</th><th class=\"l\">entry</th><th class=\"l\">file</th>"
+                       "<th class=\"l\">muscle</th><th>qualifying pull (mm)</th>"
+                       "<th class=\"l\">result</th><th class=\"l\">SHA-256 of the file</th></tr>\n");
     for (int s = 1; s <= rep->entry_count; s++)
         for (int i = 0; i < rep->entry_count; i++) {
             const tow_bracket_entry *e = &rep->entries[i];
             if (e->seed != s)
                 continue;
-            tow_strbuf_printf(b, "<tr><td>%d</td><td class=\"l\">", e->seed);
-            esc(b, e->id);
-            tow_strbuf_puts(b, "</td><td class=\"l\">");
-            esc(b, e->file);
-            tow_strbuf_puts(b, "</td><td class=\"l\">");
-            esc(b, e->muscle_name);
-            if (isfinite(e->qualifying_pull_m))
-                tow_strbuf_printf(b, "</td><td>%.3f</td></tr>\n", 1000.0 * e->qualifying_pull_m);
+            char mm[32];
+            tow_strbuf_printf(b, "<tr data-entry=\"%s\"><td>%d</td><td class=\"l\">", e->id, e->seed);
+            if (rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS)
+                tow_strbuf_printf(b, "<a href=\"#entry-%s\">%s</a>", e->id, e->id);
             else
-                tow_strbuf_puts(b, "</td><td>-</td></tr>\n");
+                html_esc(b, e->id);
+            tow_strbuf_puts(b, "</td><td class=\"l\">");
+            if (links)
+                tow_strbuf_printf(b, "<a href=\"%s/%s.msl\">", rep->entry_link_dir, e->id);
+            html_esc(b, e->file);
+            tow_strbuf_puts(b, links ? "</a>" : "");
+            tow_strbuf_puts(b, "</td><td class=\"l\">");
+            html_esc(b, e->muscle_name);
+            tow_strbuf_printf(b, "</td><td>%s</td><td class=\"l\">",
+                              isfinite(e->qualifying_pull_m)
+                                  ? tow_report_mm(e->qualifying_pull_m, mm, sizeof mm) : "-");
+            result_text(b, rep, i);
+            tow_strbuf_printf(b, "</td><td class=\"l mono\" title=\"%s\">%.12s</td></tr>\n",
+                              e->sha256, e->sha256[0] ? e->sha256 : "-");
         }
+    tow_strbuf_puts(b, "</table>\n</section>\n");
+    (void)paths;
+}
+
+/* The matches of entrant e, as a table with links to the viewer and the .mot. */
+static void entry_matches_html(tow_strbuf *b, const tow_report *rep, int e)
+{
+    match_list l = page_matches(rep);
+    tow_strbuf_puts(b, "<table class=\"matches\"><tr><th class=\"l\">match</th><th class=\"l\">"
+                       "side</th><th class=\"l\">opponent</th><th>x(1) (mm)</th><th>pull toward "
+                       "it (mm)</th><th class=\"l\">result</th><th class=\"l\">files</th></tr>\n");
+    for (int i = 0; i < l.count; i++) {
+        const tow_bracket_match *m = &l.m[i];
+        if (m->left != e && m->right != e)
+            continue;
+        int side = m->left == e ? 0 : 1, other = side ? m->left : m->right;
+        char label[64], mm[32], pull[32];
+        tow_strbuf_printf(b, "<tr><td class=\"l\"><a href=\"#viewer\" data-match=\"%d\">%s</a></td>"
+                             "<td class=\"l\">%s</td><td class=\"l\">", i,
+                          label_of(rep, m, label, sizeof label), side ? "right" : "left");
+        html_esc(b, rep->entries[other].id);
+        tow_strbuf_printf(b, "</td><td>%s</td><td>%s</td><td class=\"l\">%s%s%s</td><td class=\"l\">",
+                          tow_report_mm(m->result.x1_m, mm, sizeof mm),
+                          tow_report_mm(tow_match_pull_m(&m->result, side), pull, sizeof pull),
+                          m->winner == e ? "won" : "lost",
+                          m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? " on tie-break " : "",
+                          m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
+                              ? tow_match_tiebreak_name(m->result.tiebreak) : "");
+        if (m->mot_file) {
+            tow_strbuf_puts(b, "<a href=\"");
+            html_esc(b, m->mot_file);
+            tow_strbuf_puts(b, "\">.mot</a>");
+        }
+        tow_strbuf_puts(b, "</td></tr>\n");
+    }
     tow_strbuf_puts(b, "</table>\n");
-    tow_strbuf_printf(b, "<h2>Disqualified</h2>\n<ul id=\"disqualified\">\n");
+}
+
+static void entry_reports_html(tow_strbuf *b, const tow_report *rep, char **paths)
+{
+    tow_strbuf_puts(b, "<section id=\"entry-reports\"><h2>Entry reports</h2>\n"
+                       "<p class=\"note\">Open an entrant for its parameters and how close each "
+                       "is to its limit, its matches, its own muscle in the lab's isometric and "
+                       "isokinetic experiments (full excitation, passive force off as in a match) "
+                       "and how its margin against the house muscle would change with its fiber "
+                       "length (volume kept) or its tendon slack length.</p>\n");
+    for (int s = 1; s <= rep->entry_count; s++)
+        for (int i = 0; i < rep->entry_count; i++) {
+            const tow_bracket_entry *e = &rep->entries[i];
+            if (e->seed != s)
+                continue;
+            tow_strbuf_printf(b, "<details class=\"entry\" id=\"entry-%s\" data-index=\"%d\">"
+                                 "<summary>(%d) %s <span class=\"res\">- ", e->id, i, e->seed, e->id);
+            result_text(b, rep, i);
+            tow_strbuf_puts(b, "</span></summary>\n<p>");
+            if (rep->entry_link_dir)
+                tow_strbuf_printf(b, "File <a href=\"%s/%s.msl\">%s.msl</a> (a copy of ",
+                                  rep->entry_link_dir, e->id, e->id);
+            html_esc(b, e->file);
+            tow_strbuf_puts(b, rep->entry_link_dir ? ")" : "");
+            tow_strbuf_puts(b, ", muscle ");
+            html_esc(b, e->muscle_name);
+            tow_strbuf_printf(b, ", SHA-256 <span class=\"mono\">%s</span></p>\n<p>Path: ",
+                              e->sha256[0] ? e->sha256 : "-");
+            html_esc(b, paths[i] ? paths[i] : "");
+            tow_strbuf_puts(b, "</p>\n");
+            const tow_check_report *check = rep->field && i < rep->field->entrant_count
+                                                ? &rep->field->entrants[i].entry.report : NULL;
+            report_entry_tables(b, e->muscle, check);
+            tow_strbuf_puts(b, "<h3>Matches</h3>\n");
+            entry_matches_html(b, rep, i);
+            tow_strbuf_puts(b, "<div class=\"charts\"></div>\n</details>\n");
+        }
+    tow_strbuf_puts(b, "</section>\n");
+}
+
+static void disqualified_html(tow_strbuf *b, const tow_report *rep)
+{
+    tow_strbuf_printf(b, "<section id=\"disq-section\"><h2>Disqualified (%d)</h2>\n"
+                         "<ul id=\"disqualified\">\n", rep->disq_count);
     if (rep->disq_count == 0)
         tow_strbuf_puts(b, "<li>none</li>\n");
     for (int i = 0; i < rep->disq_count; i++) {
         const tow_excluded *d = &rep->disq[i];
         tow_strbuf_puts(b, "<li class=\"disq\"><b>");
-        esc(b, d->file);
+        html_esc(b, d->file);
         tow_strbuf_puts(b, "</b><ul>");
         for (int k = 0; k < d->reason_count; k++) {
             tow_strbuf_puts(b, "<li>");
-            esc(b, d->reasons[k]);
+            html_esc(b, d->reasons[k]);
             tow_strbuf_puts(b, "</li>");
         }
         tow_strbuf_puts(b, "</ul></li>\n");
     }
-    tow_strbuf_puts(b, "</ul>\n");
+    tow_strbuf_puts(b, "</ul></section>\n");
+}
+
+static void provenance_html(tow_strbuf *b, const tow_report *rep)
+{
+    tow_strbuf_puts(b, "<section id=\"provenance\"><h2>Provenance</h2>\n<table>"
+                       "<tr><th class=\"l\">tool</th><td class=\"l\">tow " TOW_VERSION "</td></tr>\n"
+                       "<tr><th class=\"l\">command</th><td class=\"l mono\">");
+    html_esc(b, rep->command_line ? rep->command_line : "-");
+    tow_strbuf_puts(b, "</td></tr>\n<tr><th class=\"l\">rules</th><td class=\"l\">");
+    html_esc(b, rep->rules ? rep->rules : "-");
+    tow_strbuf_printf(b, " <span class=\"mono\">SHA-256 %s</span></td></tr>\n",
+                      rep->rules_sha256 ? rep->rules_sha256 : "-");
+    tow_strbuf_puts(b, "<tr><th class=\"l\">house muscle</th><td class=\"l\">");
+    html_esc(b, rep->house ? rep->house : "not used");
+    tow_strbuf_printf(b, " <span class=\"mono\">SHA-256 %s</span></td></tr>\n",
+                      rep->house_sha256 ? rep->house_sha256 : "-");
+    /* The date on a line of its own: the one thing two runs differ in. */
+    tow_strbuf_printf(b, "<tr><th class=\"l\">date (UTC)</th><td class=\"l\" id=\"date\">\n"
+                         "%s\n</td></tr>\n", rep->date_utc ? rep->date_utc : "-");
+    tow_strbuf_puts(b, "</table>\n<p class=\"note\">Each entrant's SHA-256 is in the entrants "
+                       "table; results.json holds the same record.</p></section>\n");
+}
+
+/* ---- Page data ---- */
+
+static json_t *page_data(const tow_report *rep, char **paths)
+{
+    json_t *root = json_object(), *ents = json_array(), *ms = json_array();
+    json_object_set_new(root, "kind", json_string(rep->kind));
+    json_object_set_new(root, "rounds", json_integer(rounds_of(rep)));
+    int reports = rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS;
+    for (int i = 0; i < rep->entry_count; i++) {
+        const tow_bracket_entry *e = &rep->entries[i];
+        report_analysis a;
+        if (reports)
+            report_analyse(e->muscle, rep->house_entry ? rep->house_entry->muscle : NULL,
+                           rep->rule_set, &a);
+        json_array_append_new(ents, report_entry_json(e->id, e->muscle, e->seed, paths[i],
+                                                      reports ? &a : NULL, "the house muscle"));
+        if (reports)
+            report_analysis_free(&a);
+    }
+    match_list l = page_matches(rep);
+    for (int i = 0; i < l.count; i++) {
+        const tow_bracket_match *m = &l.m[i];
+        char label[64], mm[32];
+        json_t *o = json_object();
+        json_object_set_new(o, "label", json_string(label_of(rep, m, label, sizeof label)));
+        json_object_set_new(o, "left", json_integer(m->left));
+        json_object_set_new(o, "right", json_integer(m->right));
+        json_object_set_new(o, "winner", json_integer(m->winner));
+        json_object_set_new(o, "x1_mm", json_string(tow_report_mm(m->result.x1_m, mm, sizeof mm)));
+        json_object_set_new(o, "tiebreak", json_string(tow_match_tiebreak_name(m->result.tiebreak)));
+        json_object_set_new(o, "ok", json_boolean(m->result.ok));
+        if (i < PAGE_MAX_CURVE_MATCHES)
+            report_trajectory_json(o, &m->result.trajectory);
+        json_array_append_new(ms, o);
+    }
+    json_object_set_new(root, "entries", ents);
+    json_object_set_new(root, "matches", ms);
+    return root;
 }
 
 char *tow_report_html(const tow_report *rep)
 {
     tow_strbuf b = {0};
     int league = rep->league != NULL;
-    int champion = rep->bracket ? rep->bracket->champion
-                   : (league && rep->league->n > 0 ? rep->league->standings[0].entry : -1);
-    tow_strbuf_puts(&b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
-                  "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
-                  "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n");
-    tow_strbuf_printf(&b, "<title>Tug of war %s</title>\n<style>%s</style></head>\n<body>\n",
-                league ? "league" : "tournament", page_css);
+    char **paths = calloc((size_t)rep->entry_count + 1, sizeof *paths);
+    if (!paths)
+        return NULL;
+    for (int i = 0; i < rep->entry_count; i++)
+        paths[i] = path_text(rep, i);
+    html_head(&b, league ? "Tug of war league" : "Tug of war tournament");
     tow_strbuf_printf(&b, "<h1>Virtual muscle tug of war: %s</h1>\n", league ? "league" : "tournament");
-    tow_strbuf_printf(&b, "<p>%d entrant%s, %d disqualified, seeding: %s.</p>\n", rep->entry_count,
-                rep->entry_count == 1 ? "" : "s", rep->disq_count,
-                rep->seeding ? rep->seeding : "name");
-    tow_strbuf_puts(&b, "<div class=\"champion\" id=\"champion\">Champion: <b>");
-    if (champion >= 0)
-        esc(&b, rep->entries[champion].id);
-    else
-        tow_strbuf_puts(&b, "none");
-    tow_strbuf_puts(&b, "</b></div>\n");
+    tow_strbuf_printf(&b, "<p class=\"summary\">%d entrant%s, %d disqualified", rep->entry_count,
+                      rep->entry_count == 1 ? "" : "s", rep->disq_count);
     if (rep->bracket)
-        bracket_html(&b, rep);
+        tow_strbuf_printf(&b, ", bracket of %d (%d round%s)", rep->bracket->size,
+                          rep->bracket->rounds, rep->bracket->rounds == 1 ? "" : "s");
+    tow_strbuf_printf(&b, ", seeding: %s.</p>\n", rep->seeding ? rep->seeding : "name");
+    placements_html(&b, rep);
+    tow_strbuf_puts(&b, "<nav class=\"toc\">");
+    tow_strbuf_puts(&b, league ? "<a href=\"#standings-section\">Standings</a>"
+                               : "<a href=\"#bracket-section\">Bracket</a>"
+                                 "<a href=\"#champion-box\">Final and champion</a>");
+    tow_strbuf_puts(&b, "<a href=\"#viewer\">Match viewer</a><a href=\"#entrants-section\">Entrants"
+                        "</a>");
+    if (rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS)
+        tow_strbuf_puts(&b, "<a href=\"#entry-reports\">Entry reports</a>");
+    tow_strbuf_puts(&b, "<a href=\"#disq-section\">Disqualified</a><a href=\"#legend\">How to read "
+                        "this page</a><a href=\"#provenance\">Provenance</a></nav>\n");
+    legend_html(&b, rep);
+    if (rep->bracket)
+        report_bracket_html(&b, rep);
     if (league)
         league_html(&b, rep);
-
-    match_list l = page_matches(rep);
-    tow_strbuf_puts(&b, "<h2>Match viewer</h2>\n<div id=\"viewer\"><select id=\"match-select\">\n");
-    for (int i = 0; i < l.count; i++) {
-        char title[256];
-        match_title(title, sizeof title, rep, &l.m[i]);
-        tow_strbuf_printf(&b, "<option value=\"%d\">", i);
-        esc(&b, title);
-        tow_strbuf_puts(&b, "</option>\n");
-    }
-    tow_strbuf_puts(&b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\"></div>\n"
-                  "<svg id=\"anim\" width=\"700\" height=\"160\" viewBox=\"0 0 700 160\"></svg>\n"
-                  "<div id=\"controls\"><button id=\"play\" type=\"button\">play</button> "
-                  "<input id=\"time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\"></div>\n"
-                  "<p>Muscles are coloured by activation, blue at 0 to red at 1, as SIMM shows "
-                  "them; the block is 0.1 m wide between supports 0.7 m apart.</p></div>\n");
-    entrants_html(&b, rep);
-    tow_strbuf_puts(&b, "<script type=\"application/json\" id=\"tow-data\">");
-    page_data(&b, rep);
-    tow_strbuf_printf(&b, "</script>\n<script>\n%s</script>\n</body></html>\n", page_js);
+    viewer_html(&b, rep);
+    entrants_html(&b, rep, paths);
+    if (rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS)
+        entry_reports_html(&b, rep, paths);
+    disqualified_html(&b, rep);
+    provenance_html(&b, rep);
+    html_tail(&b, page_data(rep, paths));
+    for (int i = 0; i < rep->entry_count; i++)
+        free(paths[i]);
+    free(paths);
     return tow_strbuf_finish(&b);
 }

@@ -1,0 +1,68 @@
+/* html.c - the pieces every page of report/ shares: escaping, the head with
+ * its Content Security Policy, and the tail with the data and the modules.
+ *
+ * Safety: every untrusted string (file and muscle names, reasons) is made
+ * valid UTF-8 and HTML-escaped; the embedded data is JSON with '<', '>' and
+ * '&' written as \u escapes, so no entry name can close the script element
+ * or open a comment; the CSP forbids every fetch, so the page loads nothing. */
+#include "page_assets.h"
+#include "report_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void html_esc(tow_strbuf *b, const char *s)
+{
+    char *clean = tow_utf8_clean(s ? s : "");
+    for (const char *p = clean ? clean : "?"; *p; p++) {
+        switch (*p) {
+        case '&':  tow_strbuf_puts(b, "&amp;"); break;
+        case '<':  tow_strbuf_puts(b, "&lt;"); break;
+        case '>':  tow_strbuf_puts(b, "&gt;"); break;
+        case '"':  tow_strbuf_puts(b, "&quot;"); break;
+        case '\'': tow_strbuf_puts(b, "&#39;"); break;
+        default:   tow_strbuf_add(b, p, 1);
+        }
+    }
+    free(clean);
+}
+
+void html_head(tow_strbuf *b, const char *title)
+{
+    tow_strbuf_puts(b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+                       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+                       "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
+                       "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n<title>");
+    html_esc(b, title);
+    tow_strbuf_puts(b, "</title>\n<style>\n");
+    tow_strbuf_add(b, (const char *)tow_asset_page_css, tow_asset_page_css_len);
+    tow_strbuf_puts(b, "</style></head>\n<body>\n");
+}
+
+void html_tail(tow_strbuf *b, json_t *root)
+{
+    tow_strbuf_puts(b, "<script type=\"application/json\" id=\"tow-data\">");
+    char *text = root ? json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(6) | JSON_ENSURE_ASCII)
+                      : NULL;
+    json_decref(root);
+    if (!text)
+        b->failed = 1;
+    for (const char *p = text ? text : ""; *p; p++) {
+        if (*p == '<')
+            tow_strbuf_puts(b, "\\u003c");
+        else if (*p == '>')
+            tow_strbuf_puts(b, "\\u003e");
+        else if (*p == '&')
+            tow_strbuf_puts(b, "\\u0026");
+        else
+            tow_strbuf_add(b, p, 1);
+    }
+    free(text);
+    /* One script element: the modules in dependency order. */
+    tow_strbuf_puts(b, "</script>\n<script>\n");
+    tow_strbuf_add(b, (const char *)tow_asset_chart_js, tow_asset_chart_js_len);
+    tow_strbuf_add(b, (const char *)tow_asset_viewer_js, tow_asset_viewer_js_len);
+    tow_strbuf_add(b, (const char *)tow_asset_entry_js, tow_asset_entry_js_len);
+    tow_strbuf_add(b, (const char *)tow_asset_page_js, tow_asset_page_js_len);
+    tow_strbuf_puts(b, "</script>\n</body></html>\n");
+}

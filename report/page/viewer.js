@@ -1,0 +1,186 @@
+/* viewer.js - the match viewer of the tournament page, the league page and
+ * `tow report`: why a match went the way it did.
+ *
+ * Five charts against time (excitation as the file defines it, activation,
+ * fiber length over l0 with the range where the fiber can make active force
+ * shaded, tendon force, block position in mm) and an animation of the block
+ * between the supports with a zoom and a distance scale, because a 0.9 mm
+ * match is invisible at the whole track's scale. Muscles are coloured by
+ * activation, blue at 0 to red at 1, as SIMM shows them. Reads only the
+ * embedded JSON; builds nodes with textContent, never innerHTML. */
+var TowViewer = (function () {
+  'use strict';
+  var el = TowChart.el;
+  var LEFT = '#1f5fbf', RIGHT = '#c0561b';
+
+  function col(a) { a = Math.max(0, Math.min(1, a)); return 'rgb(' + Math.round(255 * a) + ',0,' + Math.round(255 * (1 - a)) + ')'; }
+
+  /* The excitation as the muscle file defines it, clamped to [0, 1]: steps
+   * are drawn as steps, the rest from the report's samples. */
+  function excitationSeries(e, name, color, t1) {
+    var x = e.exc ? e.exc.t.slice() : [0, t1], y = e.exc ? e.exc.u.map(function (u) { return Math.max(0, Math.min(1, u)); }) : [0, 0];
+    if (!x.length) { x = [0, t1]; y = [0, 0]; }
+    if (x[0] > 0) { x.unshift(0); y.unshift(y[0]); }
+    if (x[x.length - 1] < t1) { x.push(t1); y.push(y[y.length - 1]); }
+    var keep = x.map(function (v) { return v <= t1 + 1e-12; });
+    return { name: name, x: x.filter(function (v, i) { return keep[i]; }), y: y.filter(function (v, i) { return keep[i]; }), color: color, step: !!(e.exc && e.exc.step), width: 2 };
+  }
+
+  function create(D, ids) {
+    var sel = document.getElementById(ids.select), charts = document.getElementById(ids.charts);
+    var anim = document.getElementById(ids.anim), slider = document.getElementById(ids.time);
+    var play = document.getElementById(ids.play), info = document.getElementById(ids.info);
+    var zoom = document.getElementById(ids.zoom);
+    var cur = null, curIndex = -1, k = 0, timer = null, drawn = [];
+    var scene = null;
+
+    /* ---- The animation: world coordinates in mm, x = 0 the track centre;
+     * supports' inner faces at -350 and +350 mm, the block 100 mm wide. */
+    function buildScene(m) {
+      while (anim.firstChild) anim.removeChild(anim.firstChild);
+      var W = 720, H = 190;
+      anim.setAttribute('viewBox', '0 0 ' + W + ' ' + H);
+      var maxAbs = 0;
+      m.x.forEach(function (v) { maxAbs = Math.max(maxAbs, Math.abs(1000 * v)); });
+      var mode = zoom.value;
+      if (mode === 'auto') mode = maxAbs < 25 ? 'fit' : 'track';
+      var half = 380;
+      if (mode === 'fit') {
+        var t = TowChart.niceTicks(-Math.max(maxAbs, 0.05) * 1.3, Math.max(maxAbs, 0.05) * 1.3);
+        half = Math.max(Math.abs(t.lo), Math.abs(t.hi));
+      } else if (mode !== 'track') {
+        half = 380 / +mode;
+      }
+      var S = (W / 2 - 10) / half;            /* px per mm */
+      function P(mm) { return W / 2 + mm * S; }
+      var g = el('g', {}, anim);
+      /* Ruler: nice ticks across the window, labels kept inside. */
+      var tk = TowChart.niceTicks(-half, half), ry = 150;
+      el('line', { x1: 0, y1: ry, x2: W, y2: ry, stroke: '#999' }, g);
+      tk.values.forEach(function (v) {
+        var px = P(v);
+        if (px < 0 || px > W) return;
+        el('line', { x1: px, y1: ry - 4, x2: px, y2: ry + 4, stroke: '#777' }, g);
+        var label = TowChart.fmt(v, tk.decimals);
+        var t = el('text', { x: px, y: ry + 16, 'font-size': 10, 'text-anchor': 'middle', fill: '#555' }, g);
+        t.textContent = label;
+        var b = t.getBBox();
+        if (b.x < 1 || b.x + b.width > W - 1) g.removeChild(t);
+      });
+      var unit = el('text', { x: W - 4, y: ry - 8, 'font-size': 10, 'text-anchor': 'end', fill: '#555' }, g);
+      unit.textContent = 'x (mm)';
+      /* Scale bar: a nice length near a fifth of the window. */
+      var bar = TowChart.niceTicks(0, half * 0.4).step;
+      el('line', { x1: 10, y1: 178, x2: 10 + bar * S, y2: 178, stroke: '#000', 'stroke-width': 3 }, g);
+      var bl = el('text', { x: 14 + bar * S, y: 182, 'font-size': 10.5 }, g);
+      bl.textContent = TowChart.fmt(bar, Math.max(0, -Math.floor(Math.log10(bar) + 1e-9))) + ' mm';
+      /* Centre mark (x = 0). */
+      el('line', { x1: P(0), y1: 22, x2: P(0), y2: ry, stroke: '#bbb', 'stroke-dasharray': '4,4' }, g);
+      var sl = el('rect', { x: P(-370), y: 30, width: 20 * S, height: 100, fill: '#555' }, g);
+      var sr = el('rect', { x: P(350), y: 30, width: 20 * S, height: 100, fill: '#555' }, g);
+      var m1 = el('rect', { y: 71, height: 18 }, g), m2 = el('rect', { y: 71, height: 18 }, g);
+      var blk = el('rect', { y: 40, height: 80, width: 100 * S, fill: '#d9b36c', stroke: '#7a5a1a' }, g);
+      var mark = el('line', { y1: 36, y2: 124, stroke: '#b00', 'stroke-width': 1.5 }, g);
+      var lab = el('text', { x: W / 2, y: 14, 'font-size': 12, 'text-anchor': 'middle' }, g);
+      var n1 = el('text', { x: 4, y: 28, 'font-size': 11, fill: LEFT }, g);
+      var n2 = el('text', { x: W - 4, y: 28, 'font-size': 11, fill: RIGHT, 'text-anchor': 'end' }, g);
+      function fitText(t, text, maxW) {
+        t.textContent = text;
+        var s = text;
+        while (t.getComputedTextLength() > maxW && s.length > 4) { s = s.slice(0, -2); t.textContent = s + '\u2026'; }
+      }
+      fitText(n1, 'muscle 1 (left): ' + D.entries[m.left].id, W / 2 - 60);
+      fitText(n2, 'muscle 2 (right): ' + D.entries[m.right].id, W / 2 - 60);
+      void sl; void sr;
+      scene = { P: P, S: S, m1: m1, m2: m2, blk: blk, mark: mark, lab: lab, W: W };
+    }
+
+    function frame(i) {
+      if (!cur || !scene) return;
+      k = i;
+      var m = cur, xmm = 1000 * m.x[i], P = scene.P;
+      var lf = P(xmm - 50), rf = P(xmm + 50), ls = P(-350), rs = P(350);
+      var a = Math.max(0, Math.min(scene.W, ls)), b = Math.max(0, Math.min(scene.W, lf));
+      scene.m1.setAttribute('x', a); scene.m1.setAttribute('width', Math.max(0, b - a)); scene.m1.setAttribute('fill', col(m.a[0][i]));
+      a = Math.max(0, Math.min(scene.W, rf)); b = Math.max(0, Math.min(scene.W, rs));
+      scene.m2.setAttribute('x', a); scene.m2.setAttribute('width', Math.max(0, b - a)); scene.m2.setAttribute('fill', col(m.a[1][i]));
+      scene.blk.setAttribute('x', lf);
+      var c = P(xmm);
+      scene.mark.setAttribute('x1', c); scene.mark.setAttribute('x2', c);
+      scene.lab.textContent = 't = ' + m.t[i].toFixed(3) + ' s   x = ' + TowChart.fmt(xmm, 3) + ' mm   a = ' + m.a[0][i].toFixed(2) + ' / ' + m.a[1][i].toFixed(2);
+      drawn.forEach(function (d) { d.setCursor(m.t[i]); });
+      slider.value = i;
+    }
+
+    function drawCharts(m) {
+      while (charts.firstChild) charts.removeChild(charts.firstChild);
+      drawn = [];
+      var L = D.entries[m.left], R = D.entries[m.right], t1 = m.t[m.t.length - 1];
+      var w = TowChart.layout(charts, 330), h = 215;
+      function chart(spec) { spec.width = w; spec.height = h; spec.cursor = true; spec.xLabel = 't (s)'; spec.xTight = true; drawn.push(TowChart.draw(charts, spec)); }
+      var ln = 'left: ' + L.id, rn = 'right: ' + R.id;
+      chart({ title: 'Excitation u (from the .msl file)', yLabel: 'u (0..1)', yInclude: [0, 1],
+              series: [excitationSeries(L, ln, LEFT, t1), excitationSeries(R, rn, RIGHT, t1)] });
+      if (chartsFor(m, 'a')) chart({ title: 'Activation a', yLabel: 'a (0..1)', yInclude: [0, 1],
+              series: [{ name: ln, x: m.t, y: m.a[0], color: LEFT }, { name: rn, x: m.t, y: m.a[1], color: RIGHT }] });
+      var l0 = [L.l0, R.l0];
+      var rel = [0, 1].map(function (s) { return m.l[s].map(function (v) { return v / l0[s]; }); });
+      var fal = L.fal && R.fal ? [Math.max(L.fal[0], R.fal[0]), Math.min(L.fal[1], R.fal[1])] : null;
+      chart({ title: 'Fiber length / l0', yLabel: 'l / l0', yInclude: fal ? [fal[0], Math.min(fal[1], 1.2)] : [1],
+              bands: fal ? [{ y0: fal[0], y1: fal[1], label: 'active force possible', color: '#e7f3e4' }] : [],
+              hlines: [{ y: 1, label: 'l0: peak active force' }],
+              series: [{ name: ln, x: m.t, y: rel[0], color: LEFT }, { name: rn, x: m.t, y: rel[1], color: RIGHT }] });
+      chart({ title: 'Tendon force', yLabel: 'force (N)', yInclude: [0],
+              series: [{ name: ln, x: m.t, y: m.f[0], color: LEFT }, { name: rn, x: m.t, y: m.f[1], color: RIGHT }] });
+      chart({ title: 'Block position x (below 0: toward the left entry)', yLabel: 'x (mm)', yInclude: [0],
+              series: [{ name: 'x', x: m.t, y: m.x.map(function (v) { return 1000 * v; }), color: '#000' }],
+              points: [{ x: t1, y: 1000 * m.x[m.x.length - 1], label: 'x(1) = ' + m.x1_mm + ' mm', color: '#b00' }] });
+    }
+    function chartsFor(m, key) { return m[key] && m[key][0] && m[key][0].length; }
+
+    function show(i) {
+      var m = D.matches[i];
+      if (!m) return;
+      stop();
+      cur = m; curIndex = i;
+      var L = D.entries[m.left], R = D.entries[m.right];
+      info.textContent = m.label + ': ' + L.id + ' (left) vs ' + R.id + ' (right): x(1) = ' + m.x1_mm + ' mm, ' +
+        D.entries[m.winner].id + ' wins' + (m.tiebreak !== 'none' ? ' on the tie-break ' + m.tiebreak : '') +
+        (m.ok === false ? ' (simulation failed: failure rule)' : '');
+      document.querySelectorAll('.match.sel').forEach(function (e) { e.classList.remove('sel'); });
+      var box = document.getElementById('match-' + i);
+      if (box) box.classList.add('sel');
+      sel.value = i;
+      if (!m.t || !m.t.length) {
+        while (charts.firstChild) charts.removeChild(charts.firstChild);
+        charts.textContent = '(no curves: the run was made with --no-motion, or the league was too large)';
+        while (anim.firstChild) anim.removeChild(anim.firstChild);
+        cur = null;
+        return;
+      }
+      drawCharts(m);
+      buildScene(m);
+      slider.max = m.t.length - 1;
+      frame(0);
+    }
+    function stop() { if (timer) { clearInterval(timer); timer = null; } play.textContent = 'play'; }
+    play.addEventListener('click', function () {
+      if (timer) { stop(); return; }
+      if (!cur) return;
+      if (k >= cur.t.length - 1) k = 0;
+      play.textContent = 'pause';
+      timer = setInterval(function () { if (k >= cur.t.length - 1) { stop(); return; } frame(k + 1); }, 20);
+    });
+    slider.addEventListener('input', function () { stop(); frame(+slider.value); });
+    sel.addEventListener('change', function () { show(+sel.value); });
+    zoom.addEventListener('change', function () { if (cur) { buildScene(cur); frame(k); } });
+    var resizeTimer = null;
+    window.addEventListener('resize', function () {
+      clearTimeout(resizeTimer);
+      resizeTimer = setTimeout(function () { if (cur) { drawCharts(cur); frame(k); } }, 150);
+    });
+    return { show: show, current: function () { return curIndex; } };
+  }
+
+  return { create: create, colour: col };
+})();
