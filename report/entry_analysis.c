@@ -208,9 +208,11 @@ json_t *report_entry_json(const char *id, const tow_muscle *m, int seed, const c
 {
     json_t *o = json_object();
     json_object_set_new(o, "id", json_string(id));
-    json_object_set_new(o, "muscle", jstr(m->name));
-    json_object_set_new(o, "seed", json_integer(seed));
     json_object_set_new(o, "path", jstr(path_text ? path_text : ""));
+    json_object_set_new(o, "seed", json_integer(seed));
+    if (!m)     /* an entry without a model (synthetic results): names only */
+        return o;
+    json_object_set_new(o, "muscle", jstr(m->name));
     json_object_set_new(o, "l0", jnum(m->optimal_fiber_length_m));
     double lo, hi;
     report_active_range(m, &lo, &hi);

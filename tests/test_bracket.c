@@ -600,12 +600,14 @@ static void test_report_escaping_and_json(void **state)
         closes++;
     assert_int_equal(opens, 2);
     assert_int_equal(closes, 2);
-    /* Offline: no URL but the SVG namespace name, nothing loaded by src or href. */
+    /* Offline: no URL but the SVG namespace name, nothing loaded by src;
+     * links only within the page or to the output folder's own files. */
     for (const char *p = html; (p = strstr(p, "http")); p++)
         assert_true(!strncmp(p, "http://www.w3.org/2000/svg", 26) ||
                     !strncmp(p, "http-equiv", 10));
     assert_null(strstr(html, "src="));
-    assert_null(strstr(html, "href="));
+    for (const char *p = html; (p = strstr(p, "href=\"")); p++)
+        assert_true(p[6] == '#' || !strncmp(p + 6, "matches/", 8) || !strncmp(p + 6, "entries/", 8));
     free(html);
 
     char *js = tow_report_results_json(&rep);

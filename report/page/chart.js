@@ -54,15 +54,16 @@ var TowChart = (function () {
     return s;
   }
 
-  /* Width and height of a text in this SVG, measured by the browser. */
-  function measurer(svg) {
-    var probe = el('text', { x: -1000, y: -1000, visibility: 'hidden' }, svg);
+  /* Width of a text as the browser will draw it in the chart's font
+   * (sans-serif), measured on a canvas: the same font metrics as SVG text,
+   * without a layout of the page per label (a page of 128 entry reports
+   * draws 600 charts). */
+  var canvas = null;
+  function measurer() {
+    if (!canvas) canvas = document.createElement('canvas').getContext('2d');
     return function (text, size, weight) {
-      probe.setAttribute('font-size', size);
-      probe.setAttribute('font-weight', weight || 'normal');
-      probe.textContent = text;
-      var b = probe.getBBox();
-      return { w: b.width, h: b.height };
+      canvas.font = (weight || 'normal') + ' ' + size + 'px sans-serif';
+      return { w: canvas.measureText(text).width, h: size };
     };
   }
 
@@ -84,7 +85,7 @@ var TowChart = (function () {
   function draw(parent, spec) {
     var W = spec.width || 360, H = spec.height || 210;
     var svg = el('svg', { width: W, height: H, viewBox: '0 0 ' + W + ' ' + H, 'class': 'chart', 'font-family': 'sans-serif' }, parent);
-    var measure = measurer(svg), series = spec.series || [];
+    var measure = measurer(), series = spec.series || [];
     var xr = extent(series, 'x', [Infinity, -Infinity]);
     var yr = extent(series, 'y', [Infinity, -Infinity]);
     (spec.points || []).forEach(function (p) { if (isFinite(p.y)) { yr[0] = Math.min(yr[0], p.y); yr[1] = Math.max(yr[1], p.y); } });

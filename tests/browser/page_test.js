@@ -8,8 +8,8 @@
  *
  * Prints TAP-like lines, "ok NAME" or "not ok NAME: why", one per check:
  *   - the clipping rule: no SVG text leaves its SVG in any view (every
- *     match of the viewer, every zoom of the animation, every entry report
- *     opened), at each width;
+ *     match of the viewer (or --match-limit N of them, spread evenly), every
+ *     zoom of the animation, every entry report opened), at each width;
  *   - with --results (a tournament): every entrant is in the bracket once
  *     per round it reached (from results.json, not from the page), one
  *     connector per match and bye, the champion box names the champion,
@@ -34,6 +34,7 @@ const widths = opt('--widths', '1280,800').split(',').map(Number);
 const screens = opt('--screens');
 const shotName = opt('--name', 'page');
 const label = opt('--label', path.basename(path.dirname(page_file)));
+const matchLimit = +opt('--match-limit', '1000000');  /* views of the viewer checked, spread evenly */
 const chrome = process.env.CHROME || '/usr/bin/chromium';
 
 function ok(name) { console.log('ok ' + label + ': ' + name); }
@@ -93,7 +94,10 @@ async function main() {
       const bad = new Set();
       const addBad = list => list.forEach(x => bad.add(x));
       const matchCount = await page.evaluate(() => { const s = document.getElementById('match-select'); return s ? s.options.length : 0; });
-      for (let i = 0; i < matchCount; i++) {
+      const picks = [];
+      for (let j = 0; j < Math.min(matchCount, matchLimit); j++)
+        picks.push(matchCount <= matchLimit ? j : Math.round(j * (matchCount - 1) / (matchLimit - 1)));
+      for (const i of picks) {
         await page.evaluate(i => { const s = document.getElementById('match-select'); s.value = String(i); s.dispatchEvent(new Event('change')); }, i);
         addBad(await page.evaluate(clippedTexts));
       }
@@ -112,7 +116,7 @@ async function main() {
         addBad(await page.evaluate(clippedTexts));
       }
       const svgCount = await page.evaluate(() => document.querySelectorAll('svg').length);
-      check(width + ' px: no SVG text leaves its SVG (' + matchCount + ' matches, ' + zooms.length +
+      check(width + ' px: no SVG text leaves its SVG (' + picks.length + ' of ' + matchCount + ' matches, ' + zooms.length +
             ' zooms, ' + entryCount + ' entry reports, ' + svgCount + ' SVGs now)', bad.size === 0,
             Array.from(bad).slice(0, 8).join(' | '));
 

@@ -19,6 +19,7 @@ sed 's/^beginmuscle steady/beginmuscle <script>alert(1)<\/script>/' "$E/steady.m
 sed 's/^beginmuscle steady/beginmuscle ..\/..\/x/' "$E/steady.msl" > "$D/q\"x'.msl"
 
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); $2" "$1"; }
+export D ROOT TOW
 
 # ---- tournament, one thread ----
 snapshot() { (cd "$TMP" && find . -path ./out1 -prune -o -print | sort); }
@@ -91,18 +92,62 @@ head -6 "$TMP/out1/matches/$(ls "$TMP/out1/matches" | head -1)" | grep -q '^endh
   && ok "motion files are OpenSim storage" || not_ok "motion files are OpenSim storage"
 
 # ---- determinism over --jobs ----
-"$TOW" tournament "$D" --out "$TMP/out2" --jobs 2 > /dev/null 2>&1
-cmp -s "$TMP/out1/results.json" "$TMP/out2/results.json" \
-  && ok "results.json byte-identical for --jobs 1 and --jobs 2" \
-  || not_ok "results.json byte-identical for --jobs 1 and --jobs 2"
-cmp -s "$TMP/out1/index.html" "$TMP/out2/index.html" \
-  && ok "index.html byte-identical for --jobs 1 and --jobs 2" \
-  || not_ok "index.html byte-identical for --jobs 1 and --jobs 2"
+# The same command but --jobs (which the record leaves out), from the same
+# folder: results.json and the page differ only in the date line.
+mkdir -p "$TMP/j1" "$TMP/j2"
+(cd "$TMP/j1" && "$TOW" tournament "$D" --out out --jobs 1 > /dev/null 2>&1)
+(cd "$TMP/j2" && "$TOW" tournament "$D" --out out --jobs 2 > /dev/null 2>&1)
+nodate() { grep -v -e '"date":' -e '^20[0-9][0-9]-[0-9][0-9]-[0-9][0-9]T' "$1"; }
+cmp -s <(nodate "$TMP/j1/out/results.json") <(nodate "$TMP/j2/out/results.json") \
+  && ok "results.json byte-identical for --jobs 1 and --jobs 2 but the date" \
+  || not_ok "results.json byte-identical for --jobs 1 and --jobs 2 but the date"
+cmp -s <(nodate "$TMP/j1/out/index.html") <(nodate "$TMP/j2/out/index.html") \
+  && ok "index.html byte-identical for --jobs 1 and --jobs 2 but the date" \
+  || not_ok "index.html byte-identical for --jobs 1 and --jobs 2 but the date"
+(cd "$TMP/j1" && SOURCE_DATE_EPOCH=1700000000 "$TOW" tournament "$D" --out e1 --jobs 1 > /dev/null 2>&1)
+grep -q '"date": "2023-11-14T22:13:20Z"' "$TMP/j1/e1/results.json" \
+  && ok "SOURCE_DATE_EPOCH sets the date (UTC, ISO 8601)" || not_ok "SOURCE_DATE_EPOCH sets the date (UTC, ISO 8601)"
+
+# ---- provenance (issue 14): checked against sha256sum of the files themselves ----
+json "$TMP/j1/out/results.json" '
+import hashlib, os, re, subprocess
+D = os.environ["D"]; root = os.environ["ROOT"]; tow = os.environ["TOW"]
+def sha(p): return hashlib.sha256(open(p, "rb").read()).hexdigest()
+for e in d["entrants"]:
+    assert e["sha256"] == sha(os.path.join(D, e["file"])), e["id"]
+assert d["rules_sha256"] == sha(os.path.join(root, "constraints/rules.txt")), d["rules_sha256"]
+assert d["house_sha256"] == sha(os.path.join(root, "constraints/house.msl"))
+version = subprocess.run([tow, "--version"], capture_output=True, text=True).stdout.strip()
+assert d["tool"] == version, (d["tool"], version)
+assert d["command"] == "tow tournament " + D + " --out out", d["command"]
+assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", d["date"]), d["date"]
+' && ok "results.json provenance: entry, rules and house SHA-256 as sha256sum says, tool, command, date" \
+  || not_ok "results.json provenance: entry, rules and house SHA-256 as sha256sum says, tool, command, date"
+want=$(sha256sum "$D/sprinter.msl" | cut -c1-64)
+[ "$(sha256sum "$TMP/j1/out/entries/sprinter.msl" | cut -c1-64)" = "$want" ] \
+  && grep -q "$want" "$TMP/j1/out/index.html" \
+  && ok "OUT/entries/ID.msl is the file as checked, and the page shows its SHA-256" \
+  || not_ok "OUT/entries/ID.msl is the file as checked, and the page shows its SHA-256"
+
+# ---- one naming of rounds, one rounding ----
+json "$TMP/out1/results.json" '
+names = {m["label"] for m in d["matches"]}
+assert "Final" in names and "Semifinal 1" in names, names
+for m in d["matches"]:
+    assert m["x1_mm"] == "%+.3f" % (1000 * m["x1"]) or (m["x1"] == 0 and m["x1_mm"] == "+0.000"), m
+' && ok "results.json names every match and gives x(1) in mm rounded once" \
+  || not_ok "results.json names every match and gives x(1) in mm rounded once"
+final_mm=$(json "$TMP/out1/results.json" 'print([m["x1_mm"] for m in d["matches"] if m["label"] == "Final"][0])')
+grep -q -- "Final: .* x(1) = $final_mm mm" "$TMP/stderr1" && grep -q "^Final$" "$TMP/out1/bracket.txt" \
+  && grep -q -- "x(1) = *$final_mm mm" "$TMP/out1/bracket.txt" && grep -q -- "x(1) = $final_mm mm" "$TMP/out1/index.html" \
+  && ok "the Final is named and rounded the same on the terminal, in bracket.txt and on the page" \
+  || not_ok "the Final is named and rounded the same on the terminal, in bracket.txt and on the page"
 
 # ---- league ----
-"$TOW" league "$D" --out "$TMP/lg1" --jobs 1 --seeding name > /dev/null 2>&1
-"$TOW" league "$D" --out "$TMP/lg2" --jobs 2 --seeding name > /dev/null 2>&1
-cmp -s "$TMP/lg1/results.json" "$TMP/lg2/results.json" \
+(cd "$TMP/j1" && "$TOW" league "$D" --out lg --jobs 1 --seeding name > /dev/null 2>&1)
+(cd "$TMP/j2" && "$TOW" league "$D" --out lg --jobs 2 --seeding name > /dev/null 2>&1)
+ln -s "$TMP/j1/lg" "$TMP/lg1"
+cmp -s <(nodate "$TMP/j1/lg/results.json") <(nodate "$TMP/j2/lg/results.json") \
   && ok "league results.json byte-identical for --jobs 1 and --jobs 2" \
   || not_ok "league results.json byte-identical for --jobs 1 and --jobs 2"
 json "$TMP/lg1/results.json" '
@@ -156,16 +201,15 @@ import sys, re
 dom = open(sys.argv[1], encoding="utf-8", errors="replace").read()
 champ = sys.argv[2]
 assert 'data-ready="1"' in dom, "script did not finish"
-bracket = dom[dom.index('id="bracket"'):dom.index('Match viewer')]
-assert len(re.findall(r'class="round"', bracket)) == 4, "3 rounds + champion column"
-assert len(re.findall(r'data-match="', bracket)) == 5, "5 played matches"
+bracket = dom[dom.index('id="bracket"'):dom.index('id="viewer"')]
+assert len(re.findall(r'class="rhead"', bracket)) == 4, "3 rounds + champion column"
+assert len(re.findall(r'class="match[ "]', bracket)) == 5, "5 played matches"
 assert 'toostrong' not in bracket and 'garbage' not in bracket
-assert re.search(r'id="champion-box">' + re.escape(champ) + '<', bracket)
-assert dom.count('<polyline') >= 5, "curves drawn"
+assert re.search(r'data-round="champion">' + re.escape(champ) + '<', bracket)
+assert dom.count('<path') >= 5, "curves drawn"
 assert '<script>alert' not in dom
 EOF
 fi
-
 # ---- one scanner: what in a folder plays (issue 12) ----
 F=$TMP/scan
 mkdir -p "$F" "$TMP/elsewhere"

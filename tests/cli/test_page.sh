@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# test_page.sh - the tournament and league pages as a person sees them, in
+# headless Chromium (tests/browser/page_test.js, puppeteer-core driving the
+# Debian chromium): the clipping rule at 1280 and 800 px over every view,
+# and the bracket at 10, 40 and 128 entrants (every entrant once per round
+# it reached, connectors, champion, legend). TOW_SCREENS=DIR keeps
+# screenshots there. Skips with "ok # skip" without chromium or node.
+. "$(dirname "$0")/lib.sh"
+
+CHROME=$(command -v chromium || command -v chromium-browser || true)
+if [ -z "$CHROME" ]; then
+  echo "ok # skip no chromium (Debian: apt-get install chromium)"
+  exit 0
+fi
+if ! command -v node > /dev/null || [ ! -d "$ROOT/tests/browser/node_modules/puppeteer-core" ]; then
+  echo "ok # skip no node or puppeteer-core (scripts/install-deps installs both)"
+  exit 0
+fi
+export CHROME
+page() {   # page NAME PAGE [args...]
+  local name=$1 file=$2; shift 2
+  local screens=()
+  [ -n "${TOW_SCREENS:-}" ] && screens=(--screens "$TOW_SCREENS" --name "$name")
+  timeout 600 node "$ROOT/tests/browser/page_test.js" "$file" --label "$name" "${screens[@]}" "$@" \
+    || not_ok "$name: the browser test finished"
+}
+
+# 10 entrants: the sample entries; 40 and 128: a generated class.
+"$TOW" tournament "$ROOT/entries" --out "$TMP/t10" --jobs 2 > /dev/null 2>&1 \
+  && ok "tournament of 10" || not_ok "tournament of 10"
+page t10 "$TMP/t10/index.html" --results "$TMP/t10/results.json"
+for n in 40 128; do
+  bash "$ROOT/tests/browser/make-field.sh" "$TMP/f$n" "$n"
+  "$TOW" tournament "$TMP/f$n" --out "$TMP/t$n" --jobs 2 > /dev/null 2>&1 \
+    && ok "tournament of $n" || not_ok "tournament of $n"
+  # At 128 the viewer's 127 matches are sampled (32 of them, the Final
+  # included): each view redraws every chart, and make check stays quick.
+  more=(--widths 1280,800)
+  [ "$n" -eq 128 ] && more=(--widths 1280 --match-limit 32)
+  page "t$n" "$TMP/t$n/index.html" --results "$TMP/t$n/results.json" "${more[@]}"
+done
+"$TOW" league "$ROOT/entries" --out "$TMP/lg" --jobs 2 > /dev/null 2>&1 && ok "league of 10" || not_ok "league of 10"
+page league "$TMP/lg/index.html"
