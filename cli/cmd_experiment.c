@@ -54,6 +54,43 @@ static int make_dirs(const char *cmd, const char *path)
     return 0;
 }
 
+/* The output folder: its parents made as needed (mkdir -p), the folder
+ * itself opened once and written through (util's output folder: atomic
+ * files, no symlink followed, a manifest, a file of the user's kept as
+ * NAME.~N~). NULL after printing why. */
+static tow_outdir *open_out(const char *cmd, const char *path)
+{
+    if (make_dirs(cmd, path))
+        return NULL;
+    tow_diag_list diag = {0};
+    tow_outdir *d = tow_outdir_open(path, 1, &diag);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    return d;
+}
+
+/* Write text as name in d; messages (and backups kept) on stderr. 0 or -1. */
+static int out_write(tow_outdir *d, const char *name, const char *text)
+{
+    tow_diag_list diag = {0};
+    int rc = text ? tow_outdir_write(d, name, text, strlen(text), &diag) : -1;
+    if (!text)
+        fprintf(stderr, "%s/%s: out of memory\n", tow_outdir_path(d), name);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    return rc;
+}
+
+/* Finish the folder (manifest, an earlier run's leftovers removed). */
+static int out_finish(tow_outdir *d)
+{
+    tow_diag_list diag = {0};
+    int rc = tow_outdir_finish(d, &diag);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    return rc;
+}
+
 /* "a,b,c" -> numbers; each must be positive, none repeated (they name files). */
 static int parse_ratios(const char *cmd, const char *text, double *out, int *count)
 {
@@ -291,23 +328,24 @@ static int load_base(const char *cmd, const char *file, tow_muscle *base)
 
 static void mot_name(char *buf, size_t n, const ratio_args *a, double ratio)
 {
-    snprintf(buf, n, "%s/%s_ratio_%g.mot", a->out_dir, a->cmd, ratio);
+    snprintf(buf, n, "%s_ratio_%g.mot", a->cmd, ratio);
 }
 
-static int write_csv(const ratio_args *a, const tow_ratio_result *res, const char *path)
+/* The table as CSV text (caller frees; NULL when out of memory). */
+static char *csv_text(const ratio_args *a, const tow_ratio_result *res)
 {
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        fprintf(stderr, "tow %s: cannot write %s: %s\n", a->cmd, path, strerror(errno));
-        return -1;
-    }
-    fputs("ratio,l0_m,lsT_m,steady_force_N,final_force_N,peak_force_N,peak_time_s,t50_s,t90_s,"
+    char *text = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&text, &size);
+    if (!f)
+        return NULL;
+    fputs("ratio,l0_m,lsT_m,steady_force_N,final_force_N,peak_force_N,peak_time_s,"
+          "active_peak_force_N,active_peak_time_s,passive_start_N,passive_peak_N,t50_s,t90_s,"
           "rise_reference_N,settled,settle_time_s,mot\n", f);
     for (int i = 0; i < a->ratio_count; i++) {
         const tow_ratio_result *r = &res[i];
-        char mot[4096];
-        mot_name(mot, sizeof mot, a, r->ratio);
-        const char *base = strrchr(mot, '/') ? strrchr(mot, '/') + 1 : mot;
+        char base[256];
+        mot_name(base, sizeof base, a, r->ratio);
         int iso = a->opt.motion == TOW_MOTION_FIXED;
         fprintf(f, "%g,", r->ratio);
         csv_num(f, r->optimal_fiber_length_m, ",");
@@ -316,6 +354,10 @@ static int write_csv(const ratio_args *a, const tow_ratio_result *res, const cha
         csv_num(f, r->final_force_N, ",");
         csv_num(f, r->peak_force_N, ",");
         csv_num(f, r->peak_time_s, ",");
+        csv_num(f, r->active_peak_force_N, ",");
+        csv_num(f, r->active_peak_time_s, ",");
+        csv_num(f, r->passive_start_N, ",");
+        csv_num(f, r->passive_peak_N, ",");
         csv_num(f, r->t50_s, ",");
         csv_num(f, r->t90_s, ",");
         csv_num(f, r->rise_reference_N, ",");
@@ -326,10 +368,10 @@ static int write_csv(const ratio_args *a, const tow_ratio_result *res, const cha
         fprintf(f, "%s\n", base);
     }
     if (fclose(f)) {
-        fprintf(stderr, "tow %s: cannot write %s: %s\n", a->cmd, path, strerror(errno));
-        return -1;
+        free(text);
+        return NULL;
     }
-    return 0;
+    return text;
 }
 
 static void print_table(const ratio_args *a, const tow_muscle *base, const tow_ratio_result *res)
@@ -344,24 +386,33 @@ static void print_table(const ratio_args *a, const tow_muscle *base, const tow_r
     else
         printf("block from x = %g m at %g m/s, full excitation from t = 0, %g s recorded\n",
                a->opt.start_m, a->opt.speed_m_s, a->opt.duration_s);
-    printf("%7s %8s %8s %11s %11s %10s %9s %9s%s\n", "lsT/l0", "l0 (m)", "lsT (m)",
-           iso ? "steady (N)" : "final (N)", "peak (N)", "t_peak (s)", "t50 (s)", "t90 (s)",
-           iso ? "" : "  (t50, t90: of the peak)");
+    /* Active and passive apart (the lab times the active force); with
+     * passive force off the passive columns are 0. */
+    printf("%7s %8s %8s %11s %11s %10s %13s %10s %11s %9s %9s\n", "lsT/l0", "l0 (m)", "lsT (m)",
+           iso ? "steady (N)" : "final (N)", "peak (N)", "t_peak (s)", "active pk (N)",
+           "t_act (s)", "passive0 (N)", "t50 (s)", "t90 (s)");
     for (int i = 0; i < a->ratio_count; i++) {
         const tow_ratio_result *r = &res[i];
         char t50[32] = "-", t90[32] = "-";
         if (isfinite(r->t50_s)) snprintf(t50, sizeof t50, "%.4f", r->t50_s);
         if (isfinite(r->t90_s)) snprintf(t90, sizeof t90, "%.4f", r->t90_s);
-        printf("%7g %8.4f %8.4f %11.3f %11.3f %10.3f %9s %9s%s\n", r->ratio,
+        printf("%7g %8.4f %8.4f %11.3f %11.3f %10.3f %13.3f %10.3f %11.3f %9s %9s%s\n", r->ratio,
                r->optimal_fiber_length_m, r->tendon_slack_length_m,
-               iso ? r->steady_force_N : r->final_force_N, r->peak_force_N, r->peak_time_s, t50,
-               t90, iso && !r->settled ? "  (not settled)" : "");
+               iso ? r->steady_force_N : r->final_force_N, r->peak_force_N, r->peak_time_s,
+               r->active_peak_force_N, r->active_peak_time_s, r->passive_start_N, t50, t90,
+               iso && !r->settled ? "  (not settled)" : "");
     }
+    if (iso)
+        printf("t50, t90: the whole force reaching 50 %% and 90 %% of its steady value\n");
+    else
+        printf("t50, t90: the active part reaching 50 %% and 90 %% of its peak (active pk, at "
+               "t_act);\npassive0: what the passive fiber carries at t = 0\n");
 }
 
 /* Overlay: (a) force against time, (b) l/l0 against time, one colour per
  * ratio; isometric adds each ratio's steady force as a dotted line. */
-static int overlay(const ratio_args *a, const tow_ratio_result *res, const char *prefix)
+static int overlay(const ratio_args *a, const tow_ratio_result *res, tow_outdir *out,
+                   const char *name)
 {
     plot_session ps;
     if (plot_begin(&ps, a->cmd))
@@ -427,7 +478,8 @@ static int overlay(const ratio_args *a, const tow_ratio_result *res, const char 
     fputs("\nunset multiplot\n", f);
     if (fclose(f))
         goto out;
-    rc = plot_render(&ps, prefix, OVERLAY_WIDTH_PX, OVERLAY_HEIGHT_PX, body);
+    plot_dest dest = {out, TOW_REPLACE_BACKUP};
+    rc = plot_render(&ps, name, &dest, OVERLAY_WIDTH_PX, OVERLAY_HEIGHT_PX, body);
 out:
     free(body);
     plot_end(&ps);
@@ -443,7 +495,8 @@ static int run_ratios(const char *cmd, int argc, char **argv)
     tow_muscle base;
     if (load_base(cmd, a.muscle_file, &base))
         return 2;
-    if (make_dirs(cmd, a.out_dir)) {
+    tow_outdir *out = open_out(cmd, a.out_dir);
+    if (!out) {
         tow_muscle_free(&base);
         return 2;
     }
@@ -459,38 +512,46 @@ static int run_ratios(const char *cmd, int argc, char **argv)
             done++;
             goto out;
         }
-        char mot[4096], title[128];
+        char mot[256], title[128];
         mot_name(mot, sizeof mot, &a, a.ratios[done]);
-        snprintf(title, sizeof title, "%s_ratio_%g", cmd, a.ratios[done]);
-        if (tow_mot_write(mot, title, &res[done].run.trajectory, NULL, res[done].muscle.name,
-                          &diag)) {
-            tow_diag_print(&diag, stderr);
+        snprintf(title, sizeof title, "%s_%s_ratio_%g", res[done].muscle.name, cmd,
+                 a.ratios[done]);
+        char *text = tow_mot_text(title, &res[done].run.trajectory, NULL, res[done].muscle.name);
+        int bad = out_write(out, mot, text);
+        free(text);
+        if (bad) {
             status = 2;
             done++;
             goto out;
         }
     }
     print_table(&a, &base, res);
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s.csv", a.out_dir, cmd);
-    if (write_csv(&a, res, path)) {
+    char name[256];
+    snprintf(name, sizeof name, "%s.csv", cmd);
+    char *csv = csv_text(&a, res);
+    int bad = out_write(out, name, csv);
+    free(csv);
+    if (bad) {
         status = 2;
         goto out;
     }
-    printf("wrote %d .mot files and %s\n", a.ratio_count, path);
+    printf("wrote %d .mot files and %s/%s\n", a.ratio_count, a.out_dir, name);
     if (a.plot) {
-        snprintf(path, sizeof path, "%s/%s_force", a.out_dir, cmd);
-        if (overlay(&a, res, path)) {
+        snprintf(name, sizeof name, "%s_force", cmd);
+        if (overlay(&a, res, out, name)) {
             status = 1;
             goto out;
         }
-        printf("wrote %s.png and %s.svg\n", path, path);
+        printf("wrote %s/%s.png and %s/%s.svg\n", a.out_dir, name, a.out_dir, name);
     }
+    if (out_finish(out))
+        status = 2;
 out:
     for (int i = 0; i < done; i++)
         tow_ratio_result_free(&res[i]);
     tow_diag_free(&diag);
     tow_muscle_free(&base);
+    tow_outdir_close(out);
     return status;
 }
 
@@ -676,8 +737,50 @@ static const char *verdict(double margin_m)
     return margin_m > 1e-6 ? "entry" : margin_m < -1e-6 ? "opponent" : "tie";
 }
 
+/* The entry's own value of the swept parameter, in its unit. */
+static double own_value(const tow_muscle *m, tow_sweep_param p)
+{
+    switch (p) {
+    case TOW_SWEEP_MAX_FORCE: return m->max_force_N;
+    case TOW_SWEEP_OPTIMAL_FIBER_LENGTH: return m->optimal_fiber_length_m;
+    case TOW_SWEEP_TENDON_SLACK_LENGTH: return m->tendon_slack_length_m;
+    case TOW_SWEEP_PENNATION_ANGLE: return m->pennation_angle_rad * 180.0 / M_PI;
+    case TOW_SWEEP_TIMESCALE: return m->timescale_s;
+    case TOW_SWEEP_VMAX: return 1.0 / m->timescale_s;
+    case TOW_SWEEP_TAU_ACT: return m->tau_act_s;
+    case TOW_SWEEP_TAU_DEACT: return m->tau_deact_s;
+    default: return NAN;
+    }
+}
+
+/* Is the step from point i - 1 to i a jump (a fiber falling off its
+ * force-length curve), not a slope? More than five times the median step
+ * and more than a tenth of the range: the figure does not join it. */
+static int is_jump(const tow_sweep_point *pts, int n, int i)
+{
+    if (n < 3)
+        return 0;
+    double lo = INFINITY, hi = -INFINITY, *d = malloc((size_t)n * sizeof *d);
+    if (!d)
+        return 0;
+    for (int k = 0; k < n; k++) {
+        lo = fmin(lo, pts[k].margin_m);
+        hi = fmax(hi, pts[k].margin_m);
+        if (k)
+            d[k - 1] = fabs(pts[k].margin_m - pts[k - 1].margin_m);
+    }
+    for (int a = 1; a < n - 1; a++)     /* insertion sort of n - 1 steps */
+        for (int b = a; b > 0 && d[b - 1] > d[b]; b--) {
+            double t = d[b]; d[b] = d[b - 1]; d[b - 1] = t;
+        }
+    double median = d[(n - 1) / 2], step = fabs(pts[i].margin_m - pts[i - 1].margin_m);
+    free(d);
+    return step > 5.0 * median && step > 0.1 * (hi - lo);
+}
+
 static int sweep_plot(const sweep_args *a, const tow_muscle *entry, const tow_muscle *opp,
-                      const tow_sweep_point *pts, const char *prefix)
+                      const tow_sweep_point *pts, double own_margin_m, tow_outdir *out,
+                      const char *name_out)
 {
     plot_session ps;
     if (plot_begin(&ps, "sweep"))
@@ -685,35 +788,50 @@ static int sweep_plot(const sweep_args *a, const tow_muscle *entry, const tow_mu
     int rc = -1;
     char *body = NULL;
     size_t size = 0;
-    char data[300];
+    char data[300], mark[300];
     plot_path(&ps, "sweep.dat", data, sizeof data);
+    plot_path(&ps, "submitted.dat", mark, sizeof mark);
     FILE *d = fopen(data, "w");
     if (!d)
         goto out;
-    for (int i = 0; i < a->n; i++)
-        fprintf(d, "%.12g %.12g\n", pts[i].value, pts[i].margin_m);
+    /* Margins in mm (a class reads 12.3 mm, not 0.0123 m); a blank line
+     * where the margin jumps, so gnuplot does not draw a slope there. */
+    for (int i = 0; i < a->n; i++) {
+        if (i && is_jump(pts, a->n, i))
+            fputc('\n', d);
+        fprintf(d, "%.12g %.12g\n", pts[i].value, 1000.0 * pts[i].margin_m);
+    }
+    if (fclose(d))
+        goto out;
+    d = fopen(mark, "w");
+    if (!d)
+        goto out;
+    fprintf(d, "%.12g %.12g\n", own_value(entry, a->param), 1000.0 * own_margin_m);
     if (fclose(d))
         goto out;
     FILE *f = open_memstream(&body, &size);
     if (!f)
         goto out;
     const char *name = tow_sweep_param_name(a->param), *unit = tow_sweep_param_unit(a->param);
-    fputs("set grid\nset autoscale xfix\nset offsets 0, 0, graph 0.05, graph 0.05\n"
-          "set key top left\nset title ", f);
+    fputs("set grid\nset autoscale xfix\nset offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n"
+          "set key below horizontal\nset title ", f);
     char title[512];
-    snprintf(title, sizeof title, "%s against %s: %s swept%s", entry->name, opp->name, name,
+    snprintf(title, sizeof title, "%s (left) against %s: %s swept%s", entry->name, opp->name, name,
              a->coupled ? " (coupled quantities kept)" : " alone");
     plot_quote(f, title);
     fprintf(f, "\nset xlabel '%s (%s)'\n", name, unit);
-    fprintf(f, "set ylabel 'margin -x(1 s) toward %s (m)'\n", "the entry");
-    fputs("plot 0 with lines lt -1 lw 1 notitle, \\\n     ", f);
+    fputs("set ylabel 'margin -x(1 s) toward the entry (mm)'\n", f);
+    fputs("plot 0 with lines lt -1 lw 1 title 'above 0: the entry wins', \\\n     ", f);
     plot_quote(f, data);
     fputs(" using 1:2 with linespoints lt 1 lw 2 pt 7 title ", f);
     plot_quote(f, entry->name);
-    fputc('\n', f);
+    fputs(", \\\n     ", f);
+    plot_quote(f, mark);
+    fputs(" using 1:2 with points lt 7 pt 6 ps 3 lw 2 title 'as submitted'\n", f);
     if (fclose(f))
         goto out;
-    rc = plot_render(&ps, prefix, OVERLAY_WIDTH_PX, 550, body);
+    plot_dest dest = {out, TOW_REPLACE_BACKUP};
+    rc = plot_render(&ps, name_out, &dest, OVERLAY_WIDTH_PX, 550, body);
 out:
     if (rc && !body)
         fprintf(stderr, "tow sweep: cannot write the plot data in %s\n", ps.dir);
@@ -769,14 +887,16 @@ int cmd_sweep(int argc, char **argv)
             goto out;
         }
     }
-    if (make_dirs("sweep", a.out_dir))
+    tow_outdir *outd = open_out("sweep", a.out_dir);
+    if (!outd)
         goto out;
     if (tow_sweep_run(&entry, &opp, a.param, a.lo, a.hi, a.n, a.coupled, pts, &diag)) {
         tow_diag_print(&diag, stderr);
         status = 1;
+        tow_outdir_close(outd);
         goto out;
     }
-    /* The entry as submitted, for reference. */
+    /* The entry as submitted, for reference (tournament conditions). */
     tow_sim_options sim;
     tow_sim_options_default(&sim);
     sim.passive_on = 0;
@@ -786,20 +906,23 @@ int cmd_sweep(int argc, char **argv)
         tow_diag_print(&diag, stderr);
         tow_sim_result_free(&base);
         status = 1;
+        tow_outdir_close(outd);
         goto out;
     }
+    double own_margin = 0.0 - base.x_final_m;
     const char *name = tow_sweep_param_name(a.param), *unit = tow_sweep_param_unit(a.param);
     printf("tow sweep: %s (left, muscle 1) against %s (right), %s from %g to %g %s in %d "
            "values, %s\n", entry.name, opp.name, name, a.lo, a.hi, unit, a.n,
            a.coupled ? "coupled quantities kept" : "nothing else changed");
-    printf("as submitted: x(1) = %+.6f m, margin %+.6f m (%s)\n", base.x_final_m + 0.0,
-           0.0 - base.x_final_m, verdict(-base.x_final_m));
+    printf("as submitted (%s = %g %s): x(1) = %+.6f m, margin %+.6f m (%s)\n", name,
+           own_value(&entry, a.param), unit, base.x_final_m + 0.0, own_margin,
+           verdict(own_margin));
     tow_sim_result_free(&base);
-    char path[4096];
-    snprintf(path, sizeof path, "%s/sweep_%s.csv", a.out_dir, name);
-    FILE *f = fopen(path, "w");
+    char *csv = NULL;
+    size_t csv_size = 0;
+    FILE *f = open_memstream(&csv, &csv_size);
     if (!f) {
-        fprintf(stderr, "tow sweep: cannot write %s: %s\n", path, strerror(errno));
+        tow_outdir_close(outd);
         goto out;
     }
     fputs("parameter,value,unit,max_force_N,l0_m,timescale_s,volume_cm3,power_W,within_rules,"
@@ -811,6 +934,8 @@ int cmd_sweep(int argc, char **argv)
         tow_muscle v;
         if (tow_muscle_copy(&v, &entry)) {
             fclose(f);
+            free(csv);
+            tow_outdir_close(outd);
             goto out;
         }
         tow_sweep_apply(&v, a.param, p->value, a.coupled, NULL);
@@ -825,19 +950,29 @@ int cmd_sweep(int argc, char **argv)
                p->max_force_N, p->optimal_fiber_length_m, p->timescale_s, volume, power,
                legal ? "yes" : "no", p->x_final_m + 0.0, p->margin_m + 0.0, verdict(p->margin_m));
     }
-    if (fclose(f)) {
-        fprintf(stderr, "tow sweep: cannot write %s: %s\n", path, strerror(errno));
+    int bad = fclose(f);
+    char file[256];
+    snprintf(file, sizeof file, "sweep_%s.csv", name);
+    /* The folder collects sweeps: each parameter's files stay until that
+     * parameter is swept again. */
+    if (bad || tow_outdir_keep_earlier(outd) || out_write(outd, file, bad ? NULL : csv)) {
+        free(csv);
+        tow_outdir_close(outd);
         goto out;
     }
-    printf("wrote %s\n", path);
+    free(csv);
+    printf("wrote %s/%s\n", a.out_dir, file);
     status = 0;
     if (a.plot) {
-        snprintf(path, sizeof path, "%s/sweep_%s", a.out_dir, name);
-        if (sweep_plot(&a, &entry, &opp, pts, path))
+        snprintf(file, sizeof file, "sweep_%s", name);
+        if (sweep_plot(&a, &entry, &opp, pts, own_margin, outd, file))
             status = 1;
         else
-            printf("wrote %s.png and %s.svg\n", path, path);
+            printf("wrote %s/%s.png and %s/%s.svg\n", a.out_dir, file, a.out_dir, file);
     }
+    if (out_finish(outd))
+        status = 2;
+    tow_outdir_close(outd);
 out:
     free(pts);
     tow_rules_free(&rules);

@@ -290,7 +290,14 @@ int cmd_simulate(int argc, char **argv)
     else
         print_text(&a, side, &r);
     if (a.out_path) {
-        char *text = tow_mot_text("tug_of_war", &r.trajectory, side[0] ? side[0]->name : NULL,
+        /* The motion's name line names the muscles ("design_vs_house"), so a
+         * plot of it is titled by what was simulated. */
+        char title[2 * TOW_NAME_MAX + 8];
+        if (side[0] && side[1])
+            snprintf(title, sizeof title, "%s_vs_%s", side[0]->name, side[1]->name);
+        else
+            snprintf(title, sizeof title, "%s", side[0] ? side[0]->name : side[1]->name);
+        char *text = tow_mot_text(title, &r.trajectory, side[0] ? side[0]->name : NULL,
                                   side[1] ? side[1]->name : NULL);
         char kept[4400] = "";
         if (!text || tow_write_file(a.out_path, text, strlen(text),

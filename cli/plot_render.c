@@ -86,13 +86,39 @@ static int non_empty(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0;
 }
 
-int plot_render(plot_session *s, const char *prefix, int width, int height, const char *body)
+/* Write the rendered file tmp as final (a name in dest->dir, or a path). */
+static int publish(const plot_session *s, const char *tmp, const char *final,
+                   const plot_dest *dest)
 {
-    char script[300], png[4096], svg[4096];
+    char *data = NULL, err[256];
+    long len = 0;
+    if (tow_read_file(tmp, 1L << 28, &data, &len, err, sizeof err) != 0) {
+        fprintf(stderr, "tow %s: gnuplot's %s cannot be read: %s\n", s->cmd, tmp, err);
+        return -1;
+    }
+    tow_diag_list diag = {0};
+    char kept[4400] = "";
+    int rc = dest->dir ? tow_outdir_write(dest->dir, final, data, (size_t)len, &diag)
+                       : tow_write_file(final, data, (size_t)len, dest->policy, kept,
+                                        sizeof kept, NULL, &diag);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    if (rc == 0 && kept[0])
+        fprintf(stderr, "tow %s: %s existed: kept as %s\n", s->cmd, final, kept);
+    free(data);
+    return rc;
+}
+
+int plot_render(plot_session *s, const char *name, const plot_dest *dest, int width, int height,
+                const char *body)
+{
+    char script[300], png[300], svg[300], final_png[4096], final_svg[4096];
     plot_path(s, "plot.gp", script, sizeof script);
-    if (snprintf(png, sizeof png, "%s.png", prefix) >= (int)sizeof png ||
-        snprintf(svg, sizeof svg, "%s.svg", prefix) >= (int)sizeof svg) {
-        fprintf(stderr, "tow %s: output name too long: %s\n", s->cmd, prefix);
+    plot_path(s, "figure.png", png, sizeof png);
+    plot_path(s, "figure.svg", svg, sizeof svg);
+    if (snprintf(final_png, sizeof final_png, "%s.png", name) >= (int)sizeof final_png ||
+        snprintf(final_svg, sizeof final_svg, "%s.svg", name) >= (int)sizeof final_svg) {
+        fprintf(stderr, "tow %s: output name too long: %s\n", s->cmd, name);
         return -1;
     }
     FILE *f = fopen(script, "w");
@@ -119,11 +145,11 @@ int plot_render(plot_session *s, const char *prefix, int width, int height, cons
         return -1;
     }
     if (!non_empty(png) || !non_empty(svg)) {
-        fprintf(stderr, "tow %s: gnuplot exited normally but %s or %s is missing or empty "
-                        "(is the output folder writable?)\n", s->cmd, png, svg);
+        fprintf(stderr, "tow %s: gnuplot exited normally but wrote no figure (%s, %s)\n", s->cmd,
+                png, svg);
         return -1;
     }
-    return 0;
+    return publish(s, png, final_png, dest) || publish(s, svg, final_svg, dest) ? -1 : 0;
 }
 
 void plot_end(plot_session *s)

@@ -11,6 +11,8 @@
 
 #include <stdio.h>
 
+#include "tow_util.h"
+
 typedef struct {
     const char *cmd;            /* subcommand name for messages ("plot", "isometric") */
     char dir[256];              /* temporary folder for data files and the script */
@@ -26,11 +28,22 @@ void plot_path(const plot_session *s, const char *name, char *buf, size_t n);
 /* Print s as a gnuplot single-quoted string literal ('' doubles a quote). */
 void plot_quote(FILE *out, const char *s);
 
-/* Render body to prefix.png and prefix.svg, width x height pixels. body is
- * gnuplot commands that draw one figure (multiplot allowed); it runs once per
- * terminal after a `reset`. 0, or -1 after printing what went wrong and what
- * to do. */
-int plot_render(plot_session *s, const char *prefix, int width, int height, const char *body);
+/* Where a figure goes. gnuplot draws into the session's temporary folder;
+ * the files are then written the project's one way (util/): into an output
+ * folder (atomic, confined, in its manifest) or as files the user named
+ * (atomic, an existing one kept as NAME.~N~ unless the policy says). */
+typedef struct {
+    tow_outdir *dir;            /* write NAME.png and NAME.svg into this folder; or NULL: */
+    tow_replace_policy policy;  /* write PREFIX.png and PREFIX.svg with this policy */
+} plot_dest;
+
+/* Render body to name.png and name.svg, width x height pixels (name is a
+ * file name in dest->dir, or a path prefix without dest->dir). body is
+ * gnuplot commands that draw one figure (multiplot allowed); it runs once
+ * per terminal after a `reset`. Backups made are reported on stderr. 0, or
+ * -1 after printing what went wrong and what to do. */
+int plot_render(plot_session *s, const char *name, const plot_dest *dest, int width, int height,
+                const char *body);
 
 /* Remove the temporary folder (unless keep). */
 void plot_end(plot_session *s);

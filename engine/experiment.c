@@ -193,16 +193,60 @@ int tow_ratio_run(const tow_muscle *base, double ratio, const tow_ratio_options 
             out->peak_time_s = tr->rows[k].time_s;
         }
 
+    /* Active and passive parts of every sample. */
+    const tow_muscle *m = &out->muscle;
+    out->active_peak_force_N = -INFINITY;
+    out->passive_start_N = out->passive_peak_N = 0.0;
+    double *active = malloc(((size_t)tr->count + 1) * sizeof *active);
+    if (!active) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "out of memory");
+        return -1;
+    }
+    for (int k = 0; k < tr->count; k++) {
+        double l = tr->rows[k].fiber_length_m[1] / m->optimal_fiber_length_m;
+        double passive = opt->passive_on ? tow_passive_force_norm(m, l) *
+                                               tow_cos_pennation(m, l) * m->max_force_N
+                                         : 0.0;
+        active[k] = tr->rows[k].tendon_force_N[1] - passive;
+        if (k == 0)
+            out->passive_start_N = passive;
+        if (passive > out->passive_peak_N)
+            out->passive_peak_N = passive;
+        if (active[k] > out->active_peak_force_N) {
+            out->active_peak_force_N = active[k];
+            out->active_peak_time_s = tr->rows[k].time_s;
+        }
+    }
     if (opt->motion == TOW_MOTION_FIXED) {
+        free(active);
         if (settle(&out->muscle, opt, out, diag))
             return -1;
         out->rise_reference_N = out->steady_force_N;
-    } else {
-        /* Isokinetic: the length keeps changing, so the rise is toward the peak. */
-        out->rise_reference_N = out->peak_force_N;
+        out->t50_s = tow_trajectory_time_to_force(tr, 1, 0.5 * out->rise_reference_N);
+        out->t90_s = tow_trajectory_time_to_force(tr, 1, 0.9 * out->rise_reference_N);
+        return 0;
     }
-    out->t50_s = tow_trajectory_time_to_force(tr, 1, 0.5 * out->rise_reference_N);
-    out->t90_s = tow_trajectory_time_to_force(tr, 1, 0.9 * out->rise_reference_N);
+    /* Isokinetic: the length keeps changing, so the rise is toward the
+     * active peak, timed on the active part. */
+    out->rise_reference_N = out->active_peak_force_N;
+    out->t50_s = out->t90_s = NAN;
+    for (int level = 0; level < 2; level++) {
+        double target = (level ? 0.9 : 0.5) * out->rise_reference_N, t = NAN;
+        for (int k = 0; k < tr->count && isnan(t); k++) {
+            if (active[k] < target)
+                continue;
+            if (k == 0)
+                t = tr->rows[0].time_s;
+            else
+                t = tr->rows[k - 1].time_s + (target - active[k - 1]) / (active[k] - active[k - 1]) *
+                                                 (tr->rows[k].time_s - tr->rows[k - 1].time_s);
+        }
+        if (level)
+            out->t90_s = t;
+        else
+            out->t50_s = t;
+    }
+    free(active);
     return 0;
 }
 

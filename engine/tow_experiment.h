@@ -72,10 +72,21 @@ typedef struct {
     int settled;                /* isometric: 1 when the settling criterion was met */
     double peak_force_N;        /* largest sampled tendon force of the recorded run */
     double peak_time_s;         /* when it occurred (first such sample) */
+    /* The tendon force split into what the passive fiber carries, FP~(l~)
+     * cos(alpha) F0 at the sample's fiber length, and the rest, the active
+     * part (a FA~ g(v) and the damping d v, along the tendon). With passive
+     * force on, a stretched fiber pulls from t = 0 before any activation: the
+     * lab asks about the active force's timing, so the active part gets its
+     * own peak and the isokinetic rise times refer to it. */
+    double passive_start_N;     /* passive part at t = 0, N (0 with passive force off) */
+    double passive_peak_N;      /* largest passive part in the run, N */
+    double active_peak_force_N; /* largest active part, N */
+    double active_peak_time_s;  /* when it occurred (first such sample), s */
     double rise_reference_N;    /* the force the rise times refer to: steady_force_N
-                                   (isometric) or peak_force_N (isokinetic) */
-    double t50_s;               /* first time the force reaches 50 % of rise_reference_N,
-                                   linearly interpolated between samples; NAN if never */
+                                   (isometric, the whole force) or active_peak_force_N
+                                   (isokinetic, the active part) */
+    double t50_s;               /* first time that force (whole or active) reaches 50 % of
+                                   rise_reference_N, interpolated between samples; NAN if never */
     double t90_s;               /* the same for 90 % */
     tow_muscle muscle;          /* the muscle as simulated (owned) */
     tow_sim_result run;         /* the recorded run, muscle in slot 1 (owned) */

@@ -162,9 +162,44 @@ static void isokinetic_follows_prescription(void **state)
         }
         assert_close(tr->rows[tr->count - 1].time_s, 1.0, 0);
         assert_true(isnan(r.steady_force_N));
-        assert_close(r.rise_reference_N, r.peak_force_N, 0);
+        assert_close(r.rise_reference_N, r.active_peak_force_N, 0);
         tow_ratio_result_free(&r);
     }
+    tow_muscle_free(&base);
+}
+
+/* Active and passive apart (issue 14, item 8). The lab's isokinetic run
+ * starts with the fiber stretched (1.24 to 1.45 l0): with passive force on
+ * it pulls at t = 0 before any activation, and at ratio 2 the whole force
+ * is largest at t = 0. The passive part at t = 0 is FP~(l~) cos(alpha) F0,
+ * computed here from the SPEC's formula exp(8 (l - 1)) / e^4 (alpha0 = 0);
+ * the active part starts at 0 (a = 0) and peaks later, where the fiber
+ * passes l0; with passive force off there is no passive part. */
+static void isokinetic_active_and_passive(void **state)
+{
+    (void)state;
+    tow_muscle base;
+    assert_int_equal(tow_experiment_base_muscle(&base), 0);
+    tow_ratio_options o;
+    tow_ratio_options_default(&o);
+    o.motion = TOW_MOTION_SPEED;
+    o.start_m = -0.05;
+    o.speed_m_s = 0.1;
+    tow_ratio_result on, off;
+    assert_int_equal(tow_ratio_run(&base, 2.0, &o, &on, NULL), 0);
+    o.passive_on = 0;
+    assert_int_equal(tow_ratio_run(&base, 2.0, &o, &off, NULL), 0);
+    double l = on.run.trajectory.rows[0].fiber_length_m[1] / on.muscle.optimal_fiber_length_m;
+    assert_close(on.passive_start_N, exp(8.0 * (l - 1.0)) / exp(4.0) * 350.0, 1e-9);
+    assert_true(on.passive_start_N > 50.0);
+    assert_close(on.peak_time_s, 0.0, 0);              /* the whole force: at t = 0 */
+    assert_true(on.active_peak_time_s > 0.3);          /* the active part: later */
+    assert_true(on.t50_s > 0.0 && on.t90_s > on.t50_s);
+    assert_close(off.passive_start_N, 0.0, 0);
+    assert_close(off.passive_peak_N, 0.0, 0);
+    assert_close(off.active_peak_force_N, off.peak_force_N, 0);
+    tow_ratio_result_free(&on);
+    tow_ratio_result_free(&off);
     tow_muscle_free(&base);
 }
 
@@ -293,6 +328,7 @@ int main(void)
         cmocka_unit_test(isometric_steady_pennate),
         cmocka_unit_test(rise_times_grow_with_ratio),
         cmocka_unit_test(isokinetic_follows_prescription),
+        cmocka_unit_test(isokinetic_active_and_passive),
         cmocka_unit_test(time_to_force_interpolates),
         cmocka_unit_test(ratio_muscle_is_built_from_base),
         cmocka_unit_test(sweep_keeps_coupled_quantities),

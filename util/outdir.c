@@ -401,6 +401,21 @@ static void remove_stale_temps(int dfd)
     closedir(dir);
 }
 
+int tow_outdir_keep_earlier(tow_outdir *d)
+{
+    tow_outdir *top = d->top;
+    for (int i = 0; i < top->old_count; i++) {
+        struct stat st;
+        if (top_wrote(top, top->old[i]) ||
+            fstatat(top->fd, top->old[i], &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+            continue;
+        if (push_name(&top->written, &top->written_count, &top->written_cap,
+                      strdup(top->old[i])) != 0)
+            return -1;
+    }
+    return 0;
+}
+
 int tow_outdir_finish(tow_outdir *d, tow_diag_list *diag)
 {
     tow_outdir *top = d->top;

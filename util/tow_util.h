@@ -110,6 +110,12 @@ int tow_outdir_wrote(const tow_outdir *d, const char *name);
  * (.tow-manifest) atomically. 0 or -1 (diag). */
 int tow_outdir_finish(tow_outdir *d, tow_diag_list *diag);
 
+/* Keep what the previous run made, even if this run does not write it
+ * again: it stays in the new manifest and tow_outdir_finish leaves it.
+ * For a folder that collects results of several runs (tow sweep: one file
+ * per parameter). 0, or -1 when memory runs out. */
+int tow_outdir_keep_earlier(tow_outdir *d);
+
 /* Close (subfolders before their parent). NULL is allowed. */
 void tow_outdir_close(tow_outdir *d);
 

@@ -23,17 +23,17 @@ csv_shape() {
 # ---- isometric: the lab's default sweep ----
 out=$TMP/iso
 check "isometric runs" "$TOW" isometric --out "$out"
-check_grep "isometric CSV header" '^ratio,l0_m,lsT_m,steady_force_N,final_force_N,peak_force_N,peak_time_s,t50_s,t90_s,rise_reference_N,settled,settle_time_s,mot$' "$out/isometric.csv"
+check_grep "isometric CSV header" '^ratio,l0_m,lsT_m,steady_force_N,final_force_N,peak_force_N,peak_time_s,active_peak_force_N,active_peak_time_s,passive_start_N,passive_peak_N,t50_s,t90_s,rise_reference_N,settled,settle_time_s,mot$' "$out/isometric.csv"
 shape=$(csv_shape "$out/isometric.csv")
-[ "$shape" = "5x13" ] && ok "isometric CSV is 5 rows x 13 columns" || not_ok "isometric CSV shape $shape, wanted 5x13"
+[ "$shape" = "5x17" ] && ok "isometric CSV is 5 rows x 17 columns" || not_ok "isometric CSV shape $shape, wanted 5x17"
 ratios=$(awk -F, 'NR>1 {printf "%s ", $1}' "$out/isometric.csv")
 [ "$ratios" = "0.5 1 2 4 8 " ] && ok "isometric default ratios" || not_ok "isometric ratios '$ratios'"
 # every row: lsT/l0 = ratio, lsT + l0 = 0.3, 0 < t50 < t90, settled, steady within (0, F0 * 1.4]
-bad=$(awk -F, 'NR>1 { if (($3/$2 - $1)^2 > 1e-12 || ($2+$3-0.3)^2 > 1e-18 || !($8 > 0 && $9 > $8) ||
-                         $11 != 1 || !($4 > 0 && $4 <= 490)) print $1 }' "$out/isometric.csv")
+bad=$(awk -F, 'NR>1 { if (($3/$2 - $1)^2 > 1e-12 || ($2+$3-0.3)^2 > 1e-18 || !($12 > 0 && $13 > $12) ||
+                         $15 != 1 || !($4 > 0 && $4 <= 490)) print $1 }' "$out/isometric.csv")
 [ -z "$bad" ] && ok "isometric rows are consistent" || not_ok "isometric inconsistent rows: $bad"
 # Zajac: rise times grow with the ratio
-grow=$(awk -F, 'NR>2 && !($8 > p8 && $9 > p9) {print $1} NR>1 {p8=$8; p9=$9}' "$out/isometric.csv")
+grow=$(awk -F, 'NR>2 && !($12 > p12 && $13 > p13) {print $1} NR>1 {p12=$12; p13=$13}' "$out/isometric.csv")
 [ -z "$grow" ] && ok "isometric t50 and t90 grow with the ratio" || not_ok "rise times do not grow at $grow"
 for r in 0.5 1 2 4 8; do
   f="$out/isometric_ratio_$r.mot"
@@ -58,10 +58,12 @@ check_grep "--muscle FILE uses muscle_2" 'muscle_2 \(F0 280 N, alpha0 10 deg' "$
 out=$TMP/kin
 check "isokinetic runs" "$TOW" isokinetic --out "$out"
 shape=$(csv_shape "$out/isokinetic.csv")
-[ "$shape" = "3x13" ] && ok "isokinetic CSV is 3 rows x 13 columns" || not_ok "isokinetic CSV shape $shape"
-# no steady state: steady_force_N blank, rise reference = peak
-bad=$(awk -F, 'NR>1 && ($4 != "" || $10 != $6) {print $1}' "$out/isokinetic.csv")
-[ -z "$bad" ] && ok "isokinetic rise times refer to the peak" || not_ok "isokinetic rows $bad"
+[ "$shape" = "3x17" ] && ok "isokinetic CSV is 3 rows x 17 columns" || not_ok "isokinetic CSV shape $shape"
+# no steady state: steady_force_N blank, rise reference = the active peak;
+# active + passive: the active peak never above the whole peak, and with
+# passive force on (the default) the stretched fiber carries force at t = 0
+bad=$(awk -F, 'NR>1 && ($4 != "" || $14 != $8 || $8 > $6 + 1e-9 || !($10 > 0) || !($9 > 0.3)) {print $1}' "$out/isokinetic.csv")
+[ -z "$bad" ] && ok "isokinetic: rise times refer to the active peak, timed after t = 0" || not_ok "isokinetic rows $bad"
 for r in 0.5 1 2; do
   f="$out/isokinetic_ratio_$r.mot"
   # x = -0.05 + 0.1 t in every row (columns: time x x_dot ...)
@@ -75,7 +77,7 @@ check_png "isokinetic overlay PNG" "$out/isokinetic_force.png" 900x800
 # ---- plot ----
 "$TOW" simulate examples/tug_of_war.msl --out "$TMP/forward.mot" >/dev/null 2>&1
 check "plot the demo" "$TOW" plot "$TMP/forward.mot"
-check_png "plot default: Figure 3, 3 panels" "$TMP/forward.png" 900x900
+check_png "plot default: Figure 3 and the excitations, 4 panels" "$TMP/forward.png" 900x1040
 check_grep "plot SVG" '<svg' "$TMP/forward.svg"
 check "plot --columns --size --out" "$TOW" plot "$TMP/forward.mot" --columns muscle_1_force,x --size 640x480 --out "$TMP/two"
 check_png "plot --size" "$TMP/two.png" 640x480
