@@ -14,5 +14,6 @@ int cmd_isokinetic(int argc, char **argv);  /* cli/cmd_experiment.c */
 int cmd_sweep(int argc, char **argv);       /* cli/cmd_experiment.c */
 int cmd_plot(int argc, char **argv);        /* cli/cmd_plot.c */
 int cmd_design(int argc, char **argv);      /* cli/cmd_design.c */
+int cmd_report(int argc, char **argv);      /* cli/cmd_report.c */
 
 #endif

@@ -22,6 +22,7 @@ static const tow_command commands[] = {
     {"sweep",      cmd_sweep,      "vary one design parameter against an opponent"},
     {"plot",       cmd_plot,       "plot columns of a .mot file to PNG and SVG"},
     {"design",     cmd_design,     "search for a strong legal muscle (NLopt)"},
+    {"report",     cmd_report,     "an entry's report and lab-report draft (HTML, PDF)"},
 };
 
 static void usage(FILE *out)

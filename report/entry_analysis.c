@@ -360,7 +360,7 @@ void report_entry_tables(tow_strbuf *b, const tow_muscle *m, const tow_check_rep
     if (check) {
         tow_strbuf_puts(b, "<table class=\"limits\"><tr><th class=\"l\">rule</th><th>value</th>"
                            "<th>min</th><th>max</th><th class=\"l\">unit</th><th>use of the "
-                           "limit</th><th class=\"l\">verdict</th></tr>\n");
+                           "nearer limit</th><th class=\"l\">verdict</th></tr>\n");
         for (int i = 0; i < check->result_count; i++) {
             const tow_check_result *r = &check->results[i];
             if (!isfinite(r->value) && r->status == TOW_CHECK_PASS)
@@ -369,10 +369,14 @@ void report_entry_tables(tow_strbuf *b, const tow_muscle *m, const tow_check_rep
             double use = NAN;
             if (isfinite(r->min) && isfinite(r->max) && r->min == r->max)
                 ;   /* a fixed value (damping, model): kept or not, no allowance */
-            else if (isfinite(r->value) && isfinite(r->max) && r->max > 0)
-                use = r->value / r->max;
-            else if (isfinite(r->value) && isfinite(r->min) && r->value > 0)
-                use = r->min / r->value;
+            else {
+                /* The nearer limit counts: value / max, or min / value. */
+                if (isfinite(r->value) && isfinite(r->max) && r->max > 0)
+                    use = r->value / r->max;
+                if (isfinite(r->value) && isfinite(r->min) && r->min > 0 && r->value > 0 &&
+                    (isnan(use) || r->min / r->value > use))
+                    use = r->min / r->value;
+            }
             const char *cls = r->status == TOW_CHECK_FAIL ? " class=\"fail\""
                               : isfinite(use) && use > 0.999 ? " class=\"near\"" : "";
             tow_strbuf_printf(b, "<tr%s><td class=\"l\">%s</td>", cls, tow_rule_name(r->rule));

@@ -66,3 +66,33 @@ void html_tail(tow_strbuf *b, json_t *root)
     tow_strbuf_add(b, (const char *)tow_asset_page_js, tow_asset_page_js_len);
     tow_strbuf_puts(b, "</script>\n</body></html>\n");
 }
+
+void html_viewer(tow_strbuf *b, const char *const *labels, int count)
+{
+    tow_strbuf_puts(b, "<section id=\"viewer\"><h2>Match viewer</h2>\n");
+    if (count == 0) {
+        tow_strbuf_puts(b, "<p>No match was played.</p></section>\n");
+        return;
+    }
+    tow_strbuf_puts(b, "<select id=\"match-select\">\n");
+    for (int i = 0; i < count; i++) {
+        tow_strbuf_printf(b, "<option value=\"%d\">", i);
+        html_esc(b, labels[i] ? labels[i] : "?");
+        tow_strbuf_puts(b, "</option>\n");
+    }
+    tow_strbuf_puts(b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\" class=\"charts\">"
+                       "</div>\n<div id=\"anim-wrap\"><svg id=\"anim\" width=\"720\" height=\"190\" "
+                       "viewBox=\"0 0 720 190\"></svg></div>\n"
+                       "<div id=\"controls\"><button id=\"play\" type=\"button\">play</button> "
+                       "<input id=\"time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" "
+                       "aria-label=\"time\"> <label>zoom <select id=\"zoom\">"
+                       "<option value=\"auto\">automatic</option>"
+                       "<option value=\"track\">whole track</option>"
+                       "<option value=\"fit\">fit this match</option>"
+                       "<option value=\"10\">10x</option><option value=\"100\">100x</option>"
+                       "<option value=\"1000\">1000x</option></select></label></div>\n"
+                       "<p class=\"note\">The block is 0.1 m wide between supports 0.7 m apart; "
+                       "the red line is its centre, the dashed line the track's centre (x = 0). "
+                       "Muscles are coloured by activation, blue at 0 to red at 1, as SIMM shows "
+                       "them.</p></section>\n");
+}

@@ -229,37 +229,23 @@ static void legend_html(tow_strbuf *b, const tow_report *rep)
 static void viewer_html(tow_strbuf *b, const tow_report *rep)
 {
     match_list l = page_matches(rep);
-    tow_strbuf_puts(b, "<section id=\"viewer\"><h2>Match viewer</h2>\n");
-    if (l.count == 0) {
-        tow_strbuf_puts(b, "<p>No match was played.</p></section>\n");
+    char **labels = calloc((size_t)l.count + 1, sizeof *labels);
+    if (!labels) {
+        b->failed = 1;
         return;
     }
-    tow_strbuf_puts(b, "<select id=\"match-select\">\n");
     for (int i = 0; i < l.count; i++) {
+        tow_strbuf o = {0};
         char label[64], mm[32];
-        tow_strbuf_printf(b, "<option value=\"%d\">%s: ", i, label_of(rep, &l.m[i], label,
-                                                                     sizeof label));
-        html_esc(b, rep->entries[l.m[i].left].id);
-        tow_strbuf_puts(b, " vs ");
-        html_esc(b, rep->entries[l.m[i].right].id);
-        tow_strbuf_printf(b, " (x(1) = %s mm)</option>\n",
+        tow_strbuf_printf(&o, "%s: %s vs %s (x(1) = %s mm)", label_of(rep, &l.m[i], label, sizeof label),
+                          rep->entries[l.m[i].left].id, rep->entries[l.m[i].right].id,
                           tow_report_mm(l.m[i].result.x1_m, mm, sizeof mm));
+        labels[i] = tow_strbuf_finish(&o);
     }
-    tow_strbuf_puts(b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\" class=\"charts\">"
-                       "</div>\n<div id=\"anim-wrap\"><svg id=\"anim\" width=\"720\" height=\"190\" "
-                       "viewBox=\"0 0 720 190\"></svg></div>\n"
-                       "<div id=\"controls\"><button id=\"play\" type=\"button\">play</button> "
-                       "<input id=\"time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" "
-                       "aria-label=\"time\"> <label>zoom <select id=\"zoom\">"
-                       "<option value=\"auto\">automatic</option>"
-                       "<option value=\"track\">whole track</option>"
-                       "<option value=\"fit\">fit this match</option>"
-                       "<option value=\"10\">10x</option><option value=\"100\">100x</option>"
-                       "<option value=\"1000\">1000x</option></select></label></div>\n"
-                       "<p class=\"note\">The block is 0.1 m wide between supports 0.7 m apart; "
-                       "the red line is its centre, the dashed line the track's centre (x = 0). "
-                       "Muscles are coloured by activation, blue at 0 to red at 1, as SIMM shows "
-                       "them.</p></section>\n");
+    html_viewer(b, (const char *const *)labels, l.count);
+    for (int i = 0; i < l.count; i++)
+        free(labels[i]);
+    free(labels);
 }
 
 /* Diverging colour of a pull: green when the row entry won, red when it lost. */

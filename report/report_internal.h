@@ -29,7 +29,11 @@ void html_head(tow_strbuf *b, const char *title);
  * module of report/page/, then </body></html>. Takes root (decref'd). */
 void html_tail(tow_strbuf *b, json_t *root);
 
-/* ---- One entry's analysis (entry_report.c) ---- */
+/* The match viewer's markup (viewer.js fills it): a select of the matches
+ * (labels[i] for match i of the page data), charts, the animation. */
+void html_viewer(tow_strbuf *b, const char *const *labels, int count);
+
+/* ---- One entry's analysis (entry_analysis.c) ---- */
 
 #define REPORT_SWEEP_POINTS 9       /* values per sensitivity sweep */
 #define REPORT_SWEEP_COUNT 2        /* fiber length (volume kept), tendon slack length */

@@ -145,7 +145,8 @@ var TowChart = (function () {
       if (b.label) {
         var bw = measure(b.label, 10).w;
         if (bw < pw - 8 && Y(y0) - Y(y1) > 12) {
-          var bt = el('text', { x: L + pw - 4, y: Y(y1) + 11, 'font-size': 10, 'text-anchor': 'end', fill: '#4a7a4a' }, plot);
+          /* At the band's lower edge, away from the reference lines near its top. */
+          var bt = el('text', { x: L + pw - 4, y: Y(y0) - 4, 'font-size': 10, 'text-anchor': 'end', fill: '#4a7a4a' }, plot);
           bt.textContent = b.label;
         }
       }
@@ -230,6 +231,8 @@ var TowChart = (function () {
 
   /* Width per chart so that `cols` charts fit the container. */
   function layout(container, minWidth) {
+    /* A container may ask for narrower charts (the lab draft: two per row on A4). */
+    if (container.getAttribute && container.getAttribute('data-min-width')) minWidth = +container.getAttribute('data-min-width');
     var avail = Math.max(260, (container.clientWidth || 800) - 4);
     var cols = Math.max(1, Math.floor((avail + 8) / ((minWidth || 330) + 8)));
     cols = Math.min(cols, 3);

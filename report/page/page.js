@@ -76,6 +76,15 @@
     d.addEventListener('toggle', go);
     go();
   });
+  /* Figures of the lab-report draft: drawn at once (the PDF is printed
+   * from the page as loaded). */
+  document.querySelectorAll('.charts[data-entry-index]').forEach(function (c) {
+    TowEntry.draw(c, D.entries[+c.getAttribute('data-entry-index')]);
+  });
+  document.querySelectorAll('.charts[data-match-index]').forEach(function (c) {
+    var m = D.matches[+c.getAttribute('data-match-index')];
+    if (m && m.t && m.t.length) TowViewer.charts(c, D, m, false);
+  });
   if (location.hash) {
     var target = document.getElementById(location.hash.slice(1));
     if (target && target.tagName === 'DETAILS') target.open = true;

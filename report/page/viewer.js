@@ -26,6 +26,33 @@ var TowViewer = (function () {
     return { name: name, x: x.filter(function (v, i) { return keep[i]; }), y: y.filter(function (v, i) { return keep[i]; }), color: color, step: !!(e.exc && e.exc.step), width: 2 };
   }
 
+  /* The five charts of match m into container (the viewer, or a figure
+   * of the lab-report draft); returns them, for the time cursor. */
+  function matchCharts(charts, D, m, cursor) {
+    var drawn = [];
+    var L = D.entries[m.left], R = D.entries[m.right], t1 = m.t[m.t.length - 1];
+    var w = TowChart.layout(charts, 330), h = 215;
+    function chart(spec) { spec.width = w; spec.height = h; spec.cursor = cursor; spec.xLabel = 't (s)'; spec.xTight = true; drawn.push(TowChart.draw(charts, spec)); }
+    var ln = 'left: ' + L.id, rn = 'right: ' + R.id;
+    chart({ title: 'Excitation u (from the .msl file)', yLabel: 'u (0..1)', yInclude: [0, 1],
+            series: [excitationSeries(L, ln, LEFT, t1), excitationSeries(R, rn, RIGHT, t1)] });
+    chart({ title: 'Activation a', yLabel: 'a (0..1)', yInclude: [0, 1],
+            series: [{ name: ln, x: m.t, y: m.a[0], color: LEFT }, { name: rn, x: m.t, y: m.a[1], color: RIGHT }] });
+    var l0 = [L.l0, R.l0];
+    var rel = [0, 1].map(function (s) { return m.l[s].map(function (v) { return v / l0[s]; }); });
+    var fal = L.fal && R.fal ? [Math.max(L.fal[0], R.fal[0]), Math.min(L.fal[1], R.fal[1])] : null;
+    chart({ title: 'Fiber length / l0', yLabel: 'l / l0', yInclude: fal ? [fal[0], Math.min(fal[1], 1.2)] : [1],
+            bands: fal ? [{ y0: fal[0], y1: fal[1], label: 'active force possible', color: '#e7f3e4' }] : [],
+            hlines: [{ y: 1, label: 'l0: peak active force' }],
+            series: [{ name: ln, x: m.t, y: rel[0], color: LEFT }, { name: rn, x: m.t, y: rel[1], color: RIGHT }] });
+    chart({ title: 'Tendon force', yLabel: 'force (N)', yInclude: [0],
+            series: [{ name: ln, x: m.t, y: m.f[0], color: LEFT }, { name: rn, x: m.t, y: m.f[1], color: RIGHT }] });
+    chart({ title: 'Block position x (below 0: toward the left entry)', yLabel: 'x (mm)', yInclude: [0],
+            series: [{ name: 'x', x: m.t, y: m.x.map(function (v) { return 1000 * v; }), color: '#000' }],
+            points: [{ x: t1, y: 1000 * m.x[m.x.length - 1], label: 'x(1) = ' + m.x1_mm + ' mm', color: '#b00' }] });
+    return drawn;
+  }
+
   function create(D, ids) {
     var sel = document.getElementById(ids.select), charts = document.getElementById(ids.charts);
     var anim = document.getElementById(ids.anim), slider = document.getElementById(ids.time);
@@ -114,29 +141,8 @@ var TowViewer = (function () {
 
     function drawCharts(m) {
       while (charts.firstChild) charts.removeChild(charts.firstChild);
-      drawn = [];
-      var L = D.entries[m.left], R = D.entries[m.right], t1 = m.t[m.t.length - 1];
-      var w = TowChart.layout(charts, 330), h = 215;
-      function chart(spec) { spec.width = w; spec.height = h; spec.cursor = true; spec.xLabel = 't (s)'; spec.xTight = true; drawn.push(TowChart.draw(charts, spec)); }
-      var ln = 'left: ' + L.id, rn = 'right: ' + R.id;
-      chart({ title: 'Excitation u (from the .msl file)', yLabel: 'u (0..1)', yInclude: [0, 1],
-              series: [excitationSeries(L, ln, LEFT, t1), excitationSeries(R, rn, RIGHT, t1)] });
-      if (chartsFor(m, 'a')) chart({ title: 'Activation a', yLabel: 'a (0..1)', yInclude: [0, 1],
-              series: [{ name: ln, x: m.t, y: m.a[0], color: LEFT }, { name: rn, x: m.t, y: m.a[1], color: RIGHT }] });
-      var l0 = [L.l0, R.l0];
-      var rel = [0, 1].map(function (s) { return m.l[s].map(function (v) { return v / l0[s]; }); });
-      var fal = L.fal && R.fal ? [Math.max(L.fal[0], R.fal[0]), Math.min(L.fal[1], R.fal[1])] : null;
-      chart({ title: 'Fiber length / l0', yLabel: 'l / l0', yInclude: fal ? [fal[0], Math.min(fal[1], 1.2)] : [1],
-              bands: fal ? [{ y0: fal[0], y1: fal[1], label: 'active force possible', color: '#e7f3e4' }] : [],
-              hlines: [{ y: 1, label: 'l0: peak active force' }],
-              series: [{ name: ln, x: m.t, y: rel[0], color: LEFT }, { name: rn, x: m.t, y: rel[1], color: RIGHT }] });
-      chart({ title: 'Tendon force', yLabel: 'force (N)', yInclude: [0],
-              series: [{ name: ln, x: m.t, y: m.f[0], color: LEFT }, { name: rn, x: m.t, y: m.f[1], color: RIGHT }] });
-      chart({ title: 'Block position x (below 0: toward the left entry)', yLabel: 'x (mm)', yInclude: [0],
-              series: [{ name: 'x', x: m.t, y: m.x.map(function (v) { return 1000 * v; }), color: '#000' }],
-              points: [{ x: t1, y: 1000 * m.x[m.x.length - 1], label: 'x(1) = ' + m.x1_mm + ' mm', color: '#b00' }] });
+      drawn = matchCharts(charts, D, m, true);
     }
-    function chartsFor(m, key) { return m[key] && m[key][0] && m[key][0].length; }
 
     function show(i) {
       var m = D.matches[i];
@@ -182,5 +188,5 @@ var TowViewer = (function () {
     return { show: show, current: function () { return curIndex; } };
   }
 
-  return { create: create, colour: col };
+  return { create: create, charts: matchCharts, colour: col };
 })();

@@ -41,3 +41,8 @@ for n in 40 128; do
 done
 "$TOW" league "$ROOT/entries" --out "$TMP/lg" --jobs 2 > /dev/null 2>&1 && ok "league of 10" || not_ok "league of 10"
 page league "$TMP/lg/index.html"
+# tow report's page and lab-report draft: the same clipping rule.
+"$TOW" report "$ROOT/entries/sprinter.msl" --out "$TMP/rep" --no-pdf > /dev/null 2>&1 \
+  && ok "tow report" || not_ok "tow report"
+page report "$TMP/rep/report.html"
+page lab-report "$TMP/rep/lab_report.html" --widths 1280

@@ -1,0 +1,132 @@
+#!/usr/bin/env bash
+# test_report.sh - `tow report ENTRY.msl --out DIR`: the files it promises,
+# its numbers against independent runs (tow simulate, sha256sum), the PDF
+# parsed (pdfinfo, pdftotext), the output folder's protection of a user's
+# file, exit codes. Also the overwrite protection of every other command
+# that writes files (plot, isometric, isokinetic, sweep).
+. "$(dirname "$0")/lib.sh"
+cd "$ROOT" || exit 1
+
+E=entries/sprinter.msl
+R=$TMP/rep
+"$TOW" report "$E" --out "$R" > "$TMP/rep.out" 2> "$TMP/rep.err"
+rc=$?
+CHROME=$(command -v chromium || command -v chromium-browser || true)
+if [ -n "$CHROME" ]; then
+  [ "$rc" -eq 0 ] && ok "tow report runs (exit 0)" || not_ok "tow report runs (exit $rc: $(tail -2 "$TMP/rep.err"))"
+else
+  [ "$rc" -eq 1 ] && grep -q -- '--no-pdf' "$TMP/rep.err" && ok "without Chromium: exit 1, says --no-pdf" \
+    || not_ok "without Chromium: exit 1, says --no-pdf"
+fi
+for f in report.html lab_report.html sprinter.msl; do
+  [ -s "$R/$f" ] && ok "writes $f" || not_ok "writes $f"
+done
+cmp -s "$E" "$R/sprinter.msl" && ok "DIR/ENTRY.msl is the file as checked" || not_ok "DIR/ENTRY.msl is the file as checked"
+n_mot=$(ls "$R/matches" | grep -c '\.mot$')
+[ "$n_mot" -eq 10 ] && ok "10 matches: the house muscle and the 9 other sample entries" \
+  || not_ok "10 matches (found $n_mot)"
+sha=$(sha256sum "$E" | cut -c1-64)
+grep -q "$sha" "$R/report.html" && grep -q "$sha" "$R/lab_report.html" \
+  && ok "both pages give the entry's SHA-256 as sha256sum does" || not_ok "both pages give the entry's SHA-256"
+# The match against the house muscle, as an independent tow simulate says
+# (tournament conditions: passive force off, entry on the left).
+x1=$("$TOW" simulate "$E" constraints/house.msl --passive off --json 2>/dev/null \
+     | python3 -c 'import json,sys; d=json.load(sys.stdin); print("%+.3f" % (1000 * d["x1"]))' 2>/dev/null)
+[ -n "$x1" ] && grep -q -- "against house (x(1) = $x1 mm)" "$R/report.html" \
+  && grep -q -- "against house  *x(1) = $x1 mm" "$TMP/rep.out" \
+  && ok "the match against the house muscle is tow simulate's (x(1) = $x1 mm)" \
+  || not_ok "the match against the house muscle is tow simulate's ($x1)"
+grep -q 'Legal' "$R/report.html" && ok "the page gives the verdict" || not_ok "the page gives the verdict"
+
+if [ -n "$CHROME" ]; then
+  [ -s "$R/lab_report.pdf" ] && head -c 5 "$R/lab_report.pdf" | grep -q '%PDF-' \
+    && ok "writes lab_report.pdf" || not_ok "writes lab_report.pdf"
+  if command -v pdfinfo > /dev/null; then
+    pages=$(pdfinfo "$R/lab_report.pdf" 2>/dev/null | awk '/^Pages:/ {print $2}')
+  else  # count the page objects
+    pages=$(grep -a -c '/Type */Page[^s]' "$R/lab_report.pdf")
+  fi
+  [ "${pages:-0}" -ge 3 ] && [ "${pages:-0}" -le 8 ] && ok "the PDF has 3 to 8 pages ($pages)" \
+    || not_ok "the PDF has 3 to 8 pages ($pages)"
+  if command -v pdftotext > /dev/null; then
+    pdftotext "$R/lab_report.pdf" "$TMP/lab.txt"
+    missing=""
+    for s in "1. Introduction" "2. Methods" "3. Results" "4. Discussion" "References" \
+             "Appendix: the muscle file" "Figure 1" "Figure 2" "beginmuscle sprinter"; do
+      grep -qF "$s" "$TMP/lab.txt" || missing="$missing [$s]"
+    done
+    [ -z "$missing" ] && ok "the PDF has the lab's sections, the figures and the muscle file" \
+      || not_ok "the PDF lacks$missing"
+  else
+    echo "ok # skip no pdftotext (poppler-utils)"
+  fi
+fi
+
+# An illegal entry: still a report, which says why.
+sed 's/^max_force .*/max_force 2000/' entries/steady.msl > "$TMP/strong.msl"
+"$TOW" report "$TMP/strong.msl" --out "$TMP/rep2" --no-pdf > "$TMP/rep2.out" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] && grep -q 'ILLEGAL' "$TMP/rep2/report.html" && grep -q 'volume' "$TMP/rep2/report.html" \
+  && ok "an illegal entry gets a report that says why" || not_ok "an illegal entry gets a report that says why (exit $rc)"
+[ ! -e "$TMP/rep2/lab_report.pdf" ] && ok "--no-pdf writes no PDF" || not_ok "--no-pdf writes no PDF"
+TOW_CHROMIUM=$TMP/no-such-chromium "$TOW" report "$E" --out "$TMP/rep3" > /dev/null 2> "$TMP/rep3.err"
+rc=$?
+[ "$rc" -eq 1 ] && grep -q -- '--no-pdf' "$TMP/rep3.err" && [ -s "$TMP/rep3/report.html" ] \
+  && ok "no Chromium: the pages are written, exit 1, says --no-pdf" \
+  || not_ok "no Chromium: the pages are written, exit 1, says --no-pdf (exit $rc)"
+
+check_exit "report --help" 0 "$TOW" report --help
+check_exit "report without an entry" 2 "$TOW" report
+check_exit "report of a missing file" 2 "$TOW" report "$TMP/absent.msl" --out "$TMP/rep4" --no-pdf
+check_exit "report, unknown option" 2 "$TOW" report "$E" --bogus
+
+# ---- never overwrite a user's file silently (issue 14, item 7) ----
+mkdir -p "$TMP/rep5"
+echo "my notes" > "$TMP/rep5/report.html"
+"$TOW" report "$E" --out "$TMP/rep5" --no-pdf > /dev/null 2>&1
+grep -q "my notes" "$TMP/rep5/report.html.~1~" && grep -q 'Entry report' "$TMP/rep5/report.html" \
+  && ok "report: a user's file in DIR is kept as NAME.~1~" || not_ok "report: a user's file in DIR is kept as NAME.~1~"
+"$TOW" report "$E" --out "$TMP/rep5" --no-pdf > /dev/null 2>&1
+[ ! -e "$TMP/rep5/report.html.~2~" ] && ok "report: its own earlier files are replaced, not backed up" \
+  || not_ok "report: its own earlier files are replaced, not backed up"
+
+"$TOW" simulate examples/tug_of_war.msl --out "$TMP/f.mot" > /dev/null 2>&1
+echo "my figure" > "$TMP/f.png"
+"$TOW" plot "$TMP/f.mot" > /dev/null 2> "$TMP/plot.err"
+grep -q "my figure" "$TMP/f.png.~1~" && head -c 4 "$TMP/f.png" | grep -q PNG \
+  && grep -q 'kept as' "$TMP/plot.err" \
+  && ok "plot: an existing PREFIX.png is kept as PREFIX.png.~1~ and it says so" \
+  || not_ok "plot: an existing PREFIX.png is kept as PREFIX.png.~1~ and it says so"
+echo "again" > "$TMP/f.png"
+"$TOW" plot "$TMP/f.mot" --force > /dev/null 2>&1
+[ ! -e "$TMP/f.png.~2~" ] && head -c 4 "$TMP/f.png" | grep -q PNG && ok "plot --force replaces without a backup" \
+  || not_ok "plot --force replaces without a backup"
+# two files overlaid: one figure with both files' curves
+sed 's/^(0.0, 0.0) (0.3, 1.0)/(0.0, 0.0) (0.2, 1.0)/' examples/tug_of_war.msl > "$TMP/changed.msl"
+"$TOW" simulate "$TMP/changed.msl" --out "$TMP/g.mot" > /dev/null 2>&1
+"$TOW" plot "$TMP/f.mot" "$TMP/g.mot" --out "$TMP/both" > "$TMP/both.out" 2>&1
+grep -q '2 files' "$TMP/both.out" && grep -q 'f.mot: muscle_2_excitation' "$TMP/both.svg" \
+  && grep -q 'g.mot: muscle_2_excitation' "$TMP/both.svg" && grep -q 'g.mot: x' "$TMP/both.svg" \
+  && ok "plot A.mot B.mot overlays both files in one figure" || not_ok "plot A.mot B.mot overlays both files"
+# an isometric motion: no flat x panel, but activation and force
+"$TOW" isometric --ratios 2 --out "$TMP/isoo" --no-plot > /dev/null 2>&1
+"$TOW" plot "$TMP/isoo/isometric_ratio_2.mot" --out "$TMP/isop" > "$TMP/isop.out" 2>&1
+grep -q '2 panels' "$TMP/isop.out" && ! grep -q 'block translation' "$TMP/isop.svg" \
+  && ok "plot of an isometric run: no flat x panel" || not_ok "plot of an isometric run: no flat x panel"
+for cmd in isometric isokinetic; do
+  mkdir -p "$TMP/$cmd-o"
+  echo "mine" > "$TMP/$cmd-o/$cmd.csv"
+  "$TOW" "$cmd" --ratios 1 --out "$TMP/$cmd-o" --no-plot > /dev/null 2>&1
+  grep -q mine "$TMP/$cmd-o/$cmd.csv.~1~" && grep -q '^ratio,' "$TMP/$cmd-o/$cmd.csv" \
+    && ok "$cmd: a user's file in --out is kept as NAME.~1~" || not_ok "$cmd: a user's file in --out is kept as NAME.~1~"
+done
+mkdir -p "$TMP/sw"
+echo "mine" > "$TMP/sw/sweep_tendon_slack_length.csv"
+"$TOW" sweep entries/steady.msl --param tendon_slack_length=0.15:0.25:3 --against constraints/house.msl \
+  --out "$TMP/sw" --no-plot > /dev/null 2>&1
+"$TOW" sweep entries/steady.msl --param optimal_fiber_length=0.08:0.12:3 --against constraints/house.msl \
+  --out "$TMP/sw" --no-plot > /dev/null 2>&1
+grep -q mine "$TMP/sw/sweep_tendon_slack_length.csv.~1~" && [ -s "$TMP/sw/sweep_tendon_slack_length.csv" ] \
+  && [ -s "$TMP/sw/sweep_optimal_fiber_length.csv" ] \
+  && ok "sweep: a user's file is kept, and a second parameter's sweep keeps the first's" \
+  || not_ok "sweep: a user's file is kept, and a second parameter's sweep keeps the first's"
