@@ -193,12 +193,19 @@ static void ratio_usage(const char *cmd, FILE *out)
           "                    file's curve (default on; off is the tournament's setting)\n"
           "  --duration S      recorded run in seconds (default 1)\n"
           "  --interval S      sample spacing of the .mot files (default 0.001)\n"
-          "  --out DIR         output folder (default %s; created if missing)\n"
+          "  --out DIR         output folder (default %s; created if missing). Files an\n"
+          "                    earlier run wrote there are replaced; any other file in the\n"
+          "                    way is kept as NAME.~N~ (numbered backup)\n"
           "  --no-plot         skip the figure (no gnuplot needed)\n\n"
           "writes DIR/%s_ratio_R.mot per ratio R (OpenSim Storage), DIR/%s.csv and\n"
           "DIR/%s_force.png/.svg (force and l/l0 against time, one curve per ratio).\n\n"
           "columns: ratio, l0_m, lsT_m, steady_force_N, final_force_N, peak_force_N,\n"
-          "peak_time_s, t50_s, t90_s, rise_reference_N, settled, settle_time_s, mot.\n",
+          "peak_time_s, active_peak_force_N, active_peak_time_s, passive_start_N,\n"
+          "passive_peak_N, t50_s, t90_s, rise_reference_N, settled, settle_time_s, mot.\n"
+          "The tendon force is split into the passive fiber's share, FP~(l) cos(alpha) F0,\n"
+          "and the active rest (a FA~ g(v) and the damping): the active_* columns.\n"
+          "Exit status: 0 written, 1 a run or the figure failed, 2 wrong call or a file\n"
+          "that cannot be read or written.\n",
           cmd, cmd, cmd, cmd);
     if (iso)
         fputs("steady_force_N is the isometric equilibrium: the force at the end of a\n"
@@ -211,10 +218,11 @@ static void ratio_usage(const char *cmd, FILE *out)
               "does not within --duration. peak_*: the largest sample and its time.\n", out);
     else
         fputs("There is no steady state (the fiber keeps changing length): steady_force_N\n"
-              "and settled are blank, and t50_s, t90_s are the first times the force\n"
-              "reaches 50 % and 90 % of the peak (interpolated between samples). With\n"
-              "passive force on and the block starting left, the stretched fiber already\n"
-              "pulls at t = 0, so the force may start high and peak at once.\n", out);
+              "and settled are blank, and t50_s, t90_s are the first times the active part\n"
+              "of the force reaches 50 % and 90 % of its peak (interpolated between\n"
+              "samples). With passive force on and the block starting left, the stretched\n"
+              "fiber already pulls at t = 0 (passive_start_N), so the whole force may start\n"
+              "high and peak at once; the active peak comes later.\n", out);
 }
 
 static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
@@ -590,11 +598,16 @@ static void sweep_usage(FILE *out)
           "  --coupling rules|none  keep the coupled quantities (default) or vary NAME alone\n"
           "  --rules FILE      rules for the volume and the within_rules column (default:\n"
           "                    the shipped constraints/rules.txt)\n"
-          "  --out DIR         output folder (default sweep; created if missing)\n"
+          "  --out DIR         output folder (default sweep; created if missing). It collects\n"
+          "                    sweeps: another parameter's files stay; a file tow did not\n"
+          "                    write is kept as NAME.~N~\n"
           "  --no-plot         skip the figure\n\n"
           "writes DIR/sweep_NAME.csv (columns parameter, value, unit, max_force_N, l0_m,\n"
           "timescale_s, volume_cm3, power_W, within_rules, x1_m, margin_m, result) and\n"
-          "DIR/sweep_NAME.png/.svg (margin against the value).\n",
+          "DIR/sweep_NAME.png/.svg (margin in mm against the value, the entry as\n"
+          "submitted circled, jumps not joined by a line).\n"
+          "Exit status: 0 written, 1 a match or the figure failed, 2 wrong call or a\n"
+          "file that cannot be read or written.\n",
           out);
 }
 

@@ -52,7 +52,8 @@ static void usage(FILE *out, const char *cmd)
             "break a rule are disqualified with their reasons and the %s goes on.\n\n"
             "options:\n"
             "  --out DIR          output folder (default out): results.json, bracket.txt,\n"
-            "                     matches/*.mot, index.html; it must not be DIR\n"
+            "                     matches/*.mot, entries/*.msl, index.html; it must not be\n"
+            "                     DIR. A file there that tow did not write is kept as NAME.~N~\n"
             "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
             "  --seeding HOW      pull (default: qualifying pull against the house muscle),\n"
             "                     random:SEED, list:FILE (ids or file names, best first), name\n"
@@ -61,8 +62,10 @@ static void usage(FILE *out, const char *cmd)
             "  --jobs N           matches played in parallel (default: all cores); results\n"
             "                     are identical whatever N\n"
             "  --no-motion        no matches/*.mot and no curves in the page (faster)\n"
+            "Matches run under tournament conditions: passive force off.\n"
             "Progress goes to stderr; the text %s and the champion to stdout.\n"
-            "See docs/tournament.md.\n",
+            "Exit status: 0 written and someone won, 1 nothing qualified or a file could\n"
+            "not be read or written, 2 wrong call. See docs/tournament.md, docs/report.md.\n",
             cmd,
             league ? "Every entry against every other (SPEC 5 matches): standings by points\n"
                      "(1 win, 0.5 tie, 0 loss), head-to-head, then total margin."
