@@ -11,8 +11,8 @@
 
 #include "tow_rules.h"
 
-/* Load --rules FILE, or the default rules file when path is NULL. Errors go
- * to stderr prefixed with prog. Returns 0 or -1. */
+/* tow_rules_load (--rules FILE, or the default rules file when path is NULL)
+ * with its errors printed to stderr, prefixed with prog. Returns 0 or -1. */
 int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out);
 
 /* The report as text: the verdict line, each violation and warning as

@@ -20,20 +20,11 @@
 
 int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out)
 {
-    char found[4096];
-    if (!path) {
-        if (tow_rules_find_data("rules.txt", found, sizeof found) < 0) {
-            fprintf(stderr, "%s: cannot find the default rules file (constraints/rules.txt "
-                            "beside the program, or $TOW_DATA_DIR/rules.txt); use --rules "
-                            "FILE\n", prog);
-            memset(out, 0, sizeof *out);
-            return -1;
-        }
-        path = found;
-    }
     tow_diag_list diag = {0};
-    int rc = tow_rules_read(path, out, &diag);
-    if (rc < 0) {
+    int rc = tow_rules_load(path, out, &diag);
+    if (rc < 0 && diag.count == 1 && !diag.items[0].file) {
+        fprintf(stderr, "%s: %s\n", prog, diag.items[0].message);   /* no default file */
+    } else if (rc < 0) {
         fprintf(stderr, "%s: the rules file cannot be used:\n", prog);
         tow_diag_print(&diag, stderr);
     }

@@ -498,3 +498,19 @@ int tow_rules_find_data(const char *name, char *buf, size_t size)
     }
     return -1;
 }
+
+int tow_rules_load(const char *path, tow_rules *out, tow_diag_list *diag)
+{
+    char found[4096];
+    if (!path) {
+        if (tow_rules_find_data("rules.txt", found, sizeof found) < 0) {
+            memset(out, 0, sizeof *out);
+            tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0,
+                         "cannot find the default rules file (constraints/rules.txt beside "
+                         "the program, or $TOW_DATA_DIR/rules.txt); use --rules FILE");
+            return -1;
+        }
+        path = found;
+    }
+    return tow_rules_read(path, out, diag);
+}

@@ -89,6 +89,15 @@ void tow_rules_free(tow_rules *r);
  * Writes the path to buf and returns 0, or -1 when none exists. */
 int tow_rules_find_data(const char *name, char *buf, size_t size);
 
+/* The rules a command judges by: the file at path, or the default rules
+ * file (tow_rules_find_data("rules.txt")) when path is NULL. Every command
+ * that judges entries (check, submit, tournament, design, serve) loads its
+ * rules here, so they cannot differ in what they read. 0, or -1 with the
+ * reasons in diag (a missing default file is one error without a file;
+ * a bad rules file gives its file:line errors). *out is safe to free
+ * either way. */
+int tow_rules_load(const char *path, tow_rules *out, tow_diag_list *diag);
+
 /* Does value pass limit on this side, with the rules' boundary tolerance? */
 int tow_rules_within_max(const tow_rules *r, double value, double max);
 int tow_rules_within_min(const tow_rules *r, double value, double min);
