@@ -10,7 +10,7 @@ MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
 PKGS    := nlopt jansson nettle
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Icli \
+           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Icompetition -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle) -lpthread -lm
 
@@ -23,7 +23,7 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c)
+LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c competition/*.c)
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -43,7 +43,7 @@ deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
 
-$(BUILD)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h cli/*.h) | $(DEPS_STAMP)
+$(BUILD)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h competition/*.h cli/*.h) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 

@@ -1,34 +1,23 @@
 /* cmd_tournament.c - `tow tournament DIR` and `tow league DIR`.
  *
- * The instructor's commands: the field of DIR (entry/: the scanner and the
- * entry pipeline, so the entrants are exactly what `tow check DIR` calls
- * legal), seeding, the competition (bracket/), and the output folder:
- * results.json, bracket.txt (also printed), matches/ *.mot and index.html.
- * Every file is written atomically inside --out (util's output folder: no
- * symlink followed, motion files first and results.json last), and a run
- * removes only files an earlier run made (the folder's manifest). */
+ * The instructor's commands: options parsed here, the run itself is the
+ * library's (competition/: the field of DIR exactly as `tow check DIR`
+ * judges it, seeding, the competition, and the output folder: results.json,
+ * bracket.txt (also printed), matches/ *.mot and index.html, written
+ * atomically inside --out, an earlier run's files removed only when that
+ * run made them). `tow serve` publishes through the same call. */
 #include "check_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_bracket.h"
+#include "tow_competition.h"
 #include "tow_entry.h"
 #include "tow_rules.h"
 
-#include <errno.h>
 #include <getopt.h>
-#include <limits.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-/* A league with more matches than this writes no motion files (each is
- * ~100 kB: 1,000 entries would be 50 GB) and keeps no curves. */
-#define LEAGUE_MOTION_MAX_MATCHES 2000
-#define LEAGUE_BATCH 4096           /* matches per parallel batch of a league */
-#define PAGE_SAMPLE_S 0.005         /* the page's copy of each trajectory: 5 ms */
 
 typedef struct {
     const char *cmd;                /* "tournament" or "league" */
@@ -139,168 +128,6 @@ static int parse(int argc, char **argv, args *a)
     return 0;
 }
 
-/* ---- Entrants ---- */
-
-typedef struct {
-    tow_field field;                /* the folder's entrants and the files that do not play */
-    tow_bracket_entry *entries;     /* one per entrant, models shared from field (owned) */
-} field;
-
-static void field_progress(const char *file, int index, int count, int plays, void *ctx)
-{
-    const args *a = ctx;
-    if (!plays)
-        fprintf(stderr, "tow %s: %s does not play\n", a->cmd, file);
-    if (count >= 100 && ((index + 1) % (count / 10) == 0 || index + 1 == count))
-        fprintf(stderr, "tow %s: checked %d of %d files\n", a->cmd, index + 1, count);
-}
-
-static int load_field(const args *a, const tow_rules *rules, field *f)
-{
-    tow_entry_options opt = {rules};
-    tow_diag_list diag = {0};
-    if (tow_field_load(a->dir, &opt, field_progress, (void *)a, &f->field, &diag) != 0) {
-        tow_diag_print(&diag, stderr);
-        tow_diag_free(&diag);
-        return -1;
-    }
-    tow_diag_free(&diag);
-    int n = f->field.entrant_count;
-    f->entries = calloc((size_t)n + 1, sizeof *f->entries);
-    if (!f->entries) {
-        fprintf(stderr, "tow %s: out of memory\n", a->cmd);
-        return -1;
-    }
-    for (int k = 0; k < n; k++) {
-        tow_field_entrant *en = &f->field.entrants[k];
-        tow_bracket_entry *e = &f->entries[k];
-        const char *slash = strrchr(en->entry.path, '/');
-        snprintf(e->id, sizeof e->id, "%s", en->id);
-        snprintf(e->file, sizeof e->file, "%s", slash ? slash + 1 : en->entry.path);
-        snprintf(e->muscle_name, sizeof e->muscle_name, "%s", en->entry.model.name);
-        e->qualifying_pull_m = NAN;
-        e->muscle = &en->entry.model;
-    }
-    return 0;
-}
-
-static void free_field(field *f)
-{
-    tow_field_free(&f->field);
-    free(f->entries);
-}
-
-/* ---- Output folder ---- */
-
-/* Open out (created one level deep) and, with motion, out/matches; refuse
- * the entries folder itself. Nothing is ever written through a symlink
- * inside out. */
-static tow_outdir *prepare_out(const args *a, int motion, tow_outdir **matches)
-{
-    tow_diag_list diag = {0};
-    *matches = NULL;
-    struct stat so, sd;
-    if (stat(a->out, &so) == 0 && stat(a->dir, &sd) == 0 && so.st_dev == sd.st_dev &&
-        so.st_ino == sd.st_ino) {
-        fprintf(stderr, "tow %s: --out '%s' is the entries folder; choose another folder\n",
-                a->cmd, a->out);
-        return NULL;
-    }
-    tow_outdir *out = tow_outdir_open(a->out, 1, &diag);
-    if (out && motion && !(*matches = tow_outdir_sub(out, "matches", &diag))) {
-        tow_outdir_close(out);
-        out = NULL;
-    }
-    if (!out)
-        tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
-    return out;
-}
-
-/* The main thread's per-match work: a progress line, the .mot, then a thin
- * copy of the trajectory for the page. */
-typedef struct {
-    const args *a;
-    const tow_bracket_entry *entries;
-    tow_outdir *matches;            /* where .mot files go; NULL: none are written */
-    int failures;                   /* motion files that could not be written */
-} hook_ctx;
-
-static void progress(const char *message, void *ctx)
-{
-    const hook_ctx *h = ctx;
-    fprintf(stderr, "tow %s: %s\n", h->a->cmd, message);
-}
-
-static void on_match(tow_bracket_match *m, void *ctx)
-{
-    hook_ctx *h = ctx;
-    const tow_bracket_entry *l = &h->entries[m->left], *r = &h->entries[m->right];
-    if (m->round > 0)
-        fprintf(stderr, "tow %s:   %s beats %s, x(1) = %+.3f mm%s%s\n", h->a->cmd,
-                h->entries[m->winner].id, m->winner == m->left ? r->id : l->id,
-                1000.0 * m->result.x1_m,
-                m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? ", tie-break " : "",
-                m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
-                    ? tow_match_tiebreak_name(m->result.tiebreak) : "");
-    if (!m->result.ok)
-        fprintf(stderr, "tow %s:   %s vs %s: simulation failed (%s); decided by the failure rule\n",
-                h->a->cmd, l->id, r->id, m->result.failure ? m->result.failure : "?");
-    if (h->matches && m->result.trajectory.count > 0) {
-        char name[300], title[300];
-        if (m->round > 0)
-            snprintf(name, sizeof name, "r%d-m%02d-%s-vs-%s.mot", m->round, m->index + 1,
-                     l->id, r->id);
-        else
-            snprintf(name, sizeof name, "league-%05d-%s-vs-%s.mot", m->index + 1, l->id, r->id);
-        snprintf(title, sizeof title, "%s_vs_%s", l->id, r->id);
-        tow_diag_list diag = {0};
-        char *text = tow_mot_text(title, &m->result.trajectory, l->id, r->id);
-        if (text && tow_outdir_write(h->matches, name, text, strlen(text), &diag) == 0) {
-            char rel[320];
-            snprintf(rel, sizeof rel, "matches/%s", name);
-            m->mot_file = strdup(rel);
-        } else {
-            if (!text)
-                tow_diag_add(&diag, TOW_DIAG_ERROR, name, 0, "out of memory");
-            h->failures++;
-        }
-        tow_diag_print(&diag, stderr);
-        free(text);
-        tow_diag_free(&diag);
-    }
-    tow_match_thin_trajectory(&m->result, PAGE_SAMPLE_S);
-}
-
-static int write_outputs(const args *a, tow_outdir *out, const tow_bracket_report *rep)
-{
-    tow_diag_list diag = {0};
-    char *text = tow_bracket_text(rep);
-    char *html = tow_bracket_html(rep);
-    char *json = tow_bracket_results_json(rep);
-    int rc = 0;
-    if (!text || !html || !json) {
-        fprintf(stderr, "tow %s: out of memory writing the report\n", a->cmd);
-        rc = -1;
-    }
-    /* results.json last: it is the record of a finished run. Then the
-     * manifest, which also removes what an earlier run made and this one
-     * did not make again. */
-    if (rc == 0 && (tow_outdir_write(out, "bracket.txt", text, strlen(text), &diag) ||
-                    tow_outdir_write(out, "index.html", html, strlen(html), &diag) ||
-                    tow_outdir_write(out, "results.json", json, strlen(json), &diag) ||
-                    tow_outdir_finish(out, &diag)))
-        rc = -1;
-    tow_diag_print(&diag, stderr);      /* errors, and files of the user's kept as backups */
-    if (rc == 0)
-        fputs(text, stdout);
-    tow_diag_free(&diag);
-    free(text);
-    free(html);
-    free(json);
-    return rc;
-}
-
 /* ---- The commands ---- */
 
 static int run(int argc, char **argv, int league)
@@ -318,122 +145,15 @@ static int run(int argc, char **argv, int league)
         tow_rules_free(&rules);
         return 1;
     }
-    struct stat st;
-    if (stat(a.dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        fprintf(stderr, "%s: '%s' is not a folder of entries\n", prog, a.dir);
-        tow_rules_free(&rules);
-        return 1;
-    }
-    field f;
-    memset(&f, 0, sizeof f);
-    if (load_field(&a, &rules, &f) != 0) {
-        free_field(&f);
-        tow_rules_free(&rules);
-        return 1;
-    }
-    int n = f.field.entrant_count;
-    fprintf(stderr, "%s: %d file%s, %d play, %d do%s not\n", prog, f.field.file_count,
-            f.field.file_count == 1 ? "" : "s", n, f.field.excluded_count,
-            f.field.excluded_count == 1 ? "es" : "");
-
-    long long pairs = (long long)n * (n - 1) / 2;
-    int motion = a.motion;
-    if (league && motion && pairs > LEAGUE_MOTION_MAX_MATCHES) {
-        fprintf(stderr, "tow league: %lld matches: no motion files or curves (more than %d)\n",
-                pairs, LEAGUE_MOTION_MAX_MATCHES);
-        motion = 0;
-    }
-    tow_outdir *matches = NULL;
-    tow_outdir *out = prepare_out(&a, motion, &matches);
-    if (!out) {
-        free_field(&f);
-        tow_rules_free(&rules);
-        return 1;
-    }
-    hook_ctx h = {&a, f.entries, matches, 0};
-    tow_bracket_run_options ro = {a.threads, motion, tow_match_play_fn, NULL,
-                                  on_match, &h, progress};
-
-    /* Seeding (the house muscle only for the qualifying pull). */
-    tow_muscle house_model;
-    memset(&house_model, 0, sizeof house_model);
-    tow_bracket_entry house;
-    memset(&house, 0, sizeof house);
-    int have_house = 0, rc = 0;
-    char house_path[PATH_MAX] = "";
-    tow_diag_list diag = {0};
-    if (a.seeding.kind == TOW_BRACKET_SEEDING_PULL && n > 0) {
-        if (a.house)
-            snprintf(house_path, sizeof house_path, "%s", a.house);
-        else if (tow_rules_find_data("house.msl", house_path, sizeof house_path) != 0) {
-            fprintf(stderr, "%s: cannot find the house muscle; give --house FILE or "
-                            "--seeding name|random:SEED|list:FILE\n", prog);
-            rc = 1;
-        }
-        if (rc == 0 && tow_entry_load_one(house_path, &house_model, &diag) != 0) {
-            tow_diag_print(&diag, stderr);
-            fprintf(stderr, "%s: the house muscle '%s' must load with exactly one muscle\n",
-                    prog, house_path);
-            rc = 1;
-        }
-        tow_diag_free(&diag);
-        if (rc == 0) {
-            have_house = 1;
-            snprintf(house.id, sizeof house.id, "house");
-            snprintf(house.file, sizeof house.file, "house.msl");
-            snprintf(house.muscle_name, sizeof house.muscle_name, "%s", house_model.name);
-            house.reference = 1;
-            house.muscle = &house_model;
-        }
-    }
-    int *order = calloc((size_t)n + 1, sizeof *order);
-    if (rc == 0 && (!order || tow_bracket_seed(f.entries, n, &a.seeding,
-                                               have_house ? &house : NULL, &ro, order,
-                                               &diag) != 0)) {
-        if (!order)
-            fprintf(stderr, "%s: out of memory\n", prog);
+    tow_competition_options opt = {league, a.dir, a.out, &rules, a.house, a.seeding,
+                                   a.threads, a.motion, stderr, prog};
+    tow_competition_result res;
+    int rc = tow_competition_run(&opt, &res) == 0 ? 0 : 1;
+    if (res.text)
+        fputs(res.text, stdout);    /* the bracket, or the league table, and the champion */
+    if (fflush(stdout) != 0)
         rc = 1;
-    }
-    tow_diag_print(&diag, stderr);       /* list warnings, failed qualifying pulls */
-    tow_diag_free(&diag);
-
-    tow_bracket bracket;
-    tow_league lg;
-    memset(&bracket, 0, sizeof bracket);
-    memset(&lg, 0, sizeof lg);
-    bracket.champion = -1;
-    if (rc == 0) {
-        int played = league ? tow_league_run(&lg, f.entries, n, &ro, LEAGUE_BATCH)
-                            : tow_bracket_init(&bracket, order, n) ||
-                                  tow_bracket_run(&bracket, f.entries, &ro);
-        if (played != 0) {
-            fprintf(stderr, "%s: out of memory\n", prog);
-            rc = 1;
-        }
-    }
-    if (rc == 0) {
-        tow_bracket_report rep = {league ? "league" : "tournament", f.entries, n,
-                                  f.field.excluded, f.field.excluded_count,
-                                  tow_bracket_seeding_name(a.seeding.kind), rules.path,
-                                  have_house ? house_path : NULL, league ? NULL : &bracket,
-                                  league ? &lg : NULL, motion};
-        if (write_outputs(&a, out, &rep) != 0 || h.failures > 0)
-            rc = 1;
-        if (rc == 0 && n == 0) {
-            fprintf(stderr, "%s: no qualified entries\n", prog);
-            rc = 1;
-        }
-        if (rc == 0)
-            fprintf(stderr, "%s: wrote %s/results.json, bracket.txt, index.html%s\n", prog,
-                    a.out, motion ? ", matches/" : "");
-    }
-    tow_bracket_free(&bracket);
-    tow_league_free(&lg);
-    free(order);
-    if (have_house)
-        tow_muscle_free(&house_model);
-    tow_outdir_close(out);
-    free_field(&f);
+    tow_competition_result_free(&res);
     tow_rules_free(&rules);
     return rc;
 }
