@@ -2,12 +2,22 @@
  *
  * `tow submit` and `tow serve` store through here, so a submission is kept
  * the same way whichever door it came through: atomically (util's writer),
- * never losing an earlier version (numbered backups, NAME.msl.~N~). */
+ * never losing an earlier version (numbered backups, NAME.msl.~N~).
+ *
+ * Two writers of one name at once (two uploads of a student in flight, or
+ * `tow submit` beside `tow serve`) would each link the same old version as
+ * a backup and then rename over each other, losing one version; so a store
+ * holds an exclusive lock on the submissions folder (flock of the folder
+ * itself: no lock file in it, released by the kernel if the process dies). */
 #include "tow_entry.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 static int name_char(char ch)
 {
@@ -59,6 +69,25 @@ int tow_store_submission(const char *dir, const char *name, const char *text, lo
         tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "path too long");
         return -1;
     }
-    return tow_write_file(out->path, text, (size_t)(length > 0 ? length : 0), TOW_REPLACE_BACKUP,
-                          out->backup, sizeof out->backup, &out->unchanged, diag);
+    char folder[4200];
+    snprintf(folder, sizeof folder, "%.*s", (int)dlen, dir);
+    int lock = open(folder, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (lock < 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, folder, 0, "cannot open the submissions folder: %s",
+                     errno == ENOENT ? "no such folder (create it first)" : strerror(errno));
+        return -1;
+    }
+    int rc;
+    while ((rc = flock(lock, LOCK_EX)) != 0 && errno == EINTR)
+        ;
+    if (rc != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, folder, 0, "cannot lock the submissions folder: %s",
+                     strerror(errno));
+        close(lock);
+        return -1;
+    }
+    rc = tow_write_file(out->path, text, (size_t)(length > 0 ? length : 0), TOW_REPLACE_BACKUP,
+                        out->backup, sizeof out->backup, &out->unchanged, diag);
+    close(lock);        /* releases the lock */
+    return rc;
 }
