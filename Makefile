@@ -7,12 +7,12 @@ PREFIX  ?= /usr/local
 OPT     ?= -O3 -g
 # SUNDIALS 7 headers also want MPI's include path; harmless when absent.
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
-PKGS    := nlopt jansson nettle
+PKGS    := nlopt jansson nettle libmicrohttpd
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Icompetition -Icli \
+           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Icompetition -Iserver -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle) -lpthread -lm
+LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
 
 ifeq ($(SANITIZE),1)
   OPT     = -O1 -g -fno-omit-frame-pointer
@@ -23,13 +23,21 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c competition/*.c)
+LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c competition/*.c \
+                      server/*.c)
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+# The server's HTML templates (server/pages/) are compiled in as data.
+PAGES    := $(sort $(wildcard server/pages/*))
+PAGES_C  := $(BUILD)/gen/server_pages.c
+PAGES_O  := $(BUILD)/gen/server_pages.o
+LIB_OBJ  += $(PAGES_O)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
+HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h competition/*.h \
+                       server/*.h cli/*.h)
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
@@ -43,8 +51,15 @@ deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
 
-$(BUILD)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h competition/*.h cli/*.h) | $(DEPS_STAMP)
+$(BUILD)/%.o: %.c $(HEADERS) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(PAGES_C): $(PAGES) scripts/embed-pages
+	@mkdir -p $(dir $@)
+	bash scripts/embed-pages $@ $(PAGES)
+
+$(PAGES_O): $(PAGES_C) $(HEADERS) | $(DEPS_STAMP)
 	$(CC) $(CFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)

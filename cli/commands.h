@@ -14,5 +14,7 @@ int cmd_isokinetic(int argc, char **argv);  /* cli/cmd_experiment.c */
 int cmd_sweep(int argc, char **argv);       /* cli/cmd_experiment.c */
 int cmd_plot(int argc, char **argv);        /* cli/cmd_plot.c */
 int cmd_design(int argc, char **argv);      /* cli/cmd_design.c */
+int cmd_serve(int argc, char **argv);       /* cli/cmd_serve.c */
+int cmd_roster(int argc, char **argv);      /* cli/cmd_roster.c */
 
 #endif

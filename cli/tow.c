@@ -22,6 +22,8 @@ static const tow_command commands[] = {
     {"sweep",      cmd_sweep,      "vary one design parameter against an opponent"},
     {"plot",       cmd_plot,       "plot columns of a .mot file to PNG and SVG"},
     {"design",     cmd_design,     "search for a strong legal muscle (NLopt)"},
+    {"serve",      cmd_serve,      "the class's submission server (upload, check, store, publish)"},
+    {"roster",     cmd_roster,     "make a roster with fresh tokens for tow serve"},
 };
 
 static void usage(FILE *out)

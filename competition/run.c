@@ -30,12 +30,14 @@ static void say(const tow_competition_options *opt, const char *fmt, ...)
 {
     if (!opt->log)
         return;
+    /* One write per line, so that lines of other threads writing to the
+     * same stream (a server's log) never cut into it. */
+    char line[2048];
     va_list ap;
     va_start(ap, fmt);
-    fprintf(opt->log, "%s: ", opt->prog ? opt->prog : "tow");
-    vfprintf(opt->log, fmt, ap);
-    fputc('\n', opt->log);
+    vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
+    fprintf(opt->log, "%s: %s\n", opt->prog ? opt->prog : "tow", line);
 }
 
 static void say_diag(const tow_competition_options *opt, const tow_diag_list *diag)

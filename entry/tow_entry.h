@@ -88,6 +88,12 @@ void tow_entry_errors(const tow_entry *e, tow_diag_list *diag);
  * answers. New reference; NULL when memory runs out. */
 json_t *tow_entry_json(const tow_entry *e);
 
+/* Do two built models describe the same muscle for the simulator: the
+ * same activation law and parameters, the same points of every curve and
+ * of the excitation (compared exactly), whatever their names, comments or
+ * layout? (compare.c; the instructor's duplicate finder.) 1 or 0. */
+int tow_entry_same_physics(const tow_muscle *a, const tow_muscle *b);
+
 /* ---- Every muscle of a file (no rules) -------------------------------------- */
 
 /* Read spec and build each of its muscles (the selected one for

@@ -1,0 +1,156 @@
+/* cmd_serve.c - `tow serve`: the class's submission server.
+ *
+ * Options only; the server is the library's (server/tow_server.h). */
+#include "cli_util.h"
+#include "commands.h"
+#include "tow_bracket.h"
+#include "tow_server.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PROG "tow serve"
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: tow serve --submissions DIR --roster FILE [--port N] [--bind ADDR]\n"
+            "                 [--deadline ISO-8601] [--instructor-token-file F] [options]\n\n"
+            "A web server for the class: students upload their entry with their token\n"
+            "(a form at /, or POST /api/submit); each upload is checked at once exactly\n"
+            "as `tow check` checks a file and, when legal, stored as DIR/NAME.msl exactly\n"
+            "as `tow submit --as NAME` stores it (atomic, earlier versions kept as\n"
+            "NAME.msl.~N~). NAME is the student's roster name. A student's page lists\n"
+            "their versions, verdicts and qualifying pull; the instructor's page lists the\n"
+            "class, flags duplicate entries and publishes the tournament at /results/.\n\n"
+            "  --submissions DIR  the submissions folder (must exist)\n"
+            "  --roster FILE      one student a line: NAME TOKEN (# comments); make one\n"
+            "                     with `tow roster NAME... > roster.txt`\n"
+            "  --port N           TCP port (default %d; 0: any free port)\n"
+            "  --bind ADDR        numeric address to listen on (default %s: this\n"
+            "                     machine only; 0.0.0.0 for the class's network)\n"
+            "  --deadline T       refuse uploads after T (403), e.g. 2025-05-01T17:00:00Z,\n"
+            "                     2025-05-01T17:00+02:00, or 2025-05-01T17:00 (local time)\n"
+            "  --instructor-token-file F\n"
+            "                     the instructor's token (first line of F); without it\n"
+            "                     there is no instructor page\n"
+            "  --publish DIR      where the tournament page goes (default results)\n"
+            "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
+            "  --house FILE       house muscle (default: the shipped constraints/house.msl)\n"
+            "  --max-body BYTES   request body limit, 413 above (default %ld)\n"
+            "  --connections N    open connections at once (default %d)\n"
+            "  --rate N           uploads per student per minute, in bursts of N (default %d)\n"
+            "  --timeout S        close a connection silent for S seconds (default %d)\n"
+            "  --request-timeout S  cut off a request still arriving after S seconds\n"
+            "                     (default %d)\n"
+            "  --jobs N           matches in parallel when the tournament runs (default: all\n"
+            "                     cores)\n"
+            "  --help             this text\n\n"
+            "Prints `listening on http://ADDR:PORT/` on stdout once it serves; the log\n"
+            "(one line per request, never a token) goes to stderr. SIGTERM or SIGINT\n"
+            "(Ctrl-C): stop accepting, answer the requests in flight, exit.\n\n"
+            "Exit status: 0 stopped by SIGTERM or SIGINT, 1 cannot start (roster, rules,\n"
+            "folder or port: the log says which and what to do), 2 wrong call.\n",
+            TOW_SERVER_DEFAULT_PORT, TOW_SERVER_DEFAULT_BIND, TOW_SERVER_DEFAULT_MAX_BODY,
+            TOW_SERVER_DEFAULT_CONNECTIONS, TOW_SERVER_DEFAULT_RATE, TOW_SERVER_DEFAULT_IDLE_S,
+            TOW_SERVER_DEFAULT_REQUEST_S);
+}
+
+int cmd_serve(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"submissions", required_argument, NULL, 's'},
+        {"roster", required_argument, NULL, 'r'},
+        {"port", required_argument, NULL, 'p'},
+        {"bind", required_argument, NULL, 'b'},
+        {"deadline", required_argument, NULL, 'd'},
+        {"instructor-token-file", required_argument, NULL, 'i'},
+        {"publish", required_argument, NULL, 'P'},
+        {"rules", required_argument, NULL, 'R'},
+        {"house", required_argument, NULL, 'H'},
+        {"max-body", required_argument, NULL, 'm'},
+        {"connections", required_argument, NULL, 'c'},
+        {"rate", required_argument, NULL, 'a'},
+        {"timeout", required_argument, NULL, 't'},
+        {"request-timeout", required_argument, NULL, 'T'},
+        {"jobs", required_argument, NULL, 'j'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    tow_server_options o;
+    tow_server_default_options(&o);
+    o.threads = tow_match_default_threads();
+    int c;
+    long n;
+    char err[300];
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
+        switch (c) {
+        case 's': o.submissions_dir = optarg; break;
+        case 'r': o.roster_path = optarg; break;
+        case 'b': o.bind_addr = optarg; break;
+        case 'i': o.instructor_token_path = optarg; break;
+        case 'P': o.publish_dir = optarg; break;
+        case 'R': o.rules_path = optarg; break;
+        case 'H': o.house_path = optarg; break;
+        case 'p':
+            if (cli_long("serve", "--port", optarg, 0, 65535, &n))
+                return 2;
+            o.port = (int)n;
+            break;
+        case 'd':
+            if (tow_deadline_parse(optarg, &o.deadline, err, sizeof err) != 0) {
+                fprintf(stderr, PROG ": --deadline %s\n", err);
+                return 2;
+            }
+            o.has_deadline = 1;
+            break;
+        case 'm':
+            if (cli_long("serve", "--max-body", optarg, 1024, 64L * 1024 * 1024, &n))
+                return 2;
+            o.max_body_bytes = n;
+            break;
+        case 'c':
+            if (cli_long("serve", "--connections", optarg, 1, 100000, &n))
+                return 2;
+            o.max_connections = (int)n;
+            break;
+        case 'a':
+            if (cli_long("serve", "--rate", optarg, 1, 1000000, &n))
+                return 2;
+            o.rate_per_minute = (int)n;
+            break;
+        case 't':
+            if (cli_long("serve", "--timeout", optarg, 1, 86400, &n))
+                return 2;
+            o.idle_timeout_s = (int)n;
+            break;
+        case 'T':
+            if (cli_long("serve", "--request-timeout", optarg, 1, 86400, &n))
+                return 2;
+            o.request_timeout_s = (int)n;
+            break;
+        case 'j':
+            if (cli_long("serve", "--jobs", optarg, 1, 1024, &n))
+                return 2;
+            o.threads = (int)n;
+            break;
+        case 'h': usage(stdout); return 0;
+        default:
+            cli_bad_option("serve", c, argc, argv);
+            return 2;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, PROG ": unexpected argument '%s'; see 'tow serve --help'\n", argv[optind]);
+        return 2;
+    }
+    if (!o.submissions_dir || !o.roster_path) {
+        fprintf(stderr, PROG ": %s is required; see 'tow serve --help'\n",
+                !o.submissions_dir ? "--submissions DIR" : "--roster FILE");
+        return 2;
+    }
+    return tow_server_run(&o);
+}

@@ -1,0 +1,278 @@
+/* server_internal.h - what the files of server/ share (tow_server.h has
+ * the map). Not a public interface: the unit tests include it to test the
+ * pieces (roster, rate, escaping, templates) without a socket. */
+#ifndef TOW_SERVER_INTERNAL_H
+#define TOW_SERVER_INTERNAL_H
+
+#include <microhttpd.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stddef.h>
+
+#include "tow_bracket.h"
+#include "tow_entry.h"
+#include "tow_rules.h"
+#include "tow_server.h"
+#include "tow_util.h"
+
+/* ---- Roster and tokens (roster.c) ---------------------------------------------- */
+
+#define TOW_TOKEN_HASH_BYTES 32         /* SHA-256 of a token */
+
+typedef struct {
+    char name[TOW_STORE_NAME_MAX + 1];  /* roster name = submission name (NAME.msl) */
+    unsigned char token_hash[TOW_TOKEN_HASH_BYTES]; /* SHA-256 of the token: the token
+                                           itself is not kept, so no page or log can
+                                           show it */
+    double rate_tokens;                 /* uploads left in its rate bucket */
+    double rate_updated_s;              /* monotonic time the bucket was last refilled, s */
+} tow_student;
+
+typedef struct {
+    int count;                          /* students */
+    tow_student *students;              /* in roster order (owned) */
+    int has_instructor;                 /* 1 when an instructor token was loaded */
+    unsigned char instructor_hash[TOW_TOKEN_HASH_BYTES]; /* SHA-256 of the instructor's token */
+} tow_roster;
+
+#define TOW_WHO_NOBODY    (-1)          /* no token, or a token nobody holds */
+#define TOW_WHO_INSTRUCTOR (-2)         /* the instructor's token */
+
+/* Read a roster: NAME TOKEN a line, '#' comments, blank lines. Names are
+ * submission names (tow_store_name_valid), tokens 1 to
+ * TOW_TOKEN_MAX_CHARS characters of A-Z a-z 0-9 - _ . ~ (URL-safe). A
+ * repeated name or token is an error; a short token a warning. Messages
+ * name the line, never the token. 0, or -1 (diag). */
+int tow_roster_load(const char *path, tow_roster *out, tow_diag_list *diag);
+
+/* The instructor's token: the first line of path that is not blank or a
+ * comment, with the token rules above; refused when a student holds it.
+ * 0, or -1 (diag). */
+int tow_roster_load_instructor(tow_roster *r, const char *path, tow_diag_list *diag);
+
+/* Who holds token (len bytes): a student index, TOW_WHO_INSTRUCTOR or
+ * TOW_WHO_NOBODY. Hashes the token and compares the digest with every
+ * holder's in constant time, visiting all of them whatever matches, so the
+ * time taken says nothing about the token. */
+int tow_roster_lookup(const tow_roster *r, const char *token, size_t len);
+
+/* Equal in constant time for n bytes (no early exit). 1 or 0. */
+int tow_ct_equal(const void *a, const void *b, size_t n);
+
+/* Is this a token character (A-Z a-z 0-9 - _ . ~)? */
+int tow_token_char(int c);
+
+void tow_roster_free(tow_roster *r);
+
+/* ---- Limits (limits.c) ------------------------------------------------------------- */
+
+/* Monotonic seconds (CLOCK_MONOTONIC): for rates and timeouts, which a
+ * change of the wall clock must not move. */
+double tow_now_s(void);
+
+/* A token bucket of per_minute uploads refilled at per_minute per minute:
+ * take one. 1 when allowed; 0 when empty, with the seconds until the next
+ * upload is allowed in *retry_s. The caller holds the lock that guards the
+ * bucket. A fresh bucket (updated_s 0) is full. */
+int tow_rate_take(double *tokens, double *updated_s, int per_minute, double now_s,
+                  double *retry_s);
+
+/* ---- Pages (pages.c, pages/ embedded as server_pages.c) ------------------------------- */
+
+/* One embedded file of server/pages/ (generated at build time). */
+typedef struct {
+    const char *name;                   /* file name, e.g. "home.html" */
+    const unsigned char *data;          /* its bytes */
+    size_t size;                        /* their number */
+} tow_page_file;
+
+extern const tow_page_file tow_server_page_files[];  /* ends with {NULL, NULL, 0} */
+
+/* The embedded file named name, or NULL. */
+const tow_page_file *tow_page_find(const char *name);
+
+/* Append s HTML-escaped (& < > " ' become entities; the text is first made
+ * valid UTF-8 with control characters replaced, tow_utf8_clean). */
+void tow_html_escape(tow_strbuf *b, const char *s);
+
+/* A template's values: {{key}} is replaced by text HTML-escaped, {{{key}}}
+ * by html as it is (a fragment this code built from escaped parts). */
+typedef struct {
+    const char *key;                    /* placeholder name */
+    const char *text;                   /* value to escape, or NULL */
+    const char *html;                   /* value inserted as it is (when text is NULL) */
+} tow_page_value;
+
+/* Render the embedded template name with values[0..n) into b. A
+ * placeholder without a value, or an unknown template, is a bug: -1 (and
+ * nothing is appended). 0 otherwise. */
+int tow_page_render(tow_strbuf *b, const char *name, const tow_page_value *values, int n);
+
+/* A whole page: layout.html around the body, with the title. Caller frees;
+ * NULL on a bug or out of memory. */
+char *tow_page_wrap(const char *title, const char *body_html);
+
+/* ---- Verdicts of stored versions (student.c) ------------------------------------------- */
+
+typedef struct {
+    char sha256[TOW_SHA256_HEX_SIZE];   /* of the bytes judged */
+    int valid;                          /* 1: legal under the server's rules */
+    char broken[160];                   /* the broken rule ids, "volume, power" ("" if legal) */
+    char muscle[TOW_NAME_MAX];          /* muscle name (untrusted: escape) */
+    int has_pull;                       /* 1: pull_m was computed (legal entries) */
+    double pull_m;                      /* qualifying pull against the house muscle at t = 1 s,
+                                           m toward the entry's own side */
+} tow_verdict;
+
+#define TOW_VERDICT_CACHE 4096          /* verdicts kept, by SHA-256 */
+
+/* One stored version of a student's entry. */
+typedef struct {
+    char file[TOW_STORE_NAME_MAX + 32]; /* NAME.msl or NAME.msl.~N~ */
+    long number;                        /* N of a kept version, 0 for the current entry */
+    time_t stored;                      /* when it was stored (the file's mtime) */
+    long bytes;                         /* its size */
+    tow_verdict verdict;                /* its verdict now */
+} tow_version;
+
+/* ---- The server ---------------------------------------------------------------------- */
+
+/* One connection, known to the reaper (server.c). */
+typedef struct tow_conn {
+    int fd;                             /* its socket */
+    double request_started_s;           /* monotonic time the current request began to
+                                           arrive (connection start, or the end of the
+                                           previous response), s */
+    int receiving;                      /* 1 until the current request has arrived whole */
+    int reaped;                         /* 1 once the reaper has cut it off */
+    struct tow_conn *prev, *next;       /* the server's list */
+} tow_conn;
+
+typedef struct {
+    const tow_server_options *opt;      /* as given */
+    tow_roster roster;                  /* who is who */
+    tow_rules rules;                    /* the rules every upload is judged by */
+    int have_house;                     /* 1 once house_model is loaded */
+    char house_path[4096];              /* the house muscle's file (also the tournament's) */
+    tow_muscle house_model;             /* the house muscle (qualifying pulls) */
+    tow_bracket_entry house;            /* it, as the reference entry */
+    char deadline_text[32];             /* the deadline as ISO-8601 UTC ("" if none) */
+    struct MHD_Daemon *daemon;          /* the HTTP server */
+    atomic_int stopping;                /* 1 after SIGTERM/SIGINT: new requests get 503 */
+    atomic_int in_flight;               /* requests begun and not yet completed */
+    pthread_mutex_t lock;               /* guards rate buckets, the verdict cache and
+                                           the connection list */
+    tow_verdict *cache;                 /* verdicts by SHA-256, TOW_VERDICT_CACHE slots (owned) */
+    int cache_count;                    /* slots used */
+    pthread_mutex_t tournament_lock;    /* one tournament run at a time */
+    pthread_mutex_t log_lock;           /* keeps a group of diagnostic lines together (each
+                                           single line is one stdio call anyway) */
+    tow_conn *conns;                    /* open connections (the reaper's list) */
+} tow_srv;
+
+/* A log line "tow serve: ..." (with the time), whole. Never give it a token. */
+void tow_srv_log(tow_srv *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* The verdict of bytes already read (cached by SHA-256; the pull computed
+ * for legal entries when want_pull). Fills *v; 0, or -1 out of memory. */
+int tow_srv_verdict(tow_srv *s, const char *name, const char *text, long len, int want_pull,
+                    tow_verdict *v);
+
+/* The verdict of an entry already judged (e.g. an upload), cached like the
+ * above; the pull computed when want_pull and the entry is legal. */
+void tow_srv_verdict_of(tow_srv *s, const tow_entry *e, int want_pull, tow_verdict *v);
+
+/* The qualifying pull of a built muscle against the house muscle, m. */
+double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id);
+
+/* Is file NAME.msl (0) or a kept version NAME.msl.~N~ (N)? -1 otherwise. */
+long tow_srv_version_number(const char *file, const char *name);
+
+/* A student's stored versions, current first, then kept ones newest first.
+ * *out allocated (free it); returns the count, or -1 (folder unreadable,
+ * memory). want_pull: compute the pull of every legal version. */
+int tow_srv_versions(tow_srv *s, const char *name, int want_pull, tow_version **out);
+
+/* ---- Requests (routes.c and the handlers) ----------------------------------------------- */
+
+typedef enum {
+    TOW_ROUTE_HOME = 0,                 /* GET / */
+    TOW_ROUTE_SUBMIT,                   /* POST /submit (HTML) and /api/submit (JSON) */
+    TOW_ROUTE_STUDENT,                  /* /me (HTML), /api/me (JSON) */
+    TOW_ROUTE_CLASS,                    /* /instructor (HTML), /api/class (JSON) */
+    TOW_ROUTE_TOURNAMENT,               /* POST /instructor/tournament, /api/tournament */
+    TOW_ROUTE_RESULTS,                  /* GET /results/... (the published page) */
+    TOW_ROUTE_NOT_FOUND                 /* anything else */
+} tow_route;
+
+#define TOW_FIELD_TOKEN_MAX (TOW_TOKEN_MAX_CHARS + 1) /* longest token field kept, bytes */
+
+/* One request's state across the handler's calls. */
+typedef struct {
+    tow_srv *srv;                       /* the server */
+    tow_route route;                    /* what was asked for */
+    int api;                            /* 1: answer JSON (/api/...), 0: HTML */
+    int post;                           /* 1: method POST */
+    struct MHD_PostProcessor *pp;       /* MHD's body parser, NULL without a body (owned) */
+    tow_strbuf file;                    /* the field `file`: the uploaded bytes */
+    int has_file;                       /* 1 once a field `file` was seen */
+    char token[TOW_FIELD_TOKEN_MAX + 1];/* the field `token`, or the Bearer token */
+    size_t token_len;                   /* its length */
+    int token_bad;                      /* 1: a token longer than any roster token was sent */
+    int bearer;                         /* 1: the token came in an Authorization header */
+    long body_bytes;                    /* body bytes received so far */
+    int too_big;                        /* 1: the body went over the limit (413) */
+    int malformed;                      /* 1: MHD's post processor could not parse it (400) */
+    int queued;                         /* 1 once a response was queued */
+    unsigned status;                    /* the status answered (for the log) */
+    char who[TOW_STORE_NAME_MAX + 16];  /* who it was, for the log ("-" before auth) */
+    char path[160];                     /* the URL path, cleaned and cut, for the log */
+    char method[16];                    /* the method, for the log */
+    double started_s;                   /* monotonic time it began, s */
+    tow_conn *conn;                     /* its connection's reaper record, or NULL */
+} tow_request;
+
+/* Queue an answer (respond.c). The body is copied. kind chooses the
+ * content type and security headers: "html", "json", "text". Records the
+ * status in r. MHD_YES or MHD_NO. */
+enum MHD_Result tow_respond(struct MHD_Connection *c, tow_request *r, unsigned status,
+                            const char *kind, const char *body, size_t len);
+
+/* An error as JSON {"error": message, "status": N} or as an HTML page,
+ * per r->api. message is plain text (escaped for HTML). */
+enum MHD_Result tow_respond_error(struct MHD_Connection *c, tow_request *r, unsigned status,
+                                  const char *message);
+
+/* The same with extra headers (name/value pairs, NULL-terminated). */
+enum MHD_Result tow_respond_error_with(struct MHD_Connection *c, tow_request *r,
+                                       unsigned status, const char *message,
+                                       const char *const *headers);
+
+/* tow_respond with extra headers: name/value pairs, NULL-terminated. */
+enum MHD_Result tow_respond_with(struct MHD_Connection *c, tow_request *r, unsigned status,
+                                 const char *kind, const char *body, size_t len,
+                                 const char *const *headers);
+
+/* The handlers, called once the request has arrived whole and its token
+ * (if any) is known. who: a student index or TOW_WHO_INSTRUCTOR; the
+ * routes check who may ask before calling. */
+enum MHD_Result tow_handle_home(struct MHD_Connection *c, tow_request *r);
+enum MHD_Result tow_handle_submit(struct MHD_Connection *c, tow_request *r, int student);
+enum MHD_Result tow_handle_student(struct MHD_Connection *c, tow_request *r, int student);
+enum MHD_Result tow_handle_class(struct MHD_Connection *c, tow_request *r);
+enum MHD_Result tow_handle_tournament(struct MHD_Connection *c, tow_request *r);
+enum MHD_Result tow_handle_results(struct MHD_Connection *c, tow_request *r, const char *url);
+
+/* The student page's body (versions table and pull), for /me and after an
+ * upload. Appends to b; 0 or -1. */
+int tow_student_fragment(tow_srv *s, int student, tow_strbuf *b);
+
+/* The request handler and its companions for MHD (routes.c). */
+enum MHD_Result tow_route_request(void *cls, struct MHD_Connection *c, const char *url,
+                                  const char *method, const char *version,
+                                  const char *upload_data, size_t *upload_data_size,
+                                  void **con_cls);
+void tow_route_completed(void *cls, struct MHD_Connection *c, void **con_cls,
+                         enum MHD_RequestTerminationCode toe);
+
+#endif

@@ -1,0 +1,355 @@
+/* student.c - a student's stored versions and their verdicts
+ * (server_internal.h).
+ *
+ * The versions are the store's own files: DIR/NAME.msl (the current entry)
+ * and DIR/NAME.msl.~N~ (the earlier ones tow_store_submission kept), so
+ * the page shows what is on disk, whichever door stored it. Each is judged
+ * by the server's rules now; verdicts and qualifying pulls are cached by
+ * SHA-256, as the same bytes always get the same verdict. */
+#include "server_internal.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ---- Verdicts ---- */
+
+double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id)
+{
+    /* Seeding's qualifying pull (bracket/seeding.c): the entry on the left
+     * against the house muscle, how far it pulled toward its own side. */
+    tow_bracket_entry me;
+    memset(&me, 0, sizeof me);
+    snprintf(me.id, sizeof me.id, "%s", id);
+    snprintf(me.file, sizeof me.file, "%s", id);
+    snprintf(me.muscle_name, sizeof me.muscle_name, "%s", m->name);
+    me.qualifying_pull_m = NAN;
+    me.muscle = m;
+    tow_match_result res;
+    tow_match_play(&me, &s->house, 0, &res);
+    double pull = tow_match_pull_m(&res, 0);
+    tow_match_result_free(&res);
+    /* MHD's connection threads come and go: give the solver memory back now. */
+    tow_match_thread_done();
+    return pull;
+}
+
+static int cache_find(tow_srv *s, const char *sha256, int want_pull, tow_verdict *v)
+{
+    int hit = 0;
+    pthread_mutex_lock(&s->lock);
+    for (int i = 0; i < s->cache_count && !hit; i++)
+        if (!strcmp(s->cache[i].sha256, sha256) &&
+            (!want_pull || !s->cache[i].valid || s->cache[i].has_pull)) {
+            *v = s->cache[i];
+            hit = 1;
+        }
+    pthread_mutex_unlock(&s->lock);
+    return hit;
+}
+
+static void cache_put(tow_srv *s, const tow_verdict *v)
+{
+    pthread_mutex_lock(&s->lock);
+    int slot = -1;
+    for (int i = 0; i < s->cache_count && slot < 0; i++)
+        if (!strcmp(s->cache[i].sha256, v->sha256))
+            slot = i;
+    if (slot < 0) {
+        if (s->cache_count == TOW_VERDICT_CACHE)
+            s->cache_count = 0;     /* full: start again (verdicts are cheap to redo) */
+        slot = s->cache_count++;
+    }
+    s->cache[slot] = *v;
+    pthread_mutex_unlock(&s->lock);
+}
+
+void tow_srv_verdict_of(tow_srv *s, const tow_entry *e, int want_pull, tow_verdict *v)
+{
+    memset(v, 0, sizeof *v);
+    snprintf(v->sha256, sizeof v->sha256, "%s", e->sha256);
+    if (cache_find(s, v->sha256, want_pull, v))
+        return;
+    const tow_check_report *r = &e->report;
+    v->valid = r->valid;
+    v->pull_m = NAN;
+    snprintf(v->muscle, sizeof v->muscle, "%s", r->muscle ? r->muscle : "");
+    /* Each broken rule once, in report order. */
+    int listed[TOW_RULE_COUNT] = {0};
+    size_t used = 0;
+    for (int k = 0; k < r->result_count; k++) {
+        const tow_check_result *x = &r->results[k];
+        if (x->status != TOW_CHECK_FAIL || listed[x->rule])
+            continue;
+        listed[x->rule] = 1;
+        int n = snprintf(v->broken + used, sizeof v->broken - used, "%s%s", used ? ", " : "",
+                         tow_rule_name(x->rule));
+        if (n < 0 || (size_t)n >= sizeof v->broken - used)
+            break;
+        used += (size_t)n;
+    }
+    if (want_pull && e->built) {
+        v->pull_m = tow_srv_pull(s, &e->model, r->muscle ? r->muscle : "entry");
+        v->has_pull = 1;
+    }
+    cache_put(s, v);
+}
+
+int tow_srv_verdict(tow_srv *s, const char *name, const char *text, long len, int want_pull,
+                    tow_verdict *v)
+{
+    char sha[TOW_SHA256_HEX_SIZE];
+    tow_sha256_hex(text, (size_t)len, sha);
+    if (cache_find(s, sha, want_pull, v))
+        return 0;
+    tow_entry e;
+    tow_entry_options opt = {&s->rules};
+    int rc = tow_entry_load_text(name, text, len, NULL, NULL, &opt, &e);
+    if (rc == 0)
+        tow_srv_verdict_of(s, &e, want_pull, v);
+    tow_entry_free(&e);
+    return rc;
+}
+
+/* ---- Versions ---- */
+
+long tow_srv_version_number(const char *file, const char *name)
+{
+    size_t n = strlen(name);
+    if (strncmp(file, name, n) || strncmp(file + n, ".msl", 4))
+        return -1;
+    const char *rest = file + n + 4;
+    if (!*rest)
+        return 0;
+    if (strncmp(rest, ".~", 2))
+        return -1;
+    char *end;
+    long k = strtol(rest + 2, &end, 10);
+    return end != rest + 2 && k > 0 && !strcmp(end, "~") ? k : -1;
+}
+
+static int by_version(const void *pa, const void *pb)
+{
+    const tow_version *a = pa, *b = pb;
+    if ((a->number == 0) != (b->number == 0))
+        return a->number == 0 ? -1 : 1;     /* the current entry first */
+    return a->number < b->number ? 1 : a->number > b->number ? -1 : 0;   /* newest first */
+}
+
+int tow_srv_versions(tow_srv *s, const char *name, int want_pull, tow_version **out)
+{
+    *out = NULL;
+    int dfd = open(s->opt->submissions_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    DIR *dir = dfd >= 0 ? fdopendir(dfd) : NULL;
+    if (!dir) {
+        if (dfd >= 0)
+            close(dfd);
+        tow_srv_log(s, "cannot read %s: %s", s->opt->submissions_dir, strerror(errno));
+        return -1;
+    }
+    int count = 0, cap = 0, rc = 0;
+    tow_version *v = NULL;
+    struct dirent *d;
+    while (rc == 0 && (d = readdir(dir))) {
+        long k = tow_srv_version_number(d->d_name, name);
+        struct stat st;
+        if (k < 0 || strlen(d->d_name) >= sizeof v->file ||
+            fstatat(dfd, d->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+            continue;
+        if (count == cap) {
+            int ncap = cap ? 2 * cap : 8;
+            tow_version *p = realloc(v, (size_t)ncap * sizeof *p);
+            if (!p) {
+                rc = -1;
+                break;
+            }
+            v = p;
+            cap = ncap;
+        }
+        tow_version *x = &v[count];
+        memset(x, 0, sizeof *x);
+        memcpy(x->file, d->d_name, strlen(d->d_name) + 1);   /* fits: checked above */
+        x->number = k;
+        x->stored = st.st_mtime;
+        x->bytes = (long)st.st_size;
+        count++;
+    }
+    closedir(dir);
+    if (rc == 0)
+        qsort(v, (size_t)count, sizeof *v, by_version);
+    /* Judge each version (outside the folder walk: a judgment takes a while). */
+    for (int i = 0; rc == 0 && i < count; i++) {
+        char path[4400], err[256], *text = NULL;
+        long len = 0;
+        snprintf(path, sizeof path, "%s/%s", s->opt->submissions_dir, v[i].file);
+        if (tow_read_file(path, TOW_MSL_MAX_FILE_BYTES, &text, &len, err, sizeof err) != 0) {
+            snprintf(v[i].verdict.broken, sizeof v[i].verdict.broken, "unreadable");
+            v[i].verdict.pull_m = NAN;
+            continue;
+        }
+        char label[TOW_STORE_NAME_MAX + 8];
+        snprintf(label, sizeof label, "%s.msl", name);
+        if (tow_srv_verdict(s, label, text, len, want_pull, &v[i].verdict) != 0)
+            rc = -1;
+        free(text);
+    }
+    if (rc != 0) {
+        free(v);
+        return -1;
+    }
+    *out = v;
+    return count;
+}
+
+/* ---- The student's page ---- */
+
+static void format_pull(char *buf, size_t size, const tow_verdict *v)
+{
+    if (v->has_pull && isfinite(v->pull_m))
+        snprintf(buf, size, "%+.3f mm", 1000.0 * v->pull_m);
+    else
+        snprintf(buf, size, "%s", v->valid ? "-" : "does not play");
+}
+
+static void format_time(char *buf, size_t size, time_t t)
+{
+    struct tm tm;
+    if (!gmtime_r(&t, &tm) || !strftime(buf, size, "%Y-%m-%d %H:%M:%S UTC", &tm))
+        snprintf(buf, size, "?");
+}
+
+int tow_student_fragment(tow_srv *s, int student, tow_strbuf *b)
+{
+    const char *name = s->roster.students[student].name;
+    tow_version *v;
+    int n = tow_srv_versions(s, name, 1, &v);
+    if (n < 0)
+        return -1;
+    tow_strbuf rows = {0};
+    int rc = 0;
+    for (int i = 0; rc == 0 && i < n; i++) {
+        char label[64], when[64], pull[64], verdict[200];
+        if (v[i].number == 0)
+            snprintf(label, sizeof label, "current");
+        else
+            snprintf(label, sizeof label, "kept ~%ld~", v[i].number);
+        format_time(when, sizeof when, v[i].stored);
+        format_pull(pull, sizeof pull, &v[i].verdict);
+        if (v[i].verdict.valid)
+            snprintf(verdict, sizeof verdict, "legal");
+        else
+            snprintf(verdict, sizeof verdict, "ILLEGAL: %s", v[i].verdict.broken);
+        tow_page_value row[] = {
+            {"class", v[i].number == 0 ? "current" : "kept", NULL},
+            {"label", label, NULL},
+            {"stored", when, NULL},
+            {"sha256", v[i].verdict.sha256, NULL},
+            {"muscle", v[i].verdict.muscle, NULL},
+            {"verdict", verdict, NULL},
+            {"verdict_class", v[i].verdict.valid ? "legal" : "illegal", NULL},
+            {"pull", pull, NULL},
+        };
+        rc = tow_page_render(&rows, "version_row.html", row, 8);
+    }
+    char summary[300];
+    if (n == 0)
+        snprintf(summary, sizeof summary, "Nothing stored yet: upload your entry above.");
+    else if (v[0].number != 0)
+        snprintf(summary, sizeof summary, "No current entry (only kept versions).");
+    else if (v[0].verdict.has_pull && isfinite(v[0].verdict.pull_m))
+        snprintf(summary, sizeof summary, "Your current entry pulls the block %.3f mm %s at "
+                 "t = 1 s against the house muscle: the qualifying pull that seeds the "
+                 "tournament.", 1000.0 * fabs(v[0].verdict.pull_m),
+                 v[0].verdict.pull_m >= 0 ? "toward your side" : "toward the house muscle");
+    else
+        snprintf(summary, sizeof summary, "Your current entry does not play under today's "
+                 "rules: upload a legal one.");
+    char count[32];
+    snprintf(count, sizeof count, "%d", n);
+    char *rows_html = tow_strbuf_finish(&rows);
+    tow_page_value val[] = {
+        {"name", name, NULL},
+        {"summary", summary, NULL},
+        {"count", count, NULL},
+        {"rows", NULL, rows_html ? rows_html : ""},
+    };
+    if (rc == 0 && rows_html)
+        rc = tow_page_render(b, "student.html", val, 4);
+    else
+        rc = -1;
+    free(rows_html);
+    free(v);
+    return rc;
+}
+
+static json_t *num_or_null(int has, double v)
+{
+    return has && isfinite(v) ? json_real(v) : json_null();
+}
+
+static enum MHD_Result student_json(struct MHD_Connection *c, tow_request *r, int student)
+{
+    tow_srv *s = r->srv;
+    const char *name = s->roster.students[student].name;
+    tow_version *v;
+    int n = tow_srv_versions(s, name, 1, &v);
+    if (n < 0)
+        return tow_respond_error(c, r, 500, "cannot list your versions now; try again");
+    json_t *arr = json_array();
+    int bad = !arr;
+    for (int i = 0; !bad && i < n; i++) {
+        char when[32];
+        tow_deadline_format(v[i].stored, when, sizeof when);
+        json_t *o = json_pack("{s:s, s:b, s:I, s:s, s:I, s:s, s:b, s:s, s:o}", "file", v[i].file,
+                              "current", v[i].number == 0, "number", (json_int_t)v[i].number,
+                              "stored", when, "bytes", (json_int_t)v[i].bytes, "sha256",
+                              v[i].verdict.sha256, "valid", v[i].verdict.valid, "broken",
+                              v[i].verdict.broken, "qualifying_pull_m",
+                              num_or_null(v[i].verdict.has_pull, v[i].verdict.pull_m));
+        bad = !o || json_array_append_new(arr, o) != 0;
+    }
+    int cur = n > 0 && v[0].number == 0;
+    json_t *top = bad ? NULL
+                      : json_pack("{s:s, s:o, s:o, s:o}", "name", name, "versions", arr,
+                                  "qualifying_pull_m",
+                                  num_or_null(cur && v[0].verdict.has_pull,
+                                              cur ? v[0].verdict.pull_m : NAN),
+                                  "deadline", s->deadline_text[0]
+                                                  ? json_string(s->deadline_text)
+                                                  : json_null());
+    if (!top && !bad)
+        arr = NULL;             /* json_pack's "o" took it even on failure */
+    if (bad)
+        json_decref(arr);
+    free(v);
+    char *text = top ? json_dumps(top, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
+    json_decref(top);
+    enum MHD_Result rc = text ? tow_respond(c, r, 200, "json", text, strlen(text))
+                              : tow_respond_error(c, r, 500, "out of memory");
+    free(text);
+    return rc;
+}
+
+enum MHD_Result tow_handle_student(struct MHD_Connection *c, tow_request *r, int student)
+{
+    if (r->api)
+        return student_json(c, r, student);
+    tow_strbuf b = {0};
+    if (tow_student_fragment(r->srv, student, &b) != 0) {
+        tow_strbuf_free(&b);
+        return tow_respond_error(c, r, 500, "cannot list your versions now; try again");
+    }
+    char *body = tow_strbuf_finish(&b);
+    char *page = body ? tow_page_wrap("Your entries", body) : NULL;
+    free(body);
+    enum MHD_Result rc = page ? tow_respond(c, r, 200, "html", page, strlen(page))
+                              : tow_respond_error(c, r, 500, "out of memory");
+    free(page);
+    return rc;
+}
