@@ -1,0 +1,331 @@
+/* test_server.c - the pieces of `tow serve` that need no socket: roster
+ * and tokens, the rate bucket, the deadline, HTML escaping, templates, and
+ * the duplicate finder's physical comparison. (tests/cli/test_serve.sh
+ * tests the server itself over HTTP.) */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "server_internal.h"
+#include "tow_entry.h"
+
+#define ENTRIES TOW_SOURCE_ROOT "/entries"
+
+static char *write_temp(const char *text)
+{
+    char *path = strdup("/tmp/tow-test-server-XXXXXX");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    assert_int_equal(write(fd, text, strlen(text)), (ssize_t)strlen(text));
+    close(fd);
+    return path;
+}
+
+static int has_text(const tow_diag_list *d, const char *s)
+{
+    for (int i = 0; i < d->count; i++)
+        if (strstr(d->items[i].message, s))
+            return 1;
+    return 0;
+}
+
+/* ---- Tokens ---- */
+
+static void test_ct_equal(void **state)
+{
+    (void)state;
+    assert_true(tow_ct_equal("abcdef", "abcdef", 6));
+    assert_false(tow_ct_equal("abcdef", "abcdeg", 6));
+    assert_false(tow_ct_equal("xbcdef", "abcdef", 6));
+    assert_true(tow_ct_equal("", "", 0));
+}
+
+static void test_tokens_are_fresh_base64url(void **state)
+{
+    (void)state;
+    enum { N = 500 };
+    static char toks[N][TOW_TOKEN_CHARS + 1];
+    for (int i = 0; i < N; i++) {
+        assert_int_equal(tow_token_generate(toks[i]), 0);
+        assert_int_equal(strlen(toks[i]), TOW_TOKEN_CHARS);
+        for (int k = 0; k < TOW_TOKEN_CHARS; k++)
+            assert_true(strchr("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                               "0123456789-_", toks[i][k]) != NULL);
+        for (int j = 0; j < i; j++)
+            assert_string_not_equal(toks[i], toks[j]);
+    }
+    /* >= 128 bits: 24 characters of 6 bits. */
+    assert_true(6 * TOW_TOKEN_CHARS >= 128 && 8 * TOW_TOKEN_BYTES >= 128);
+}
+
+/* ---- Roster ---- */
+
+static void test_roster_reads_names_and_tokens(void **state)
+{
+    (void)state;
+    char *path = write_temp("# the class\n"
+                            "alice  AAAAAAAAAAAAAAAAAAAAAAAA   # first\n"
+                            "\n"
+                            "\tbob BBBBBBBBBBBBBBBBBBBBBBBB\r\n"
+                            "carol.x-1 CCCCCCCCCCCCCCCCCCCCCCCC\n");
+    tow_roster r;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_roster_load(path, &r, &d), 0);
+    assert_int_equal(d.count, 0);
+    assert_int_equal(r.count, 3);
+    assert_string_equal(r.students[0].name, "alice");
+    assert_string_equal(r.students[1].name, "bob");
+    assert_string_equal(r.students[2].name, "carol.x-1");
+    assert_int_equal(tow_roster_lookup(&r, "BBBBBBBBBBBBBBBBBBBBBBBB", 24), 1);
+    assert_int_equal(tow_roster_lookup(&r, "CCCCCCCCCCCCCCCCCCCCCCCC", 24), 2);
+    assert_int_equal(tow_roster_lookup(&r, "BBBBBBBBBBBBBBBBBBBBBBBC", 24), TOW_WHO_NOBODY);
+    assert_int_equal(tow_roster_lookup(&r, "BBBBBBBBBBBBBBBBBBBBBBB", 23), TOW_WHO_NOBODY);
+    assert_int_equal(tow_roster_lookup(&r, "", 0), TOW_WHO_NOBODY);
+    /* The instructor's token: first line that is not a comment. */
+    char *ipath = write_temp("# instructor\nIIIIIIIIIIIIIIIIIIIIIIII\n");
+    assert_int_equal(tow_roster_load_instructor(&r, ipath, &d), 0);
+    assert_int_equal(tow_roster_lookup(&r, "IIIIIIIIIIIIIIIIIIIIIIII", 24), TOW_WHO_INSTRUCTOR);
+    assert_int_equal(tow_roster_lookup(&r, "AAAAAAAAAAAAAAAAAAAAAAAA", 24), 0);
+    tow_roster_free(&r);
+    tow_diag_free(&d);
+    unlink(path);
+    unlink(ipath);
+    free(path);
+    free(ipath);
+}
+
+static void test_roster_errors_never_show_a_token(void **state)
+{
+    (void)state;
+    char *path = write_temp("alice SECRETSECRETSECRETSECRET1\n"
+                            "alice SECRETSECRETSECRETSECRET2\n"     /* name twice */
+                            "bob SECRETSECRETSECRETSECRET1\n"       /* alice's token */
+                            "carol\n"                               /* no token */
+                            "../dave SECRETSECRETSECRETSECRET3\n"   /* not a name */
+                            "erin SECRET<4>SECRETSECRETSECRET\n"    /* not URL-safe */
+                            "frank a b\n");                         /* three fields */
+    tow_roster r;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_roster_load(path, &r, &d), -1);
+    assert_int_equal(d.error_count, 6);
+    assert_true(has_text(&d, "alice is in the roster twice"));
+    assert_true(has_text(&d, "bob has the same token as alice"));
+    assert_true(has_text(&d, "expected NAME TOKEN"));
+    assert_true(has_text(&d, "'../dave' is not a name"));
+    assert_true(has_text(&d, "erin's token has a character"));
+    for (int i = 0; i < d.count; i++)
+        assert_null(strstr(d.items[i].message, "SECRET"));
+    tow_diag_free(&d);
+    unlink(path);
+    free(path);
+}
+
+static void test_roster_weak_token_is_a_warning(void **state)
+{
+    (void)state;
+    char *path = write_temp("alice short1\n");
+    tow_roster r;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_roster_load(path, &r, &d), 0);
+    assert_int_equal(d.error_count, 0);
+    assert_int_equal(d.count, 1);
+    assert_true(has_text(&d, "could be guessed"));
+    assert_null(strstr(d.items[0].message, "short1"));
+    /* The instructor may not hold a student's token. */
+    char *ipath = write_temp("short1\n");
+    assert_int_equal(tow_roster_load_instructor(&r, ipath, &d), -1);
+    assert_true(has_text(&d, "alice's token too"));
+    assert_int_equal(tow_roster_lookup(&r, "short1", 6), 0);
+    tow_roster_free(&r);
+    tow_diag_free(&d);
+    unlink(path);
+    unlink(ipath);
+    free(path);
+    free(ipath);
+}
+
+/* ---- Rate ---- */
+
+static void test_rate_bucket(void **state)
+{
+    (void)state;
+    double tokens = 0, updated = 0, retry = 0;
+    /* 3 a minute: three at once, the fourth 20 s later. */
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(tow_rate_take(&tokens, &updated, 3, 100.0, &retry), 1);
+    assert_int_equal(tow_rate_take(&tokens, &updated, 3, 100.0, &retry), 0);
+    assert_close(retry, 20.0, 1e-9);
+    assert_int_equal(tow_rate_take(&tokens, &updated, 3, 110.0, &retry), 0);
+    assert_close(retry, 10.0, 1e-9);
+    assert_int_equal(tow_rate_take(&tokens, &updated, 3, 120.0, &retry), 1);
+    /* A long pause refills to the burst size, not beyond. */
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(tow_rate_take(&tokens, &updated, 3, 10000.0, &retry), 1);
+    assert_int_equal(tow_rate_take(&tokens, &updated, 3, 10000.0, &retry), 0);
+}
+
+/* ---- Deadline ---- */
+
+static void test_deadline_parse(void **state)
+{
+    (void)state;
+    time_t t;
+    char err[300], buf[32];
+    /* 2025-05-01T15:00:00Z is 1746111600 s after the epoch. */
+    assert_int_equal(tow_deadline_parse("2025-05-01T15:00:00Z", &t, err, sizeof err), 0);
+    assert_int_equal((long long)t, 1746111600LL);
+    assert_int_equal(tow_deadline_parse("2025-05-01T17:00+02:00", &t, err, sizeof err), 0);
+    assert_int_equal((long long)t, 1746111600LL);
+    assert_int_equal(tow_deadline_parse("2025-05-01 10:00:00-0500", &t, err, sizeof err), 0);
+    assert_int_equal((long long)t, 1746111600LL);
+    assert_int_equal(tow_deadline_parse("2025-05-01T15:00:00.250Z", &t, err, sizeof err), 0);
+    assert_int_equal((long long)t, 1746111600LL);
+    tow_deadline_format(t, buf, sizeof buf);
+    assert_string_equal(buf, "2025-05-01T15:00:00Z");
+    /* Local time: whatever the zone, it reads back as the same wall clock. */
+    assert_int_equal(tow_deadline_parse("2025-05-01T17:00", &t, err, sizeof err), 0);
+    struct tm tm;
+    localtime_r(&t, &tm);
+    assert_int_equal(tm.tm_hour, 17);
+    assert_int_equal(tm.tm_mday, 1);
+    static const char *bad[] = {"2025-05-01", "tomorrow", "2025-04-31T12:00Z",
+                                "2025-13-01T12:00Z", "2025-05-01T25:00Z", "2025-05-01T12:00Zx",
+                                "2025-05-01T12:00+5", ""};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        err[0] = '\0';
+        assert_int_equal(tow_deadline_parse(bad[i], &t, err, sizeof err), -1);
+        assert_non_null(strstr(err, "2025-05-01T17:00:00Z"));   /* says what to write */
+    }
+}
+
+/* ---- Pages ---- */
+
+static void test_html_escape(void **state)
+{
+    (void)state;
+    tow_strbuf b = {0};
+    tow_html_escape(&b, "<script>alert(\"x&y\")</script> it's");
+    char *s = tow_strbuf_finish(&b);
+    assert_string_equal(s, "&lt;script&gt;alert(&quot;x&amp;y&quot;)&lt;/script&gt; it&#39;s");
+    free(s);
+    tow_strbuf c = {0};
+    tow_html_escape(&c, "bad \xff byte\x01");
+    s = tow_strbuf_finish(&c);
+    assert_string_equal(s, "bad \xef\xbf\xbd byte?");     /* U+FFFD, control as '?' */
+    free(s);
+}
+
+static void test_templates(void **state)
+{
+    (void)state;
+    /* Every page the server renders exists and renders with its values. */
+    tow_page_value v[] = {{"file", "<b>x.msl</b>", NULL}};
+    tow_strbuf b = {0};
+    assert_int_equal(tow_page_render(&b, "other_item.html", v, 1), 0);
+    char *s = tow_strbuf_finish(&b);
+    assert_string_equal(s, "<li><code>&lt;b&gt;x.msl&lt;/b&gt;</code></li>\n");
+    free(s);
+    /* A missing value or an unknown template is refused, leaving b alone. */
+    tow_strbuf c = {0};
+    tow_strbuf_puts(&c, "kept");
+    assert_int_equal(tow_page_render(&c, "other_item.html", NULL, 0), -1);
+    assert_int_equal(tow_page_render(&c, "no_such.html", v, 1), -1);
+    tow_page_value raw_only[] = {{"file", NULL, "<i>"}};
+    assert_int_equal(tow_page_render(&c, "other_item.html", raw_only, 1), -1);
+    s = tow_strbuf_finish(&c);
+    assert_string_equal(s, "kept");
+    free(s);
+    /* The layout takes the body as HTML and the title as text. */
+    char *page = tow_page_wrap("a < b", "<p>body</p>");
+    assert_non_null(page);
+    assert_non_null(strstr(page, "<title>a &lt; b - virtual muscle tug of war</title>"));
+    assert_non_null(strstr(page, "<p>body</p>"));
+    assert_null(strstr(page, "{{"));
+    free(page);
+}
+
+/* ---- Duplicates: the same muscle ---- */
+
+static void load(const char *text, const char *name, tow_entry *e)
+{
+    assert_int_equal(tow_entry_load_text(name, text, (long)strlen(text), NULL, NULL, NULL, e), 0);
+    assert_true(e->built);
+}
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    char *buf = calloc(1, 1 << 16);
+    size_t n = fread(buf, 1, (1 << 16) - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    return buf;
+}
+
+/* Replace the first occurrence of from with to (fresh string). */
+static char *replace(const char *s, const char *from, const char *to)
+{
+    const char *at = strstr(s, from);
+    assert_non_null(at);
+    char *out = malloc(strlen(s) + strlen(to) + 1);
+    memcpy(out, s, (size_t)(at - s));
+    strcpy(out + (at - s), to);
+    strcat(out, at + strlen(from));
+    return out;
+}
+
+static void test_same_physics(void **state)
+{
+    (void)state;
+    char *steady = slurp(ENTRIES "/steady.msl");
+    /* Another name, other comments, the numbers written differently. */
+    char *renamed = replace(steady, "beginmuscle steady", "beginmuscle copycat");
+    char *r2 = replace(renamed, "max_force 350              /* N */", "max_force 3.5e2 // mine");
+    char *stronger = replace(steady, "max_force 350", "max_force 351");
+    char *later = replace(steady, "(0.5, 1)", "(0.51, 1)");
+    tow_entry a, b, c, d;
+    load(steady, "a.msl", &a);
+    load(r2, "b.msl", &b);
+    load(stronger, "c.msl", &c);
+    load(later, "d.msl", &d);
+    assert_string_not_equal(a.sha256, b.sha256);
+    assert_true(tow_entry_same_physics(&a.model, &b.model));
+    assert_true(tow_entry_same_physics(&b.model, &a.model));
+    assert_false(tow_entry_same_physics(&a.model, &c.model));   /* 1 N more */
+    assert_false(tow_entry_same_physics(&a.model, &d.model));   /* the step 10 ms later */
+    tow_entry other;
+    char *sprinter = slurp(ENTRIES "/sprinter.msl");
+    load(sprinter, "e.msl", &other);
+    assert_false(tow_entry_same_physics(&a.model, &other.model));
+    tow_entry_free(&a);
+    tow_entry_free(&b);
+    tow_entry_free(&c);
+    tow_entry_free(&d);
+    tow_entry_free(&other);
+    free(steady);
+    free(renamed);
+    free(r2);
+    free(stronger);
+    free(later);
+    free(sprinter);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ct_equal),
+        cmocka_unit_test(test_tokens_are_fresh_base64url),
+        cmocka_unit_test(test_roster_reads_names_and_tokens),
+        cmocka_unit_test(test_roster_errors_never_show_a_token),
+        cmocka_unit_test(test_roster_weak_token_is_a_warning),
+        cmocka_unit_test(test_rate_bucket),
+        cmocka_unit_test(test_deadline_parse),
+        cmocka_unit_test(test_html_escape),
+        cmocka_unit_test(test_templates),
+        cmocka_unit_test(test_same_physics),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
