@@ -291,7 +291,10 @@ static enum MHD_Result first_call(struct MHD_Connection *c, tow_request *r, cons
             return refuse_deadline(c, r);
         }
     }
-    if (r->post) {
+    /* A body is a form; only an upload must have one (the instructor's
+     * button and the pages may be a bare POST with a Bearer token). */
+    const char *ct = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Content-Type");
+    if (r->post && (ct || r->route == TOW_ROUTE_SUBMIT)) {
         r->pp = MHD_create_post_processor(c, POST_BUFFER_BYTES, on_field, r);
         if (!r->pp)
             return tow_respond_error(c, r, 415, "send a form: multipart/form-data with the "
