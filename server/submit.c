@@ -92,9 +92,10 @@ static char *answer_html(tow_srv *s, int student, const outcome *u)
         snprintf(stored, sizeof stored, "Not stored: fix what is listed and upload again. "
                  "Your current entry, if any, is unchanged.");
     if (u->verdict.has_pull && isfinite(u->verdict.pull_m))
-        snprintf(pull, sizeof pull, "%+.3f mm", 1000.0 * u->verdict.pull_m);
+        snprintf(pull, sizeof pull, "%+.3f mm (toward your side at t = 1 s, against the house "
+                 "muscle)", 1000.0 * u->verdict.pull_m);
     else
-        snprintf(pull, sizeof pull, "-");
+        snprintf(pull, sizeof pull, "none: an illegal entry does not play");
     char count[16];
     snprintf(count, sizeof count, "%d", r->violation_count);
     tow_strbuf probs = {0}, versions = {0}, body = {0};
