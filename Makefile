@@ -88,7 +88,10 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixtur
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
-# Benchmarks print `name: value` figures (issue 7); they are not tests.
+# The server's load driver is an HTTP client: libcurl.
+$(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
+
+# Benchmarks print `name: value` figures (issues 7, 15); they are not tests.
 bench: $(TOW) $(BENCH_BIN)
 	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
 

@@ -205,7 +205,8 @@ typedef struct {
 
 /* Store the bytes of a checked entry as dir/NAME.msl: atomic (temporary
  * file, fsync, rename, folder fsync), an earlier different version kept as
- * NAME.msl.~N~. The caller has judged the entry (tow_entry_load_text of
+ * NAME.msl.~N~, under an exclusive lock of the name (flock of the hidden
+ * dir/.NAME.msl.lock), so concurrent stores of one name lose nothing. The caller has judged the entry (tow_entry_load_text of
  * these very bytes). 0, or -1 with the reason in diag (nothing changed). */
 int tow_store_submission(const char *dir, const char *name, const char *text, long length,
                          tow_store_result *out, tow_diag_list *diag);

@@ -181,7 +181,7 @@ int tow_srv_versions(tow_srv *s, const char *name, int want_pull, tow_version **
         count++;
     }
     closedir(dir);
-    if (rc == 0)
+    if (rc == 0 && count > 1)
         qsort(v, (size_t)count, sizeof *v, by_version);
     /* Judge each version (outside the folder walk: a judgment takes a while). */
     for (int i = 0; rc == 0 && i < count; i++) {

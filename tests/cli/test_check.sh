@@ -81,7 +81,7 @@ check_grep "says where the earlier one went" "previous submission kept as .*alic
 cmp -s "$TMP/alice_v2.msl" "$S/alice.msl.~2~" && ok "second backup is .~2~" || not_ok "second backup is .~2~"
 check_exit "illegal resubmission refused"  1 "$TOW" submit "$R/power_fail.msl" --to "$S" --as alice
 cmp -s constraints/house.msl "$S/alice.msl" && ok "refused resubmission leaves the stored one" || not_ok "refused resubmission leaves the stored one"
-[ "$(ls -A "$S" | wc -l)" -eq 3 ] && ok "no temporary files left" || not_ok "files left: $(ls -A "$S")"
+[ "$(ls -A "$S" | grep -vc '^\.alice\.msl\.lock$')" -eq 3 ] && ok "no temporary files left (only the store's lock)" || not_ok "files left: $(ls -A "$S")"
 
 # default name: the file's own, cleaned
 cp constraints/house.msl "$TMP/bob smith.msl"

@@ -314,7 +314,8 @@ if start c100 --submissions "$TMP/c100" --roster "$R20" --port 0; then
     done
   done
   eq "100 at once: each student's 5 versions stored whole (current or kept), nothing lost or mixed" "$good" 1
-  eq "100 at once: no other file in the folder" "$(ls -A "$TMP/c100" | wc -l)" 100
+  eq "100 at once: no other file in the folder (but the store's hidden locks)" \
+    "$(ls -A "$TMP/c100" | grep -vc '^\.s[0-9]*\.msl\.lock$')" 100
   stop
 else
   not_ok "100 at once: server starts"

@@ -33,7 +33,7 @@ mkdir -p "$SHOTS"
 CHROMIUM=$CHROMIUM timeout 180 node "$B/upload.mjs" "${URL%/}" "$TOKEN" "$TMP/mine.msl" \
   "$ROOT/tests/rules/volume_fail.msl" "$SHOTS" 2>&1
 check "browser: what the page called stored is the file, byte for byte" cmp "$TMP/subs/alice.msl" "$TMP/mine.msl"
-n=$(ls -A "$TMP/subs" | wc -l)
+n=$(ls "$TMP/subs" | wc -l)
 if [ "$n" -eq 1 ]; then ok "browser: the illegal upload was not stored"; else not_ok "browser: the illegal upload was not stored ($n files)"; fi
 if grep -qF "$TOKEN" "$TMP/log"; then not_ok "browser: no token in the log"; else ok "browser: no token in the log"; fi
 kill -TERM $PID
