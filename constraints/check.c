@@ -169,22 +169,40 @@ typedef struct {
     const char *unit;       /* unit of the stored value and limits */
     const char *shown_unit; /* unit in the message */
     double shown_scale;     /* message number = stored value * shown_scale */
+    int as_written;         /* 1: the value is a number of the file, shown exactly as read
+                               (0: derived, shown with the fewest digits that tell it from
+                               the limit) */
 } range_rule;
 
-static const range_rule R_VOLUME = {TOW_RULE_VOLUME, "volume", "cm^3", "cm^3", 1};
-static const range_rule R_FIBER = {TOW_RULE_FIBER_LENGTH, "optimal_fiber_length", "m", "m", 1};
+static const range_rule R_VOLUME = {TOW_RULE_VOLUME, "volume", "cm^3", "cm^3", 1, 0};
+static const range_rule R_FIBER = {TOW_RULE_FIBER_LENGTH, "optimal_fiber_length", "m", "m", 1,
+                                   1};
 static const range_rule R_SLACK = {TOW_RULE_TENDON_SLACK_LENGTH, "tendon_slack_length", "m",
-                                   "m", 1};
-static const range_rule R_PENNATION = {TOW_RULE_PENNATION, "pennation_angle", "deg", "deg", 1};
-static const range_rule R_VMAX = {TOW_RULE_VMAX, "vmax", "l0/s", "l0/s", 1};
-static const range_rule R_POWER = {TOW_RULE_POWER, "power", "W", "W", 1};
+                                   "m", 1, 1};
+static const range_rule R_PENNATION = {TOW_RULE_PENNATION, "pennation_angle", "deg", "deg", 1,
+                                       1};
+static const range_rule R_VMAX = {TOW_RULE_VMAX, "vmax", "l0/s", "l0/s", 1, 0};
+static const range_rule R_POWER = {TOW_RULE_POWER, "power", "W", "W", 1, 0};
 static const range_rule R_INTEGRAL = {TOW_RULE_EXCITATION_INTEGRAL, "excitation integral", "s",
-                                      "s", 1};
+                                      "s", 1, 0};
 static const range_rule R_TAU_ACT = {TOW_RULE_TAU_ACT, "activation_timeconstant", "s", "ms",
-                                     1000};
+                                     1000, 0};
 static const range_rule R_TAU_DEACT = {TOW_RULE_TAU_DEACT, "deactivation_timeconstant", "s",
-                                       "ms", 1000};
-static const range_rule R_TAU_GAP = {TOW_RULE_TAU_GAP, "tau_deact - tau_act", "s", "ms", 1000};
+                                       "ms", 1000, 0};
+static const range_rule R_TAU_GAP = {TOW_RULE_TAU_GAP, "tau_deact - tau_act", "s", "ms", 1000, 0};
+
+/* A value and its limit in a message: a number of the file exactly as read,
+ * a derived one with the fewest digits that tell it from the limit. */
+static void shown_pair(const range_rule *rr, char *sv, char *sl, size_t size, double v,
+                       double limit)
+{
+    if (rr->as_written && rr->shown_scale == 1) {
+        tow_format_exact(sv, size, v);
+        tow_format_exact(sl, size, limit);
+    } else {
+        format_pair(sv, sl, size, v, limit);
+    }
+}
 
 /* Judge value against lim; detail (may be NULL) says how value was derived.
  * Returns 1 when the value passes (or the rule is off). */
@@ -205,13 +223,13 @@ static int check_range(ctx *c, const range_rule *rr, const tow_rules_range *lim,
         return 1;
     }
     if (lim->has_max && !tow_rules_within_max(c->rules, value, lim->max)) {
-        format_pair(sv, sl, sizeof sv, value * k, lim->max * k);
+        shown_pair(rr, sv, sl, sizeof sv, value * k, lim->max * k);
         add_result(c, rr->rule, TOW_CHECK_FAIL, value, min, max, lim->max, rr->unit, where,
                    "%s %s %s > %s %s%s", rr->label, sv, u, sl, u, extra);
         return 0;
     }
     if (lim->has_min && !tow_rules_within_min(c->rules, value, lim->min)) {
-        format_pair(sv, sl, sizeof sv, value * k, lim->min * k);
+        shown_pair(rr, sv, sl, sizeof sv, value * k, lim->min * k);
         add_result(c, rr->rule, TOW_CHECK_FAIL, value, min, max, lim->min, rr->unit, where,
                    "%s %s %s < %s %s%s", rr->label, sv, u, sl, u, extra);
         return 0;
@@ -360,7 +378,8 @@ static void check_architecture(ctx *c, const tow_msl_muscle *m)
     if (ts->given && mcv->given) {
         double from_ts = 1.0 / ts->value;
         char a[64], b[64];
-        format_pair(a, b, sizeof a, mcv->value, from_ts);
+        tow_format_exact(a, sizeof a, mcv->value);      /* as written */
+        tow_format_exact(b, sizeof b, from_ts);
         if (tow_vmax_agrees(mcv->value, ts->value)) {
             add_result(c, TOW_RULE_VMAX_CONSISTENCY, TOW_CHECK_PASS, mcv->value, NAN, NAN, NAN,
                        "l0/s", mcv->where, "max_contraction_velocity %s l0/s = 1 / timescale "
