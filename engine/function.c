@@ -69,6 +69,18 @@ static void fmm_coefficients(int n, const double *x, const double *y, double *b,
     d[nm1] = d[nm2];
 }
 
+/* The slope at knot i from the segment on its left, FMM's formula for the
+ * last knot applied to any (c holds 3 sigma here): used where that segment
+ * is the shorter neighbour, whose rounding error is the smaller. */
+static void hold_slopes(int n, const double *x, const double *y, double *b, const double *c)
+{
+    for (int i = 1; i + 1 < n; i++) {
+        double hl = x[i] - x[i - 1], hr = x[i + 1] - x[i];
+        if (hl < hr && hl > TOW_SPLINE_MIN_DX && hr > TOW_SPLINE_MIN_DX)
+            b[i] = (y[i] - y[i - 1]) / hl + hl * (2.0 * c[i] + c[i - 1]) / 3.0;
+    }
+}
+
 int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
                       const double *x, const double *y, int n)
 {
@@ -91,6 +103,8 @@ int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
     f->n = n;
     if (n >= 2 && kind == TOW_FN_NATURAL_CUBIC) {
         fmm_coefficients(n, x, y, f->b, f->c, f->d);
+        if (extend == TOW_EXTEND_HOLD && n >= 3)
+            hold_slopes(n, x, y, f->b, f->c);
     } else if (n >= 2 && kind == TOW_FN_LINEAR) {
         for (int i = 0; i + 1 < n; i++)
             f->b[i] = (y[i + 1] - y[i]) / guard_dx(x[i + 1] - x[i]);
@@ -99,8 +113,8 @@ int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
     return 0;
 }
 
-int tow_function_points_usable(const double *x, const double *y, int n, char *why,
-                               unsigned long why_size)
+int tow_function_points_usable(tow_fn_kind kind, const double *x, const double *y, int n,
+                               char *why, unsigned long why_size)
 {
     for (int i = 0; i < n; i++)
         if (!isfinite(x[i]) || !isfinite(y[i])) {
@@ -119,7 +133,22 @@ int tow_function_points_usable(const double *x, const double *y, int n, char *wh
                  "%g); keep them within about 1e300 of each other", x[0], x[n - 1]);
         return 0;
     }
-    return 1;
+    if (kind == TOW_FN_STEP || n < 3)
+        return 1;
+    tow_function f;
+    if (tow_function_init(&f, kind, TOW_EXTEND_HOLD, x, y, n) != 0) {
+        snprintf(why, why_size, "out of memory");
+        return 0;
+    }
+    int finite = 1;
+    for (int i = 0; i < n && finite; i++)
+        finite = isfinite(f.b[i]) && isfinite(f.c[i]) && isfinite(f.d[i]);
+    tow_function_free(&f);
+    if (!finite)
+        snprintf(why, why_size, "the spline through these points cannot be computed (its "
+                 "coefficients overflow: the points span %g to %g); keep them closer together",
+                 x[0], x[n - 1]);
+    return finite;
 }
 
 int tow_function_copy(tow_function *dst, const tow_function *src)
@@ -160,21 +189,26 @@ void tow_function_free(tow_function *f)
  * spline segment from a point far before the match (t = -1e6 s) to one inside
  * it, evaluated from its left knot, adds terms of size |b| s, |c| s^2 ... that
  * cancel to a value near 1: every digit of that cancellation is lost, and so
- * is the excitation the muscle sees. So a spline excitation's segment is
- * evaluated from its nearer knot: the left half from x[k] with the left
- * knot's coefficients, the right half from x[k+1] with the right knot's
- * (value y[k+1], slope b[k+1], half curvature c[k+1], the segment's own
- * third-derivative term d[k]: the same cubic in exact arithmetic, as the
- * spline is twice continuously differentiable). A segment whose spacing was
- * guarded (closer than TOW_SPLINE_MIN_DX) keeps its left form: its two forms
- * are not the same cubic. Curves (extended by slope) keep SIMM's SEVAL form. */
+ * is the excitation the muscle sees. So each half of a spline excitation's
+ * segment is evaluated from its nearer knot: the right half from x[k+1]
+ * with that knot's coefficients (value y[k+1], slope b[k+1], half curvature
+ * c[k+1], the segment's own third-derivative term d[k]: the same cubic in
+ * exact arithmetic, as the spline is twice continuously differentiable).
+ * And each knot's slope comes from its shorter neighbouring segment
+ * (hold_slopes): FMM computes b[i] from segment i, whose rounding error
+ * grows with that segment's length, so a knot between a short segment and
+ * one 1e80 s long would get a slope that is pure rounding. A segment whose
+ * spacing was guarded (closer than TOW_SPLINE_MIN_DX) keeps its left form:
+ * its two forms are not the same cubic. Curves (extended by slope) keep
+ * SIMM's SEVAL form and FMM's slopes exactly. */
 typedef struct {
     double t_lo, t_hi;  /* validity interval (may be infinite at the ends) */
     double origin;      /* s = t - origin */
     double a[4];        /* polynomial coefficients in s */
 } fn_piece;
 
-/* Is segment k of f evaluated from its right knot when dx = t - x[k]? */
+/* Is segment k of f evaluated from its right knot when dx = t - x[k]? (A
+ * spline excitation's half segment, from its nearer knot.) */
 static int from_right(const tow_function *f, int k, double dx)
 {
     if (f->kind != TOW_FN_NATURAL_CUBIC || f->extend != TOW_EXTEND_HOLD)
@@ -256,11 +290,22 @@ static int get_piece(const tow_function *f, int p, fn_piece *out)
     int k = (p - 1) / 2, half = (p - 1) % 2;
     double h = f->x[k + 1] - f->x[k];
     int split = from_right(f, k, h);    /* dx = h: split iff the segment is split at all */
-    /* The split point: the first t with dx + dx > h, as from_right decides. */
-    double mid = f->x[k] + 0.5 * h;
-    if (split)
-        while (!from_right(f, k, mid - f->x[k]) && mid < f->x[k + 1])
-            mid = nextafter(mid, INFINITY);
+    /* The split point: the first t with dx + dx > h, as from_right decides
+     * (dx = t - x[k] in floating point, so it is found, not computed: a
+     * bisection between a t it rejects and one it accepts). */
+    double mid = f->x[k + 1];
+    if (split) {
+        double lo = f->x[k];                    /* from_right rejects it (dx = 0) */
+        for (int it = 0; it < 2100; it++) {     /* enough halvings for any two doubles */
+            double m = lo + 0.5 * (mid - lo);
+            if (m <= lo || m >= mid)
+                break;
+            if (from_right(f, k, m - f->x[k]))
+                mid = m;
+            else
+                lo = m;
+        }
+    }
     if (half == 1 && !split)
         return 0;
     out->t_lo = half ? mid : f->x[k];
