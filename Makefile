@@ -7,12 +7,12 @@ PREFIX  ?= /usr/local
 OPT     ?= -O3 -g
 # SUNDIALS 7 headers also want MPI's include path; harmless when absent.
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
-PKGS    := nlopt jansson nettle
+PKGS    := nlopt jansson nettle libmicrohttpd
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Ireport -Icli \
+           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Ireport -Icompetition -Iserver -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle) -lpthread -lm
+LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
 
 ifeq ($(SANITIZE),1)
   OPT     = -O1 -g -fno-omit-frame-pointer
@@ -23,18 +23,27 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c report/*.c)
-# The page's script and style are files of their own (report/page/), compiled
-# into the library as byte arrays by scripts/embed, so the page stays one
-# self-contained file and nobody copies JavaScript into C strings by hand.
-PAGE_ASSETS := $(sort $(wildcard report/page/*.js report/page/*.css))
-ASSET_C  := $(BUILD)/gen/report_assets.c
+LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c report/*.c \
+                      competition/*.c server/*.c)
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
-LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o) $(BUILD)/gen/report_assets.o
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+# Files kept as files and compiled in as data (scripts/embed-pages), so they
+# ship inside bin/tow: the server's HTML templates (server/pages/), and the
+# report pages' scripts and style (report/page/), so a page stays one
+# self-contained file and nobody copies JavaScript into C strings by hand.
+PAGES    := $(sort $(wildcard server/pages/*))
+PAGES_C  := $(BUILD)/gen/server_pages.c
+PAGES_O  := $(BUILD)/gen/server_pages.o
+ASSETS   := $(sort $(wildcard report/page/*.js report/page/*.css))
+ASSETS_C := $(BUILD)/gen/report_assets.c
+ASSETS_O := $(BUILD)/gen/report_assets.o
+LIB_OBJ  += $(PAGES_O) $(ASSETS_O)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
+HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h report/*.h \
+                       competition/*.h server/*.h cli/*.h)
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
@@ -48,15 +57,23 @@ deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
 
-$(BUILD)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h report/*.h cli/*.h) | $(DEPS_STAMP)
+$(BUILD)/%.o: %.c $(HEADERS) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(ASSET_C): scripts/embed $(PAGE_ASSETS)
+$(PAGES_C): $(PAGES) scripts/embed-pages
 	@mkdir -p $(dir $@)
-	bash scripts/embed $@ $(PAGE_ASSETS)
+	bash scripts/embed-pages $@ $(PAGES)
 
-$(BUILD)/gen/report_assets.o: $(ASSET_C)
+$(PAGES_O): $(PAGES_C) $(HEADERS) | $(DEPS_STAMP)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(ASSETS_C): $(ASSETS) scripts/embed-pages
+	@mkdir -p $(dir $@)
+	bash scripts/embed-pages --include page_assets.h --type tow_report_asset \
+	  --table tow_report_assets $@ $(ASSETS)
+
+$(ASSETS_O): $(ASSETS_C) $(HEADERS) | $(DEPS_STAMP)
 	$(CC) $(CFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
@@ -68,13 +85,16 @@ $(TOW): $(CLI_OBJ) $(LIB)
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/testutil.h $(LIB)
+$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
 
 # Unit tests (cmocka) then command-line tests (tests/cli/*.sh); one summary line.
+# DIFF_FILES: size of the check-versus-tournament differential test (the full
+# 100,000 runs in `make sweep`); smaller under the sanitizers, which are slower.
+DIFF_FILES ?= $(if $(filter 1,$(SANITIZE)),4000,20000)
 check: $(TOW) $(TEST_BIN)
-	@TOW=$(abspath $(TOW)) bash tests/run-all $(TEST_BIN)
+	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) bash tests/run-all $(TEST_BIN)
 
 tournament: $(TOW)
 	$(TOW) tournament entries --out out
@@ -85,14 +105,20 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixtur
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
-# Benchmarks print `name: value` figures (issue 7); they are not tests.
+# The server's load driver is an HTTP client: libcurl.
+$(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
+
+# Benchmarks print `name: value` figures (issues 7, 15); they are not tests.
 bench: $(TOW) $(BENCH_BIN)
 	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
 
-# The randomized robustness sweep over the legal design space (issue 8).
+# The randomized robustness sweep over the legal design space (issue 8), and
+# the check-versus-tournament differential test at full size (issue 12).
 PAIRS ?= 100000
-sweep: $(BENCH_BIN)
+SWEEP_DIFF_FILES ?= 100000
+sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
 	$(BUILD)/tests/bench_sweep $(PAIRS)
+	TOW_DIFF_FILES=$(SWEEP_DIFF_FILES) $(BUILD)/tests/test_differential
 
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
@@ -118,7 +144,7 @@ FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-o
 FUZZ_SEED := $(wildcard entries examples tests/msl tests/rules tests/hostile tests/fuzz/regressions)
 FUZZ_ARGS ?= -max_len=16384 -timeout=10 -rss_limit_mb=2048
 
-$(FUZZ_DIR)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h report/*.h) | $(DEPS_STAMP)
+$(FUZZ_DIR)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
 

@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "plot_render.h"
 
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -122,43 +123,51 @@ typedef struct {
 
 static int parse(int argc, char **argv, plot_args *a)
 {
+    static const struct option opts[] = {
+        {"columns", required_argument, NULL, 'c'},
+        {"out", required_argument, NULL, 'o'},
+        {"title", required_argument, NULL, 't'},
+        {"size", required_argument, NULL, 's'},
+        {"force", no_argument, NULL, 'F'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
     memset(a, 0, sizeof *a);
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 1;
-        } else if (!strcmp(o, "--force")) {
-            a->force = 1;
-        } else if (!strcmp(o, "--columns") || !strcmp(o, "--out") || !strcmp(o, "--title") ||
-                   !strcmp(o, "--size")) {
-            if (!(v = cli_value("plot", argc, argv, &i)))
+    int c;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
+        const char *v = optarg;
+        switch (c) {
+        case 'h': usage(stdout); return 1;
+        case 'F': a->force = 1; break;
+        case 'c': a->columns = v; break;
+        case 'o': a->prefix = v; break;
+        case 't': a->title = v; break;
+        case 's': {
+            char *end;
+            long w = strtol(v, &end, 10), h = 0;
+            if (*end == 'x')
+                h = strtol(end + 1, &end, 10);
+            if (*end || w < 100 || h < 100 || w > 10000 || h > 10000) {
+                fprintf(stderr, "tow plot: --size expects WIDTHxHEIGHT in pixels, each from "
+                                "100 to 10000 (e.g. 900x900), found '%s'\n", v);
                 return -1;
-            if (!strcmp(o, "--columns")) a->columns = v;
-            else if (!strcmp(o, "--out")) a->prefix = v;
-            else if (!strcmp(o, "--title")) a->title = v;
-            else {
-                char *end;
-                long w = strtol(v, &end, 10), h = 0;
-                if (*end == 'x')
-                    h = strtol(end + 1, &end, 10);
-                if (*end || w < 100 || h < 100 || w > 10000 || h > 10000) {
-                    fprintf(stderr, "tow plot: --size expects WIDTHxHEIGHT in pixels, each from "
-                                    "100 to 10000 (e.g. 900x900), found '%s'\n", v);
-                    return -1;
-                }
-                a->width_px = (int)w;
-                a->height_px = (int)h;
             }
-        } else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "tow plot: unknown option '%s' (see tow plot --help)\n", o);
+            a->width_px = (int)w;
+            a->height_px = (int)h;
+            break;
+        }
+        default:
+            cli_bad_option("plot", c, argc, argv);
             return -1;
-        } else if (a->file_count < MAX_FILES) {
-            a->files[a->file_count++] = o;
-        } else {
+        }
+    }
+    for (int i = optind; i < argc; i++) {
+        if (a->file_count == MAX_FILES) {
             fprintf(stderr, "tow plot: at most %d motion files in one figure\n", MAX_FILES);
             return -1;
         }
+        a->files[a->file_count++] = argv[i];
     }
     if (!a->file_count) {
         usage(stderr);

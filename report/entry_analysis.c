@@ -126,7 +126,10 @@ void report_analyse(const tow_muscle *m, const tow_muscle *opponent, const tow_r
             w->n = REPORT_SWEEP_POINTS;
             sweep_range(params[s], m, rules, &lo, &hi, &w->submitted);
             tow_sweep_point pts[REPORT_SWEEP_POINTS];
-            if (tow_sweep_run(m, opponent, params[s], lo, hi, w->n, 1, pts, &diag) != 0) {
+            tow_sim_options tournament;
+            tow_match_sim_options(&tournament, 0);
+            if (tow_sweep_run(m, opponent, &tournament, params[s], lo, hi, w->n, 1, pts,
+                              &diag) != 0) {
                 ok = 0;
                 continue;
             }

@@ -11,6 +11,21 @@
 #include <stdlib.h>
 #include <string.h>
 
+const tow_report_asset *tow_report_asset_find(const char *name)
+{
+    static const tow_report_asset none = {"", (const unsigned char *)"", 0};
+    for (const tow_report_asset *a = tow_report_assets; a->name; a++)
+        if (!strcmp(a->name, name))
+            return a;
+    return &none;
+}
+
+static void add_asset(tow_strbuf *b, const char *name)
+{
+    const tow_report_asset *a = tow_report_asset_find(name);
+    tow_strbuf_add(b, (const char *)a->data, a->size);
+}
+
 void html_esc(tow_strbuf *b, const char *s)
 {
     char *clean = tow_utf8_clean(s ? s : "");
@@ -35,7 +50,7 @@ void html_head(tow_strbuf *b, const char *title)
                        "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n<title>");
     html_esc(b, title);
     tow_strbuf_puts(b, "</title>\n<style>\n");
-    tow_strbuf_add(b, (const char *)tow_asset_page_css, tow_asset_page_css_len);
+    add_asset(b, "page.css");
     tow_strbuf_puts(b, "</style></head>\n<body>\n");
 }
 
@@ -60,10 +75,9 @@ void html_tail(tow_strbuf *b, json_t *root)
     free(text);
     /* One script element: the modules in dependency order. */
     tow_strbuf_puts(b, "</script>\n<script>\n");
-    tow_strbuf_add(b, (const char *)tow_asset_chart_js, tow_asset_chart_js_len);
-    tow_strbuf_add(b, (const char *)tow_asset_viewer_js, tow_asset_viewer_js_len);
-    tow_strbuf_add(b, (const char *)tow_asset_entry_js, tow_asset_entry_js_len);
-    tow_strbuf_add(b, (const char *)tow_asset_page_js, tow_asset_page_js_len);
+    static const char *const modules[] = {"chart.js", "viewer.js", "entry.js", "page.js"};
+    for (size_t i = 0; i < sizeof modules / sizeof modules[0]; i++)
+        add_asset(b, modules[i]);
     tow_strbuf_puts(b, "</script>\n</body></html>\n");
 }
 

@@ -1,18 +1,22 @@
-/* page_assets.h - the files of report/page/, compiled in by scripts/embed
- * (the Makefile's rule for $(BUILD)/gen/report_assets.c). Each array is
- * NUL-terminated; _len is its size without the NUL. */
+/* page_assets.h - the files of report/page/ (the pages' scripts and style),
+ * compiled in by scripts/embed-pages (the Makefile's rule for
+ * $(BUILD)/gen/report_assets.c), so the pages stay one self-contained file
+ * and nobody copies JavaScript into C strings by hand. */
 #ifndef TOW_PAGE_ASSETS_H
 #define TOW_PAGE_ASSETS_H
 
-extern const unsigned char tow_asset_page_css[];
-extern const unsigned long tow_asset_page_css_len;
-extern const unsigned char tow_asset_chart_js[];
-extern const unsigned long tow_asset_chart_js_len;
-extern const unsigned char tow_asset_viewer_js[];
-extern const unsigned long tow_asset_viewer_js_len;
-extern const unsigned char tow_asset_entry_js[];
-extern const unsigned long tow_asset_entry_js_len;
-extern const unsigned char tow_asset_page_js[];
-extern const unsigned long tow_asset_page_js_len;
+#include <stddef.h>
+
+typedef struct {
+    const char *name;                   /* file name, e.g. "chart.js" */
+    const unsigned char *data;          /* its bytes, NUL-terminated */
+    size_t size;                        /* their number, without the NUL */
+} tow_report_asset;
+
+extern const tow_report_asset tow_report_assets[];  /* ends with {NULL, NULL, 0} */
+
+/* The embedded file named name; a missing one is a build error caught by
+ * the tests (an empty asset, so the page still loads). */
+const tow_report_asset *tow_report_asset_find(const char *name);
 
 #endif

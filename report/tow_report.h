@@ -12,7 +12,7 @@
  *                   also `tow report`'s page and lab-report draft
  *   names.c         the one naming of rounds and the one rounding of
  *                   positions, used by every output and the terminal
- *   page/           the page's script and style, compiled in (scripts/embed)
+ *   page/           the page's script and style, compiled in (scripts/embed-pages)
  * Nothing here depends on timing or thread count except the date, which
  * stands on a line of its own (and follows SOURCE_DATE_EPOCH when set). */
 #ifndef TOW_REPORT_H

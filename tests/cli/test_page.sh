@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # test_page.sh - the tournament and league pages as a person sees them, in
-# headless Chromium (tests/browser/page_test.js, puppeteer-core driving the
+# headless Chromium (tests/browser/page_test.cjs, puppeteer-core driving the
 # Debian chromium): the clipping rule at 1280 and 800 px over every view,
 # and the bracket at 10, 40 and 128 entrants (every entrant once per round
 # it reached, connectors, champion, legend). TOW_SCREENS=DIR keeps
@@ -21,7 +21,7 @@ page() {   # page NAME PAGE [args...]
   local name=$1 file=$2; shift 2
   local screens=()
   [ -n "${TOW_SCREENS:-}" ] && screens=(--screens "$TOW_SCREENS" --name "$name")
-  timeout 600 node "$ROOT/tests/browser/page_test.js" "$file" --label "$name" "${screens[@]}" "$@" \
+  timeout 600 node "$ROOT/tests/browser/page_test.cjs" "$file" --label "$name" "${screens[@]}" "$@" \
     || not_ok "$name: the browser test finished"
 }
 

@@ -1,9 +1,9 @@
 #!/usr/bin/env node
-/* page_test.js - what a person sees on the pages tow writes, checked in
+/* page_test.cjs - what a person sees on the pages tow writes, checked in
  * headless Chromium (puppeteer-core drives the Debian chromium; nothing is
  * downloaded).
  *
- *   node page_test.js PAGE.html [--results results.json] [--widths 1280,800]
+ *   node page_test.cjs PAGE.html [--results results.json] [--widths 1280,800]
  *                     [--screens DIR --name NAME] [--label TEXT]
  *
  * Prints TAP-like lines, "ok NAME" or "not ok NAME: why", one per check:
