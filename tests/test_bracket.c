@@ -14,6 +14,7 @@
 #include "tow_report.h"
 
 #include <jansson.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -723,6 +724,69 @@ static void test_thin_trajectory(void **state)
     tow_match_result_free(&r);
 }
 
+/* One naming of rounds and one rounding (issue 14): values known by hand. */
+static void test_report_names_and_rounding(void **state)
+{
+    (void)state;
+    char b[64];
+    assert_string_equal(tow_report_round_name(1, 4, b, sizeof b), "Round 1");
+    assert_string_equal(tow_report_round_name(2, 4, b, sizeof b), "Quarterfinals");
+    assert_string_equal(tow_report_round_name(3, 4, b, sizeof b), "Semifinals");
+    assert_string_equal(tow_report_round_name(4, 4, b, sizeof b), "Final");
+    assert_string_equal(tow_report_round_name(2, 7, b, sizeof b), "Round 2");
+    assert_string_equal(tow_report_match_label(2, 1, 4, b, sizeof b), "Quarterfinal 2");
+    assert_string_equal(tow_report_match_label(3, 0, 4, b, sizeof b), "Semifinal 1");
+    assert_string_equal(tow_report_match_label(4, 0, 4, b, sizeof b), "Final");
+    assert_string_equal(tow_report_match_label(1, 4, 6, b, sizeof b), "Round 1, match 5");
+    assert_string_equal(tow_report_match_label(0, 16, 0, b, sizeof b), "Match 17");
+    assert_string_equal(tow_report_mm(-0.041657, b, sizeof b), "-41.657");
+    assert_string_equal(tow_report_mm(0.000912, b, sizeof b), "+0.912");
+    assert_string_equal(tow_report_mm(0.0, b, sizeof b), "+0.000");
+    assert_string_equal(tow_report_mm(-0.0, b, sizeof b), "+0.000");    /* a mirrored tie */
+    assert_string_equal(tow_report_mm(-4e-7, b, sizeof b), "-0.000");   /* a hair left */
+    assert_string_equal(tow_report_mm(NAN, b, sizeof b), "n/a");
+    setenv("SOURCE_DATE_EPOCH", "0", 1);
+    assert_string_equal(tow_report_date_utc(b, sizeof b), "1970-01-01T00:00:00Z");
+    setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+    assert_string_equal(tow_report_date_utc(b, sizeof b), "2023-11-14T22:13:20Z");
+    unsetenv("SOURCE_DATE_EPOCH");
+}
+
+/* The page carries every module of report/page/ (compiled in at build
+ * time) and the bracket's names as the text bracket has them. */
+static void test_report_page_has_its_modules(void **state)
+{
+    (void)state;
+    enum { N = 5 };
+    tow_bracket_entry e[N];
+    make_entries(e, N);
+    double strength[N] = {5, 4, 3, 2, 1};
+    synth s = {e, strength};
+    int order[N] = {0, 1, 2, 3, 4};
+    tow_bracket b;
+    tow_bracket_init(&b, order, N);
+    tow_bracket_run_options run = run_with(synth_play, &s, 1);
+    tow_bracket_run(&b, e, &run);
+    tow_report rep = {.kind = "tournament", .entries = e, .entry_count = N, .seeding = "name",
+                      .bracket = &b};
+    char *html = tow_report_html(&rep), *text = tow_report_text(&rep);
+    assert_non_null(html);
+    assert_non_null(text);
+    assert_non_null(strstr(html, "var TowChart"));
+    assert_non_null(strstr(html, "var TowViewer"));
+    assert_non_null(strstr(html, "var TowEntry"));
+    assert_non_null(strstr(html, "data-ready"));        /* page.js */
+    assert_non_null(strstr(html, ":root {"));           /* page.css */
+    /* 5 entrants: 3 rounds; both outputs call them the same. */
+    assert_non_null(strstr(text, "\nQuarterfinals\n"));
+    assert_non_null(strstr(html, ">Quarterfinals<"));
+    assert_non_null(strstr(html, ">Final<"));
+    assert_non_null(strstr(html, "id=\"legend\""));
+    free(html);
+    free(text);
+    tow_bracket_free(&b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -742,6 +806,8 @@ int main(void)
         cmocka_unit_test(test_report_escaping_and_json),
         cmocka_unit_test(test_league_json_streamed),
         cmocka_unit_test(test_thin_trajectory),
+        cmocka_unit_test(test_report_names_and_rounding),
+        cmocka_unit_test(test_report_page_has_its_modules),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
