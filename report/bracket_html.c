@@ -7,7 +7,7 @@
  * bottom; every later match sits halfway between the two it is fed by.
  * Connectors are SVG elbows, each tagged with the entrant who travelled
  * along it, so the page can light up one entrant's path. Column widths are
- * chosen so 7 rounds and the champion fit 1280 px. */
+ * chosen so the rounds and the champion fit 1280 px (7 rounds: 128). */
 #include "report_internal.h"
 
 #include <math.h>
@@ -15,7 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define COL_W 134          /* match box width, px */
+#define PAGE_W 1230        /* what the bracket may take at a 1280 px window, px */
+#define COL_W_MAX 220      /* widest match box, px (few rounds) */
 #define GAP_X 18           /* room for the connectors between columns, px */
 #define HEAD_H 24          /* round headings, px */
 #define SLOT_H 18          /* one entrant line, px */
@@ -78,7 +79,16 @@ static double place(layout *L, int r, int k)
     return n->center;
 }
 
-static double col_x(int r) { return (r - 1) * (COL_W + GAP_X); }
+/* Box width: the rounds and the champion share the width of a 1280 px
+ * window, so 7 rounds (128 entrants) get 138 px boxes and fewer rounds
+ * wider ones, for longer names. */
+static int col_w_for(int rounds)
+{
+    int w = (PAGE_W - rounds * GAP_X) / (rounds + 1);
+    return w > COL_W_MAX ? COL_W_MAX : w;
+}
+
+static double col_x_w(int col_w, int r) { return (r - 1) * (col_w + GAP_X); } /* left of round r */
 
 static void slot_html(tow_strbuf *b, const tow_report *rep, int e, int round, int win,
                       const char *extra)
@@ -141,7 +151,8 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
     }
     double final_center = R > 0 ? place(&L, R, 0) : HEAD_H + 8 + CHAMP_H / 2.0;
     double height = (R > 0 ? L.cursor : HEAD_H + 8 + CHAMP_H) + 6;
-    double width = col_x(R + 1) + COL_W + 4;
+    const int col_w = col_w_for(R);
+    double width = col_x_w(col_w, R + 1) + col_w + 4;
     tow_strbuf_printf(b, "<div class=\"bracket-wrap\"><div id=\"bracket\" data-rounds=\"%d\" "
                          "style=\"width:%.0fpx;height:%.0fpx\">\n", R, width, height);
     /* Connectors first, under the boxes. */
@@ -152,17 +163,17 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
             for (int j = 0; j < 2; j++) {
                 const node *c = &L.nodes[L.offset[r - 1] + 2 * k + j];
                 if (c->kind)
-                    connector(b, rep, col_x(r - 1) + COL_W, c->center, col_x(r), n->center,
-                              c->entrant);
+                    connector(b, rep, col_x_w(col_w, r - 1) + col_w, c->center,
+                              col_x_w(col_w, r), n->center, c->entrant);
             }
         }
     if (R > 0 && br->champion >= 0)
-        connector(b, rep, col_x(R) + COL_W, final_center, col_x(R + 1), final_center,
-                  br->champion);
+        connector(b, rep, col_x_w(col_w, R) + col_w, final_center, col_x_w(col_w, R + 1),
+                  final_center, br->champion);
     tow_strbuf_puts(b, "</svg>\n");
     for (int r = 1; r <= R + 1; r++) {
         char name[32];
-        tow_strbuf_printf(b, "<div class=\"rhead\" style=\"left:%.0fpx\">%s</div>", col_x(r) + 2,
+        tow_strbuf_printf(b, "<div class=\"rhead\" style=\"left:%.0fpx\">%s</div>", col_x_w(col_w, r) + 2,
                           r <= R ? tow_report_round_name(r, R, name, sizeof name) : "Champion");
     }
     tow_strbuf_puts(b, "\n");
@@ -171,7 +182,7 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
             const node *n = &L.nodes[L.offset[r] + k];
             if (n->kind == 2) {
                 tow_strbuf_printf(b, "<div class=\"leaf\" style=\"left:%.0fpx;top:%.1fpx;"
-                                     "width:%dpx\">", col_x(r), n->center - LEAF_H / 2.0, COL_W);
+                                     "width:%dpx\">", col_x_w(col_w, r), n->center - LEAF_H / 2.0, col_w);
                 slot_html(b, rep, n->entrant, 1, 0, "<span class=\"bye\">bye</span>");
                 tow_strbuf_puts(b, "</div>\n");
                 continue;
@@ -183,7 +194,7 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
             tow_report_match_label(m->round, m->index, R, label, sizeof label);
             tow_strbuf_printf(b, "<div class=\"match\" id=\"match-%d\" data-match=\"%d\" "
                                  "style=\"left:%.0fpx;top:%.1fpx;width:%dpx\" title=\"%s: ",
-                              n->match, n->match, col_x(r), n->center - MATCH_H / 2.0, COL_W,
+                              n->match, n->match, col_x_w(col_w, r), n->center - MATCH_H / 2.0, col_w,
                               label);
             html_esc(b, rep->entries[m->left].id);
             tow_strbuf_puts(b, " (left) vs ");
@@ -205,7 +216,7 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
         }
     tow_strbuf_printf(b, "<div class=\"champ\" id=\"champion-box\"%s style=\"left:%.0fpx;"
                          "top:%.1fpx;width:%dpx\"><span class=\"label\">Champion</span>",
-                      "", col_x(R + 1), final_center - CHAMP_H / 2.0, COL_W - 10);
+                      "", col_x_w(col_w, R + 1), final_center - CHAMP_H / 2.0, col_w - 10);
     if (br->champion >= 0) {
         tow_strbuf_puts(b, "<span data-entry=\"");
         html_esc(b, rep->entries[br->champion].id);
