@@ -10,7 +10,7 @@ MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
 PKGS    := nlopt jansson nettle libmicrohttpd
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Icompetition -Iserver -Icli \
+           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Ireport -Icompetition -Iserver -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
 
@@ -23,21 +23,27 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c competition/*.c \
-                      server/*.c)
+LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c report/*.c \
+                      competition/*.c server/*.c)
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
-# The server's HTML templates (server/pages/) are compiled in as data.
+# Files kept as files and compiled in as data (scripts/embed-pages), so they
+# ship inside bin/tow: the server's HTML templates (server/pages/), and the
+# report pages' scripts and style (report/page/), so a page stays one
+# self-contained file and nobody copies JavaScript into C strings by hand.
 PAGES    := $(sort $(wildcard server/pages/*))
 PAGES_C  := $(BUILD)/gen/server_pages.c
 PAGES_O  := $(BUILD)/gen/server_pages.o
-LIB_OBJ  += $(PAGES_O)
+ASSETS   := $(sort $(wildcard report/page/*.js report/page/*.css))
+ASSETS_C := $(BUILD)/gen/report_assets.c
+ASSETS_O := $(BUILD)/gen/report_assets.o
+LIB_OBJ  += $(PAGES_O) $(ASSETS_O)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
-HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h competition/*.h \
-                       server/*.h cli/*.h)
+HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h report/*.h \
+                       competition/*.h server/*.h cli/*.h)
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
@@ -60,6 +66,14 @@ $(PAGES_C): $(PAGES) scripts/embed-pages
 	bash scripts/embed-pages $@ $(PAGES)
 
 $(PAGES_O): $(PAGES_C) $(HEADERS) | $(DEPS_STAMP)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(ASSETS_C): $(ASSETS) scripts/embed-pages
+	@mkdir -p $(dir $@)
+	bash scripts/embed-pages --include page_assets.h --type tow_report_asset \
+	  --table tow_report_assets $@ $(ASSETS)
+
+$(ASSETS_O): $(ASSETS_C) $(HEADERS) | $(DEPS_STAMP)
 	$(CC) $(CFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)

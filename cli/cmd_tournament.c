@@ -40,7 +40,8 @@ static void usage(FILE *out, const char *cmd)
             "break a rule are disqualified with their reasons and the %s goes on.\n\n"
             "options:\n"
             "  --out DIR          output folder (default out): results.json, bracket.txt,\n"
-            "                     matches/*.mot, index.html; it must not be DIR\n"
+            "                     matches/*.mot, entries/*.msl, index.html; it must not be\n"
+            "                     DIR. A file there that tow did not write is kept as NAME.~N~\n"
             "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
             "  --seeding HOW      pull (default: qualifying pull against the house muscle),\n"
             "                     random:SEED, list:FILE (ids or file names, best first), name\n"
@@ -49,10 +50,11 @@ static void usage(FILE *out, const char *cmd)
             "  --jobs N           matches played in parallel (default: all cores); results\n"
             "                     are identical whatever N\n"
             "  --no-motion        no matches/*.mot and no curves in the page (faster)\n"
+            "Matches run under tournament conditions: passive force off.\n"
             "Progress goes to stderr; the text %s and the champion to stdout.\n"
             "Exit status: 0 the report was written and someone won; 1 nothing qualified,\n"
             "an input could not be read or an output could not be written; 2 a wrong call.\n"
-            "See docs/tournament.md.\n",
+            "See docs/tournament.md and docs/report.md.\n",
             cmd,
             league ? "Every entry against every other (SPEC 5 matches): standings by points\n"
                      "(1 win, 0.5 tie, 0 loss), head-to-head, then total margin."
@@ -135,6 +137,9 @@ static int parse(int argc, char **argv, args *a)
 static int run(int argc, char **argv, int league)
 {
     args a;
+    static char command[4096];  /* as typed, before getopt reorders argv; without --jobs,
+                                   so results.json is the same whatever it is */
+    cli_command_line(command, sizeof command, argc, argv, "--jobs");
     int p = parse(argc, argv, &a);
     if (p != 0)
         return p > 0 ? 0 : 2;
@@ -148,7 +153,7 @@ static int run(int argc, char **argv, int league)
         return 1;
     }
     tow_competition_options opt = {league, a.dir, a.out, &rules, a.house, a.seeding,
-                                   a.threads, a.motion, stderr, prog};
+                                   a.threads, a.motion, stderr, prog, command};
     tow_competition_result res;
     int rc = tow_competition_run(&opt, &res) == 0 ? 0 : 1;
     if (res.text)

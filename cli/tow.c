@@ -24,6 +24,7 @@ static const tow_command commands[] = {
     {"design",     cmd_design,     "search for a strong legal muscle (NLopt)"},
     {"serve",      cmd_serve,      "the class's submission server (upload, check, store, publish)"},
     {"roster",     cmd_roster,     "make a roster with fresh tokens for tow serve"},
+    {"report",     cmd_report,     "an entry's report and lab-report draft (HTML, PDF)"},
 };
 
 static void usage(FILE *out)

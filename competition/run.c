@@ -4,6 +4,7 @@
  * Moved here from cli/cmd_tournament.c so that `tow serve` publishes the
  * very page `tow tournament` writes: the commands only parse options. */
 #include "tow_competition.h"
+#include "tow_report.h"
 
 #include <limits.h>
 #include <math.h>
@@ -21,6 +22,7 @@ typedef struct {
     const tow_bracket_entry *entries; /* the entrants (owned by the field below) */
     tow_outdir *matches;            /* where .mot files go; NULL: none are written */
     int failures;                   /* motion files that could not be written */
+    int rounds;                     /* rounds of the bracket, for the match names (0: league) */
 } run_ctx;
 
 static void say(const tow_competition_options *opt, const char *fmt, ...)
@@ -86,6 +88,7 @@ static int load_field(const tow_competition_options *opt, field *f)
         snprintf(e->id, sizeof e->id, "%s", en->id);
         snprintf(e->file, sizeof e->file, "%s", slash ? slash + 1 : en->entry.path);
         snprintf(e->muscle_name, sizeof e->muscle_name, "%s", en->entry.model.name);
+        snprintf(e->sha256, sizeof e->sha256, "%s", en->entry.sha256);
         e->qualifying_pull_m = NAN;
         e->muscle = &en->entry.model;
     }
@@ -137,9 +140,13 @@ static void on_match(tow_bracket_match *m, void *ctx)
 {
     run_ctx *h = ctx;
     const tow_bracket_entry *l = &h->entries[m->left], *r = &h->entries[m->right];
+    char label[64], mm[32];
+    /* Named and rounded as the page, bracket.txt and results.json do (report/). */
     if (m->round > 0)
-        say(h->opt, "  %s beats %s, x(1) = %+.3f mm%s%s", h->entries[m->winner].id,
-            m->winner == m->left ? r->id : l->id, 1000.0 * m->result.x1_m,
+        say(h->opt, "  %s: %s beats %s, x(1) = %s mm%s%s",
+            tow_report_match_label(m->round, m->index, h->rounds, label, sizeof label),
+            h->entries[m->winner].id, m->winner == m->left ? r->id : l->id,
+            tow_report_mm(m->result.x1_m, mm, sizeof mm),
             m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? ", tie-break " : "",
             m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
                 ? tow_match_tiebreak_name(m->result.tiebreak) : "");
@@ -172,22 +179,42 @@ static void on_match(tow_bracket_match *m, void *ctx)
     tow_match_thin_trajectory(&m->result, PAGE_SAMPLE_S);
 }
 
-/* bracket.txt, index.html, results.json (last: the record of a finished
- * run), then the manifest, which also removes what an earlier run made and
- * this one did not make again. On success the text moves to *text. */
+/* OUT/entries/ID.msl: the bytes each entrant was judged by, so the page's
+ * links work when the folder is copied elsewhere. */
+static int write_entry_copies(tow_outdir *out, const field *f, tow_diag_list *diag)
+{
+    tow_outdir *dir = tow_outdir_sub(out, "entries", diag);
+    if (!dir)
+        return -1;
+    int rc = 0;
+    for (int k = 0; k < f->field.entrant_count && rc == 0; k++) {
+        const tow_field_entrant *en = &f->field.entrants[k];
+        char name[TOW_ENTRY_ID_MAX + 8];
+        snprintf(name, sizeof name, "%s.msl", en->id);
+        if (en->entry.text)
+            rc = tow_outdir_write(dir, name, en->entry.text, (size_t)en->entry.bytes, diag);
+    }
+    tow_outdir_close(dir);
+    return rc;
+}
+
+/* entries/, bracket.txt, index.html, results.json (last: the record of a
+ * finished run), then the manifest, which also removes what an earlier run
+ * made and this one did not make again. On success the text moves to *text. */
 static int write_outputs(const tow_competition_options *opt, tow_outdir *out,
-                         const tow_bracket_report *rep, char **text_out)
+                         const tow_report *rep, const field *f, char **text_out)
 {
     tow_diag_list diag = {0};
-    char *text = tow_bracket_text(rep);
-    char *html = tow_bracket_html(rep);
-    char *json = tow_bracket_results_json(rep);
+    char *text = tow_report_text(rep);
+    char *html = tow_report_html(rep);
+    char *json = tow_report_results_json(rep);
     int rc = 0;
     if (!text || !html || !json) {
         say(opt, "out of memory writing the report");
         rc = -1;
     }
-    if (rc == 0 && (tow_outdir_write(out, "bracket.txt", text, strlen(text), &diag) ||
+    if (rc == 0 && (write_entry_copies(out, f, &diag) ||
+                    tow_outdir_write(out, "bracket.txt", text, strlen(text), &diag) ||
                     tow_outdir_write(out, "index.html", html, strlen(html), &diag) ||
                     tow_outdir_write(out, "results.json", json, strlen(json), &diag) ||
                     tow_outdir_finish(out, &diag)))
@@ -276,7 +303,9 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
         free_field(&f);
         return -1;
     }
-    run_ctx h = {opt, f.entries, matches, 0};
+    run_ctx h = {opt, f.entries, matches, 0, 0};
+    for (int size = 1; !opt->league && size < n; size *= 2)
+        h.rounds++;
     tow_bracket_run_options ro = {opt->threads > 0 ? opt->threads : 1, motion,
                                   tow_match_play_fn, NULL, on_match, &h, progress};
 
@@ -316,13 +345,27 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
         }
     }
     if (rc == 0) {
-        tow_bracket_report rep = {opt->league ? "league" : "tournament", f.entries, n,
-                                  f.field.excluded, f.field.excluded_count,
-                                  tow_bracket_seeding_name(opt->seeding.kind), opt->rules->path,
-                                  have_house ? house_path : NULL,
-                                  opt->league ? NULL : &bracket, opt->league ? &lg : NULL,
-                                  motion};
-        if (write_outputs(opt, dir, &rep, &out->text) != 0 || h.failures > 0)
+        /* Provenance: what the results come from (issue 14). */
+        char rules_sha[TOW_SHA256_HEX_SIZE], house_sha[TOW_SHA256_HEX_SIZE], date[32];
+        int have_rules_sha = opt->rules->path &&
+                             tow_sha256_file(opt->rules->path, 1L << 24, rules_sha) == 0;
+        int have_house_sha = have_house && tow_sha256_file(house_path, 1L << 24, house_sha) == 0;
+        tow_report rep = {.kind = opt->league ? "league" : "tournament", .entries = f.entries,
+                          .entry_count = n, .disq = f.field.excluded,
+                          .disq_count = f.field.excluded_count,
+                          .seeding = tow_bracket_seeding_name(opt->seeding.kind),
+                          .rules = opt->rules->path,
+                          .rules_sha256 = have_rules_sha ? rules_sha : NULL,
+                          .house = have_house ? house_path : NULL,
+                          .house_sha256 = have_house_sha ? house_sha : NULL,
+                          .bracket = opt->league ? NULL : &bracket,
+                          .league = opt->league ? &lg : NULL, .motion = motion,
+                          .command_line = opt->command_line,
+                          .date_utc = tow_report_date_utc(date, sizeof date),
+                          .field = &f.field, .rule_set = opt->rules,
+                          .house_entry = have_house ? &house : NULL,
+                          .entry_link_dir = "entries"};
+        if (write_outputs(opt, dir, &rep, &f, &out->text) != 0 || h.failures > 0)
             rc = -1;
         int winner = opt->league ? (n > 0 && lg.standings ? lg.standings[0].entry : -1)
                                  : bracket.champion;
@@ -333,7 +376,7 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
             rc = -1;
         }
         if (rc == 0)
-            say(opt, "wrote %s/results.json, bracket.txt, index.html%s", opt->out_dir,
+            say(opt, "wrote %s/results.json, bracket.txt, index.html, entries/%s", opt->out_dir,
                 motion ? ", matches/" : "");
     }
     tow_bracket_free(&bracket);

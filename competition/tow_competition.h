@@ -9,7 +9,8 @@
  *              exactly what `tow check DIR` calls legal)
  *   seeding    qualifying pull against the house muscle, or another method
  *   play       the bracket or the league (bracket/), matches in parallel
- *   report     matches/ *.mot, bracket.txt, index.html, results.json and the
+ *   report     matches/ *.mot, entries/ *.msl, bracket.txt, index.html (report/,
+ *              tow_report.h), results.json and the
  *              folder's manifest, every file written atomically inside the
  *              output folder (util's output folder: no symlink followed)
  *
@@ -42,6 +43,8 @@ typedef struct {
     FILE *log;                      /* progress, warnings and errors, one line each;
                                        NULL: silent */
     const char *prog;               /* prefix of every log line, e.g. "tow tournament" */
+    const char *command_line;       /* the command as typed, for the report's provenance
+                                       (without --jobs, which changes no result); NULL: none */
 } tow_competition_options;
 
 typedef struct {

@@ -48,6 +48,9 @@ enum MHD_Result tow_handle_tournament(struct MHD_Connection *c, tow_request *r)
     opt.motion = 1;
     opt.log = s->opt->log;
     opt.prog = "tow serve: tournament";
+    /* The report's provenance: how this run was started (there is no
+     * command line to record). */
+    opt.command_line = "tow serve: the instructor's tournament button";
     tow_competition_result res;
     int rc = tow_competition_run(&opt, &res);
     if (s->opt->log)

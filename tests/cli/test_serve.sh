@@ -245,9 +245,17 @@ eq "tournament: ok" "$(jq -r .ok "$TMP/t.json")" true
 eq "tournament: every legal entry plays" "$(jq -r .entrants "$TMP/t.json")" 4
 "$TOW" tournament "$SUBS" --out "$TMP/cli_out" > /dev/null 2>&1
 eq "tournament: GET /results/ is the page" "$(req index.html "$URL/results/")" 200
-check "tournament: index.html is tow tournament's, byte for byte" cmp "$TMP/index.html" "$TMP/cli_out/index.html"
+# Byte for byte but the provenance of the run (issue 14): the date, and the
+# command (the CLI's command line; the server's button).
+prov() { grep -v -e '"date":' -e '"command":' -e '^20[0-9][0-9]-[0-9][0-9]-[0-9][0-9]T' \
+              -e '<th class="l">command</th>' "$1"; }
+check "tournament: index.html is tow tournament's, byte for byte but date and command" \
+  cmp <(prov "$TMP/index.html") <(prov "$TMP/cli_out/index.html")
 req results.json "$URL/results/results.json" > /dev/null
-check "tournament: results.json is tow tournament's, byte for byte" cmp "$TMP/results.json" "$TMP/cli_out/results.json"
+check "tournament: results.json is tow tournament's, byte for byte but date and command" \
+  cmp <(prov "$TMP/results.json") <(prov "$TMP/cli_out/results.json")
+check_grep "tournament: the server's results.json says how it was started" \
+  '"command": "tow serve: the instructor' "$TMP/results.json"
 mot=$(cd "$TMP/cli_out/matches" && ls | head -1)
 eq "tournament: the motion files are served" "$(req m.mot "$URL/results/matches/$mot")" 200
 check "tournament: and are the same" cmp "$TMP/m.mot" "$TMP/cli_out/matches/$mot"
