@@ -7,12 +7,12 @@ PREFIX  ?= /usr/local
 OPT     ?= -O3 -g
 # SUNDIALS 7 headers also want MPI's include path; harmless when absent.
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
-PKGS    := nlopt jansson nettle
+PKGS    := nlopt jansson nettle libmicrohttpd
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Idesign -Icli \
+           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Idesign -Ireport -Icompetition -Iserver -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle) -lpthread -lm
+LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
 
 ifeq ($(SANITIZE),1)
   OPT     = -O1 -g -fno-omit-frame-pointer
@@ -23,13 +23,27 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c design/*.c)
+LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c design/*.c \
+                      report/*.c competition/*.c server/*.c)
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+# Files kept as files and compiled in as data (scripts/embed-pages), so they
+# ship inside bin/tow: the server's HTML templates (server/pages/), and the
+# report pages' scripts and style (report/page/), so a page stays one
+# self-contained file and nobody copies JavaScript into C strings by hand.
+PAGES    := $(sort $(wildcard server/pages/*))
+PAGES_C  := $(BUILD)/gen/server_pages.c
+PAGES_O  := $(BUILD)/gen/server_pages.o
+ASSETS   := $(sort $(wildcard report/page/*.js report/page/*.css))
+ASSETS_C := $(BUILD)/gen/report_assets.c
+ASSETS_O := $(BUILD)/gen/report_assets.o
+LIB_OBJ  += $(PAGES_O) $(ASSETS_O)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
+HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h design/*.h report/*.h \
+                       competition/*.h server/*.h cli/*.h)
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
@@ -43,8 +57,23 @@ deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
 
-$(BUILD)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h design/*.h cli/*.h) | $(DEPS_STAMP)
+$(BUILD)/%.o: %.c $(HEADERS) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(PAGES_C): $(PAGES) scripts/embed-pages
+	@mkdir -p $(dir $@)
+	bash scripts/embed-pages $@ $(PAGES)
+
+$(PAGES_O): $(PAGES_C) $(HEADERS) | $(DEPS_STAMP)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(ASSETS_C): $(ASSETS) scripts/embed-pages
+	@mkdir -p $(dir $@)
+	bash scripts/embed-pages --include page_assets.h --type tow_report_asset \
+	  --table tow_report_assets $@ $(ASSETS)
+
+$(ASSETS_O): $(ASSETS_C) $(HEADERS) | $(DEPS_STAMP)
 	$(CC) $(CFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
@@ -76,7 +105,10 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixtur
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
-# Benchmarks print `name: value` figures (issue 7); they are not tests.
+# The server's load driver is an HTTP client: libcurl.
+$(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
+
+# Benchmarks print `name: value` figures (issues 7, 15); they are not tests.
 bench: $(TOW) $(BENCH_BIN)
 	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
 

@@ -58,7 +58,8 @@ int design_plot_sensitivity(const design_report *r, const char *prefix)
           "lc rgb '#d0682a'\n", f);
     if (fclose(f))
         goto out;
-    rc = plot_render(&ps, prefix, 1000, 520, body);
+    plot_dest dest = {NULL, TOW_REPLACE_BACKUP};   /* a user-named file: old ones kept */
+    rc = plot_render(&ps, prefix, &dest, 1000, 520, body);
 out:
     free(body);
     plot_end(&ps);

@@ -162,8 +162,8 @@ static char *result_json(const metagame_args *a, const tow_metagame_result *res,
     return text;
 }
 
-/* Render the margins plot in a temporary folder; its two files then go
- * into the output folder like every other file (atomic, in the manifest). */
+/* The margins plot, margins.png and margins.svg in the output folder
+ * (atomic, in its manifest, like every other file there). */
 static int write_plot(const tow_metagame_result *res, const tow_design_field *pop,
                       tow_outdir *dir, tow_diag_list *diag)
 {
@@ -173,9 +173,8 @@ static int write_plot(const tow_metagame_result *res, const tow_design_field *po
     int rc = -1;
     char *body = NULL;
     size_t size = 0;
-    char data[300], prefix[300];
+    char data[300];
     plot_path(&ps, "margins.dat", data, sizeof data);
-    plot_path(&ps, "margins", prefix, sizeof prefix);
     FILE *d = fopen(data, "w");
     if (!d)
         goto out;
@@ -205,21 +204,9 @@ static int write_plot(const tow_metagame_result *res, const tow_design_field *po
     if (fclose(f))
         goto out;
     (void)pop;
-    if (plot_render(&ps, prefix, 900, 520, body) != 0)
-        goto out;
-    rc = 0;
-    for (int k = 0; k < 2 && rc == 0; k++) {
-        char path[320], *bytes = NULL, err[256];
-        long n = 0;
-        snprintf(path, sizeof path, "%s.%s", prefix, k ? "svg" : "png");
-        if (tow_read_file(path, 64L << 20, &bytes, &n, err, sizeof err) != 0) {
-            fprintf(stderr, "tow metagame: %s: %s\n", path, err);
-            rc = -1;
-            break;
-        }
-        rc = tow_outdir_write(dir, k ? "margins.svg" : "margins.png", bytes, (size_t)n, diag);
-        free(bytes);
-    }
+    (void)diag;
+    plot_dest dest = {dir, TOW_REPLACE_BACKUP};       /* into the output folder, in its manifest */
+    rc = plot_render(&ps, "margins", &dest, 900, 520, body);
 out:
     free(body);
     plot_end(&ps);

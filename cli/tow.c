@@ -23,6 +23,9 @@ static const tow_command commands[] = {
     {"plot",       cmd_plot,       "plot columns of a .mot file to PNG and SVG"},
     {"design",     cmd_design,     "search for a strong legal muscle (NLopt)"},
     {"metagame",   cmd_metagame,   "designers against each other: iterated best responses"},
+    {"serve",      cmd_serve,      "the class's submission server (upload, check, store, publish)"},
+    {"roster",     cmd_roster,     "make a roster with fresh tokens for tow serve"},
+    {"report",     cmd_report,     "an entry's report and lab-report draft (HTML, PDF)"},
 };
 
 static void usage(FILE *out)

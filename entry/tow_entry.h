@@ -88,6 +88,12 @@ void tow_entry_errors(const tow_entry *e, tow_diag_list *diag);
  * answers. New reference; NULL when memory runs out. */
 json_t *tow_entry_json(const tow_entry *e);
 
+/* Do two built models describe the same muscle for the simulator: the
+ * same activation law and parameters, the same points of every curve and
+ * of the excitation (compared exactly), whatever their names, comments or
+ * layout? (compare.c; the instructor's duplicate finder.) 1 or 0. */
+int tow_entry_same_physics(const tow_muscle *a, const tow_muscle *b);
+
 /* ---- Every muscle of a file (no rules) -------------------------------------- */
 
 /* Read spec and build each of its muscles (the selected one for
@@ -199,7 +205,8 @@ typedef struct {
 
 /* Store the bytes of a checked entry as dir/NAME.msl: atomic (temporary
  * file, fsync, rename, folder fsync), an earlier different version kept as
- * NAME.msl.~N~. The caller has judged the entry (tow_entry_load_text of
+ * NAME.msl.~N~, under an exclusive lock of the name (flock of the hidden
+ * dir/.NAME.msl.lock), so concurrent stores of one name lose nothing. The caller has judged the entry (tow_entry_load_text of
  * these very bytes). 0, or -1 with the reason in diag (nothing changed). */
 int tow_store_submission(const char *dir, const char *name, const char *text, long length,
                          tow_store_result *out, tow_diag_list *diag);
