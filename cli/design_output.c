@@ -127,7 +127,8 @@ char *design_comment(const design_report *r)
     fprintf(f, "   Starts (score as given -> best legal score of the local search from it):\n");
     for (int i = 0; i < res->start_count; i++)
         print_start_line(f, "     ", &res->starts[i]);
-    fprintf(f, "   Polish: %ld evaluations.\n", res->evals_polish);
+    fprintf(f, "   Polish: %ld evaluations; %d epoch%s of at most %d evaluations.\n",
+            res->evals_polish, res->epochs, res->epochs == 1 ? "" : "s", TOW_DESIGN_EVALS_DEFAULT);
     fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", a->seed, a->evals, res->evals);
     fprintf(f, "   Check it with: tow check %s\n", base ? base + 1 : r->args->out);
     if (fclose(f) != 0) {
@@ -286,6 +287,7 @@ void design_print_json(const design_report *r, FILE *out)
     json_object_set_new(o, "batches", json_integer(res->batches));
     json_object_set_new(o, "evals_global", json_integer(res->evals_global));
     json_object_set_new(o, "evals_polish", json_integer(res->evals_polish));
+    json_object_set_new(o, "epochs", json_integer(res->epochs));
     json_object_set_new(o, "seconds", json_real(r->search_s));
     json_object_set_new(o, "evals_per_s",
                         json_real(r->search_s > 0 ? (double)res->evals / r->search_s : 0.0));

@@ -51,6 +51,7 @@ typedef struct {
     const tow_design_options *opt;  /* budget, seed, starts, progress */
     tow_design_result *res;         /* filled as the search goes */
     long budget;                /* evaluations allowed in total */
+    long epoch_end;             /* evaluations allowed by the end of the current epoch */
     const char *stage;          /* current stage, for found_by and progress */
     int start_index;            /* start of the current local run, -1 outside one */
     int have_best;              /* 1 once a legal candidate was seen */
@@ -130,7 +131,7 @@ static double nl_objective(unsigned n, const double *u, double *grad, void *data
     (void)n;
     (void)grad;                 /* derivative-free algorithms only */
     search *s = data;
-    if (s->res->evals >= s->budget || s->oom) {
+    if (s->res->evals >= s->epoch_end || s->oom) {
         nlopt_force_stop(s->current);
         return TOW_DESIGN_FAIL_PULL_M;
     }
@@ -229,7 +230,7 @@ static int run_optimizer(search *s, nlopt_opt o, double *u, long maxeval, int *c
 
 static int add_start(tow_design_result *res, const char *name)
 {
-    if (res->start_count >= TOW_DESIGN_STARTS_MAX + 1)
+    if (res->start_count >= TOW_DESIGN_RESULT_STARTS_MAX)
         return -1;
     tow_design_start *st = &res->starts[res->start_count];
     memset(st, 0, sizeof *st);
@@ -292,8 +293,8 @@ static int run_starts(search *s, double (*start_u)[TOW_DESIGN_VARS_MAX], tow_dia
     }
     count += tow_design_structured_starts(sp, pts + count, names + count,
                                           TOW_DESIGN_STARTS_MAX - count);
-    if (count > s->budget)
-        count = (int)s->budget;         /* a tiny budget: the first starts only */
+    if (count > s->epoch_end)
+        count = (int)s->epoch_end;      /* a tiny budget: the first starts only */
     s->res->batches++;
     if (tow_design_evaluate_batch(s->pb, pts, count, ev) != 0) {
         for (int i = 0; i < count; i++)
@@ -324,7 +325,7 @@ static int run_global(search *s, double (*start_u)[TOW_DESIGN_VARS_MAX], constra
     const tow_design_space *sp = s->pb->space;
     tow_design_result *out = s->res;
     int n = sp->var_count;
-    long global = (long)(s->opt->global_fraction * (double)(s->budget - out->evals));
+    long global = (long)(s->opt->global_fraction * (double)(s->epoch_end - out->evals));
     if (global < 4L * (n + 1))
         return 0;
     nlopt_srand(s->opt->seed);
@@ -362,31 +363,31 @@ static int run_global(search *s, double (*start_u)[TOW_DESIGN_VARS_MAX], constra
     return 0;
 }
 
-/* Stage 3: COBYLA by successive halving. The best starts (as many as the
- * budget allows a real run for, at most local_starts) get a run from half
- * the local budget; the better half continues from where it got to with half
- * of what is left and half the step, and so on until one remains, which
- * gets the rest. */
+/* Stage 3: COBYLA by successive halving over the starts in order[0..count)
+ * (best first after sorting; at most local_starts, as many as the epoch's
+ * budget allows a real run for): each gets a run from half the local
+ * budget; the better half continues from where it got to with half of what
+ * is left and half the step, and so on until one remains, which gets the
+ * rest of the epoch. */
 static int run_local(search *s, double (*start_u)[TOW_DESIGN_VARS_MAX], constraint_ctx *cctx,
-                     tow_diag_list *diag)
+                     int *order, int count, tow_diag_list *diag)
 {
     const tow_design_space *sp = s->pb->space;
     tow_design_result *out = s->res;
     int n = sp->var_count;
-    int order[TOW_DESIGN_STARTS_MAX + 1];
-    for (int i = 0; i < out->start_count; i++)
-        order[i] = i;
-    sort_starts(order, out->start_count, out, 0);
-    long remaining = s->budget - out->evals;
+    sort_starts(order, count, out, 0);
+    long remaining = s->epoch_end - out->evals;
     long min_run = 2L * (n + 1);          /* a simplex and a few steps */
     int alive = (int)(remaining / (2 * min_run));
-    int cap = s->opt->local_starts > 0 ? s->opt->local_starts : out->start_count;
+    int cap = s->opt->local_starts > 0 ? s->opt->local_starts : count;
     alive = alive < 1 ? 1 : alive > cap ? cap : alive;
-    if (alive > out->start_count)
-        alive = out->start_count;
+    if (alive > count)
+        alive = count;
+    if (alive < 1)
+        return 0;
     s->stage = "local search (COBYLA)";
     for (int round = 0;; round++) {
-        long left = s->budget - out->evals;
+        long left = s->epoch_end - out->evals;
         long round_budget = alive > 1 ? left / 2 : left, spent = 0;
         if (left < (round > 0 ? n + 2 : 2))
             break;
@@ -434,7 +435,7 @@ static int run_polish(search *s, constraint_ctx *cctx, tow_diag_list *diag)
     s->stage = "polish (COBYLA)";
     long polish_before = out->evals;
     for (double step = 0.5 * LOCAL_STEP_UNIT;
-         s->have_best && step >= POLISH_STEP_MIN && s->budget - out->evals >= n + 2; step *= 0.5) {
+         s->have_best && step >= POLISH_STEP_MIN && s->epoch_end - out->evals >= n + 2; step *= 0.5) {
         nlopt_opt o = make_local(s, cctx, step, diag);
         if (!o)
             return -1;
@@ -445,7 +446,7 @@ static int run_polish(search *s, constraint_ctx *cctx, tow_diag_list *diag)
         char found[sizeof out->found_by];
         memcpy(found, out->found_by, sizeof found);
         double before = out->best_eval.objective;
-        int rc = run_optimizer(s, o, u, s->budget - out->evals, &code, diag);
+        int rc = run_optimizer(s, o, u, s->epoch_end - out->evals, &code, diag);
         nlopt_destroy(o);
         s->start_index = -1;
         if (rc)
@@ -455,8 +456,61 @@ static int run_polish(search *s, constraint_ctx *cctx, tow_diag_list *diag)
         else
             memcpy(out->found_by, found, sizeof found);
     }
-    out->evals_polish = out->evals - polish_before;
+    out->evals_polish += out->evals - polish_before;
     return 0;
+}
+
+/* Later epochs' starts: the best point so far (COBYLA restarted with its
+ * full step can leave where it stopped), then the starts no local run has
+ * tried yet, best first, then copies of the best moved by EPOCH_MOVE of
+ * each range (signs from splitmix64 of the seed, the epoch and the copy).
+ * Writes their indices to order; returns how many. */
+#define EPOCH_MOVE 0.03
+static int epoch_starts(search *s, int epoch, double (*start_u)[TOW_DESIGN_VARS_MAX], int *order)
+{
+    const tow_design_space *sp = s->pb->space;
+    tow_design_result *out = s->res;
+    int want = s->opt->local_starts > 0 ? s->opt->local_starts : TOW_DESIGN_LOCAL_STARTS_DEFAULT;
+    int n = 0;
+    char name[TOW_DESIGN_START_NAME_MAX];
+    snprintf(name, sizeof name, "epoch %d: the best so far", epoch);
+    int k = add_start(out, name);
+    if (k < 0)
+        return 0;
+    out->starts[k].objective = out->best_eval.objective;
+    out->starts[k].legal = 1;
+    tow_design_encode_unit(sp, &out->best, start_u[k]);
+    order[n++] = k;
+    int fresh[TOW_DESIGN_RESULT_STARTS_MAX], fresh_n = 0;
+    for (int i = 0; i < out->start_count; i++)
+        if (!out->starts[i].local_run && out->starts[i].legal && i != k)
+            fresh[fresh_n++] = i;
+    sort_starts(fresh, fresh_n, out, 0);
+    for (int i = 0; i < fresh_n && n < want; i++)
+        order[n++] = fresh[i];
+    for (int j = 1; n < want; j++) {
+        tow_design_point *p = s->scratch;
+        double v[TOW_DESIGN_VARS_MAX];
+        memcpy(v, out->best.v, sizeof v);
+        uint64_t state = (uint64_t)s->opt->seed * 0x9E3779B97F4A7C15ull + (uint64_t)epoch * 1000003u + (uint64_t)j;
+        for (int i = 0; i < sp->var_count; i++) {
+            int sign = (tow_bracket_splitmix64(&state) >> 63) ? 1 : -1;
+            v[i] += sign * EPOCH_MOVE * (sp->hi[i] - sp->lo[i]);
+        }
+        tow_design_decode(sp, v, p);
+        tow_design_repair(sp, p);
+        snprintf(name, sizeof name, "epoch %d: the best, moved %d", epoch, j);
+        k = add_start(out, name);
+        if (k < 0)
+            break;
+        /* Its score is not known until a local run evaluates it: it sorts
+         * after the starts that have one. */
+        out->starts[k].objective = -INFINITY;
+        out->starts[k].legal = 1;
+        tow_design_encode_unit(sp, p, start_u[k]);
+        order[n++] = k;
+    }
+    return n;
 }
 
 int tow_design_run(const tow_design_problem *pb, const tow_design_options *opt,
@@ -475,20 +529,49 @@ int tow_design_run(const tow_design_problem *pb, const tow_design_options *opt,
     s.opt = opt;
     s.res = out;
     s.budget = opt->evals;
+    long epoch = opt->epoch_evals > 0 ? opt->epoch_evals : TOW_DESIGN_EVALS_DEFAULT;
+    s.epoch_end = s.budget < epoch ? s.budget : epoch;
     s.stage = "starts";
     s.start_index = -1;
     s.run_best = -INFINITY;
     s.run_best_point = malloc(sizeof *s.run_best_point);
     s.scratch = malloc(sizeof *s.scratch);
-    double (*start_u)[TOW_DESIGN_VARS_MAX] = calloc(TOW_DESIGN_STARTS_MAX + 1, sizeof *start_u);
+    double (*start_u)[TOW_DESIGN_VARS_MAX] = calloc(TOW_DESIGN_RESULT_STARTS_MAX, sizeof *start_u);
     constraint_ctx cctx[TOW_DESIGN_CONSTRAINTS_MAX];
     int rc = -1;
     if (!s.run_best_point || !s.scratch || !start_u || run_starts(&s, start_u, diag) != 0) {
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "design: out of memory");
         goto done;
     }
-    if (run_global(&s, start_u, cctx, diag) != 0 || run_local(&s, start_u, cctx, diag) != 0 ||
-        run_polish(&s, cctx, diag) != 0)
+    if (run_global(&s, start_u, cctx, diag) != 0)
+        goto done;
+    int *order = malloc(TOW_DESIGN_RESULT_STARTS_MAX * sizeof *order);
+    if (!order)
+        goto done;
+    for (int i = 0; i < out->start_count; i++)
+        order[i] = i;
+    int failed = run_local(&s, start_u, cctx, order, out->start_count, diag) != 0 ||
+                 run_polish(&s, cctx, diag) != 0;
+    out->epochs = 1;
+    /* More budget than one epoch: more epochs, each from the best so far
+     * and the starts not yet searched, until the budget is spent (or an
+     * epoch finds nothing left to do). The first epoch is exactly what its
+     * budget alone would do, so more budget never gives a worse answer. */
+    while (!failed && s.have_best && out->evals < s.budget) {
+        long before = out->evals;
+        s.epoch_end = before + epoch < s.budget ? before + epoch : s.budget;
+        int count = epoch_starts(&s, out->epochs + 1, start_u, order);
+        if (count == 0)
+            break;
+        out->epochs++;
+        s.stage = "local search (COBYLA)";
+        failed = run_local(&s, start_u, cctx, order, count, diag) != 0 ||
+                 run_polish(&s, cctx, diag) != 0;
+        if (out->evals == before)
+            break;
+    }
+    free(order);
+    if (failed)
         goto done;
     if (!s.have_best) {
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0,

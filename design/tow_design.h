@@ -324,6 +324,7 @@ typedef struct {
 typedef void (*tow_design_progress_fn)(const tow_design_progress *p, void *ctx);
 
 #define TOW_DESIGN_STARTS_MAX 40
+#define TOW_DESIGN_RESULT_STARTS_MAX 128 /* starts of all epochs a result lists */
 #define TOW_DESIGN_START_NAME_MAX 48
 #define TOW_DESIGN_EVALS_DEFAULT 1500  /* the budget of `tow design` without --evals */
 #define TOW_DESIGN_LOCAL_STARTS_DEFAULT 8 /* starts the successive halving begins with */
@@ -335,6 +336,10 @@ typedef struct {
                                    the default: it never paid here, docs/design.md) */
     int local_starts;           /* starts the successive halving begins with (0: as many as
                                    give each a real run) */
+    long epoch_evals;           /* budget of one epoch (0: TOW_DESIGN_EVALS_DEFAULT); a larger
+                                   budget runs the first epoch exactly as that budget alone
+                                   would, then more epochs from the best point and the starts
+                                   not yet searched, so more budget never gives a worse answer */
     const tow_design_point *starts; /* extra starts tried first (a --start file, the last
                                    round's design), repaired first; may be NULL */
     const char (*start_names)[TOW_DESIGN_START_NAME_MAX]; /* their names (NULL: "given start") */
@@ -362,14 +367,16 @@ typedef struct {
     char found_by[96];          /* which stage and start produced it */
     double best_start_objective;/* best score among the starts as given */
     int start_count;            /* entries in starts */
-    tow_design_start starts[TOW_DESIGN_STARTS_MAX + 1]; /* + the global stage's result */
+    tow_design_start starts[TOW_DESIGN_RESULT_STARTS_MAX]; /* the starts, the global stage's
+                                   result, and each later epoch's restarts */
     int winning_start;          /* index in starts of the local run that found best, -1 if
                                    it came from the starts or the global stage directly */
     long evals;                 /* evaluations used by the search (<= options.evals) */
     long evals_global;          /* of which by ISRES */
     int global_code;            /* ISRES's return code (0 when the stage was skipped) */
     int global_ran;             /* 1 if the global stage ran */
-    long evals_polish;          /* evaluations used by the final polish */
+    long evals_polish;          /* evaluations used by the polishes */
+    int epochs;                 /* epochs run (1 unless the budget exceeds one epoch's) */
     long batches;               /* tow_match_run_all calls the search made */
 } tow_design_result;
 

@@ -105,12 +105,13 @@ static char *known_strong_text(void)
     return buf;
 }
 
-static void run(fixture *f, const tow_design_problem *pb, long evals, unsigned long seed,
-                tow_design_result *res)
+static void run_epochs(fixture *f, const tow_design_problem *pb, long evals, unsigned long seed,
+                       long epoch, tow_design_result *res)
 {
     tow_design_options opt;
     tow_design_options_default(&opt);
     opt.evals = evals;
+    opt.epoch_evals = epoch;
     opt.seed = seed;
     tow_diag_list diag = {0};
     int rc = tow_design_run(pb, &opt, res, &diag);
@@ -118,6 +119,33 @@ static void run(fixture *f, const tow_design_problem *pb, long evals, unsigned l
     tow_diag_free(&diag);
     assert_int_equal(rc, 0);
     (void)f;
+}
+
+static void run(fixture *f, const tow_design_problem *pb, long evals, unsigned long seed,
+                tow_design_result *res)
+{
+    run_epochs(f, pb, evals, seed, 0, res);
+}
+
+/* More budget never gives a worse answer: a budget of several epochs first
+ * runs exactly what one epoch's budget alone runs. */
+static void test_more_budget_is_never_worse(void **state)
+{
+    fixture *f = *state;
+    tow_design_result *one = calloc(1, sizeof *one), *four = calloc(1, sizeof *four);
+    run_epochs(f, &f->pb, 50, 1, 50, one);
+    run_epochs(f, &f->pb, 200, 1, 50, four);
+    assert_int_equal(one->epochs, 1);
+    assert_true(four->epochs >= 2);
+    assert_true(four->evals <= 200 && four->evals > one->evals);
+    assert_true(four->best_eval.objective >= one->best_eval.objective);
+    /* The first epoch is the same run: the same starts scored the same. */
+    for (int i = 0; i < one->start_count; i++)
+        assert_true(one->starts[i].objective == four->starts[i].objective);
+    tow_design_result_free(one);
+    tow_design_result_free(four);
+    free(one);
+    free(four);
 }
 
 /* Search power: with a small budget the search comes within 5 % of the
@@ -252,6 +280,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_finds_a_known_strong_design),
         cmocka_unit_test(test_batch_equals_singles),
+        cmocka_unit_test(test_more_budget_is_never_worse),
         cmocka_unit_test(test_same_seed_same_text_any_threads),
         cmocka_unit_test(test_metagame_rounds_claim_what_they_do),
     };
