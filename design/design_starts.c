@@ -57,20 +57,22 @@ static void corner_body(const tow_design_space *s, double *v, double l0, double 
 }
 
 /* Shape k of the mean excitation over time (t in [0, 1] of the match),
- * before scaling into the integral: even, rising, falling, a late half. */
+ * before scaling into the integral: even, falling, falling steeply (on the
+ * shortest period: what the longest searches here ended on), a late half.
+ * Rising shapes were tried and never led anywhere: the first pull decides. */
 static double shape_at(int k, double t)
 {
     switch (k) {
     case 0:  return 1.0;
-    case 1:  return 0.6 + 0.8 * t;
-    case 2:  return 1.4 - 0.8 * t;
+    case 1:  return 1.4 - 0.8 * t;
+    case 2:  return 1.6 - 1.2 * t;
     default: return t >= 0.4 ? 1.0 : 0.1;
     }
 }
 
 static const char *shape_name(int k)
 {
-    static const char *names[SHAPE_COUNT] = {"even", "rising", "falling", "late"};
+    static const char *names[SHAPE_COUNT] = {"even", "falling", "fast falling", "late"};
     return names[k];
 }
 
@@ -82,7 +84,7 @@ static void shape_excitation(const tow_design_space *s, double *v, int k)
     double T = s->duration_s;
     switch (s->family) {
     case TOW_EXC_TRAIN:
-        v[e] = clampd(START_PERIOD_S, s->lo[e], s->hi[e]);
+        v[e] = clampd(k == 2 ? s->lo[e] : START_PERIOD_S, s->lo[e], s->hi[e]);
         v[e + 1] = 0.0;
         v[e + 2] = s->hi[e + 2];
         for (int j = 0; j < M; j++)
