@@ -4,7 +4,11 @@
  * result into out[index]. Nothing a worker produces depends on which worker
  * it is or on the order the jobs finish, so --jobs changes only the wall time.
  * The models are immutable and each thread keeps its own solver memory, so
- * workers share nothing but the job counter. */
+ * workers share nothing but the job counter.
+ *
+ * A program may install a backend that plays batches elsewhere (tow-mpi
+ * spreads them over MPI ranks, mpi/); tow_match_run_all is the one place
+ * that chooses. */
 #include "tow_bracket.h"
 
 #include <pthread.h>
@@ -42,8 +46,8 @@ int tow_match_default_threads(void)
     return n >= 1 ? (int)(n > 1024 ? 1024 : n) : 1;
 }
 
-int tow_match_run_all(const tow_match_job *jobs, int n, int threads, int with_trajectory,
-                      tow_match_fn fn, void *ctx, tow_match_result *out)
+int tow_match_run_local(const tow_match_job *jobs, int n, int threads, int with_trajectory,
+                        tow_match_fn fn, void *ctx, tow_match_result *out)
 {
     if (n <= 0)
         return 0;
@@ -67,4 +71,30 @@ int tow_match_run_all(const tow_match_job *jobs, int n, int threads, int with_tr
         pthread_join(tid[t], NULL);
     pthread_mutex_destroy(&p.lock);
     return 0;
+}
+
+/* Set once by a program's main before any batch, read afterwards: no lock. */
+static const tow_match_backend *backend;
+
+void tow_match_set_backend(const tow_match_backend *b)
+{
+    backend = b;
+}
+
+int tow_parallel_is_root(void)
+{
+    return !backend || backend->is_root(backend->self);
+}
+
+int tow_parallel_root_int(int v)
+{
+    return backend ? backend->root_int(backend->self, v) : v;
+}
+
+int tow_match_run_all(const tow_match_job *jobs, int n, int threads, int with_trajectory,
+                      tow_match_fn fn, void *ctx, tow_match_result *out)
+{
+    if (backend)
+        return backend->run_all(backend->self, jobs, n, threads, with_trajectory, fn, ctx, out);
+    return tow_match_run_local(jobs, n, threads, with_trajectory, fn, ctx, out);
 }

@@ -148,9 +148,51 @@ int tow_match_default_threads(void);
 /* Play jobs[0..n) on up to `threads` worker threads; out[i] receives the
  * result of jobs[i], whatever thread ran it, so the outcome cannot depend on
  * the thread count. Falls back to the calling thread if threads cannot be
- * started. Returns 0. */
+ * started. Returns 0. With a batch backend installed (tow-mpi), the batch
+ * goes to it instead (see below). */
 int tow_match_run_all(const tow_match_job *jobs, int n, int threads, int with_trajectory,
                       tow_match_fn fn, void *ctx, tow_match_result *out);
+
+/* The worker-thread pool itself, whatever backend is installed. */
+int tow_match_run_local(const tow_match_job *jobs, int n, int threads, int with_trajectory,
+                        tow_match_fn fn, void *ctx, tow_match_result *out);
+
+/* ---- Where batches are played: a backend (tow-mpi's is mpi/) ----
+ *
+ * Every league, tournament, qualifying pull and design evaluation plays its
+ * matches through tow_match_run_all, so that call is the one seam a
+ * distributed program needs. A backend is installed once, before any batch,
+ * by a program's main (plain tow installs none and plays on threads). Its
+ * contract: every process of the program calls tow_match_run_all with the
+ * same jobs in the same order (the same command on the same inputs), and
+ * every process returns with out[i] holding the result of jobs[i], equal
+ * bit for bit to what tow_match_run_local gives, except that a trajectory
+ * is delivered to the root process only (the one that writes files). */
+typedef struct {
+    /* Play a batch, as tow_match_run_all. */
+    int (*run_all)(void *self, const tow_match_job *jobs, int n, int threads,
+                   int with_trajectory, tow_match_fn fn, void *ctx, tow_match_result *out);
+    int (*is_root)(void *self);     /* 1 on the process that writes outputs and prints */
+    int (*root_int)(void *self, int value); /* the root's value, returned on every process
+                                               (collective) */
+    void *self;                     /* the backend's state, passed back to both */
+} tow_match_backend;
+
+/* Install b (NULL: back to local threads). The struct must outlive its use. */
+void tow_match_set_backend(const tow_match_backend *b);
+
+/* 1 when this process writes outputs and prints them: always without a
+ * backend, on one process of a distributed run. Consulted wherever a
+ * command writes a file or a log line that every process would otherwise
+ * write too (competition/, the design's outputs). */
+int tow_parallel_is_root(void);
+
+/* The root's value of v, on every process (v itself without a backend).
+ * For a decision only the root can make (whether the output folder could
+ * be opened) that changes what the processes do next: they must keep
+ * calling the same batches, so they all follow the root. Collective: every
+ * process calls it at the same point. */
+int tow_parallel_root_int(int v);
 
 /* ---- A played match placed in a competition ---- */
 
