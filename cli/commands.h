@@ -4,6 +4,9 @@
 #ifndef TOW_COMMANDS_H
 #define TOW_COMMANDS_H
 
+/* The whole program: argv[1] names the subcommand (cli/tow.c). */
+int tow_main(int argc, char **argv);
+
 int cmd_simulate(int argc, char **argv);    /* cli/cmd_simulate.c */
 int cmd_check(int argc, char **argv);       /* cli/cmd_check.c */
 int cmd_submit(int argc, char **argv);      /* cli/cmd_submit.c */

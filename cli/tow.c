@@ -1,4 +1,6 @@
-/* tow.c - the `tow` program: git-style dispatch to one subcommand. */
+/* tow.c - the `tow` program: git-style dispatch to one subcommand.
+ * tow_main is the whole program; main (cli/main.c for bin/tow,
+ * mpi/tow_mpi_main.c for bin/tow-mpi) only sets up around it. */
 #include "commands.h"
 #include "tow.h"
 
@@ -41,7 +43,7 @@ static void usage(FILE *out)
                  "--help says which.\n");
 }
 
-int main(int argc, char **argv)
+int tow_main(int argc, char **argv)
 {
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
         (!strcmp(argv[1], "help") && argc == 2)) {
