@@ -30,7 +30,7 @@ static void say(const tow_competition_options *opt, const char *fmt, ...)
 
 static void say(const tow_competition_options *opt, const char *fmt, ...)
 {
-    if (!opt->log)
+    if (!opt->log || !tow_parallel_is_root())   /* tow-mpi: rank 0 speaks for all */
         return;
     /* One write per line, so that lines of other threads writing to the
      * same stream (a server's log) never cut into it. */
@@ -44,7 +44,7 @@ static void say(const tow_competition_options *opt, const char *fmt, ...)
 
 static void say_diag(const tow_competition_options *opt, const tow_diag_list *diag)
 {
-    if (opt->log)
+    if (opt->log && tow_parallel_is_root())
         tow_diag_print(diag, opt->log);
 }
 
@@ -297,9 +297,12 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
         motion = 0;
     }
     out->motion = motion;
+    /* Under tow-mpi every rank plays, rank 0 alone writes: only it opens the
+     * folder, and the others follow its success or failure. */
     tow_outdir *matches = NULL;
-    tow_outdir *dir = prepare_out(opt, motion, &matches);
-    if (!dir) {
+    tow_outdir *dir = tow_parallel_is_root() ? prepare_out(opt, motion, &matches) : NULL;
+    if (!tow_parallel_root_int(dir != NULL)) {
+        tow_outdir_close(dir);
         free_field(&f);
         return -1;
     }
@@ -344,7 +347,13 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
             rc = -1;
         }
     }
-    if (rc == 0) {
+    if (rc == 0 && !tow_parallel_is_root()) {
+        /* Another rank of tow-mpi: it played its share; rank 0 reports. */
+        int winner = opt->league ? (n > 0 && lg.standings ? lg.standings[0].entry : -1)
+                                 : bracket.champion;
+        if (winner >= 0 && winner < n)
+            snprintf(out->winner, sizeof out->winner, "%s", f.entries[winner].id);
+    } else if (rc == 0) {
         /* Provenance: what the results come from (issue 14). */
         char rules_sha[TOW_SHA256_HEX_SIZE], house_sha[TOW_SHA256_HEX_SIZE], date[32];
         int have_rules_sha = opt->rules->path &&
