@@ -40,6 +40,8 @@ ASSETS_C := $(BUILD)/gen/report_assets.c
 ASSETS_O := $(BUILD)/gen/report_assets.o
 LIB_OBJ  += $(PAGES_O) $(ASSETS_O)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+# bin/tow's main is cli/main.c; bin/tow-mpi links the same commands with its own.
+CLI_CMD_OBJ := $(filter-out $(BUILD)/cli/main.o,$(CLI_OBJ))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
 HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h report/*.h \
@@ -47,9 +49,22 @@ HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
+# ---- bin/tow-mpi (issue 16): the same commands, matches over MPI ranks ----
+# Built with Open MPI's compiler wrapper; only mpi/ includes mpi.h, and
+# bin/tow never links MPI. Skipped (with a note) where mpicc is missing.
+MPICC    ?= mpicc
+HAVE_MPI := $(shell command -v $(MPICC) > /dev/null 2>&1 && echo 1)
+MPI_SRC  := $(wildcard mpi/*.c)
+MPI_OBJ  := $(MPI_SRC:%.c=$(BUILD)/%.o)
+MPI_BACKEND_OBJ := $(filter-out $(BUILD)/mpi/tow_mpi_main.o,$(MPI_OBJ))
+TOW_MPI  := bin/tow-mpi$(if $(filter 1,$(SANITIZE)),-san)
+# The backend's own test, run under mpirun by tests/cli/test_mpi.sh.
+MPI_TEST := $(BUILD)/tests/mpi/test_mpi_backend
+MPI_PROGS := $(if $(HAVE_MPI),$(TOW_MPI) $(MPI_TEST))
+
 .PHONY: all check tournament install clean bench sweep deps fuzz
 
-all: $(TOW)
+all: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 
 # The Debian packages, installed when missing (quick when they are there).
 DEPS_STAMP := build/.deps-ok
@@ -85,6 +100,18 @@ $(TOW): $(CLI_OBJ) $(LIB)
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
 
+$(BUILD)/mpi/%.o: mpi/%.c $(HEADERS) $(wildcard mpi/*.h) | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(MPICC) $(CFLAGS) -Impi -c $< -o $@
+
+$(TOW_MPI): $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB)
+	@mkdir -p bin
+	$(MPICC) $(LDFLAGS) -o $@ $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB) $(LDLIBS)
+
+$(MPI_TEST): tests/mpi/test_mpi_backend.c $(MPI_BACKEND_OBJ) $(LIB) $(wildcard mpi/*.h)
+	@mkdir -p $(dir $@)
+	$(MPICC) $(CFLAGS) -Impi -Itests $(LDFLAGS) -o $@ $< $(MPI_BACKEND_OBJ) $(LIB) $(LDLIBS)
+
 $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
@@ -93,8 +120,10 @@ $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 # DIFF_FILES: size of the check-versus-tournament differential test (the full
 # 100,000 runs in `make sweep`); smaller under the sanitizers, which are slower.
 DIFF_FILES ?= $(if $(filter 1,$(SANITIZE)),4000,20000)
-check: $(TOW) $(TEST_BIN)
-	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) bash tests/run-all $(TEST_BIN)
+check: $(TOW) $(TEST_BIN) $(MPI_PROGS)
+	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) \
+	  TOW_MPI=$(if $(HAVE_MPI),$(abspath $(TOW_MPI))) \
+	  TOW_MPI_TEST=$(if $(HAVE_MPI),$(abspath $(MPI_TEST))) bash tests/run-all $(TEST_BIN)
 
 tournament: $(TOW)
 	$(TOW) tournament entries --out out
@@ -109,8 +138,9 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixtur
 $(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
 
 # Benchmarks print `name: value` figures (issues 7, 15); they are not tests.
-bench: $(TOW) $(BENCH_BIN)
-	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
+bench: $(TOW) $(BENCH_BIN) $(MPI_PROGS)
+	BUILD=$(BUILD) TOW=$(abspath $(TOW)) TOW_MPI=$(if $(HAVE_MPI),$(abspath $(TOW_MPI))) \
+	  bash scripts/bench
 
 # The randomized robustness sweep over the legal design space (issue 8), and
 # the check-versus-tournament differential test at full size (issue 12).
@@ -120,7 +150,7 @@ sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
 	$(BUILD)/tests/bench_sweep $(PAIRS)
 	TOW_DIFF_FILES=$(SWEEP_DIFF_FILES) $(BUILD)/tests/test_differential
 
-install: $(TOW)
+install: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
 	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
 	cp -r constraints/rules.txt constraints/house.msl entries examples $(DESTDIR)$(PREFIX)/share/tow/
