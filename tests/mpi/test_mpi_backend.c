@@ -240,6 +240,16 @@ int main(int argc, char **argv)
         return 1;
     if (argc > 1 && !strcmp(argv[1], "diverge"))
         return diverge();
+    if (argc > 1 && !strcmp(argv[1], "sizes")) {
+        /* For make bench's paper estimate: what a match costs to send and keep. */
+        tow_match_result r;
+        memset(&r, 0, sizeof r);
+        printf("mpi_result_record_bytes: %zu\n", tow_mpi_result_bytes(&r));
+        printf("league_match_bytes: %zu\n", sizeof(tow_bracket_match));
+        tow_mpi_free(&M);
+        MPI_Finalize();
+        return 0;
+    }
     tow_match_set_backend(&M.iface);
     int root = tow_parallel_is_root();
     int told = tow_parallel_root_int(M.rank + 40);
