@@ -44,6 +44,24 @@ double tow_activation_dot(const tow_muscle *m, double u, double a)
     return (u - a) * m->inv_tau_deact_per_s;
 }
 
+double tow_activation_rate(const tow_muscle *m, double u, double a0)
+{
+    /* The rates of tow_activation_dot, branch for branch. */
+    if (m->activation == TOW_ACTIVATION_MODEL4)
+        return u >= a0 ? (m->activation1 * u + m->activation2) * m->inv_timescale_per_s
+                       : m->activation2 * m->inv_timescale_per_s;
+    return u > a0 ? 1.0 / ((m->tau_act_s - m->tau_deact_s) * u + m->tau_deact_s)
+                  : m->inv_tau_deact_per_s;
+}
+
+double tow_activation_after(double u, double a0, double rate_per_s, double dt_s)
+{
+    double a = a0 + (a0 - u) * expm1(-rate_per_s * dt_s);
+    /* Rounding could carry a past u by an ulp; the exact solution never
+     * gets there, and crossing would put it on the other branch. */
+    return a0 <= u ? (a < u ? a : u) : (a > u ? a : u);
+}
+
 /* Pennation at normalized fiber length l, with constant thickness
  * h = l sin(alpha) and alpha never beyond acos(0.1): the fiber's length
  * along the tendon, l cos(alpha) = sqrt(l^2 - h^2), and 1 / cos(alpha).

@@ -121,6 +121,17 @@ typedef struct {
 /* Activation derivative for excitation u (already clamped) and activation a. */
 double tow_activation_dot(const tow_muscle *m, double u, double a);
 
+/* Activation in closed form while the excitation u is held constant (a
+ * step excitation between its points). Both activation laws are then
+ * a' = (u - a) k with k constant: a approaches u monotonically and never
+ * crosses it, so it stays on the branch (u > a or not) it started on, and
+ * a(t0 + dt) = u + (a0 - u) exp(-k dt) exactly.
+ * tow_activation_rate gives k, 1/s, for the branch of a0; tow_activation_after
+ * gives a(t0 + dt), written as a0 + (a0 - u) expm1(-k dt) so that dt = 0
+ * returns a0 itself and short times keep every digit. */
+double tow_activation_rate(const tow_muscle *m, double u, double a0);
+double tow_activation_after(double u, double a0, double rate_per_s, double dt_s);
+
 /* Cosine of pennation at normalized fiber length (constant thickness, floor 0.1). */
 double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm);
 
