@@ -43,6 +43,25 @@ int tow_integ_set_root_directions(tow_integrator *it, int *directions);
  * stopped; the state is updated. Returns TOW_INTEG_* or a negative code. */
 int tow_integ_advance(tow_integrator *it, double tout, double *t_reached);
 
+/* Take one internal step toward tout (SUNDIALS' one-step mode): *t_reached
+ * is the end of that step, a root or the stop time, whichever comes first;
+ * the state is updated. The solvers take the very steps tow_integ_advance
+ * takes toward the same tout (both apply the stop time to the next step
+ * after every step), so a caller that looks between steps (dense output)
+ * gets the result of one that does not, bit for bit. */
+int tow_integ_step(tow_integrator *it, double tout, double *t_reached);
+
+/* Most steps the next tow_integ_advance may take (mxstep). */
+int tow_integ_set_max_steps(tow_integrator *it, long max_steps);
+
+/* Dense output: the solver's interpolant of the last step at t (within that
+ * step) into y_out (n values). Reads only; the integration is untouched. */
+int tow_integ_dense(tow_integrator *it, double t, double *y_out);
+
+/* The state whose weighted local error estimate was largest in the last
+ * step attempted (what stopped a failing run), or -1 if none is known. */
+int tow_integ_worst_component(tow_integrator *it);
+
 /* After TOW_INTEG_ROOT: found[i] != 0 for each root function that fired. */
 int tow_integ_roots_found(tow_integrator *it, int *found);
 

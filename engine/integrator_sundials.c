@@ -9,6 +9,7 @@
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,6 +34,8 @@ struct tow_integrator {
     SUNContext ctx;
     N_Vector y;                 /* the state */
     N_Vector atol;              /* absolute tolerances */
+    N_Vector dense;             /* dense output and error estimates are read into this */
+    N_Vector weight;            /* the solver's error weights, read for a failure's cause */
     SUNMatrix A;                /* BDF only: Newton matrix */
     SUNLinearSolver LS;         /* BDF only: dense direct solver */
     void *mem;                  /* CVODE or ERKStep memory */
@@ -96,7 +99,9 @@ tow_integrator *tow_integ_create(tow_solver_kind kind, int n, int nroots)
 #endif
     it->y = N_VNew_Serial(n, it->ctx);
     it->atol = N_VNew_Serial(n, it->ctx);
-    if (!it->y || !it->atol)
+    it->dense = N_VNew_Serial(n, it->ctx);
+    it->weight = N_VNew_Serial(n, it->ctx);
+    if (!it->y || !it->atol || !it->dense || !it->weight)
         goto fail;
     N_VConst(0.0, it->y);
     /* Fused vector operations: with 7-9 states, the per-call overhead of
@@ -138,6 +143,8 @@ void tow_integ_free(tow_integrator *it)
     if (it->LS) SUNLinSolFree(it->LS);
     if (it->A) SUNMatDestroy(it->A);
     if (it->atol) N_VDestroy(it->atol);
+    if (it->dense) N_VDestroy(it->dense);
+    if (it->weight) N_VDestroy(it->weight);
     if (it->y) N_VDestroy(it->y);
     if (it->ctx) SUNContext_Free(&it->ctx);
     free(it);
@@ -270,6 +277,57 @@ int tow_integ_advance(tow_integrator *it, double tout, double *t_reached)
     *t_reached = t;
     /* Both libraries number their successes alike: 0 success, 1 stop time, 2 root. */
     return flag;
+}
+
+int tow_integ_step(tow_integrator *it, double tout, double *t_reached)
+{
+    sunrealtype t = *t_reached;
+    int flag = it->kind == TOW_SOLVER_BDF ? CVode(it->mem, tout, it->y, &t, CV_ONE_STEP)
+                                          : ERKStepEvolve(it->mem, tout, it->y, &t, ARK_ONE_STEP);
+    *t_reached = t;
+    return flag;
+}
+
+int tow_integ_set_max_steps(tow_integrator *it, long max_steps)
+{
+    return it->kind == TOW_SOLVER_BDF ? CVodeSetMaxNumSteps(it->mem, max_steps)
+                                      : ERKStepSetMaxNumSteps(it->mem, max_steps);
+}
+
+int tow_integ_dense(tow_integrator *it, double t, double *y_out)
+{
+    int flag = it->kind == TOW_SOLVER_BDF ? CVodeGetDky(it->mem, t, 0, it->dense)
+                                          : ERKStepGetDky(it->mem, t, 0, it->dense);
+    if (flag < 0)
+        return flag;
+    memcpy(y_out, N_VGetArrayPointer(it->dense), (size_t)it->n * sizeof *y_out);
+    return 0;
+}
+
+int tow_integ_worst_component(tow_integrator *it)
+{
+    int flag;
+    if (it->kind == TOW_SOLVER_BDF) {
+        if ((flag = CVodeGetEstLocalErrors(it->mem, it->dense)) < 0 ||
+            (flag = CVodeGetErrWeights(it->mem, it->weight)) < 0)
+            return -1;
+    } else if ((flag = ERKStepGetEstLocalErrors(it->mem, it->dense)) < 0 ||
+               (flag = ERKStepGetErrWeights(it->mem, it->weight)) < 0) {
+        return -1;
+    }
+    const double *e = N_VGetArrayPointer(it->dense), *w = N_VGetArrayPointer(it->weight);
+    int worst = -1;
+    double most = 0.0;
+    for (int i = 0; i < it->n; i++) {
+        double v = fabs(e[i] * w[i]);
+        if (isnan(v))
+            return i; /* a state that is no number any more is the cause */
+        if (v > most) {
+            most = v;
+            worst = i;
+        }
+    }
+    return worst;
 }
 
 int tow_integ_roots_found(tow_integrator *it, int *found)
