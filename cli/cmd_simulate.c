@@ -174,8 +174,8 @@ static void print_text(const sim_args *a, tow_muscle *side[2], const tow_sim_res
             printf("%-6s %-20s peak force %9.3f N   final %9.3f N   excitation integral %.6f\n",
                    i ? "right" : "left", side[i]->name, r->peak_force_N[i], r->final_force_N[i],
                    r->excitation_integral[i]);
-    printf("solver: %ld steps, %ld RHS evaluations, %ld restarts, %d support hits\n", r->steps,
-           r->rhs_evals, r->restarts, r->support_hits);
+    printf("solver: %ld steps, %ld RHS evaluations, %ld restarts (%ld events), %d support hits\n",
+           r->steps, r->rhs_evals, r->restarts, r->events, r->support_hits);
 }
 
 static void print_json(const sim_args *a, tow_muscle *side[2], const tow_sim_result *r)
@@ -204,6 +204,7 @@ static void print_json(const sim_args *a, tow_muscle *side[2], const tow_sim_res
     json_object_set_new(s, "steps", json_integer(r->steps));
     json_object_set_new(s, "rhs_evals", json_integer(r->rhs_evals));
     json_object_set_new(s, "restarts", json_integer(r->restarts));
+    json_object_set_new(s, "events", json_integer(r->events));
     json_object_set_new(s, "support_hits", json_integer(r->support_hits));
     json_object_set_new(o, "solver", s);
     json_dumpf(o, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(12));

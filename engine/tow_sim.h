@@ -35,7 +35,8 @@ typedef struct {
     double rtol;                /* CVODE relative tolerance */
     double atol_x_m;            /* absolute tolerance on block position (other states scaled from it) */
     double sample_interval_s;   /* trajectory sample spacing; 0 = no trajectory */
-    long max_steps;             /* solver step limit per call (mxstep) */
+    long max_steps;             /* solver step limit for the whole run (0: the default,
+                                   100,000); reaching it fails the run */
     tow_solver_kind solver;     /* which SUNDIALS integrator */
     int track_work;             /* 1: integrate each tendon's work on the block (two more
                                    states; tow_sample.work_J and result.work_J) */
@@ -62,9 +63,18 @@ typedef struct {
     tow_sample *rows;           /* strictly increasing time (owned) */
 } tow_trajectory;
 
+/* Which muscle's state stopped a failed run (tow_sim_result.failure_blame). */
+typedef enum {
+    TOW_BLAME_NONE = 0,         /* no failure, or nothing points at one muscle (the block) */
+    TOW_BLAME_MUSCLE1 = 1,      /* muscle 1's fiber or activation: its floor events, a
+                                   non-finite value, or the largest local error */
+    TOW_BLAME_MUSCLE2 = 2       /* the same for muscle 2 */
+} tow_sim_blame;
+
 typedef struct {
     int ok;                     /* 1 if the integration reached duration_s */
     char failure[256];          /* when !ok: the CVODE return code by name and where */
+    tow_sim_blame failure_blame; /* when !ok: whose state caused the failure */
     double x_final_m;           /* x at the end (the match decider) */
     double x_dot_final_m_s;     /* block velocity at the end */
     double x_integral_m_s;      /* integral of x over the run (tie-break 1) */
@@ -77,6 +87,8 @@ typedef struct {
     long steps;                 /* solver steps, summed over restarts */
     long rhs_evals;             /* right-hand-side evaluations, incl. Jacobian differencing */
     long restarts;              /* solver restarts (step times, impacts, releases, floor) */
+    long events;                /* of which mode changes: impacts, releases, a fiber
+                                   reaching or leaving its floor */
     tow_trajectory trajectory;  /* samples (empty when sample_interval_s == 0) */
 } tow_sim_result;
 

@@ -1,0 +1,128 @@
+/* sim_excitation.c - where the excitations make the solver stop (SPEC 3).
+ *
+ * A point is a breakpoint where the excitation as simulated (clamped to
+ * [0, 1]) is not smooth there: a step jumps, a linear piece changes slope,
+ * a spline starts or stops holding its end value. The solver stops and
+ * restarts exactly there. Elsewhere a point changes nothing the solver
+ * could see (a step to the same value, collinear linear points, the
+ * interior knots of a spline, which is twice continuously differentiable),
+ * so it costs no stop. The two muscles' breakpoints are merged once per run
+ * (each list is sorted already) and each stop interval finds its points
+ * through a cursor that only moves forward, so a run costs time linear in
+ * the number of points (issue 17: two 1000-point entries cost 200 times a
+ * 2-point match, every breakpoint rescanning every point). */
+#include "sim_internal.h"
+
+#include <stdlib.h>
+
+static const tow_function *excitation_of(const tow_muscle *m)
+{
+    return m && m->has_excitation ? &m->excitation : NULL;
+}
+
+static double clamp01(double u) { return u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u; }
+
+/* Slope of the linear piece k (between points k and k + 1) as simulated:
+ * 0 where clamping holds the whole piece at 0 or 1. */
+static double linear_slope(const tow_function *f, int k)
+{
+    double a = f->y[k], b = f->y[k + 1];
+    if ((a <= 0.0 && b <= 0.0) || (a >= 1.0 && b >= 1.0))
+        return 0.0;
+    return f->b[k];
+}
+
+/* Is point k of excitation f a breakpoint (see the top of this file)? */
+static int is_breakpoint(const tow_function *f, int k)
+{
+    int n = f->n;
+    if (n < 2)
+        return 0; /* one point: a constant */
+    switch (f->kind) {
+    case TOW_FN_STEP:
+        /* before the first point its value holds: no jump there */
+        return k > 0 && clamp01(f->y[k]) != clamp01(f->y[k - 1]);
+    case TOW_FN_LINEAR:
+        if (k == 0)
+            return linear_slope(f, 0) != 0.0;
+        if (k == n - 1)
+            return linear_slope(f, n - 2) != 0.0;
+        return linear_slope(f, k - 1) != linear_slope(f, k);
+    case TOW_FN_NATURAL_CUBIC:
+        /* with two points the spline is a line; otherwise only the ends,
+         * where the held value meets the cubic, are not smooth */
+        return k == 0 || k == n - 1;
+    }
+    return 1;
+}
+
+int sim_breakpoints(const tow_muscle *m[2], double T, double **buf, int *cap)
+{
+    const tow_function *f0 = excitation_of(m[0]), *f1 = excitation_of(m[1]);
+    int n0 = f0 ? f0->n : 0, n1 = f1 ? f1->n : 0;
+    int need = n0 + n1 + 1;
+    if (need > *cap) {
+        double *grown = realloc(*buf, (size_t)need * sizeof *grown);
+        if (!grown)
+            return -1;
+        *buf = grown;
+        *cap = need;
+    }
+    double *b = *buf;
+    int u = 0;
+    for (int i0 = 0, i1 = 0; i0 < n0 || i1 < n1;) {
+        int first = i1 >= n1 || (i0 < n0 && f0->x[i0] <= f1->x[i1]);
+        const tow_function *f = first ? f0 : f1;
+        int k = first ? i0++ : i1++;
+        if (!is_breakpoint(f, k))
+            continue;
+        double t = f->x[k];
+        /* Breakpoints closer than TOW_MIN_INTERVAL_S merge: the solver cannot
+         * step across a vanishing interval, and a value held that briefly
+         * moves nothing measurably. The end T stands alone for the same reason. */
+        if (t > 0.0 && t < T - TOW_MIN_INTERVAL_S && (u == 0 || t > b[u - 1] + TOW_MIN_INTERVAL_S))
+            b[u++] = t;
+    }
+    b[u++] = T;
+    return u;
+}
+
+/* Excitation points closer than TOW_MIN_INTERVAL_S to a breakpoint were
+ * merged into it (sim_breakpoints); a jump 1e-10 s after the interval's
+ * start or before the match's end would sit inside every step there, and no
+ * step size passes the error test across it. So the excitation is read at
+ * times clamped to [from, to]: from = the last point merged into the start,
+ * to = the first point dropped before the end. That moves a jump by less
+ * than 1e-10 s; without such points the window is the interval itself. A
+ * step excitation (or none) is then constant on (from, to], and the
+ * right-hand side takes that value without a lookup. */
+void sim_begin_interval(sim_data *d, double t_start, double t_stop)
+{
+    for (int i = 0; i < 2; i++) {
+        const tow_muscle *m = d->muscle[i];
+        const tow_function *f = excitation_of(m);
+        int n = f ? f->n : 0, k = d->next_point[i];
+        double from = t_start, to = t_stop;
+        while (k < n && f->x[k] <= t_start) /* behind us */
+            k++;
+        for (; k < n && f->x[k] <= t_start + TOW_MIN_INTERVAL_S && f->x[k] < t_stop; k++)
+            if (is_breakpoint(f, k))
+                from = f->x[k]; /* merged into the start */
+        d->next_point[i] = k;
+        int held = m && (!f || f->kind == TOW_FN_STEP);
+        for (int j = k; j < n && f->x[j] < t_stop; j++) {
+            if (!is_breakpoint(f, j))
+                continue; /* the excitation is smooth (a step: constant) across it */
+            if (f->x[j] >= t_stop - TOW_MIN_INTERVAL_S) {
+                to = f->x[j]; /* dropped before the end */
+                break;
+            }
+            held = 0; /* not expected: every breakpoint is a stop or merged */
+        }
+        d->excitation_from_s[i] = from;
+        d->excitation_to_s[i] = to;
+        d->excitation_held[i] = held;
+        d->excitation_inside[i] =
+            m ? tow_muscle_excitation_from(m, to, 1, &d->cursor[i].excitation) : 0.0;
+    }
+}

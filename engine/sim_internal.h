@@ -1,0 +1,124 @@
+/* sim_internal.h - what the parts of the simulator share (private to engine/).
+ *
+ *   sim.c             the driver: initial state, stop intervals, solver steps,
+ *                     dense-output samples, the result, the workspace
+ *   sim_system.c      the system at (t, y): the block, both muscles, the right-hand side
+ *   sim_modes.c       contact modes: the supports and the fiber floors, their roots
+ *   sim_excitation.c  breakpoints of both excitations, merged once per run, and
+ *                     the excitation window of each stop interval
+ *   sim_mirror.c      the canonical orientation of a pair and its mirror image
+ *
+ * State vector (free or prescribed motion alike):
+ *   0 x (m)   1 x_dot (m/s)   2 integral of x (m s)
+ *   3 + 2i activation of muscle i   4 + 2i normalized fiber length of muscle i
+ *   7, 8 work of muscle 1 and 2 on the block (J), with track_work only
+ * Absent muscles keep their slots (constant zeros) so indices stay fixed. */
+#ifndef TOW_SIM_INTERNAL_H
+#define TOW_SIM_INTERNAL_H
+
+#include "integrator.h"
+#include "tow_sim.h"
+
+enum { IX = 0, IV = 1, IXINT = 2, IM = 3, IW1 = 7, IW2 = 8 };
+#define NSTATE_CORE 7   /* x, x_dot, integral of x, two (activation, fiber length) */
+#define NSTATE_WORK 9   /* ... and the two tendons' work (track_work) */
+#define IA(i) (IM + 2 * (i))
+#define IL(i) (IM + 2 * (i) + 1)
+#define NROOTS 4        /* 0, 1: the supports; 2, 3: the fiber floors (sim_modes.c) */
+
+#define TOW_MIN_INTERVAL_S 1e-10 /* shortest stop interval, s */
+
+typedef enum {
+    PHASE_FREE = 0,         /* block moving (or free to move) */
+    PHASE_AT_LEFT = 1,      /* resting against the left support, x = -gap */
+    PHASE_AT_RIGHT = 2      /* resting against the right support, x = +gap */
+} block_phase;
+
+/* Event sources, for counting and for naming the side a failure belongs to. */
+enum { SOURCE_SUPPORT = 0, SOURCE_FLOOR1 = 1, SOURCE_FLOOR2 = 2, SOURCE_COUNT = 3 };
+
+/* Mutable per-run data; the muscle models are only read. */
+typedef struct {
+    int nstate;                     /* NSTATE_CORE or NSTATE_WORK */
+    const tow_muscle *muscle[2];    /* NULL when a side has no muscle */
+    const tow_sim_options *opt;     /* the run's options */
+    block_phase phase;              /* the block's contact mode */
+    int fiber_at_floor[2];          /* 1 while muscle i's fiber is held at l~min */
+    double floor_offset_norm[2];    /* a quarter of the spacing of doubles just above
+                                       l~min: keeps the floor's root function off zero */
+    double support_offset_m;        /* the same for the supports at |x| = gap, m */
+    double excitation_from_s[2];    /* muscle i's excitation is read at times clamped */
+    double excitation_to_s[2];      /* to [from, to]: the stop interval (begin_interval) */
+    int excitation_held[2];         /* 1: it is constant on (from, to] */
+    double excitation_inside[2];    /* that constant (clamped excitation, unitless) */
+    int next_point[2];              /* index of muscle i's first excitation point after the
+                                       current interval's start (cursor; only moves on) */
+    double peak_force_N[2];         /* largest tendon force at the solver's steps so far */
+    tow_muscle_cursor cursor[2];    /* muscle i's curve segments last looked up (speed only) */
+    int nonfinite_side;             /* 1 + muscle index whose evaluation gave a non-finite
+                                       value during the current solver call, 0 none */
+    long events_by_source[SOURCE_COUNT]; /* mode changes so far, per source */
+} sim_data;
+
+/* ---- sim_system.c ---- */
+
+/* Block position and velocity the muscles see: prescribed, pinned or the state. */
+double sim_block_position(const sim_data *d, double t, const double *y);
+double sim_block_velocity(const sim_data *d, const double *y);
+
+/* Muscle i at (t, x) with activation a and normalized fiber length l; the
+ * fiber velocity is 0 while the fiber is held at its floor. A side without
+ * a muscle evaluates to zeros. */
+void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double l,
+                        tow_muscle_eval *ev);
+
+/* The same with a and l from the state y. */
+void sim_eval_muscle(sim_data *d, int i, double t, const double *y, double x,
+                     tow_muscle_eval *ev);
+
+/* F2 - F1 at (t, y), N: positive pulls the block right. */
+double sim_net_force_N(sim_data *d, double t, const double *y);
+
+/* The right-hand side (tow_integ_rhs). Returns 1 (recoverable) when a
+ * muscle's values are not finite, naming it in nonfinite_side. */
+int sim_rhs(double t, const double *y, double *ydot, void *user);
+
+/* ---- sim_modes.c ---- */
+
+/* Offsets of the root functions for the models and supports of d. */
+void sim_modes_init(sim_data *d);
+
+/* The root functions (tow_integ_roots). */
+int sim_roots(double t, const double *y, double *g, void *user);
+
+/* Root directions for the current modes. */
+int sim_set_root_directions(tow_integrator *it, const sim_data *d);
+
+/* A root was found at t: change modes (and the state, e.g. the velocity
+ * after an impact). Returns the number of mode changes (0: none, no restart
+ * needed), or -1 when the root information cannot be read. */
+int sim_handle_root(sim_data *d, tow_integrator *it, double t, double *y, tow_sim_result *r);
+
+/* At a restart: put every mode in agreement with the state by the same
+ * entry and exit conditions the roots use. Returns the number of changes. */
+int sim_refresh_modes(sim_data *d, double t, double *y, tow_sim_result *r);
+
+/* ---- sim_excitation.c ---- */
+
+/* Breakpoints in (0, T) of both excitations, merged (each excitation's
+ * points are sorted already), points closer than TOW_MIN_INTERVAL_S merged,
+ * then T, into *buf (grown as needed, kept by the workspace). Returns the
+ * count, or -1 when out of memory. Linear in the points. */
+int sim_breakpoints(const tow_muscle *m[2], double T, double **buf, int *cap);
+
+/* Start the stop interval [t_start, t_stop]: where each excitation is read.
+ * Intervals must come in order: the point cursors only move forward. */
+void sim_begin_interval(sim_data *d, double t_start, double t_stop);
+
+/* ---- sim_mirror.c ---- */
+
+/* The simulation of (m1, m2) in the orientation asked for (sim.c). */
+int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow_muscle *m2,
+                          const tow_sim_options *opt, tow_sim_result *r, tow_diag_list *diag);
+
+#endif
