@@ -23,6 +23,14 @@
 #define TOW_SUN_COMM NULL
 #endif
 
+/* Error test failures in a row before a step is given up (SUNDIALS: 7).
+ * Where a fiber hovers at its floor with its tendon at slack, three kinks
+ * of the right-hand side meet (the tendon curve starting at strain 0, the
+ * pennation cosine reaching its floor 0.1, the floor itself); at rtol 1e-12
+ * a step there was cut 7 times and the run failed (issue 17's adversarial
+ * search). A few more cuts get past; runs that passed before are unchanged. */
+#define TOW_MAX_ERROR_TEST_FAILS 20
+
 _Static_assert(CV_SUCCESS == TOW_INTEG_OK && ARK_SUCCESS == TOW_INTEG_OK, "success codes");
 _Static_assert(CV_TSTOP_RETURN == TOW_INTEG_TSTOP && ARK_TSTOP_RETURN == TOW_INTEG_TSTOP, "tstop");
 _Static_assert(CV_ROOT_RETURN == TOW_INTEG_ROOT && ARK_ROOT_RETURN == TOW_INTEG_ROOT, "root");
@@ -216,6 +224,7 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
         if ((flag = CVodeSetUserData(it->mem, it)) < 0) return flag;
         if ((flag = CVodeSVtolerances(it->mem, rtol, it->atol)) < 0) return flag;
         if ((flag = CVodeSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
+        if ((flag = CVodeSetMaxErrTestFails(it->mem, TOW_MAX_ERROR_TEST_FAILS)) < 0) return flag;
     } else {
         if (!it->started) {
             if ((flag = ERKStepSetTableNum(it->mem, ARKODE_CASH_KARP_6_4_5)) < 0) return flag;
@@ -236,6 +245,7 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
          * keeps h unless it can grow 1.5-fold, which for this problem costs
          * 14 % more steps at the same accuracy (README, "Performance"). */
         if ((flag = ERKStepSetFixedStepBounds(it->mem, 1.0, 1.0)) < 0) return flag;
+        if ((flag = ERKStepSetMaxErrTestFails(it->mem, TOW_MAX_ERROR_TEST_FAILS)) < 0) return flag;
     }
     it->started = 1;
     read_counts(it, it->seen); /* counters that survive a reset start from here */
