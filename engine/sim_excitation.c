@@ -2,11 +2,10 @@
  *
  * A point is a breakpoint where the excitation as simulated (clamped to
  * [0, 1]) is not smooth there: a step jumps, a linear piece changes slope,
- * a spline starts or stops holding its end value. The solver stops and
- * restarts exactly there. Elsewhere a point changes nothing the solver
- * could see (a step to the same value, collinear linear points, the
- * interior knots of a spline, which is twice continuously differentiable),
- * so it costs no stop. The two muscles' breakpoints are merged once per run
+ * a spline changes its cubic (or starts or stops holding its end value).
+ * The solver stops and restarts exactly there. A point that changes nothing
+ * the solver could see (a step to the same clamped value, a linear point
+ * between pieces of equal slope) costs no stop. The two muscles' breakpoints are merged once per run
  * (each list is sorted already) and each stop interval finds its points
  * through a cursor that only moves forward, so a run costs time linear in
  * the number of points (issue 17: two 1000-point entries cost 200 times a
@@ -49,9 +48,12 @@ static int is_breakpoint(const tow_function *f, int k)
             return linear_slope(f, n - 2) != 0.0;
         return linear_slope(f, k - 1) != linear_slope(f, k);
     case TOW_FN_NATURAL_CUBIC:
-        /* with two points the spline is a line; otherwise only the ends,
-         * where the held value meets the cubic, are not smooth */
-        return k == 0 || k == n - 1;
+        /* Every knot: the ends are kinks, and inside, the third derivative
+         * jumps (or, for knots closer than SIMM's guard of 1e-5, the pieces
+         * do not even meet). Stepping across the knots of a 607-point
+         * spline took a third more steps and had 60 times the error of
+         * stopping at each (issue 17's adversarial search). */
+        return 1;
     }
     return 1;
 }
