@@ -183,6 +183,14 @@ json_t *report_match_json(const tow_bracket_report *rep, const tow_bracket_match
     json_object_set_new(o, "ok", json_boolean(r->ok));
     json_object_set_new(o, "replayed", json_boolean(r->replayed));
     json_object_set_new(o, "failure", r->failure ? jstr(r->failure) : json_null());
+    /* certification (issue 17): the run that decided and its error bound */
+    json_object_set_new(o, "runs", json_integer(r->runs));
+    json_object_set_new(o, "rtol", r->ok ? jnum(r->decided_rtol) : json_null());
+    json_object_set_new(o, "solver", json_string(!r->ok ? "none"
+                                                 : r->decided_solver == TOW_SOLVER_BDF ? "bdf"
+                                                                                       : "erk"));
+    json_object_set_new(o, "x1_bound", r->ok ? jnum(r->x1_bound_m) : json_null());
+    json_object_set_new(o, "certain", json_boolean(r->ok && r->certain));
     json_object_set_new(o, "motion_file", m->mot_file ? json_string(m->mot_file) : json_null());
     return o;
 }

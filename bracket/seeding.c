@@ -227,10 +227,14 @@ int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seedin
         tow_match_run_all(jobs, n, run->threads, 0, run->play, run->play_ctx, res);
         for (int i = 0; i < n; i++) {
             entries[i].qualifying_pull_m = tow_match_pull_m(&res[i], 0);
-            if (!res[i].ok)
+            /* A pull that cannot be simulated ranks last: counted as 0 m it
+             * ranked above every entry that loses to the house (issue 17). */
+            if (!res[i].ok) {
+                entries[i].qualifying_pull_m = -INFINITY;
                 tow_diag_add(diag, TOW_DIAG_WARNING, entries[i].file, 0,
-                             "qualifying pull failed to simulate (%s); counted as 0 m",
+                             "qualifying pull failed to simulate (%s); ranked last",
                              res[i].failure ? res[i].failure : "unknown");
+            }
             tow_match_result_free(&res[i]);
         }
         free(jobs);

@@ -31,6 +31,18 @@
 #define TOW_MATCH_TIE_X_INTEGRAL_M_S 1e-9 /* |integral of x| at or below this: no side */
 #define TOW_MATCH_TIE_EXCITATION_S 1e-9   /* excitation integrals closer than this are equal */
 #define TOW_MATCH_REPLAY_RTOL_FACTOR 0.01 /* a failed match is replayed at rtol times this */
+#define TOW_MATCH_BDF_RTOL         1e-8   /* then with CVODE BDF at this rtol (where BDF was
+                                             validated, README "Accuracy") */
+/* Certification (issue 17): a bound on |x(1) - the exact x(1)| of one run at
+ * relative tolerance rtol is TOW_MATCH_BOUND_PER_RTOL_M * rtol, 1e-5 m at the
+ * default 3e-8: several times the worst default error the adversarial search
+ * found (README, "Accuracy"). A verdict stands when every x(1) within the
+ * bound gives it; otherwise the match is replayed at the next certification
+ * tolerance. */
+#define TOW_MATCH_BOUND_PER_RTOL_M (1e-5 / 3e-8)
+#define TOW_MATCH_CERTIFY_RTOL_1   1e-10  /* first certification replay */
+#define TOW_MATCH_CERTIFY_RTOL_2   1e-12  /* second and last: the reference tolerance */
+#define TOW_MATCH_CERTIFY_MAX_STEPS 1000000 /* solver step limit of the replays */
 #define TOW_MATCH_SAMPLE_S         0.001  /* trajectory sample spacing for .mot files, s */
 
 #define TOW_BRACKET_ID_MAX         64     /* entry id buffer, bytes incl. NUL */
@@ -65,21 +77,47 @@ typedef enum {
     TOW_MATCH_TIEBREAK_NONE = 0,       /* decided by the side of x(1) */
     TOW_MATCH_TIEBREAK_X_INTEGRAL,     /* tie: the side the block spent more of the match on */
     TOW_MATCH_TIEBREAK_EXCITATION,     /* then: the smaller excitation integral */
-    TOW_MATCH_TIEBREAK_SEED            /* then: the better (lower) seed, then the smaller id */
+    TOW_MATCH_TIEBREAK_SEED,           /* then: the better (lower) seed, then the smaller id */
+    TOW_MATCH_TIEBREAK_FAILURE         /* no simulation finished; the side whose state
+                                          stopped it lost (the failure rule) */
 } tow_match_tiebreak;
 
-/* "none", "x_integral", "excitation_integral", "seed" (the results.json words). */
+/* The failure rule's verdict (docs/tournament.md, "Failure rule"). */
+typedef enum {
+    TOW_MATCH_SIMULATED = 0,           /* a simulation finished: x(1) decides */
+    TOW_MATCH_FAILED_LEFT_LOSES,       /* every attempt failed; the left muscle's state
+                                          (its floor events, a non-finite value, the largest
+                                          local error) stopped it */
+    TOW_MATCH_FAILED_RIGHT_LOSES,      /* the same for the right muscle */
+    TOW_MATCH_FAILED_NO_SIDE           /* every attempt failed and no side's state is to
+                                          blame: the better seed wins */
+} tow_match_failure;
+
+/* "none", "x_integral", "excitation_integral", "seed", "failure" (the results.json words). */
 const char *tow_match_tiebreak_name(tow_match_tiebreak t);
 
 /* Everything a match leaves behind, in the requested orientation: index 0 is
  * the left entry (muscle 1), index 1 the right entry (muscle 2). */
 typedef struct {
     int ok;                          /* 1: simulated to t = 1 s (perhaps after a replay);
-                                        0: both simulations failed, the failure rule decided */
+                                        0: every simulation failed, the failure rule decided */
     int replayed;                    /* 1 if the first simulation failed and it was run again
-                                        at tighter tolerance */
+                                        (tighter tolerance, then CVODE BDF) */
     char *failure;                   /* why the simulation failed (first failure), NULL if it
                                         never did (owned) */
+    tow_match_failure failure_rule;  /* TOW_MATCH_SIMULATED, or who the failure rule blamed */
+    int runs;                        /* simulations played: 1, more for a replay or a
+                                        certification */
+    double decided_rtol;             /* relative tolerance of the run whose numbers decided;
+                                        0 when the failure rule did */
+    tow_solver_kind decided_solver;  /* its integrator */
+    double x1_bound_m;               /* bound on |x1 - exact x(1)| for that run, m (the a priori
+                                        TOW_MATCH_BOUND_PER_RTOL_M * rtol, scaled up when the
+                                        previous run missed its own bound) */
+    double x_integral_bound_m_s;     /* the same for the x integral, m s */
+    int certain;                     /* 1: every x(1) (and, for a tie, every x integral) within
+                                        the bounds gives the same verdict; 0: the last
+                                        certification tolerance decided without that */
     double x1_m;                     /* block position at t = 1 s, m (+ = right); 0 on failure */
     double margin_m;                 /* |x1_m|, m */
     double x_dot1_m_s;               /* block velocity at t = 1 s, m/s */
@@ -87,7 +125,7 @@ typedef struct {
     double excitation_integral_s[2]; /* integral of the clamped excitation per side, s (tie-break 2) */
     double peak_force_N[2];          /* largest tendon force per side, N */
     int support_hits;                /* times the block met a support */
-    long steps;                      /* integrator steps (both runs if replayed) */
+    long steps;                      /* integrator steps, all runs */
     int winner_side;                 /* 0: left (muscle 1) won, 1: right won */
     tow_match_tiebreak tiebreak;     /* which rule decided */
     tow_trajectory trajectory;       /* samples, sides as above (empty without trajectory) */
@@ -100,20 +138,30 @@ void tow_match_sim_options(tow_sim_options *opt, int with_trajectory);
 
 /* Play one match. The engine simulates every pair in one canonical
  * orientation and mirrors it (tow_simulate), so swapping left and right
- * negates x1_m exactly and names the same winner. A failed simulation is replayed once at
- * rtol * TOW_MATCH_REPLAY_RTOL_FACTOR; if that fails too the match is a tie
- * with x1 = 0 and x integral 0, decided by the rest of the chain (excitation
- * integrals computed from the models, then seed), ok = 0 and failure set.
- * Never fails itself: out is always decided (out of memory only loses the
- * trajectory). */
+ * negates x1_m exactly and names the same winner. A failed simulation is
+ * replayed at rtol * TOW_MATCH_REPLAY_RTOL_FACTOR, then with CVODE BDF; if
+ * every attempt fails, the failure rule decides (failure_rule): the side
+ * whose state stopped the simulation loses, or the better seed wins when no
+ * side is to blame; x1 = 0, ok = 0, failure set. A verdict that is not
+ * certain within the run's bound is replayed at TOW_MATCH_CERTIFY_RTOL_1,
+ * then _2 (match_runs.c). Never fails itself: out is always decided (out of
+ * memory only loses the trajectory). */
 void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *right,
                     int with_trajectory, tow_match_result *out);
 
 /* Apply the SPEC 5 decision chain to the numbers already in r (x1_m,
- * x_integral_m_s, excitation_integral_s) and the entries' seeds: sets
- * margin_m, winner_side and tiebreak. Pure; the unit tests call it directly. */
+ * x_integral_m_s, excitation_integral_s, failure_rule) and the entries'
+ * seeds: sets margin_m, winner_side and tiebreak. Pure; the unit tests call
+ * it directly. */
 void tow_match_decide(tow_match_result *r, const tow_bracket_entry *left,
                       const tow_bracket_entry *right);
+
+/* 1 when every x(1) within x1_bound_m of x1_m gives the same verdict of
+ * SPEC 5 (a win for one side, or a tie), and, for a certain tie, every x
+ * integral within its bound the same first tie-break step (its dead band is
+ * TOW_MATCH_TIE_X_INTEGRAL_M_S; the later steps are exact). Pure. */
+int tow_match_verdict_certain(double x1_m, double x1_bound_m, double x_integral_m_s,
+                              double x_integral_bound_m_s);
 
 /* Swap the orientation in place: negate x, velocity and x integral, exchange
  * every per-side value (also in the trajectory), flip winner_side. */
@@ -124,7 +172,10 @@ void tow_match_mirror(tow_match_result *r);
 int tow_match_thin_trajectory(tow_match_result *r, double interval_s);
 
 /* How far the entry on `side` (0 left, 1 right) pulled the block toward its
- * own side at t = 1 s, m: -x1 for the left, +x1 for the right. */
+ * own side at t = 1 s, m: -x1 for the left, +x1 for the right. A match the
+ * failure rule decided against one side counts as the largest possible loss
+ * for it (-TOW_SUPPORT_GAP_M) and win for the other, 0 when no side was
+ * blamed, so a failure never earns league points or margin. */
 double tow_match_pull_m(const tow_match_result *r, int side);
 
 void tow_match_result_free(tow_match_result *r);

@@ -1,0 +1,201 @@
+/* match_runs.c - the simulations behind one match (issue 17).
+ *
+ * Failure chain: a run that fails is replayed at 100 times tighter
+ * tolerances with ten times the steps, then with CVODE BDF; if every
+ * attempt fails, the side whose state stopped the simulation (the engine's
+ * tow_sim_blame) loses, or the better seed wins when no side is to blame.
+ *
+ * Certified winners: a run at relative tolerance rtol carries the bound
+ * b = TOW_MATCH_BOUND_PER_RTOL_M * rtol on |x(1) - the exact x(1)| (and the
+ * same in m s on the x integral). The verdict stands when every x(1) within
+ * b of the run's gives it (tow_match_verdict_certain); otherwise the match is
+ * replayed at TOW_MATCH_CERTIFY_RTOL_1, then _2. A replay that moves x(1)
+ * by more than the looser run's bound shows the a priori bound too small
+ * for this pair, so the tighter run's bound is scaled up by the same
+ * factor. The last certification tolerance decides in any case (certain
+ * says whether its bound held the verdict). Most matches are decided by
+ * their first run: only x(1) within about 1e-5 m of the tie band replays. */
+#include "match_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Solver memory of this thread, kept from match to match (a league plays
+ * hundreds of thousands); tow_match_thread_done() gives it back. */
+static _Thread_local tow_sim_workspace *thread_ws;
+
+void tow_match_thread_done(void)
+{
+    tow_sim_workspace_free(thread_ws);
+    thread_ws = NULL;
+}
+
+/* One run's options and its a priori bounds. */
+typedef struct {
+    tow_sim_options opt;        /* tolerances, solver, step limit */
+    double x1_bound_m;          /* a priori bound on the x(1) error, m */
+} run_plan;
+
+static run_plan plan(int with_trajectory, tow_solver_kind solver, double rtol, double atol_x_m,
+                     long max_steps)
+{
+    run_plan p;
+    tow_match_sim_options(&p.opt, with_trajectory);
+    p.opt.solver = solver;
+    p.opt.rtol = rtol;
+    p.opt.atol_x_m = atol_x_m;
+    p.opt.max_steps = max_steps;
+    p.x1_bound_m = TOW_MATCH_BOUND_PER_RTOL_M * rtol;
+    return p;
+}
+
+/* One simulation attempt; 0 when it reached t = 1 s with finite numbers. */
+static int attempt(const tow_muscle *m1, const tow_muscle *m2, const tow_sim_options *opt,
+                   tow_sim_result *res, char *why, size_t why_size)
+{
+    tow_diag_list diag = {0};
+    memset(res, 0, sizeof *res);
+    if (!thread_ws)
+        thread_ws = tow_sim_workspace_create();
+    int rc = thread_ws ? tow_simulate_in(thread_ws, m1, m2, opt, res, &diag)
+                       : tow_simulate(m1, m2, opt, res, &diag);
+    int ok = rc == 0 && res->ok && isfinite(res->x_final_m) &&
+             isfinite(res->x_integral_m_s) && isfinite(res->excitation_integral[0]) &&
+             isfinite(res->excitation_integral[1]);
+    if (!ok) {
+        if (res->failure[0])
+            snprintf(why, why_size, "%s", res->failure);
+        else if (diag.count > 0 && diag.items[diag.count - 1].message)
+            snprintf(why, why_size, "%s", diag.items[diag.count - 1].message);
+        else
+            snprintf(why, why_size, "simulation returned non-finite results");
+    }
+    tow_diag_free(&diag);
+    return ok ? 0 : -1;
+}
+
+/* Take over the numbers (and the trajectory) of a finished simulation. */
+static void take_result(tow_match_result *out, tow_sim_result *res, const run_plan *p,
+                        double x1_bound_m)
+{
+    /* + 0.0 turns an exact -0 into +0: an exact tie prints as 0. */
+    out->x1_m = res->x_final_m + 0.0;
+    out->x_dot1_m_s = res->x_dot_final_m_s + 0.0;
+    out->x_integral_m_s = res->x_integral_m_s + 0.0;
+    for (int s = 0; s < 2; s++) {
+        out->excitation_integral_s[s] = res->excitation_integral[s];
+        out->peak_force_N[s] = res->peak_force_N[s];
+    }
+    out->support_hits = res->support_hits;
+    out->decided_rtol = p->opt.rtol;
+    out->decided_solver = p->opt.solver;
+    out->x1_bound_m = x1_bound_m;
+    out->x_integral_bound_m_s = x1_bound_m * TOW_MATCH_DURATION_S;
+    free(out->trajectory.rows);
+    out->trajectory = res->trajectory;          /* ownership moves to the match */
+    memset(&res->trajectory, 0, sizeof res->trajectory);
+}
+
+int tow_match_verdict_certain(double x1_m, double x1_bound_m, double x_integral_m_s,
+                          double x_integral_bound_m_s)
+{
+    double ax = fabs(x1_m);
+    if (ax - x1_bound_m > TOW_MATCH_TIE_X_M)
+        return 1; /* outside the band, on one side, whatever the error */
+    if (ax + x1_bound_m > TOW_MATCH_TIE_X_M)
+        return 0; /* the band's edge is within the bound */
+    /* Certainly a tie: the x integral decides next, with its own dead band;
+     * the later tie-breaks (excitation integrals, seeds) are exact. */
+    double ai = fabs(x_integral_m_s);
+    return ai - x_integral_bound_m_s > TOW_MATCH_TIE_X_INTEGRAL_M_S ||
+           ai + x_integral_bound_m_s <= TOW_MATCH_TIE_X_INTEGRAL_M_S;
+}
+
+static tow_match_failure rule_for(tow_sim_blame b)
+{
+    return b == TOW_BLAME_MUSCLE1 ? TOW_MATCH_FAILED_LEFT_LOSES
+           : b == TOW_BLAME_MUSCLE2 ? TOW_MATCH_FAILED_RIGHT_LOSES
+                                    : TOW_MATCH_FAILED_NO_SIDE;
+}
+
+void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
+               int with_trajectory, tow_match_result *out)
+{
+    memset(out, 0, sizeof *out);
+    const tow_muscle *a = left->muscle, *b = right->muscle;
+    tow_sim_options dflt;
+    tow_match_sim_options(&dflt, with_trajectory);
+    long steps = dflt.max_steps > 0 ? dflt.max_steps : 100000;
+    /* The failure chain, tried in order until one finishes. */
+    const run_plan chain[3] = {
+        plan(with_trajectory, TOW_SOLVER_ERK, dflt.rtol, dflt.atol_x_m, steps),
+        plan(with_trajectory, TOW_SOLVER_ERK, dflt.rtol * TOW_MATCH_REPLAY_RTOL_FACTOR,
+             dflt.atol_x_m * TOW_MATCH_REPLAY_RTOL_FACTOR, steps * 10),
+        plan(with_trajectory, TOW_SOLVER_BDF, TOW_MATCH_BDF_RTOL, TOW_MATCH_BDF_RTOL / 100.0,
+             steps * 10),
+    };
+    tow_sim_result res;
+    char why[256];
+    tow_sim_blame blame = TOW_BLAME_NONE;
+    int done = -1; /* index in chain of the run that finished */
+    for (int k = 0; k < 3 && done < 0; k++) {
+        out->runs++;
+        if (attempt(a, b, &chain[k].opt, &res, why, sizeof why) == 0) {
+            done = k;
+            break;
+        }
+        if (!out->failure)
+            out->failure = strdup(why);
+        if (res.failure_blame != TOW_BLAME_NONE)
+            blame = res.failure_blame; /* the latest attempt that names a side */
+        out->replayed = 1;
+        out->steps += res.steps;
+        tow_sim_result_free(&res);
+    }
+    if (done < 0) {
+        /* The failure rule: no trustworthy position (x1 = 0); the blamed side
+         * loses (tow_match_decide), the excitation integrals are still shown. */
+        out->ok = 0;
+        out->failure_rule = rule_for(blame);
+        out->excitation_integral_s[0] = tow_muscle_excitation_integral(a, 0.0, TOW_MATCH_DURATION_S);
+        out->excitation_integral_s[1] = tow_muscle_excitation_integral(b, 0.0, TOW_MATCH_DURATION_S);
+        return;
+    }
+    out->ok = 1;
+    out->steps += res.steps;
+    run_plan last = chain[done];
+    double bound = last.x1_bound_m;
+    take_result(out, &res, &last, bound);
+    tow_sim_result_free(&res);
+
+    /* Certification: tighter ERK runs until the verdict is certain. */
+    const double ladder[2] = {TOW_MATCH_CERTIFY_RTOL_1, TOW_MATCH_CERTIFY_RTOL_2};
+    out->certain = tow_match_verdict_certain(out->x1_m, bound, out->x_integral_m_s,
+                                         out->x_integral_bound_m_s);
+    for (int k = 0; k < 2 && !out->certain; k++) {
+        if (ladder[k] >= last.opt.rtol)
+            continue; /* already that tight (a replay of the failure chain) */
+        run_plan p = plan(with_trajectory, TOW_SOLVER_ERK, ladder[k], ladder[k] / 100.0,
+                          TOW_MATCH_CERTIFY_MAX_STEPS);
+        out->runs++;
+        if (attempt(a, b, &p.opt, &res, why, sizeof why) != 0) {
+            out->steps += res.steps;
+            tow_sim_result_free(&res);
+            break; /* the last run that finished decides, not certain */
+        }
+        out->steps += res.steps;
+        /* The looser run's error is about the difference; if that exceeds
+         * its a priori bound, trust the tighter run's bound as much less. */
+        double moved = fabs(res.x_final_m - out->x1_m);
+        double moved_integral = fabs(res.x_integral_m_s - out->x_integral_m_s);
+        double scale = fmax(1.0, fmax(moved / bound, moved_integral / (bound * TOW_MATCH_DURATION_S)));
+        bound = p.x1_bound_m * scale;
+        take_result(out, &res, &p, bound);
+        tow_sim_result_free(&res);
+        last = p;
+        out->certain = tow_match_verdict_certain(out->x1_m, bound, out->x_integral_m_s,
+                                             out->x_integral_bound_m_s);
+    }
+}

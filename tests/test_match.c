@@ -1,0 +1,307 @@
+/* test_match.c - fair matches (issue 17): certified winners, a failure no
+ * side can exploit, zero printed as 0. The reference for every verdict is
+ * the same engine at rtol 1e-12 (the issue's criterion). */
+#include "testutil.h"
+#include "engine_fixture.h"
+#include "random_entry.h"
+#include "tow_bracket.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static void entry(tow_bracket_entry *e, const tow_muscle *m, const char *id, int seed)
+{
+    memset(e, 0, sizeof *e);
+    snprintf(e->id, sizeof e->id, "%s", id);
+    snprintf(e->file, sizeof e->file, "%s.msl", id);
+    e->muscle = m;
+    e->seed = seed;
+}
+
+/* The verdict of SPEC 5 on the reference run (rtol 1e-12) of left v right. */
+static tow_match_result reference(const tow_bracket_entry *l, const tow_bracket_entry *r)
+{
+    tow_sim_options o;
+    tow_match_sim_options(&o, 0);
+    o.rtol = 1e-12;
+    o.atol_x_m = 1e-14;
+    o.max_steps = 1000000;
+    tow_sim_result s;
+    assert_int_equal(tow_simulate(l->muscle, r->muscle, &o, &s, NULL), 0);
+    tow_match_result m;
+    memset(&m, 0, sizeof m);
+    m.ok = 1;
+    m.x1_m = s.x_final_m;
+    m.x_integral_m_s = s.x_integral_m_s;
+    m.excitation_integral_s[0] = s.excitation_integral[0];
+    m.excitation_integral_s[1] = s.excitation_integral[1];
+    tow_match_decide(&m, l, r);
+    return m;
+}
+
+/* Regression, issue 17: a steady-like entry (500 N, 7 cm fibers, 23 cm
+ * tendon, 5 deg, step (0, 0.2700098037719728) (0.3, 0) (0.8, 1)) against
+ * entries/steady.msl. At the default tolerance x(1) = 0.985e-6 m, inside the
+ * tie band, and the x integral gave the match to the steady-like entry; at
+ * rtol 1e-12 x(1) = 1.0029e-6 m: steady wins outright. */
+static void wrong_winner_near_the_band(void **state)
+{
+    (void)state;
+    static const double t1[] = {0, 0.3, 0.8}, u1[] = {0.2700098037719728, 0, 1};
+    static const double t2[] = {0, 0.5}, u2[] = {0, 1};
+    tow_muscle a, b;
+    fixture_muscle(&a, "like", 500, 0.07, 0.23, 5, 5, 0.01, 0.04, TOW_FN_STEP, t1, u1, 3);
+    fixture_muscle(&b, "steady", 350, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP, t2, u2, 2);
+    tow_bracket_entry ea, eb;
+    entry(&ea, &a, "like", 1);
+    entry(&eb, &b, "steady", 2);
+    tow_match_result ref = reference(&ea, &eb);
+    assert_true(ref.x1_m > 1.0028e-6 && ref.x1_m < 1.0030e-6);
+    for (int side = 0; side < 2; side++) {
+        tow_match_result m;
+        if (side == 0)
+            tow_match_play(&ea, &eb, 0, &m);
+        else
+            tow_match_play(&eb, &ea, 0, &m);
+        assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_NONE);
+        assert_int_equal(m.winner_side, side == 0 ? ref.winner_side : 1 - ref.winner_side);
+        assert_true(m.certain);
+        assert_true(m.runs >= 2); /* the first run alone could not tell */
+        assert_true(fabs(fabs(m.x1_m) - ref.x1_m) <= m.x1_bound_m);
+        tow_match_result_free(&m);
+    }
+    tow_muscle_free(&a);
+    tow_muscle_free(&b);
+}
+
+/* Near-ties built by bisection: for random legal pairs, the opponent's
+ * excitation level is bisected until |x(1)| < 1e-5 m at the default
+ * tolerance, on either side of 0 and of the band's edges. Every certified
+ * winner equals the winner at rtol 1e-12, whichever side it is played from. */
+static void near_ties_have_the_reference_winner(void **state)
+{
+    (void)state;
+    rnd_state r = {2024};
+    int built = 0, replayed = 0;
+    for (int trial = 0; trial < 60 && built < 12; trial++) {
+        tow_muscle a, b;
+        random_legal_muscle(&a, "a", &r);
+        random_legal_muscle(&b, "b", &r);
+        tow_bracket_entry ea, eb;
+        entry(&ea, &a, "a", 1);
+        entry(&eb, &b, "b", 2);
+        /* b's excitation times s in [0, 1]: at s = 0 b cannot pull */
+        int n = b.excitation.n;
+        double t[12], u0[12], y[12];
+        memcpy(t, b.excitation.x, (size_t)n * sizeof *t);
+        memcpy(u0, b.excitation.y, (size_t)n * sizeof *u0);
+        tow_fn_kind kind = b.excitation.kind;
+        tow_sim_options o;
+        tow_match_sim_options(&o, 0);
+        double lo = 0.0, hi = 1.0, x = 1.0, x_lo = 0.0;
+        /* aim at |x(1)| below 1e-5 m times a factor from 0.05 to 1 */
+        double aim = 1e-5 * (0.05 + 0.95 * (trial % 7) / 6.0);
+        for (int it = 0; it < 64; it++) {
+            double s = it == 0 ? 0.0 : it == 1 ? 1.0 : 0.5 * (lo + hi);
+            for (int q = 0; q < n; q++)
+                y[q] = u0[q] * s;
+            tow_function_free(&b.excitation);
+            tow_function_init(&b.excitation, kind, TOW_EXTEND_HOLD, t, y, n);
+            tow_sim_result res;
+            assert_int_equal(tow_simulate(&a, &b, &o, &res, NULL), 0);
+            x = res.x_final_m;
+            if (it == 0)
+                x_lo = x;
+            else if (it == 1 && (x < 0) == (x_lo < 0))
+                break; /* no sign change: no near-tie in this pair */
+            else if (it >= 2 && fabs(x) < aim)
+                break;
+            else if (it >= 2 && (x < 0) == (x_lo < 0))
+                lo = s;
+            else if (it >= 2)
+                hi = s;
+        }
+        if (fabs(x) < 1e-5) {
+            built++;
+            tow_match_result ref = reference(&ea, &eb), m1, m2;
+            tow_match_play(&ea, &eb, 0, &m1);
+            tow_match_play(&eb, &ea, 0, &m2);
+            assert_int_equal(m1.winner_side, ref.winner_side);
+            assert_int_equal(m2.winner_side, 1 - ref.winner_side);
+            assert_true(m2.x1_m == -m1.x1_m);
+            replayed += m1.runs > 1;
+            tow_match_result_free(&m1);
+            tow_match_result_free(&m2);
+        }
+        tow_muscle_free(&a);
+        tow_muscle_free(&b);
+    }
+    assert_true(built >= 10);
+    assert_int_equal(replayed, built); /* |x(1)| < 1e-5 m is within the first run's bound */
+}
+
+/* Ordinary matches far from the band are decided by their first run, with
+ * the a priori bound of the default tolerance (1e-5 m at rtol 3e-8). */
+static void far_matches_are_decided_once(void **state)
+{
+    (void)state;
+    rnd_state r = {99};
+    int once = 0;
+    for (int k = 0; k < 30; k++) {
+        tow_muscle a, b;
+        random_legal_muscle(&a, "a", &r);
+        random_legal_muscle(&b, "b", &r);
+        tow_bracket_entry ea, eb;
+        entry(&ea, &a, "a", 1);
+        entry(&eb, &b, "b", 2);
+        tow_match_result m;
+        tow_match_play(&ea, &eb, 0, &m);
+        if (fabs(m.x1_m) > 2e-5) {
+            assert_int_equal(m.runs, 1);
+            assert_true(m.certain);
+            assert_true(m.decided_rtol == 3e-8);
+            assert_close(m.x1_bound_m, 1e-5, 1e-18);
+            once++;
+        }
+        tow_match_result_free(&m);
+        tow_muscle_free(&a);
+        tow_muscle_free(&b);
+    }
+    assert_true(once >= 25);
+}
+
+/* Regression, issue 17: x(1) of an exact zero in a mirrored match printed
+ * as -0.0 in results.json and -0.000 mm in bracket.txt. Two different
+ * muscles that never pull (no excitation, slack tendons) leave the block at
+ * exactly 0; in both orientations x1, its velocity and integral are +0. */
+static void exact_zero_is_positive(void **state)
+{
+    (void)state;
+    tow_muscle a, b;
+    fixture_muscle(&a, "a", 300, 0.1, 0.25, 0, 5, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
+    fixture_muscle(&b, "b", 200, 0.08, 0.26, 10, 4, 0.012, 0.045, TOW_FN_STEP, NULL, NULL, 0);
+    tow_bracket_entry ea, eb;
+    entry(&ea, &a, "a", 1);
+    entry(&eb, &b, "b", 2);
+    for (int side = 0; side < 2; side++) {
+        tow_match_result m;
+        if (side == 0)
+            tow_match_play(&ea, &eb, 0, &m);
+        else
+            tow_match_play(&eb, &ea, 0, &m);
+        assert_true(m.x1_m == 0.0 && !signbit(m.x1_m));
+        assert_true(!signbit(m.x_dot1_m_s) && !signbit(m.x_integral_m_s));
+        assert_true(!signbit(tow_match_pull_m(&m, 0)) && !signbit(tow_match_pull_m(&m, 1)));
+        tow_match_result_free(&m);
+    }
+    tow_muscle_free(&a);
+    tow_muscle_free(&b);
+}
+
+/* A muscle whose state cannot be simulated (damping 0: the force-velocity
+ * inverse divides by it, so its fiber velocity is not a number from the
+ * first evaluation; no rules file allows it, the engine must still cope).
+ * Every attempt fails (ERK, ERK tighter, CVODE BDF); the engine knows it
+ * was that muscle, and it loses, from either side. Before, the failure made
+ * a tie decided by the smaller excitation integral, which it had. */
+static void failure_loses_for_the_side_that_caused_it(void **state)
+{
+    (void)state;
+    static const double t[] = {0.0, 0.6}, u[] = {0.0, 0.2};
+    tow_muscle broken, house;
+    fixture_muscle(&broken, "broken", 300, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP, t, u, 2);
+    broken.damping_norm = 0.0;
+    tow_muscle_update_derived(&broken);
+    fixture_house(&house, "house");
+    tow_bracket_entry eb, eh;
+    entry(&eb, &broken, "broken", 1); /* even the better seed */
+    entry(&eh, &house, "house", 2);
+    for (int side = 0; side < 2; side++) {
+        tow_match_result m;
+        if (side == 0)
+            tow_match_play(&eb, &eh, 0, &m);
+        else
+            tow_match_play(&eh, &eb, 0, &m);
+        assert_false(m.ok);
+        assert_true(m.replayed);
+        assert_int_equal(m.runs, 3);
+        assert_non_null(m.failure);
+        assert_int_equal(m.failure_rule,
+                         side == 0 ? TOW_MATCH_FAILED_LEFT_LOSES : TOW_MATCH_FAILED_RIGHT_LOSES);
+        assert_int_equal(m.winner_side, side == 0 ? 1 : 0);
+        assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_FAILURE);
+        assert_true(tow_match_pull_m(&m, side) == -TOW_SUPPORT_GAP_M);
+        assert_true(tow_match_pull_m(&m, 1 - side) == TOW_SUPPORT_GAP_M);
+        assert_string_equal(tow_match_tiebreak_name(m.tiebreak), "failure");
+        tow_match_result_free(&m);
+    }
+    tow_muscle_free(&broken);
+    tow_muscle_free(&house);
+}
+
+/* A qualifying pull that cannot be simulated ranks last, below entries that
+ * lose to the house muscle (before: counted as 0 m, above every loss). */
+static void failed_qualifying_pull_ranks_last(void **state)
+{
+    (void)state;
+    static const double t[] = {0.0, 0.7}, u[] = {0.0, 0.3};
+    tow_muscle m[4], house;
+    for (int i = 0; i < 3; i++) /* weak: each loses to the house */
+        fixture_muscle(&m[i], "weak", 100 + 20 * i, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP,
+                       t, u, 2);
+    fixture_muscle(&m[3], "broken", 300, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP, t, u, 2);
+    m[3].damping_norm = 0.0;
+    tow_muscle_update_derived(&m[3]);
+    fixture_house(&house, "house");
+    tow_bracket_entry e[4], eh;
+    const char *ids[4] = {"a_weak", "b_weak", "c_weak", "d_broken"};
+    for (int i = 0; i < 4; i++)
+        entry(&e[i], &m[i], ids[i], 0);
+    entry(&eh, &house, "house", 0);
+    eh.reference = 1;
+    tow_bracket_seeding how = {.kind = TOW_BRACKET_SEEDING_PULL};
+    tow_bracket_run_options run = {.threads = 1, .play = tow_match_play_fn};
+    int order[4];
+    tow_diag_list d = {0};
+    assert_int_equal(tow_bracket_seed(e, 4, &how, &eh, &run, order, &d), 0);
+    for (int i = 0; i < 3; i++)
+        assert_true(e[i].qualifying_pull_m < 0.0);
+    assert_int_equal(e[3].seed, 4);
+    assert_int_equal(order[3], 3);
+    assert_true(d.count >= 1); /* a warning says so */
+    tow_diag_free(&d);
+    for (int i = 0; i < 4; i++)
+        tow_muscle_free(&m[i]);
+    tow_muscle_free(&house);
+    tow_match_thread_done();
+}
+
+/* The certainty test itself, on numbers: the verdict stands only when the
+ * whole interval x1 +- bound is on one side of each band edge. */
+static void certainty_of_a_verdict(void **state)
+{
+    (void)state;
+    /* wins */
+    assert_true(tow_match_verdict_certain(-2e-6, 0.9e-6, 0.0, 0.0));
+    assert_false(tow_match_verdict_certain(-2e-6, 1.1e-6, 0.0, 0.0));
+    assert_true(tow_match_verdict_certain(0.3, 1e-5, 0.0, 0.0));
+    /* ties: then the x integral's dead band (1e-9 m s) */
+    assert_true(tow_match_verdict_certain(0.0, 0.5e-6, 1e-3, 1e-4));
+    assert_false(tow_match_verdict_certain(0.0, 0.5e-6, 1e-3, 2e-3));
+    assert_true(tow_match_verdict_certain(0.0, 0.5e-6, 0.0, 0.5e-9));
+    assert_false(tow_match_verdict_certain(0.9e-6, 0.2e-6, 1e-3, 1e-6));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(wrong_winner_near_the_band),
+        cmocka_unit_test(near_ties_have_the_reference_winner),
+        cmocka_unit_test(far_matches_are_decided_once),
+        cmocka_unit_test(exact_zero_is_positive),
+        cmocka_unit_test(failure_loses_for_the_side_that_caused_it),
+        cmocka_unit_test(failed_qualifying_pull_ranks_last),
+        cmocka_unit_test(certainty_of_a_verdict),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
