@@ -261,9 +261,12 @@ double tow_function_eval_from(const tow_function *f, double t, int *segment)
 
 double tow_function_left_limit_from(const tow_function *f, double t, int *segment)
 {
-    /* Only a step function jumps; every other kind is continuous, and its
-     * value is returned as tow_function_eval computes it, bit for bit. */
-    return eval_from(f, t, segment, f->kind == TOW_FN_STEP);
+    /* The piece that ends at t, evaluated at its end. A step function jumps
+     * at its points; a spline or linear function whose points are closer
+     * than SIMM's guard of 1e-5 is computed with the guarded spacing, so its
+     * pieces do not meet there either, and elsewhere the end of the left
+     * piece differs from the next point's value by rounding only. */
+    return eval_from(f, t, segment, 1);
 }
 
 double tow_function_slope(const tow_function *f, double t)
@@ -397,6 +400,42 @@ double tow_function_integral_clamped(const tow_function *f, double t0, double t1
             sum += clamped_poly_integral(pc.a, u - pc.origin, v - pc.origin, lo, hi);
     }
     return sum;
+}
+
+int tow_function_segment_crossings(const tow_function *f, int k, double lo, double hi,
+                                   double out[6])
+{
+    if (k < 0 || k >= f->n - 1 || f->kind == TOW_FN_STEP)
+        return 0; /* a step function is constant on its segments */
+    fn_piece pc;
+    get_piece(f, k + 1, &pc);
+    double s1 = pc.t_hi - pc.origin, crit[2];
+    int ncrit = critical_points(pc.a, 0.0, s1, crit);
+    double run[4];
+    int nrun = 0, nc = 0;
+    run[nrun++] = 0.0;
+    for (int i = 0; i < ncrit; i++)
+        run[nrun++] = crit[i];
+    run[nrun++] = s1;
+    for (int r = 0; r + 1 < nrun; r++) {
+        double found[2];
+        int nf = 0;
+        const double levels[2] = {lo, hi};
+        for (int l = 0; l < 2; l++) {
+            double fa = poly(pc.a, run[r]) - levels[l], fb = poly(pc.a, run[r + 1]) - levels[l];
+            if ((fa < 0) != (fb < 0))
+                found[nf++] = bisect_level(pc.a, levels[l], run[r], run[r + 1]);
+        }
+        if (nf == 2 && found[1] < found[0]) {
+            double t = found[0]; found[0] = found[1]; found[1] = t;
+        }
+        for (int i = 0; i < nf; i++) {
+            double t = found[i] + pc.origin;
+            if (t > f->x[k] && t < f->x[k + 1] && (nc == 0 || t > out[nc - 1]))
+                out[nc++] = t;
+        }
+    }
+    return nc;
 }
 
 int tow_function_find_excursion(const tow_function *f, double t0, double t1,

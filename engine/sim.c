@@ -146,8 +146,7 @@ static void track_peaks(sim_data *d, double t, const double *y)
 
 struct tow_sim_workspace {
     tow_integrator *integ[2][2];    /* [solver kind][track_work]: created on first use */
-    double *breakpoint_s;           /* the run's stop times (see sim_breakpoints()) */
-    int breakpoint_capacity;        /* entries allocated there */
+    sim_breaks breaks;              /* the run's stop times (see sim_breakpoints()) */
     double dense[NSTATE_WORK];      /* a state read from the dense output */
 };
 
@@ -160,7 +159,9 @@ void tow_sim_workspace_free(tow_sim_workspace *ws)
     for (int k = 0; k < 2; k++)
         for (int w = 0; w < 2; w++)
             tow_integ_free(ws->integ[k][w]);
-    free(ws->breakpoint_s);
+    free(ws->breaks.side_s[0]);
+    free(ws->breaks.side_s[1]);
+    free(ws->breaks.merged_s);
     free(ws);
 }
 
@@ -276,8 +277,8 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
           "starting the solver");
     CHECK(sim_set_root_directions(it, &d), "setting root directions");
 
-    int nbp = sim_breakpoints(d.muscle, T, &ws->breakpoint_s, &ws->breakpoint_capacity);
-    const double *bp = ws->breakpoint_s;
+    int nbp = sim_breakpoints(d.muscle, T, &ws->breaks);
+    const double *bp = ws->breaks.merged_s;
     if (nbp < 0) {
         fail(r, diag, NULL, "breakpoints", 0, 0.0, TOW_BLAME_NONE);
         goto done;

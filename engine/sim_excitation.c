@@ -1,11 +1,12 @@
 /* sim_excitation.c - where the excitations make the solver stop (SPEC 3).
  *
- * A point is a breakpoint where the excitation as simulated (clamped to
- * [0, 1]) is not smooth there: a step jumps, a linear piece changes slope,
- * a spline changes its cubic (or starts or stops holding its end value).
- * The solver stops and restarts exactly there. A point that changes nothing
- * the solver could see (a step to the same clamped value, a linear point
- * between pieces of equal slope) costs no stop. The two muscles' breakpoints are merged once per run
+ * A breakpoint is where the excitation as simulated (clamped to [0, 1]) is
+ * not smooth: a point where a step jumps, a linear piece changes slope or a
+ * spline changes its cubic (or starts or stops holding its end value), and
+ * a time where a linear piece or a spline crosses 0 or 1 (the clamp kinks
+ * there). The solver stops and restarts exactly there. A point that changes
+ * nothing the solver could see (a step to the same clamped value, a linear
+ * point between pieces of equal slope) costs no stop. The two muscles' breakpoints are merged once per run
  * (each list is sorted already) and each stop interval finds its points
  * through a cursor that only moves forward, so a run costs time linear in
  * the number of points (issue 17: two 1000-point entries cost 200 times a
@@ -58,34 +59,59 @@ static int is_breakpoint(const tow_function *f, int k)
     return 1;
 }
 
-int sim_breakpoints(const tow_muscle *m[2], double T, double **buf, int *cap)
+/* Muscle i's breakpoint times, in order: its breakpoint points and the
+ * clamp crossings inside each segment (a linear piece or a spline crossing
+ * 0 or 1 kinks there; a wild spline between close knots crosses so steeply
+ * that the clamped excitation all but jumps: issue 17's adversarial search
+ * found 8.5e-5 m of error at the default tolerance from such crossings
+ * stepped across). Returns the count, -1 when out of memory. */
+static int side_breakpoints(const tow_function *f, sim_breaks *b, int i)
 {
-    const tow_function *f0 = excitation_of(m[0]), *f1 = excitation_of(m[1]);
-    int n0 = f0 ? f0->n : 0, n1 = f1 ? f1->n : 0;
-    int need = n0 + n1 + 1;
-    if (need > *cap) {
-        double *grown = realloc(*buf, (size_t)need * sizeof *grown);
+    int n = f ? f->n : 0, need = 7 * n + 1;
+    if (need > b->side_capacity[i]) {
+        double *grown = realloc(b->side_s[i], (size_t)need * sizeof *grown);
         if (!grown)
             return -1;
-        *buf = grown;
-        *cap = need;
+        b->side_s[i] = grown;
+        b->side_capacity[i] = need;
     }
-    double *b = *buf;
+    double *out = b->side_s[i];
+    int m = 0;
+    for (int k = 0; k < n; k++) {
+        if (is_breakpoint(f, k))
+            out[m++] = f->x[k];
+        if (k + 1 < n)
+            m += tow_function_segment_crossings(f, k, 0.0, 1.0, out + m);
+    }
+    return m;
+}
+
+int sim_breakpoints(const tow_muscle *m[2], double T, sim_breaks *b)
+{
+    int n[2];
+    for (int i = 0; i < 2; i++)
+        if ((n[i] = side_breakpoints(excitation_of(m[i]), b, i)) < 0)
+            return -1;
+    int need = n[0] + n[1] + 1;
+    if (need > b->merged_capacity) {
+        double *grown = realloc(b->merged_s, (size_t)need * sizeof *grown);
+        if (!grown)
+            return -1;
+        b->merged_s = grown;
+        b->merged_capacity = need;
+    }
+    const double *s0 = b->side_s[0], *s1 = b->side_s[1];
+    double *out = b->merged_s;
     int u = 0;
-    for (int i0 = 0, i1 = 0; i0 < n0 || i1 < n1;) {
-        int first = i1 >= n1 || (i0 < n0 && f0->x[i0] <= f1->x[i1]);
-        const tow_function *f = first ? f0 : f1;
-        int k = first ? i0++ : i1++;
-        if (!is_breakpoint(f, k))
-            continue;
-        double t = f->x[k];
+    for (int i0 = 0, i1 = 0; i0 < n[0] || i1 < n[1];) {
+        double t = i1 >= n[1] || (i0 < n[0] && s0[i0] <= s1[i1]) ? s0[i0++] : s1[i1++];
         /* Breakpoints closer than TOW_MIN_INTERVAL_S merge: the solver cannot
          * step across a vanishing interval, and a value held that briefly
          * moves nothing measurably. The end T stands alone for the same reason. */
-        if (t > 0.0 && t < T - TOW_MIN_INTERVAL_S && (u == 0 || t > b[u - 1] + TOW_MIN_INTERVAL_S))
-            b[u++] = t;
+        if (t > 0.0 && t < T - TOW_MIN_INTERVAL_S && (u == 0 || t > out[u - 1] + TOW_MIN_INTERVAL_S))
+            out[u++] = t;
     }
-    b[u++] = T;
+    out[u++] = T;
     return u;
 }
 

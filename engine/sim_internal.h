@@ -105,11 +105,20 @@ int sim_refresh_modes(sim_data *d, double t, double *y, tow_sim_result *r);
 
 /* ---- sim_excitation.c ---- */
 
-/* Breakpoints in (0, T) of both excitations, merged (each excitation's
- * points are sorted already), points closer than TOW_MIN_INTERVAL_S merged,
- * then T, into *buf (grown as needed, kept by the workspace). Returns the
- * count, or -1 when out of memory. Linear in the points. */
-int sim_breakpoints(const tow_muscle *m[2], double T, double **buf, int *cap);
+/* Buffers for the breakpoints, kept by the workspace (grown as needed, so
+ * a match allocates nothing once its thread has played one like it). */
+typedef struct {
+    double *side_s[2];              /* each muscle's breakpoint times, in order, s */
+    int side_capacity[2];           /* entries allocated there */
+    double *merged_s;               /* both merged, then T: the run's stop times, s */
+    int merged_capacity;            /* entries allocated there */
+} sim_breaks;
+
+/* Breakpoints in (0, T) of both excitations (sim_excitation.c), merged, those
+ * closer than TOW_MIN_INTERVAL_S merged into one, then T, into
+ * b->merged_s. Returns the count, or -1 when out of memory. Linear in the
+ * points. */
+int sim_breakpoints(const tow_muscle *m[2], double T, sim_breaks *b);
 
 /* Start the stop interval [t_start, t_stop]: where each excitation is read.
  * Intervals must come in order: the point cursors only move forward. */

@@ -53,9 +53,11 @@ double tow_function_eval(const tow_function *f, double x);
  * same value as tow_function_eval whatever *segment holds. */
 double tow_function_eval_from(const tow_function *f, double x, int *segment);
 
-/* Left limit at x: the value just before x. The same as the value except for
- * a step function exactly at one of its points, where it is the value before
- * the jump. *segment as for tow_function_eval_from. */
+/* Left limit at x: the value just before x, from the piece that ends at x.
+ * The same as the value except exactly at a point: a step function's value
+ * before the jump, a spline's or linear function's left piece at its end
+ * (which differs from the value by rounding, or by a jump where points are
+ * closer than the 1e-5 guard). *segment as for tow_function_eval_from. */
 double tow_function_left_limit_from(const tow_function *f, double x, int *segment);
 
 /* First derivative at x (0 on held ends and on step functions). */
@@ -66,6 +68,14 @@ double tow_function_slope(const tow_function *f, double x);
  * precision), so the rules check and the simulator agree to 1e-12. */
 double tow_function_integral_clamped(const tow_function *f, double t0, double t1,
                                      double lo, double hi);
+
+/* The abscissae strictly inside segment k (between points k and k + 1,
+ * 0 <= k < n - 1) where the function crosses lo or hi: the kinks of the
+ * function clamped to [lo, hi] away from its points. Located as the clamped
+ * integral locates them (monotone runs, bisection to machine precision),
+ * in increasing order into out; returns their count (at most 6). */
+int tow_function_segment_crossings(const tow_function *f, int k, double lo, double hi,
+                                   double out[6]);
 
 /* Where the function leaves [lo, hi] on (t0, t1): writes the abscissa of the
  * most extreme value outside the band to *where_x and that value to

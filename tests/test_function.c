@@ -101,7 +101,8 @@ static void step_and_linear(void **state)
 /* The segment cursor (tow_function_eval_from) only saves the search: from
  * any starting segment, walking forward, backward or jumping, the values are
  * those of tow_function_eval bit for bit, on every kind, with coincident
- * points, at the points themselves and on both extensions. */
+ * points, at the points themselves and on both extensions; and the left
+ * limit is the value just below. */
 static void cursor_gives_the_same_values(void **state)
 {
     (void)state;
@@ -127,13 +128,16 @@ static void cursor_gives_the_same_values(void **state)
                         int start = starts[jj % 7];
                         got = tow_function_eval_from(&f, t, &start);
                         assert_memory_equal(&want, &got, sizeof want);
-                        /* the left limit is the value just below t */
-                        double below = kinds[ik] == TOW_FN_STEP
-                                           ? tow_function_eval(&f, nextafter(t, -INFINITY))
-                                           : want;
+                        /* the left limit is the value just below t: for a
+                         * step exactly; for a curve to rounding (also at the
+                         * coincident points, where the curve jumps) */
+                        double below = tow_function_eval(&f, nextafter(t, -INFINITY));
                         start = starts[(jj + 3) % 7];
                         got = tow_function_left_limit_from(&f, t, &start);
-                        assert_memory_equal(&below, &got, sizeof below);
+                        if (kinds[ik] == TOW_FN_STEP)
+                            assert_memory_equal(&below, &got, sizeof below);
+                        else
+                            assert_close(got, below, 1e-10);
                     }
                 tow_function_free(&f);
             }
@@ -146,6 +150,20 @@ static void cursor_gives_the_same_values(void **state)
     assert_close(tow_function_left_limit_from(&st, 0.6, &k), 0.5, 0);
     assert_close(tow_function_eval_from(&st, 0.6, &k), 0.9, 0);
     assert_close(tow_function_left_limit_from(&st, 0.0, &k), 0.1, 0); /* held before */
+    /* Knots closer than the 1e-5 guard: the pieces are computed with the
+     * guarded spacing and do not meet; the left limit is the left piece's
+     * end, y[k] + dx (b + dx (c + dx d)), not the next point's value. */
+    static const double cx[] = {0.0, 0.3, 0.3 + 2e-6, 0.6, 1.0}, cy[] = {0.0, 0.2, 0.8, 0.4, 0.1};
+    tow_function close;
+    tow_function_init(&close, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_HOLD, cx, cy, 5);
+    double dx = cx[2] - cx[1];
+    double end = cy[1] + dx * (close.b[1] + dx * (close.c[1] + dx * close.d[1]));
+    k = 0;
+    assert_true(fabs(end - cy[2]) > 0.1); /* a real jump at the second knot */
+    assert_close(tow_function_left_limit_from(&close, cx[2], &k), end, 1e-15);
+    assert_close(tow_function_eval(&close, nextafter(cx[2], -INFINITY)), end, 1e-10);
+    assert_close(tow_function_eval_from(&close, cx[2], &k), cy[2], 0);
+    tow_function_free(&close);
     assert_close(tow_function_eval_from(&sp, 1.7, &k),
                  0.4 + 0.5 * tow_function_slope(&sp, 1.2), 1e-15);
     assert_close(tow_function_eval_from(&sp, -0.5, &k),
