@@ -77,10 +77,24 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/adversary.h t
 bench: $(TOW) $(BENCH_BIN)
 	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
 
-# The randomized robustness sweep over the legal design space (issue 8).
+# The robustness sweeps (issues 8 and 17), one after the other (run it
+# with `nice`): PAIRS random legal pairs, PAIRS pairs from the corners of the
+# attacker's space (floor-touching tendons, smallest forces, 999 points),
+# the two NLopt adversarial searches for SECONDS each (events and steps per
+# match; x(1) error at the default tolerance against rtol 1e-12), and
+# NEAR_TIES constructed near-ties certified against rtol 1e-12. THREADS
+# limits the sweeps' threads (default: all cores). Every figure is a
+# `name: value` line; any failure makes the target fail.
 PAIRS ?= 100000
+NEAR_TIES ?= 1000
+THREADS ?= 0
+SEARCH_SECONDS = $(if $(filter command line environment,$(origin SECONDS)),$(SECONDS),3600)
 sweep: $(BENCH_BIN)
-	$(BUILD)/tests/bench_sweep $(PAIRS)
+	$(BUILD)/tests/bench_sweep $(PAIRS) 1000000 random $(THREADS)
+	$(BUILD)/tests/bench_sweep $(PAIRS) 2000000 corners $(THREADS)
+	$(BUILD)/tests/bench_adversary events $(SEARCH_SECONDS) 17 $(BUILD)/adversary
+	$(BUILD)/tests/bench_adversary error $(SEARCH_SECONDS) 101 $(BUILD)/adversary
+	$(BUILD)/tests/bench_near_ties $(NEAR_TIES)
 
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow

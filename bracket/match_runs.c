@@ -152,6 +152,7 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
             blame = res.failure_blame; /* the latest attempt that names a side */
         out->replayed = 1;
         out->steps += res.steps;
+        out->events += res.events;
         tow_sim_result_free(&res);
     }
     if (done < 0) {
@@ -165,6 +166,7 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
     }
     out->ok = 1;
     out->steps += res.steps;
+    out->events += res.events;
     run_plan last = chain[done];
     double bound = last.x1_bound_m;
     take_result(out, &res, &last, bound);
@@ -173,19 +175,20 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
     /* Certification: tighter ERK runs until the verdict is certain. */
     const double ladder[2] = {TOW_MATCH_CERTIFY_RTOL_1, TOW_MATCH_CERTIFY_RTOL_2};
     out->certain = tow_match_verdict_certain(out->x1_m, bound, out->x_integral_m_s,
-                                         out->x_integral_bound_m_s);
+                                             out->x_integral_bound_m_s);
     for (int k = 0; k < 2 && !out->certain; k++) {
         if (ladder[k] >= last.opt.rtol)
             continue; /* already that tight (a replay of the failure chain) */
         run_plan p = plan(with_trajectory, TOW_SOLVER_ERK, ladder[k], ladder[k] / 100.0,
                           TOW_MATCH_CERTIFY_MAX_STEPS);
         out->runs++;
-        if (attempt(a, b, &p.opt, &res, why, sizeof why) != 0) {
-            out->steps += res.steps;
+        int failed = attempt(a, b, &p.opt, &res, why, sizeof why) != 0;
+        out->steps += res.steps;
+        out->events += res.events;
+        if (failed) {
             tow_sim_result_free(&res);
             break; /* the last run that finished decides, not certain */
         }
-        out->steps += res.steps;
         /* The looser run's error is about the difference; if that exceeds
          * its a priori bound, trust the tighter run's bound as much less. */
         double moved = fabs(res.x_final_m - out->x1_m);

@@ -126,6 +126,8 @@ typedef struct {
     double peak_force_N[2];          /* largest tendon force per side, N */
     int support_hits;                /* times the block met a support */
     long steps;                      /* integrator steps, all runs */
+    long events;                     /* mode changes (impacts, releases, a fiber reaching or
+                                        leaving its floor), all runs */
     int winner_side;                 /* 0: left (muscle 1) won, 1: right won */
     tow_match_tiebreak tiebreak;     /* which rule decided */
     tow_trajectory trajectory;       /* samples, sides as above (empty without trajectory) */
