@@ -38,7 +38,7 @@
  * default 3e-8: several times the worst default error the adversarial search
  * found (README, "Accuracy"). A verdict stands when every x(1) within the
  * bound gives it; otherwise the match is replayed at the next certification
- * tolerance. */
+ * tolerance (match_runs.c). */
 #define TOW_MATCH_BOUND_PER_RTOL_M (1e-5 / 3e-8)
 #define TOW_MATCH_CERTIFY_RTOL_1   1e-10  /* first certification replay */
 #define TOW_MATCH_CERTIFY_RTOL_2   1e-12  /* second and last: the reference tolerance */
@@ -111,9 +111,9 @@ typedef struct {
     double decided_rtol;             /* relative tolerance of the run whose numbers decided;
                                         0 when the failure rule did */
     tow_solver_kind decided_solver;  /* its integrator */
-    double x1_bound_m;               /* bound on |x1 - exact x(1)| for that run, m (the a priori
-                                        TOW_MATCH_BOUND_PER_RTOL_M * rtol, scaled up when the
-                                        previous run missed its own bound) */
+    double x1_bound_m;               /* bound on |x1 - exact x(1)| for that run, m: the a priori
+                                        TOW_MATCH_BOUND_PER_RTOL_M * rtol, or for a replay how far
+                                        it moved x(1) from the looser run if that is more */
     double x_integral_bound_m_s;     /* the same for the x integral, m s */
     int certain;                     /* 1: every x(1) (and, for a tie, every x integral) within
                                         the bounds gives the same verdict; 0: the last
