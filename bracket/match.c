@@ -1,4 +1,5 @@
-/* match.c - one tug-of-war match (SPEC section 5): simulate, orient, decide.
+/* match.c - one tug-of-war match (SPEC section 5): decide, orient (the
+ * simulations are match_runs.c's).
  *
  * Mirror symmetry by construction: the physics is mirror-symmetric, but a
  * numerical integration of (A, B) and of (B, A) differs by rounding, and

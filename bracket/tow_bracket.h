@@ -3,7 +3,8 @@
  * Orchestration only: who meets whom, in which order, and who wins. The
  * physics is the engine's (tow_simulate); the report stage (report.c) only
  * reads the match results held here. The layers:
- *   match.c     one match: simulate, mirror to the requested orientation, decide
+ *   match.c     one match: decide, mirror to the requested orientation
+ *   match_runs.c its simulations: the failure chain, the certification replays
  *   parallel.c  many independent matches on worker threads, results by index
  *   seeding.c   seed order: qualifying pull against the house muscle, random, list, name
  *   bracket.c   single elimination: standard seeding order, byes, rounds, champion
