@@ -80,8 +80,9 @@ bench: $(TOW) $(BENCH_BIN)
 # The robustness sweeps (issues 8 and 17), one after the other (run it
 # with `nice`): PAIRS random legal pairs, PAIRS pairs from the corners of the
 # attacker's space (floor-touching tendons, smallest forces, 999 points),
-# the two NLopt adversarial searches for SECONDS each (events and steps per
-# match; x(1) error at the default tolerance against rtol 1e-12), and
+# the three NLopt adversarial searches for SECONDS each (events and steps per
+# match; x(1) error at the default tolerance against rtol 1e-12; that error
+# over the certification's a priori bound), and
 # NEAR_TIES constructed near-ties certified against rtol 1e-12. THREADS
 # limits the sweeps' threads (default: all cores). Every figure is a
 # `name: value` line; any failure makes the target fail.
@@ -94,6 +95,7 @@ sweep: $(BENCH_BIN)
 	$(BUILD)/tests/bench_sweep $(PAIRS) 2000000 corners $(THREADS)
 	$(BUILD)/tests/bench_adversary events $(SEARCH_SECONDS) 17 $(BUILD)/adversary
 	$(BUILD)/tests/bench_adversary error $(SEARCH_SECONDS) 101 $(BUILD)/adversary
+	$(BUILD)/tests/bench_adversary bound $(SEARCH_SECONDS) 202 $(BUILD)/adversary
 	$(BUILD)/tests/bench_near_ties $(NEAR_TIES)
 
 install: $(TOW)

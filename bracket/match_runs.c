@@ -5,16 +5,21 @@
  * attempt fails, the side whose state stopped the simulation (the engine's
  * tow_sim_blame) loses, or the better seed wins when no side is to blame.
  *
- * Certified winners: a run at relative tolerance rtol carries the bound
- * b = TOW_MATCH_BOUND_PER_RTOL_M * rtol on |x(1) - the exact x(1)| (and the
- * same in m s on the x integral). The verdict stands when every x(1) within
- * b of the run's gives it (tow_match_verdict_certain); otherwise the match is
- * replayed at TOW_MATCH_CERTIFY_RTOL_1, then _2. A replay that moves x(1)
- * by more than the looser run's bound shows the a priori bound too small
- * for this pair, so the tighter run's bound is scaled up by the same
- * factor. The last certification tolerance decides in any case (certain
- * says whether its bound held the verdict). Most matches are decided by
- * their first run: only x(1) within about 1e-5 m of the tie band replays. */
+ * Certified winners: a run at relative tolerance rtol that took N solver
+ * steps carries the bound b = tow_match_bound_m(rtol, N) on |x(1) - the
+ * exact x(1)| (and the same in m s on the x integral): the solvers control
+ * the error of each step, so what a run can get wrong grows with its steps
+ * (an entry with 999 excitation points takes 10,000 and more). The verdict
+ * stands when every x(1) within b of the run's gives it
+ * (tow_match_verdict_certain); otherwise the match is replayed at
+ * TOW_MATCH_CERTIFY_RTOL_1, then _2. A replay's bound is the larger of its
+ * a priori bound and how far it moved x(1) (and the x integral, per second)
+ * from the looser run: that difference is about the looser run's error,
+ * which bounds the tighter one's. The last certification tolerance decides
+ * in any case (certain says whether its bound held the verdict). Most
+ * matches are decided by their first run: only x(1) within about 1.4e-4 m
+ * of the tie band replays.
+ */
 #include "match_internal.h"
 
 #include <math.h>
@@ -32,11 +37,16 @@ void tow_match_thread_done(void)
     thread_ws = NULL;
 }
 
-/* One run's options and its a priori bounds. */
+/* One run's options. */
 typedef struct {
     tow_sim_options opt;        /* tolerances, solver, step limit */
-    double x1_bound_m;          /* a priori bound on the x(1) error, m */
 } run_plan;
+
+double tow_match_bound_m(double rtol, long steps)
+{
+    long n = steps > TOW_MATCH_BOUND_MIN_STEPS ? steps : TOW_MATCH_BOUND_MIN_STEPS;
+    return TOW_MATCH_BOUND_M_PER_RTOL_STEP * rtol * (double)n;
+}
 
 static run_plan plan(int with_trajectory, tow_solver_kind solver, double rtol, double atol_x_m,
                      long max_steps)
@@ -47,7 +57,6 @@ static run_plan plan(int with_trajectory, tow_solver_kind solver, double rtol, d
     p.opt.rtol = rtol;
     p.opt.atol_x_m = atol_x_m;
     p.opt.max_steps = max_steps;
-    p.x1_bound_m = TOW_MATCH_BOUND_PER_RTOL_M * rtol;
     return p;
 }
 
@@ -168,7 +177,7 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
     out->steps += res.steps;
     out->events += res.events;
     run_plan last = chain[done];
-    double bound = last.x1_bound_m;
+    double bound = tow_match_bound_m(last.opt.rtol, res.steps);
     take_result(out, &res, &last, bound);
     tow_sim_result_free(&res);
 
@@ -189,12 +198,13 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
             tow_sim_result_free(&res);
             break; /* the last run that finished decides, not certain */
         }
-        /* The looser run's error is about the difference; if that exceeds
-         * its a priori bound, trust the tighter run's bound as much less. */
+        /* The difference is about the looser run's error, which bounds the
+         * tighter run's (errors fall with the tolerance, if not in
+         * proportion: README, "Accuracy"); the a priori bound is a floor. */
         double moved = fabs(res.x_final_m - out->x1_m);
         double moved_integral = fabs(res.x_integral_m_s - out->x_integral_m_s);
-        double scale = fmax(1.0, fmax(moved / bound, moved_integral / (bound * TOW_MATCH_DURATION_S)));
-        bound = p.x1_bound_m * scale;
+        bound = fmax(tow_match_bound_m(p.opt.rtol, res.steps),
+                     fmax(moved, moved_integral / TOW_MATCH_DURATION_S));
         take_result(out, &res, &p, bound);
         tow_sim_result_free(&res);
         last = p;

@@ -34,13 +34,19 @@
 #define TOW_MATCH_REPLAY_RTOL_FACTOR 0.01 /* a failed match is replayed at rtol times this */
 #define TOW_MATCH_BDF_RTOL         1e-8   /* then with CVODE BDF at this rtol (where BDF was
                                              validated, README "Accuracy") */
-/* Certification (issue 17): a bound on |x(1) - the exact x(1)| of one run at
- * relative tolerance rtol is TOW_MATCH_BOUND_PER_RTOL_M * rtol, 1e-5 m at the
- * default 3e-8: several times the worst default error the adversarial search
- * found (README, "Accuracy"). A verdict stands when every x(1) within the
- * bound gives it; otherwise the match is replayed at the next certification
- * tolerance (match_runs.c). */
-#define TOW_MATCH_BOUND_PER_RTOL_M (1e-5 / 3e-8)
+/* Certification (issue 17): the a priori bound on |x(1) - the exact x(1)| of
+ * one run at relative tolerance rtol that took N solver steps is
+ * TOW_MATCH_BOUND_M_PER_RTOL_STEP * rtol * max(N, TOW_MATCH_BOUND_MIN_STEPS):
+ * 1.35e-4 m at the default 3e-8 for an ordinary match (up to 300 steps).
+ * The solvers control each step's error, so what a run gets wrong grows
+ * with its steps (an entry with 999 excitation points takes 6,000 to 15,000):
+ * the adversarial error searches' worst pair had 8.8e-4 m of error in 5,979
+ * steps, 4.9 m per unit of rtol times steps, a third of this bound (README,
+ * "Accuracy"). A verdict stands when every x(1) within the bound gives it;
+ * otherwise the match is replayed at the next certification tolerance
+ * (match_runs.c). */
+#define TOW_MATCH_BOUND_M_PER_RTOL_STEP 15.0
+#define TOW_MATCH_BOUND_MIN_STEPS  300    /* fewer steps count as this many */
 #define TOW_MATCH_CERTIFY_RTOL_1   1e-10  /* first certification replay */
 #define TOW_MATCH_CERTIFY_RTOL_2   1e-12  /* second and last: the reference tolerance */
 #define TOW_MATCH_CERTIFY_MAX_STEPS 1000000 /* solver step limit of the replays */
@@ -113,8 +119,8 @@ typedef struct {
                                         0 when the failure rule did */
     tow_solver_kind decided_solver;  /* its integrator */
     double x1_bound_m;               /* bound on |x1 - exact x(1)| for that run, m: the a priori
-                                        TOW_MATCH_BOUND_PER_RTOL_M * rtol, or for a replay how far
-                                        it moved x(1) from the looser run if that is more */
+                                        tow_match_bound_m(rtol, its steps), or for a replay how
+                                        far it moved x(1) from the looser run if that is more */
     double x_integral_bound_m_s;     /* the same for the x integral, m s */
     int certain;                     /* 1: every x(1) (and, for a tie, every x integral) within
                                         the bounds gives the same verdict; 0: the last
@@ -158,6 +164,10 @@ void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *righ
  * it directly. */
 void tow_match_decide(tow_match_result *r, const tow_bracket_entry *left,
                       const tow_bracket_entry *right);
+
+/* The a priori bound on the x(1) error of one run at rtol that took steps
+ * solver steps, m (see TOW_MATCH_BOUND_PER_RTOL_M). */
+double tow_match_bound_m(double rtol, long steps);
 
 /* 1 when every x(1) within x1_bound_m of x1_m gives the same verdict of
  * SPEC 5 (a win for one side, or a tie), and, for a certain tie, every x

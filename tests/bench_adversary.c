@@ -9,12 +9,15 @@
  *           the tournament's tolerance and at the tightest replay (rtol
  *           1e-12); a failed simulation scores above everything
  *   error   the largest |x(1) at the default tolerance - x(1) at rtol 1e-12|
+ *   bound   the largest ratio of that error to the certification's a priori
+ *           bound for the run (tow_match_bound_m: it grows with the steps);
+ *           a ratio above 1 would let a wrong winner stand unreplayed
  *
  * Global search (NLopt GN_CRS2_LM) alternating with local refinement
  * (LN_SBPLX) from the best so far and from random corner-biased starts,
  * until SECONDS have passed. Prints `name: value` lines and writes the worst
  * pair as OUTDIR/MODE-left.msl and -right.msl (checked legal again).
- * Usage: bench_adversary events|error SECONDS [SEED] [OUTDIR] [RULES] */
+ * Usage: bench_adversary events|error|bound SECONDS [SEED] [OUTDIR] [RULES] */
 #include "adversary.h"
 #include "tow_bracket.h"
 
@@ -25,7 +28,7 @@
 #define NV (2 * ADV_VARS)
 
 typedef struct {
-    int error_mode;             /* 0: events and steps, 1: x(1) error */
+    int error_mode;             /* 0: events and steps, 1: x(1) error, 2: error / bound */
     const tow_rules *rules;     /* the rules every candidate is checked against */
     tow_sim_workspace *ws;      /* solver memory */
     double deadline;            /* CLOCK_MONOTONIC seconds */
@@ -37,6 +40,7 @@ typedef struct {
     long events_max[2];         /* most events: [0] default tolerance, [1] rtol 1e-12 */
     long steps_max[2];          /* most steps, likewise */
     double error_max_m;         /* largest |x1 default - x1 tight| */
+    double ratio_max;           /* largest |x1 default - x1 tight| / a priori bound */
     char failure[256];          /* the first failure's message */
     char illegal_why[256];      /* the first refusal's reason */
     const char *outdir;         /* where the worst pair and failing pairs are written */
@@ -106,6 +110,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
         built++;
     }
     double score = 0.0, x1[2] = {0, 0};
+    long steps0 = 0;
     const double rtol[2] = {0.0, 1e-12};
     for (int level = 0; level < 2; level++) {
         tow_sim_options o;
@@ -126,6 +131,8 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
             continue;
         }
         x1[level] = r.x_final_m;
+        if (level == 0)
+            steps0 = r.steps;
         if (r.events > s->events_max[level])
             s->events_max[level] = r.events;
         if (r.steps > s->steps_max[level])
@@ -134,17 +141,18 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
             score = fmax(score, fmax(r.events / 10000.0, r.steps / (double)o.max_steps));
     }
     if (s->error_mode && score < 10.0) {
-        score = fabs(x1[0] - x1[1]);
-        if (score > s->error_max_m)
-            s->error_max_m = score;
+        double error = fabs(x1[0] - x1[1]), ratio = error / tow_match_bound_m(3e-8, steps0);
+        s->error_max_m = fmax(s->error_max_m, error);
+        s->ratio_max = fmax(s->ratio_max, ratio);
+        score = s->error_mode == 2 ? ratio : error;
     }
     if (score > s->best) {
         s->best = score;
         memcpy(s->best_x, x, sizeof s->best_x);
         save_pair(s, x, s->mode);
-        printf("eval %ld: score %.6g  events %ld/%ld  steps %ld/%ld  error %.3g m\n", s->evals,
-               score, s->events_max[0], s->events_max[1], s->steps_max[0], s->steps_max[1],
-               s->error_max_m);
+        printf("eval %ld: score %.6g  events %ld/%ld  steps %ld/%ld  error %.3g m  ratio %.3g\n",
+               s->evals, score, s->events_max[0], s->events_max[1], s->steps_max[0],
+               s->steps_max[1], s->error_max_m, s->ratio_max);
     }
     tow_muscle_free(&m[0]);
     tow_muscle_free(&m[1]);
@@ -201,13 +209,14 @@ static int write_file(const char *path, const char *text)
 int main(int argc, char **argv)
 {
     setvbuf(stdout, NULL, _IOLBF, 0);
-    if (argc < 3 || (strcmp(argv[1], "events") && strcmp(argv[1], "error"))) {
-        fprintf(stderr, "usage: bench_adversary events|error SECONDS [SEED] [OUTDIR] [RULES]\n");
+    if (argc < 3 || (strcmp(argv[1], "events") && strcmp(argv[1], "error") &&
+                     strcmp(argv[1], "bound"))) {
+        fprintf(stderr, "usage: bench_adversary events|error|bound SECONDS [SEED] [OUTDIR] [RULES]\n");
         return 2;
     }
     search s;
     memset(&s, 0, sizeof s);
-    s.error_mode = !strcmp(argv[1], "error");
+    s.error_mode = !strcmp(argv[1], "error") ? 1 : !strcmp(argv[1], "bound") ? 2 : 0;
     double seconds = atof(argv[2]);
     uint64_t z = argc > 3 ? strtoull(argv[3], NULL, 10) : 17;
     const char *outdir = argc > 4 ? argv[4] : "build/adversary";
@@ -254,8 +263,10 @@ int main(int argc, char **argv)
     printf("adversary_failures: %ld%s%s\n", s.failures, s.failure[0] ? "  first: " : "", s.failure);
     printf("adversary_events_max: %ld (rtol 1e-12: %ld)\n", s.events_max[0], s.events_max[1]);
     printf("adversary_steps_max: %ld (rtol 1e-12: %ld)\n", s.steps_max[0], s.steps_max[1]);
-    if (s.error_mode)
+    if (s.error_mode) {
         printf("adversary_x1_error_max_m: %.3g\n", s.error_max_m);
+        printf("adversary_error_to_bound_max: %.3g\n", s.ratio_max);
+    }
     /* The worst pair, as files, checked again. */
     int legal = s.evals > 0 && save_pair(&s, s.best_x, argv[1]);
     printf("adversary_worst_pair: %s/%s-left.msl %s/%s-right.msl\n", outdir, argv[1], outdir,

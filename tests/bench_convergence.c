@@ -1,8 +1,8 @@
 /* bench_convergence.c - the convergence study behind the default
  * tolerances: the largest |x(1) - x_ref(1)| over random legal pairs for a
- * range of rtol (atol on x = rtol / 100), against the same engine at rtol
- * 1e-10, for each integrator. Prints `name: value` lines.
- * Usage: bench_convergence [PAIRS] [SEED] */
+ * range of rtol (atol on x = rtol / 100), for each integrator, against the
+ * reference of issue 17: the same engine's ERK at rtol 1e-12. Prints
+ * `name: value` lines. Usage: bench_convergence [PAIRS] [SEED] */
 #include "random_entry.h"
 #include "tow_bracket.h"
 
@@ -24,17 +24,22 @@ int main(int argc, char **argv)
     tow_sim_workspace *ws = tow_sim_workspace_create();
     const double rtols[] = {1e-5, 1e-6, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9};
     const char *names[] = {"erk", "bdf"};
-    for (int s = 0; s < 2; s++) {
+    {
         tow_sim_options o;
         tow_match_sim_options(&o, 0);
-        o.solver = s ? TOW_SOLVER_BDF : TOW_SOLVER_ERK;
-        o.rtol = 1e-10; /* the reference of issue 7; BDF at 1e-11 can take minutes on a pair */
-        o.atol_x_m = 1e-12;
+        o.rtol = 1e-12; /* the reference of issue 17 (BDF at 1e-11 can take minutes on a pair) */
+        o.atol_x_m = 1e-14;
+        o.max_steps = 1000000;
         for (int i = 0; i < n; i++) {
             tow_sim_result res;
             tow_simulate_in(ws, &m[2 * i], &m[2 * i + 1], &o, &res, NULL);
             ref[i] = res.x_final_m;
         }
+    }
+    for (int s = 0; s < 2; s++) {
+        tow_sim_options o;
+        tow_match_sim_options(&o, 0);
+        o.solver = s ? TOW_SOLVER_BDF : TOW_SOLVER_ERK;
         for (size_t k = 0; k < sizeof rtols / sizeof rtols[0]; k++) {
             o.rtol = rtols[k];
             o.atol_x_m = rtols[k] / 100.0;

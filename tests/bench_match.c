@@ -5,7 +5,7 @@
  *                                   tournament does per match but writing files),
  *                                   one core, default tolerances; per pair the
  *                                   fastest of TIMING_REPEATS runs
- *   x1_error_max_m                  largest |x(1) - x_tight(1)|, x_tight at rtol 1e-10
+ *   x1_error_max_m                  largest |x(1) - x_tight(1)|, x_tight: ERK at rtol 1e-12
  *   steps_median, rhs_evals_median  integrator work per match
  *
  * Usage: bench_match [PAIRS] [SEED] [bdf|erk] */
@@ -55,13 +55,13 @@ int main(int argc, char **argv)
         e[i].muscle = &m[i];
         snprintf(e[i].id, sizeof e[i].id, "e%04d", i);
     }
-    /* Accuracy reference: the same engine at rtol 1e-10. */
+    /* Accuracy reference: the same engine's ERK at rtol 1e-12 (issue 17). */
     tow_sim_workspace *ws = tow_sim_workspace_create();
     tow_sim_options tight;
     tow_match_sim_options(&tight, 0);
-    tight.rtol = 1e-10;
-    tight.atol_x_m = 1e-12;
-    tight.solver = solver;
+    tight.rtol = 1e-12;
+    tight.atol_x_m = 1e-14;
+    tight.max_steps = 1000000;
     tow_sim_options opt;
     tow_match_sim_options(&opt, 0);
     opt.solver = solver;

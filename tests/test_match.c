@@ -65,11 +65,46 @@ static void wrong_winner_near_the_band(void **state)
             tow_match_play(&eb, &ea, 0, &m);
         assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_NONE);
         assert_int_equal(m.winner_side, side == 0 ? ref.winner_side : 1 - ref.winner_side);
-        assert_true(m.certain);
-        assert_true(m.runs >= 2); /* the first run alone could not tell */
+        /* the first run alone could not tell; the last tolerance decides */
+        assert_true(m.runs >= 2);
+        assert_true(m.certain || m.decided_rtol == TOW_MATCH_CERTIFY_RTOL_2);
         assert_true(fabs(fabs(m.x1_m) - ref.x1_m) <= m.x1_bound_m);
         tow_match_result_free(&m);
     }
+    tow_muscle_free(&a);
+    tow_muscle_free(&b);
+}
+
+/* Regression, issue 17: tests/msl/adversary_spline999.msl against a steady
+ * of 300.482177734375 N. The first run (today's code too) put the block on
+ * the right (+5.3e-5 m before, +5.9e-4 m now: 8,300 solver steps); at rtol
+ * 1e-12 it is -6.16e-5 m, the left wins outright. Its bound grows with its
+ * steps, so it is replayed, and the winner is the reference's. */
+static void wrong_winner_of_a_999_point_entry(void **state)
+{
+    (void)state;
+    tow_msl_file f;
+    tow_diag_list d = {0};
+    tow_muscle a, b;
+    assert_int_equal(tow_msl_read(TOW_SOURCE_ROOT "/tests/msl/adversary_spline999.msl", &f, &d), 0);
+    assert_int_equal(tow_model_build(&f.muscles[0], &a, &d), 0);
+    tow_msl_free(&f);
+    tow_diag_free(&d);
+    static const double t2[] = {0, 0.5}, u2[] = {0, 1};
+    fixture_muscle(&b, "steady", 300.482177734375, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP,
+                   t2, u2, 2);
+    tow_bracket_entry ea, eb;
+    entry(&ea, &a, "spline999", 1);
+    entry(&eb, &b, "steady", 2);
+    tow_match_result ref = reference(&ea, &eb);
+    assert_true(ref.x1_m < -6.1e-5 && ref.x1_m > -6.2e-5);
+    tow_match_result m;
+    tow_match_play(&ea, &eb, 0, &m);
+    assert_int_equal(m.winner_side, 0);
+    assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_NONE);
+    assert_true(m.runs >= 2);
+    assert_true(fabs(m.x1_m - ref.x1_m) <= m.x1_bound_m);
+    tow_match_result_free(&m);
     tow_muscle_free(&a);
     tow_muscle_free(&b);
 }
@@ -141,7 +176,8 @@ static void near_ties_have_the_reference_winner(void **state)
 }
 
 /* Ordinary matches far from the band are decided by their first run, with
- * the a priori bound of the default tolerance (1e-5 m at rtol 3e-8). */
+ * the a priori bound of the default tolerance (1.35e-4 m at rtol 3e-8 up to
+ * 300 steps, in proportion to the steps above). */
 static void far_matches_are_decided_once(void **state)
 {
     (void)state;
@@ -156,11 +192,12 @@ static void far_matches_are_decided_once(void **state)
         entry(&eb, &b, "b", 2);
         tow_match_result m;
         tow_match_play(&ea, &eb, 0, &m);
-        if (fabs(m.x1_m) > 2e-5) {
+        if (fabs(m.x1_m) > 1e-3) {
             assert_int_equal(m.runs, 1);
             assert_true(m.certain);
             assert_true(m.decided_rtol == 3e-8);
-            assert_close(m.x1_bound_m, 1e-5, 1e-18);
+            assert_close(m.x1_bound_m, tow_match_bound_m(3e-8, m.steps), 0);
+            assert_true(m.x1_bound_m >= 1.35e-4 - 1e-18);
             once++;
         }
         tow_match_result_free(&m);
@@ -296,6 +333,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(wrong_winner_near_the_band),
+        cmocka_unit_test(wrong_winner_of_a_999_point_entry),
         cmocka_unit_test(near_ties_have_the_reference_winner),
         cmocka_unit_test(far_matches_are_decided_once),
         cmocka_unit_test(exact_zero_is_positive),
