@@ -28,10 +28,12 @@ void tow_integ_free(tow_integrator *it);
 double *tow_integ_state(tow_integrator *it);
 
 /* Start a run at t0 from the current state: (re)initialize, tolerances
- * (rtol and one absolute tolerance per state), step limit, callbacks. The
- * step and evaluation counters start from zero. */
+ * (rtol and one absolute tolerance per state), step limit, the largest step
+ * size (0: none), callbacks. The step and evaluation counters start from
+ * zero. */
 int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *atol,
-                    long max_steps, tow_integ_rhs rhs, tow_integ_roots roots, void *user);
+                    long max_steps, double max_step, tow_integ_rhs rhs,
+                    tow_integ_roots roots, void *user);
 
 /* Restart at t from the current state (after a jump or a mode change). */
 int tow_integ_restart(tow_integrator *it, double t);

@@ -201,7 +201,8 @@ void tow_integ_stats(tow_integrator *it, long *steps, long *rhs_evals)
 /* ---- Runs -------------------------------------------------------------------- */
 
 int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *atol,
-                    long max_steps, tow_integ_rhs rhs, tow_integ_roots roots, void *user)
+                    long max_steps, double max_step, tow_integ_rhs rhs,
+                    tow_integ_roots roots, void *user)
 {
     int flag;
     it->rhs = rhs;
@@ -225,6 +226,7 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
         if ((flag = CVodeSVtolerances(it->mem, rtol, it->atol)) < 0) return flag;
         if ((flag = CVodeSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
         if ((flag = CVodeSetMaxErrTestFails(it->mem, TOW_MAX_ERROR_TEST_FAILS)) < 0) return flag;
+        if ((flag = CVodeSetMaxStep(it->mem, max_step)) < 0) return flag;
     } else {
         if (!it->started) {
             if ((flag = ERKStepSetTableNum(it->mem, ARKODE_CASH_KARP_6_4_5)) < 0) return flag;
@@ -246,6 +248,7 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
          * 14 % more steps at the same accuracy (README, "Performance"). */
         if ((flag = ERKStepSetFixedStepBounds(it->mem, 1.0, 1.0)) < 0) return flag;
         if ((flag = ERKStepSetMaxErrTestFails(it->mem, TOW_MAX_ERROR_TEST_FAILS)) < 0) return flag;
+        if ((flag = ERKStepSetMaxStep(it->mem, max_step)) < 0) return flag;
     }
     it->started = 1;
     read_counts(it, it->seen); /* counters that survive a reset start from here */

@@ -23,6 +23,13 @@
  * run that a bug would keep going for ever. */
 #define TOW_MAX_EVENTS 10000
 #define TOW_DEFAULT_MAX_STEPS 100000 /* solver steps in one run (tow_sim_options.max_steps) */
+/* The largest solver step, s. The right-hand side has kinks no event marks
+ * (a tendon going taut, activation's u = a switch); the error estimate of a
+ * long step across one can miss most of the error: a quiet block let the
+ * step grow to tens of ms, and a tendon going taut inside one put a legal
+ * 2-point pair 2e-3 m off (issue 17's adversarial search; 3.6e-8 m with
+ * this limit). 10 ms costs 1.4 % more steps on random pairs. */
+#define TOW_MAX_STEP_S 0.01
 
 void tow_sim_options_default(tow_sim_options *opt)
 {
@@ -273,8 +280,8 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     sim_begin_interval(&d, 0.0, 0.0); /* read the excitations at t = 0 */
     sim_refresh_modes(&d, 0.0, y, r); /* a path shorter than the tendon starts at the floor */
     memset(d.events_by_source, 0, sizeof d.events_by_source); /* the start is no event */
-    CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, max_steps, sim_rhs, sim_roots, &d),
-          "starting the solver");
+    CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, max_steps, TOW_MAX_STEP_S, sim_rhs,
+                          sim_roots, &d), "starting the solver");
     CHECK(sim_set_root_directions(it, &d), "setting root directions");
 
     int nbp = sim_breakpoints(d.muscle, T, &ws->breaks);

@@ -24,7 +24,7 @@ enum { IX = 0, IV = 1, IXINT = 2, IM = 3, IW1 = 7, IW2 = 8 };
 #define NSTATE_WORK 9   /* ... and the two tendons' work (track_work) */
 #define IA(i) (IM + 2 * (i))
 #define IL(i) (IM + 2 * (i) + 1)
-#define NROOTS 4        /* 0, 1: the supports; 2, 3: the fiber floors (sim_modes.c) */
+#define NROOTS 6        /* 0, 1: the supports; 2-5: the fiber floors (sim_modes.c) */
 
 #define TOW_MIN_INTERVAL_S 1e-10 /* shortest stop interval, s */
 

@@ -6,21 +6,29 @@
  * mode belongs to, and only a real change of the state brings it back.
  *
  * Fiber floor of muscle i (l = l~min while held, v~ = 0):
- *   entry  g = max(l - l~min + q, v_free(l)) falls through 0: the fiber is
- *          below its floor (q, a quarter of the spacing of doubles there,
- *          makes that "at least one rounding step below") AND the
- *          force-velocity inverse would shorten it. Then l := l~min, held
- *          while v_free(l~min) < V_REL.
+ *   entry  the fiber reaches its floor while the force-velocity inverse at
+ *          the floor would shorten it (v_free(l~min) <= 0), seen by either
+ *          of two roots: g = l - l~min + q falls through 0 (at least one
+ *          rounding step below the floor; q, a quarter of the spacing of
+ *          doubles there, keeps g off zero), or g = max(l - l~min + q,
+ *          v_free(l)) falls through 0 (below the floor, the inverse turns
+ *          to shortening). Then l := l~min, held. The first alone can see a
+ *          fiber that dips below its floor while rising (within rounding),
+ *          which is no entry; the second alone misses a fiber whose step
+ *          lands below the floor where pennation's cosine floor pushes it
+ *          back up (the adversarial search found one 3.3 % below its floor
+ *          and 2e-3 m of error from it).
  *   exit   g = v_free(l~min) - V_REL rises through 0: the inverse asks for
  *          lengthening at V_REL = 1e-12 l0/tau_c or faster.
- *   After an exit g_entry >= V_REL > 0; after an entry v_free(l~min) <= 0
- *   (the inverse falls as l grows), so g_exit <= -V_REL. Leaving and coming
- *   back needs v_free at the floor to travel from >= V_REL down below 0: a
- *   fiber hovering on its floor within rounding, or moved by activations
- *   and forces too small to lift it by a rounding step, causes no event.
- *   Holding a fiber whose v_free is in (0, V_REL) changes its tendon force by
- *   less than 24 V_REL F0 (the slope of the Hill curve at 0 is 23.6), under
- *   2e-8 N for any legal muscle.
+ *   After an exit both entry functions start at q or V_REL, above zero;
+ *   after an entry v_free(l~min) <= 0, so the exit function starts at
+ *   -V_REL or less. Leaving and coming back needs v_free at the floor to
+ *   travel from >= V_REL to <= 0: a fiber hovering on its floor within
+ *   rounding, or moved by activations and forces too small to lift it by a
+ *   rounding step, causes no event (at most a root return that changes
+ *   nothing). Holding a fiber whose v_free is in (0, V_REL) changes its
+ *   tendon force by less than 24 V_REL F0 (the slope of the Hill curve at 0
+ *   is 23.6), under 2e-8 N for any legal muscle.
  *
  * Block at the left support (the right one mirrors it):
  *   entry  g = x + gap + q_x falls through 0: the face one rounding step
@@ -77,7 +85,7 @@ int sim_roots(double t, const double *y, double *g, void *user)
     for (int i = 0; i < 2; i++) {
         const tow_muscle *m = d->muscle[i];
         if (!m) {
-            g[2 + i] = 1.0;
+            g[2 + i] = g[4 + i] = 1.0;
             continue;
         }
         /* The solvers call this at the end of every accepted step (and at
@@ -89,20 +97,22 @@ int sim_roots(double t, const double *y, double *g, void *user)
             d->peak_force_N[i] = F;
         if (d->fiber_at_floor[i]) {
             g[2 + i] = free_velocity(d, i, t, y, y[IL(i)]) - V_REL_NORM;
+            g[4 + i] = 1.0;
         } else {
             /* max(l - l~min + q, v_free): v_free is needed only at or below
              * the floor, where the first term is not positive; above it the
              * first term alone has the same sign, and the function stays
              * continuous wherever it changes sign. */
             double above = y[IL(i)] - m->fiber_length_min_norm + d->floor_offset_norm[i];
+            g[2 + i] = above;
             if (above > 0.0) {
-                g[2 + i] = above;
+                g[4 + i] = above;
             } else {
                 double v = free_velocity(d, i, t, y, y[IL(i)]);
-                g[2 + i] = v > above ? v : above;
+                g[4 + i] = v > above ? v : above;
             }
         }
-        if (!isfinite(g[2 + i]) || !isfinite(F)) {
+        if (!isfinite(g[2 + i]) || !isfinite(g[4 + i]) || !isfinite(F)) {
             d->nonfinite_side = 1 + i;
             return -1;
         }
@@ -112,7 +122,7 @@ int sim_roots(double t, const double *y, double *g, void *user)
 
 int sim_set_root_directions(tow_integrator *it, const sim_data *d)
 {
-    int dir[NROOTS] = {-1, -1, -1, -1};
+    int dir[NROOTS] = {-1, -1, -1, -1, -1, -1};
     if (d->phase == PHASE_AT_LEFT) dir[0] = +1;
     if (d->phase == PHASE_AT_RIGHT) dir[0] = -1;
     for (int i = 0; i < 2; i++)
@@ -120,13 +130,16 @@ int sim_set_root_directions(tow_integrator *it, const sim_data *d)
     return tow_integ_set_root_directions(it, dir);
 }
 
-/* Put muscle i's fiber on its floor: exactly l~min, held while the
- * inverse there asks for less than V_REL. Returns 1 (the state changed). */
+/* Muscle i's fiber reached its floor: held there, exactly at l~min, if the
+ * inverse at the floor would shorten it. Returns 1 when it was put on its
+ * floor, 0 when it is rising (a dip within rounding: nothing changes). */
 static int enter_floor(sim_data *d, int i, double t, double *y)
 {
     const double l_min = d->muscle[i]->fiber_length_min_norm;
+    if (free_velocity(d, i, t, y, l_min) > 0.0)
+        return 0;
     y[IL(i)] = l_min;
-    d->fiber_at_floor[i] = free_velocity(d, i, t, y, l_min) < V_REL_NORM;
+    d->fiber_at_floor[i] = 1;
     d->events_by_source[SOURCE_FLOOR1 + i]++;
     return 1;
 }
@@ -147,12 +160,12 @@ static void impact(sim_data *d, int left, double t, double *y, tow_sim_result *r
 
 int sim_handle_root(sim_data *d, tow_integrator *it, double t, double *y, tow_sim_result *r)
 {
-    int found[NROOTS] = {0, 0, 0, 0};
+    int found[NROOTS] = {0, 0, 0, 0, 0, 0};
     int changes = 0;
     if (tow_integ_roots_found(it, found) < 0)
         return -1;
     for (int i = 0; i < 2; i++) {
-        if (!found[2 + i] || !d->muscle[i])
+        if ((!found[2 + i] && !found[4 + i]) || !d->muscle[i])
             continue;
         if (d->fiber_at_floor[i]) {
             d->fiber_at_floor[i] = 0; /* the fiber lengthens again */

@@ -126,6 +126,44 @@ static void ghosts_do_not_chatter(void **state)
     tow_muscle_free(&opp);
 }
 
+/* Regression, issue 17 (the adversarial search's worst pair for the
+ * certification bound): a legal 700 N muscle, 5 cm fibers at 30 deg, whose
+ * tendon goes taut while the block coasts; the solver's step had grown to
+ * tens of ms and one step across the tendon's kink put x(1) 2.3e-4 m off
+ * (2e-3 m when the fiber then dipped 3.3 % below its floor unseen). At the
+ * default tolerance x(1) is now within 1e-6 m of rtol 1e-12, and the fiber
+ * never goes below its floor. */
+static void tendon_going_taut_in_a_long_step(void **state)
+{
+    (void)state;
+    static const double tl[] = {0.0, 0.65593532815895739}, ul[] = {0.4995, 0.4995};
+    static const double tr[] = {0.0, 1e-9}, ur[] = {0.0, 0.2519858035398177};
+    tow_muscle a, b;
+    fixture_muscle(&a, "left", 0.019228356718045514, 0.19907587909113911, 0.348125, 0,
+                   1.0 / 0.19993051278633772, 0.02, 0.05994988705100357, TOW_FN_NATURAL_CUBIC,
+                   tl, ul, 2);
+    fixture_muscle(&b, "right", 699.9999993, 0.05, 0.26607877683283865, 30,
+                   1.0 / 0.38888736500998961, 0.01, 0.04, TOW_FN_NATURAL_CUBIC, tr, ur, 2);
+    tow_sim_options o;
+    tow_sim_options_default(&o);
+    o.passive_on = 0;
+    o.sample_interval_s = 0.0005;
+    tow_sim_result def, ref;
+    assert_int_equal(tow_simulate(&a, &b, &o, &def, NULL), 0);
+    o.rtol = 1e-12;
+    o.atol_x_m = 1e-14;
+    o.sample_interval_s = 0;
+    assert_int_equal(tow_simulate(&a, &b, &o, &ref, NULL), 0);
+    assert_true(ref.x_final_m > 0.0711 && ref.x_final_m < 0.0712);
+    assert_close(def.x_final_m, ref.x_final_m, 1e-6);
+    double floor_m = b.fiber_length_min_norm * b.optimal_fiber_length_m;
+    for (int k = 0; k < def.trajectory.count; k++)
+        assert_true(def.trajectory.rows[k].fiber_length_m[1] >= floor_m * (1.0 - 1e-9));
+    tow_sim_result_free(&def);
+    tow_muscle_free(&a);
+    tow_muscle_free(&b);
+}
+
 /* The block never passes a support, also when it leaves one and comes back:
  * random strong (not legal) pairs driven into the left support, one pulling
  * back from the right, sampled every 0.1 ms. */
@@ -164,6 +202,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ghost_entry_finishes),
         cmocka_unit_test(ghosts_do_not_chatter),
+        cmocka_unit_test(tendon_going_taut_in_a_long_step),
         cmocka_unit_test(block_never_passes_a_support),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
