@@ -7,12 +7,12 @@ PREFIX  ?= /usr/local
 OPT     ?= -O3 -g
 # SUNDIALS 7 headers also want MPI's include path; harmless when absent.
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
-PKGS    := nlopt jansson nettle
+PKGS    := nlopt jansson nettle libmicrohttpd
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iengine -Iconstraints -Ibracket -Icli \
+           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Ireport -Icompetition -Iserver -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle) -lpthread -lm
+LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
 
 ifeq ($(SANITIZE),1)
   OPT     = -O1 -g -fno-omit-frame-pointer
@@ -23,13 +23,27 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard engine/*.c constraints/*.c bracket/*.c)
+LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c report/*.c \
+                      competition/*.c server/*.c)
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+# Files kept as files and compiled in as data (scripts/embed-pages), so they
+# ship inside bin/tow: the server's HTML templates (server/pages/), and the
+# report pages' scripts and style (report/page/), so a page stays one
+# self-contained file and nobody copies JavaScript into C strings by hand.
+PAGES    := $(sort $(wildcard server/pages/*))
+PAGES_C  := $(BUILD)/gen/server_pages.c
+PAGES_O  := $(BUILD)/gen/server_pages.o
+ASSETS   := $(sort $(wildcard report/page/*.js report/page/*.css))
+ASSETS_C := $(BUILD)/gen/report_assets.c
+ASSETS_O := $(BUILD)/gen/report_assets.o
+LIB_OBJ  += $(PAGES_O) $(ASSETS_O)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
+HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h report/*.h \
+                       competition/*.h server/*.h cli/*.h)
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
@@ -43,8 +57,23 @@ deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
 
-$(BUILD)/%.o: %.c $(wildcard engine/*.h constraints/*.h bracket/*.h cli/*.h) | $(DEPS_STAMP)
+$(BUILD)/%.o: %.c $(HEADERS) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(PAGES_C): $(PAGES) scripts/embed-pages
+	@mkdir -p $(dir $@)
+	bash scripts/embed-pages $@ $(PAGES)
+
+$(PAGES_O): $(PAGES_C) $(HEADERS) | $(DEPS_STAMP)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(ASSETS_C): $(ASSETS) scripts/embed-pages
+	@mkdir -p $(dir $@)
+	bash scripts/embed-pages --include page_assets.h --type tow_report_asset \
+	  --table tow_report_assets $@ $(ASSETS)
+
+$(ASSETS_O): $(ASSETS_C) $(HEADERS) | $(DEPS_STAMP)
 	$(CC) $(CFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
@@ -56,13 +85,16 @@ $(TOW): $(CLI_OBJ) $(LIB)
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/testutil.h $(LIB)
+$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
 
 # Unit tests (cmocka) then command-line tests (tests/cli/*.sh); one summary line.
+# DIFF_FILES: size of the check-versus-tournament differential test (the full
+# 100,000 runs in `make sweep`); smaller under the sanitizers, which are slower.
+DIFF_FILES ?= $(if $(filter 1,$(SANITIZE)),4000,20000)
 check: $(TOW) $(TEST_BIN)
-	@TOW=$(abspath $(TOW)) bash tests/run-all $(TEST_BIN)
+	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) bash tests/run-all $(TEST_BIN)
 
 tournament: $(TOW)
 	$(TOW) tournament entries --out out
@@ -73,30 +105,36 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/adversary.h t
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
-# Benchmarks print `name: value` figures (issue 7); they are not tests.
+# The server's load driver is an HTTP client: libcurl.
+$(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
+
+# Benchmarks print `name: value` figures (issues 7, 15); they are not tests.
 bench: $(TOW) $(BENCH_BIN)
 	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
 
-# The robustness sweeps (issues 8 and 17), one after the other (run it
+# The robustness sweeps (issues 8, 12 and 17), one after the other (run it
 # with `nice`): PAIRS random legal pairs, PAIRS pairs from the corners of the
 # attacker's space (floor-touching tendons, smallest forces, 999 points),
 # the three NLopt adversarial searches for SECONDS each (events and steps per
 # match; x(1) error at the default tolerance against rtol 1e-12; that error
-# over the certification's a priori bound), and
-# NEAR_TIES constructed near-ties certified against rtol 1e-12. THREADS
-# limits the sweeps' threads (default: all cores). Every figure is a
-# `name: value` line; any failure makes the target fail.
+# over the certification's a priori bound), NEAR_TIES constructed near-ties
+# certified against rtol 1e-12, and the check-versus-tournament differential
+# test at full size (issue 12). THREADS limits the sweeps' threads (default:
+# all cores). Every figure is a `name: value` line; any failure makes the
+# target fail.
 PAIRS ?= 100000
 NEAR_TIES ?= 1000
 THREADS ?= 0
+SWEEP_DIFF_FILES ?= 100000
 SEARCH_SECONDS = $(if $(filter command line environment,$(origin SECONDS)),$(SECONDS),3600)
-sweep: $(BENCH_BIN)
+sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
 	$(BUILD)/tests/bench_sweep $(PAIRS) 1000000 random $(THREADS)
 	$(BUILD)/tests/bench_sweep $(PAIRS) 2000000 corners $(THREADS)
 	$(BUILD)/tests/bench_adversary events $(SEARCH_SECONDS) 17 $(BUILD)/adversary
 	$(BUILD)/tests/bench_adversary error $(SEARCH_SECONDS) 101 $(BUILD)/adversary
 	$(BUILD)/tests/bench_adversary bound $(SEARCH_SECONDS) 202 $(BUILD)/adversary
 	$(BUILD)/tests/bench_near_ties $(NEAR_TIES)
+	TOW_DIFF_FILES=$(SWEEP_DIFF_FILES) $(BUILD)/tests/test_differential
 
 install: $(TOW)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
@@ -115,20 +153,21 @@ clean:
 FUZZ_CC   ?= clang
 SECONDS   ?= 60
 FUZZ_DIR  := build/fuzz
-FUZZ_SRC  := $(wildcard engine/*.c constraints/*.c)
+FUZZ_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c)
 FUZZ_OBJ  := $(FUZZ_SRC:%.c=$(FUZZ_DIR)/%.o)
 FUZZ_BIN  := $(FUZZ_DIR)/fuzz_msl
 FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 FUZZ_SEED := $(wildcard entries examples tests/msl tests/rules tests/hostile tests/fuzz/regressions)
 FUZZ_ARGS ?= -max_len=16384 -timeout=10 -rss_limit_mb=2048
 
-$(FUZZ_DIR)/%.o: %.c $(wildcard engine/*.h constraints/*.h) | $(DEPS_STAMP)
+$(FUZZ_DIR)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
 
 $(FUZZ_BIN): tests/fuzz/fuzz_msl.c $(FUZZ_OBJ)
 	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer \
-	  -DTOW_FUZZ_RULES='"$(abspath constraints/rules.txt)"' -o $@ $^ $(LDLIBS)
+	  -DTOW_FUZZ_RULES='"$(abspath constraints/rules.txt)"' \
+	  -DTOW_FUZZ_HOUSE='"$(abspath constraints/house.msl)"' -o $@ $^ $(LDLIBS)
 
 fuzz: $(FUZZ_BIN)
 	@mkdir -p $(FUZZ_DIR)/corpus tests/fuzz/regressions

@@ -1,15 +1,14 @@
 /* tow_bracket.h - the class tournament and league (SPEC section 5).
  *
  * Orchestration only: who meets whom, in which order, and who wins. The
- * physics is the engine's (tow_simulate); the report stage (report.c) only
- * reads the match results held here. The layers:
+ * physics is the engine's (tow_simulate); the report stage (report/,
+ * tow_report.h) only reads the match results held here. The layers:
  *   match.c     one match: decide, mirror to the requested orientation
  *   match_runs.c its simulations: the failure chain, the certification replays
  *   parallel.c  many independent matches on worker threads, results by index
  *   seeding.c   seed order: qualifying pull against the house muscle, random, list, name
  *   bracket.c   single elimination: standard seeding order, byes, rounds, champion
  *   league.c    every pair, standings, margin matrix
- *   report.c    results.json, bracket.txt, index.html (atomic writes)
  *
  * Determinism: a match result depends only on the two entries (never on
  * thread count, scheduling or which entry was asked for on the left), so every
@@ -21,6 +20,7 @@
 #include <stdint.h>
 
 #include "tow.h"
+#include "tow_entry.h"
 
 /* ---- Rule constants of a match (SPEC section 5) ---- */
 
@@ -52,7 +52,7 @@
 #define TOW_MATCH_CERTIFY_MAX_STEPS 1000000 /* solver step limit of the replays */
 #define TOW_MATCH_SAMPLE_S         0.001  /* trajectory sample spacing for .mot files, s */
 
-#define TOW_BRACKET_ID_MAX         64     /* entry id buffer, bytes incl. NUL */
+#define TOW_BRACKET_ID_MAX         TOW_ENTRY_ID_MAX /* entry id buffer, bytes incl. NUL */
 #define TOW_BRACKET_FILE_MAX       256    /* entry file name buffer, bytes incl. NUL */
 
 /* ---- Entries ---- */
@@ -67,16 +67,10 @@ typedef struct {
     int seed;                        /* 1 = best; 0 until seeded */
     double qualifying_pull_m;        /* how far it pulled the block toward its own side at
                                         t = 1 s against the house muscle, m; NAN if not run */
+    char sha256[TOW_SHA256_HEX_SIZE];/* SHA-256 of the entry file's bytes as checked, 64 hex
+                                        digits ("" when not known): provenance in the report */
     const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */
 } tow_bracket_entry;
-
-/* Turn a file name into an entry id: the stem without ".msl", every byte
- * outside [A-Za-z0-9._-] replaced by '_', leading dots replaced, at most
- * TOW_BRACKET_ID_MAX - 8 bytes (room for a "-N" suffix), "entry" if empty. */
-void tow_bracket_make_id(const char *file_name, char *id, size_t id_size);
-
-/* Make ids unique in place: a repeated id gets "-2", "-3", ... in array order. */
-void tow_bracket_unique_ids(char (*ids)[TOW_BRACKET_ID_MAX], int n);
 
 /* ---- One match (match.c) ---- */
 
@@ -353,49 +347,5 @@ int tow_league_run(tow_league *lg, const tow_bracket_entry *entries, int n,
 int tow_league_rank(tow_league *lg, const tow_bracket_entry *entries);
 
 void tow_league_free(tow_league *lg);
-
-/* ---- Report (report.c) ---- */
-
-typedef struct {
-    char id[TOW_BRACKET_ID_MAX];     /* sanitized id of the file */
-    char file[TOW_BRACKET_FILE_MAX]; /* file name as found */
-    int reason_count;                /* reasons it was disqualified */
-    char **reasons;                  /* "file:line: message" lines (owned) */
-} tow_bracket_disq;
-
-typedef struct {
-    const char *kind;                /* "tournament" or "league" */
-    const tow_bracket_entry *entries;/* qualified entrants; match left/right index this */
-    int entry_count;                 /* their number */
-    const tow_bracket_disq *disq;    /* disqualified files */
-    int disq_count;                  /* their number */
-    const char *seeding;             /* seeding method name */
-    const char *rules;               /* rules file as given, or NULL (built-in / load only) */
-    const char *house;               /* house muscle file name, or NULL when not used */
-    const tow_bracket *bracket;      /* when kind is "tournament" */
-    const tow_league *league;        /* when kind is "league" */
-    int motion;                      /* 1 if the matches/ motion files were written */
-} tow_bracket_report;
-
-/* results.json text (caller frees). NULL on memory failure. Contains nothing
- * that depends on the run's timing or thread count. */
-char *tow_bracket_results_json(const tow_bracket_report *rep);
-
-/* The text bracket (or league table) and the champion (caller frees). */
-char *tow_bracket_text(const tow_bracket_report *rep);
-
-/* The self-contained page (caller frees). */
-char *tow_bracket_html(const tow_bracket_report *rep);
-
-/* Write len bytes to dir/name through a temporary name in dir and rename:
- * readers see the old file or the whole new one, never half. 0 or -1 (diag). */
-int tow_bracket_write_atomic(const char *dir, const char *name, const char *data,
-                             size_t len, tow_diag_list *diag);
-
-/* Copy s into a freshly allocated valid UTF-8 string (invalid bytes become
- * U+FFFD, control characters '?'), so untrusted names can go into JSON. */
-char *tow_bracket_utf8_clean(const char *s);
-
-void tow_bracket_disq_free(tow_bracket_disq *d);
 
 #endif

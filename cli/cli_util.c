@@ -2,6 +2,7 @@
 #include "cli_util.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,65 +35,67 @@ int cli_long(const char *cmd, const char *opt, const char *text, long lo, long h
     return 0;
 }
 
-const char *cli_value(const char *cmd, int argc, char **argv, int *i)
+void cli_getopt_reset(void)
 {
-    if (*i + 1 >= argc) {
-        fprintf(stderr, "tow %s: %s needs a value\n", cmd, argv[*i]);
-        return NULL;
-    }
-    return argv[++*i];
+    opterr = 0;
+    optind = 0;
 }
 
-void cli_free_models(tow_muscle *models, int count)
+void cli_bad_option(const char *cmd, int c, int argc, char **argv)
 {
-    for (int i = 0; models && i < count; i++)
-        tow_muscle_free(&models[i]);
-    free(models);
+    const char *arg = optind >= 1 && optind <= argc ? argv[optind - 1] : "";
+    if (c == ':')
+        fprintf(stderr, "tow %s: %s needs a value; see 'tow %s --help'\n", cmd, arg, cmd);
+    else if (optopt)
+        fprintf(stderr, "tow %s: unknown option '-%c'; see 'tow %s --help'\n", cmd, optopt, cmd);
+    else
+        fprintf(stderr, "tow %s: unknown option '%s'; see 'tow %s --help'\n", cmd, arg, cmd);
 }
 
-int cli_load_one_muscle(const char *path, tow_muscle *out, tow_diag_list *diag)
+/* Does a word need quotes for a shell to read it back as one word? */
+static int needs_quotes(const char *w)
 {
-    tow_muscle *models = NULL;
-    int n = cli_load_models(path, &models, diag);
-    if (n == 1) {
-        *out = models[0]; /* the model moves; only the array is freed */
-        free(models);
-        return 0;
-    }
-    if (n >= 0)
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0,
-                     "expected exactly one muscle besides defaultmuscle, found %d", n);
-    cli_free_models(models, n > 0 ? n : 0);
-    return -1;
+    if (!*w)
+        return 1;
+    for (const char *p = w; *p; p++)
+        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./:=,+@%", *p))
+            return 1;
+    return 0;
 }
 
-int cli_load_models(const char *path, tow_muscle **models, tow_diag_list *diag)
+/* Append s to buf (of size), never past its end. */
+static void append(char *buf, size_t size, size_t *len, const char *s)
 {
-    *models = NULL;
-    tow_msl_file file;
-    if (tow_msl_read(path, &file, diag) != 0) {
-        tow_msl_free(&file);
-        return -1;
+    while (*s && *len + 1 < size)
+        buf[(*len)++] = *s++;
+    buf[*len] = '\0';
+}
+
+void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop)
+{
+    size_t len = 0, drop_len = drop ? strlen(drop) : 0;
+    if (size == 0)
+        return;
+    buf[0] = '\0';
+    append(buf, size, &len, "tow");
+    for (int i = 0; i < argc; i++) {
+        const char *w = argv[i];
+        if (drop && i > 0 && !strcmp(w, drop)) {
+            i++; /* and its value */
+            continue;
+        }
+        if (drop && i > 0 && !strncmp(w, drop, drop_len) && w[drop_len] == '=')
+            continue;
+        append(buf, size, &len, " ");
+        if (!needs_quotes(w)) {
+            append(buf, size, &len, w);
+            continue;
+        }
+        append(buf, size, &len, "'");
+        for (const char *p = w; *p; p++) {
+            char c[2] = {*p, '\0'};
+            append(buf, size, &len, *p == '\'' ? "'\\''" : c);
+        }
+        append(buf, size, &len, "'");
     }
-    int n = file.muscle_count;
-    tow_muscle *m = calloc(n > 0 ? (size_t)n : 1, sizeof *m);
-    if (!m) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "out of memory");
-        tow_msl_free(&file);
-        return -1;
-    }
-    int built = 0, bad = 0;
-    for (int i = 0; i < n; i++) {
-        if (tow_model_build(&file.muscles[i], &m[built], diag) == 0)
-            built++;
-        else
-            bad = 1;
-    }
-    tow_msl_free(&file);
-    if (bad) {
-        cli_free_models(m, built);
-        return -1;
-    }
-    *models = m;
-    return built;
 }

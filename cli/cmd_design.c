@@ -7,11 +7,12 @@
  * only on the inputs, the seed and the budget (never on timing or --jobs),
  * so the same seed gives the same bytes; timings go to stdout only. */
 #include "cli_util.h"
+#include "tow_entry.h"
 #include "commands.h"
 #include "check_report.h"
 #include "design_output.h"
 
-#include <dirent.h>
+#include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -43,7 +44,9 @@ static void usage(FILE *out)
           "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
           "  --jobs N           matches of one evaluation in parallel (default: all cores)\n"
           "  --json             print the report as JSON\n"
-          "  --quiet            no progress line on stderr\n",
+          "  --quiet            no progress line on stderr\n\n"
+          "Exit status: 0 a legal design was written; 1 the search failed (or found\n"
+          "nothing legal); 2 a wrong call or a file that cannot be used.\n",
           out);
 }
 
@@ -57,69 +60,88 @@ static int parse(int argc, char **argv, design_args *a)
     a->name = "designed";
     a->threads = tow_match_default_threads();
     a->objective = TOW_DESIGN_OBJ_WORST;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v;
+    static const struct option opts[] = {
+        {"against", required_argument, NULL, 'A'},
+        {"objective", required_argument, NULL, 'O'},
+        {"evals", required_argument, NULL, 'e'},
+        {"seed", required_argument, NULL, 's'},
+        {"pulses", required_argument, NULL, 'p'},
+        {"jobs", required_argument, NULL, 'j'},
+        {"out", required_argument, NULL, 'o'},
+        {"name", required_argument, NULL, 'n'},
+        {"rules", required_argument, NULL, 'r'},
+        {"start", required_argument, NULL, 'S'},
+        {"json", no_argument, NULL, 'J'},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    int c, idx;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        const char *v = optarg;
         long n;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            usage(stdout);
-            return 1;
-        } else if (!strcmp(o, "--json")) {
-            a->json = 1;
-        } else if (!strcmp(o, "--quiet")) {
-            a->quiet = 1;
-        } else if (!strcmp(o, "--against")) {
-            int before = a->against_count;
-            while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
+        switch (c) {
+        case 'h': usage(stdout); return 1;
+        case 'J': a->json = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'A':
+            /* --against PATH [PATH...]: the paths up to the next option. */
+            for (;;) {
                 if (a->against_count == DESIGN_AGAINST_MAX) {
                     fprintf(stderr, "tow design: at most %d --against paths\n", DESIGN_AGAINST_MAX);
                     return -1;
                 }
-                a->against[a->against_count++] = argv[++i];
+                a->against[a->against_count++] = v;
+                if (optind >= argc || argv[optind][0] == '-')
+                    break;
+                v = argv[optind++];
             }
-            if (a->against_count == before) {
-                fprintf(stderr, "tow design: --against needs at least one file or folder\n");
-                return -1;
-            }
-        } else if (!strcmp(o, "--objective")) {
-            if (!(v = cli_value("design", argc, argv, &i)))
-                return -1;
+            break;
+        case 'O':
             if (tow_design_objective_parse(v, &a->objective) != 0) {
                 fprintf(stderr, "tow design: --objective takes worst, mean or wins, found '%s'\n", v);
                 return -1;
             }
-        } else if (!strcmp(o, "--evals") || !strcmp(o, "--seed") || !strcmp(o, "--pulses") ||
-                   !strcmp(o, "--jobs")) {
-            long lo = 1, hi = !strcmp(o, "--pulses") ? TOW_DESIGN_PULSES_MAX
-                            : !strcmp(o, "--jobs") ? 1024 : 100000000L;
-            if (!strcmp(o, "--seed"))
+            break;
+        case 'e': case 's': case 'p': case 'j': {
+            long lo = 1, hi = c == 'p' ? TOW_DESIGN_PULSES_MAX : c == 'j' ? 1024 : 100000000L;
+            char opt[32];
+            snprintf(opt, sizeof opt, "--%s", opts[idx].name);
+            if (c == 's')
                 lo = 0, hi = 2147483647L;
-            if (!(v = cli_value("design", argc, argv, &i)) || cli_long("design", o, v, lo, hi, &n))
+            if (cli_long("design", opt, v, lo, hi, &n))
                 return -1;
-            if (!strcmp(o, "--evals")) a->evals = n;
-            else if (!strcmp(o, "--seed")) a->seed = (unsigned long)n;
-            else if (!strcmp(o, "--pulses")) a->pulses = (int)n;
+            if (c == 'e') a->evals = n;
+            else if (c == 's') a->seed = (unsigned long)n;
+            else if (c == 'p') a->pulses = (int)n;
             else a->threads = (int)n;
-        } else if (!strcmp(o, "--out") || !strcmp(o, "--name") || !strcmp(o, "--rules") ||
-                   !strcmp(o, "--start")) {
-            if (!(v = cli_value("design", argc, argv, &i)))
-                return -1;
+            break;
+        }
+        case 'o': case 'n': case 'r': case 'S':
             if (!*v) {
-                fprintf(stderr, "tow design: %s needs a non-empty value\n", o);
+                fprintf(stderr, "tow design: --%s needs a non-empty value\n", opts[idx].name);
                 return -1;
             }
-            if (!strcmp(o, "--out")) a->out = v;
-            else if (!strcmp(o, "--name")) a->name = v;
-            else if (!strcmp(o, "--rules")) a->rules = v;
+            if (c == 'o') a->out = v;
+            else if (c == 'n') a->name = v;
+            else if (c == 'r') a->rules = v;
             else a->start = v;
-        } else {
-            fprintf(stderr, "tow design: unexpected argument '%s' (see tow design --help)\n", o);
+            break;
+        default:
+            cli_bad_option("design", c, argc, argv);
             return -1;
         }
     }
+    if (optind < argc) {
+        fprintf(stderr, "tow design: unexpected argument '%s' (see tow design --help)\n",
+                argv[optind]);
+        return -1;
+    }
     /* The name becomes a keyword argument in the file: keep it one plain token. */
-    for (const char *c = a->name; *c; c++)
-        if (!((*c >= 'A' && *c <= 'Z') || (*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') ||
-              *c == '_' || *c == '-' || *c == '.')) {
+    for (const char *ch = a->name; *ch; ch++)
+        if (!((*ch >= 'A' && *ch <= 'Z') || (*ch >= 'a' && *ch <= 'z') || (*ch >= '0' && *ch <= '9') ||
+              *ch == '_' || *ch == '-' || *ch == '.')) {
             fprintf(stderr, "tow design: --name may hold only letters, digits, '_', '-' and '.'\n");
             return -1;
         }
@@ -148,32 +170,9 @@ static int same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
-/* Add one entry file: checked against the rules (an illegal opponent would be
- * disqualified from a tournament, so it is no opponent), then built. */
-static int field_add(design_field *f, const tow_rules *rules, const char *path, const char *house)
+/* Add one built entry (its model moves into the field). */
+static int field_push(design_field *f, tow_entry *en, const char *id, const char *house)
 {
-    tow_check_report rep;
-    if (tow_check_path(rules, path, &rep) != 0) {
-        tow_check_report_free(&rep);
-        fprintf(stderr, "tow design: out of memory\n");
-        return -1;
-    }
-    if (!rep.valid) {
-        fprintf(stderr, "tow design: warning: opponent %s skipped: it breaks the rules "
-                        "(see tow check %s)\n", path, path);
-        tow_check_report_free(&rep);
-        return 0;
-    }
-    tow_check_report_free(&rep);
-    tow_diag_list diag = {0};
-    tow_muscle model;
-    if (cli_load_one_muscle(path, &model, &diag)) {
-        tow_diag_print(&diag, stderr);
-        fprintf(stderr, "tow design: opponent %s skipped: it does not load as one muscle\n", path);
-        tow_diag_free(&diag);
-        return 0;
-    }
-    tow_diag_free(&diag);
     if (f->count == f->cap) {
         int cap = f->cap ? 2 * f->cap : 16;
         tow_muscle *m = realloc(f->models, (size_t)cap * sizeof *m);
@@ -181,66 +180,72 @@ static int field_add(design_field *f, const tow_rules *rules, const char *path, 
         tow_bracket_entry *e = realloc(f->entries, (size_t)cap * sizeof *e);
         if (e) f->entries = e;
         if (!m || !e) {
-            tow_muscle_free(&model);
             fprintf(stderr, "tow design: out of memory\n");
             return -1;
         }
         f->cap = cap;
     }
-    f->models[f->count] = model;         /* the model moves into the field */
+    tow_entry_take_model(en, &f->models[f->count]);
     tow_bracket_entry *e = &f->entries[f->count];
     memset(e, 0, sizeof *e);
-    const char *base = strrchr(path, '/');
-    base = base ? base + 1 : path;
-    tow_bracket_make_id(base, e->id, sizeof e->id);
+    const char *base = strrchr(en->path, '/');
+    base = base ? base + 1 : en->path;
+    snprintf(e->id, sizeof e->id, "%s", id);
     snprintf(e->file, sizeof e->file, "%s", base);
     snprintf(e->muscle_name, sizeof e->muscle_name, "%s", f->models[f->count].name);
-    e->reference = same_file(path, house);   /* oriented as in a tournament's qualifying pull */
+    e->reference = same_file(en->path, house);  /* oriented as in a tournament's qualifying pull */
     e->qualifying_pull_m = NAN;
     f->count++;
     return 0;
 }
 
-static int by_name(const void *a, const void *b)
+/* An opponent is what a tournament would play: the entry pipeline's
+ * verdict decides (an illegal opponent would be disqualified, so it is no
+ * opponent), for a file (FILE or FILE:NAME) and for every file of a folder
+ * (the tournament's scanner). */
+static int field_add(design_field *f, const tow_rules *rules, const char *spec, const char *house)
 {
-    return strcmp(*(char *const *)a, *(char *const *)b);
+    tow_entry_options opt = {rules};
+    tow_entry en;
+    if (tow_entry_load(spec, &opt, &en) != 0) {
+        tow_entry_free(&en);
+        fprintf(stderr, "tow design: out of memory\n");
+        return -1;
+    }
+    int rc = 0;
+    if (!en.report.valid) {
+        fprintf(stderr, "tow design: warning: opponent %s skipped: it breaks the rules "
+                        "(see tow check %s)\n", spec, spec);
+    } else {
+        char id[TOW_ENTRY_ID_MAX];
+        const char *base = strrchr(en.path, '/');
+        tow_entry_make_id(base ? base + 1 : en.path, id, sizeof id);
+        rc = field_push(f, &en, id, house);
+    }
+    tow_entry_free(&en);
+    return rc;
 }
 
-/* Every .msl file of a folder, in name order (the order of a tournament). */
 static int field_add_dir(design_field *f, const tow_rules *rules, const char *dir,
                          const char *house)
 {
-    DIR *d = opendir(dir);
-    if (!d) {
-        fprintf(stderr, "tow design: cannot open folder %s\n", dir);
+    tow_entry_options opt = {rules};
+    tow_field fd;
+    tow_diag_list diag = {0};
+    if (tow_field_load(dir, &opt, NULL, NULL, &fd, &diag) != 0) {
+        tow_diag_print(&diag, stderr);
+        tow_diag_free(&diag);
         return -1;
     }
-    char **names = NULL;
-    int n = 0, cap = 0, rc = 0;
-    struct dirent *de;
-    while ((de = readdir(d))) {
-        size_t len = strlen(de->d_name);
-        if (de->d_name[0] == '.' || len < 5 || strcmp(de->d_name + len - 4, ".msl"))
-            continue;
-        if (n == cap) {
-            cap = cap ? 2 * cap : 32;
-            char **g = realloc(names, (size_t)cap * sizeof *g);
-            if (!g) { rc = -1; break; }
-            names = g;
-        }
-        if (!(names[n] = strdup(de->d_name))) { rc = -1; break; }
-        n++;
-    }
-    closedir(d);
-    if (n > 1)
-        qsort(names, (size_t)n, sizeof *names, by_name);
-    for (int i = 0; i < n; i++) {
-        char path[PATH_MAX];
-        if (rc == 0 && snprintf(path, sizeof path, "%s/%s", dir, names[i]) < (int)sizeof path)
-            rc = field_add(f, rules, path, house);
-        free(names[i]);
-    }
-    free(names);
+    tow_diag_free(&diag);
+    int rc = 0;
+    for (int i = 0; i < fd.excluded_count; i++)
+        fprintf(stderr, "tow design: warning: opponent %s/%s skipped: %s\n", dir,
+                fd.excluded[i].file, fd.excluded[i].reason_count ? fd.excluded[i].reasons[0]
+                                                                 : "it does not play");
+    for (int i = 0; rc == 0 && i < fd.entrant_count; i++)
+        rc = field_push(f, &fd.entrants[i].entry, fd.entrants[i].id, house);
+    tow_field_free(&fd);
     return rc;
 }
 
@@ -287,7 +292,7 @@ static int load_field(const design_args *a, const tow_rules *rules, design_field
         memcpy(ids[i], f->entries[i].id, sizeof ids[i]);
         f->entries[i].muscle = &f->models[i];    /* the array no longer moves */
     }
-    tow_bracket_unique_ids(ids, f->count);
+    tow_entry_unique_ids(ids, f->count);
     for (int i = 0; i < f->count; i++)
         memcpy(f->entries[i].id, ids[i], sizeof ids[i]);
     free(ids);
@@ -327,33 +332,13 @@ static void on_progress(const tow_design_progress *p, void *ctx)
     fflush(stderr);
 }
 
-/* ---- Writing ---- */
-
-static int write_file(const char *path, const char *text)
-{
-    char tmp[PATH_MAX + 32];
-    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
-    FILE *fp = fopen(tmp, "w");
-    if (!fp) {
-        fprintf(stderr, "tow design: cannot write %s\n", tmp);
-        return -1;
-    }
-    int bad = fputs(text, fp) < 0;
-    bad |= fclose(fp) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        remove(tmp);
-        fprintf(stderr, "tow design: cannot write %s\n", path);
-        return -1;
-    }
-    return 0;
-}
 
 /* A --start file as a design point (architecture and step excitation). */
 static int load_start(const design_args *a, const tow_design_space *sp, tow_design_point *p)
 {
     tow_diag_list diag = {0};
     tow_muscle start;
-    int rc = cli_load_one_muscle(a->start, &start, &diag);
+    int rc = tow_entry_load_one(a->start, &start, &diag);
     tow_diag_print(&diag, stderr);
     tow_diag_free(&diag);
     if (rc) {
@@ -434,23 +419,31 @@ int cmd_design(int argc, char **argv)
         fprintf(stderr, "tow design: out of memory\n");
         goto out;
     }
-    if (write_file(a.out, text) != 0)
+    /* Never destroy a user's file: an existing --out is kept as FILE.~N~. */
+    char kept[4400] = "";
+    if (tow_write_file(a.out, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept, NULL,
+                       &diag) != 0) {
+        tow_diag_print(&diag, stderr);
         goto out;
+    }
+    if (kept[0])
+        fprintf(stderr, "tow design: the previous %s is kept as %s\n", a.out, kept);
     /* The written file, judged exactly as `tow check` judges it. */
-    tow_check_report chk;
-    if (tow_check_path(&rules, a.out, &chk) != 0 || !chk.valid) {
+    tow_entry chk;
+    tow_entry_options judge = {&rules};
+    if (tow_entry_load(a.out, &judge, &chk) != 0 || !chk.report.valid) {
         fprintf(stderr, "tow design: internal error: the written entry %s does not pass the "
                         "check (see tow check %s)\n", a.out, a.out);
-        tow_check_report_free(&chk);
+        tow_entry_free(&chk);
         status = 1;
         goto out;
     }
-    rep.check = &chk;
+    rep.check = &chk.report;
     if (a.json)
         design_print_json(&rep, stdout);
     else
         design_print_text(&rep, stdout);
-    tow_check_report_free(&chk);
+    tow_entry_free(&chk);
     status = 0;
 out:
     free(text);

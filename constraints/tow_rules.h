@@ -16,6 +16,7 @@
 #include <stddef.h>
 
 #include "tow_diag.h"
+#include "tow_model.h"
 #include "tow_msl.h"
 
 /* ---- The rules ---------------------------------------------------------- */
@@ -89,9 +90,63 @@ void tow_rules_free(tow_rules *r);
  * Writes the path to buf and returns 0, or -1 when none exists. */
 int tow_rules_find_data(const char *name, char *buf, size_t size);
 
+/* The rules a command judges by: the file at path, or the default rules
+ * file (tow_rules_find_data("rules.txt")) when path is NULL. Every command
+ * that judges entries (check, submit, tournament, design, serve) loads its
+ * rules here, so they cannot differ in what they read. 0, or -1 with the
+ * reasons in diag (a missing default file is one error without a file;
+ * a bad rules file gives its file:line errors). *out is safe to free
+ * either way. */
+int tow_rules_load(const char *path, tow_rules *out, tow_diag_list *diag);
+
 /* Does value pass limit on this side, with the rules' boundary tolerance? */
 int tow_rules_within_max(const tow_rules *r, double value, double max);
 int tow_rules_within_min(const tow_rules *r, double value, double min);
+
+/* Does value keep the range (each side that applies, with the boundary
+ * tolerance)? The one test behind every verdict on a number. */
+int tow_rules_in_range(const tow_rules *r, const tow_rules_range *range, double value);
+
+/* ---- The quantities the rules limit (quantities.c) ------------------------ */
+
+/* Each formula once, used by the checker, the design search and the sweep,
+ * so a design at the limit is legal for all of them or for none. */
+double tow_rules_area_cm2(const tow_rules *r, double max_force_N);            /* A = F0 / sigma0 */
+double tow_rules_volume_cm3(const tow_rules *r, double max_force_N,
+                            double optimal_fiber_length_m);                   /* V = A l0 */
+double tow_rules_vmax_per_s(double timescale_s);                              /* 1 / tau_c */
+double tow_rules_power_W(double max_force_N, double vmax_per_s,
+                         double optimal_fiber_length_m);                      /* F0 vmax l0 */
+double tow_rules_tau_gap_s(double tau_act_s, double tau_deact_s);             /* tau_deact - tau_act */
+/* The same formulas solved for F0: the force at which a fiber of length l0
+ * (and speed vmax) has the given volume (power). */
+double tow_rules_force_at_volume_N(const tow_rules *r, double volume_cm3,
+                                   double optimal_fiber_length_m);
+double tow_rules_force_at_power_N(double power_W, double vmax_per_s,
+                                  double optimal_fiber_length_m);
+
+/* The integral over the rules' window (excitation_from_s .. excitation_to_s)
+ * of an excitation exactly as the simulator evaluates it: ends held,
+ * clamped to [0, 1] (SPEC 3), for any finite point times. f may be NULL (no
+ * excitation: 0). */
+double tow_rules_excitation_integral_s(const tow_rules *r, const tow_function *f);
+
+/* The quantities of a built model (what a sweep or a design search varies). */
+typedef struct {
+    double area_cm2;            /* A = F0 / sigma0 */
+    double volume_cm3;          /* V = A l0 */
+    double vmax_per_s;          /* 1 / timescale */
+    double power_W;             /* F0 vmax l0 */
+    double pennation_deg;       /* alpha0 */
+    double tau_gap_s;           /* tau_deact - tau_act */
+} tow_rules_quantities;
+
+/* Measure m into q and judge its numbers by the rules on them (volume,
+ * fiber_length, tendon_slack_length, pennation, vmax, power, tau_act,
+ * tau_deact, tau_gap) with the checker's formulas and range test. Returns
+ * the first rule broken, or -1 when it keeps them all. (The excitation and
+ * the fixed values are not a model's numbers: the checker judges them.) */
+int tow_rules_model_breaks(const tow_rules *r, const tow_muscle *m, tow_rules_quantities *q);
 
 /* ---- The check report --------------------------------------------------- */
 
@@ -118,6 +173,9 @@ typedef enum {
     TOW_RULE_ONE_MUSCLE,
     TOW_RULE_MISSING_PARAMETER,
     TOW_RULE_UNREADABLE,
+    TOW_RULE_SELF_CONTAINED,        /* an entry is one file: no #include */
+    TOW_RULE_MODEL,                 /* the engine's model builder refuses the muscle
+                                       (added by the entry pipeline, entry/) */
     TOW_RULE_COUNT
 } tow_rule_id;
 
@@ -172,20 +230,12 @@ typedef struct {
 } tow_check_report;
 
 /* Judge a parsed entry. Pure: reads only rules and file. Returns 0, or -1
- * when memory runs out (the report is then incomplete and not valid). */
+ * when memory runs out (the report is then incomplete and not valid).
+ * Commands do not call this directly: the entry pipeline (entry/tow_entry.h)
+ * reads, checks and builds in one path, so its verdict includes what the
+ * model builder refuses. */
 int tow_check_msl(const tow_rules *rules, const tow_msl_file *file,
                   tow_check_report *out);
-
-/* Read the entry at path with tow_msl_read and judge it. A file the reader
- * refuses gives a report with read_failed = 1 and one `unreadable` violation
- * per reader error. Returns 0, or -1 when memory runs out. */
-int tow_check_path(const tow_rules *rules, const char *path, tow_check_report *out);
-
-/* The same for entry text already in memory (what `tow submit` stores is
- * exactly what was checked). name is used in messages; base_dir resolves
- * #include (NULL refuses includes). */
-int tow_check_text(const tow_rules *rules, const char *name, const char *text,
-                   long length, const char *base_dir, tow_check_report *out);
 
 /* Results of one rule: the first one at or after *index, or NULL. */
 const tow_check_result *tow_check_find(const tow_check_report *r, tow_rule_id rule, int *index);

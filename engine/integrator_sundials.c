@@ -112,6 +112,8 @@ tow_integrator *tow_integ_create(tow_solver_kind kind, int n, int nroots)
     if (!it->y || !it->atol || !it->dense || !it->weight)
         goto fail;
     N_VConst(0.0, it->y);
+    N_VConst(0.0, it->dense); /* a failure before any step leaves no estimates */
+    N_VConst(0.0, it->weight);
     /* Fused vector operations: with 7-9 states, the per-call overhead of
      * separate N_VLinearSum calls is most of an explicit step's cost. The
      * solvers' work vectors are clones of y and inherit the setting. */

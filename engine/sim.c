@@ -61,7 +61,11 @@ static tow_sim_blame blame_solver(const sim_data *d, tow_integrator *it)
 {
     if (d->nonfinite_side)
         return d->nonfinite_side == 1 ? TOW_BLAME_MUSCLE1 : TOW_BLAME_MUSCLE2;
-    return it ? blame_of_component(tow_integ_worst_component(it)) : TOW_BLAME_NONE;
+    long steps = 0, rhs_evals = 0;
+    if (it)
+        tow_integ_stats(it, &steps, &rhs_evals);
+    /* no step was ever tried (a setup error): no error estimate to read */
+    return rhs_evals > 0 ? blame_of_component(tow_integ_worst_component(it)) : TOW_BLAME_NONE;
 }
 
 /* Too many events: the source with most of them, if it is a fiber. */

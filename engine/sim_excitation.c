@@ -67,7 +67,7 @@ static int is_breakpoint(const tow_function *f, int k)
  * stepped across). Returns the count, -1 when out of memory. */
 static int side_breakpoints(const tow_function *f, sim_breaks *b, int i)
 {
-    int n = f ? f->n : 0, need = 7 * n + 1;
+    int n = f ? f->n : 0, need = (TOW_FN_SEGMENT_CROSSINGS_MAX + 1) * n + 1;
     if (need > b->side_capacity[i]) {
         double *grown = realloc(b->side_s[i], (size_t)need * sizeof *grown);
         if (!grown)
@@ -107,8 +107,10 @@ int sim_breakpoints(const tow_muscle *m[2], double T, sim_breaks *b)
         double t = i1 >= n[1] || (i0 < n[0] && s0[i0] <= s1[i1]) ? s0[i0++] : s1[i1++];
         /* Breakpoints closer than TOW_MIN_INTERVAL_S merge: the solver cannot
          * step across a vanishing interval, and a value held that briefly
-         * moves nothing measurably. The end T stands alone for the same reason. */
-        if (t > 0.0 && t < T - TOW_MIN_INTERVAL_S && (u == 0 || t > out[u - 1] + TOW_MIN_INTERVAL_S))
+         * moves nothing measurably. The start 0 and the end T stand alone for
+         * the same reason (a spline starting at 0 crosses it at t = 5e-324). */
+        if (t > TOW_MIN_INTERVAL_S && t < T - TOW_MIN_INTERVAL_S &&
+            (u == 0 || t > out[u - 1] + TOW_MIN_INTERVAL_S))
             out[u++] = t;
     }
     out[u++] = T;

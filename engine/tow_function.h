@@ -38,6 +38,15 @@ typedef struct {
 int tow_function_init(tow_function *f, tow_fn_kind kind, tow_fn_extend extend,
                       const double *x, const double *y, int n);
 
+/* Can n points be interpolated at all: finite numbers, x non-decreasing,
+ * spans that do not overflow, and (for a spline) finite coefficients (FMM's
+ * end conditions multiply spacings: points 1e300 apart overflow)? 1, or 0
+ * with the reason in why.
+ * The model builder refuses what this refuses, and the rules check calls
+ * the same function, so the two cannot disagree. */
+int tow_function_points_usable(tow_fn_kind kind, const double *x, const double *y, int n,
+                               char *why, unsigned long why_size);
+
 /* Deep copy; returns 0 or -1 (out of memory). */
 int tow_function_copy(tow_function *dst, const tow_function *src);
 
@@ -72,10 +81,11 @@ double tow_function_integral_clamped(const tow_function *f, double t0, double t1
 /* The abscissae strictly inside segment k (between points k and k + 1,
  * 0 <= k < n - 1) where the function crosses lo or hi: the kinks of the
  * function clamped to [lo, hi] away from its points. Located as the clamped
- * integral locates them (monotone runs, bisection to machine precision),
- * in increasing order into out; returns their count (at most 6). */
+ * integral locates them (monotone runs of each piece, bisection in t to
+ * adjacent doubles), in increasing order into out; returns their count. */
+#define TOW_FN_SEGMENT_CROSSINGS_MAX 12 /* two pieces, three runs, two levels */
 int tow_function_segment_crossings(const tow_function *f, int k, double lo, double hi,
-                                   double out[6]);
+                                   double out[TOW_FN_SEGMENT_CROSSINGS_MAX]);
 
 /* Where the function leaves [lo, hi] on (t0, t1): writes the abscissa of the
  * most extreme value outside the band to *where_x and that value to

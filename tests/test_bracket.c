@@ -11,8 +11,10 @@
 
 #include "engine_fixture.h"
 #include "tow_bracket.h"
+#include "tow_report.h"
 
 #include <jansson.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -541,23 +543,23 @@ static void test_ids(void **state)
 {
     (void)state;
     char id[TOW_BRACKET_ID_MAX];
-    tow_bracket_make_id("alice.msl", id, sizeof id);
+    tow_entry_make_id("alice.msl", id, sizeof id);
     assert_string_equal(id, "alice");
-    tow_bracket_make_id("<script>.msl", id, sizeof id);
+    tow_entry_make_id("<script>.msl", id, sizeof id);
     assert_string_equal(id, "_script_");
-    tow_bracket_make_id("..msl", id, sizeof id);
+    tow_entry_make_id("..msl", id, sizeof id);
     assert_string_equal(id, "_");
-    tow_bracket_make_id(".msl", id, sizeof id);
+    tow_entry_make_id(".msl", id, sizeof id);
     assert_string_equal(id, "entry");
-    tow_bracket_make_id("a b/c\xff.msl", id, sizeof id);
+    tow_entry_make_id("a b/c\xff.msl", id, sizeof id);
     assert_string_equal(id, "a_b_c_");
     char longname[300];
     memset(longname, 'x', sizeof longname - 1);
     longname[sizeof longname - 1] = '\0';
-    tow_bracket_make_id(longname, id, sizeof id);
+    tow_entry_make_id(longname, id, sizeof id);
     assert_true(strlen(id) < TOW_BRACKET_ID_MAX - 7);
     char ids[3][TOW_BRACKET_ID_MAX] = {"a_b", "a_b", "a_b"};
-    tow_bracket_unique_ids(ids, 3);
+    tow_entry_unique_ids(ids, 3);
     assert_string_equal(ids[0], "a_b");
     assert_string_equal(ids[1], "a_b-2");
     assert_string_equal(ids[2], "a_b-3");
@@ -580,10 +582,11 @@ static void test_report_escaping_and_json(void **state)
     tow_bracket_run_options run = run_with(synth_play, &s, 1);
     tow_bracket_run(&b, e, &run);
     char *reason = strdup("x.msl:3: error: expected </script><!-- here");
-    tow_bracket_disq dq = {"x", "x<i>.msl", 1, &reason};
-    tow_bracket_report rep = {"tournament", e, N, &dq, 1, "name", NULL, NULL, &b, NULL, 0};
+    tow_excluded dq = {"x", "x<i>.msl", 1, &reason};
+    tow_report rep = {.kind = "tournament", .entries = e, .entry_count = N, .disq = &dq,
+                      .disq_count = 1, .seeding = "name", .bracket = &b};
 
-    char *html = tow_bracket_html(&rep);
+    char *html = tow_report_html(&rep);
     assert_non_null(html);
     assert_null(strstr(html, "<script>alert"));
     assert_null(strstr(html, "<i>"));
@@ -598,15 +601,17 @@ static void test_report_escaping_and_json(void **state)
         closes++;
     assert_int_equal(opens, 2);
     assert_int_equal(closes, 2);
-    /* Offline: no URL but the SVG namespace name, nothing loaded by src or href. */
+    /* Offline: no URL but the SVG namespace name, nothing loaded by src;
+     * links only within the page or to the output folder's own files. */
     for (const char *p = html; (p = strstr(p, "http")); p++)
         assert_true(!strncmp(p, "http://www.w3.org/2000/svg", 26) ||
                     !strncmp(p, "http-equiv", 10));
     assert_null(strstr(html, "src="));
-    assert_null(strstr(html, "href="));
+    for (const char *p = html; (p = strstr(p, "href=\"")); p++)
+        assert_true(p[6] == '#' || !strncmp(p + 6, "matches/", 8) || !strncmp(p + 6, "entries/", 8));
     free(html);
 
-    char *js = tow_bracket_results_json(&rep);
+    char *js = tow_report_results_json(&rep);
     assert_non_null(js);
     json_error_t jerr;
     json_t *root = json_loads(js, 0, &jerr);
@@ -628,7 +633,7 @@ static void test_report_escaping_and_json(void **state)
     json_decref(root);
     free(js);
 
-    char *text = tow_bracket_text(&rep);
+    char *text = tow_report_text(&rep);
     assert_non_null(strstr(text, "Champion: e01"));
     free(text);
     free(reason);
@@ -684,8 +689,9 @@ static void test_league_json_streamed(void **state)
     tow_bracket_run_options run = run_with(synth_play, &s, 1);
     tow_league lg;
     assert_int_equal(tow_league_run(&lg, e, N, &run, 4), 0);
-    tow_bracket_report rep = {"league", e, N, NULL, 0, "name", NULL, NULL, NULL, &lg, 0};
-    char *js = tow_bracket_results_json(&rep);
+    tow_report rep = {.kind = "league", .entries = e, .entry_count = N, .seeding = "name",
+                      .league = &lg};
+    char *js = tow_report_results_json(&rep);
     assert_non_null(js);
     check_league_json(js, &lg, e);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), N * (N - 1) / 2);
@@ -694,7 +700,7 @@ static void test_league_json_streamed(void **state)
     free(js);
     /* The placeholder inside an id: no streaming, same document content. */
     snprintf(e[2].id, sizeof e[2].id, "\x1ftow:matches\x1f");
-    js = tow_bracket_results_json(&rep);
+    js = tow_report_results_json(&rep);
     assert_non_null(js);
     check_league_json(js, &lg, e);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), 0);
@@ -718,6 +724,69 @@ static void test_thin_trajectory(void **state)
     tow_match_result_free(&r);
 }
 
+/* One naming of rounds and one rounding (issue 14): values known by hand. */
+static void test_report_names_and_rounding(void **state)
+{
+    (void)state;
+    char b[64];
+    assert_string_equal(tow_report_round_name(1, 4, b, sizeof b), "Round 1");
+    assert_string_equal(tow_report_round_name(2, 4, b, sizeof b), "Quarterfinals");
+    assert_string_equal(tow_report_round_name(3, 4, b, sizeof b), "Semifinals");
+    assert_string_equal(tow_report_round_name(4, 4, b, sizeof b), "Final");
+    assert_string_equal(tow_report_round_name(2, 7, b, sizeof b), "Round 2");
+    assert_string_equal(tow_report_match_label(2, 1, 4, b, sizeof b), "Quarterfinal 2");
+    assert_string_equal(tow_report_match_label(3, 0, 4, b, sizeof b), "Semifinal 1");
+    assert_string_equal(tow_report_match_label(4, 0, 4, b, sizeof b), "Final");
+    assert_string_equal(tow_report_match_label(1, 4, 6, b, sizeof b), "Round 1, match 5");
+    assert_string_equal(tow_report_match_label(0, 16, 0, b, sizeof b), "Match 17");
+    assert_string_equal(tow_report_mm(-0.041657, b, sizeof b), "-41.657");
+    assert_string_equal(tow_report_mm(0.000912, b, sizeof b), "+0.912");
+    assert_string_equal(tow_report_mm(0.0, b, sizeof b), "+0.000");
+    assert_string_equal(tow_report_mm(-0.0, b, sizeof b), "+0.000");    /* a mirrored tie */
+    assert_string_equal(tow_report_mm(-4e-7, b, sizeof b), "-0.000");   /* a hair left */
+    assert_string_equal(tow_report_mm(NAN, b, sizeof b), "n/a");
+    setenv("SOURCE_DATE_EPOCH", "0", 1);
+    assert_string_equal(tow_report_date_utc(b, sizeof b), "1970-01-01T00:00:00Z");
+    setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+    assert_string_equal(tow_report_date_utc(b, sizeof b), "2023-11-14T22:13:20Z");
+    unsetenv("SOURCE_DATE_EPOCH");
+}
+
+/* The page carries every module of report/page/ (compiled in at build
+ * time) and the bracket's names as the text bracket has them. */
+static void test_report_page_has_its_modules(void **state)
+{
+    (void)state;
+    enum { N = 5 };
+    tow_bracket_entry e[N];
+    make_entries(e, N);
+    double strength[N] = {5, 4, 3, 2, 1};
+    synth s = {e, strength};
+    int order[N] = {0, 1, 2, 3, 4};
+    tow_bracket b;
+    tow_bracket_init(&b, order, N);
+    tow_bracket_run_options run = run_with(synth_play, &s, 1);
+    tow_bracket_run(&b, e, &run);
+    tow_report rep = {.kind = "tournament", .entries = e, .entry_count = N, .seeding = "name",
+                      .bracket = &b};
+    char *html = tow_report_html(&rep), *text = tow_report_text(&rep);
+    assert_non_null(html);
+    assert_non_null(text);
+    assert_non_null(strstr(html, "var TowChart"));
+    assert_non_null(strstr(html, "var TowViewer"));
+    assert_non_null(strstr(html, "var TowEntry"));
+    assert_non_null(strstr(html, "data-ready"));        /* page.js */
+    assert_non_null(strstr(html, ":root {"));           /* page.css */
+    /* 5 entrants: 3 rounds; both outputs call them the same. */
+    assert_non_null(strstr(text, "\nQuarterfinals\n"));
+    assert_non_null(strstr(html, ">Quarterfinals<"));
+    assert_non_null(strstr(html, ">Final<"));
+    assert_non_null(strstr(html, "id=\"legend\""));
+    free(html);
+    free(text);
+    tow_bracket_free(&b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -737,6 +806,8 @@ int main(void)
         cmocka_unit_test(test_report_escaping_and_json),
         cmocka_unit_test(test_league_json_streamed),
         cmocka_unit_test(test_thin_trajectory),
+        cmocka_unit_test(test_report_names_and_rounding),
+        cmocka_unit_test(test_report_page_has_its_modules),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

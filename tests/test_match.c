@@ -207,6 +207,46 @@ static void far_matches_are_decided_once(void **state)
     assert_true(once >= 25);
 }
 
+/* The sample entries and the house muscle: every one of the 55 pairs
+ * simulates at the first attempt (a spline excitation starting at 0 once
+ * made a clamp crossing at t = 5e-324 a stop time, which every solver
+ * refused), and is decided by it unless it is within its bound of the band. */
+static void sample_entries_never_fail(void **state)
+{
+    (void)state;
+    static const char *names[] = {"alternator", "early_bird", "feather", "longfiber",
+                                  "pennate30", "quickfire", "slowtwitch", "spline_pulse",
+                                  "sprinter", "steady"};
+    tow_muscle m[11];
+    tow_bracket_entry e[11];
+    for (int i = 0; i < 11; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s.msl", TOW_SOURCE_ROOT,
+                 i < 10 ? names[i] : "constraints/house");
+        if (i < 10)
+            snprintf(path, sizeof path, "%s/entries/%s.msl", TOW_SOURCE_ROOT, names[i]);
+        tow_msl_file f;
+        tow_diag_list d = {0};
+        assert_int_equal(tow_msl_read(path, &f, &d), 0);
+        assert_int_equal(tow_model_build(&f.muscles[0], &m[i], &d), 0);
+        tow_msl_free(&f);
+        tow_diag_free(&d);
+        entry(&e[i], &m[i], i < 10 ? names[i] : "house", i + 1);
+    }
+    for (int i = 0; i < 11; i++)
+        for (int j = i + 1; j < 11; j++) {
+            tow_match_result r;
+            tow_match_play(&e[i], &e[j], 0, &r);
+            assert_true(r.ok);
+            assert_false(r.replayed);
+            assert_true(r.runs == 1 || fabs(fabs(r.x1_m) - TOW_MATCH_TIE_X_M) <=
+                                           tow_match_bound_m(3e-8, r.steps));
+            tow_match_result_free(&r);
+        }
+    for (int i = 0; i < 11; i++)
+        tow_muscle_free(&m[i]);
+}
+
 /* Regression, issue 17: x(1) of an exact zero in a mirrored match printed
  * as -0.0 in results.json and -0.000 mm in bracket.txt. Two different
  * muscles that never pull (no excitation, slack tendons) leave the block at
@@ -336,6 +376,7 @@ int main(void)
         cmocka_unit_test(wrong_winner_of_a_999_point_entry),
         cmocka_unit_test(near_ties_have_the_reference_winner),
         cmocka_unit_test(far_matches_are_decided_once),
+        cmocka_unit_test(sample_entries_never_fail),
         cmocka_unit_test(exact_zero_is_positive),
         cmocka_unit_test(failure_loses_for_the_side_that_caused_it),
         cmocka_unit_test(failed_qualifying_pull_ranks_last),

@@ -81,7 +81,7 @@ check_grep "says where the earlier one went" "previous submission kept as .*alic
 cmp -s "$TMP/alice_v2.msl" "$S/alice.msl.~2~" && ok "second backup is .~2~" || not_ok "second backup is .~2~"
 check_exit "illegal resubmission refused"  1 "$TOW" submit "$R/power_fail.msl" --to "$S" --as alice
 cmp -s constraints/house.msl "$S/alice.msl" && ok "refused resubmission leaves the stored one" || not_ok "refused resubmission leaves the stored one"
-[ "$(ls -A "$S" | wc -l)" -eq 3 ] && ok "no temporary files left" || not_ok "files left: $(ls -A "$S")"
+[ "$(ls -A "$S" | grep -vc '^\.alice\.msl\.lock$')" -eq 3 ] && ok "no temporary files left (only the store's lock)" || not_ok "files left: $(ls -A "$S")"
 
 # default name: the file's own, cleaned
 cp constraints/house.msl "$TMP/bob smith.msl"
@@ -92,7 +92,9 @@ check_exit "submit with a space in the file name" 0 "$TOW" submit "$TMP/bob smit
 mkdir "$TMP/inc"
 sed -n '/^beginmuscle/,$p' constraints/house.msl > "$TMP/inc/body.msl"
 printf '#include "body.msl"\n' > "$TMP/inc/main.msl"
-check_exit "entry with #include is legal to check" 0 "$TOW" check "$TMP/inc/main.msl"
+check_exit "entry with #include is illegal to check too (rule self_contained)" 1 "$TOW" check "$TMP/inc/main.msl"
+"$TOW" check "$TMP/inc/main.msl" > "$TMP/inc.out" 2>&1
+check_grep "check names the self_contained rule and the included file" 'includes 1 other file.*body.msl' "$TMP/inc.out"
 check_exit "entry with #include refused by submit" 1 "$TOW" submit "$TMP/inc/main.msl" --to "$S"
 [ ! -e "$S/main.msl" ] && ok "included entry not stored" || not_ok "included entry stored"
 
