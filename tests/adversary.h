@@ -11,13 +11,14 @@
  * alternating between two levels (log scale down to 1e-14, or 0), with a
  * start, span and duty cycle, or random levels, scaled down until its
  * integral keeps the rule. The entry goes the way a submitted one goes:
- * its .msl text is parsed, checked against the rules file and built
- * (tow_check_text, tow_model_build), so a candidate is exactly a file that
- * `tow check` passes. Header-only, like random_entry.h. */
+ * its .msl text goes through the entry pipeline (tow_entry_load_text:
+ * reader, rules check, model builder), so a candidate is exactly a file
+ * that `tow check` passes. Header-only, like random_entry.h. */
 #ifndef TOW_ADVERSARY_H
 #define TOW_ADVERSARY_H
 
 #include "tow.h"
+#include "tow_entry.h"
 #include "tow_rules.h"
 
 #include <math.h>
@@ -153,36 +154,28 @@ static inline char *adv_msl_text(const adv_entry *e, const char *name)
     return s;
 }
 
-/* Text -> reader -> rules check -> model, as the tournament does it.
- * Returns 0 with *m built, 1 when the checker refuses the text (why says
- * the first broken rule), -1 when the reader or builder refuses it. */
+/* Text -> the entry pipeline (tow_entry_load_text: reader, rules check,
+ * model builder), as the tournament takes a file. Returns 0 with *m built,
+ * 1 when the verdict is not valid (why says the first broken rule). */
 static inline int adv_build(const tow_rules *rules, const char *text, const char *name,
                             tow_muscle *m, char *why, size_t why_size)
 {
-    tow_check_report rep;
-    memset(&rep, 0, sizeof rep);
-    if (tow_check_text(rules, name, text, (long)strlen(text), NULL, &rep) != 0 || !rep.valid) {
+    tow_entry_options opt = {.rules = rules};
+    tow_entry e;
+    int rc = tow_entry_load_text(name, text, (long)strlen(text), NULL, NULL, &opt, &e);
+    if (rc != 0 || !e.built || tow_entry_take_model(&e, m) != 0) {
         snprintf(why, why_size, "illegal");
-        for (int i = 0; i < rep.result_count; i++)
-            if (rep.results[i].status == TOW_CHECK_FAIL) {
-                snprintf(why, why_size, "%s: %s", tow_rule_name(rep.results[i].rule),
-                         rep.results[i].message ? rep.results[i].message : "");
+        for (int i = 0; i < e.report.result_count; i++)
+            if (e.report.results[i].status == TOW_CHECK_FAIL) {
+                snprintf(why, why_size, "%s: %s", tow_rule_name(e.report.results[i].rule),
+                         e.report.results[i].message ? e.report.results[i].message : "");
                 break;
             }
-        tow_check_report_free(&rep);
+        tow_entry_free(&e);
         return 1;
     }
-    tow_check_report_free(&rep);
-    tow_msl_file f;
-    tow_diag_list d = {0};
-    int rc = tow_msl_parse(name, text, (long)strlen(text), NULL, &f, &d);
-    if (rc == 0)
-        rc = f.muscle_count == 1 ? tow_model_build(&f.muscles[0], m, &d) : -1;
-    if (rc != 0)
-        snprintf(why, why_size, "reader or model builder refused it");
-    tow_msl_free(&f);
-    tow_diag_free(&d);
-    return rc == 0 ? 0 : -1;
+    tow_entry_free(&e);
+    return 0;
 }
 
 /* Decode and build one entry; 0 on success (see adv_build). */

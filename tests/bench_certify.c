@@ -8,6 +8,7 @@
  * certification as a fraction. One thread, so the times add up.
  * Usage: bench_certify DIR [MAX_ENTRIES] */
 #include "tow_bracket.h"
+#include "tow_entry.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -61,7 +62,7 @@ int main(int argc, char **argv)
         tow_diag_list d = {0};
         if (tow_msl_read(path, &f, &d) == 0 && f.muscle_count == 1 &&
             tow_model_build(&f.muscles[0], &m[n], &d) == 0) {
-            tow_bracket_make_id(names[i], e[n].id, sizeof e[n].id);
+            tow_entry_make_id(names[i], e[n].id, sizeof e[n].id);
             e[n].muscle = &m[n];
             e[n].seed = n + 1;
             n++;
