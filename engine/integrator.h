@@ -28,10 +28,12 @@ void tow_integ_free(tow_integrator *it);
 double *tow_integ_state(tow_integrator *it);
 
 /* Start a run at t0 from the current state: (re)initialize, tolerances
- * (rtol and one absolute tolerance per state), step limit, callbacks. The
- * step and evaluation counters start from zero. */
+ * (rtol and one absolute tolerance per state), step limit, the largest step
+ * size (0: none), callbacks. The step and evaluation counters start from
+ * zero. */
 int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *atol,
-                    long max_steps, tow_integ_rhs rhs, tow_integ_roots roots, void *user);
+                    long max_steps, double max_step, tow_integ_rhs rhs,
+                    tow_integ_roots roots, void *user);
 
 /* Restart at t from the current state (after a jump or a mode change). */
 int tow_integ_restart(tow_integrator *it, double t);
@@ -42,6 +44,25 @@ int tow_integ_set_root_directions(tow_integrator *it, int *directions);
 /* Integrate toward tout (never past the stop time); *t_reached is where it
  * stopped; the state is updated. Returns TOW_INTEG_* or a negative code. */
 int tow_integ_advance(tow_integrator *it, double tout, double *t_reached);
+
+/* Take one internal step toward tout (SUNDIALS' one-step mode): *t_reached
+ * is the end of that step, a root or the stop time, whichever comes first;
+ * the state is updated. The solvers take the very steps tow_integ_advance
+ * takes toward the same tout (both apply the stop time to the next step
+ * after every step), so a caller that looks between steps (dense output)
+ * gets the result of one that does not, bit for bit. */
+int tow_integ_step(tow_integrator *it, double tout, double *t_reached);
+
+/* Most steps the next tow_integ_advance may take (mxstep). */
+int tow_integ_set_max_steps(tow_integrator *it, long max_steps);
+
+/* Dense output: the solver's interpolant of the last step at t (within that
+ * step) into y_out (n values). Reads only; the integration is untouched. */
+int tow_integ_dense(tow_integrator *it, double t, double *y_out);
+
+/* The state whose weighted local error estimate was largest in the last
+ * step attempted (what stopped a failing run), or -1 if none is known. */
+int tow_integ_worst_component(tow_integrator *it);
 
 /* After TOW_INTEG_ROOT: found[i] != 0 for each root function that fired. */
 int tow_integ_roots_found(tow_integrator *it, int *found);
