@@ -130,7 +130,7 @@ tournament: $(TOW)
 
 BENCH_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/bench_*.c))
 
-$(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixture.h $(LIB)
+$(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/adversary.h tests/engine_fixture.h $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
@@ -142,12 +142,28 @@ bench: $(TOW) $(BENCH_BIN) $(MPI_PROGS)
 	BUILD=$(BUILD) TOW=$(abspath $(TOW)) TOW_MPI=$(if $(HAVE_MPI),$(abspath $(TOW_MPI))) \
 	  bash scripts/bench
 
-# The randomized robustness sweep over the legal design space (issue 8), and
-# the check-versus-tournament differential test at full size (issue 12).
+# The robustness sweeps (issues 8, 12 and 17), one after the other (run it
+# with `nice`): PAIRS random legal pairs, PAIRS pairs from the corners of the
+# attacker's space (floor-touching tendons, smallest forces, 999 points),
+# the three NLopt adversarial searches for SECONDS each (events and steps per
+# match; x(1) error at the default tolerance against rtol 1e-12; that error
+# over the certification's a priori bound), NEAR_TIES constructed near-ties
+# certified against rtol 1e-12, and the check-versus-tournament differential
+# test at full size (issue 12). THREADS limits the sweeps' threads (default:
+# all cores). Every figure is a `name: value` line; any failure makes the
+# target fail.
 PAIRS ?= 100000
+NEAR_TIES ?= 1000
+THREADS ?= 0
 SWEEP_DIFF_FILES ?= 100000
+SEARCH_SECONDS = $(if $(filter command line environment,$(origin SECONDS)),$(SECONDS),3600)
 sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
-	$(BUILD)/tests/bench_sweep $(PAIRS)
+	$(BUILD)/tests/bench_sweep $(PAIRS) 1000000 random $(THREADS)
+	$(BUILD)/tests/bench_sweep $(PAIRS) 2000000 corners $(THREADS)
+	$(BUILD)/tests/bench_adversary events $(SEARCH_SECONDS) 17 $(BUILD)/adversary
+	$(BUILD)/tests/bench_adversary error $(SEARCH_SECONDS) 101 $(BUILD)/adversary
+	$(BUILD)/tests/bench_adversary bound $(SEARCH_SECONDS) 202 $(BUILD)/adversary
+	$(BUILD)/tests/bench_near_ties $(NEAR_TIES)
 	TOW_DIFF_FILES=$(SWEEP_DIFF_FILES) $(BUILD)/tests/test_differential
 
 install: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
