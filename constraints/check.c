@@ -47,6 +47,8 @@ static const char *const rule_names[TOW_RULE_COUNT] = {
     [TOW_RULE_UNREADABLE] = "unreadable",
     [TOW_RULE_SELF_CONTAINED] = "self_contained",
     [TOW_RULE_MODEL] = "model",
+    [TOW_RULE_EXCITATION_SPACING] = "excitation_spacing",
+    [TOW_RULE_ACTIVATION_INTEGRAL] = "activation_integral",
 };
 
 const char *tow_rule_name(tow_rule_id id)
@@ -185,6 +187,8 @@ static const range_rule R_VMAX = {TOW_RULE_VMAX, "vmax", "l0/s", "l0/s", 1, 0};
 static const range_rule R_POWER = {TOW_RULE_POWER, "power", "W", "W", 1, 0};
 static const range_rule R_INTEGRAL = {TOW_RULE_EXCITATION_INTEGRAL, "excitation integral", "s",
                                       "s", 1, 0};
+static const range_rule R_SPACING = {TOW_RULE_EXCITATION_SPACING, "closest excitation points",
+                                     "s", "ms", 1000, 0};
 static const range_rule R_TAU_ACT = {TOW_RULE_TAU_ACT, "activation_timeconstant", "s", "ms",
                                      1000, 0};
 static const range_rule R_TAU_DEACT = {TOW_RULE_TAU_DEACT, "deactivation_timeconstant", "s",
@@ -543,6 +547,31 @@ static const char *kind_name(tow_fn_kind k)
     return "?";
 }
 
+/* Optional rule: the least time between two excitation points (a class
+ * may forbid the fast on/off trains that hold activation high). */
+static void check_spacing(ctx *c, const tow_msl_curve *e)
+{
+    const tow_rules_range *lim = &c->rules->excitation_spacing_s;
+    if (!lim->has_min) {
+        add_note(c, TOW_RULE_EXCITATION_SPACING, TOW_CHECK_OFF, e->where,
+                 "excitation point spacing: no limit in the rules");
+        return;
+    }
+    if (!e->given || e->n < 2) {
+        add_note(c, TOW_RULE_EXCITATION_SPACING, TOW_CHECK_PASS, e->where,
+                 "fewer than two excitation points");
+        return;
+    }
+    int at = 1;
+    for (int i = 2; i < e->n; i++)
+        if (e->x[i] - e->x[i - 1] < e->x[at] - e->x[at - 1])
+            at = i;
+    char detail[160];
+    snprintf(detail, sizeof detail, "points %d and %d, at %s and %s s", at, at + 1,
+             EXACT(e->x[at - 1]), EXACT(e->x[at]));
+    check_range(c, &R_SPACING, lim, e->x[at] - e->x[at - 1], e->where, detail);
+}
+
 static void check_excitation(ctx *c, const tow_msl_muscle *m)
 {
     const tow_rules *r = c->rules;
@@ -564,9 +593,11 @@ static void check_excitation(ctx *c, const tow_msl_muscle *m)
         add_note(c, TOW_RULE_EXCITATION_RANGE, TOW_CHECK_PASS, m->where, "no excitation points");
         check_range(c, &R_INTEGRAL, &r->excitation_integral_s, 0.0, m->where,
                     "no excitation: 0 throughout");
+        check_spacing(c, e);
         return;
     }
     d->excitation_points = e->n;
+    check_spacing(c, e);
     int usable = check_excitation_function(c, m);
     int few_enough = check_excitation_points(c, e);
     int in_range = check_excitation_range(c, e);

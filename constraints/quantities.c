@@ -83,3 +83,10 @@ int tow_rules_model_breaks(const tow_rules *r, const tow_muscle *m, tow_rules_qu
             return (int)judged[i].rule;
     return -1;
 }
+
+int tow_rules_activation_integral_s(const tow_rules *r, const tow_muscle *m, double *out,
+                                    tow_diag_list *diag)
+{
+    return tow_muscle_activation_integral(m, r->excitation_from_s, r->excitation_to_s, 1e-10,
+                                          out, diag);
+}

@@ -70,36 +70,40 @@ typedef struct {
     key_kind kind;      /* how its value is read */
     dimension dim;      /* unit dimension of the value */
     size_t offset;      /* field in tow_rules */
+    int optional;       /* 1: may be left out (then off): the instructors' optional rules,
+                           added after rules_format 1, so earlier rules files stay valid */
 } key_def;
 
 #define RANGE(name, field, dim)                                   \
-    {name "_min", K_MIN, dim, offsetof(tow_rules, field)},        \
-    {name "_max", K_MAX, dim, offsetof(tow_rules, field)}
+    {name "_min", K_MIN, dim, offsetof(tow_rules, field), 0},     \
+    {name "_max", K_MAX, dim, offsetof(tow_rules, field), 0}
 
 static const key_def keys[] = {
-    {"rules_format", K_FORMAT, DIM_NONE, 0},
-    {"tolerance_relative", K_NUMBER, DIM_NONE, offsetof(tow_rules, tolerance_relative)},
-    {"tolerance_absolute", K_NUMBER, DIM_NONE, offsetof(tow_rules, tolerance_absolute)},
-    {"sigma0", K_NUMBER, DIM_STRESS, offsetof(tow_rules, sigma0_N_per_cm2)},
+    {"rules_format", K_FORMAT, DIM_NONE, 0, 0},
+    {"tolerance_relative", K_NUMBER, DIM_NONE, offsetof(tow_rules, tolerance_relative), 0},
+    {"tolerance_absolute", K_NUMBER, DIM_NONE, offsetof(tow_rules, tolerance_absolute), 0},
+    {"sigma0", K_NUMBER, DIM_STRESS, offsetof(tow_rules, sigma0_N_per_cm2), 0},
     RANGE("volume", volume_cm3, DIM_VOLUME),
     RANGE("fiber_length", fiber_length_m, DIM_LENGTH),
     RANGE("tendon_slack_length", tendon_slack_length_m, DIM_LENGTH),
     RANGE("pennation", pennation_deg, DIM_ANGLE),
     RANGE("vmax", vmax_per_s, DIM_RATE),
     RANGE("power", power_W, DIM_POWER),
-    {"excitation_from", K_NUMBER, DIM_TIME, offsetof(tow_rules, excitation_from_s)},
-    {"excitation_to", K_NUMBER, DIM_TIME, offsetof(tow_rules, excitation_to_s)},
+    {"excitation_from", K_NUMBER, DIM_TIME, offsetof(tow_rules, excitation_from_s), 0},
+    {"excitation_to", K_NUMBER, DIM_TIME, offsetof(tow_rules, excitation_to_s), 0},
     RANGE("excitation_integral", excitation_integral_s, DIM_TIME),
     RANGE("excitation_value", excitation_value, DIM_NONE),
-    {"excitation_points_max", K_COUNT, DIM_NONE, 0},
+    {"excitation_points_max", K_COUNT, DIM_NONE, 0, 0},
     RANGE("tau_act", tau_act_s, DIM_TIME),
     RANGE("tau_deact", tau_deact_s, DIM_TIME),
     RANGE("tau_gap", tau_gap_s, DIM_TIME),
-    {"damping", K_DAMPING, DIM_NONE, 0},
-    {"muscle_model", K_MODEL, DIM_NONE, 0},
-    {"tendon_curve", K_CURVE, DIM_NONE, offsetof(tow_rules, tendon_curve_default)},
-    {"active_curve", K_CURVE, DIM_NONE, offsetof(tow_rules, active_curve_default)},
-    {"passive_curve", K_PASSIVE, DIM_NONE, offsetof(tow_rules, passive_curve_absent)},
+    {"damping", K_DAMPING, DIM_NONE, 0, 0},
+    {"muscle_model", K_MODEL, DIM_NONE, 0, 0},
+    {"tendon_curve", K_CURVE, DIM_NONE, offsetof(tow_rules, tendon_curve_default), 0},
+    {"active_curve", K_CURVE, DIM_NONE, offsetof(tow_rules, active_curve_default), 0},
+    {"passive_curve", K_PASSIVE, DIM_NONE, offsetof(tow_rules, passive_curve_absent), 0},
+    {"excitation_spacing_min", K_MIN, DIM_TIME, offsetof(tow_rules, excitation_spacing_s), 1},
+    {"activation_integral_max", K_MAX, DIM_TIME, offsetof(tow_rules, activation_integral_s), 1},
 };
 #define KEY_COUNT ((int)(sizeof keys / sizeof keys[0]))
 
@@ -396,7 +400,7 @@ int tow_rules_parse(const char *name, const char *text, size_t length,
         free(buf);
     }
     for (int k = 0; k < KEY_COUNT; k++)
-        if (!seen_line[k]) {
+        if (!seen_line[k] && !keys[k].optional) {
             tow_diag_add(diag, TOW_DIAG_ERROR, shown, 0,
                          "missing key `%s` (every key must be given; `%s off` switches a "
                          "limit off)", keys[k].name, keys[k].name);

@@ -55,6 +55,12 @@ typedef struct {
     tow_rules_range excitation_integral_s; /* rule `excitation_integral`: integral of the
                                            clamped excitation, s (excitation is unitless) */
     tow_rules_range excitation_value;   /* rule `excitation_range`: every point's value, unitless */
+    tow_rules_range excitation_spacing_s; /* optional rule `excitation_spacing`: the least time
+                                           between two excitation points, s (min side only;
+                                           off when the rules file does not give it) */
+    tow_rules_range activation_integral_s; /* optional rule `activation_integral`: integral of
+                                           the activation over the excitation window, s (max
+                                           side only; off when not given) */
     int has_excitation_points_max;      /* 1 when the point count is limited */
     int excitation_points_max;          /* rule `excitation_points`: most points allowed */
 
@@ -148,6 +154,11 @@ typedef struct {
  * the fixed values are not a model's numbers: the checker judges them.) */
 int tow_rules_model_breaks(const tow_rules *r, const tow_muscle *m, tow_rules_quantities *q);
 
+/* The activation integral over the rules' excitation window of a built
+ * model (tow_muscle_activation_integral at rtol 1e-10). 0, or -1 (diag). */
+int tow_rules_activation_integral_s(const tow_rules *r, const tow_muscle *m, double *out,
+                                    tow_diag_list *diag);
+
 /* ---- The check report --------------------------------------------------- */
 
 /* Rule ids, as they appear in reports and JSON (tow_rule_name). */
@@ -176,6 +187,9 @@ typedef enum {
     TOW_RULE_SELF_CONTAINED,        /* an entry is one file: no #include */
     TOW_RULE_MODEL,                 /* the engine's model builder refuses the muscle
                                        (added by the entry pipeline, entry/) */
+    TOW_RULE_EXCITATION_SPACING,    /* optional: the closest excitation points, s */
+    TOW_RULE_ACTIVATION_INTEGRAL,   /* optional: integral of the activation, s (judged by
+                                       the entry pipeline on the built model) */
     TOW_RULE_COUNT
 } tow_rule_id;
 

@@ -165,6 +165,13 @@ double tow_muscle_excitation_from(const tow_muscle *m, double t, int left_limit,
 /* Initial fiber length (SPEC 2.9): static equilibrium at zero activation. */
 double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, int passive_on);
 
+/* Integral of the activation over [t0, t1] (0 <= t0 < t1), activation
+ * starting from 0 at t = 0 as in every match, integrated alone (it does not
+ * depend on the mechanics) with SUNDIALS at rtol (engine/activation.c).
+ * 0, or -1 with the reason in diag. */
+int tow_muscle_activation_integral(const tow_muscle *m, double t0, double t1, double rtol,
+                                   double *integral, tow_diag_list *diag);
+
 /* Integral of the clamped excitation over [t0, t1]. */
 double tow_muscle_excitation_integral(const tow_muscle *m, double t0, double t1);
 

@@ -118,6 +118,56 @@ static void keep_warnings(tow_check_report *r, const tow_diag_list *diag, int pr
     }
 }
 
+/* The optional rule activation_integral, judged on the built model (the
+ * activation is simulated, which the pure checker never does). */
+static int judge_activation(tow_check_report *r, const tow_rules *rules, const tow_muscle *m)
+{
+    const tow_rules_range *lim = &rules->activation_integral_s;
+    if (!lim->has_max)
+        return 0;
+    int i = 0;
+    const tow_check_result *exc = tow_check_find(r, TOW_RULE_EXCITATION_INTEGRAL, &i);
+    const char *file = exc ? exc->file : r->path;
+    int line = exc ? exc->line : 0;
+    double v;
+    tow_diag_list d = {0};
+    int rc = tow_rules_activation_integral_s(rules, m, &v, &d);
+    char msg[600];
+    if (rc != 0) {
+        snprintf(msg, sizeof msg, "activation integral: %s",
+                 d.count ? d.items[0].message : "cannot be computed");
+        tow_diag_free(&d);
+        return add_violation(r, TOW_RULE_ACTIVATION_INTEGRAL, file, line, msg);
+    }
+    tow_diag_free(&d);
+    char sv[64], sl[64];
+    tow_format_pair(sv, sl, sizeof sv, v, lim->max, 4);
+    int ok = tow_rules_in_range(rules, lim, v);
+    snprintf(msg, sizeof msg, "activation integral %s s %s %s s (from %g to %g s, activation "
+             "from 0 at the start of the match)", sv, ok ? "<=" : ">", sl,
+             rules->excitation_from_s, rules->excitation_to_s);
+    if (!ok) {
+        if (add_violation(r, TOW_RULE_ACTIVATION_INTEGRAL, file, line, msg) != 0)
+            return -1;
+        r->results[r->result_count - 1].value = v;
+        r->results[r->result_count - 1].limit = lim->max;
+        r->results[r->result_count - 1].max = lim->max;
+        r->results[r->result_count - 1].unit = "s";
+        return 0;
+    }
+    if (add_violation(r, TOW_RULE_ACTIVATION_INTEGRAL, file, line, msg) != 0)
+        return -1;
+    /* a pass: the same record, with its status */
+    tow_check_result *x = &r->results[r->result_count - 1];
+    x->status = TOW_CHECK_PASS;
+    x->value = v;
+    x->max = lim->max;
+    x->unit = "s";
+    r->violation_count--;
+    r->valid = r->violation_count == 0 && !r->read_failed;
+    return 0;
+}
+
 /* The muscle list of a file, in one line. */
 static void muscle_names(const tow_msl_file *f, char *buf, size_t size)
 {
@@ -225,10 +275,13 @@ static int judge(const tow_entry_options *opt, int read_rc, tow_msl_file *file,
      * passed is its one violation; one the checker already failed keeps the
      * checker's reasons (the builder would mostly repeat them). */
     tow_diag_list bdiag = {0};
-    if (tow_model_build(&file->muscles[k], &e->model, &bdiag) == 0)
+    if (tow_model_build(&file->muscles[k], &e->model, &bdiag) == 0) {
         e->built = 1;
-    else if (r->violation_count == 0)
+        if (opt && opt->rules)
+            oom |= judge_activation(r, opt->rules, &e->model);
+    } else if (r->violation_count == 0) {
         oom |= builder_errors(r, &bdiag, e->path);
+    }
     keep_warnings(r, &bdiag, 0);
     tow_diag_free(&bdiag);
     if (r->violation_count > 0 || oom) {

@@ -345,6 +345,105 @@ static void test_select_a_muscle_of_a_whole_model(void **state)
     tow_diag_free(&d);
 }
 
+/* The activation integral against its closed form: a step excitation held
+ * at U from t = 0 gives a = U (1 - exp(-t / tau)) with tau = (tau_act -
+ * tau_deact) U + tau_deact (SPEC 2.2, u > a throughout), so over [0, 1] s
+ * the integral is U (1 - tau (1 - exp(-1 / tau))). */
+static void test_activation_integral_closed_form(void **state)
+{
+    (void)state;
+    double U = 0.45;
+    char pts[64];
+    snprintf(pts, sizeof pts, "(0, %.17g)", U);
+    char *text = entry_text("step_function", pts, "", "0.0", "");
+    tow_entry e;
+    judge(text, &e);
+    assert_true(e.built);
+    double tau = (0.015 - 0.05) * U + 0.05, v;
+    assert_int_equal(tow_muscle_activation_integral(&e.model, 0.0, 1.0, 1e-10, &v, NULL), 0);
+    assert_close(v, U * (1.0 - tau * (1.0 - exp(-1.0 / tau))), 1e-9);
+    /* over [0.25, 1]: the same curve's integral from 0.25 */
+    assert_int_equal(tow_muscle_activation_integral(&e.model, 0.25, 1.0, 1e-10, &v, NULL), 0);
+    assert_close(v, U * (0.75 - tau * (exp(-0.25 / tau) - exp(-1.0 / tau))), 1e-9);
+    tow_entry_free(&e);
+    free(text);
+    /* The house: off until 0.5 s, then 1 (tau = tau_act = 15 ms). */
+    text = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "0.0", "");
+    judge(text, &e);
+    assert_int_equal(tow_muscle_activation_integral(&e.model, 0.0, 1.0, 1e-10, &v, NULL), 0);
+    assert_close(v, 0.5 - 0.015 * (1.0 - exp(-0.5 / 0.015)), 1e-9);
+    tow_entry_free(&e);
+    free(text);
+}
+
+/* The instructors' optional rules, switched on: a 1 kHz on/off train (an
+ * excitation integral of 0.5, the limit) holds activation far above its mean
+ * excitation; it breaks both, the house keeps both. */
+static void test_optional_rules_close_the_loophole(void **state)
+{
+    (void)state;
+    char *rtext, err[256];
+    long rlen;
+    assert_int_equal(tow_read_file(TOW_SOURCE_ROOT "/constraints/rules.txt", 1 << 20, &rtext,
+                                   &rlen, err, sizeof err), 0);
+    tow_strbuf b = {0};
+    const char *p = rtext;
+    while (*p) {
+        const char *nl = strchr(p, '\n');
+        size_t n = nl ? (size_t)(nl - p + 1) : strlen(p);
+        if (!strncmp(p, "excitation_spacing_min", 22))
+            tow_strbuf_puts(&b, "excitation_spacing_min 20 ms\n");
+        else if (!strncmp(p, "activation_integral_max", 23))
+            tow_strbuf_puts(&b, "activation_integral_max 0.5 s\n");
+        else
+            tow_strbuf_add(&b, p, n);
+        p += n;
+    }
+    char *strict_text = tow_strbuf_finish(&b);
+    tow_rules strict;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_rules_parse("strict.txt", strict_text, strlen(strict_text), &strict, &d), 0);
+    tow_entry_options opt = {&strict};
+
+    tow_strbuf t = {0};
+    for (int i = 0; i < 1000; i++)      /* the rules' most points: on 1 ms, off 1 ms */
+        tow_strbuf_printf(&t, "(%.17g, %d)\n", i * 0.001, i % 2 == 0);
+    char *train = tow_strbuf_finish(&t);
+    char *text = entry_text("step_function", train, "", "0.0", "");
+    tow_entry e;
+    assert_int_equal(tow_entry_load_text("train.msl", text, (long)strlen(text), NULL, NULL, &opt, &e), 0);
+    assert_close(e.report.derived.excitation_integral_s, 0.5, 1e-12);
+    assert_true(broke(&e, TOW_RULE_EXCITATION_SPACING));
+    assert_true(broke(&e, TOW_RULE_ACTIVATION_INTEGRAL));
+    assert_false(broke(&e, TOW_RULE_EXCITATION_INTEGRAL));
+    int i = 0;
+    const tow_check_result *r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
+    assert_true(r->value > 0.7);                /* a 0.5 excitation budget buys 0.7+ s of activation */
+    tow_entry_free(&e);
+    /* the same entry under the lab's rules: legal */
+    tow_entry_options lab = {&rules};
+    assert_int_equal(tow_entry_load_text("train.msl", text, (long)strlen(text), NULL, NULL, &lab, &e), 0);
+    assert_true(e.report.valid);
+    tow_entry_free(&e);
+    free(text);
+
+    text = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "0.0", "");
+    assert_int_equal(tow_entry_load_text("house.msl", text, (long)strlen(text), NULL, NULL, &opt, &e), 0);
+    assert_true(e.report.valid);
+    i = 0;
+    r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
+    assert_non_null(r);
+    assert_int_equal(r->status, TOW_CHECK_PASS);
+    assert_close(r->value, 0.5 - 0.015 * (1.0 - exp(-0.5 / 0.015)), 1e-9);
+    tow_entry_free(&e);
+    free(text);
+    free(train);
+    free(strict_text);
+    free(rtext);
+    tow_rules_free(&strict);
+    tow_diag_free(&d);
+}
+
 /* The spec splits at the last ':' only after a .msl name. */
 static void test_split_spec(void **state)
 {
@@ -380,6 +479,8 @@ int main(void)
         cmocka_unit_test(test_include_breaks_self_contained),
         cmocka_unit_test(test_select_a_muscle_of_a_whole_model),
         cmocka_unit_test(test_split_spec),
+        cmocka_unit_test(test_activation_integral_closed_form),
+        cmocka_unit_test(test_optional_rules_close_the_loophole),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

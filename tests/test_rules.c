@@ -880,6 +880,10 @@ static void test_fixtures_break_exactly_their_rules(void **state)
     /* one violating and one passing entry for each rule id */
     assert_true(count >= 2 * (TOW_RULE_COUNT - 1));
     for (int k = 0; k < TOW_RULE_COUNT; k++) {
+        /* the instructors' optional rules are off in the shipped rules the
+         * fixtures are judged by: tests/test_entry.c switches them on */
+        if (k == TOW_RULE_EXCITATION_SPACING || k == TOW_RULE_ACTIVATION_INTEGRAL)
+            continue;
         char path[512];
         snprintf(path, sizeof path, "%s/%s_fail.msl", FIXTURES, tow_rule_name((tow_rule_id)k));
         FILE *f = fopen(path, "r");
