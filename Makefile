@@ -40,6 +40,8 @@ ASSETS_C := $(BUILD)/gen/report_assets.c
 ASSETS_O := $(BUILD)/gen/report_assets.o
 LIB_OBJ  += $(PAGES_O) $(ASSETS_O)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+# bin/tow's main is cli/main.c; bin/tow-mpi links the same commands with its own.
+CLI_CMD_OBJ := $(filter-out $(BUILD)/cli/main.o,$(CLI_OBJ))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
 HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h design/*.h report/*.h \
@@ -47,9 +49,22 @@ HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
+# ---- bin/tow-mpi (issue 16): the same commands, matches over MPI ranks ----
+# Built with Open MPI's compiler wrapper; only mpi/ includes mpi.h, and
+# bin/tow never links MPI. Skipped (with a note) where mpicc is missing.
+MPICC    ?= mpicc
+HAVE_MPI := $(shell command -v $(MPICC) > /dev/null 2>&1 && echo 1)
+MPI_SRC  := $(wildcard mpi/*.c)
+MPI_OBJ  := $(MPI_SRC:%.c=$(BUILD)/%.o)
+MPI_BACKEND_OBJ := $(filter-out $(BUILD)/mpi/tow_mpi_main.o,$(MPI_OBJ))
+TOW_MPI  := bin/tow-mpi$(if $(filter 1,$(SANITIZE)),-san)
+# The backend's own test, run under mpirun by tests/cli/test_mpi.sh.
+MPI_TEST := $(BUILD)/tests/mpi/test_mpi_backend
+MPI_PROGS := $(if $(HAVE_MPI),$(TOW_MPI) $(MPI_TEST))
+
 .PHONY: all check tournament install clean bench sweep deps fuzz
 
-all: $(TOW)
+all: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 
 # The Debian packages, installed when missing (quick when they are there).
 DEPS_STAMP := build/.deps-ok
@@ -85,6 +100,18 @@ $(TOW): $(CLI_OBJ) $(LIB)
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
 
+$(BUILD)/mpi/%.o: mpi/%.c $(HEADERS) $(wildcard mpi/*.h) | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(MPICC) $(CFLAGS) -Impi -c $< -o $@
+
+$(TOW_MPI): $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB)
+	@mkdir -p bin
+	$(MPICC) $(LDFLAGS) -o $@ $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB) $(LDLIBS)
+
+$(MPI_TEST): tests/mpi/test_mpi_backend.c $(MPI_BACKEND_OBJ) $(LIB) $(wildcard mpi/*.h)
+	@mkdir -p $(dir $@)
+	$(MPICC) $(CFLAGS) -Impi -Itests $(LDFLAGS) -o $@ $< $(MPI_BACKEND_OBJ) $(LIB) $(LDLIBS)
+
 $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
@@ -93,15 +120,17 @@ $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 # DIFF_FILES: size of the check-versus-tournament differential test (the full
 # 100,000 runs in `make sweep`); smaller under the sanitizers, which are slower.
 DIFF_FILES ?= $(if $(filter 1,$(SANITIZE)),4000,20000)
-check: $(TOW) $(TEST_BIN)
-	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) bash tests/run-all $(TEST_BIN)
+check: $(TOW) $(TEST_BIN) $(MPI_PROGS)
+	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) \
+	  TOW_MPI=$(if $(HAVE_MPI),$(abspath $(TOW_MPI))) \
+	  TOW_MPI_TEST=$(if $(HAVE_MPI),$(abspath $(MPI_TEST))) bash tests/run-all $(TEST_BIN)
 
 tournament: $(TOW)
 	$(TOW) tournament entries --out out
 
 BENCH_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/bench_*.c))
 
-$(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixture.h $(LIB)
+$(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/adversary.h tests/engine_fixture.h $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
@@ -109,18 +138,35 @@ $(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/engine_fixtur
 $(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
 
 # Benchmarks print `name: value` figures (issues 7, 15); they are not tests.
-bench: $(TOW) $(BENCH_BIN)
-	BUILD=$(BUILD) TOW=$(abspath $(TOW)) bash scripts/bench
+bench: $(TOW) $(BENCH_BIN) $(MPI_PROGS)
+	BUILD=$(BUILD) TOW=$(abspath $(TOW)) TOW_MPI=$(if $(HAVE_MPI),$(abspath $(TOW_MPI))) \
+	  bash scripts/bench
 
-# The randomized robustness sweep over the legal design space (issue 8), and
-# the check-versus-tournament differential test at full size (issue 12).
+# The robustness sweeps (issues 8, 12 and 17), one after the other (run it
+# with `nice`): PAIRS random legal pairs, PAIRS pairs from the corners of the
+# attacker's space (floor-touching tendons, smallest forces, 999 points),
+# the three NLopt adversarial searches for SECONDS each (events and steps per
+# match; x(1) error at the default tolerance against rtol 1e-12; that error
+# over the certification's a priori bound), NEAR_TIES constructed near-ties
+# certified against rtol 1e-12, and the check-versus-tournament differential
+# test at full size (issue 12). THREADS limits the sweeps' threads (default:
+# all cores). Every figure is a `name: value` line; any failure makes the
+# target fail.
 PAIRS ?= 100000
+NEAR_TIES ?= 1000
+THREADS ?= 0
 SWEEP_DIFF_FILES ?= 100000
+SEARCH_SECONDS = $(if $(filter command line environment,$(origin SECONDS)),$(SECONDS),3600)
 sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
-	$(BUILD)/tests/bench_sweep $(PAIRS)
+	$(BUILD)/tests/bench_sweep $(PAIRS) 1000000 random $(THREADS)
+	$(BUILD)/tests/bench_sweep $(PAIRS) 2000000 corners $(THREADS)
+	$(BUILD)/tests/bench_adversary events $(SEARCH_SECONDS) 17 $(BUILD)/adversary
+	$(BUILD)/tests/bench_adversary error $(SEARCH_SECONDS) 101 $(BUILD)/adversary
+	$(BUILD)/tests/bench_adversary bound $(SEARCH_SECONDS) 202 $(BUILD)/adversary
+	$(BUILD)/tests/bench_near_ties $(NEAR_TIES)
 	TOW_DIFF_FILES=$(SWEEP_DIFF_FILES) $(BUILD)/tests/test_differential
 
-install: $(TOW)
+install: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
 	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
 	cp -r constraints/rules.txt constraints/house.msl constraints/population entries examples $(DESTDIR)$(PREFIX)/share/tow/

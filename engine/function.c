@@ -375,9 +375,12 @@ double tow_function_eval_from(const tow_function *f, double t, int *segment)
 
 double tow_function_left_limit_from(const tow_function *f, double t, int *segment)
 {
-    /* Only a step function jumps; every other kind is continuous, and its
-     * value is returned as tow_function_eval computes it, bit for bit. */
-    return eval_from(f, t, segment, f->kind == TOW_FN_STEP);
+    /* The piece that ends at t, evaluated at its end. A step function jumps
+     * at its points; a spline or linear function whose points are closer
+     * than SIMM's guard of 1e-5 is computed with the guarded spacing, so its
+     * pieces do not meet there either, and elsewhere the end of the left
+     * piece differs from the next point's value by rounding only. */
+    return eval_from(f, t, segment, 1);
 }
 
 double tow_function_slope(const tow_function *f, double t)
@@ -530,6 +533,49 @@ double tow_function_integral_clamped(const tow_function *f, double t0, double t1
             sum += clamped_piece_integral(&pc, u, v, lo, hi);
     }
     return sum;
+}
+
+int tow_function_segment_crossings(const tow_function *f, int k, double lo, double hi,
+                                   double out[TOW_FN_SEGMENT_CROSSINGS_MAX])
+{
+    if (k < 0 || k >= f->n - 1 || f->kind == TOW_FN_STEP)
+        return 0; /* a step function is constant on its segments */
+    int nc = 0;
+    for (int half = 0; half < 2; half++) { /* the segment's one or two pieces, in order */
+        fn_piece pc;
+        if (!get_piece(f, 1 + 2 * k + half, &pc))
+            continue;
+        double run[4];
+        int nrun = 0;
+        run[nrun++] = pc.t_lo;
+        double crit[2];
+        int ncrit = critical_points(pc.a, pc.t_lo - pc.origin, pc.t_hi - pc.origin, crit);
+        for (int i = 0; i < ncrit; i++) {
+            double t = pc.origin + crit[i];
+            if (t > run[nrun - 1] && t < pc.t_hi)
+                run[nrun++] = t;
+        }
+        run[nrun++] = pc.t_hi;
+        for (int r = 0; r + 1 < nrun; r++) {
+            double found[2];
+            int nf = 0;
+            const double levels[2] = {lo, hi};
+            for (int l = 0; l < 2; l++) {
+                int a = piece_value(&pc, run[r]) < levels[l];
+                int b = piece_value(&pc, run[r + 1]) < levels[l];
+                if (a != b)
+                    found[nf++] = bisect_level(&pc, levels[l], run[r], run[r + 1]);
+            }
+            if (nf == 2 && found[1] < found[0]) {
+                double t = found[0]; found[0] = found[1]; found[1] = t;
+            }
+            for (int i = 0; i < nf; i++)
+                if (found[i] > f->x[k] && found[i] < f->x[k + 1] &&
+                    (nc == 0 || found[i] > out[nc - 1]) && nc < TOW_FN_SEGMENT_CROSSINGS_MAX)
+                    out[nc++] = found[i];
+        }
+    }
+    return nc;
 }
 
 int tow_function_find_excursion(const tow_function *f, double t0, double t1,

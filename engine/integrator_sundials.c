@@ -9,6 +9,7 @@
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,6 +23,14 @@
 #define TOW_SUN_COMM NULL
 #endif
 
+/* Error test failures in a row before a step is given up (SUNDIALS: 7).
+ * Where a fiber hovers at its floor with its tendon at slack, three kinks
+ * of the right-hand side meet (the tendon curve starting at strain 0, the
+ * pennation cosine reaching its floor 0.1, the floor itself); at rtol 1e-12
+ * a step there was cut 7 times and the run failed (issue 17's adversarial
+ * search). A few more cuts get past; runs that passed before are unchanged. */
+#define TOW_MAX_ERROR_TEST_FAILS 20
+
 _Static_assert(CV_SUCCESS == TOW_INTEG_OK && ARK_SUCCESS == TOW_INTEG_OK, "success codes");
 _Static_assert(CV_TSTOP_RETURN == TOW_INTEG_TSTOP && ARK_TSTOP_RETURN == TOW_INTEG_TSTOP, "tstop");
 _Static_assert(CV_ROOT_RETURN == TOW_INTEG_ROOT && ARK_ROOT_RETURN == TOW_INTEG_ROOT, "root");
@@ -33,6 +42,8 @@ struct tow_integrator {
     SUNContext ctx;
     N_Vector y;                 /* the state */
     N_Vector atol;              /* absolute tolerances */
+    N_Vector dense;             /* dense output and error estimates are read into this */
+    N_Vector weight;            /* the solver's error weights, read for a failure's cause */
     SUNMatrix A;                /* BDF only: Newton matrix */
     SUNLinearSolver LS;         /* BDF only: dense direct solver */
     void *mem;                  /* CVODE or ERKStep memory */
@@ -96,9 +107,13 @@ tow_integrator *tow_integ_create(tow_solver_kind kind, int n, int nroots)
 #endif
     it->y = N_VNew_Serial(n, it->ctx);
     it->atol = N_VNew_Serial(n, it->ctx);
-    if (!it->y || !it->atol)
+    it->dense = N_VNew_Serial(n, it->ctx);
+    it->weight = N_VNew_Serial(n, it->ctx);
+    if (!it->y || !it->atol || !it->dense || !it->weight)
         goto fail;
     N_VConst(0.0, it->y);
+    N_VConst(0.0, it->dense); /* a failure before any step leaves no estimates */
+    N_VConst(0.0, it->weight);
     /* Fused vector operations: with 7-9 states, the per-call overhead of
      * separate N_VLinearSum calls is most of an explicit step's cost. The
      * solvers' work vectors are clones of y and inherit the setting. */
@@ -138,6 +153,8 @@ void tow_integ_free(tow_integrator *it)
     if (it->LS) SUNLinSolFree(it->LS);
     if (it->A) SUNMatDestroy(it->A);
     if (it->atol) N_VDestroy(it->atol);
+    if (it->dense) N_VDestroy(it->dense);
+    if (it->weight) N_VDestroy(it->weight);
     if (it->y) N_VDestroy(it->y);
     if (it->ctx) SUNContext_Free(&it->ctx);
     free(it);
@@ -186,7 +203,8 @@ void tow_integ_stats(tow_integrator *it, long *steps, long *rhs_evals)
 /* ---- Runs -------------------------------------------------------------------- */
 
 int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *atol,
-                    long max_steps, tow_integ_rhs rhs, tow_integ_roots roots, void *user)
+                    long max_steps, double max_step, tow_integ_rhs rhs,
+                    tow_integ_roots roots, void *user)
 {
     int flag;
     it->rhs = rhs;
@@ -209,6 +227,8 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
         if ((flag = CVodeSetUserData(it->mem, it)) < 0) return flag;
         if ((flag = CVodeSVtolerances(it->mem, rtol, it->atol)) < 0) return flag;
         if ((flag = CVodeSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
+        if ((flag = CVodeSetMaxErrTestFails(it->mem, TOW_MAX_ERROR_TEST_FAILS)) < 0) return flag;
+        if ((flag = CVodeSetMaxStep(it->mem, max_step)) < 0) return flag;
     } else {
         if (!it->started) {
             if ((flag = ERKStepSetTableNum(it->mem, ARKODE_CASH_KARP_6_4_5)) < 0) return flag;
@@ -229,6 +249,8 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
          * keeps h unless it can grow 1.5-fold, which for this problem costs
          * 14 % more steps at the same accuracy (README, "Performance"). */
         if ((flag = ERKStepSetFixedStepBounds(it->mem, 1.0, 1.0)) < 0) return flag;
+        if ((flag = ERKStepSetMaxErrTestFails(it->mem, TOW_MAX_ERROR_TEST_FAILS)) < 0) return flag;
+        if ((flag = ERKStepSetMaxStep(it->mem, max_step)) < 0) return flag;
     }
     it->started = 1;
     read_counts(it, it->seen); /* counters that survive a reset start from here */
@@ -270,6 +292,57 @@ int tow_integ_advance(tow_integrator *it, double tout, double *t_reached)
     *t_reached = t;
     /* Both libraries number their successes alike: 0 success, 1 stop time, 2 root. */
     return flag;
+}
+
+int tow_integ_step(tow_integrator *it, double tout, double *t_reached)
+{
+    sunrealtype t = *t_reached;
+    int flag = it->kind == TOW_SOLVER_BDF ? CVode(it->mem, tout, it->y, &t, CV_ONE_STEP)
+                                          : ERKStepEvolve(it->mem, tout, it->y, &t, ARK_ONE_STEP);
+    *t_reached = t;
+    return flag;
+}
+
+int tow_integ_set_max_steps(tow_integrator *it, long max_steps)
+{
+    return it->kind == TOW_SOLVER_BDF ? CVodeSetMaxNumSteps(it->mem, max_steps)
+                                      : ERKStepSetMaxNumSteps(it->mem, max_steps);
+}
+
+int tow_integ_dense(tow_integrator *it, double t, double *y_out)
+{
+    int flag = it->kind == TOW_SOLVER_BDF ? CVodeGetDky(it->mem, t, 0, it->dense)
+                                          : ERKStepGetDky(it->mem, t, 0, it->dense);
+    if (flag < 0)
+        return flag;
+    memcpy(y_out, N_VGetArrayPointer(it->dense), (size_t)it->n * sizeof *y_out);
+    return 0;
+}
+
+int tow_integ_worst_component(tow_integrator *it)
+{
+    int flag;
+    if (it->kind == TOW_SOLVER_BDF) {
+        if ((flag = CVodeGetEstLocalErrors(it->mem, it->dense)) < 0 ||
+            (flag = CVodeGetErrWeights(it->mem, it->weight)) < 0)
+            return -1;
+    } else if ((flag = ERKStepGetEstLocalErrors(it->mem, it->dense)) < 0 ||
+               (flag = ERKStepGetErrWeights(it->mem, it->weight)) < 0) {
+        return -1;
+    }
+    const double *e = N_VGetArrayPointer(it->dense), *w = N_VGetArrayPointer(it->weight);
+    int worst = -1;
+    double most = 0.0;
+    for (int i = 0; i < it->n; i++) {
+        double v = fabs(e[i] * w[i]);
+        if (isnan(v))
+            return i; /* a state that is no number any more is the cause */
+        if (v > most) {
+            most = v;
+            worst = i;
+        }
+    }
+    return worst;
 }
 
 int tow_integ_roots_found(tow_integrator *it, int *found)

@@ -121,6 +121,17 @@ typedef struct {
 /* Activation derivative for excitation u (already clamped) and activation a. */
 double tow_activation_dot(const tow_muscle *m, double u, double a);
 
+/* Activation in closed form while the excitation u is held constant (a
+ * step excitation between its points). Both activation laws are then
+ * a' = (u - a) k with k constant: a approaches u monotonically and never
+ * crosses it, so it stays on the branch (u > a or not) it started on, and
+ * a(t0 + dt) = u + (a0 - u) exp(-k dt) exactly.
+ * tow_activation_rate gives k, 1/s, for the branch of a0; tow_activation_after
+ * gives a(t0 + dt), written as a0 + (a0 - u) expm1(-k dt) so that dt = 0
+ * returns a0 itself and short times keep every digit. */
+double tow_activation_rate(const tow_muscle *m, double u, double a0);
+double tow_activation_after(double u, double a0, double rate_per_s, double dt_s);
+
 /* Cosine of pennation at normalized fiber length (constant thickness, floor 0.1). */
 double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm);
 
@@ -164,6 +175,13 @@ double tow_muscle_excitation_from(const tow_muscle *m, double t, int left_limit,
 
 /* Initial fiber length (SPEC 2.9): static equilibrium at zero activation. */
 double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, int passive_on);
+
+/* Integral of the activation over [t0, t1] (0 <= t0 < t1), activation
+ * starting from 0 at t = 0 as in every match, integrated alone (it does not
+ * depend on the mechanics) with SUNDIALS at rtol (engine/activation.c).
+ * 0, or -1 with the reason in diag. */
+int tow_muscle_activation_integral(const tow_muscle *m, double t0, double t1, double rtol,
+                                   double *integral, tow_diag_list *diag);
 
 /* Integral of the clamped excitation over [t0, t1]. */
 double tow_muscle_excitation_integral(const tow_muscle *m, double t0, double t1);
