@@ -199,6 +199,14 @@ int cmd_design(int argc, char **argv)
         fprintf(stderr, "tow design: out of memory\n");
         goto out;
     }
+    /* Under tow-mpi every rank has played every batch and holds the same
+     * answer; rank 0 alone writes it (two writers would race, the second
+     * keeping the first's file as a backup) and the others exit with its
+     * status. */
+    if (!tow_parallel_is_root()) {
+        status = 0;
+        goto out;
+    }
     /* Never destroy a user's file: an existing --out is kept as FILE.~N~. */
     char kept[4400] = "";
     if (tow_write_file(a.out, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept, NULL,

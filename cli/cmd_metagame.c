@@ -180,6 +180,9 @@ int cmd_metagame(int argc, char **argv)
     int run = tow_metagame_run(&pop, &template, &mo, on_round, &rp, &res, &diag);
     tow_diag_print(&diag, stderr);
     status = run == 0 ? 0 : 1;
+    /* Under tow-mpi rank 0 alone writes the folder (see cmd_design.c). */
+    if (!tow_parallel_is_root())
+        goto out;
     /* Whatever rounds were played are written, also after a failed round. */
     if (res.round_count > 0 && metagame_write(&a, &res, &pop) != 0)
         status = 1;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # test_mpi.sh - bin/tow-mpi (issue 16): the MPI backend's own test under
 # mpirun with 1, 2, 3 and 5 ranks (oversubscribed on a small machine), then
-# tow-mpi league and tournament against plain tow: results.json (every
+# tow-mpi league, tournament, design and metagame against plain tow: results.json (every
 # field but the date and the command line), bracket.txt, the motion files,
 # stdout and the log lines identical for 2 and 3 ranks; a league with an
 # entry that cannot be simulated (the failure rule, wherever it is played);
@@ -112,6 +112,36 @@ assert all(not m["ok"] and m["failure"] for m in bad), bad[0]
 ' "$TMP/league.3/results.json" \
   && ok "the entry that cannot be simulated: every match of it decided by the failure rule" \
   || not_ok "the entry that cannot be simulated: every match of it decided by the failure rule"
+
+# ---- A design search and a metagame: the same files for a fixed seed ----
+# A small budget against the sample entries: every batch of the search
+# (starts, halving, local runs, sensitivity) goes through the ranks.
+mkdir -p "$TMP/field"
+cp "$E"/steady.msl "$E"/sprinter.msl "$E"/feather.msl "$TMP/field/"
+# The file names its own path in its comment: each run writes d.msl in its folder.
+mkdir -p "$TMP/design.s" "$TMP/design.2" "$TMP/design.3"
+"$TOW" design --against "$TMP/field" --evals 60 --local-starts 2 --seed 3 --quiet \
+    --out "$TMP/design.s/d.msl" > "$TMP/design.s.out" 2> "$TMP/design.s.err"
+src=$?
+for n in 2 3; do
+  mpi "$n" "$TOW_MPI" design --against "$TMP/field" --evals 60 --local-starts 2 --seed 3 \
+      --quiet --out "$TMP/design.$n/d.msl" > "$TMP/design.$n.out" 2> "$TMP/design.$n.err"
+  rc=$?
+  [ "$rc" -eq 0 ] && [ "$src" -eq 0 ] && cmp -s "$TMP/design.s/d.msl" "$TMP/design.$n/d.msl" \
+    && ok "design on $n ranks writes the serial run's .msl byte for byte" \
+    || { not_ok "design on $n ranks writes the serial run's .msl byte for byte (exit $rc, serial $src)"; tail -3 "$TMP/design.$n.err"; }
+done
+"$TOW" metagame --against "$TMP/field" --rounds 2 --evals 40 --local-starts 2 --seed 3 \
+    --no-plot --quiet --out "$TMP/meta.s" > /dev/null 2> "$TMP/meta.s.err"
+src=$?
+mpi 2 "$TOW_MPI" metagame --against "$TMP/field" --rounds 2 --evals 40 --local-starts 2 \
+    --seed 3 --no-plot --quiet --out "$TMP/meta.2" > /dev/null 2> "$TMP/meta.2.err"
+rc=$?
+[ "$rc" -eq 0 ] && [ "$src" -eq 0 ] && diff -r -q "$TMP/meta.s/population" "$TMP/meta.2/population" > /dev/null \
+  && cmp -s "$TMP/meta.s/rounds.csv" "$TMP/meta.2/rounds.csv" \
+  && [ -z "$(find "$TMP/meta.2" "$TMP/design.2" "$TMP/design.3" -name '*~*')" ] \
+  && ok "metagame on 2 ranks: the same population files and rounds table, written once (no backups)" \
+  || { not_ok "metagame on 2 ranks: the same population files and rounds table (exit $rc, serial $src)"; tail -3 "$TMP/meta.2.err"; }
 
 # ---- More ranks than matches: two entries, one match, five ranks ----
 mkdir -p "$TMP/two"
