@@ -10,7 +10,7 @@ MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
 PKGS    := nlopt jansson nettle libmicrohttpd
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Ireport -Icompetition -Iserver -Icli \
+           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Idesign -Ireport -Icompetition -Iserver -Icli \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
 
@@ -23,8 +23,8 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c report/*.c \
-                      competition/*.c server/*.c)
+LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c design/*.c \
+                      report/*.c competition/*.c server/*.c)
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -44,7 +44,7 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 CLI_CMD_OBJ := $(filter-out $(BUILD)/cli/main.o,$(CLI_OBJ))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
-HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h report/*.h \
+HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h design/*.h report/*.h \
                        competition/*.h server/*.h cli/*.h)
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
@@ -169,7 +169,7 @@ sweep: $(BENCH_BIN) $(BUILD)/tests/test_differential
 install: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/tow
 	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
-	cp -r constraints/rules.txt constraints/house.msl entries examples $(DESTDIR)$(PREFIX)/share/tow/
+	cp -r constraints/rules.txt constraints/house.msl constraints/population entries examples $(DESTDIR)$(PREFIX)/share/tow/
 
 clean:
 	rm -rf build bin out
@@ -183,14 +183,14 @@ clean:
 FUZZ_CC   ?= clang
 SECONDS   ?= 60
 FUZZ_DIR  := build/fuzz
-FUZZ_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c)
+FUZZ_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c design/*.c)
 FUZZ_OBJ  := $(FUZZ_SRC:%.c=$(FUZZ_DIR)/%.o)
 FUZZ_BIN  := $(FUZZ_DIR)/fuzz_msl
 FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 FUZZ_SEED := $(wildcard entries examples tests/msl tests/rules tests/hostile tests/fuzz/regressions)
 FUZZ_ARGS ?= -max_len=16384 -timeout=10 -rss_limit_mb=2048
 
-$(FUZZ_DIR)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h) | $(DEPS_STAMP)
+$(FUZZ_DIR)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h design/*.h) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
 

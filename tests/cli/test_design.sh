@@ -9,7 +9,7 @@ H=constraints/house.msl
 # ---- the entry is legal ----
 check "design runs"  "$TOW" design --evals 40 --against "$H" --out "$TMP/d.msl" --quiet
 check "designed entry passes tow check" "$TOW" check "$TMP/d.msl"
-check_grep "comment gives the pull against each opponent" "^ +house +[-+][0-9.]+ +(won|lost)$" "$TMP/d.msl"
+check_grep "comment gives the pull against each opponent" "^ +house +[-+][0-9.]+( [-+][0-9.]+)? +(won|lost)$" "$TMP/d.msl"
 check_grep "comment names the seed and the budget" "Seed 1, budget 40 evaluations" "$TMP/d.msl"
 check_grep "comment says how it was found" "How it was found: " "$TMP/d.msl"
 
@@ -20,8 +20,8 @@ mkdir "$TMP/a" "$TMP/b" "$TMP/c"
 "$TOW" design --evals 40 --against "$H" --out "$TMP/b/d.msl" --quiet --jobs 1 >/dev/null 2>&1
 check "same seed gives a byte-identical file" cmp -s "$TMP/a/d.msl" "$TMP/b/d.msl"
 # a budget large enough for the random global stage (ISRES) to run
-"$TOW" design --evals 600 --against "$H" --out "$TMP/a/g.msl" --quiet --seed 5 >/dev/null 2>&1
-"$TOW" design --evals 600 --against "$H" --out "$TMP/b/g.msl" --quiet --seed 5 --jobs 1 >/dev/null 2>&1
+"$TOW" design --evals 600 --global 0.15 --against "$H" --out "$TMP/a/g.msl" --quiet --seed 5 >/dev/null 2>&1
+"$TOW" design --evals 600 --global 0.15 --against "$H" --out "$TMP/b/g.msl" --quiet --seed 5 --jobs 1 >/dev/null 2>&1
 check_grep "global stage ran" "Global stage: NLopt ISRES" "$TMP/a/g.msl"
 check "same seed, byte-identical after ISRES" cmp -s "$TMP/a/g.msl" "$TMP/b/g.msl"
 
@@ -31,7 +31,7 @@ check "json parses" python3 -c "import json,sys; json.load(open(sys.argv[1]))" "
 check "json is legal and evals within budget" python3 -c "
 import json,sys; d=json.load(open(sys.argv[1]))
 assert d['legal'] and d['evals'] <= 40 and len(d['opponents']) == 1
-assert len(d['sensitivity']) == 19" "$TMP/j.json"
+assert len(d['sensitivity']) == len(d['variables']) == 16" "$TMP/j.json"
 # The pull the report claims is what tow simulate finds for the written file.
 claimed=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['opponents'][0]['pull_m'])" "$TMP/j.json")
 "$TOW" simulate "$TMP/j.msl" "$H" --passive off --out - --json > "$TMP/sim.json" 2>/dev/null
@@ -59,3 +59,26 @@ check_exit "bad name exits 2"           2 "$TOW" design --name "a b" --against "
 check_exit "missing opponent exits 2"   2 "$TOW" design --evals 10 --against "$TMP/none.msl" --out "$TMP/x.msl"
 check_exit "--help exits 0"             0 "$TOW" design --help
 [ ! -e "$TMP/x.msl" ] && ok "no file written on a wrong call" || not_ok "no file written on a wrong call"
+
+# ---- issue 13: families, validation, the plot, shape options ----
+check "grid family runs" "$TOW" design --family grid --slots 8 --evals 30 --against "$H" --out "$TMP/grid.msl" --quiet
+check "grid design passes tow check" "$TOW" check "$TMP/grid.msl"
+check_grep "its comment names the family" "family grid" "$TMP/grid.msl"
+check_exit "a shape option of another family exits 2" 2 "$TOW" design --family train --slots 8 --against "$H" --out "$TMP/x.msl"
+check_exit "too many variants exits 2" 2 "$TOW" design --variants 99 --against "$H" --out "$TMP/x.msl"
+"$TOW" design --evals 30 --against "$H" --validate tests/heldout --out "$TMP/v.msl" --quiet --json > "$TMP/v.json" 2>/dev/null
+check "validation is reported against every held-out entry" python3 -c "
+import json,sys; d=json.load(open(sys.argv[1])); v=d['validation']
+assert v['count'] == 14 and len(v['opponents']) == 14 and 0 <= v['wins'] <= 14
+assert min(o['pull_m'] for o in v['opponents']) == v['worst_pull_m']" "$TMP/v.json"
+check_grep "the comment holds the validation" "Validation \(never trained on\): [0-9]+ of 14 won" "$TMP/v.msl"
+# The validation pull is what tow simulate finds for the written file.
+vp=$(python3 -c "import json,sys; o=json.load(open(sys.argv[1]))['validation']['opponents'][0]; print(o['pull_m'])" "$TMP/v.json")
+"$TOW" simulate "$TMP/v.msl" tests/heldout/hx01_metronome.msl --passive off --out - --json > "$TMP/vs.json" 2>/dev/null
+check "validation pull matches tow simulate" python3 -c "
+import json,sys; x1=json.load(open(sys.argv[1]))['x1']
+assert abs(-x1 - float(sys.argv[2])) < 1e-6, (x1, sys.argv[2])" "$TMP/vs.json" "$vp"
+if command -v gnuplot > /dev/null; then
+  check "sensitivity plot" "$TOW" design --evals 30 --against "$H" --out "$TMP/p.msl" --plot "$TMP/sens" --quiet
+  [ -s "$TMP/sens.png" ] && [ -s "$TMP/sens.svg" ] && ok "plot files written" || not_ok "plot files written"
+fi
