@@ -8,7 +8,8 @@
  * power limit binds too (F0 l0 <= V sigma0 and F0 vmax l0 <= P give vmax =
  * P / (V sigma0), 5 l0/s by default), the fastest activation with the
  * slowest deactivation the gap allows (tau_act 10 ms, tau_deact 50 ms: a
- * pulse train then holds activation highest), no pennation, and the tendon
+ * pulse train then holds activation highest), no pennation (but for one
+ * long, fully pennate body), and the tendon
  * that puts the fiber near its optimal length when the block is centred.
  * The starts vary what is not pinned by a corner: the fiber length, the
  * tendon, and how the excitation integral is spent over the match. Each is
@@ -21,6 +22,7 @@
 
 #define START_PERIOD_S 0.02     /* a train start's period: well below tau_deact */
 #define SHAPE_COUNT 4           /* excitation shapes per body */
+#define BODY_COUNT 5            /* fiber length and pennation corners */
 #define TENDON_SHORTER 0.1      /* the second tendon: the fiber this fraction of l0 longer
                                    at the start (stronger once the block moves its way) */
 
@@ -29,17 +31,22 @@ static double clampd(double x, double lo, double hi)
     return x < lo ? lo : x > hi ? hi : x;
 }
 
-/* Architecture of a corner start at fiber length l0; tendon_shift moves the
- * fiber's start length by that fraction of l0 (0: at optimal length). */
-static void corner_body(const tow_design_space *s, double *v, double l0, double tendon_shift)
+/* Architecture of a corner start at fiber length l0 and pennation
+ * pennation_deg; tendon_shift moves the fiber's start length by that
+ * fraction of l0 (0: at optimal length). */
+static void corner_body(const tow_design_space *s, double *v, double l0, double pennation_deg,
+                        double tendon_shift)
 {
     const tow_rules *r = s->rules;
     v[TOW_DV_FIBER_LENGTH] = clampd(l0, s->lo[TOW_DV_FIBER_LENGTH], s->hi[TOW_DV_FIBER_LENGTH]);
     l0 = v[TOW_DV_FIBER_LENGTH];
+    v[TOW_DV_PENNATION] = clampd(pennation_deg, s->lo[TOW_DV_PENNATION], s->hi[TOW_DV_PENNATION]);
+    /* The fiber's length along the tendon at its start length l (constant
+     * thickness h = l0 sin(alpha0)): sqrt(l^2 - h^2). */
+    double l = l0 * (1.0 + tendon_shift), h = l0 * sin(v[TOW_DV_PENNATION] * M_PI / 180.0);
     v[TOW_DV_MAX_FORCE] = s->hi[TOW_DV_MAX_FORCE];   /* repair lowers it onto the limits */
-    v[TOW_DV_TENDON_SLACK] = clampd(TOW_PATH_LENGTH_M - l0 * (1.0 + tendon_shift),
+    v[TOW_DV_TENDON_SLACK] = clampd(TOW_PATH_LENGTH_M - sqrt(l * l - h * h),
                                     s->lo[TOW_DV_TENDON_SLACK], s->hi[TOW_DV_TENDON_SLACK]);
-    v[TOW_DV_PENNATION] = s->lo[TOW_DV_PENNATION];
     double vmax = sqrt(s->lo[TOW_DV_VMAX] * s->hi[TOW_DV_VMAX]);
     if (r->volume_cm3.has_max && r->power_W.has_max) {
         /* The vmax at which volume and power limit F0 together. */
@@ -125,23 +132,31 @@ int tow_design_structured_starts(const tow_design_space *s, tow_design_point *pt
                                  char (*names)[TOW_DESIGN_START_NAME_MAX], int max)
 {
     double lo = s->lo[TOW_DV_FIBER_LENGTH], hi = s->hi[TOW_DV_FIBER_LENGTH];
-    /* Short fibers first (where strong designs are), then toward the middle. */
-    const double l0s[4] = {lo, lo * 1.25, lo * 1.6, sqrt(lo * hi)};
+    double pennate = s->hi[TOW_DV_PENNATION];
+    /* Short fibers first (where strong designs are against strong fields),
+     * then toward the middle; last a long, fully pennate fiber, the other
+     * corner: a 20x budget against the sample entries ended there (l0 16.6
+     * cm, 30 deg), which no short-fiber start reaches by local search. */
+    const double l0s[BODY_COUNT] = {lo, lo * 1.25, lo * 1.6, sqrt(lo * hi), lo + 0.75 * (hi - lo)};
+    const double alphas[BODY_COUNT] = {0, 0, 0, 0, pennate};
     const double tendon[2] = {0.0, TENDON_SHORTER};
     int n = 0;
-    for (int b = 0; b < 4; b++)
+    for (int b = 0; b < BODY_COUNT; b++)
         for (int t = 0; t < 2; t++)
             for (int k = 0; k < SHAPE_COUNT && n < max; k++) {
                 double l0 = clampd(l0s[b], lo, hi);
-                if (b > 0 && l0 == clampd(l0s[b - 1], lo, hi))
+                if (b > 0 && l0 == clampd(l0s[b - 1], lo, hi) && alphas[b] == alphas[b - 1])
                     continue;                   /* a narrow range repeats a body */
                 double v[TOW_DESIGN_VARS_MAX] = {0};
-                corner_body(s, v, l0, tendon[t]);
+                corner_body(s, v, l0, alphas[b], tendon[t]);
                 shape_excitation(s, v, k);
                 tow_design_decode(s, v, &pts[n]);
                 tow_design_repair(s, &pts[n]);  /* one that cannot be repaired is still tried */
-                snprintf(names[n], TOW_DESIGN_START_NAME_MAX, "l0 %.3g cm%s, %s %s",
-                         100 * l0, t ? ", short tendon" : "", shape_name(k),
+                char pen[32] = "";
+                if (v[TOW_DV_PENNATION] > 0)
+                    snprintf(pen, sizeof pen, " %.3g deg", v[TOW_DV_PENNATION]);
+                snprintf(names[n], TOW_DESIGN_START_NAME_MAX, "l0 %.3g cm%s%s, %s %s",
+                         100 * l0, pen, t ? ", short tendon" : "", shape_name(k),
                          tow_design_family_name(s->family));
                 n++;
             }

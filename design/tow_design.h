@@ -323,7 +323,7 @@ typedef struct {
 
 typedef void (*tow_design_progress_fn)(const tow_design_progress *p, void *ctx);
 
-#define TOW_DESIGN_STARTS_MAX 40
+#define TOW_DESIGN_STARTS_MAX 48
 #define TOW_DESIGN_RESULT_STARTS_MAX 128 /* starts of all epochs a result lists */
 #define TOW_DESIGN_START_NAME_MAX 48
 #define TOW_DESIGN_EVALS_DEFAULT 1500  /* the budget of `tow design` without --evals */
