@@ -2,14 +2,19 @@
  *
  * Every file the project writes goes through write_at(): a temporary name
  * in the target's own folder (so rename is atomic), created O_EXCL and
- * O_NOFOLLOW (a planted symlink is never written through), flushed with
- * fsync, renamed over the target, then the folder flushed so the rename
- * survives a crash. Readers see the old file or the whole new one.
+ * O_NOFOLLOW (a planted symlink is never written through), renamed over
+ * the target. Readers see the old file or the whole new one. A single file
+ * (tow_write_file, a manifest) is flushed with fsync before the rename and
+ * its folder after it, so it survives a crash; the many files of an output
+ * folder are flushed together, once, by tow_outdir_finish (one syncfs
+ * instead of an fsync per file: a 64-entry tournament spent 0.38 s of its
+ * 1.2 s waiting on 136 of them), before the manifest that lists them.
  *
  * An output folder is opened once and every later name is resolved
  * relative to its descriptor, one component at a time, so nothing a run
  * writes can land outside it. The folder's manifest records what a run
  * wrote, so the next run removes only files an earlier run made. */
+#define _GNU_SOURCE     /* syncfs */
 #include "tow_util.h"
 
 #include <dirent.h>
@@ -86,9 +91,11 @@ static int stale_temp(const char *name)
 
 static int keep_backup(int dfd, const char *name, char *kept, size_t size);
 
-/* The atomic write itself, in folder dfd. show is the path for messages. */
+/* The atomic write itself, in folder dfd. show is the path for messages.
+ * durable: 1 flushes the data before the rename and the folder after it;
+ * 0 leaves both to the caller (tow_outdir_finish). */
 static int write_at(int dfd, const char *name, const char *show, const void *data, size_t len,
-                    int fsync_dir, tow_diag_list *diag)
+                    int durable, tow_diag_list *diag)
 {
     char tmp[512];
     if (!plain_name(name) || strlen(name) > 255 || temp_name(tmp, sizeof tmp, name) != 0) {
@@ -109,7 +116,7 @@ static int write_at(int dfd, const char *name, const char *show, const void *dat
                      strerror(errno));
         return -1;
     }
-    int bad = write_all(fd, data, len) != 0 || (fsync(fd) != 0 && errno != EINVAL);
+    int bad = write_all(fd, data, len) != 0 || (durable && fsync(fd) != 0 && errno != EINVAL);
     int saved = errno;
     if (close(fd) != 0 && !bad) {
         bad = 1;
@@ -122,7 +129,7 @@ static int write_at(int dfd, const char *name, const char *show, const void *dat
         unlinkat(dfd, tmp, 0);
         return -1;
     }
-    if (fsync_dir)
+    if (durable)
         fsync(dfd);     /* make the rename durable; a folder that cannot be synced is not an error */
     return 0;
 }
@@ -426,6 +433,11 @@ int tow_outdir_finish(tow_outdir *d, tow_diag_list *diag)
     remove_stale_temps(top->fd);
     for (int i = 0; i < top->sub_count; i++)
         remove_stale_temps(top->subs[i]->fd);
+    /* Every file this run wrote, and the renames, reach the disk before
+     * the manifest that lists them (write_at with durable = 0 did not
+     * flush them one by one). */
+    if (syncfs(top->fd) != 0)
+        sync();
     for (int i = 0; i < top->sub_count; i++)
         if (top->subs[i]->dirty)
             fsync(top->subs[i]->fd);
