@@ -187,18 +187,24 @@ static void legend_html(tow_strbuf *b, const tow_report *rep)
     tow_strbuf_puts(b,
         "<section id=\"legend\"><h2>How to read this page</h2><dl>\n"
         "<dt>A match</dt><dd>One second of pulling a 20 kg block from rest at the centre, "
-        "passive fiber force off (the rules). The <b>upper</b> entrant of a box is muscle 1 "
-        "(<span class=\"sw left\"></span> left), the <b>lower</b> one muscle 2 "
-        "(<span class=\"sw right\"></span> right).</dd>\n"
+        "passive fiber force off (the rules). ");
+    /* A bracket draws a match as a box; a league names it "row v column". */
+    tow_strbuf_puts(b, rep->bracket
+        ? "The <b>upper</b> entrant of a box is muscle 1 (<span class=\"sw left\"></span> "
+          "left), the <b>lower</b> one muscle 2 (<span class=\"sw right\"></span> right).</dd>\n"
+        : "In a match \"A vs B\" (the viewer's list) A is muscle 1 "
+          "(<span class=\"sw left\"></span> left) and B muscle 2 "
+          "(<span class=\"sw right\"></span> right).</dd>\n");
+    tow_strbuf_puts(b,
         "<dt>x(1)</dt><dd>Where the block is at t = 1 s, in mm. <b>x(1) &lt; 0</b>: the block "
-        "ended on the left, so the upper (left) entrant won; <b>x(1) &gt; 0</b>: the lower "
-        "(right) entrant won. Every number is rounded once, to 0.001 mm, the same on this "
+        "ended on the left, so the left entrant (muscle 1) won; <b>x(1) &gt; 0</b>: the right "
+        "entrant (muscle 2) won. Every number is rounded once, to 0.001 mm, the same on this "
         "page, in bracket.txt, in results.json (x1_mm) and on the terminal.</dd>\n"
         "<dt>A tie and the tie-break chain</dt><dd>|x(1)| &le; 0.001 mm (1e-6 m) is a tie, "
         "decided in order by <ol><li><b>x_integral</b>: the side the block spent more of the "
         "match on (the integral of x over the second);</li><li><b>excitation_integral</b>: "
         "the entrant that used less excitation;</li><li><b>seed</b>: the better (lower) "
-        "seed.</li></ol> A box says which rule decided when it was not x(1).</dd>\n");
+        "seed.</li></ol> Each match says which rule decided when it was not x(1).</dd>\n");
     if (rep->bracket)
         tow_strbuf_puts(b,
             "<dt>Seeding</dt><dd><b>pull</b>: before the tournament every entrant pulls "
