@@ -25,7 +25,8 @@ static void usage(FILE *out)
           "t = 1 s against a training field, in its worst case over the field and over copies\n"
           "of itself moved by the precision a student writes: structured starts at the corners\n"
           "of the rules, then NLopt COBYLA from the best starts by successive halving, then a\n"
-          "polish. See docs/design.md.\n\noptions:\n", out);
+          "polish. Every match is played in tournament conditions (passive fiber force off).\n"
+          "See docs/design.md.\n\noptions:\n", out);
     design_common_usage(out);
     fputs("  --start FILE.msl   also start from this muscle (repaired into the rules if needed)\n"
           "  --out FILE         the entry to write (default designed.msl; an existing file is\n"
