@@ -191,22 +191,29 @@ static int write_plot(const tow_metagame_result *res, const tow_design_field *po
     FILE *f = open_memstream(&body, &size);
     if (!f)
         goto out;
-    fprintf(f, "set title 'tow metagame: each round''s design against the %d+ members before it'\n",
-            res->initial_count);
-    fputs("set grid\nset xlabel 'round'\nset ylabel 'pull at t = 1 s (mm)'\nset xtics 1\n"
-          "set key outside bottom center horizontal\nset datafile missing 'NaN'\n"
-          "set offsets 0.2, 0.2, graph 0.1, graph 0.1\nset xzeroaxis lt -1\nplot ", f);
+    /* Two panels: the mean pull is tens of mm, the worst pull and the
+     * previous design's pull against the new one are hundredths of a mm
+     * among strong designs; on one axis those two would sit on the zero
+     * line. The lower panel marks the tie band (|x(1)| <= 0.001 mm). */
+    fprintf(f, "set multiplot layout 2,1 title 'tow metagame: each round''s design against "
+               "the %d+ members before it'\n", res->initial_count);
+    fputs("set grid\nset xtics 1\nset datafile missing 'NaN'\nset key top right\n"
+          "set offsets 0.2, 0.2, graph 0.15, graph 0.15\nset xzeroaxis lt -1\n"
+          "set ylabel 'mean pull (mm)'\nunset xlabel\nplot ", f);
+    plot_quote(f, data);
+    fputs(" using 1:3 with linespoints pt 5 title 'new design: mean pull vs. everything "
+          "before it'\nset xlabel 'round'\nset ylabel 'pull (mm)'\nplot ", f);
     plot_quote(f, data);
     fputs(" using 1:2 with linespoints lw 2 pt 7 title 'new design: worst pull vs. everything "
-          "before it', '' using 1:3 with linespoints pt 5 title 'new design: mean pull vs. "
-          "everything before it', '' using 1:4 with linespoints pt 9 title 'previous round''s "
-          "design vs. the new one'\n", f);
+          "before it', '' using 1:4 with linespoints pt 9 title 'previous round''s design vs. "
+          "the new one', 0.001 with lines dt 2 lc rgb 'gray50' title 'tie band (0.001 mm)', "
+          "-0.001 with lines dt 2 lc rgb 'gray50' notitle\nunset multiplot\n", f);
     if (fclose(f))
         goto out;
     (void)pop;
     (void)diag;
     plot_dest dest = {dir, TOW_REPLACE_BACKUP};       /* into the output folder, in its manifest */
-    rc = plot_render(&ps, "margins", &dest, 900, 520, body);
+    rc = plot_render(&ps, "margins", &dest, 900, 640, body);
 out:
     free(body);
     plot_end(&ps);
