@@ -202,7 +202,7 @@ static int write_plot(const tow_metagame_result *res, const tow_design_field *po
           "set ylabel 'mean pull (mm)'\nunset xlabel\nplot ", f);
     plot_quote(f, data);
     fputs(" using 1:3 with linespoints pt 5 title 'new design: mean pull vs. everything "
-          "before it'\nset xlabel 'round'\nset ylabel 'pull (mm)'\nplot ", f);
+          "before it'\nset xlabel 'round'\nset ylabel 'pull (mm)'\nset key below\nplot ", f);
     plot_quote(f, data);
     fputs(" using 1:2 with linespoints lw 2 pt 7 title 'new design: worst pull vs. everything "
           "before it', '' using 1:4 with linespoints pt 9 title 'previous round''s design vs. "
@@ -213,7 +213,7 @@ static int write_plot(const tow_metagame_result *res, const tow_design_field *po
     (void)pop;
     (void)diag;
     plot_dest dest = {dir, TOW_REPLACE_BACKUP};       /* into the output folder, in its manifest */
-    rc = plot_render(&ps, "margins", &dest, 900, 640, body);
+    rc = plot_render(&ps, "margins", &dest, 900, 720, body);
 out:
     free(body);
     plot_end(&ps);
