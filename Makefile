@@ -130,7 +130,7 @@ tournament: $(TOW)
 
 BENCH_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/bench_*.c))
 
-$(BUILD)/tests/bench_%: tests/bench_%.c tests/random_entry.h tests/adversary.h tests/engine_fixture.h $(LIB)
+$(BUILD)/tests/bench_%: tests/bench_%.c $(wildcard tests/*.h) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 

@@ -15,40 +15,9 @@
 #include "adversary.h"
 #include "random_entry.h"
 #include "tow_bracket.h"
+#include "match_reference.h"
 
 #include <time.h>
-
-static void entry(tow_bracket_entry *e, const tow_muscle *m, const char *id, int seed)
-{
-    memset(e, 0, sizeof *e);
-    snprintf(e->id, sizeof e->id, "%s", id);
-    e->muscle = m;
-    e->seed = seed;
-}
-
-/* SPEC 5's verdict on one run of left v right at rtol (the match's chain). */
-static tow_match_result verdict_at(tow_sim_workspace *ws, const tow_bracket_entry *l,
-                                   const tow_bracket_entry *r, double rtol, int *ok)
-{
-    tow_sim_options o;
-    tow_match_sim_options(&o, 0);
-    if (rtol > 0) {
-        o.rtol = rtol;
-        o.atol_x_m = rtol / 100.0;
-        o.max_steps = TOW_MATCH_CERTIFY_MAX_STEPS;
-    }
-    tow_sim_result s;
-    *ok = tow_simulate_in(ws, l->muscle, r->muscle, &o, &s, NULL) == 0;
-    tow_match_result m;
-    memset(&m, 0, sizeof m);
-    m.ok = 1;
-    m.x1_m = s.x_final_m;
-    m.x_integral_m_s = s.x_integral_m_s;
-    m.excitation_integral_s[0] = s.excitation_integral[0];
-    m.excitation_integral_s[1] = s.excitation_integral[1];
-    tow_match_decide(&m, l, r);
-    return m;
-}
 
 /* Scale the excitation values of m (original values u0) by s. */
 static void scale_excitation(tow_muscle *m, const double *u0, double s, double *buf)
@@ -108,8 +77,8 @@ int main(int argc, char **argv)
         }
         memcpy(u0, b.excitation.y, (size_t)b.excitation.n * sizeof *u0);
         tow_bracket_entry ea, eb;
-        entry(&ea, &a, "a", 1);
-        entry(&eb, &b, "b", 2);
+        ref_entry(&ea, &a, "a", 1);
+        ref_entry(&eb, &b, "b", 2);
         /* The target x(1): a third at the band's edges (+-1e-6 m, within
          * 3e-7), a third inside the band, a third anywhere within 1e-5 m. */
         double pick = rnd_uniform(&r, 0, 3), sign = rnd_uniform(&r, 0, 1) < 0.5 ? -1 : 1;
@@ -120,7 +89,7 @@ int main(int argc, char **argv)
         for (int it = 0; it < 80 && ok; it++) {
             double s = it == 0 ? 0.0 : it == 1 ? 1.0 : 0.5 * (lo + hi);
             scale_excitation(&b, u0, s, buf);
-            tow_match_result m = verdict_at(ws, &ea, &eb, 0.0, &ok);
+            tow_match_result m = ref_verdict(ws, &ea, &eb, 0.0, &ok);
             x = m.x1_m;
             double g = x - target;
             if (it == 0)
@@ -139,8 +108,8 @@ int main(int argc, char **argv)
             adversarial += adv;
             in_band += fabs(x) <= TOW_MATCH_TIE_X_M;
             int ok_ref, ok_first;
-            tow_match_result ref = verdict_at(ws, &ea, &eb, TOW_MATCH_CERTIFY_RTOL_2, &ok_ref);
-            tow_match_result first = verdict_at(ws, &ea, &eb, 0.0, &ok_first);
+            tow_match_result ref = ref_verdict(ws, &ea, &eb, TOW_MATCH_CERTIFY_RTOL_2, &ok_ref);
+            tow_match_result first = ref_verdict(ws, &ea, &eb, 0.0, &ok_first);
             tow_match_result m1, m2;
             tow_match_play(&ea, &eb, 0, &m1);
             tow_match_play(&eb, &ea, 0, &m2);

@@ -17,24 +17,7 @@
 #include "tow_entry.h"
 #include "tow_rules.h"
 
-static tow_rules rules;
-
-static int setup(void **state)
-{
-    (void)state;
-    tow_diag_list d = {0};
-    int rc = tow_rules_read(TOW_SOURCE_ROOT "/constraints/rules.txt", &rules, &d);
-    tow_diag_print(&d, stderr);
-    tow_diag_free(&d);
-    return rc;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    tow_rules_free(&rules);
-    return 0;
-}
+#include "rules_fixture.h"
 
 /* The house muscle's text with its excitation block (and format) replaced,
  * and extra lines inside the muscle. */
@@ -482,5 +465,5 @@ int main(void)
         cmocka_unit_test(test_activation_integral_closed_form),
         cmocka_unit_test(test_optional_rules_close_the_loophole),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, rules_setup, rules_teardown);
 }

@@ -24,24 +24,7 @@
 #define CASES_PER_FAMILY 4000
 #define AGREE 1e-9
 
-static tow_rules rules;
-
-static int setup(void **state)
-{
-    (void)state;
-    tow_diag_list d = {0};
-    int rc = tow_rules_read(TOW_SOURCE_ROOT "/constraints/rules.txt", &rules, &d);
-    tow_diag_print(&d, stderr);
-    tow_diag_free(&d);
-    return rc;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    tow_rules_free(&rules);
-    return 0;
-}
+#include "rules_fixture.h"
 
 /* ---- Point sets -------------------------------------------------------------- */
 
@@ -172,5 +155,5 @@ int main(void)
         cmocka_unit_test(test_integral_closed_forms),
         cmocka_unit_test(test_integral_equals_quadrature),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, rules_setup, rules_teardown);
 }

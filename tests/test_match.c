@@ -5,37 +5,17 @@
 #include "engine_fixture.h"
 #include "random_entry.h"
 #include "tow_bracket.h"
+#include "match_reference.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-static void entry(tow_bracket_entry *e, const tow_muscle *m, const char *id, int seed)
-{
-    memset(e, 0, sizeof *e);
-    snprintf(e->id, sizeof e->id, "%s", id);
-    snprintf(e->file, sizeof e->file, "%s.msl", id);
-    e->muscle = m;
-    e->seed = seed;
-}
-
-/* The verdict of SPEC 5 on the reference run (rtol 1e-12) of left v right. */
+/* The verdict at rtol 1e-12, the tolerance issue 17's criterion names. */
 static tow_match_result reference(const tow_bracket_entry *l, const tow_bracket_entry *r)
 {
-    tow_sim_options o;
-    tow_match_sim_options(&o, 0);
-    o.rtol = 1e-12;
-    o.atol_x_m = 1e-14;
-    o.max_steps = 1000000;
-    tow_sim_result s;
-    assert_int_equal(tow_simulate(l->muscle, r->muscle, &o, &s, NULL), 0);
-    tow_match_result m;
-    memset(&m, 0, sizeof m);
-    m.ok = 1;
-    m.x1_m = s.x_final_m;
-    m.x_integral_m_s = s.x_integral_m_s;
-    m.excitation_integral_s[0] = s.excitation_integral[0];
-    m.excitation_integral_s[1] = s.excitation_integral[1];
-    tow_match_decide(&m, l, r);
+    int ok;
+    tow_match_result m = ref_verdict(NULL, l, r, 1e-12, &ok);
+    assert_true(ok);
     return m;
 }
 
@@ -53,8 +33,8 @@ static void wrong_winner_near_the_band(void **state)
     fixture_muscle(&a, "like", 500, 0.07, 0.23, 5, 5, 0.01, 0.04, TOW_FN_STEP, t1, u1, 3);
     fixture_muscle(&b, "steady", 350, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP, t2, u2, 2);
     tow_bracket_entry ea, eb;
-    entry(&ea, &a, "like", 1);
-    entry(&eb, &b, "steady", 2);
+    ref_entry(&ea, &a, "like", 1);
+    ref_entry(&eb, &b, "steady", 2);
     tow_match_result ref = reference(&ea, &eb);
     assert_true(ref.x1_m > 1.0028e-6 && ref.x1_m < 1.0030e-6);
     for (int side = 0; side < 2; side++) {
@@ -94,8 +74,8 @@ static void wrong_winner_of_a_999_point_entry(void **state)
     fixture_muscle(&b, "steady", 300.482177734375, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP,
                    t2, u2, 2);
     tow_bracket_entry ea, eb;
-    entry(&ea, &a, "spline999", 1);
-    entry(&eb, &b, "steady", 2);
+    ref_entry(&ea, &a, "spline999", 1);
+    ref_entry(&eb, &b, "steady", 2);
     tow_match_result ref = reference(&ea, &eb);
     assert_true(ref.x1_m < -6.1e-5 && ref.x1_m > -6.2e-5);
     tow_match_result m;
@@ -123,8 +103,8 @@ static void near_ties_have_the_reference_winner(void **state)
         random_legal_muscle(&a, "a", &r);
         random_legal_muscle(&b, "b", &r);
         tow_bracket_entry ea, eb;
-        entry(&ea, &a, "a", 1);
-        entry(&eb, &b, "b", 2);
+        ref_entry(&ea, &a, "a", 1);
+        ref_entry(&eb, &b, "b", 2);
         /* b's excitation times s in [0, 1]: at s = 0 b cannot pull */
         int n = b.excitation.n;
         double t[12], u0[12], y[12];
@@ -188,8 +168,8 @@ static void far_matches_are_decided_once(void **state)
         random_legal_muscle(&a, "a", &r);
         random_legal_muscle(&b, "b", &r);
         tow_bracket_entry ea, eb;
-        entry(&ea, &a, "a", 1);
-        entry(&eb, &b, "b", 2);
+        ref_entry(&ea, &a, "a", 1);
+        ref_entry(&eb, &b, "b", 2);
         tow_match_result m;
         tow_match_play(&ea, &eb, 0, &m);
         if (fabs(m.x1_m) > 1e-3) {
@@ -231,7 +211,7 @@ static void sample_entries_never_fail(void **state)
         assert_int_equal(tow_model_build(&f.muscles[0], &m[i], &d), 0);
         tow_msl_free(&f);
         tow_diag_free(&d);
-        entry(&e[i], &m[i], i < 10 ? names[i] : "house", i + 1);
+        ref_entry(&e[i], &m[i], i < 10 ? names[i] : "house", i + 1);
     }
     for (int i = 0; i < 11; i++)
         for (int j = i + 1; j < 11; j++) {
@@ -258,8 +238,8 @@ static void exact_zero_is_positive(void **state)
     fixture_muscle(&a, "a", 300, 0.1, 0.25, 0, 5, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
     fixture_muscle(&b, "b", 200, 0.08, 0.26, 10, 4, 0.012, 0.045, TOW_FN_STEP, NULL, NULL, 0);
     tow_bracket_entry ea, eb;
-    entry(&ea, &a, "a", 1);
-    entry(&eb, &b, "b", 2);
+    ref_entry(&ea, &a, "a", 1);
+    ref_entry(&eb, &b, "b", 2);
     for (int side = 0; side < 2; side++) {
         tow_match_result m;
         if (side == 0)
@@ -291,8 +271,8 @@ static void failure_loses_for_the_side_that_caused_it(void **state)
     tow_muscle_update_derived(&broken);
     fixture_house(&house, "house");
     tow_bracket_entry eb, eh;
-    entry(&eb, &broken, "broken", 1); /* even the better seed */
-    entry(&eh, &house, "house", 2);
+    ref_entry(&eb, &broken, "broken", 1); /* even the better seed */
+    ref_entry(&eh, &house, "house", 2);
     for (int side = 0; side < 2; side++) {
         tow_match_result m;
         if (side == 0)
@@ -333,8 +313,8 @@ static void failed_qualifying_pull_ranks_last(void **state)
     tow_bracket_entry e[4], eh;
     const char *ids[4] = {"a_weak", "b_weak", "c_weak", "d_broken"};
     for (int i = 0; i < 4; i++)
-        entry(&e[i], &m[i], ids[i], 0);
-    entry(&eh, &house, "house", 0);
+        ref_entry(&e[i], &m[i], ids[i], 0);
+    ref_entry(&eh, &house, "house", 0);
     eh.reference = 1;
     tow_bracket_seeding how = {.kind = TOW_BRACKET_SEEDING_PULL};
     tow_bracket_run_options run = {.threads = 1, .play = tow_match_play_fn};
