@@ -18,7 +18,8 @@
  * which bounds the tighter one's. The last certification tolerance decides
  * in any case (certain says whether its bound held the verdict). Most
  * matches are decided by their first run: only x(1) within about 1.4e-4 m
- * of the tie band replays.
+ * of the tie band replays. Two muscles that never pull (engine:
+ * tow_muscle_never_pulls) tie exactly, x(t) = 0, with nothing to bound.
  */
 #include "match_internal.h"
 
@@ -122,6 +123,17 @@ int tow_match_verdict_certain(double x1_m, double x1_bound_m, double x_integral_
            ai + x_integral_bound_m_s <= TOW_MATCH_TIE_X_INTEGRAL_M_S;
 }
 
+/* Is x(t) = 0 the exact solution of this match? Both muscles pull with
+ * zero force from the start at the centred path (tow_muscle_never_pulls),
+ * so nothing ever moves the block from x = 0. */
+static int at_rest_exactly(const tow_muscle *a, const tow_muscle *b, const tow_sim_options *opt)
+{
+    double path = TOW_PATH_LENGTH_M + opt->start_m; /* both paths, with the block at x0 = 0 */
+    return opt->motion == TOW_MOTION_FREE && opt->start_m == 0.0 && opt->speed_m_s == 0.0 &&
+           tow_muscle_never_pulls(a, path, opt->passive_on, opt->duration_s) &&
+           tow_muscle_never_pulls(b, path, opt->passive_on, opt->duration_s);
+}
+
 static tow_match_failure rule_for(tow_sim_blame b)
 {
     return b == TOW_BLAME_MUSCLE1 ? TOW_MATCH_FAILED_LEFT_LOSES
@@ -181,9 +193,16 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
     take_result(out, &res, &last, bound);
     tow_sim_result_free(&res);
 
+    /* Two muscles that never pull leave the block at rest: x = 0 exactly,
+     * no error to bound (the run agrees, or the usual certification runs). */
+    if (out->x1_m == 0.0 && out->x_integral_m_s == 0.0 && out->support_hits == 0 &&
+        at_rest_exactly(a, b, &last.opt)) {
+        out->x1_bound_m = 0.0;
+        out->x_integral_bound_m_s = 0.0;
+    }
     /* Certification: tighter ERK runs until the verdict is certain. */
     const double ladder[2] = {TOW_MATCH_CERTIFY_RTOL_1, TOW_MATCH_CERTIFY_RTOL_2};
-    out->certain = tow_match_verdict_certain(out->x1_m, bound, out->x_integral_m_s,
+    out->certain = tow_match_verdict_certain(out->x1_m, out->x1_bound_m, out->x_integral_m_s,
                                              out->x_integral_bound_m_s);
     for (int k = 0; k < 2 && !out->certain; k++) {
         if (ladder[k] >= last.opt.rtol)

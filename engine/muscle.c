@@ -221,3 +221,21 @@ double tow_initial_fiber_length_norm(const tow_muscle *m, double mt_length_m, in
     }
     return 0.5 * (lo + hi);
 }
+
+int tow_muscle_never_pulls(const tow_muscle *m, double mt_length_m, int passive_on,
+                           double duration_s)
+{
+    if (passive_on)
+        return 0; /* the passive force may hold the tendon taut from the start */
+    double l = tow_initial_fiber_length_norm(m, mt_length_m, 0);
+    if (tow_tendon_force_norm(m, mt_length_m, l) != 0.0)
+        return 0; /* (never: the initial state has the tendon at slack) */
+    /* With no tendon force, F = 0 in SPEC 2.7 and the fiber velocity is 0
+     * for A = 0, negative for A > 0: then only a fiber held at its floor
+     * stays. Where it stays, the tendon stays slack, so F stays 0. */
+    if (l <= m->fiber_length_min_norm)
+        return 1;
+    if (tow_function_eval(&m->active_curve, l) <= 0.0)
+        return 1;
+    return tow_muscle_excitation_integral(m, 0.0, duration_s) == 0.0;
+}

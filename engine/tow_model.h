@@ -186,4 +186,14 @@ int tow_muscle_activation_integral(const tow_muscle *m, double t0, double t1, do
 /* Integral of the clamped excitation over [t0, t1]. */
 double tow_muscle_excitation_integral(const tow_muscle *m, double t0, double t1);
 
+/* 1 when the muscle, from the initial state of SPEC 2.9 with its path held
+ * at mt_length_m, pulls with exactly zero tendon force until duration_s:
+ * passive force off, and its fiber (tendon at slack) cannot shorten because
+ * it is held at its floor, has no active force at that length (FA~ = 0), or
+ * has no excitation before duration_s. Two such muscles on a block at rest
+ * leave it at rest: x(t) = 0 is then the exact solution, not a numerical
+ * one (bracket/match_runs.c certifies such ties without replays). Pure. */
+int tow_muscle_never_pulls(const tow_muscle *m, double mt_length_m, int passive_on,
+                           double duration_s);
+
 #endif

@@ -333,6 +333,84 @@ static void failed_qualifying_pull_ranks_last(void **state)
     tow_match_thread_done();
 }
 
+/* Muscles that never pull (tow_muscle_never_pulls): fibers beyond the
+ * active range at slack (l0 6 cm on a 30 cm path with a 19 cm tendon:
+ * l~ = 1.83, where the default fAL is at most 0), a tendon longer than the
+ * path (fiber at its floor), no excitation at all, or only zeros. (At
+ * l~ = 4 the default curve's extrapolation is positive again: that fiber
+ * pulls, weakly.) Two of them leave the block at rest,
+ * x(t) = 0 exactly, which the tightest run shows as well; the tie is then
+ * certain from the first run (it used to take two replays and stay
+ * uncertain: a bound can never shrink to an exact 0). A muscle that pulls,
+ * or passive force, is none of them. */
+static void ties_of_muscles_that_never_pull_are_exact(void **state)
+{
+    (void)state;
+    static const double t_on[] = {0, 0.2}, u_on[] = {1, 1};
+    static const double t_off[] = {0, 0.5}, u_off[] = {0, 0};
+    enum { N = 4 };
+    tow_muscle m[N + 1];
+    fixture_muscle(&m[0], "beyond", 900, 0.06, 0.19, 0, 5, 0.01, 0.04, TOW_FN_STEP, t_on, u_on, 2);
+    fixture_muscle(&m[1], "slack", 900, 0.10, 0.32, 10, 5, 0.01, 0.04, TOW_FN_STEP, t_on, u_on, 2);
+    fixture_muscle(&m[2], "none", 350, 0.10, 0.20, 0, 5, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
+    fixture_muscle(&m[3], "zeros", 350, 0.10, 0.20, 0, 5, 0.015, 0.05, TOW_FN_STEP, t_off, u_off, 2);
+    fixture_house(&m[N], "house");
+    const double path = TOW_PATH_LENGTH_M;
+    double l_beyond = tow_initial_fiber_length_norm(&m[0], path, 0);
+    assert_true(l_beyond > 1.62 && l_beyond < 2.0); /* fAL <= 0 there */
+    assert_true(tow_initial_fiber_length_norm(&m[1], path, 0) == m[1].fiber_length_min_norm);
+    for (int i = 0; i < N; i++) {
+        assert_true(tow_muscle_never_pulls(&m[i], path, 0, 1.0));
+        assert_false(tow_muscle_never_pulls(&m[i], path, 1, 1.0)); /* passive force on */
+    }
+    assert_false(tow_muscle_never_pulls(&m[N], path, 0, 1.0));
+    assert_true(tow_muscle_never_pulls(&m[N], path, 0, 0.5)); /* the house is off until 0.5 s */
+    tow_muscle far;
+    fixture_muscle(&far, "far", 900, 0.05, 0.10, 0, 5, 0.01, 0.04, TOW_FN_STEP, t_on, u_on, 2);
+    assert_true(tow_initial_fiber_length_norm(&far, path, 0) == 4.0);
+    assert_false(tow_muscle_never_pulls(&far, path, 0, 1.0));
+    tow_muscle_free(&far);
+
+    static const char *ids[N + 1] = {"beyond", "slack", "none", "zeros", "house"};
+    tow_bracket_entry e[N + 1];
+    for (int i = 0; i <= N; i++)
+        ref_entry(&e[i], &m[i], ids[i], i + 1);
+    tow_sim_options tight;
+    tow_match_sim_options(&tight, 0);
+    tight.rtol = 1e-12;
+    tight.atol_x_m = 1e-14;
+    for (int i = 0; i < N; i++) {
+        for (int j = 0; j < N; j++) {
+            if (i == j)
+                continue;
+            tow_sim_result res;
+            assert_int_equal(tow_simulate(&m[i], &m[j], &tight, &res, NULL), 0);
+            assert_true(res.x_final_m == 0.0 && res.x_integral_m_s == 0.0);
+            assert_true(res.peak_force_N[0] == 0.0 && res.peak_force_N[1] == 0.0);
+            tow_sim_result_free(&res);
+            tow_match_result ref = reference(&e[i], &e[j]), got;
+            tow_match_play(&e[i], &e[j], 0, &got);
+            assert_int_equal(got.runs, 1);
+            assert_true(got.certain);
+            assert_true(got.x1_m == 0.0 && got.x_integral_m_s == 0.0);
+            assert_true(got.x1_bound_m == 0.0);
+            assert_int_equal(got.winner_side, ref.winner_side);
+            assert_int_equal(got.tiebreak, ref.tiebreak);
+            assert_true(got.tiebreak == TOW_MATCH_TIEBREAK_EXCITATION ||
+                        got.tiebreak == TOW_MATCH_TIEBREAK_SEED);
+            tow_match_result_free(&ref);
+            tow_match_result_free(&got);
+        }
+        /* against a muscle that pulls: an ordinary match */
+        tow_match_result got;
+        tow_match_play(&e[i], &e[N], 0, &got);
+        assert_true(got.x1_m > 1e-3 && got.x1_bound_m > 0.0);
+        tow_match_result_free(&got);
+    }
+    for (int i = 0; i <= N; i++)
+        tow_muscle_free(&m[i]);
+}
+
 /* The certainty test itself, on numbers: the verdict stands only when the
  * whole interval x1 +- bound is on one side of each band edge. */
 static void certainty_of_a_verdict(void **state)
@@ -361,6 +439,7 @@ int main(void)
         cmocka_unit_test(failure_loses_for_the_side_that_caused_it),
         cmocka_unit_test(failed_qualifying_pull_ranks_last),
         cmocka_unit_test(certainty_of_a_verdict),
+        cmocka_unit_test(ties_of_muscles_that_never_pull_are_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
