@@ -58,16 +58,19 @@ struct tow_integrator {
 
 /* ---- Callbacks: array views of the vectors ---------------------------------- */
 
+/* Every vector here is a serial one (ours, or a clone of ours), so its
+ * data is read with nvector_serial's macro: N_VGetArrayPointer is two calls
+ * into Debian's unoptimized library, on every evaluation. */
 static int rhs_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *p)
 {
     tow_integrator *it = p;
-    return it->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->user);
+    return it->rhs(t, NV_DATA_S(y), NV_DATA_S(ydot), it->user);
 }
 
 static int roots_adapter(sunrealtype t, N_Vector y, sunrealtype *g, void *p)
 {
     tow_integrator *it = p;
-    return it->roots(t, N_VGetArrayPointer(y), g, it->user);
+    return it->roots(t, NV_DATA_S(y), g, it->user);
 }
 
 /* SUNDIALS prints its errors on stderr by default; keep the text instead so

@@ -89,7 +89,22 @@ static void scale(sunrealtype c, N_Vector x, N_Vector z)
     }
 }
 
-/* z = sum of c[k] X[k], accumulated term by term from k = 0. */
+/* The sum of c[k] X[k] for k >= 1 added to acc, element by element in
+ * order of k, for vectors of N elements. With N a constant the compiler
+ * keeps acc in registers for the whole sum. */
+#define ADD_TERMS(N)                                                        \
+    do {                                                                    \
+        for (int k = 1; k < nvec; k++) {                                    \
+            const sunrealtype *xk = DATA(X[k]);                             \
+            sunrealtype ck = c[k];                                          \
+            for (int i = 0; i < (N); i++) acc[i] += ck * xk[i];             \
+        }                                                                   \
+    } while (0)
+
+/* z = sum of c[k] X[k], accumulated term by term from k = 0. The match's
+ * state has 7 or 9 elements: those lengths sum in registers and store z
+ * once, the same additions in the same order as storing after every term
+ * (so the same bits), unless a later term is z itself. */
 static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
 {
     if (nvec < 1)
@@ -104,7 +119,20 @@ static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
     }
     sunindextype n = LEN(z);
     sunrealtype *zd = DATA(z);
-    if (!(X[0] == z && c[0] == 1.0)) { /* z = c0 X0 first (in place when X0 is z) */
+    int in_place = X[0] == z && c[0] == 1.0; /* z += the sum from k = 1 */
+    int aliased = 0;
+    for (int k = 1; k < nvec; k++)
+        aliased |= X[k] == z;
+    if (!aliased && (n == 7 || n == 9)) {
+        sunrealtype acc[9];
+        const sunrealtype *x0 = DATA(X[0]);
+        for (int i = 0; i < n; i++) acc[i] = in_place ? zd[i] : c[0] * x0[i];
+        if (n == 7) ADD_TERMS(7);
+        else ADD_TERMS(9);
+        for (int i = 0; i < n; i++) zd[i] = acc[i];
+        return 0;
+    }
+    if (!in_place) { /* z = c0 X0 first (in place when X0 is z) */
         const sunrealtype *x0 = DATA(X[0]);
         for (sunindextype i = 0; i < n; i++) zd[i] = c[0] * x0[i];
     }

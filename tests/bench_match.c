@@ -7,10 +7,18 @@
  *                                   fastest of TIMING_REPEATS runs
  *   x1_error_max_m                  largest |x(1) - x_tight(1)|, x_tight: ERK at rtol 1e-12
  *   steps_median, rhs_evals_median  integrator work per match
+ *   dp45_*                          the same for the baseline of issue 16, a
+ *                                   hand-written Dormand-Prince 5(4) (dp45.h),
+ *                                   timed on the same pairs in the same loop:
+ *                                   each repeat plays the match, then the
+ *                                   baseline, so interference on a shared
+ *                                   machine falls on both alike
+ *   match_over_dp45_median          match_us_median / dp45_us_median
  *
  * Usage: bench_match [PAIRS] [SEED] [bdf|erk] */
 #include "random_entry.h"
 #include "tow_bracket.h"
+#include "dp45.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -49,6 +57,10 @@ int main(int argc, char **argv)
     tow_bracket_entry *e = calloc((size_t)2 * n, sizeof *e);
     double *us = malloc((size_t)n * sizeof *us), *steps = malloc((size_t)n * sizeof *steps);
     double *rhs = malloc((size_t)n * sizeof *rhs);
+    double *dp_us = malloc((size_t)n * sizeof *dp_us), *dp_steps = malloc((size_t)n * sizeof *dp_steps);
+    double *dp_rhs_evals = malloc((size_t)n * sizeof *dp_rhs_evals);
+    double dp_err_max = 0.0;
+    int dp_failures = 0;
     rnd_state r = {seed};
     for (int i = 0; i < 2 * n; i++) {
         random_legal_muscle(&m[i], "m", &r);
@@ -79,6 +91,15 @@ int main(int argc, char **argv)
         hits += res.support_hits > 0;
         steps[i] = (double)res.steps;
         rhs[i] = (double)res.rhs_evals;
+        dp45_result dr;
+        if (dp45_simulate(e[2 * i].muscle, e[2 * i + 1].muscle, &dr) != 0) {
+            dp_failures++;
+            dr.steps = dr.rhs_evals = 0;
+        } else if (fabs(dr.x1_m - ref.x_final_m) > dp_err_max) {
+            dp_err_max = fabs(dr.x1_m - ref.x_final_m);
+        }
+        dp_steps[i] = (double)dr.steps;
+        dp_rhs_evals[i] = (double)dr.rhs_evals;
     }
     tow_sim_workspace_free(ws);
     tow_sim_workspace *timing_ws = tow_sim_workspace_create();
@@ -87,8 +108,14 @@ int main(int argc, char **argv)
      * shared machine a single run picks up other processes' interference,
      * which is not the match's cost. */
     for (int i = 0; i < n; i++) {
-        us[i] = INFINITY;
+        us[i] = dp_us[i] = INFINITY;
         for (int rep = 0; rep < TIMING_REPEATS; rep++) {
+            double d0 = now_us();
+            dp45_result dr;
+            dp45_simulate(e[2 * i].muscle, e[2 * i + 1].muscle, &dr);
+            double d1 = now_us();
+            if (d1 - d0 < dp_us[i])
+                dp_us[i] = d1 - d0;
             double t0 = now_us(), t1;
             if (solver == TOW_SOLVER_ERK) {
                 tow_match_result mr;
@@ -115,8 +142,17 @@ int main(int argc, char **argv)
     printf("x1_error_max_m: %.3g\n", err_max);
     printf("steps_median: %.0f\n", percentile(steps, n, 0.5));
     printf("rhs_evals_median: %.0f\n", percentile(rhs, n, 0.5));
+    double match_median = percentile(us, n, 0.5), dp_median = percentile(dp_us, n, 0.5);
+    printf("dp45_us_median: %.0f\n", dp_median);
+    printf("dp45_us_p95: %.0f\n", percentile(dp_us, n, 0.95));
+    printf("dp45_x1_error_max_m: %.3g\n", dp_err_max);
+    printf("dp45_steps_median: %.0f\n", percentile(dp_steps, n, 0.5));
+    printf("dp45_rhs_evals_median: %.0f\n", percentile(dp_rhs_evals, n, 0.5));
+    printf("dp45_failures: %d\n", dp_failures);
+    printf("match_over_dp45_median: %.2f\n", match_median / dp_median);
     for (int i = 0; i < 2 * n; i++)
         tow_muscle_free(&m[i]);
     free(m); free(e); free(us); free(steps); free(rhs);
-    return failures ? 1 : 0;
+    free(dp_us); free(dp_steps); free(dp_rhs_evals);
+    return failures || dp_failures ? 1 : 0;
 }

@@ -1,6 +1,7 @@
-/* bench_dp45.c - the baseline issue 16 measures the match against: a
+/* dp45.h - the baseline issue 16 measures the match against: a
  * hand-written Dormand-Prince 5(4) integrator of the same model at the
- * engine's tolerance, on the same random legal pairs as bench_match.
+ * engine's tolerance (bench_match times it on the same pairs, interleaved
+ * with the matches, so both see the same machine).
  *
  * A benchmark, never used by the product (the engine integrates with
  * SUNDIALS only). It is what a careful programmer writes without a library:
@@ -12,28 +13,19 @@
  * right-hand side; a support contact (none of the bench pairs has one) is
  * found by halving the step and held while the net force presses. Same
  * tolerances as the engine: rtol 3e-8, 3e-10 m on x, ten times that on
- * the velocity, the largest step 10 ms.
- *
- *   dp45_us_median, dp45_us_p95   wall time per pair, the fastest of
- *                                 TIMING_REPEATS runs, one core
- *   dp45_x1_error_max_m           largest |x(1) - x_tight(1)|, x_tight: the
- *                                 engine at rtol 1e-10 (as bench_match)
- *   dp45_steps_median, dp45_rhs_evals_median
- *
- * Usage: bench_dp45 [PAIRS] [SEED] */
-#include "random_entry.h"
+ * the velocity, the largest step 10 ms. */
+#ifndef TOW_DP45_H
+#define TOW_DP45_H
+
 #include "tow_bracket.h"
 
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-#define TIMING_REPEATS 5
-#define N 7                         /* x, v, integral of x, a1, l1, a2, l2 */
-#define RTOL 3e-8
-#define ATOL_X 3e-10
-#define MAX_STEP_S 0.01
+#define DP_N 7                         /* x, v, integral of x, a1, l1, a2, l2 */
+#define DP_RTOL 3e-8
+#define DP_ATOL_X 3e-10
+#define DP_MAX_STEP_S 0.01
 
 typedef struct {
     const tow_muscle *m[2];         /* muscle 1 (left), muscle 2 (right) */
@@ -45,7 +37,7 @@ typedef struct {
 
 /* The model's right-hand side: excitations as right limits at the
  * interval's start, left limits inside it (as the engine reads them). */
-static void rhs(dp_system *s, double t, const double *y, double *f, double *net_force)
+static void dp_rhs(dp_system *s, double t, const double *y, double *f, double *net_force)
 {
     double x = s->at_support ? s->at_support * TOW_SUPPORT_GAP_M : y[0];
     double F[2];
@@ -84,9 +76,9 @@ static const double A71 = 35.0 / 384, A73 = 500.0 / 1113, A74 = 125.0 / 192,
 static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920,
                     E5 = -17253.0 / 339200, E6 = 22.0 / 525, E7 = -1.0 / 40;
 
-static double atol_of(int i)
+static double dp_atol_of(int i)
 {
-    return i == 1 ? 10.0 * ATOL_X : ATOL_X;
+    return i == 1 ? 10.0 * DP_ATOL_X : DP_ATOL_X;
 }
 
 /* One step of size h from (t, y) with k1 = f(t, y): the new state, k7 = f
@@ -94,62 +86,62 @@ static double atol_of(int i)
 static double dp_step(dp_system *s, double t, const double *y, const double *k1, double h,
                       double *ynew, double *k7)
 {
-    double k2[N], k3[N], k4[N], k5[N], k6[N], w[N], net;
-    for (int i = 0; i < N; i++) w[i] = y[i] + h * A21 * k1[i];
-    rhs(s, t + C2 * h, w, k2, &net);
-    for (int i = 0; i < N; i++) w[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-    rhs(s, t + C3 * h, w, k3, &net);
-    for (int i = 0; i < N; i++) w[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-    rhs(s, t + C4 * h, w, k4, &net);
-    for (int i = 0; i < N; i++)
+    double k2[DP_N], k3[DP_N], k4[DP_N], k5[DP_N], k6[DP_N], w[DP_N], net;
+    for (int i = 0; i < DP_N; i++) w[i] = y[i] + h * A21 * k1[i];
+    dp_rhs(s, t + C2 * h, w, k2, &net);
+    for (int i = 0; i < DP_N; i++) w[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+    dp_rhs(s, t + C3 * h, w, k3, &net);
+    for (int i = 0; i < DP_N; i++) w[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+    dp_rhs(s, t + C4 * h, w, k4, &net);
+    for (int i = 0; i < DP_N; i++)
         w[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-    rhs(s, t + C5 * h, w, k5, &net);
-    for (int i = 0; i < N; i++)
+    dp_rhs(s, t + C5 * h, w, k5, &net);
+    for (int i = 0; i < DP_N; i++)
         w[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-    rhs(s, t + h, w, k6, &net);
-    for (int i = 0; i < N; i++)
+    dp_rhs(s, t + h, w, k6, &net);
+    for (int i = 0; i < DP_N; i++)
         ynew[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] +
                               A76 * k6[i]);
-    rhs(s, t + h, ynew, k7, &net);
+    dp_rhs(s, t + h, ynew, k7, &net);
     double sum = 0.0;
-    for (int i = 0; i < N; i++) {
+    for (int i = 0; i < DP_N; i++) {
         double e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] +
                         E7 * k7[i]);
-        double sc = atol_of(i) + RTOL * fmax(fabs(y[i]), fabs(ynew[i]));
+        double sc = dp_atol_of(i) + DP_RTOL * fmax(fabs(y[i]), fabs(ynew[i]));
         sum += (e / sc) * (e / sc);
     }
-    return sqrt(sum / N);
+    return sqrt(sum / DP_N);
 }
 
 /* Hairer's starting step (II.4): from the sizes of y, f and an Euler step. */
-static double initial_step(dp_system *s, double t, const double *y, const double *f0,
+static double dp_initial_step(dp_system *s, double t, const double *y, const double *f0,
                            double h_max)
 {
-    double d0 = 0, d1 = 0, y1[N], f1[N], net;
-    for (int i = 0; i < N; i++) {
-        double sc = atol_of(i) + RTOL * fabs(y[i]);
+    double d0 = 0, d1 = 0, y1[DP_N], f1[DP_N], net;
+    for (int i = 0; i < DP_N; i++) {
+        double sc = dp_atol_of(i) + DP_RTOL * fabs(y[i]);
         d0 += (y[i] / sc) * (y[i] / sc);
         d1 += (f0[i] / sc) * (f0[i] / sc);
     }
-    d0 = sqrt(d0 / N);
-    d1 = sqrt(d1 / N);
+    d0 = sqrt(d0 / DP_N);
+    d1 = sqrt(d1 / DP_N);
     double h0 = d0 < 1e-5 || d1 < 1e-5 ? 1e-6 : 0.01 * d0 / d1;
     h0 = fmin(h0, h_max);
-    for (int i = 0; i < N; i++) y1[i] = y[i] + h0 * f0[i];
-    rhs(s, t + h0, y1, f1, &net);
+    for (int i = 0; i < DP_N; i++) y1[i] = y[i] + h0 * f0[i];
+    dp_rhs(s, t + h0, y1, f1, &net);
     double d2 = 0;
-    for (int i = 0; i < N; i++) {
-        double sc = atol_of(i) + RTOL * fabs(y[i]);
+    for (int i = 0; i < DP_N; i++) {
+        double sc = dp_atol_of(i) + DP_RTOL * fabs(y[i]);
         d2 += ((f1[i] - f0[i]) / sc) * ((f1[i] - f0[i]) / sc);
     }
-    d2 = sqrt(d2 / N) / h0;
+    d2 = sqrt(d2 / DP_N) / h0;
     double dm = fmax(d1, d2);
     double h1 = dm <= 1e-15 ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / dm, 1.0 / 5);
     return fmin(fmin(100 * h0, h1), h_max);
 }
 
 /* Breakpoints of both excitations in (0, 1), then 1. */
-static int breakpoints(const tow_muscle *m[2], double *out, int cap)
+static int dp_breakpoints(const tow_muscle *m[2], double *out, int cap)
 {
     int n = 0;
     for (int i = 0; i < 2; i++)
@@ -175,27 +167,27 @@ static int breakpoints(const tow_muscle *m[2], double *out, int cap)
 typedef struct {
     double x1_m;                    /* x at t = 1 s */
     long steps, rhs_evals;          /* accepted steps, evaluations */
-} run_result;
+} dp45_result;
 
-static int simulate(const tow_muscle *m1, const tow_muscle *m2, run_result *out)
+static int dp45_simulate(const tow_muscle *m1, const tow_muscle *m2, dp45_result *out)
 {
     dp_system s;
     memset(&s, 0, sizeof s);
     s.m[0] = m1;
     s.m[1] = m2;
-    double y[N] = {0}, f[N], ynew[N], fnew[N], net;
+    double y[DP_N] = {0}, f[DP_N], ynew[DP_N], fnew[DP_N], net;
     y[4] = tow_initial_fiber_length_norm(m1, TOW_PATH_LENGTH_M, 0);
     y[6] = tow_initial_fiber_length_norm(m2, TOW_PATH_LENGTH_M, 0);
     const tow_muscle *m[2] = {m1, m2};
     double bp[64];
-    int nbp = breakpoints(m, bp, 64);
+    int nbp = dp_breakpoints(m, bp, 64);
     double t = 0.0, err_old = 1e-4;
     long steps = 0;
     for (int k = 0; k < nbp; k++) {
         double t_stop = bp[k];
         s.t0 = t;
-        rhs(&s, t, y, f, &net);                 /* right limits at the restart */
-        double h = initial_step(&s, t, y, f, fmin(MAX_STEP_S, t_stop - t));
+        dp_rhs(&s, t, y, f, &net);                 /* right limits at the restart */
+        double h = dp_initial_step(&s, t, y, f, fmin(DP_MAX_STEP_S, t_stop - t));
         while (t < t_stop) {
             int last = t + h >= t_stop - 1e-14 * fmax(1.0, fabs(t));
             double hh = last ? t_stop - t : h;
@@ -224,11 +216,11 @@ static int simulate(const tow_muscle *m1, const tow_muscle *m2, run_result *out)
             memcpy(f, fnew, sizeof f);          /* first same as last */
             steps++;
             if (s.at_support) {                 /* leaves when the force pulls it away */
-                rhs(&s, t, y, f, &net);
+                dp_rhs(&s, t, y, f, &net);
                 if (net * s.at_support < 0)
                     s.at_support = 0;
             }
-            h = fmin(MAX_STEP_S, hh * fac);
+            h = fmin(DP_MAX_STEP_S, hh * fac);
         }
     }
     out->x1_m = s.at_support ? s.at_support * TOW_SUPPORT_GAP_M : y[0];
@@ -237,72 +229,4 @@ static int simulate(const tow_muscle *m1, const tow_muscle *m2, run_result *out)
     return 0;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double percentile(double *v, int n, double p)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return v[(int)(p * (n - 1) + 0.5)];
-}
-
-static double now_us(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
-}
-
-int main(int argc, char **argv)
-{
-    int n = argc > 1 ? atoi(argv[1]) : 200;
-    unsigned long long seed = argc > 2 ? strtoull(argv[2], NULL, 10) : 20261214ull;
-    if (n < 1)
-        n = 200;
-    tow_muscle *m = calloc((size_t)2 * n, sizeof *m);
-    double *us = malloc((size_t)n * sizeof *us), *steps = malloc((size_t)n * sizeof *steps);
-    double *evals = malloc((size_t)n * sizeof *evals);
-    rnd_state r = {seed}; /* the pairs of bench_match */
-    for (int i = 0; i < 2 * n; i++)
-        random_legal_muscle(&m[i], "m", &r);
-    tow_sim_workspace *ws = tow_sim_workspace_create();
-    tow_sim_options tight;
-    tow_match_sim_options(&tight, 0);
-    tight.rtol = 1e-10;
-    tight.atol_x_m = 1e-12;
-    double err_max = 0.0;
-    int failures = 0;
-    for (int i = 0; i < n; i++) {
-        tow_sim_result ref;
-        run_result rr;
-        failures += tow_simulate_in(ws, &m[2 * i], &m[2 * i + 1], &tight, &ref, NULL) != 0;
-        if (simulate(&m[2 * i], &m[2 * i + 1], &rr) != 0) {
-            failures++;
-            continue;
-        }
-        err_max = fmax(err_max, fabs(rr.x1_m - ref.x_final_m));
-        steps[i] = (double)rr.steps;
-        evals[i] = (double)rr.rhs_evals;
-        us[i] = INFINITY;
-        for (int rep = 0; rep < TIMING_REPEATS; rep++) {
-            double t0 = now_us();
-            simulate(&m[2 * i], &m[2 * i + 1], &rr);
-            double dt = now_us() - t0;
-            us[i] = fmin(us[i], dt);
-        }
-    }
-    tow_sim_workspace_free(ws);
-    printf("dp45_us_median: %.0f\n", percentile(us, n, 0.5));
-    printf("dp45_us_p95: %.0f\n", percentile(us, n, 0.95));
-    printf("dp45_x1_error_max_m: %.3g\n", err_max);
-    printf("dp45_steps_median: %.0f\n", percentile(steps, n, 0.5));
-    printf("dp45_rhs_evals_median: %.0f\n", percentile(evals, n, 0.5));
-    printf("dp45_failures: %d\n", failures);
-    for (int i = 0; i < 2 * n; i++)
-        tow_muscle_free(&m[i]);
-    free(m); free(us); free(steps); free(evals);
-    return failures ? 1 : 0;
-}
+#endif
