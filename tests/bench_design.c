@@ -10,6 +10,10 @@
  *                             tow_match_play on models already built: the floor
  *   design_overhead_ratio     the two medians' ratio
  *   design_steps_median       integrator steps per match of the candidates
+ *   design_us_per_step_median  a design evaluation's wall time over the solver
+ *                             steps of its matches: compared with bench_match's
+ *                             match_us_per_step_median, the cost of a match for
+ *                             the work it is, whatever its excitation
  *
  * The candidates are the search's structured starts (pulse trains with ~100
  * breakpoints, the excitations the search really plays) against the default
@@ -77,6 +81,7 @@ int main(int argc, char **argv)
     double *eval_us = malloc((size_t)count * sizeof *eval_us);
     double *direct_us = malloc((size_t)count * sizeof *direct_us);
     double *steps = malloc((size_t)count * field.count * sizeof *steps);
+    double *per_step_us = malloc((size_t)count * sizeof *per_step_us);
     int steps_n = 0;
     for (int c = 0; c < count; c++) {
         eval_us[c] = direct_us[c] = 1e300;
@@ -107,6 +112,7 @@ int main(int argc, char **argv)
             snprintf(player[j].id, sizeof player[j].id, "designed");
             player[j].muscle = &en[j].model;
         }
+        long eval_steps = 0;
         for (int rep = 0; rep < TIMING_REPEATS; rep++) {
             double t0 = now_us();
             for (int j = 0; j <= pb.variants; j++)
@@ -115,12 +121,16 @@ int main(int argc, char **argv)
                     tow_match_play(&player[j], &field.entries[i], 0, &r);
                     if (rep == 0 && j == 0)
                         steps[steps_n++] = (double)r.steps;
+                    if (rep == 0)
+                        eval_steps += r.steps;
                     tow_match_result_free(&r);
                 }
             double t1 = now_us();
             if ((t1 - t0) / per_eval < direct_us[c])
                 direct_us[c] = (t1 - t0) / per_eval;
         }
+        /* the evaluation plays these matches, and only these */
+        per_step_us[c] = eval_us[c] * (double)per_eval / (double)(eval_steps > 0 ? eval_steps : 1);
         for (int j = 0; j <= pb.variants; j++)
             tow_entry_free(&en[j]);
         free(v);
@@ -133,11 +143,13 @@ int main(int argc, char **argv)
     printf("design_direct_match_us_median: %.0f\n", dd);
     printf("design_overhead_ratio: %.3f\n", de / dd);
     printf("design_steps_median: %.0f\n", median(steps, steps_n));
+    printf("design_us_per_step_median: %.3f\n", median(per_step_us, count));
     free(pts);
     free(names);
     free(eval_us);
     free(direct_us);
     free(steps);
+    free(per_step_us);
     tow_design_field_free(&field);
     tow_rules_free(&rules);
     return 0;

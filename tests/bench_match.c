@@ -7,6 +7,7 @@
  *                                   fastest of TIMING_REPEATS runs
  *   x1_error_max_m                  largest |x(1) - x_tight(1)|, x_tight: ERK at rtol 1e-12
  *   steps_median, rhs_evals_median  integrator work per match
+ *   match_us_per_step_median        per pair, its time over its steps
  *   dp45_*                          the same for the baseline of issue 16, a
  *                                   hand-written Dormand-Prince 5(4) (dp45.h),
  *                                   timed on the same pairs in the same loop:
@@ -132,6 +133,9 @@ int main(int argc, char **argv)
         }
     }
     tow_sim_workspace_free(timing_ws);
+    double *per_step = malloc((size_t)n * sizeof *per_step);
+    for (int i = 0; i < n; i++)
+        per_step[i] = us[i] / (steps[i] > 0 ? steps[i] : 1); /* before they are sorted */
     tow_match_thread_done();
     printf("solver: %s\n", solver == TOW_SOLVER_BDF ? "cvode-bdf" : "arkode-erk-cash-karp45");
     printf("pairs: %d\n", n);
@@ -139,6 +143,7 @@ int main(int argc, char **argv)
     printf("solver_failures: %d\n", failures);
     printf("match_us_median: %.0f\n", percentile(us, n, 0.5));
     printf("match_us_p95: %.0f\n", percentile(us, n, 0.95));
+    printf("match_us_per_step_median: %.3f\n", percentile(per_step, n, 0.5));
     printf("x1_error_max_m: %.3g\n", err_max);
     printf("steps_median: %.0f\n", percentile(steps, n, 0.5));
     printf("rhs_evals_median: %.0f\n", percentile(rhs, n, 0.5));
@@ -153,6 +158,6 @@ int main(int argc, char **argv)
     for (int i = 0; i < 2 * n; i++)
         tow_muscle_free(&m[i]);
     free(m); free(e); free(us); free(steps); free(rhs);
-    free(dp_us); free(dp_steps); free(dp_rhs_evals);
+    free(dp_us); free(dp_steps); free(dp_rhs_evals); free(per_step);
     return failures || dp_failures ? 1 : 0;
 }
