@@ -7,6 +7,7 @@
 #include "tow_report.h"
 
 #include <limits.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -201,13 +202,36 @@ static int write_entry_copies(tow_outdir *out, const field *f, tow_diag_list *di
 /* entries/, bracket.txt, index.html, results.json (last: the record of a
  * finished run), then the manifest, which also removes what an earlier run
  * made and this one did not make again. On success the text moves to *text. */
+typedef struct {
+    const tow_report *rep;          /* read only, shared */
+    char *html;                     /* the page, NULL when out of memory */
+} page_job;
+
+static void *render_page(void *p)
+{
+    page_job *job = p;
+    job->html = tow_report_html(job->rep);
+    return NULL;
+}
+
 static int write_outputs(const tow_competition_options *opt, tow_outdir *out,
                          const tow_report *rep, const field *f, char **text_out)
 {
     tow_diag_list diag = {0};
+    /* The page and results.json are pure functions of the report and each
+     * takes seconds for a large league (a 1,000-entry league: 96 MB and
+     * 322 MB): with --jobs above 1 the page renders on a second thread
+     * meanwhile. The bytes are the same either way. */
+    page_job job = {rep, NULL};
+    pthread_t page_thread;
+    int threaded = opt->threads > 1 && pthread_create(&page_thread, NULL, render_page, &job) == 0;
+    if (!threaded)
+        render_page(&job);
     char *text = tow_report_text(rep);
-    char *html = tow_report_html(rep);
     char *json = tow_report_results_json(rep);
+    if (threaded)
+        pthread_join(page_thread, NULL);
+    char *html = job.html;
     int rc = 0;
     if (!text || !html || !json) {
         say(opt, "out of memory writing the report");
