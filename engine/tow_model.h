@@ -192,7 +192,7 @@ double tow_muscle_excitation_integral(const tow_muscle *m, double t0, double t1)
  * it is held at its floor, has no active force at that length (FA~ = 0), or
  * has no excitation before duration_s. Two such muscles on a block at rest
  * leave it at rest: x(t) = 0 is then the exact solution, not a numerical
- * one (bracket/match_runs.c certifies such ties without replays). Pure. */
+ * one, a tie with no numerical error to bound. Pure. */
 int tow_muscle_never_pulls(const tow_muscle *m, double mt_length_m, int passive_on,
                            double duration_s);
 
