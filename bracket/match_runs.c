@@ -128,10 +128,10 @@ int tow_match_verdict_certain(double x1_m, double x1_bound_m, double x_integral_
  * so nothing ever moves the block from x = 0. */
 static int at_rest_exactly(const tow_muscle *a, const tow_muscle *b, const tow_sim_options *opt)
 {
-    double path = TOW_PATH_LENGTH_M + opt->start_m; /* both paths, with the block at x0 = 0 */
-    return opt->motion == TOW_MOTION_FREE && opt->start_m == 0.0 && opt->speed_m_s == 0.0 &&
-           tow_muscle_never_pulls(a, path, opt->passive_on, opt->duration_s) &&
-           tow_muscle_never_pulls(b, path, opt->passive_on, opt->duration_s);
+    /* with the block centred, both paths are TOW_PATH_LENGTH_M long */
+    return opt->motion == TOW_MOTION_FREE && opt->start_m == 0.0 &&
+           tow_muscle_never_pulls(a, TOW_PATH_LENGTH_M, opt->passive_on, opt->duration_s) &&
+           tow_muscle_never_pulls(b, TOW_PATH_LENGTH_M, opt->passive_on, opt->duration_s);
 }
 
 static tow_match_failure rule_for(tow_sim_blame b)

@@ -19,6 +19,16 @@ static tow_match_result reference(const tow_bracket_entry *l, const tow_bracket_
     return m;
 }
 
+/* Play a against b with a on the left when side is 0, on the right when 1. */
+static void play_from(int side, const tow_bracket_entry *a, const tow_bracket_entry *b,
+                      tow_match_result *m)
+{
+    if (side == 0)
+        tow_match_play(a, b, 0, m);
+    else
+        tow_match_play(b, a, 0, m);
+}
+
 /* Regression, issue 17: a steady-like entry (500 N, 7 cm fibers, 23 cm
  * tendon, 5 deg, step (0, 0.2700098037719728) (0.3, 0) (0.8, 1)) against
  * entries/steady.msl. At the default tolerance x(1) = 0.985e-6 m, inside the
@@ -39,10 +49,7 @@ static void wrong_winner_near_the_band(void **state)
     assert_true(ref.x1_m > 1.0028e-6 && ref.x1_m < 1.0030e-6);
     for (int side = 0; side < 2; side++) {
         tow_match_result m;
-        if (side == 0)
-            tow_match_play(&ea, &eb, 0, &m);
-        else
-            tow_match_play(&eb, &ea, 0, &m);
+        play_from(side, &ea, &eb, &m);
         assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_NONE);
         assert_int_equal(m.winner_side, side == 0 ? ref.winner_side : 1 - ref.winner_side);
         /* the first run alone could not tell; the last tolerance decides */
@@ -242,10 +249,7 @@ static void exact_zero_is_positive(void **state)
     ref_entry(&eb, &b, "b", 2);
     for (int side = 0; side < 2; side++) {
         tow_match_result m;
-        if (side == 0)
-            tow_match_play(&ea, &eb, 0, &m);
-        else
-            tow_match_play(&eb, &ea, 0, &m);
+        play_from(side, &ea, &eb, &m);
         assert_true(m.x1_m == 0.0 && !signbit(m.x1_m));
         assert_true(!signbit(m.x_dot1_m_s) && !signbit(m.x_integral_m_s));
         assert_true(!signbit(tow_match_pull_m(&m, 0)) && !signbit(tow_match_pull_m(&m, 1)));
@@ -275,10 +279,7 @@ static void failure_loses_for_the_side_that_caused_it(void **state)
     ref_entry(&eh, &house, "house", 2);
     for (int side = 0; side < 2; side++) {
         tow_match_result m;
-        if (side == 0)
-            tow_match_play(&eb, &eh, 0, &m);
-        else
-            tow_match_play(&eh, &eb, 0, &m);
+        play_from(side, &eb, &eh, &m);
         assert_false(m.ok);
         assert_true(m.replayed);
         assert_int_equal(m.runs, 3);
