@@ -13,6 +13,8 @@
 #include "check_report.h"
 #include "design_output.h"
 
+#include "plot_render.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,7 +33,8 @@ static void usage(FILE *out)
     fputs("  --start FILE.msl   also start from this muscle (repaired into the rules if needed)\n"
           "  --out FILE         the entry to write (default designed.msl; an existing file is\n"
           "                     kept as FILE.~N~)\n"
-          "  --plot PREFIX      also plot the sensitivity table to PREFIX.png and PREFIX.svg\n\n"
+          "  --plot PREFIX      also plot the sensitivity table to PREFIX.png and PREFIX.svg\n"
+          "                     (a trailing .png or .svg is taken off)\n\n"
           "Exit status: 0 a legal design was written; 1 the search failed (or found\n"
           "nothing legal); 2 a wrong call or a file that cannot be used.\n", out);
 }
@@ -69,7 +72,10 @@ static int parse(int argc, char **argv, design_args *a)
             }
             if (c == OPT_START) a->start = optarg;
             else if (c == OPT_OUT) a->out = optarg;
-            else a->plot = optarg;
+            else {
+                plot_strip_extension(optarg); /* --plot fig.png: fig.png and fig.svg */
+                a->plot = optarg;
+            }
             break;
         default:
             cli_bad_option("design", c, argc, argv);

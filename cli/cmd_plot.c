@@ -50,8 +50,9 @@ static void usage(FILE *out)
           "options:\n"
           "  --columns a,b,... columns to plot (names as in the files' headers; each must be\n"
           "                    in at least one file)\n"
-          "  --out PREFIX      output name without extension (default: FILE without .mot,\n"
-          "                    and FILE_overlay for several files)\n"
+          "  --out PREFIX      output name without extension (a trailing .png or .svg is\n"
+          "                    taken off; default: FILE without .mot, and FILE_overlay\n"
+          "                    for several files)\n"
           "  --size WxH        pixels (default %d wide, %d per panel, at least %d high)\n"
           "  --title T         figure title (default: the muscles' names)\n"
           "  --force           replace existing PREFIX.png/.svg; without it an existing\n"
@@ -495,6 +496,7 @@ int cmd_plot(int argc, char **argv)
     char prefix[4096];
     if (a.prefix) {
         snprintf(prefix, sizeof prefix, "%s", a.prefix);
+        plot_strip_extension(prefix);
     } else {
         snprintf(prefix, sizeof prefix, "%s", a.files[0]);
         char *dot = strrchr(prefix, '.'), *slash = strrchr(prefix, '/');

@@ -109,6 +109,13 @@ static int publish(const plot_session *s, const char *tmp, const char *final,
     return rc;
 }
 
+void plot_strip_extension(char *prefix)
+{
+    size_t n = strlen(prefix);
+    if (n > 4 && (!strcmp(prefix + n - 4, ".png") || !strcmp(prefix + n - 4, ".svg")))
+        prefix[n - 4] = '\0';
+}
+
 int plot_render(plot_session *s, const char *name, const plot_dest *dest, int width, int height,
                 const char *body)
 {

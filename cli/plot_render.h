@@ -45,6 +45,11 @@ typedef struct {
 int plot_render(plot_session *s, const char *name, const plot_dest *dest, int width, int height,
                 const char *body);
 
+/* A PREFIX the user gave as a file name: a trailing ".png" or ".svg" is
+ * taken off in place, so `--out fig.png` writes fig.png and fig.svg, not
+ * fig.png.png. */
+void plot_strip_extension(char *prefix);
+
 /* Remove the temporary folder (unless keep). */
 void plot_end(plot_session *s);
 

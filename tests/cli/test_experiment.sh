@@ -81,6 +81,12 @@ check_png "plot default: Figure 3 and the excitations, 4 panels" "$TMP/forward.p
 check_grep "plot SVG" '<svg' "$TMP/forward.svg"
 check "plot --columns --size --out" "$TOW" plot "$TMP/forward.mot" --columns muscle_1_force,x --size 640x480 --out "$TMP/two"
 check_png "plot --size" "$TMP/two.png" 640x480
+# --out named like the figure: fig.png and fig.svg, not fig.png.png
+check "plot --out FILE.png" "$TOW" plot "$TMP/forward.mot" --out "$TMP/fig.png"
+check_png "plot --out FILE.png writes FILE.png" "$TMP/fig.png" 900x1040
+[ -f "$TMP/fig.svg" ] && [ ! -e "$TMP/fig.png.png" ] && [ ! -e "$TMP/fig.png.svg" ] \
+  && ok "plot --out FILE.png: FILE.svg beside it, no FILE.png.png" \
+  || not_ok "plot --out FILE.png: FILE.svg beside it, no FILE.png.png"
 # an OpenSim file with foreign columns: plotted against time
 printf 'walk\nversion=1\nnRows=3\nnColumns=3\ninDegrees=yes\nendheader\ntime\tknee_angle_r\thip_flexion_r\n0\t1\t2\n0.5\t3\t4\n1\t5\t1\n' > "$TMP/foreign.mot"
 check "plot a foreign .mot" "$TOW" plot "$TMP/foreign.mot" --out "$TMP/foreign"
