@@ -12,7 +12,6 @@
 #include "commands.h"
 #include "check_report.h"
 #include "design_output.h"
-
 #include "plot_render.h"
 
 #include <stdio.h>

@@ -7,8 +7,8 @@
 #include "tow_report.h"
 
 #include <limits.h>
-#include <pthread.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -199,9 +199,7 @@ static int write_entry_copies(tow_outdir *out, const field *f, tow_diag_list *di
     return rc;
 }
 
-/* entries/, bracket.txt, index.html, results.json (last: the record of a
- * finished run), then the manifest, which also removes what an earlier run
- * made and this one did not make again. On success the text moves to *text. */
+/* The page, rendered on its own thread (write_outputs). */
 typedef struct {
     const tow_report *rep;          /* read only, shared */
     char *html;                     /* the page, NULL when out of memory */
@@ -214,6 +212,9 @@ static void *render_page(void *p)
     return NULL;
 }
 
+/* entries/, bracket.txt, index.html, results.json (last: the record of a
+ * finished run), then the manifest, which also removes what an earlier run
+ * made and this one did not make again. On success the text moves to *text. */
 static int write_outputs(const tow_competition_options *opt, tow_outdir *out,
                          const tow_report *rep, const field *f, char **text_out)
 {
