@@ -9,9 +9,17 @@ OPT     ?= -O3 -g
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
 PKGS    := nlopt jansson nettle libmicrohttpd
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
-           -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE \
-           -Iutil -Iengine -Iconstraints -Ientry -Ibracket -Idesign -Ireport -Icompetition -Iserver -Icli \
+           -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -MMD -MP \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+
+# The layers, lowest first (docs/architecture.md). Each folder is compiled
+# with the include paths of itself and the layers below it only, so a file
+# that reaches up to a later stage's header does not build. The tests and
+# the generated files see every layer.
+LAYERS  := util plot function msl engine constraints entry match bracket design report \
+           server cli
+layer_inc = $(addprefix -I,$(wordlist 1,$(1),$(LAYERS)))
+ALL_INC := $(addprefix -I,$(LAYERS))
 LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
 
 ifeq ($(SANITIZE),1)
@@ -23,8 +31,11 @@ else
   BUILD   := build/rel
 endif
 
-LIB_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c design/*.c \
-                      report/*.c competition/*.c server/*.c)
+# (after BUILD is set: the patterns name its folders)
+$(foreach i,$(shell seq 1 $(words $(LAYERS))),\
+  $(eval $(BUILD)/$(word $(i),$(LAYERS))/%.o: LAYER_INC := $(call layer_inc,$(i))))
+
+LIB_SRC  := $(foreach d,$(filter-out cli,$(LAYERS)),$(wildcard $(d)/*.c))
 CLI_SRC  := $(wildcard cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -44,8 +55,6 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 CLI_CMD_OBJ := $(filter-out $(BUILD)/cli/main.o,$(CLI_OBJ))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      := $(BUILD)/libtow.a
-HEADERS  := $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h design/*.h report/*.h \
-                       competition/*.h server/*.h cli/*.h)
 # The sanitized build has its own program, so it never overwrites the release one.
 TOW      := bin/tow$(if $(filter 1,$(SANITIZE)),-san)
 
@@ -72,24 +81,25 @@ deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
 
-$(BUILD)/%.o: %.c $(HEADERS) | $(DEPS_STAMP)
+# Header dependencies come from the compiler (-MMD -MP: build/.../X.d).
+$(BUILD)/%.o: %.c | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(LAYER_INC) -c $< -o $@
 
 $(PAGES_C): $(PAGES) scripts/embed-pages
 	@mkdir -p $(dir $@)
 	bash scripts/embed-pages $@ $(PAGES)
 
-$(PAGES_O): $(PAGES_C) $(HEADERS) | $(DEPS_STAMP)
-	$(CC) $(CFLAGS) -c $< -o $@
+$(PAGES_O): $(PAGES_C) | $(DEPS_STAMP)
+	$(CC) $(CFLAGS) $(ALL_INC) -c $< -o $@
 
 $(ASSETS_C): $(ASSETS) scripts/embed-pages
 	@mkdir -p $(dir $@)
 	bash scripts/embed-pages --include page_assets.h --type tow_report_asset \
 	  --table tow_report_assets $@ $(ASSETS)
 
-$(ASSETS_O): $(ASSETS_C) $(HEADERS) | $(DEPS_STAMP)
-	$(CC) $(CFLAGS) -c $< -o $@
+$(ASSETS_O): $(ASSETS_C) | $(DEPS_STAMP)
+	$(CC) $(CFLAGS) $(ALL_INC) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -100,9 +110,9 @@ $(TOW): $(CLI_OBJ) $(LIB)
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
 
-$(BUILD)/mpi/%.o: mpi/%.c $(HEADERS) $(wildcard mpi/*.h) | $(DEPS_STAMP)
+$(BUILD)/mpi/%.o: mpi/%.c | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
-	$(MPICC) $(CFLAGS) -Impi -c $< -o $@
+	$(MPICC) $(CFLAGS) $(ALL_INC) -Impi -c $< -o $@
 
 $(TOW_MPI): $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB)
 	@mkdir -p bin
@@ -110,11 +120,11 @@ $(TOW_MPI): $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB)
 
 $(MPI_TEST): tests/mpi/test_mpi_backend.c $(MPI_BACKEND_OBJ) $(LIB) $(wildcard mpi/*.h)
 	@mkdir -p $(dir $@)
-	$(MPICC) $(CFLAGS) -Impi -Itests $(LDFLAGS) -o $@ $< $(MPI_BACKEND_OBJ) $(LIB) $(LDLIBS)
+	$(MPICC) $(CFLAGS) $(ALL_INC) -Impi -Itests $(LDFLAGS) -o $@ $< $(MPI_BACKEND_OBJ) $(LIB) $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
+$(BUILD)/tests/%: tests/%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
+	$(CC) $(CFLAGS) $(ALL_INC) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS) -lcmocka
 
 # Unit tests (cmocka) then command-line tests (tests/cli/*.sh); one summary line.
 # DIFF_FILES: size of the check-versus-tournament differential test (the full
@@ -130,9 +140,9 @@ tournament: $(TOW)
 
 BENCH_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/bench_*.c))
 
-$(BUILD)/tests/bench_%: tests/bench_%.c $(wildcard tests/*.h) $(LIB)
+$(BUILD)/tests/bench_%: tests/bench_%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+	$(CC) $(CFLAGS) $(ALL_INC) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
 # The server's load driver is an HTTP client: libcurl.
 $(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
@@ -183,19 +193,19 @@ clean:
 FUZZ_CC   ?= clang
 SECONDS   ?= 60
 FUZZ_DIR  := build/fuzz
-FUZZ_SRC  := $(wildcard util/*.c engine/*.c constraints/*.c entry/*.c bracket/*.c design/*.c)
+FUZZ_SRC  := $(foreach d,util function msl engine constraints entry match bracket design,$(wildcard $(d)/*.c))
 FUZZ_OBJ  := $(FUZZ_SRC:%.c=$(FUZZ_DIR)/%.o)
 FUZZ_BIN  := $(FUZZ_DIR)/fuzz_msl
 FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 FUZZ_SEED := $(wildcard entries examples tests/msl tests/rules tests/hostile tests/fuzz/regressions)
 FUZZ_ARGS ?= -max_len=16384 -timeout=10 -rss_limit_mb=2048
 
-$(FUZZ_DIR)/%.o: %.c $(wildcard util/*.h engine/*.h constraints/*.h entry/*.h bracket/*.h design/*.h) | $(DEPS_STAMP)
+$(FUZZ_DIR)/%.o: %.c | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
+	$(FUZZ_CC) $(CFLAGS) $(ALL_INC) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
 
 $(FUZZ_BIN): tests/fuzz/fuzz_msl.c $(FUZZ_OBJ)
-	$(FUZZ_CC) $(CFLAGS) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer \
+	$(FUZZ_CC) $(CFLAGS) $(ALL_INC) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer \
 	  -DTOW_FUZZ_RULES='"$(abspath constraints/rules.txt)"' \
 	  -DTOW_FUZZ_HOUSE='"$(abspath constraints/house.msl)"' -o $@ $^ $(LDLIBS)
 

@@ -1,262 +1,22 @@
-/* tow_bracket.h - the class tournament and league (SPEC section 5).
+/* tow_bracket.h - the competition formats: seeding, single elimination,
+ * the league, and a whole competition over a folder (SPEC section 5).
  *
- * Orchestration only: who meets whom, in which order, and who wins. The
- * physics is the engine's (tow_simulate); the report stage (report/,
- * tow_report.h) only reads the match results held here. The layers:
- *   match.c     one match: decide, mirror to the requested orientation
- *   match_runs.c its simulations: the failure chain, the certification replays
- *   parallel.c  many independent matches on worker threads, results by index
- *   seeding.c   seed order: qualifying pull against the house muscle, random, list, name
- *   bracket.c   single elimination: standard seeding order, byes, rounds, champion
- *   league.c    every pair, standings, margin matrix
- *
- * Determinism: a match result depends only on the two entries (never on
- * thread count, scheduling or which entry was asked for on the left), so every
- * output is byte-identical whatever --jobs is. */
+ * Orchestration only: who meets whom, in which order, and who wins. Every
+ * match is played through the match seam (match/, tow_match.h); the report
+ * stage (report/, tow_report.h) only reads the results held here.
+ *   seeding.c      seed order: qualifying pull against the house muscle, random, list, name
+ *   bracket.c      single elimination: standard seeding order, byes, rounds, champion
+ *   league.c       every pair, standings, margin matrix
+ *   competition.c  a folder of entries -> field, seeds, bracket or league */
 #ifndef TOW_BRACKET_H
 #define TOW_BRACKET_H
 
-#include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
-#include "tow.h"
-#include "tow_entry.h"
+#include "tow_match.h"
+#include "tow_rules.h"
 
-/* ---- Rule constants of a match (SPEC section 5) ---- */
-
-#define TOW_MATCH_DURATION_S       1.0    /* one second of pulling */
-#define TOW_MATCH_TIE_X_M          1e-6   /* |x(1)| at or below this is a tie */
-/* The tie-break quantities are compared with a dead band too: identical
- * entries give values that differ only by rounding, and rounding must not
- * decide a match. */
-#define TOW_MATCH_TIE_X_INTEGRAL_M_S 1e-9 /* |integral of x| at or below this: no side */
-#define TOW_MATCH_TIE_EXCITATION_S 1e-9   /* excitation integrals closer than this are equal */
-#define TOW_MATCH_REPLAY_RTOL_FACTOR 0.01 /* a failed match is replayed at rtol times this */
-#define TOW_MATCH_BDF_RTOL         1e-8   /* then with CVODE BDF at this rtol (where BDF was
-                                             validated, README "Accuracy") */
-/* Certification (issue 17): the a priori bound on |x(1) - the exact x(1)| of
- * one run at relative tolerance rtol that took N solver steps is
- * TOW_MATCH_BOUND_M_PER_RTOL_STEP * rtol * max(N, TOW_MATCH_BOUND_MIN_STEPS):
- * 1.35e-4 m at the default 3e-8 for an ordinary match (up to 300 steps).
- * The solvers control each step's error, so what a run gets wrong grows
- * with its steps (an entry with 999 excitation points takes 6,000 to 15,000):
- * the adversarial error searches' worst pair had 8.8e-4 m of error in 5,979
- * steps, 4.9 m per unit of rtol times steps, a third of this bound (README,
- * "Accuracy"). A verdict stands when every x(1) within the bound gives it;
- * otherwise the match is replayed at the next certification tolerance
- * (match_runs.c). */
-#define TOW_MATCH_BOUND_M_PER_RTOL_STEP 15.0
-#define TOW_MATCH_BOUND_MIN_STEPS  300    /* fewer steps count as this many */
-#define TOW_MATCH_CERTIFY_RTOL_1   1e-10  /* first certification replay */
-#define TOW_MATCH_CERTIFY_RTOL_2   1e-12  /* second and last: the reference tolerance */
-#define TOW_MATCH_CERTIFY_MAX_STEPS 1000000 /* solver step limit of the replays */
-#define TOW_MATCH_SAMPLE_S         0.001  /* trajectory sample spacing for .mot files, s */
-
-#define TOW_BRACKET_ID_MAX         TOW_ENTRY_ID_MAX /* entry id buffer, bytes incl. NUL */
-#define TOW_BRACKET_FILE_MAX       256    /* entry file name buffer, bytes incl. NUL */
-
-/* ---- Entries ---- */
-
-typedef struct {
-    char id[TOW_BRACKET_ID_MAX];     /* output-safe identifier: [A-Za-z0-9._-] only, never
-                                        starting with '.', unique within a run; from the file name */
-    char file[TOW_BRACKET_FILE_MAX]; /* file name as found in the entries folder (display only;
-                                        may hold any bytes: escape before showing) */
-    char muscle_name[TOW_NAME_MAX];  /* name after beginmuscle (display only; untrusted) */
-    int reference;                   /* 1 for the house muscle (qualifying pull only), else 0 */
-    int seed;                        /* 1 = best; 0 until seeded */
-    double qualifying_pull_m;        /* how far it pulled the block toward its own side at
-                                        t = 1 s against the house muscle, m; NAN if not run */
-    char sha256[TOW_SHA256_HEX_SIZE];/* SHA-256 of the entry file's bytes as checked, 64 hex
-                                        digits ("" when not known): provenance in the report */
-    const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */
-} tow_bracket_entry;
-
-/* ---- One match (match.c) ---- */
-
-typedef enum {
-    TOW_MATCH_TIEBREAK_NONE = 0,       /* decided by the side of x(1) */
-    TOW_MATCH_TIEBREAK_X_INTEGRAL,     /* tie: the side the block spent more of the match on */
-    TOW_MATCH_TIEBREAK_EXCITATION,     /* then: the smaller excitation integral */
-    TOW_MATCH_TIEBREAK_SEED,           /* then: the better (lower) seed, then the smaller id */
-    TOW_MATCH_TIEBREAK_FAILURE         /* no simulation finished; the side whose state
-                                          stopped it lost (the failure rule) */
-} tow_match_tiebreak;
-
-/* The failure rule's verdict (docs/tournament.md, "Failure rule"). */
-typedef enum {
-    TOW_MATCH_SIMULATED = 0,           /* a simulation finished: x(1) decides */
-    TOW_MATCH_FAILED_LEFT_LOSES,       /* every attempt failed; the left muscle's state
-                                          (its floor events, a non-finite value, the largest
-                                          local error) stopped it */
-    TOW_MATCH_FAILED_RIGHT_LOSES,      /* the same for the right muscle */
-    TOW_MATCH_FAILED_NO_SIDE           /* every attempt failed and no side's state is to
-                                          blame: the better seed wins */
-} tow_match_failure;
-
-/* "none", "x_integral", "excitation_integral", "seed", "failure" (the results.json words). */
-const char *tow_match_tiebreak_name(tow_match_tiebreak t);
-
-/* Everything a match leaves behind, in the requested orientation: index 0 is
- * the left entry (muscle 1), index 1 the right entry (muscle 2). */
-typedef struct {
-    int ok;                          /* 1: simulated to t = 1 s (perhaps after a replay);
-                                        0: every simulation failed, the failure rule decided */
-    int replayed;                    /* 1 if the first simulation failed and it was run again
-                                        (tighter tolerance, then CVODE BDF) */
-    char *failure;                   /* why the simulation failed (first failure), NULL if it
-                                        never did (owned) */
-    tow_match_failure failure_rule;  /* TOW_MATCH_SIMULATED, or who the failure rule blamed */
-    int runs;                        /* simulations played: 1, more for a replay or a
-                                        certification */
-    double decided_rtol;             /* relative tolerance of the run whose numbers decided;
-                                        0 when the failure rule did */
-    tow_solver_kind decided_solver;  /* its integrator */
-    double x1_bound_m;               /* bound on |x1 - exact x(1)| for that run, m: the a priori
-                                        tow_match_bound_m(rtol, its steps), or for a replay how
-                                        far it moved x(1) from the looser run if that is more */
-    double x_integral_bound_m_s;     /* the same for the x integral, m s */
-    int certain;                     /* 1: every x(1) (and, for a tie, every x integral) within
-                                        the bounds gives the same verdict; 0: the last
-                                        certification tolerance decided without that */
-    double x1_m;                     /* block position at t = 1 s, m (+ = right); 0 on failure */
-    double margin_m;                 /* |x1_m|, m */
-    double x_dot1_m_s;               /* block velocity at t = 1 s, m/s */
-    double x_integral_m_s;           /* integral of x over the match, m s (tie-break 1) */
-    double excitation_integral_s[2]; /* integral of the clamped excitation per side, s (tie-break 2) */
-    double peak_force_N[2];          /* largest tendon force per side, N */
-    int support_hits;                /* times the block met a support */
-    long steps;                      /* integrator steps, all runs */
-    long events;                     /* mode changes (impacts, releases, a fiber reaching or
-                                        leaving its floor), all runs */
-    int winner_side;                 /* 0: left (muscle 1) won, 1: right won */
-    tow_match_tiebreak tiebreak;     /* which rule decided */
-    tow_trajectory trajectory;       /* samples, sides as above (empty without trajectory) */
-} tow_match_result;
-
-/* Simulation options of a tournament match: free motion from x = 0 for 1 s,
- * passive force off (the rules), the engine's default tolerances; samples
- * every TOW_MATCH_SAMPLE_S when with_trajectory, none otherwise. */
-void tow_match_sim_options(tow_sim_options *opt, int with_trajectory);
-
-/* Play one match. The engine simulates every pair in one canonical
- * orientation and mirrors it (tow_simulate), so swapping left and right
- * negates x1_m exactly and names the same winner. A failed simulation is
- * replayed at rtol * TOW_MATCH_REPLAY_RTOL_FACTOR, then with CVODE BDF; if
- * every attempt fails, the failure rule decides (failure_rule): the side
- * whose state stopped the simulation loses, or the better seed wins when no
- * side is to blame; x1 = 0, ok = 0, failure set. A verdict that is not
- * certain within the run's bound is replayed at TOW_MATCH_CERTIFY_RTOL_1,
- * then _2 (match_runs.c). Never fails itself: out is always decided (out of
- * memory only loses the trajectory). */
-void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *right,
-                    int with_trajectory, tow_match_result *out);
-
-/* Apply the SPEC 5 decision chain to the numbers already in r (x1_m,
- * x_integral_m_s, excitation_integral_s, failure_rule) and the entries'
- * seeds: sets margin_m, winner_side and tiebreak. Pure; the unit tests call
- * it directly. */
-void tow_match_decide(tow_match_result *r, const tow_bracket_entry *left,
-                      const tow_bracket_entry *right);
-
-/* The a priori bound on the x(1) error of one run at rtol that took steps
- * solver steps, m (see TOW_MATCH_BOUND_PER_RTOL_M). */
-double tow_match_bound_m(double rtol, long steps);
-
-/* 1 when every x(1) within x1_bound_m of x1_m gives the same verdict of
- * SPEC 5 (a win for one side, or a tie), and, for a certain tie, every x
- * integral within its bound the same first tie-break step (its dead band is
- * TOW_MATCH_TIE_X_INTEGRAL_M_S; the later steps are exact). Pure. */
-int tow_match_verdict_certain(double x1_m, double x1_bound_m, double x_integral_m_s,
-                              double x_integral_bound_m_s);
-
-/* Swap the orientation in place: negate x, velocity and x integral, exchange
- * every per-side value (also in the trajectory), flip winner_side. */
-void tow_match_mirror(tow_match_result *r);
-
-/* Keep only trajectory samples at multiples of interval_s (plus the last),
- * to embed a light copy in the page after the .mot is written. 0 or -1. */
-int tow_match_thin_trajectory(tow_match_result *r, double interval_s);
-
-/* How far the entry on `side` (0 left, 1 right) pulled the block toward its
- * own side at t = 1 s, m: -x1 for the left, +x1 for the right. A match the
- * failure rule decided against one side counts as the largest possible loss
- * for it (-TOW_SUPPORT_GAP_M) and win for the other, 0 when no side was
- * blamed, so a failure never earns league points or margin. */
-double tow_match_pull_m(const tow_match_result *r, int side);
-
-void tow_match_result_free(tow_match_result *r);
-
-/* Free the calling thread's solver memory (matches keep one per thread). */
-void tow_match_thread_done(void);
-
-/* ---- Many matches in parallel (parallel.c) ---- */
-
-/* How a batch plays one match; tow_match_play_fn is the real one, tests
- * pass synthetic ones. Must be thread-safe and fill *out completely. */
-typedef void (*tow_match_fn)(const tow_bracket_entry *left, const tow_bracket_entry *right,
-                             int with_trajectory, tow_match_result *out, void *ctx);
-
-/* The tow_match_fn that calls tow_match_play (ctx unused). */
-void tow_match_play_fn(const tow_bracket_entry *left, const tow_bracket_entry *right,
-                       int with_trajectory, tow_match_result *out, void *ctx);
-
-typedef struct {
-    const tow_bracket_entry *left;   /* muscle 1 */
-    const tow_bracket_entry *right;  /* muscle 2 */
-} tow_match_job;
-
-/* Number of online processors (sysconf), at least 1: the --jobs default. */
-int tow_match_default_threads(void);
-
-/* Play jobs[0..n) on up to `threads` worker threads; out[i] receives the
- * result of jobs[i], whatever thread ran it, so the outcome cannot depend on
- * the thread count. Falls back to the calling thread if threads cannot be
- * started. Returns 0. With a batch backend installed (tow-mpi), the batch
- * goes to it instead (see below). */
-int tow_match_run_all(const tow_match_job *jobs, int n, int threads, int with_trajectory,
-                      tow_match_fn fn, void *ctx, tow_match_result *out);
-
-/* The worker-thread pool itself, whatever backend is installed. */
-int tow_match_run_local(const tow_match_job *jobs, int n, int threads, int with_trajectory,
-                        tow_match_fn fn, void *ctx, tow_match_result *out);
-
-/* ---- Where batches are played: a backend (tow-mpi's is mpi/) ----
- *
- * Every league, tournament, qualifying pull and design evaluation plays its
- * matches through tow_match_run_all, so that call is the one seam a
- * distributed program needs. A backend is installed once, before any batch,
- * by a program's main (plain tow installs none and plays on threads). Its
- * contract: every process of the program calls tow_match_run_all with the
- * same jobs in the same order (the same command on the same inputs), and
- * every process returns with out[i] holding the result of jobs[i], equal
- * bit for bit to what tow_match_run_local gives, except that a trajectory
- * is delivered to the root process only (the one that writes files). */
-typedef struct {
-    /* Play a batch, as tow_match_run_all. */
-    int (*run_all)(void *self, const tow_match_job *jobs, int n, int threads,
-                   int with_trajectory, tow_match_fn fn, void *ctx, tow_match_result *out);
-    int (*is_root)(void *self);     /* 1 on the process that writes outputs and prints */
-    int (*root_int)(void *self, int value); /* the root's value, returned on every process
-                                               (collective) */
-    void *self;                     /* the backend's state, passed back to both */
-} tow_match_backend;
-
-/* Install b (NULL: back to local threads). The struct must outlive its use. */
-void tow_match_set_backend(const tow_match_backend *b);
-
-/* 1 when this process writes outputs and prints them: always without a
- * backend, on one process of a distributed run. Consulted wherever a
- * command writes a file or a log line that every process would otherwise
- * write too (competition/, the design's outputs). */
-int tow_parallel_is_root(void);
-
-/* The root's value of v, on every process (v itself without a backend).
- * For a decision only the root can make (whether the output folder could
- * be opened) that changes what the processes do next: they must keep
- * calling the same batches, so they all follow the root. Collective: every
- * process calls it at the same point. */
-int tow_parallel_root_int(int v);
 
 /* ---- A played match placed in a competition ---- */
 
@@ -389,5 +149,86 @@ int tow_league_run(tow_league *lg, const tow_bracket_entry *entries, int n,
 int tow_league_rank(tow_league *lg, const tow_bracket_entry *entries);
 
 void tow_league_free(tow_league *lg);
+
+
+/* ---- A whole competition over a folder (competition.c) ----
+ *
+ * What `tow tournament DIR --out OUT` and `tow league DIR` compute, from the
+ * folder of entries to the played bracket or league, so that every door that
+ * runs one (the two commands, the instructor's button of `tow serve`) runs the
+ * same code:
+ *   field      the folder's entrants (entry/: scanner and entry pipeline,
+ *              exactly what `tow check DIR` calls legal)
+ *   seeding    qualifying pull against the house muscle, or another method
+ *   play       the bracket or the league, matches through the match seam
+ * Writing the output folder is the report stage's (tow_report.h,
+ * tow_competition_run), which calls these in order:
+ *   tow_competition_load, (open the output folder), tow_competition_play.
+ * Progress, warnings and errors are lines on a log stream, each prefixed
+ * with the caller's program name. */
+
+/* A league with more matches than this writes no motion files (each is
+ * ~100 kB: 1,000 entries would be 50 GB) and keeps no curves. */
+#define TOW_LEAGUE_MOTION_MAX_MATCHES 2000
+#define TOW_COMPETITION_PATH_MAX 4096     /* path buffers, bytes incl. NUL */
+
+typedef struct {
+    int league;                     /* 0: single-elimination tournament, 1: league */
+    const char *entries_dir;        /* the folder of entries */
+    const char *out_dir;            /* the output folder (created one level deep; never
+                                       the entries folder) */
+    const tow_rules *rules;         /* entries are judged by these (required) */
+    const char *house_path;         /* house muscle for pull seeding; NULL: the shipped
+                                       constraints/house.msl */
+    tow_bracket_seeding seeding;    /* how the bracket is seeded */
+    int threads;                    /* matches played in parallel (>= 1) */
+    int motion;                     /* 1: matches/ *.mot and curves in the page */
+    FILE *log;                      /* progress, warnings and errors, one line each;
+                                       NULL: silent */
+    const char *prog;               /* prefix of every log line, e.g. "tow tournament" */
+    const char *command_line;       /* the command as typed, for the report's provenance
+                                       (without --jobs, which changes no result); NULL: none */
+} tow_competition_options;
+
+/* A competition, loaded and then played: everything its report reads. */
+typedef struct {
+    tow_field field;                /* the folder's entrants and the files that do not play */
+    tow_bracket_entry *entries;     /* one per entrant, models shared from field (owned) */
+    int n;                          /* entrants: field.entrant_count */
+    int motion;                     /* 1: trajectories kept for motion files and curves (off
+                                       for a league above TOW_LEAGUE_MOTION_MAX_MATCHES) */
+    int rounds;                     /* rounds of the bracket, for match names (0: league) */
+    int have_house;                 /* 1 when pull seeding loaded the house muscle */
+    tow_muscle house_model;         /* its model (owned when have_house) */
+    tow_bracket_entry house;        /* it as the reference entry of the qualifying pulls */
+    char house_path[TOW_COMPETITION_PATH_MAX]; /* its file ("" without a house) */
+    int *order;                     /* order[s - 1] = entry index of seed s (owned) */
+    tow_bracket bracket;            /* the tournament (league == 0) */
+    tow_league league;              /* the league (league == 1) */
+    int winner;                     /* entry index of the champion or the league's leader,
+                                       -1 if none */
+} tow_competition;
+
+/* Load the folder's field into c (always initialized; free it with
+ * tow_competition_free). 0, or -1 with the reasons on the log. */
+int tow_competition_load(const tow_competition_options *opt, tow_competition *c);
+
+/* Seed and play c: the house muscle, the seeding, then every match through
+ * the match seam; on_match (may be NULL) sees each played match in order on
+ * the main thread, progress the round lines. Sets c->winner. 0, or -1 with
+ * the reasons on the log. */
+int tow_competition_play(const tow_competition_options *opt, tow_competition *c,
+                         tow_bracket_match_hook on_match, tow_bracket_progress progress,
+                         void *hook_ctx);
+
+void tow_competition_free(tow_competition *c);
+
+/* One line "PROG: message" on opt->log (rank 0 alone under tow-mpi), written
+ * at once so that other threads' lines never cut into it. */
+void tow_competition_say(const tow_competition_options *opt, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+/* The diagnostics on opt->log (rank 0 alone). */
+void tow_competition_say_diag(const tow_competition_options *opt, const tow_diag_list *diag);
 
 #endif

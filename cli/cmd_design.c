@@ -12,7 +12,7 @@
 #include "commands.h"
 #include "check_report.h"
 #include "design_output.h"
-#include "plot_render.h"
+#include "tow_plot.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "tow_bracket.h"
 #include "tow_entry.h"
-#include "plot_render.h"
+#include "tow_plot.h"
 #include "tow_experiment.h"
 #include "tow_rules.h"
 
@@ -937,7 +937,7 @@ int cmd_sweep(int argc, char **argv)
     tow_outdir *outd = open_out("sweep", a.out_dir);
     if (!outd)
         goto out;
-    /* Tournament conditions (the one definition, bracket/match.c), with
+    /* Tournament conditions (the one definition, match/match.c), with
      * the tolerances the user asked for. */
     tow_sim_options sim;
     tow_match_sim_options(&sim, 0);

@@ -14,7 +14,7 @@
  * style per file, one colour per muscle. */
 #include "cli_util.h"
 #include "commands.h"
-#include "plot_render.h"
+#include "tow_plot.h"
 
 #include <getopt.h>
 #include <math.h>

@@ -10,7 +10,7 @@
 #include "check_report.h"
 #include "cli_util.h"
 #include "commands.h"
-#include "pdf_print.h"
+#include "tow_plot.h"
 #include "tow_entry.h"
 #include "tow_report.h"
 

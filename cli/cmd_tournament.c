@@ -1,7 +1,7 @@
 /* cmd_tournament.c - `tow tournament DIR` and `tow league DIR`.
  *
  * The instructor's commands: options parsed here, the run itself is the
- * library's (competition/: the field of DIR exactly as `tow check DIR`
+ * library's (bracket/competition.c and report/publish.c: the field of DIR exactly as `tow check DIR`
  * judges it, seeding, the competition, and the output folder: results.json,
  * bracket.txt (also printed), matches/ *.mot and index.html, written
  * atomically inside --out, an earlier run's files removed only when that
@@ -10,7 +10,7 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_bracket.h"
-#include "tow_competition.h"
+#include "tow_report.h"
 #include "tow_entry.h"
 #include "tow_rules.h"
 

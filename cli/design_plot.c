@@ -6,7 +6,7 @@
  * value) has no bar and is marked under the axis, so the active limits show
  * as missing bars on one side. */
 #include "design_output.h"
-#include "plot_render.h"
+#include "tow_plot.h"
 
 #include <stdlib.h>
 

@@ -2,7 +2,7 @@
  * (metagame_output.h). Everything written is built from the result alone
  * (nothing from the clock), so a seed gives the same folder. */
 #include "metagame_output.h"
-#include "plot_render.h"
+#include "tow_plot.h"
 
 #include <jansson.h>
 #include <math.h>

@@ -15,6 +15,7 @@
 #include "tow_msl.h"
 #include "tow_model.h"
 #include "tow_sim.h"
+#include "tow_experiment.h"
 
 #define TOW_VERSION "0.1.0"
 

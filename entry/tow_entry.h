@@ -6,7 +6,7 @@
  *
  *   load     the file's bytes: a regular file, bounded, never blocking
  *            (util/file.c); its SHA-256
- *   read     the reader (engine/msl_*.c): the parsed description; a UTF-8
+ *   read     the reader (msl/msl_*.c): the parsed description; a UTF-8
  *            byte-order mark is skipped with a warning
  *   select   FILE.msl:NAME takes one muscle out of a whole model (Delp's
  *            leg, an arm); a file of several muscles without NAME lists them

@@ -17,7 +17,7 @@
  * buffer comes near MPI's int counts.
  *
  * Which rank played a match changes nothing in its result: a match depends
- * only on its two entries (bracket/parallel.c says the same of threads). */
+ * only on its two entries (match/parallel.c says the same of threads). */
 #include "tow_mpi.h"
 
 #include <limits.h>

@@ -10,6 +10,9 @@
  *   entry_report.c  one entry's report (parameters, limits, its body's
  *                   isometric and isokinetic curves, matches, sensitivity);
  *                   also `tow report`'s page and lab-report draft
+ *   publish.c       a competition's output folder: plays it (bracket/) and
+ *                   writes matches/, entries/, bracket.txt, index.html,
+ *                   results.json
  *   names.c         the one naming of rounds and the one rounding of
  *                   positions, used by every output and the terminal
  *   page/           the page's script and style, compiled in (scripts/embed-pages)
@@ -130,5 +133,28 @@ void tow_entry_report_runs_free(tow_entry_report_runs *r);
 char *tow_entry_report_html(const tow_entry_report_input *in, const tow_entry_report_runs *runs);
 char *tow_entry_report_lab_html(const tow_entry_report_input *in,
                                 const tow_entry_report_runs *runs);
+
+/* ---- A competition's output folder (publish.c) ---- */
+
+typedef struct {
+    int file_count;                 /* files of the folder that looked like entries */
+    int entrant_count;              /* of them, the entrants that played */
+    int excluded_count;             /* of them, the files that did not play */
+    int motion;                     /* 1 if the matches/ motion files were written (a big
+                                       league turns them off) */
+    char *text;                     /* bracket.txt (or the league table), as written; NULL
+                                       when the report was not written (owned) */
+    char winner[TOW_ENTRY_ID_MAX];  /* id of the champion (or the league's leader), "" if none */
+} tow_competition_result;
+
+/* Play the competition opt describes (tow_competition_load and _play) and
+ * write its output folder. Always fills out (free it with
+ * tow_competition_result_free). 0 when everything was written and somebody
+ * played; -1 otherwise, with the reasons on the log (a folder without a
+ * qualified entry still gets its report, which lists why each file does not
+ * play: out->text is then set). */
+int tow_competition_run(const tow_competition_options *opt, tow_competition_result *out);
+
+void tow_competition_result_free(tow_competition_result *r);
 
 #endif

@@ -13,7 +13,7 @@
  * no hidden file, no other folder. */
 #include "server_internal.h"
 
-#include "tow_competition.h"
+#include "tow_report.h"
 
 #include <errno.h>
 #include <fcntl.h>

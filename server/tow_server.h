@@ -6,7 +6,7 @@
  * gives them; the upload is judged exactly as `tow check` judges a file
  * and, when legal, stored exactly as `tow submit --as NAME` stores it
  * (entry/: tow_entry_load_text, tow_store_submission). The instructor sees
- * the class and publishes the tournament page (competition/).
+ * the class and publishes the tournament page (report/publish.c).
  *
  * The parts, one concern a file:
  *   server.c    start, the listening line, signals, graceful stop, the

@@ -1,6 +1,6 @@
 /* match_reference.h - the SPEC 5 verdict of one plain run at a chosen
  * tolerance, for the tests and benches that check the match code
- * (bracket/match_runs.c: the failure chain, certification) against it.
+ * (match/match_runs.c: the failure chain, certification) against it.
  * Built from tow_simulate and tow_match_decide only, so it shares nothing
  * with what it checks but the decision rule itself. */
 #ifndef TOW_MATCH_REFERENCE_H

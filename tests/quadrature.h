@@ -2,7 +2,7 @@
  * engine evaluates it (tow_muscle_excitation: the model's function, clamped
  * to [0, 1]), for the tests that hold the rules' integral against it
  * (test_integral.c, test_differential.c). It knows nothing of the pieces,
- * roots or Gauss-Legendre rules of engine/function.c: adaptive Gauss-Kronrod
+ * roots or Gauss-Legendre rules of function/function.c: adaptive Gauss-Kronrod
  * 7-15 (QUADPACK's QK15 nodes, weights and error estimate), split at the
  * point times and at the clamp's kinks, which it finds itself by a scan and
  * golden-section searches on the evaluated values. */

@@ -1,3 +1,11 @@
+/* tow_plot.h - pictures and printouts made by other programs: figures
+ * through gnuplot (plot_render.c) and pages printed to PDF by headless
+ * Chromium (pdf_print.c). Both run their program as a subprocess and check
+ * its exit status, so a missing program is an error with a message, never a
+ * silently absent figure. */
+#ifndef TOW_PLOT_H
+#define TOW_PLOT_H
+
 /* plot_render.h - figures through gnuplot, shared by `tow plot` and the
  * experiments. The caller writes its data into a private temporary folder
  * and a gnuplot script body (plot commands only); plot_render adds the
@@ -6,9 +14,8 @@
  * gnuplot runs as a subprocess (posix_spawnp of $TOW_GNUPLOT, default
  * "gnuplot") and its exit status is checked, so a broken script or a missing
  * program is an error with a message, never a silently absent figure. */
-#ifndef TOW_PLOT_RENDER_H
-#define TOW_PLOT_RENDER_H
 
+#include <stddef.h>
 #include <stdio.h>
 
 #include "tow_util.h"
@@ -52,5 +59,16 @@ void plot_strip_extension(char *prefix);
 
 /* Remove the temporary folder (unless keep). */
 void plot_end(plot_session *s);
+
+/* pdf_print.h - a page printed to PDF by headless Chromium (`tow report`'s
+ * lab-report draft). Chromium runs as a subprocess ($TOW_CHROMIUM, else
+ * chromium, else chromium-browser) with a fresh profile, no network
+ * services, and a time limit; its exit status and its output are checked. */
+
+
+/* Print the page at html_path (an absolute path) to a PDF; *pdf receives the
+ * bytes (caller frees), *len their number. 0, or -1 after printing why
+ * (prefixed "tow CMD:") and what to do. */
+int pdf_print(const char *cmd, const char *html_path, char **pdf, long *len);
 
 #endif

@@ -1,10 +1,10 @@
-/* match_internal.h - the parts of a match (private to bracket/).
+/* match_internal.h - the parts of a match (private to match/).
  *   match.c       the decision chain, the mirror, the pull, the public entry point
  *   match_runs.c  the simulations: the failure chain and the certification ladder */
 #ifndef TOW_MATCH_INTERNAL_H
 #define TOW_MATCH_INTERNAL_H
 
-#include "tow_bracket.h"
+#include "tow_match.h"
 
 /* Simulate left (muscle 1) against right until the numbers of out can
  * decide the match: ok, replayed, failure, failure_rule, runs, the decided

@@ -1,5 +1,5 @@
 /* pdf_print.c - see pdf_print.h. */
-#include "pdf_print.h"
+#include "tow_plot.h"
 #include "tow_util.h"
 
 #include <dirent.h>

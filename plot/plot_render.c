@@ -1,5 +1,5 @@
 /* plot_render.c - see plot_render.h. */
-#include "plot_render.h"
+#include "tow_plot.h"
 
 #include <dirent.h>
 #include <errno.h>

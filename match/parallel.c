@@ -9,7 +9,7 @@
  * A program may install a backend that plays batches elsewhere (tow-mpi
  * spreads them over MPI ranks, mpi/); tow_match_run_all is the one place
  * that chooses. */
-#include "tow_bracket.h"
+#include "tow_match.h"
 
 #include <pthread.h>
 #include <unistd.h>
