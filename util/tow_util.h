@@ -14,6 +14,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <jansson.h>
+
 #include "tow_diag.h"
 
 /* ---- A growing string (strbuf.c) ---------------------------------------- */
@@ -35,6 +37,41 @@ void tow_strbuf_printf(tow_strbuf *b, const char *fmt, ...) __attribute__((forma
 char *tow_strbuf_finish(tow_strbuf *b);
 /* Drop the text without returning it. */
 void tow_strbuf_free(tow_strbuf *b);
+
+/* ---- JSON with every jansson result checked (json.c) -------------------------- */
+
+/* The state of one document being built: set, append and the constructors
+ * below record a failure (memory) instead of returning it, so a producer
+ * builds the whole document and checks once, in tow_json_finish. */
+typedef struct {
+    int failed;                 /* 1 once any step failed; the document is then dropped */
+} tow_json;
+
+/* A JSON string from any bytes (file names, muscle names): cleaned by
+ * tow_utf8_clean; null for NULL; NULL when out of memory. */
+json_t *tow_json_str(const char *s);
+
+/* A number; NaN and infinities (no value, no limit) become null, -0 becomes
+ * 0. NULL when out of memory. */
+json_t *tow_json_num(double v);
+
+/* obj[key] = value, taking value's reference; a NULL obj or value, or a
+ * failed set, marks b failed (and releases value). Returns value, or NULL. */
+json_t *tow_json_set(tow_json *b, json_t *obj, const char *key, json_t *value);
+
+/* Append value to arr, taking its reference; as tow_json_set. */
+json_t *tow_json_append(tow_json *b, json_t *arr, json_t *value);
+
+/* A new object or array; NULL (and b failed) when out of memory. */
+json_t *tow_json_object(tow_json *b);
+json_t *tow_json_array(tow_json *b);
+
+/* root if nothing failed; otherwise releases root and returns NULL. */
+json_t *tow_json_finish(tow_json *b, json_t *root);
+
+/* tow_json_finish, then json_dumps with flags and release root: the text
+ * (caller frees), or NULL if any step failed. */
+char *tow_json_dump(tow_json *b, json_t *root, size_t flags);
 
 /* ---- Text (text.c) ----------------------------------------------------------- */
 
