@@ -1,4 +1,4 @@
-/* pdf_print.c - see pdf_print.h. */
+/* pdf_print.c - a page printed to PDF by headless Chromium (tow_plot.h). */
 #include "tow_plot.h"
 #include "tow_util.h"
 

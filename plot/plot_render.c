@@ -1,4 +1,4 @@
-/* plot_render.c - see plot_render.h. */
+/* plot_render.c - figures through gnuplot (tow_plot.h). */
 #include "tow_plot.h"
 
 #include <dirent.h>
