@@ -233,8 +233,8 @@ void tow_design_field_finish(tow_design_field *f)
     }
     if (!ids)
         return;                         /* ids stay as given: still playable */
-    tow_entry_unique_ids(ids, f->count);
-    for (int i = 0; i < f->count; i++)
-        memcpy(f->entries[i].id, ids[i], sizeof ids[i]);
+    if (tow_entry_unique_ids(ids, f->count) == 0)
+        for (int i = 0; i < f->count; i++)
+            memcpy(f->entries[i].id, ids[i], sizeof ids[i]);
     free(ids);
 }

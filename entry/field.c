@@ -5,6 +5,7 @@
  * tournament, the league and the design search's opponents are all fields. */
 #include "tow_entry.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,24 +33,102 @@ void tow_entry_make_id(const char *file_name, char *id, size_t id_size)
         snprintf(id, id_size, "entry");
 }
 
-void tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n)
+/* ---- Unique ids in linear time ---------------------------------------------------- */
+
+/* An open-addressing set of ids (FNV-1a), each slot an index into a pool of
+ * copies, with a number per slot: for a base, the next suffix to try. */
+typedef struct {
+    char (*pool)[TOW_ENTRY_ID_MAX];     /* the ids held (owned) */
+    int count;                          /* pool entries used */
+    int *slot;                          /* pool index + 1 per slot, 0 when empty (owned) */
+    int *next;                          /* per slot: the next suffix for this base */
+    size_t mask;                        /* slots - 1 (a power of two) */
+} id_set;
+
+static size_t id_hash(const char *s)
 {
-    for (int i = 1; i < n; i++) {
-        int clash = 0;
-        for (int j = 0; j < i && !clash; j++)
-            clash = !strcmp(ids[i], ids[j]);
-        if (!clash)
+    uint64_t h = 1469598103934665603ull;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211ull;
+    return (size_t)h;
+}
+
+/* The slot of s: where it is, or the empty slot where it would go. */
+static size_t id_find(const id_set *t, const char *s)
+{
+    size_t i = id_hash(s) & t->mask;
+    while (t->slot[i] && strcmp(t->pool[t->slot[i] - 1], s))
+        i = (i + 1) & t->mask;
+    return i;
+}
+
+/* Add s (not there yet) at its slot i. */
+static void id_add(id_set *t, size_t i, const char *s)
+{
+    memcpy(t->pool[t->count], s, TOW_ENTRY_ID_MAX);
+    t->slot[i] = ++t->count;
+    t->next[i] = 2;
+}
+
+int tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n)
+{
+    if (n <= 1)
+        return 0;
+    /* At most n originals, n renamed ids and n bases: 3n ids, slots at
+     * least twice that, so probes stay short. */
+    size_t slots = 16;
+    while (slots < 6 * (size_t)n)
+        slots *= 2;
+    id_set t = {0};
+    t.pool = malloc(3 * (size_t)n * sizeof *t.pool);
+    t.slot = calloc(slots, sizeof *t.slot);
+    t.next = calloc(slots, sizeof *t.next);
+    t.mask = slots - 1;
+    int rc = t.pool && t.slot && t.next ? 0 : -1;
+    /* Every original id is taken, by its first holder: a renamed id never
+     * takes a name that a file of the folder gives. */
+    for (int i = 0; rc == 0 && i < n; i++) {
+        size_t s = id_find(&t, ids[i]);
+        if (!t.slot[s])
+            id_add(&t, s, ids[i]);
+    }
+    /* A later holder of a taken id gets BASE-K, the smallest K >= 2 that is
+     * neither an original id nor given already. The next K per base is
+     * remembered (kept under the base's own key), so every candidate is
+     * tried once: linear in n. */
+    char *first = calloc((size_t)n, 1);
+    if (!first)
+        rc = -1;
+    for (int i = 0; rc == 0 && i < n; i++) {
+        size_t s = id_find(&t, ids[i]);
+        /* the first holder of each original keeps it */
+        if (!first[t.slot[s] - 1]) {
+            first[t.slot[s] - 1] = 1;
             continue;
-        char base[TOW_ENTRY_ID_MAX];
-        memcpy(base, ids[i], sizeof base);
-        for (int k = 2; clash; k++) {
-            /* At most ID_MAX - 13 bytes of the base: room for "-" and any int. */
-            snprintf(ids[i], TOW_ENTRY_ID_MAX, "%.*s-%d", TOW_ENTRY_ID_MAX - 13, base, k);
-            clash = 0;
-            for (int j = 0; j < n && !clash; j++)
-                clash = j != i && !strcmp(ids[i], ids[j]);
+        }
+        /* At most ID_MAX - 13 bytes of the base: room for "-" and any int. */
+        char base[TOW_ENTRY_ID_MAX - 12], key[TOW_ENTRY_ID_MAX], cand[TOW_ENTRY_ID_MAX];
+        snprintf(base, sizeof base, "%.*s", TOW_ENTRY_ID_MAX - 13, ids[i]);
+        /* the counter's key cannot be an id: ids never hold a '/' */
+        snprintf(key, sizeof key, "/%s", base);
+        size_t ks = id_find(&t, key);
+        if (!t.slot[ks])
+            id_add(&t, ks, key);
+        for (;;) {
+            snprintf(cand, sizeof cand, "%s-%d", base, t.next[ks]++);
+            size_t c = id_find(&t, cand);
+            if (!t.slot[c]) {
+                id_add(&t, c, cand);
+                memcpy(ids[i], cand, sizeof cand);
+                break;
+            }
         }
     }
+    free(first);
+    free(t.pool);
+    free(t.slot);
+    free(t.next);
+    return rc;
 }
 
 /* Exclude file k with the reasons of its verdict (or one reason). */
@@ -101,7 +180,7 @@ int tow_field_load(const char *dir, const tow_entry_options *opt, tow_field_prog
     for (int k = 0; rc == 0 && k < n; k++)
         tow_entry_make_id(scan.items[k].name, ids[k], sizeof ids[k]);
     if (rc == 0)
-        tow_entry_unique_ids(ids, n);
+        rc = tow_entry_unique_ids(ids, n);
     for (int k = 0; rc == 0 && k < n; k++) {
         const tow_scan_item *it = &scan.items[k];
         int plays = 0;

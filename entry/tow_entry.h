@@ -181,8 +181,14 @@ void tow_field_free(tow_field *f);
  * TOW_ENTRY_ID_MAX - 8 bytes (room for a "-N" suffix), "entry" if empty. */
 void tow_entry_make_id(const char *file_name, char *id, size_t id_size);
 
-/* Make ids unique in place: a repeated id gets "-2", "-3", ... in array order. */
-void tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n);
+/* Make ids unique in place, in time linear in n. An id without a clash
+ * stays as it is. Of the entries that share an id, the first (in array
+ * order) keeps it; each later one gets BASE-K (BASE: the id's first
+ * TOW_ENTRY_ID_MAX - 13 bytes) with the smallest K >= 2 that is neither an
+ * id of the input nor given to an earlier entry: "a", "a", "a-2" become
+ * "a", "a-3", "a-2", since a file named a-2.msl keeps its own name. 0, or
+ * -1 when memory runs out (then the ids may still clash). */
+int tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n);
 
 /* ---- The submission store (store.c) ---------------------------------------------------- */
 

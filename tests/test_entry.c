@@ -11,6 +11,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "tow.h"
 #include "tow_bracket.h"
@@ -427,6 +428,86 @@ static void test_optional_rules_close_the_loophole(void **state)
     tow_diag_free(&d);
 }
 
+/* ---- Unique ids (issue 22 item 7) ---- */
+
+/* The rule as it was (quadratic per clash, cubic in all): the reference the
+ * linear one must agree with, id for id. */
+static void unique_ids_reference(char (*ids)[TOW_ENTRY_ID_MAX], int n)
+{
+    for (int i = 1; i < n; i++) {
+        int clash = 0;
+        for (int j = 0; j < i && !clash; j++)
+            clash = !strcmp(ids[i], ids[j]);
+        if (!clash)
+            continue;
+        char base[TOW_ENTRY_ID_MAX];
+        memcpy(base, ids[i], sizeof base);
+        for (int k = 2; clash; k++) {
+            snprintf(ids[i], TOW_ENTRY_ID_MAX, "%.*s-%d", TOW_ENTRY_ID_MAX - 13, base, k);
+            clash = 0;
+            for (int j = 0; j < n && !clash; j++)
+                clash = j != i && !strcmp(ids[i], ids[j]);
+        }
+    }
+}
+
+/* Random fields over names built to clash (an id that is another's
+ * suffixed form, long ids that clash once truncated) give the same ids as
+ * the old rule. */
+static void test_unique_ids_as_before(void **state)
+{
+    (void)state;
+    static const char *pool[] = {"a", "a-2", "a-3", "a-2-2", "b", "a_b", "entry", "a-10",
+                                 "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx1",
+                                 "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx2",
+                                 "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx-2"};
+    enum { POOL = sizeof pool / sizeof pool[0], N = 24 };
+    char a[N][TOW_ENTRY_ID_MAX], b[N][TOW_ENTRY_ID_MAX];
+    unsigned seed = 12345;
+    for (int trial = 0; trial < 2000; trial++) {
+        int n = 1 + trial % N;
+        for (int i = 0; i < n; i++) {
+            seed = seed * 1103515245u + 12345u;
+            snprintf(a[i], sizeof a[i], "%s", pool[(seed >> 16) % POOL]);
+            memcpy(b[i], a[i], sizeof b[i]);
+        }
+        assert_int_equal(tow_entry_unique_ids(a, n), 0);
+        unique_ids_reference(b, n);
+        for (int i = 0; i < n; i++)
+            assert_string_equal(a[i], b[i]);
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < i; j++)
+                assert_string_not_equal(a[i], a[j]);
+    }
+    char c[3][TOW_ENTRY_ID_MAX] = {"a", "a", "a-2"};
+    assert_int_equal(tow_entry_unique_ids(c, 3), 0);
+    assert_string_equal(c[0], "a");
+    assert_string_equal(c[1], "a-3");
+    assert_string_equal(c[2], "a-2");
+}
+
+/* Issue 22: 2,025 files whose names are two non-ASCII characters all have
+ * the id "____"; making them unique took 3.5 s (cubic). 4,000 of them now
+ * take well under a second (the old rule: about 30 s). */
+static void test_unique_ids_linear(void **state)
+{
+    (void)state;
+    enum { N = 4000 };
+    char (*ids)[TOW_ENTRY_ID_MAX] = calloc(N, sizeof *ids);
+    assert_non_null(ids);
+    for (int i = 0; i < N; i++)
+        tow_entry_make_id("\xc3\xa9\xc3\xa8.msl", ids[i], sizeof ids[i]);
+    assert_string_equal(ids[0], "____");
+    clock_t t0 = clock();
+    assert_int_equal(tow_entry_unique_ids(ids, N), 0);
+    double s = (double)(clock() - t0) / CLOCKS_PER_SEC;
+    assert_true(s < 1.0);
+    assert_string_equal(ids[0], "____");
+    assert_string_equal(ids[1], "____-2");
+    assert_string_equal(ids[N - 1], "____-4000");
+    free(ids);
+}
+
 /* The spec splits at the last ':' only after a .msl name. */
 static void test_split_spec(void **state)
 {
@@ -462,6 +543,8 @@ int main(void)
         cmocka_unit_test(test_include_breaks_self_contained),
         cmocka_unit_test(test_select_a_muscle_of_a_whole_model),
         cmocka_unit_test(test_split_spec),
+        cmocka_unit_test(test_unique_ids_as_before),
+        cmocka_unit_test(test_unique_ids_linear),
         cmocka_unit_test(test_activation_integral_closed_form),
         cmocka_unit_test(test_optional_rules_close_the_loophole),
     };
