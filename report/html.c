@@ -26,20 +26,10 @@ static void add_asset(tow_strbuf *b, const char *name)
     tow_strbuf_add(b, (const char *)a->data, a->size);
 }
 
+/* The one HTML escaper is util's (server/ uses it too). */
 void html_esc(tow_strbuf *b, const char *s)
 {
-    char *clean = tow_utf8_clean(s ? s : "");
-    for (const char *p = clean ? clean : "?"; *p; p++) {
-        switch (*p) {
-        case '&':  tow_strbuf_puts(b, "&amp;"); break;
-        case '<':  tow_strbuf_puts(b, "&lt;"); break;
-        case '>':  tow_strbuf_puts(b, "&gt;"); break;
-        case '"':  tow_strbuf_puts(b, "&quot;"); break;
-        case '\'': tow_strbuf_puts(b, "&#39;"); break;
-        default:   tow_strbuf_add(b, p, 1);
-        }
-    }
-    free(clean);
+    tow_html_escape(b, s);
 }
 
 void html_head(tow_strbuf *b, const char *title)

@@ -17,7 +17,8 @@ json_t *report_match_json(const tow_report *rep, const tow_bracket_match *m);
 
 /* ---- HTML pieces (html.c) ---- */
 
-/* Untrusted s, cleaned to UTF-8 and HTML-escaped (also safe in attributes). */
+/* Untrusted s, cleaned and HTML-escaped (also safe in attributes): util's
+ * tow_html_escape, which keeps newlines and tabs (a file's lines). */
 void html_esc(tow_strbuf *b, const char *s);
 
 /* <!DOCTYPE> to <body>: charset, the Content Security Policy (no network),

@@ -18,26 +18,6 @@ const tow_page_file *tow_page_find(const char *name)
     return NULL;
 }
 
-void tow_html_escape(tow_strbuf *b, const char *s)
-{
-    char *clean = tow_utf8_clean(s ? s : "");
-    if (!clean) {
-        b->failed = 1;          /* out of memory: the whole page fails */
-        return;
-    }
-    for (const char *p = clean; *p; p++) {
-        switch (*p) {
-        case '&': tow_strbuf_puts(b, "&amp;"); break;
-        case '<': tow_strbuf_puts(b, "&lt;"); break;
-        case '>': tow_strbuf_puts(b, "&gt;"); break;
-        case '"': tow_strbuf_puts(b, "&quot;"); break;
-        case '\'': tow_strbuf_puts(b, "&#39;"); break;
-        default: tow_strbuf_add(b, p, 1); break;
-        }
-    }
-    free(clean);
-}
-
 static const tow_page_value *find_value(const tow_page_value *values, int n, const char *key,
                                         size_t len)
 {

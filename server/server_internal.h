@@ -91,9 +91,8 @@ extern const tow_page_file tow_server_page_files[];  /* ends with {NULL, NULL, 0
 /* The embedded file named name, or NULL. */
 const tow_page_file *tow_page_find(const char *name);
 
-/* Append s HTML-escaped (& < > " ' become entities; the text is first made
- * valid UTF-8 with control characters replaced, tow_utf8_clean). */
-void tow_html_escape(tow_strbuf *b, const char *s);
+/* Values are escaped by util's tow_html_escape (tow_util.h), the pages'
+ * one escaper. */
 
 /* A template's values: {{key}} is replaced by text HTML-escaped, {{{key}}}
  * by html as it is (a fragment this code built from escaped parts). */

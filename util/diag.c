@@ -1,5 +1,6 @@
 /* diag.c - the diagnostics list (see tow_diag.h). */
 #include "tow_diag.h"
+#include "tow_util.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
@@ -45,15 +46,16 @@ void tow_diag_add(tow_diag_list *list, tow_diag_level level, const char *file,
 
 void tow_diag_print(const tow_diag_list *list, FILE *out)
 {
+    /* Files and messages quote names a user chose: each line is cleaned. */
     for (int i = 0; list && i < list->count; i++) {
         const tow_diag *d = &list->items[i];
         const char *what = d->level == TOW_DIAG_ERROR ? "error" : "warning";
         if (d->file && d->line > 0)
-            fprintf(out, "%s:%d: %s: %s\n", d->file, d->line, what, d->message);
+            tow_print_line(out, "%s:%d: %s: %s", d->file, d->line, what, d->message);
         else if (d->file)
-            fprintf(out, "%s: %s: %s\n", d->file, what, d->message);
+            tow_print_line(out, "%s: %s: %s", d->file, what, d->message);
         else
-            fprintf(out, "%s: %s\n", what, d->message);
+            tow_print_line(out, "%s: %s", what, d->message);
     }
 }
 

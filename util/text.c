@@ -1,7 +1,13 @@
-/* text.c - bytes made safe to show, numbers written exactly (tow_util.h). */
+/* text.c - bytes made safe to show, numbers written exactly (tow_util.h).
+ *
+ * The one cleaner: every name, message or file text that reaches a
+ * terminal, a log, a text file, JSON or HTML goes through tow_strbuf_clean,
+ * so no byte a user wrote can move the cursor, clear a screen, set a
+ * window title or reorder what the reader sees. */
 #include "tow_util.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,24 +36,112 @@ static int utf8_seq(const unsigned char *s)
     return n;
 }
 
-char *tow_utf8_clean(const char *s)
+/* The code point of the valid sequence of n bytes at s. */
+static unsigned utf8_cp(const unsigned char *s, int n)
 {
-    tow_strbuf b = {0};
+    if (n == 1)
+        return s[0];
+    unsigned cp = s[0] & (0x3f >> (n - 1));
+    for (int i = 1; i < n; i++)
+        cp = (cp << 6) | (s[i] & 0x3f);
+    return cp;
+}
+
+/* Is cp a control a terminal or a renderer acts on: C0, DEL, C1 (an 8-bit
+ * CSI U+009B starts an escape sequence on many terminals), or a bidi
+ * control that reorders what follows it (U+202E shows "gnp.exe" as
+ * "exe.png")? '\n', '\t' and the '\r' of "\r\n" (a Windows line end,
+ * which moves no cursor anywhere) only when keep_lines is 0. */
+static int is_control(const unsigned char *p, unsigned cp, int keep_lines)
+{
+    if (keep_lines && (cp == '\n' || cp == '\t' || (cp == '\r' && p[1] == '\n')))
+        return 0;
+    return cp < 0x20 || (cp >= 0x7f && cp <= 0x9f) || cp == 0x200e || cp == 0x200f ||
+           (cp >= 0x202a && cp <= 0x202e) || (cp >= 0x2066 && cp <= 0x2069);
+}
+
+void tow_strbuf_clean(tow_strbuf *b, const char *s, int keep_lines)
+{
     const unsigned char *p = (const unsigned char *)(s ? s : "");
     while (*p) {
         int n = utf8_seq(p);
         if (n == 0) {
-            tow_strbuf_puts(&b, "\xef\xbf\xbd");    /* U+FFFD replacement character */
+            /* invalid, raw C1 bytes 0x80-0x9F included */
+            tow_strbuf_puts(b, "\xef\xbf\xbd");    /* U+FFFD replacement character */
             p++;
-        } else if (n == 1 && (*p < 0x20 || *p == 0x7f)) {
-            tow_strbuf_puts(&b, "?");               /* no terminal escapes, tabs or newlines */
-            p++;
+        } else if (is_control(p, utf8_cp(p, n), keep_lines)) {
+            tow_strbuf_puts(b, "?");                /* shown, not acted on */
+            p += n;
         } else {
-            tow_strbuf_add(&b, (const char *)p, (size_t)n);
+            tow_strbuf_add(b, (const char *)p, (size_t)n);
             p += n;
         }
     }
+}
+
+char *tow_utf8_clean(const char *s)
+{
+    tow_strbuf b = {0};
+    tow_strbuf_clean(&b, s, 0);
     return tow_strbuf_finish(&b);
+}
+
+char *tow_utf8_clean_lines(const char *s)
+{
+    tow_strbuf b = {0};
+    tow_strbuf_clean(&b, s, 1);
+    return tow_strbuf_finish(&b);
+}
+
+void tow_html_escape(tow_strbuf *b, const char *s)
+{
+    /* Newlines and tabs are harmless in HTML text and keep a file's lines
+     * (the lab report's appendix); every other control goes. */
+    char *clean = tow_utf8_clean_lines(s);
+    if (!clean) {
+        b->failed = 1;          /* out of memory: the whole page fails */
+        return;
+    }
+    for (const char *p = clean; *p; p++) {
+        switch (*p) {
+        case '&': tow_strbuf_puts(b, "&amp;"); break;
+        case '<': tow_strbuf_puts(b, "&lt;"); break;
+        case '>': tow_strbuf_puts(b, "&gt;"); break;
+        case '"': tow_strbuf_puts(b, "&quot;"); break;
+        case '\'': tow_strbuf_puts(b, "&#39;"); break;
+        default: tow_strbuf_add(b, p, 1); break;
+        }
+    }
+    free(clean);
+}
+
+void tow_print_line(FILE *out, const char *fmt, ...)
+{
+    tow_strbuf line = {0};
+    va_list ap;
+    va_start(ap, fmt);
+    char small[1024];
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return;
+    if ((size_t)n < sizeof small) {
+        tow_strbuf_clean(&line, small, 0);
+    } else {
+        char *big = malloc((size_t)n + 1);
+        if (big) {
+            va_start(ap, fmt);
+            vsnprintf(big, (size_t)n + 1, fmt, ap);
+            va_end(ap);
+        }
+        tow_strbuf_clean(&line, big ? big : "(out of memory)", 0);
+        free(big);
+    }
+    char *text = tow_strbuf_finish(&line);
+    /* one write per line: lines of other threads on the same stream (a
+     * server's log) never cut into it */
+    fprintf(out, "%s\n", text ? text : "(out of memory)");
+    free(text);
 }
 
 char *tow_format_exact(char *buf, size_t size, double v)

@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include <jansson.h>
 
@@ -75,10 +76,35 @@ char *tow_json_dump(tow_json *b, json_t *root, size_t flags);
 
 /* ---- Text (text.c) ----------------------------------------------------------- */
 
-/* A fresh copy of s that is valid UTF-8 (invalid bytes become U+FFFD) with
- * control characters replaced by '?': untrusted names (file names, muscle
- * names) can then go into JSON, HTML and terminals. NULL when out of memory. */
+/* The one cleaner for untrusted bytes (file names, muscle names, messages
+ * quoting them, a file's text). Appends s to b as valid UTF-8 (an invalid
+ * byte, such as a raw 0x80-0x9F, becomes U+FFFD) with every control a
+ * terminal or a renderer acts on replaced by a visible '?': C0 (U+0000-
+ * U+001F), DEL, C1 (U+0080-U+009F; U+009B is an 8-bit CSI) and the bidi
+ * controls U+200E, U+200F, U+202A-U+202E, U+2066-U+2069. keep_lines 1
+ * keeps '\n', '\t' and "\r\n" (a file's text shown in HTML); 0 makes one
+ * line. */
+void tow_strbuf_clean(tow_strbuf *b, const char *s, int keep_lines);
+
+/* A fresh copy of s cleaned as one line (tow_strbuf_clean, keep_lines 0):
+ * untrusted names can then go into JSON, HTML, logs and terminals. NULL
+ * when out of memory. */
 char *tow_utf8_clean(const char *s);
+
+/* The same keeping newlines and tabs (keep_lines 1). NULL when out of memory. */
+char *tow_utf8_clean_lines(const char *s);
+
+/* s as HTML text or attribute value: cleaned keeping newlines and tabs
+ * (harmless in HTML, and a file's lines stay lines), then & < > " '
+ * escaped. Marks b failed when memory runs out. The one HTML escaper of
+ * the pages (report/) and the server (server/). */
+void tow_html_escape(tow_strbuf *b, const char *s);
+
+/* Print one line to out: the formatted text cleaned as one line (no
+ * control of any argument reaches the terminal or the log; a name cannot
+ * start a line of its own) and '\n', in one write. Terminal messages put
+ * file names in quotes: "'%s' does not play". */
+void tow_print_line(FILE *out, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Write a number so that it reads back to the same double (the shortest
  * %.*g of 1 to 17 digits that does), and -0 as 0: a mirrored tie is 0, not
