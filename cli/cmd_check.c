@@ -34,15 +34,19 @@ int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out)
 
 /* ---- Text ------------------------------------------------------------------------ */
 
+/* Every line below goes through tow_print_line: file names, muscle names
+ * and messages that quote them are the entrants' bytes, and no control in
+ * them reaches the terminal. File names in sentences are quoted; a
+ * location stays "file:line:" as compilers print it. */
 static void print_located(FILE *out, const char *file, int line, const char *what,
                           const char *message)
 {
     if (file && line > 0)
-        fprintf(out, "%s:%d: %s%s\n", file, line, what, message);
+        tow_print_line(out, "%s:%d: %s%s", file, line, what, message);
     else if (file)
-        fprintf(out, "%s: %s%s\n", file, what, message);
+        tow_print_line(out, "%s: %s%s", file, what, message);
     else
-        fprintf(out, "%s%s\n", what, message);
+        tow_print_line(out, "%s%s", what, message);
 }
 
 static const char *verdict(const tow_check_report *r)
@@ -50,20 +54,20 @@ static const char *verdict(const tow_check_report *r)
     return r->read_failed ? "UNREADABLE" : r->valid ? "legal" : "ILLEGAL";
 }
 
-static void print_number(FILE *out, const char *label, double v, const char *unit, int *first)
+static void add_number(tow_strbuf *b, const char *label, double v, const char *unit)
 {
     if (isnan(v))
         return;
-    fprintf(out, "%s%s %.4g%s%s", *first ? "" : ", ", label, v, *unit ? " " : "", unit);
-    *first = 0;
+    tow_strbuf_printf(b, "%s%s %.4g%s%s", b->len > 0 ? ", " : "", label, v, *unit ? " " : "",
+                      unit);
 }
 
 void tow_cli_print_report(FILE *out, const tow_check_report *r, int detailed)
 {
-    fprintf(out, "%s: %s: %s (%d rule%s broken, %d warning%s)\n", r->path,
-            r->muscle ? r->muscle : "-", verdict(r), r->violation_count,
-            r->violation_count == 1 ? "" : "s", r->warnings.count,
-            r->warnings.count == 1 ? "" : "s");
+    tow_print_line(out, "'%s': %s: %s (%d rule%s broken, %d warning%s)", r->path,
+                   r->muscle ? r->muscle : "-", verdict(r), r->violation_count,
+                   r->violation_count == 1 ? "" : "s", r->warnings.count,
+                   r->warnings.count == 1 ? "" : "s");
     for (int i = 0; i < r->result_count; i++)
         if (r->results[i].status == TOW_CHECK_FAIL)
             print_located(out, r->results[i].file, r->results[i].line, "",
@@ -75,38 +79,65 @@ void tow_cli_print_report(FILE *out, const tow_check_report *r, int detailed)
         return;
     for (int i = 0; i < r->result_count; i++) {
         const tow_check_result *x = &r->results[i];
-        fprintf(out, "  %-7s %-20s %s\n",
-                x->status == TOW_CHECK_FAIL ? "FAIL" : tow_check_status_name(x->status),
-                tow_rule_name(x->rule), x->message);
+        tow_print_line(out, "  %-7s %-20s %s",
+                       x->status == TOW_CHECK_FAIL ? "FAIL" : tow_check_status_name(x->status),
+                       tow_rule_name(x->rule), x->message);
     }
     const tow_check_derived *d = &r->derived;
-    int first = 1;
-    fprintf(out, "  derived: ");
-    print_number(out, "area A", d->area_cm2, "cm^2", &first);
-    print_number(out, "volume V", d->volume_cm3, "cm^3", &first);
-    print_number(out, "vmax", d->vmax_per_s, "l0/s", &first);
-    print_number(out, "power", d->power_W, "W", &first);
-    print_number(out, "excitation integral", d->excitation_integral_s, "s", &first);
-    fprintf(out, "%s%d excitation points\n", first ? "" : ", ", d->excitation_points);
+    tow_strbuf b = {0};
+    add_number(&b, "area A", d->area_cm2, "cm^2");
+    add_number(&b, "volume V", d->volume_cm3, "cm^3");
+    add_number(&b, "vmax", d->vmax_per_s, "l0/s");
+    add_number(&b, "power", d->power_W, "W");
+    add_number(&b, "excitation integral", d->excitation_integral_s, "s");
+    tow_strbuf_printf(&b, "%s%d excitation points", b.len > 0 ? ", " : "", d->excitation_points);
+    char *numbers = tow_strbuf_finish(&b);
+    tow_print_line(out, "  derived: %s", numbers ? numbers : "?");
+    free(numbers);
 }
 
-/* One line per entry, for a folder of them; columns as wide as their longest value. */
+/* Characters of UTF-8 text s (its bytes that do not continue a sequence):
+ * the columns it takes, near enough for names. */
+static int columns(const char *s)
+{
+    int n = 0;
+    for (; s && *s; s++)
+        n += ((unsigned char)*s & 0xc0) != 0x80;
+    return n;
+}
+
+/* s and the spaces that fill its column to width. */
+static void add_padded(tow_strbuf *b, const char *s, int width)
+{
+    tow_strbuf_puts(b, s);
+    for (int k = columns(s); k < width; k++)
+        tow_strbuf_puts(b, " ");
+}
+
+/* One line per entry, for a folder of them; columns as wide as their longest
+ * value as shown (cleaned). */
 static void print_summary(FILE *out, const tow_entry *entries, int n)
 {
     int legal = 0, illegal = 0, unreadable = 0;
     int wpath = (int)strlen("entry"), wmuscle = (int)strlen("muscle");
-    for (int i = 0; i < n; i++) {
-        int lp = (int)strlen(entries[i].spec);
-        int lm = entries[i].report.muscle ? (int)strlen(entries[i].report.muscle) : 1;
+    char **spec = calloc((size_t)n + 1, sizeof *spec), **muscle = calloc((size_t)n + 1,
+                                                                            sizeof *muscle);
+    for (int i = 0; spec && muscle && i < n; i++) {
+        spec[i] = tow_utf8_clean(entries[i].spec);
+        muscle[i] = tow_utf8_clean(entries[i].report.muscle ? entries[i].report.muscle : "-");
+        int lp = spec[i] ? columns(spec[i]) : 1, lm = muscle[i] ? columns(muscle[i]) : 1;
         wpath = lp > wpath ? lp : wpath;
         wmuscle = lm > wmuscle ? lm : wmuscle;
     }
-    fprintf(out, "\n%-*s  %-*s  %-10s  %s\n", wpath, "entry", wmuscle, "muscle", "verdict",
-            "rules broken");
+    tow_print_line(out, "%s", "");
+    tow_print_line(out, "%-*s  %-*s  %-10s  %s", wpath, "entry", wmuscle, "muscle", "verdict",
+                   "rules broken");
     for (int i = 0; i < n; i++) {
         const tow_check_report *r = &entries[i].report;
-        fprintf(out, "%-*s  %-*s  %s", wpath, entries[i].spec, wmuscle, r->muscle ? r->muscle : "-",
-                verdict(r));
+        tow_strbuf b = {0};
+        add_padded(&b, spec && spec[i] ? spec[i] : "?", wpath + 2);
+        add_padded(&b, muscle && muscle[i] ? muscle[i] : "?", wmuscle + 2);
+        tow_strbuf_puts(&b, verdict(r));
         /* each broken rule once, in report order */
         int listed[TOW_RULE_COUNT] = {0};
         const char *sep = "";
@@ -114,13 +145,15 @@ static void print_summary(FILE *out, const tow_entry *entries, int n)
             const tow_check_result *x = &r->results[k];
             if (x->status == TOW_CHECK_FAIL && !listed[x->rule]) {
                 if (!*sep)
-                    fprintf(out, "%*s", 12 - (int)strlen(verdict(r)), "");
+                    tow_strbuf_printf(&b, "%*s", 12 - (int)strlen(verdict(r)), "");
                 listed[x->rule] = 1;
-                fprintf(out, "%s%s", sep, tow_rule_name(x->rule));
+                tow_strbuf_printf(&b, "%s%s", sep, tow_rule_name(x->rule));
                 sep = ", ";
             }
         }
-        fputc('\n', out);
+        char *line = tow_strbuf_finish(&b);
+        tow_print_line(out, "%s", line ? line : "?");
+        free(line);
         if (r->read_failed)
             unreadable++;
         else if (r->valid)
@@ -128,8 +161,14 @@ static void print_summary(FILE *out, const tow_entry *entries, int n)
         else
             illegal++;
     }
-    fprintf(out, "%d entr%s: %d legal, %d illegal, %d unreadable\n", n, n == 1 ? "y" : "ies",
-            legal, illegal, unreadable);
+    for (int i = 0; spec && muscle && i < n; i++) {
+        free(spec[i]);
+        free(muscle[i]);
+    }
+    free(spec);
+    free(muscle);
+    tow_print_line(out, "%d entr%s: %d legal, %d illegal, %d unreadable", n, n == 1 ? "y" : "ies",
+                   legal, illegal, unreadable);
 }
 
 /* json_array_append_new with the NULL check folded in. */
@@ -200,7 +239,7 @@ static int add_argument(spec_list *l, const char *arg)
         memset(it, 0, sizeof *it);
     }
     if (rc == 0 && scan.count == 0) {
-        fprintf(stderr, "tow check: no .msl files in %s\n", arg);
+        tow_print_line(stderr, "tow check: no .msl files in '%s'", arg);
         rc = -2;
     }
     tow_scan_free(&scan);
@@ -299,7 +338,7 @@ int cmd_check(int argc, char **argv)
     for (; status == 0 && checked < specs.count; checked++) {
         tow_entry *e = &entries[checked];
         if (tow_entry_load(specs.specs[checked], &opt, e) < 0) {
-            fprintf(stderr, "tow check: out of memory checking %s\n", specs.specs[checked]);
+            tow_print_line(stderr, "tow check: out of memory checking '%s'", specs.specs[checked]);
             status = 2;
         }
         any_unreadable |= e->report.read_failed;
@@ -330,15 +369,18 @@ int cmd_check(int argc, char **argv)
             }
             json_decref(arr);
         } else {
-            printf("rules: %s\n", rules.path);
+            tow_print_line(stdout, "rules: '%s'", rules.path);
             for (int i = 0; i < checked; i++) {
                 tow_cli_print_report(stdout, &entries[i].report, !summary);
                 if (!summary && i + 1 < checked)
                     putchar('\n');
             }
-            for (int i = 0; i < specs.skipped_count; i++)
-                printf("%s%s: not an entrant: %s\n", i == 0 && checked ? "\n" : "",
-                       specs.skipped[i].path, specs.skipped[i].skip_reason);
+            for (int i = 0; i < specs.skipped_count; i++) {
+                if (i == 0 && checked)
+                    putchar('\n');
+                tow_print_line(stdout, "'%s': not an entrant: %s", specs.skipped[i].path,
+                               specs.skipped[i].skip_reason);
+            }
             if (checked > 1 || summary)
                 print_summary(stdout, entries, checked);
         }

@@ -97,15 +97,15 @@ int cmd_submit(int argc, char **argv)
     const char *entry = argv[optind];
     char name[TOW_STORE_NAME_MAX + 1];
     if (as && !tow_store_name_valid(as)) {
-        fprintf(stderr, PROG ": --as %s: a name has 1 to %d letters, digits, '_', '-' and '.' "
-                        "(not first)\n", as, TOW_STORE_NAME_MAX);
+        tow_print_line(stderr, PROG ": --as '%s': a name has 1 to %d letters, digits, '_', '-' "
+                               "and '.' (not first)", as, TOW_STORE_NAME_MAX);
         return 2;
     }
     if (as)
         snprintf(name, sizeof name, "%s", as);
     else if (tow_store_name_from_file(entry, name, sizeof name) != 0) {
-        fprintf(stderr, PROG ": %s: the file name gives no submission name (1 to %d "
-                        "characters); use --as NAME\n", entry, TOW_STORE_NAME_MAX);
+        tow_print_line(stderr, PROG ": '%s': the file name gives no submission name (1 to %d "
+                               "characters); use --as NAME", entry, TOW_STORE_NAME_MAX);
         return 2;
     }
     struct stat st;
@@ -154,15 +154,17 @@ int cmd_submit(int argc, char **argv)
             status = 2;
     } else {
         tow_cli_print_report(stdout, &e.report, !stored);
+        /* names are the student's: every line cleaned, file names quoted */
         if (stored && res.unchanged)
-            printf("already stored, unchanged: %s (%ld bytes, sha256 %s)\n", res.path, e.bytes,
-                   e.sha256);
+            tow_print_line(stdout, "already stored, unchanged: '%s' (%ld bytes, sha256 %s)",
+                           res.path, e.bytes, e.sha256);
         else if (stored)
-            printf("stored %s (%ld bytes, sha256 %s)\n", res.path, e.bytes, e.sha256);
+            tow_print_line(stdout, "stored '%s' (%ld bytes, sha256 %s)", res.path, e.bytes,
+                           e.sha256);
         if (stored && res.backup[0])
-            printf("previous submission kept as %s\n", res.backup);
+            tow_print_line(stdout, "previous submission kept as '%s'", res.backup);
         if (status == 1 || status == 2)
-            printf("%s: nothing stored\n", entry);
+            tow_print_line(stdout, "'%s': nothing stored", entry);
     }
     if (fflush(stdout) != 0 && status == 0)
         status = 2;

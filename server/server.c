@@ -57,8 +57,9 @@ void tow_srv_log(tow_srv *s, const char *fmt, ...)
     vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
     /* One call per line: stdio locks the stream for it, so lines of
-     * different threads (and of a tournament run) never mix. */
-    fprintf(log, "tow serve: %s %s\n", when, line);
+     * different threads (and of a tournament run) never mix. Names and
+     * paths in it are the students': cleaned. */
+    tow_print_line(log, "tow serve: %s %s", when, line);
     fflush(log);
 }
 

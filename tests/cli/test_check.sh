@@ -69,7 +69,7 @@ check_exit "submit --as hidden name"      2 "$TOW" submit constraints/house.msl 
 [ "$rc" -eq 0 ] && ok "submit legal exits 0" || not_ok "submit legal exits 0 (exit $rc)"
 cmp -s constraints/house.msl "$S/alice.msl" && ok "stored bytes equal the entry" || not_ok "stored bytes equal the entry"
 sum=$(sha256sum constraints/house.msl | cut -d' ' -f1)
-check_grep "prints the SHA-256 of what was stored" "stored .*alice\.msl .*sha256 $sum" "$TMP/s1.txt"
+check_grep "prints the SHA-256 of what was stored" "stored .*alice\.msl' .*sha256 $sum" "$TMP/s1.txt"
 
 cp "$R/tau_gap_pass.msl" "$TMP/alice_v2.msl"
 "$TOW" submit "$TMP/alice_v2.msl" --to "$S" --as alice > "$TMP/s2.txt" 2>&1; rc=$?

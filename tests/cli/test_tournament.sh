@@ -237,10 +237,10 @@ assert "self_contained" in dq["includer.msl"], dq
 ' && ok "scanner: case, hidden, symlinks, folders, FIFOs, #include listed with reasons" \
   || not_ok "scanner: case, hidden, symlinks, folders, FIFOs, #include listed with reasons"
 "$TOW" check "$F" > "$TMP/scan_check.txt" 2>&1
-grep -q '\.hidden\.msl: not an entrant: hidden' "$TMP/scan_check.txt" \
-  && grep -q 'pipe\.msl: not an entrant: a FIFO' "$TMP/scan_check.txt" \
-  && grep -q 'UPPER.MSL: early_bird: legal' "$TMP/scan_check.txt" \
-  && grep -q 'includer.msl: .*ILLEGAL' "$TMP/scan_check.txt" \
+grep -q "\.hidden\.msl': not an entrant: hidden" "$TMP/scan_check.txt" \
+  && grep -q "pipe\.msl': not an entrant: a FIFO" "$TMP/scan_check.txt" \
+  && grep -q "UPPER.MSL': early_bird: legal" "$TMP/scan_check.txt" \
+  && grep -q "includer.msl': .*ILLEGAL" "$TMP/scan_check.txt" \
   && ok "tow check DIR sees the tournament's entrants and skips" \
   || not_ok "tow check DIR sees the tournament's entrants and skips"
 
