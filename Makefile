@@ -7,7 +7,7 @@ PREFIX  ?= /usr/local
 OPT     ?= -O3 -g
 # SUNDIALS 7 headers also want MPI's include path; harmless when absent.
 MPI_CFLAGS := $(shell pkg-config --cflags mpi-c 2>/dev/null)
-PKGS    := nlopt jansson nettle libmicrohttpd
+PKGS    := nlopt jansson nettle libmicrohttpd icu-uc icu-i18n
 CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-parameter \
            -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -MMD -MP \
            $(MPI_CFLAGS) $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
@@ -20,7 +20,7 @@ LAYERS  := util plot function msl engine constraints entry match bracket design 
            server cli
 layer_inc = $(addprefix -I,$(wordlist 1,$(1),$(LAYERS)))
 ALL_INC := $(addprefix -I,$(LAYERS))
-LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd) -lpthread -lm
+LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd -licui18n -licuuc -licudata) -lpthread -lm
 
 ifeq ($(SANITIZE),1)
   OPT     = -O1 -g -fno-omit-frame-pointer

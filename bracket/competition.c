@@ -25,7 +25,8 @@ void tow_competition_say(const tow_competition_options *opt, const char *fmt, ..
     va_start(ap, fmt);
     vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
-    fprintf(opt->log, "%s: %s\n", opt->prog ? opt->prog : "tow", line);
+    /* names of files and muscles in it are the entrants': cleaned */
+    tow_print_line(opt->log, "%s: %s", opt->prog ? opt->prog : "tow", line);
 }
 
 void tow_competition_say_diag(const tow_competition_options *opt, const tow_diag_list *diag)
@@ -43,7 +44,7 @@ static void field_progress(const char *file, int index, int count, int plays, vo
 {
     const tow_competition_options *opt = ctx;
     if (!plays)
-        say(opt, "%s does not play", file);
+        say(opt, "'%s' does not play", file);
     if (count >= 100 && ((index + 1) % (count / 10) == 0 || index + 1 == count))
         say(opt, "checked %d of %d files", index + 1, count);
 }
@@ -96,6 +97,12 @@ int tow_competition_load(const tow_competition_options *opt, tow_competition *c)
     say(opt, "%d file%s, %d play, %d do%s not", c->field.file_count,
         c->field.file_count == 1 ? "" : "s", n, c->field.excluded_count,
         c->field.excluded_count == 1 ? "es" : "");
+    /* Names that look alike (the same TR39 skeleton) are noted, in the
+     * log and in bracket.txt: they play, the instructor checks who is who. */
+    if (tow_field_lookalikes(&c->field, &c->notes) < 0)
+        say(opt, "note: the names could not be compared for look-alikes (ICU failed)");
+    for (int i = 0; i < c->notes.count; i++)
+        say(opt, "note: %s", c->notes.items[i].message);
     long long pairs = (long long)n * (n - 1) / 2;
     c->motion = opt->motion;
     if (opt->league && c->motion && pairs > TOW_LEAGUE_MOTION_MAX_MATCHES) {
@@ -193,5 +200,6 @@ void tow_competition_free(tow_competition *c)
         tow_muscle_free(&c->house_model);
     tow_field_free(&c->field);
     free(c->entries);
+    tow_diag_free(&c->notes);
     memset(c, 0, sizeof *c);
 }

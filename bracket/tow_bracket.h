@@ -207,6 +207,8 @@ typedef struct {
     tow_league league;              /* the league (league == 1) */
     int winner;                     /* entry index of the champion or the league's leader,
                                        -1 if none */
+    tow_diag_list notes;            /* file or muscle names that look alike
+                                       (tow_field_lookalikes): the log and bracket.txt */
 } tow_competition;
 
 /* Load the folder's field into c (always initialized; free it with

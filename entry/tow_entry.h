@@ -190,6 +190,28 @@ void tow_entry_make_id(const char *file_name, char *id, size_t id_size);
  * -1 when memory runs out (then the ids may still clash). */
 int tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n);
 
+/* ---- Names that look alike (lookalike.c) ---------------------------------------------- */
+
+/* Which of n names look alike: the same skeleton under Unicode TR39 (ICU's
+ * uspoof; "аlice" with a Cyrillic а and "alice", "paypa1" and "paypal")
+ * while their bytes differ. group[i] is the index of the first name of
+ * name i's group, -1 when it looks like no other name; equal names alone
+ * make no group. Returns the number of groups, or -1 when ICU or memory
+ * fails (then every group[i] is -1). */
+int tow_entry_lookalikes(const char *const *names, int n, int *group);
+
+/* The same as notes: one warning per group, "WHAT 'a' (who[i]), 'b' (...)
+ * look alike ...", each different name once, cleaned (tow_strbuf_clean);
+ * who (may be NULL) says whose each name is. The number of groups, or -1. */
+int tow_entry_lookalike_notes(const char *what, const char *const *names,
+                              const char *const *who, int n, tow_diag_list *notes);
+
+/* Notes on a loaded field: file names (entrants and excluded files) that
+ * look alike, then muscle names of entrants that do, each with its id.
+ * What `tow tournament` and `tow league` print and add to bracket.txt.
+ * The number of groups, or -1. */
+int tow_field_lookalikes(const tow_field *f, tow_diag_list *notes);
+
 /* ---- The submission store (store.c) ---------------------------------------------------- */
 
 #define TOW_STORE_NAME_MAX 100  /* longest submission name, without .msl */

@@ -139,11 +139,27 @@ static void *render_page(void *p)
     return NULL;
 }
 
+/* bracket.txt's text with the competition's notes (names that look alike)
+ * after it; the notes' names are cleaned already. Takes text. */
+static char *with_notes(char *text, const tow_diag_list *notes)
+{
+    if (!text || notes->count == 0)
+        return text;
+    tow_strbuf b = {0};
+    tow_strbuf_puts(&b, text);
+    free(text);
+    tow_strbuf_printf(&b, "\nNotes (%d):\n", notes->count);
+    for (int i = 0; i < notes->count; i++)
+        tow_strbuf_printf(&b, "  - %s\n", notes->items[i].message);
+    return tow_strbuf_finish(&b);
+}
+
 /* entries/, bracket.txt, index.html, results.json (last: the record of a
  * finished run), then the manifest, which also removes what an earlier run
  * made and this one did not make again. On success the text moves to *text. */
 static int write_outputs(const tow_competition_options *opt, tow_outdir *out,
-                         const tow_report *rep, const tow_field *f, char **text_out)
+                         const tow_report *rep, const tow_field *f, const tow_diag_list *notes,
+                         char **text_out)
 {
     tow_diag_list diag = {0};
     /* The page and results.json are pure functions of the report and each
@@ -155,7 +171,7 @@ static int write_outputs(const tow_competition_options *opt, tow_outdir *out,
     int threaded = opt->threads > 1 && pthread_create(&page_thread, NULL, render_page, &job) == 0;
     if (!threaded)
         render_page(&job);
-    char *text = tow_report_text(rep);
+    char *text = with_notes(tow_report_text(rep), notes);
     char *json = tow_report_results_json(rep);
     if (threaded)
         pthread_join(page_thread, NULL);
@@ -207,7 +223,7 @@ static int publish(const tow_competition_options *opt, tow_outdir *dir,
                       .field = &c->field, .rule_set = opt->rules,
                       .house_entry = c->have_house ? &c->house : NULL,
                       .entry_link_dir = "entries"};
-    return write_outputs(opt, dir, &rep, &c->field, text_out);
+    return write_outputs(opt, dir, &rep, &c->field, &c->notes, text_out);
 }
 
 int tow_competition_run(const tow_competition_options *opt, tow_competition_result *out)

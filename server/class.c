@@ -40,6 +40,8 @@ typedef struct {
     duplicate *dups;                /* the pairs (owned) */
     int other_count;                /* entrants of the folder not from the roster */
     char **others;                  /* their file names (owned; untrusted bytes) */
+    tow_diag_list lookalikes;       /* notes: file or muscle names that look alike
+                                       (tow_entry_lookalike_notes), one per group */
     int published;                  /* 1: a tournament page was published */
     time_t published_at;            /* when its results.json was written */
 } class_view;
@@ -53,6 +55,7 @@ static void free_view(class_view *v)
     for (int i = 0; i < v->other_count; i++)
         free(v->others[i]);
     free(v->others);
+    tow_diag_free(&v->lookalikes);
 }
 
 /* Count every student's versions in one walk of the folder. */
@@ -115,6 +118,46 @@ static int find_others(tow_srv *s, class_view *v)
     return rc;
 }
 
+/* The names a student could pass for another by: the files of the folder
+ * (roster students' NAME.msl and the others) and the muscles submitted. */
+static int find_lookalikes(tow_srv *s, class_view *v)
+{
+    int files = v->n + v->other_count;
+    char **label = calloc((size_t)files + 1, sizeof *label);
+    const char **name = calloc((size_t)files + 1, sizeof *name);
+    const char **who = calloc((size_t)files + 1, sizeof *who);
+    int rc = label && name && who ? 0 : -1;
+    int k = 0;
+    for (int i = 0; rc == 0 && i < v->n; i++) {
+        size_t len = strlen(s->roster.students[i].name) + 5;
+        if (!(label[k] = malloc(len))) {
+            rc = -1;
+            break;
+        }
+        snprintf(label[k], len, "%s.msl", s->roster.students[i].name);
+        name[k] = label[k];
+        k++;
+    }
+    for (int i = 0; rc == 0 && i < v->other_count; i++)
+        name[k++] = v->others[i];
+    if (rc == 0 && tow_entry_lookalike_notes("files", name, NULL, k, &v->lookalikes) < 0)
+        rc = -1;
+    k = 0;
+    for (int i = 0; rc == 0 && i < v->n; i++)
+        if (v->rows[i].submitted) {
+            name[k] = v->rows[i].verdict.muscle;
+            who[k++] = s->roster.students[i].name;
+        }
+    if (rc == 0 && tow_entry_lookalike_notes("muscles", name, who, k, &v->lookalikes) < 0)
+        rc = -1;
+    for (int i = 0; label && i < files; i++)
+        free(label[i]);
+    free(label);
+    free(name);
+    free(who);
+    return rc;
+}
+
 static int build_view(tow_srv *s, class_view *v)
 {
     memset(v, 0, sizeof *v);
@@ -156,7 +199,7 @@ static int build_view(tow_srv *s, class_view *v)
             if (kind && add_duplicate(v, a, b, kind) != 0)
                 return -1;
         }
-    if (find_others(s, v) != 0)
+    if (find_others(s, v) != 0 || find_lookalikes(s, v) != 0)
         return -1;
     char results[4200];
     struct stat st;
@@ -172,8 +215,9 @@ static int build_view(tow_srv *s, class_view *v)
 
 static char *view_json(tow_srv *s, const class_view *v)
 {
-    json_t *students = json_array(), *dups = json_array(), *others = json_array();
-    int bad = !students || !dups || !others;
+    json_t *students = json_array(), *dups = json_array(), *others = json_array(),
+           *looks = json_array();
+    int bad = !students || !dups || !others || !looks;
     for (int i = 0; !bad && i < v->n; i++) {
         const class_row *row = &v->rows[i];
         char when[32] = "";
@@ -202,18 +246,21 @@ static char *view_json(tow_srv *s, const class_view *v)
         bad = !clean || json_array_append_new(others, json_string(clean)) != 0;
         free(clean);
     }
+    for (int i = 0; !bad && i < v->lookalikes.count; i++)   /* names cleaned already */
+        bad = json_array_append_new(looks, json_string(v->lookalikes.items[i].message)) != 0;
     char when[32] = "";
     if (v->published)
         tow_deadline_format(v->published_at, when, sizeof when);
     json_t *top = NULL;
     if (!bad)
-        top = json_pack("{s:O, s:O, s:O, s:o, s:o}", "students", students, "duplicates", dups,
-                        "others", others, "deadline",
+        top = json_pack("{s:O, s:O, s:O, s:O, s:o, s:o}", "students", students, "duplicates",
+                        dups, "others", others, "lookalikes", looks, "deadline",
                         s->deadline_text[0] ? json_string(s->deadline_text) : json_null(),
                         "published", v->published ? json_string(when) : json_null());
     json_decref(students);
     json_decref(dups);
     json_decref(others);
+    json_decref(looks);
     char *text = top ? json_dumps(top, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
     json_decref(top);
     return text;
@@ -223,7 +270,7 @@ static char *view_json(tow_srv *s, const class_view *v)
 
 static char *view_html(tow_srv *s, const class_view *v)
 {
-    tow_strbuf rows = {0}, dups = {0}, others = {0}, body = {0};
+    tow_strbuf rows = {0}, dups = {0}, others = {0}, looks = {0}, body = {0};
     int rc = 0, submitted = 0, legal = 0;
     for (int i = 0; rc == 0 && i < v->n; i++) {
         const class_row *row = &v->rows[i];
@@ -270,6 +317,12 @@ static char *view_html(tow_srv *s, const class_view *v)
     }
     if (rc == 0 && v->other_count == 0)
         tow_strbuf_puts(&others, "<li>none</li>\n");
+    for (int i = 0; rc == 0 && i < v->lookalikes.count; i++) {
+        tow_page_value val[] = {{"note", v->lookalikes.items[i].message, NULL}};
+        rc = tow_page_render(&looks, "lookalike_item.html", val, 1);
+    }
+    if (rc == 0 && v->lookalikes.count == 0)
+        tow_strbuf_puts(&looks, "<li>none</li>\n");
     char summary[200], published[200];
     snprintf(summary, sizeof summary, "%d students, %d submitted, %d legal now.", v->n, submitted,
              legal);
@@ -287,7 +340,7 @@ static char *view_html(tow_srv *s, const class_view *v)
     else
         snprintf(deadline, sizeof deadline, "No deadline: uploads stay open.");
     char *rows_html = tow_strbuf_finish(&rows), *dups_html = tow_strbuf_finish(&dups),
-         *others_html = tow_strbuf_finish(&others);
+         *others_html = tow_strbuf_finish(&others), *looks_html = tow_strbuf_finish(&looks);
     tow_page_value val[] = {
         {"summary", summary, NULL},
         {"deadline", deadline, NULL},
@@ -295,10 +348,11 @@ static char *view_html(tow_srv *s, const class_view *v)
         {"rows", NULL, rows_html},
         {"duplicates", NULL, dups_html},
         {"others", NULL, others_html},
+        {"lookalikes", NULL, looks_html},
     };
     char *page = NULL;
-    if (rc == 0 && rows_html && dups_html && others_html &&
-        tow_page_render(&body, "class.html", val, 6) == 0) {
+    if (rc == 0 && rows_html && dups_html && others_html && looks_html &&
+        tow_page_render(&body, "class.html", val, 7) == 0) {
         char *b = tow_strbuf_finish(&body);
         page = b ? tow_page_wrap("The class", b) : NULL;
         free(b);
@@ -308,6 +362,7 @@ static char *view_html(tow_srv *s, const class_view *v)
     free(rows_html);
     free(dups_html);
     free(others_html);
+    free(looks_html);
     return page;
 }
 

@@ -267,6 +267,17 @@ code=$(req t.html --data-urlencode "token=$INST" "$URL/instructor/tournament")
 eq "tournament: the page's button answers 303" "$code" 303
 check_grep "tournament: and goes to /results/" '^Location: /results/' "$TMP/t.html.h"
 
+# Names that look alike (issue 22): erin's muscle "sprіnter" has a Cyrillic і
+# (U+0456) for alice's "sprinter"; the instructor's page says so.
+sed 's/^beginmuscle sprinter/beginmuscle spr\xd1\x96nter/' "$V4" > "$TMP/v/erin.msl"
+code=$(req look1 -H "Authorization: Bearer $(tok erin)" -F "file=@$TMP/v/erin.msl" "$URL/api/submit")
+eq "look-alikes: erin's entry is legal and stored" "$(jq -r .stored "$TMP/look1")" true
+req class2.json -H "Authorization: Bearer $INST" "$URL/api/class" > /dev/null
+eq "look-alikes: one note, the two muscle names with their students" \
+  "$(jq -r '.lookalikes | length' "$TMP/class2.json"):$(jq -r '.lookalikes[0]' "$TMP/class2.json" | grep -c "^muscles 'sprinter' (alice), 'spr$(printf '\xd1\x96')nter' (erin) look alike")" "1:1"
+req class2.html --data-urlencode "token=$INST" "$URL/instructor" > /dev/null
+check_grep "look-alikes: on the instructor's page" "<li><bdi>muscles &#39;sprinter&#39; \(alice\), &#39;spr$(printf '\xd1\x96')nter&#39; \(erin\) look alike" "$TMP/class2.html"
+
 # Only the published files: no listing, no hidden file, no way out.
 ln -s "$ROSTER" "$PUB/roster.html"
 for p in "results/matches/" "results/.tow-manifest" "results/roster.html" "results/matches/../../roster.txt" \
