@@ -184,7 +184,8 @@ int cmd_report(int argc, char **argv)
                         "beyond the check above\n", a.entry);
         goto done;
     }
-    printf("%s: %s: %s\n", a.entry, entry.model.name, entry.report.valid ? "legal" : "ILLEGAL");
+    tow_print_line(stdout, "'%s': %s: %s", a.entry, entry.model.name,
+                   entry.report.valid ? "legal" : "ILLEGAL");      /* names cleaned */
     if (!entry.report.valid)
         tow_cli_print_report(stdout, &entry.report, 0);
 

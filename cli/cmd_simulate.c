@@ -208,7 +208,7 @@ static const char *motion_name(tow_motion_kind k)
 static void print_text(const sim_args *a, tow_muscle *side[2], const tow_sim_result *r)
 {
     const char *n1 = side[0] ? side[0]->name : "(none)", *n2 = side[1] ? side[1]->name : "(none)";
-    printf("left (muscle 1): %s    right (muscle 2): %s\n", n1, n2);
+    tow_print_line(stdout, "left (muscle 1): %s    right (muscle 2): %s", n1, n2);  /* names cleaned */
     printf("motion: %s, %g s, passive force %s, rtol %g\n", motion_name(a->sim.motion),
            a->sim.duration_s, a->sim.passive_on ? "on" : "off", a->sim.rtol);
     double x1 = r->x_final_m;

@@ -508,6 +508,39 @@ static void test_unique_ids_linear(void **state)
     free(ids);
 }
 
+/* ---- Names that look alike (issue 22 item 6) ---- */
+
+/* "аlice" (Cyrillic а) is "alice" on a screen; "paypa1" is "paypal" (TR39
+ * maps 1 to l); equal names are one name, not a look-alike. */
+static void test_lookalikes(void **state)
+{
+    (void)state;
+    const char *names[] = {"alice", "bob", "\xd0\xb0lice", "paypal", "bob", "paypa1", "carol"};
+    enum { N = sizeof names / sizeof names[0] };
+    int group[N];
+    assert_int_equal(tow_entry_lookalikes(names, N, group), 2);
+    assert_int_equal(group[0], 0);
+    assert_int_equal(group[2], 0);
+    assert_int_equal(group[3], 3);
+    assert_int_equal(group[5], 3);
+    assert_int_equal(group[1], -1);         /* "bob" twice: the same name */
+    assert_int_equal(group[4], -1);
+    assert_int_equal(group[6], -1);
+    tow_diag_list notes = {0};
+    const char *who[N] = {"a", "b", "c", "d", "e", "f", "g"};
+    assert_int_equal(tow_entry_lookalike_notes("muscles", names, who, N, &notes), 2);
+    assert_int_equal(notes.count, 2);
+    assert_non_null(strstr(notes.items[0].message,
+                           "muscles 'alice' (a), '\xd0\xb0lice' (c) look alike"));
+    assert_non_null(strstr(notes.items[1].message, "'paypal' (d), 'paypa1' (f)"));
+    tow_diag_free(&notes);
+    /* a control in a name is cleaned in the note, and the name still compared */
+    const char *evil[] = {"x\xe2\x80\xaey", "x?y"};
+    assert_int_equal(tow_entry_lookalike_notes("files", evil, NULL, 2, &notes), 1);
+    assert_null(strstr(notes.items[0].message, "\xe2\x80\xae"));
+    tow_diag_free(&notes);
+}
+
 /* The spec splits at the last ':' only after a .msl name. */
 static void test_split_spec(void **state)
 {
@@ -545,6 +578,7 @@ int main(void)
         cmocka_unit_test(test_split_spec),
         cmocka_unit_test(test_unique_ids_as_before),
         cmocka_unit_test(test_unique_ids_linear),
+        cmocka_unit_test(test_lookalikes),
         cmocka_unit_test(test_activation_integral_closed_form),
         cmocka_unit_test(test_optional_rules_close_the_loophole),
     };
