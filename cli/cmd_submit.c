@@ -1,7 +1,8 @@
 /* cmd_submit.c - `tow submit ENTRY.msl --to DIR [--as NAME]`: the student's way in.
  *
- * The entry is read once into memory; those very bytes are judged by the
- * entry pipeline (entry/: the verdict `tow check` and the tournament give)
+ * The entry is read once into memory (FILE.msl:MUSCLE: that muscle written
+ * as a file of its own, tow_entry_load_alone); those very bytes are judged
+ * by the entry pipeline (entry/: the verdict `tow check` and the tournament give)
  * and, when legal, stored by the submission store (entry/store.c, which
  * `tow serve` uses too): atomic, and an earlier submission of the same name
  * kept as NAME.msl.~N~. The SHA-256 printed lets student and instructor
@@ -24,11 +25,13 @@
 static void usage(FILE *out)
 {
     fprintf(out,
-            "usage: tow submit ENTRY.msl --to DIR [--as NAME] [--rules FILE] [--json]\n\n"
+            "usage: tow submit ENTRY.msl[:MUSCLE] --to DIR [--as NAME] [--rules FILE] [--json]\n\n"
             "Check an entry against the class rules and, when it is legal, store it as\n"
             "DIR/NAME.msl (NAME: the file's own name by default). An earlier submission\n"
             "of the same name is kept as NAME.msl.~1~, ~2~, ...; the store is atomic.\n"
-            "Prints what was stored and its SHA-256 checksum.\n\n"
+            "Prints what was stored and its SHA-256 checksum. FILE.msl:MUSCLE stores the\n"
+            "muscle MUSCLE of a file of several as a file of its own (what it inherits\n"
+            "from defaultmuscle written out); that file is what is checked and stored.\n\n"
             "  --to DIR      the submissions folder (must exist)\n"
             "  --as NAME     store under this name (letters, digits, _ - .)\n"
             "  --rules FILE  rules file (default: constraints/rules.txt beside the program)\n"
@@ -120,10 +123,13 @@ int cmd_submit(int argc, char **argv)
         tow_rules_free(&rules);
         return 2;
     }
-    /* The pipeline reads the file once; e.text is what is judged and stored. */
+    /* The pipeline reads the file once; e.text is what is judged and stored
+     * (for FILE.msl:NAME, the muscle NAME written as a file of its own). */
     tow_entry e;
     tow_entry_options opt = {&rules};
-    if (tow_entry_load(entry, &opt, &e) < 0) {
+    char stored_name[TOW_STORE_NAME_MAX + 8];
+    snprintf(stored_name, sizeof stored_name, "%s.msl", name);
+    if (tow_entry_load_alone(entry, stored_name, &opt, &e) < 0) {
         fprintf(stderr, PROG ": out of memory\n");
         tow_entry_free(&e);
         tow_rules_free(&rules);
@@ -155,6 +161,9 @@ int cmd_submit(int argc, char **argv)
     } else {
         tow_cli_print_report(stdout, &e.report, !stored);
         /* names are the student's: every line cleaned, file names quoted */
+        if (stored && e.written_out)
+            tow_print_line(stdout, "'%s' stored as a file of its own: the muscle alone, with "
+                                   "what it inherits from defaultmuscle written out", e.spec);
         if (stored && res.unchanged)
             tow_print_line(stdout, "already stored, unchanged: '%s' (%ld bytes, sha256 %s)",
                            res.path, e.bytes, e.sha256);

@@ -330,6 +330,16 @@ int tow_entry_load_text(const char *name, const char *text, long length, const c
     return load_parsed(name, base_dir, opt, out);
 }
 
+/* The folder #include resolves in: beside the entry, as SIMM resolves it. */
+static void entry_dir(const char *path, char *dir, size_t size)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, size, ".");
+    else
+        snprintf(dir, size, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+}
+
 int tow_entry_load(const char *spec, const tow_entry_options *opt, tow_entry *out)
 {
     char path[4096], name[TOW_MSL_MAX_NAME_CHARS + 1];
@@ -351,14 +361,80 @@ int tow_entry_load(const char *spec, const tow_entry_options *opt, tow_entry *ou
         return rc;
     }
     tow_sha256_hex(out->text, (size_t)out->bytes, out->sha256);
-    /* #include resolves beside the entry, as SIMM resolves it. */
     char dir[4096];
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, sizeof dir, ".");
-    else
-        snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    entry_dir(path, dir, sizeof dir);
     return load_parsed(path, dir, opt, out);
+}
+
+/* ---- An entry as it will be stored ----------------------------------------------- */
+
+/* Why FILE.msl:NAME cannot be stored as a file of its own, as the entry's
+ * verdict (rule one_muscle: the entry is not one muscle alone). */
+static int refuse_alone(tow_entry *e, const char *why)
+{
+    char msg[900];
+    snprintf(msg, sizeof msg, "muscle '%s' %s; copy its beginmuscle ... endmuscle, with what it "
+             "inherits from defaultmuscle, into a file of its own and give that file",
+             e->select, why);
+    int rc = add_violation(&e->report, TOW_RULE_ONE_MUSCLE, e->path, 0, msg);
+    if (e->built) {
+        tow_muscle_free(&e->model);
+        e->built = 0;
+    }
+    return rc;
+}
+
+int tow_entry_load_alone(const char *spec, const char *name, const tow_entry_options *opt,
+                         tow_entry *out)
+{
+    if (tow_entry_load(spec, opt, out) != 0)
+        return -1;
+    if (!out->select || !out->report.valid)
+        return 0;       /* the file itself is what was judged, or nothing is stored */
+    /* Parse the very bytes judged again and write the selected muscle out. */
+    tow_msl_file file;
+    tow_diag_list diag = {0};
+    char dir[4096];
+    entry_dir(out->path, dir, sizeof dir);
+    char *text = NULL;
+    if (tow_msl_parse(out->path, out->text, out->bytes, dir, &file, &diag) == 0) {
+        for (int k = 0; k < file.muscle_count && !text; k++)
+            if (file.muscles[k].name && !strcmp(file.muscles[k].name, out->select)) {
+                char comment[600];
+                snprintf(comment, sizeof comment, "Muscle %s of %s (sha256 %s), written out by "
+                         "tow submit as a file of its own: the values it inherits from "
+                         "defaultmuscle are given here.", out->select, out->path, out->sha256);
+                char *clean = tow_utf8_clean(comment);
+                text = tow_entry_muscle_text(&file, k, clean ? clean : "");
+                free(clean);
+            }
+    }
+    tow_msl_free(&file);
+    tow_diag_free(&diag);
+    if (!text)
+        return refuse_alone(out, "cannot be written as a file of its own");
+    /* The text is what is stored, so it is what is judged: the same
+     * pipeline, no #include, no selection. It must build the very muscle
+     * the selection built, or it is not stored. */
+    tow_entry alone;
+    int rc = tow_entry_load_text(name, text, (long)strlen(text), NULL, NULL, opt, &alone);
+    free(text);
+    if (rc != 0) {
+        tow_entry_free(&alone);
+        return -1;
+    }
+    if (alone.report.valid && !tow_entry_same_physics(&out->model, &alone.model)) {
+        tow_entry_free(&alone);
+        return refuse_alone(out, "written as a file of its own does not build the same muscle");
+    }
+    /* the entry is the text written, given as spec */
+    char *given = alone.spec;
+    alone.spec = out->spec;
+    out->spec = given;
+    alone.written_out = 1;
+    tow_entry_free(out);
+    *out = alone;
+    return 0;
 }
 
 int tow_entry_take_model(tow_entry *e, tow_muscle *model)

@@ -49,6 +49,9 @@ typedef struct {
                                    file and line, warnings, derived quantities. Without
                                    rules: only reader and builder problems (rules "unreadable",
                                    "one_muscle", "model") */
+    int written_out;            /* 1: text is the selected muscle of spec written as a file
+                                   of its own, and the verdict is that text's
+                                   (tow_entry_load_alone) */
     int built;                  /* 1: model holds the built muscle (report.valid) */
     tow_muscle model;           /* the immutable model, when built (owned) */
 } tow_entry;
@@ -71,6 +74,27 @@ int tow_entry_load(const char *spec, const tow_entry_options *opt, tow_entry *ou
  * an entry may not #include anyway when judged by rules); select may be NULL. */
 int tow_entry_load_text(const char *name, const char *text, long length, const char *base_dir,
                         const char *select, const tow_entry_options *opt, tow_entry *out);
+
+/* The entry as `tow submit` and `tow serve` store it: what is judged is
+ * what is stored. For FILE (no :NAME) that is tow_entry_load. For
+ * FILE.msl:NAME whose selection is legal, the selected muscle is written
+ * as a file of its own (tow_entry_muscle_text), that text is judged by
+ * the same pipeline under the name name (the stored file's, for messages),
+ * and it must build the same muscle as the selection (else a one_muscle
+ * violation says how to extract the muscle by hand); out->text is then the
+ * text to store. An illegal selection keeps its own verdict. 0, or -1 when
+ * memory ran out. */
+int tow_entry_load_alone(const char *spec, const char *name, const tow_entry_options *opt,
+                         tow_entry *out);
+
+/* Muscle k of a parsed file as the text of a file of its own that builds
+ * the same muscle: what it inherits from defaultmuscle written out, its
+ * dynamic parameters declared, curves and excitation with their kinds and
+ * points (numbers exact), named functions after it; attachment points,
+ * display keywords and wrap objects left out. comment (may be NULL) opens
+ * the file. Caller frees; NULL when a number has no text (inf, nan) or
+ * memory runs out. (msl_write.c) */
+char *tow_entry_muscle_text(const tow_msl_file *f, int k, const char *comment);
 
 /* Move the built model out of the entry (the caller owns it then). 0, or -1
  * when the entry was not built. */

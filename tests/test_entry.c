@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "tow.h"
 #include "tow_bracket.h"
@@ -428,6 +429,125 @@ static void test_optional_rules_close_the_loophole(void **state)
     tow_diag_free(&d);
 }
 
+/* ---- One muscle stored alone (issue 22 item 5) ---- */
+
+/* Every muscle of the sample models and entries, written as a file of its
+ * own, builds the same muscle and gets the same verdict (valid, and the
+ * same rules broken) as the selection it came from. */
+static void test_muscle_written_alone(void **state)
+{
+    (void)state;
+    const char *files[] = {"tests/msl/whole_model.msl", "tests/msl/functions.msl",
+                           "tests/msl/lab_tug.msl", "tests/msl/ghost_floor.msl",
+                           "tests/msl/adversary_spline999.msl", "entries/sprinter.msl",
+                           "constraints/house.msl", "tests/msl/include_main.msl"};
+    int written = 0;
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s", TOW_SOURCE_ROOT, files[f]);
+        tow_msl_file parsed;
+        tow_diag_list d = {0};
+        if (tow_msl_read(path, &parsed, &d) != 0) {
+            tow_msl_free(&parsed);
+            tow_diag_free(&d);
+            continue;
+        }
+        tow_diag_free(&d);
+        for (int k = 0; k < parsed.muscle_count; k++) {
+            char spec[700];
+            snprintf(spec, sizeof spec, "%s:%s", path, parsed.muscles[k].name);
+            tow_entry sel, alone;
+            tow_entry_options none = {NULL}, opt = {&rules};
+            /* the physics: without rules, every muscle that builds */
+            assert_int_equal(tow_entry_load(spec, &none, &sel), 0);
+            char *text = tow_entry_muscle_text(&parsed, k, "a comment with */ in it");
+            assert_non_null(text);
+            assert_int_equal(tow_entry_load_text("alone.msl", text, (long)strlen(text), NULL,
+                                                 NULL, &none, &alone), 0);
+            assert_int_equal(sel.built, alone.built);
+            if (sel.built) {
+                assert_true(tow_entry_same_physics(&sel.model, &alone.model));
+                written++;
+            }
+            tow_entry_free(&sel);
+            tow_entry_free(&alone);
+            /* the verdict under the rules */
+            assert_int_equal(tow_entry_load(spec, &opt, &sel), 0);
+            assert_int_equal(tow_entry_load_text("alone.msl", text, (long)strlen(text), NULL,
+                                                 NULL, &opt, &alone), 0);
+            if (!broke(&sel, TOW_RULE_SELF_CONTAINED)) {
+                assert_int_equal(sel.report.valid, alone.report.valid);
+                for (int r = 0; r < TOW_RULE_COUNT; r++)
+                    assert_int_equal(broke(&sel, (tow_rule_id)r), broke(&alone, (tow_rule_id)r));
+            }
+            tow_entry_free(&sel);
+            tow_entry_free(&alone);
+            free(text);
+        }
+        tow_msl_free(&parsed);
+    }
+    assert_true(written >= 8);
+}
+
+/* The reproducer: two.msl holds a legal `good` (inheriting from
+ * defaultmuscle, its excitation a named function) and an illegal `other`.
+ * tow submit two.msl:good used to store the whole file, which is illegal
+ * (one_muscle); now the verdict is the stored text's, and it is legal. */
+static void test_load_alone(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/tow_alone_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[600], spec[700];
+    snprintf(path, sizeof path, "%s/two.msl", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("begindynamicparameters\ntimescale\nactivation_timeconstant\n"
+          "deactivation_timeconstant\nenddynamicparameters\n"
+          "#define F0 350.0\n"
+          "beginmuscle defaultmuscle\nmuscle_model 7\noptimal_fiber_length 0.1\n"
+          "tendon_slack_length 0.2\npennation_angle 0.0\ntimescale 0.2\n"
+          "activation_timeconstant 0.015\ndeactivation_timeconstant 0.05\nendmuscle\n"
+          "beginmuscle good\nmax_force F0\nexcitation f1(time)\nendmuscle\n"
+          "beginmuscle other\nmax_force 9000\nbeginexcitation time\n(0, 1)\nendexcitation\n"
+          "endmuscle\n"
+          "beginstepfunction f1\n(0.0, 0.0)\n(0.5, 1.0)\nendstepfunction\n", f);
+    fclose(f);
+    tow_entry_options opt = {&rules};
+    tow_entry e, stored;
+    snprintf(spec, sizeof spec, "%s:good", path);
+    assert_int_equal(tow_entry_load_alone(spec, "carl.msl", &opt, &e), 0);
+    assert_true(e.report.valid);
+    assert_true(e.written_out);
+    assert_string_equal(e.spec, spec);
+    assert_string_equal(e.path, "carl.msl");
+    assert_null(strstr(e.text, "other"));
+    assert_null(strstr(e.text, "defaultmuscle\n"));
+    /* what is stored, judged alone, is what submit said */
+    assert_int_equal(tow_entry_load_text("carl.msl", e.text, e.bytes, NULL, NULL, &opt, &stored),
+                     0);
+    assert_true(stored.report.valid);
+    assert_string_equal(stored.sha256, e.sha256);
+    assert_plays(&stored);
+    tow_entry_free(&stored);
+    tow_entry_free(&e);
+    /* an illegal selection keeps its own verdict; nothing is written out */
+    snprintf(spec, sizeof spec, "%s:other", path);
+    assert_int_equal(tow_entry_load_alone(spec, "dan.msl", &opt, &e), 0);
+    assert_false(e.report.valid);
+    assert_false(e.written_out);
+    assert_true(broke(&e, TOW_RULE_VOLUME));
+    tow_entry_free(&e);
+    /* a whole file is judged as it is */
+    assert_int_equal(tow_entry_load_alone(path, "two.msl", &opt, &e), 0);
+    assert_false(e.report.valid);
+    assert_true(broke(&e, TOW_RULE_ONE_MUSCLE));
+    assert_false(e.written_out);
+    tow_entry_free(&e);
+    unlink(path);
+    rmdir(dir);
+}
+
 /* ---- Unique ids (issue 22 item 7) ---- */
 
 /* The rule as it was (quadratic per clash, cubic in all): the reference the
@@ -576,6 +696,8 @@ int main(void)
         cmocka_unit_test(test_include_breaks_self_contained),
         cmocka_unit_test(test_select_a_muscle_of_a_whole_model),
         cmocka_unit_test(test_split_spec),
+        cmocka_unit_test(test_muscle_written_alone),
+        cmocka_unit_test(test_load_alone),
         cmocka_unit_test(test_unique_ids_as_before),
         cmocka_unit_test(test_unique_ids_linear),
         cmocka_unit_test(test_lookalikes),

@@ -98,6 +98,42 @@ check_grep "check names the self_contained rule and the included file" 'includes
 check_exit "entry with #include refused by submit" 1 "$TOW" submit "$TMP/inc/main.msl" --to "$S"
 [ ! -e "$S/main.msl" ] && ok "included entry not stored" || not_ok "included entry stored"
 
+# FILE.msl:NAME stores exactly what it checked (issue 22): two.msl holds a legal
+# `good` that inherits from defaultmuscle and an illegal `other`. The whole
+# file used to be stored, then carl was disqualified (one_muscle).
+mkdir "$TMP/two" "$TMP/store2"
+{ printf 'begindynamicparameters\ntimescale\nactivation_timeconstant\ndeactivation_timeconstant\nenddynamicparameters\n'
+  printf 'beginmuscle defaultmuscle\nmuscle_model 7\noptimal_fiber_length 0.1\ntendon_slack_length 0.2\n'
+  printf 'pennation_angle 0\ntimescale 0.2\nactivation_timeconstant 0.015\ndeactivation_timeconstant 0.05\n'
+  printf 'excitation_format step_function\nendmuscle\n'
+  printf 'beginmuscle good\nmax_force 350\nbeginexcitation time\n(0, 0)\n(0.5, 1)\nendexcitation\nendmuscle\n'
+  printf 'beginmuscle other\nmax_force 9000\nbeginexcitation time\n(0, 1)\nendexcitation\nendmuscle\n'
+} > "$TMP/two/two.msl"
+"$TOW" submit "$TMP/two/two.msl:good" --to "$TMP/store2" --as carl > "$TMP/two.out" 2>&1; rc=$?
+[ "$rc" -eq 0 ] && ok "submit FILE.msl:NAME of a legal muscle: stored (exit 0)" || not_ok "submit FILE.msl:NAME (exit $rc)"
+check_grep "submit says the muscle was stored as a file of its own" "two\.msl:good' stored as a file of its own" "$TMP/two.out"
+check_exit "tow check of the stored file agrees: legal" 0 "$TOW" check "$TMP/store2/carl.msl"
+sum=$(sha256sum "$TMP/store2/carl.msl" | cut -d' ' -f1)
+check_grep "the SHA-256 submit printed is the stored file's" "sha256 $sum" "$TMP/two.out"
+if grep -q '^beginmuscle other' "$TMP/store2/carl.msl" || grep -q '^beginmuscle defaultmuscle' "$TMP/store2/carl.msl"; then
+  not_ok "the stored file holds good alone, inheritance written out"
+else
+  ok "the stored file holds good alone, inheritance written out"
+fi
+"$TOW" simulate "$TMP/two/two.msl:good" > "$TMP/sim_sel.txt" 2>&1
+"$TOW" simulate "$TMP/store2/carl.msl" > "$TMP/sim_alone.txt" 2>&1
+if [ "$(grep '^x(' "$TMP/sim_sel.txt")" = "$(grep '^x(' "$TMP/sim_alone.txt")" ] && grep -q '^x(' "$TMP/sim_sel.txt"; then
+  ok "the stored file plays as the selected muscle does"
+else
+  not_ok "the stored file plays as the selected muscle does"
+fi
+"$TOW" tournament "$TMP/store2" --out "$TMP/two_t" > /dev/null 2>&1
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert [e['id'] for e in d['entrants']] == ['carl'] and not d.get('disqualified'), d" \
+  "$TMP/two_t/results.json" 2>/dev/null \
+  && ok "a tournament over the store plays carl, as submit said" || not_ok "a tournament over the store plays carl, as submit said"
+check_exit "submit FILE.msl:NAME of an illegal muscle: refused" 1 "$TOW" submit "$TMP/two/two.msl:other" --to "$TMP/store2" --as dan
+[ ! -e "$TMP/store2/dan.msl" ] && ok "the illegal muscle is not stored" || not_ok "the illegal muscle is not stored"
+
 "$TOW" submit --json "$R/house_copy.msl" --to "$S" > "$TMP/s.json" 2>/dev/null
 if command -v jq >/dev/null; then
   got=$(jq -r '.sha256' "$TMP/s.json"); want=$(sha256sum "$R/house_copy.msl" | cut -d' ' -f1)
