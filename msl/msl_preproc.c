@@ -118,14 +118,15 @@ static char *xstrndup(const char *s, size_t n)
 }
 
 /* Control characters from the file (an escape sequence in a macro name,
- * say) must not reach the user's terminal through a message. */
-static void scrub_controls(char *msg)
+ * say) must not reach the user's terminal through a message: each message
+ * goes through the one cleaner (util) on its way into the list. */
+static void add_clean(tow_diag_list *diag, tow_diag_level level, const char *file, int line,
+                      const char *msg)
 {
-    for (unsigned char *c = (unsigned char *)msg; *c; c++)
-        if (*c < 0x20 || *c == 0x7f)
-            *c = '?';
+    char *clean = tow_utf8_clean(msg);
+    tow_diag_add(diag, level, file, line, "%s", clean ? clean : "(out of memory)");
+    free(clean);
 }
-
 /* All diagnostics name the file (by index) and the line. */
 static int pp_error(pp_state *st, int fi, int line, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
@@ -136,9 +137,8 @@ static int pp_error(pp_state *st, int fi, int line, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    scrub_controls(msg);
     const char *file = fi >= 0 && fi < st->out->file_count ? st->out->files[fi] : NULL;
-    tow_diag_add(st->diag, TOW_DIAG_ERROR, file, line, "%s", msg);
+    add_clean(st->diag, TOW_DIAG_ERROR, file, line, msg);
     return -1;
 }
 
@@ -157,9 +157,8 @@ static void pp_warning(pp_state *st, int fi, int line, const char *fmt, ...)
         va_start(ap, fmt);
         vsnprintf(msg, sizeof msg, fmt, ap);
         va_end(ap);
-        scrub_controls(msg);
     }
-    tow_diag_add(st->diag, TOW_DIAG_WARNING, st->out->files[fi], line, "%s", msg);
+    add_clean(st->diag, TOW_DIAG_WARNING, st->out->files[fi], line, msg);
 }
 
 /* Adds a display path to the file list; returns its index or -1. */

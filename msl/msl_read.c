@@ -11,6 +11,7 @@
  * applies defaultmuscle inheritance. */
 #include "msl_internal.h"
 #include "tow_msl.h"
+#include "tow_util.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -103,10 +104,10 @@ static void vreport(parser *p, tow_diag_level lv, tow_srcloc w, const char *fmt,
                  error ? "errors" : "warnings", error ? "; reading stops here" : "");
     else
         vsnprintf(msg, sizeof msg, fmt, ap);
-    for (unsigned char *c = (unsigned char *)msg; *c; c++)
-        if (*c < 0x20 || *c == 0x7f)
-            *c = '?';   /* an escape sequence in a name must not reach a terminal */
-    tow_diag_add(p->diag, lv, w.file, w.line, "%s", msg);
+    /* an escape sequence in a name must not reach a terminal: the one cleaner */
+    char *clean = tow_utf8_clean(msg);
+    tow_diag_add(p->diag, lv, w.file, w.line, "%s", clean ? clean : "(out of memory)");
+    free(clean);
 }
 
 /* Has reading gone on long enough to be pointless? */
@@ -144,16 +145,6 @@ static const char *describe_line(const tow_srcloc *w, const tow_srcloc *here, ch
     else
         snprintf(buf, n, "line %d", w->line);
     return buf;
-}
-
-/* Does s hold a control character (ESC, BEL, ...)? Whitespace cannot be in
- * a token, so any byte below 0x20 or DEL is one. */
-static int has_control(const char *s)
-{
-    for (const unsigned char *c = (const unsigned char *)s; *c; c++)
-        if (*c < 0x20 || *c == 0x7f)
-            return 1;
-    return 0;
 }
 
 static int budget_points(parser *p, long n, tow_srcloc w)
@@ -569,9 +560,7 @@ static int read_curve_reference(parser *p, tow_msl_muscle *m, tow_msl_curve *c, 
 
 static int set_abscissa(parser *p, tow_msl_muscle *m, const char *name, size_t n, int kw)
 {
-    int control = 0;
-    for (size_t i = 0; i < n; i++)
-        control |= (unsigned char)name[i] < 0x20 || name[i] == 0x7f;
+    int control = tow_text_has_control(name, n);
     if (n == 0 || n > TOW_MSL_MAX_NAME_CHARS || control) {
         error_at(p, loc_of(p, kw), "expected the excitation's abscissa (time or a "
                  "coordinate name of at most %d characters, no control characters)",
@@ -911,7 +900,8 @@ static int read_beginmuscle(parser *p, int kw)
     if (strlen(name) > TOW_MSL_MAX_NAME_CHARS)
         snprintf(bad, sizeof bad, "muscle name longer than %d characters "
                  "(TOW_MSL_MAX_NAME_CHARS): use a shorter name", TOW_MSL_MAX_NAME_CHARS);
-    else if (has_control(name))  /* names reach terminals and reports: no escape sequences */
+    else if (tow_text_has_control(name, strlen(name)))  /* names reach terminals and pages:
+                                                            no escapes, no bidi reordering */
         snprintf(bad, sizeof bad, "muscle name contains a control character: use letters, "
                  "digits and _");
     p->pos++;

@@ -82,6 +82,23 @@ static void test_bidi_controls_removed(void **state)
     free(s);
 }
 
+/* The reader's test for muscle names: the cleaner's own notion of a control. */
+static void test_has_control(void **state)
+{
+    (void)state;
+    assert_false(tow_text_has_control("sprinter_2", 10));
+    assert_false(tow_text_has_control("\xc3\xa9l\xc3\xa8ve", 8));   /* letters */
+    assert_false(tow_text_has_control("\xff", 1));                   /* invalid, not C1 */
+    assert_true(tow_text_has_control("a\x1b[2J", 5));
+    assert_true(tow_text_has_control("a\tb", 3));
+    assert_true(tow_text_has_control("a\x7f", 2));
+    assert_true(tow_text_has_control("c1\xc2\x9b" "2J", 6));          /* U+009B */
+    assert_true(tow_text_has_control("c1\x9b", 3));                   /* raw C1 byte */
+    assert_true(tow_text_has_control("\xe2\x80\xaegnp.exe", 10));     /* U+202E */
+    assert_true(tow_text_has_control("x\xe2\x81\xa6", 4));            /* U+2066 */
+    assert_false(tow_text_has_control("ab\x1b", 2));                  /* only n bytes */
+}
+
 /* Issue 23: the HTML escaper keeps a file's lines and tabs, nothing else. */
 static void test_html_keeps_lines(void **state)
 {
@@ -129,6 +146,7 @@ int main(void)
         cmocka_unit_test(test_terminal_escapes_removed),
         cmocka_unit_test(test_c1_controls_removed),
         cmocka_unit_test(test_bidi_controls_removed),
+        cmocka_unit_test(test_has_control),
         cmocka_unit_test(test_html_keeps_lines),
         cmocka_unit_test(test_print_line),
     };

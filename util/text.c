@@ -60,6 +60,24 @@ static int is_control(const unsigned char *p, unsigned cp, int keep_lines)
            (cp >= 0x202a && cp <= 0x202e) || (cp >= 0x2066 && cp <= 0x2069);
 }
 
+int tow_text_has_control(const char *s, size_t n)
+{
+    const unsigned char *p = (const unsigned char *)s, *end = p + n;
+    while (p < end && *p) {
+        int k = utf8_seq(p);
+        if (k == 0 || p + k > end) {
+            if (*p >= 0x80 && *p <= 0x9f)
+                return 1;       /* a raw C1 byte (an 8-bit terminal's CSI is 0x9B) */
+            p++;
+        } else if (is_control(p, utf8_cp(p, k), 0)) {
+            return 1;
+        } else {
+            p += k;
+        }
+    }
+    return 0;
+}
+
 void tow_strbuf_clean(tow_strbuf *b, const char *s, int keep_lines)
 {
     const unsigned char *p = (const unsigned char *)(s ? s : "");

@@ -86,6 +86,11 @@ char *tow_json_dump(tow_json *b, json_t *root, size_t flags);
  * line. */
 void tow_strbuf_clean(tow_strbuf *b, const char *s, int keep_lines);
 
+/* Does s (its first n bytes, or up to its NUL) hold a control the cleaner
+ * replaces: C0 (tabs and newlines too), DEL, C1 as UTF-8 or as a raw byte,
+ * a bidi control? The reader refuses such muscle names with it. */
+int tow_text_has_control(const char *s, size_t n);
+
 /* A fresh copy of s cleaned as one line (tow_strbuf_clean, keep_lines 0):
  * untrusted names can then go into JSON, HTML, logs and terminals. NULL
  * when out of memory. */

@@ -25,8 +25,7 @@ sed 's/^max_force  *350.0/max_force 3500/' "$H" > "$D/${ESCNAME}2.msl"   # illeg
 cp "$H" "$D/${RLO}lsm.live.msl"                                        # shows as "evil.msl"
 sed "s/^beginmuscle house/beginmuscle ${RLO}gnp.exe/" "$H" > "$D/rlo_muscle.msl"
 sed "s/^beginmuscle house/beginmuscle c1${CSI8}2J/" "$H" > "$D/c1_muscle.msl"
-# Two muscles, one named with a C1 control: disqualified (one_muscle), and
-# the reason lists the names.
+# Two muscles, the second named with a C1 control.
 { cat "$H"; sed -n '/^beginmuscle house/,/^endmuscle/p' "$H" | sed "s/^beginmuscle house/beginmuscle x${CSI8}2J/"; } \
   > "$D/two_c1.msl"
 cp "$H" "$D/alice.msl"
@@ -48,10 +47,15 @@ no_controls() {
 no_controls "check DIR: no control byte of a name reaches the terminal" "$TMP/check.out" "$TMP/check.err"
 check_grep "check DIR: the hostile file name shown quoted, controls visible" \
   "^'$D/\?\[2J\?\]0;pwned\? bad\.msl': house: legal" "$TMP/check.out"
-check_grep "check DIR: the C1 muscle name shown with the control replaced" "c1_muscle\.msl': c1\?2J: legal" "$TMP/check.out"
 check_grep "check DIR: U+202E in a file name replaced" "'$D/\?lsm\.live\.msl'" "$TMP/check.out"
-check_grep "check DIR: U+202E in a muscle name replaced" "rlo_muscle\.msl': \?gnp\.exe: legal" "$TMP/check.out"
-check_grep "check DIR: the reason listing the C1 name, cleaned" "two_c1\.msl.*house, x\?2J" "$TMP/check.out"
+# A muscle name with a C1 or bidi control is refused by the reader (as one
+# with ESC always was), with the file and line.
+check_grep "check DIR: a C1 control in a muscle name is refused" \
+  "^$D/c1_muscle\.msl:[0-9]+: muscle name contains a control character" "$TMP/check.out"
+check_grep "check DIR: so is U+202E in a muscle name" \
+  "^$D/rlo_muscle\.msl:[0-9]+: muscle name contains a control character" "$TMP/check.out"
+check_grep "check DIR: and in the second muscle of a file" \
+  "^$D/two_c1\.msl:[0-9]+: muscle name contains a control character" "$TMP/check.out"
 
 # ---- tournament and league ----
 "$TOW" tournament "$D" --out "$TMP/t" > "$TMP/t.out" 2> "$TMP/t.err"
@@ -61,7 +65,8 @@ no_controls "tournament: nothing of a name reaches stdout, stderr or bracket.txt
   "$TMP/t.out" "$TMP/t.err" "$TMP/t/bracket.txt"
 check_grep "tournament: the 'does not play' line names the file quoted and cleaned" \
   "^tow tournament: '\?\[2J\?\]0;pwned\? bad2\.msl' does not play$" "$TMP/t.err"
-check_grep "tournament: bracket.txt lists the disqualified C1 name cleaned" "house, x\?2J" "$TMP/t/bracket.txt"
+check_grep "tournament: bracket.txt says why the C1 name does not play" \
+  "c1_muscle\.msl:[0-9]+: unreadable: muscle name contains a control character" "$TMP/t/bracket.txt"
 check_grep "tournament: the look-alike files are a note in the log" \
   "^tow tournament: note: files 'alice\.msl' \(alice\), '$(printf '\320\260')lice\.msl' \(__lice\) look alike" "$TMP/t.err"
 check_grep "tournament: and in bracket.txt's notes" "^  - files 'alice\.msl' \(alice\), '$(printf '\320\260')lice\.msl' \(__lice\) look alike" "$TMP/t/bracket.txt"
