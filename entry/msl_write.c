@@ -12,7 +12,28 @@
 #include "tow_entry.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
+
+/* The number fields of a muscle and their keywords, in the order written. */
+static const struct {
+    size_t offset;              /* the tow_msl_number in tow_msl_muscle */
+    const char *keyword;        /* as in a file */
+} scalars[] = {
+    {offsetof(tow_msl_muscle, muscle_model), "muscle_model"},
+    {offsetof(tow_msl_muscle, max_force), "max_force"},
+    {offsetof(tow_msl_muscle, optimal_fiber_length), "optimal_fiber_length"},
+    {offsetof(tow_msl_muscle, tendon_slack_length), "tendon_slack_length"},
+    {offsetof(tow_msl_muscle, pennation_angle), "pennation_angle"},
+    {offsetof(tow_msl_muscle, max_contraction_velocity), "max_contraction_velocity"},
+    {offsetof(tow_msl_muscle, timescale), "timescale"},
+    {offsetof(tow_msl_muscle, activation_timeconstant), "activation_timeconstant"},
+    {offsetof(tow_msl_muscle, deactivation_timeconstant), "deactivation_timeconstant"},
+    {offsetof(tow_msl_muscle, damping), "damping"},
+    {offsetof(tow_msl_muscle, activation1), "activation1"},
+    {offsetof(tow_msl_muscle, activation2), "activation2"},
+};
+#define SCALARS ((int)(sizeof scalars / sizeof scalars[0]))
 
 /* What the curve fields of a muscle are called in a file. */
 typedef struct {
@@ -143,18 +164,9 @@ char *tow_entry_muscle_text(const tow_msl_file *f, int k, const char *comment)
         tow_strbuf_puts(&b, "enddynamicparameters\n\n");
     }
     tow_strbuf_printf(&b, "beginmuscle %s\n", m->name ? m->name : "entry");
-    rc |= add_scalar(&b, "muscle_model", &m->muscle_model);
-    rc |= add_scalar(&b, "max_force", &m->max_force);
-    rc |= add_scalar(&b, "optimal_fiber_length", &m->optimal_fiber_length);
-    rc |= add_scalar(&b, "tendon_slack_length", &m->tendon_slack_length);
-    rc |= add_scalar(&b, "pennation_angle", &m->pennation_angle);
-    rc |= add_scalar(&b, "max_contraction_velocity", &m->max_contraction_velocity);
-    rc |= add_scalar(&b, "timescale", &m->timescale);
-    rc |= add_scalar(&b, "activation_timeconstant", &m->activation_timeconstant);
-    rc |= add_scalar(&b, "deactivation_timeconstant", &m->deactivation_timeconstant);
-    rc |= add_scalar(&b, "damping", &m->damping);
-    rc |= add_scalar(&b, "activation1", &m->activation1);
-    rc |= add_scalar(&b, "activation2", &m->activation2);
+    for (int i = 0; i < SCALARS; i++)
+        rc |= add_scalar(&b, scalars[i].keyword,
+                         (const tow_msl_number *)((const char *)m + scalars[i].offset));
     for (int i = 0; i < m->extra_param_count; i++)
         rc |= add_scalar(&b, m->extra_params[i].name, &m->extra_params[i].number);
     for (int i = 0; i < CURVES; i++) {

@@ -608,7 +608,7 @@ static void test_unique_ids_as_before(void **state)
 
 /* Issue 22: 2,025 files whose names are two non-ASCII characters all have
  * the id "____"; making them unique took 3.5 s (cubic). 4,000 of them now
- * take well under a second (the old rule: about 30 s). */
+ * take well under a second (the old rule: over a minute). */
 static void test_unique_ids_linear(void **state)
 {
     (void)state;

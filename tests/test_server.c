@@ -202,21 +202,6 @@ static void test_deadline_parse(void **state)
 
 /* ---- Pages ---- */
 
-static void test_html_escape(void **state)
-{
-    (void)state;
-    tow_strbuf b = {0};
-    tow_html_escape(&b, "<script>alert(\"x&y\")</script> it's");
-    char *s = tow_strbuf_finish(&b);
-    assert_string_equal(s, "&lt;script&gt;alert(&quot;x&amp;y&quot;)&lt;/script&gt; it&#39;s");
-    free(s);
-    tow_strbuf c = {0};
-    tow_html_escape(&c, "bad \xff byte\x01");
-    s = tow_strbuf_finish(&c);
-    assert_string_equal(s, "bad \xef\xbf\xbd byte?");     /* U+FFFD, control as '?' */
-    free(s);
-}
-
 static void test_templates(void **state)
 {
     (void)state;
@@ -323,7 +308,6 @@ int main(void)
         cmocka_unit_test(test_roster_weak_token_is_a_warning),
         cmocka_unit_test(test_rate_bucket),
         cmocka_unit_test(test_deadline_parse),
-        cmocka_unit_test(test_html_escape),
         cmocka_unit_test(test_templates),
         cmocka_unit_test(test_same_physics),
     };

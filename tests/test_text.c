@@ -109,6 +109,13 @@ static void test_html_keeps_lines(void **state)
     assert_string_equal(s, "beginmuscle a\n\tmax_force 1\r\n&lt;x&gt;?[2J??");
     assert_no_control(s, 1);
     free(s);
+    /* & < > " ' as entities (safe in attributes); an invalid byte as U+FFFD */
+    tow_strbuf c = {0};
+    tow_html_escape(&c, "<script>alert(\"x&y\")</script> it's \xff");
+    s = tow_strbuf_finish(&c);
+    assert_string_equal(s, "&lt;script&gt;alert(&quot;x&amp;y&quot;)&lt;/script&gt; it&#39;s "
+                           "\xef\xbf\xbd");
+    free(s);
     s = tow_utf8_clean_lines("a\nb\tc\x1b");
     assert_string_equal(s, "a\nb\tc?");
     free(s);
