@@ -204,7 +204,8 @@ static int selected_muscle(tow_check_report *r, const tow_msl_file *f, const cha
     if (f->muscle_count > 1) {
         muscle_names(f, names, sizeof names);
         snprintf(msg, sizeof msg, "%d muscles besides defaultmuscle (%s): an entry has exactly "
-                 "one; name one as %s:NAME", f->muscle_count, names, f->path);
+                 "one; name one as %s:NAME (tow check, tow submit, which stores that muscle "
+                 "alone), or upload a file that holds it alone", f->muscle_count, names, f->path);
     } else {
         snprintf(msg, sizeof msg, "no muscle besides defaultmuscle: an entry has exactly one");
     }

@@ -135,6 +135,14 @@ eq "illegal: its line" "$(jq -r '.violations[0].line' "$TMP/bad.json")" 12
 check "illegal: the current entry is unchanged" cmp "$SUBS/alice.msl" "$V1"
 eq "illegal: no version was added" "$(ls "$SUBS" | wc -l)" 1
 
+# A model of several muscles: the portal stores whole files only, so it is
+# refused (one_muscle) with how to store one muscle, and nothing is stored.
+code=$(req multi.json -H "Authorization: Bearer $ALICE" -F "file=@$ROOT/tests/msl/whole_model.msl" "$URL/api/submit")
+eq "several muscles: not stored" "$(jq -r .stored "$TMP/multi.json")" false
+eq "several muscles: rule one_muscle, saying how to store one" \
+  "$(jq -r '.violations[0].rule' "$TMP/multi.json"):$(jq -r '.violations[0].message' "$TMP/multi.json" | grep -c 'upload a file that holds it alone')" "one_muscle:1"
+eq "several muscles: no version was added" "$(ls "$SUBS" | wc -l)" 1
+
 # A second version: the first kept as alice.msl.~1~; the same bytes again change nothing.
 V2=$(version alice 2)
 code=$(req up2.json -H "Authorization: Bearer $ALICE" -F "file=@$V2" "$URL/api/submit")
