@@ -424,9 +424,16 @@ int tow_entry_load_alone(const char *spec, const char *name, const tow_entry_opt
         tow_entry_free(&alone);
         return -1;
     }
-    if (alone.report.valid && !tow_entry_same_physics(&out->model, &alone.model)) {
+    /* Neither happens for a muscle the reader and builder accept (test_entry
+     * writes every sample muscle out); if one did, the selection's own
+     * verdict says so, not that of a file the student never saw. */
+    const char *why = !alone.report.valid ? "written as a file of its own breaks a rule"
+                      : !tow_entry_same_physics(&out->model, &alone.model)
+                          ? "written as a file of its own does not build the same muscle"
+                          : NULL;
+    if (why) {
         tow_entry_free(&alone);
-        return refuse_alone(out, "written as a file of its own does not build the same muscle");
+        return refuse_alone(out, why);
     }
     /* the entry is the text written, given as spec */
     char *given = alone.spec;

@@ -80,9 +80,9 @@ int tow_entry_load_text(const char *name, const char *text, long length, const c
  * FILE.msl:NAME whose selection is legal, the selected muscle is written
  * as a file of its own (tow_entry_muscle_text), that text is judged by
  * the same pipeline under the name name (the stored file's, for messages),
- * and it must build the same muscle as the selection (else a one_muscle
- * violation says how to extract the muscle by hand); out->text is then the
- * text to store. An illegal selection keeps its own verdict. 0, or -1 when
+ * and it must be legal and build the same muscle as the selection (else the
+ * selection's verdict gets a one_muscle violation that says how to extract
+ * the muscle by hand); out->text is then the text to store. An illegal selection keeps its own verdict. 0, or -1 when
  * memory ran out. */
 int tow_entry_load_alone(const char *spec, const char *name, const tow_entry_options *opt,
                          tow_entry *out);

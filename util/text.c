@@ -51,7 +51,8 @@ static unsigned utf8_cp(const unsigned char *s, int n)
  * CSI U+009B starts an escape sequence on many terminals), or a bidi
  * control that reorders what follows it (U+202E shows "gnp.exe" as
  * "exe.png")? '\n', '\t' and the '\r' of "\r\n" (a Windows line end,
- * which moves no cursor anywhere) only when keep_lines is 0. */
+ * which moves no cursor anywhere) count as controls only when keep_lines
+ * is 0. */
 static int is_control(const unsigned char *p, unsigned cp, int keep_lines)
 {
     if (keep_lines && (cp == '\n' || cp == '\t' || (cp == '\r' && p[1] == '\n')))
