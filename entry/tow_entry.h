@@ -49,6 +49,9 @@ typedef struct {
                                    file and line, warnings, derived quantities. Without
                                    rules: only reader and builder problems (rules "unreadable",
                                    "one_muscle", "model") */
+    int written_out;            /* 1: text is the selected muscle of spec written as a file
+                                   of its own, and the verdict is that text's
+                                   (tow_entry_load_alone) */
     int built;                  /* 1: model holds the built muscle (report.valid) */
     tow_muscle model;           /* the immutable model, when built (owned) */
 } tow_entry;
@@ -71,6 +74,27 @@ int tow_entry_load(const char *spec, const tow_entry_options *opt, tow_entry *ou
  * an entry may not #include anyway when judged by rules); select may be NULL. */
 int tow_entry_load_text(const char *name, const char *text, long length, const char *base_dir,
                         const char *select, const tow_entry_options *opt, tow_entry *out);
+
+/* The entry as `tow submit` and `tow serve` store it: what is judged is
+ * what is stored. For FILE (no :NAME) that is tow_entry_load. For
+ * FILE.msl:NAME whose selection is legal, the selected muscle is written
+ * as a file of its own (tow_entry_muscle_text), that text is judged by
+ * the same pipeline under the name name (the stored file's, for messages),
+ * and it must be legal and build the same muscle as the selection (else the
+ * selection's verdict gets a one_muscle violation that says how to extract
+ * the muscle by hand); out->text is then the text to store. An illegal selection keeps its own verdict. 0, or -1 when
+ * memory ran out. */
+int tow_entry_load_alone(const char *spec, const char *name, const tow_entry_options *opt,
+                         tow_entry *out);
+
+/* Muscle k of a parsed file as the text of a file of its own that builds
+ * the same muscle: what it inherits from defaultmuscle written out, its
+ * dynamic parameters declared, curves and excitation with their kinds and
+ * points (numbers exact), named functions after it; attachment points,
+ * display keywords and wrap objects left out. comment (may be NULL) opens
+ * the file. Caller frees; NULL when a number has no text (inf, nan) or
+ * memory runs out. (msl_write.c) */
+char *tow_entry_muscle_text(const tow_msl_file *f, int k, const char *comment);
 
 /* Move the built model out of the entry (the caller owns it then). 0, or -1
  * when the entry was not built. */
@@ -181,8 +205,36 @@ void tow_field_free(tow_field *f);
  * TOW_ENTRY_ID_MAX - 8 bytes (room for a "-N" suffix), "entry" if empty. */
 void tow_entry_make_id(const char *file_name, char *id, size_t id_size);
 
-/* Make ids unique in place: a repeated id gets "-2", "-3", ... in array order. */
-void tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n);
+/* Make ids unique in place, in time linear in n. An id without a clash
+ * stays as it is. Of the entries that share an id, the first (in array
+ * order) keeps it; each later one gets BASE-K (BASE: the id's first
+ * TOW_ENTRY_ID_MAX - 13 bytes) with the smallest K >= 2 that is neither an
+ * id of the input nor given to an earlier entry: "a", "a", "a-2" become
+ * "a", "a-3", "a-2", since a file named a-2.msl keeps its own name. 0, or
+ * -1 when memory runs out (then the ids may still clash). */
+int tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n);
+
+/* ---- Names that look alike (lookalike.c) ---------------------------------------------- */
+
+/* Which of n names look alike: the same skeleton under Unicode TR39 (ICU's
+ * uspoof; "аlice" with a Cyrillic а and "alice", "paypa1" and "paypal")
+ * while their bytes differ. group[i] is the index of the first name of
+ * name i's group, -1 when it looks like no other name; equal names alone
+ * make no group. Returns the number of groups, or -1 when ICU or memory
+ * fails (then every group[i] is -1). */
+int tow_entry_lookalikes(const char *const *names, int n, int *group);
+
+/* The same as notes: one warning per group, "WHAT 'a' (who[i]), 'b' (...)
+ * look alike ...", each different name once, cleaned (tow_strbuf_clean);
+ * who (may be NULL) says whose each name is. The number of groups, or -1. */
+int tow_entry_lookalike_notes(const char *what, const char *const *names,
+                              const char *const *who, int n, tow_diag_list *notes);
+
+/* Notes on a loaded field: file names (entrants and excluded files) that
+ * look alike, then muscle names of entrants that do, each with its id.
+ * What `tow tournament` and `tow league` print and add to bracket.txt.
+ * The number of groups, or -1. */
+int tow_field_lookalikes(const tow_field *f, tow_diag_list *notes);
 
 /* ---- The submission store (store.c) ---------------------------------------------------- */
 
