@@ -46,7 +46,9 @@ void plot_quote(FILE *out, const char *str)
     fputc('\'', out);
 }
 
-/* Run gnuplot on a script file; 0 when it exited with status 0. */
+/* Run gnuplot on a script file; 0 when it exited with status 0, 1 when it
+ * ran and failed (its script is worth keeping), -1 when it could not be
+ * started at all (not installed: the folder holds nothing to look at). */
 static int run_gnuplot(const plot_session *s, const char *script)
 {
     const char *prog = getenv("TOW_GNUPLOT");
@@ -77,7 +79,7 @@ static int run_gnuplot(const plot_session *s, const char *script)
     else
         fprintf(stderr, "tow %s: gnuplot was killed by signal %d on %s\n", s->cmd,
                 WIFSIGNALED(status) ? WTERMSIG(status) : 0, script);
-    return -1;
+    return 1;
 }
 
 static int non_empty(const char *path)
@@ -146,11 +148,13 @@ int plot_render(plot_session *s, const char *name, const plot_dest *dest, int wi
         fprintf(stderr, "tow %s: cannot write %s: %s\n", s->cmd, script, strerror(errno));
         return -1;
     }
-    if (run_gnuplot(s, script)) {
+    int ran = run_gnuplot(s, script);
+    if (ran > 0) {
         s->keep = 1;
         fprintf(stderr, "tow %s: the script and its data are kept in %s\n", s->cmd, s->dir);
-        return -1;
     }
+    if (ran)        /* gnuplot missing: plot_end removes the folder */
+        return -1;
     if (!non_empty(png) || !non_empty(svg)) {
         fprintf(stderr, "tow %s: gnuplot exited normally but wrote no figure (%s, %s)\n", s->cmd,
                 png, svg);
