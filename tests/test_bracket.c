@@ -408,7 +408,8 @@ static void test_seeding_methods(void **state)
     assert_int_equal(tow_bracket_seeding_parse("best", &how, err, sizeof err), -1);
 
     /* list: listed first in the list's order, the rest in name order. */
-    char path[] = "/tmp/tow_seedlist_XXXXXX";
+    char path[59];                  /* "list:" and it fit arg[64] below */
+    tow_test_tmp_path(path, sizeof path, "tow_seedlist_XXXXXX");
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     const char *text = "# seeds\ne05\n\ne03.msl   # by file name\nnobody\ne05\n";

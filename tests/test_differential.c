@@ -180,7 +180,8 @@ static void test_check_legal_iff_tournament_plays(void **state)
     assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/constraints/house.msl", &opt, &house), 0);
     assert_true(house.built);
 
-    char dir[] = "/tmp/tow-diff-XXXXXX";
+    char dir[256];
+    tow_test_tmp_path(dir, sizeof dir, "tow-diff-XXXXXX");
     assert_non_null(mkdtemp(dir));
     /* Verdicts of the texts, in file order. */
     char *valid = calloc((size_t)files, 1);
@@ -191,7 +192,7 @@ static void test_check_legal_iff_tournament_plays(void **state)
     for (int i = 0; i < files; i++) {
         double mutate = i % 4 == 0 ? 0.0 : 1.0 + 3.0 * (i % 3);   /* some clean, most mutated */
         char *text = make_entry(&r, i, mutate);
-        char name[64], path[128];
+        char name[64], path[320];
         snprintf(name, sizeof name, "e%06d.msl", i);
         snprintf(path, sizeof path, "%s/%s", dir, name);
         FILE *f = fopen(path, "wb");
@@ -256,7 +257,7 @@ static void test_check_legal_iff_tournament_plays(void **state)
     assert_int_equal(matches, legal);
     tow_field_free(&field);
     for (int i = 0; i < files; i++) {
-        char path[128];
+        char path[320];
         snprintf(path, sizeof path, "%s/e%06d.msl", dir, i);
         unlink(path);
     }

@@ -269,7 +269,8 @@ static void step_times_are_rows(void **state)
     tow_sim_options o = opts(TOW_MOTION_FREE, 0.5, 0);
     tow_sim_result r;
     assert_int_equal(tow_simulate(&m, NULL, &o, &r, NULL), 0);
-    char path[] = "/tmp/tow_test_XXXXXX.mot";
+    char path[4096];
+    tow_test_tmp_path(path, sizeof path, "tow_test_XXXXXX.mot");
     int fd = mkstemps(path, 4);
     assert_true(fd >= 0);
     close(fd);

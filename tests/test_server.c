@@ -15,7 +15,8 @@
 
 static char *write_temp(const char *text)
 {
-    char *path = strdup("/tmp/tow-test-server-XXXXXX");
+    char buf[4096];
+    char *path = strdup(tow_test_tmp_path(buf, sizeof buf, "tow-test-server-XXXXXX"));
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     assert_int_equal(write(fd, text, strlen(text)), (ssize_t)strlen(text));

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <cmocka.h>
 
 /* assert |a - b| <= tol, printing both values when it fails. */
@@ -23,5 +24,20 @@
 #ifndef TOW_SOURCE_ROOT
 #define TOW_SOURCE_ROOT "."
 #endif
+
+/* A path in the tests' temporary folder: $TMPDIR (tests/run-all sets it to
+ * one folder per run, removed when everything passed), else /tmp, then
+ * "/" name, e.g. a mkstemp or mkdtemp template. Written to buf (size n);
+ * the test fails when it does not fit. Returns buf. */
+static inline char *tow_test_tmp_path(char *buf, size_t n, const char *name)
+{
+    const char *dir = getenv("TMPDIR");
+    if (!dir || !*dir)
+        dir = "/tmp";
+    int len = snprintf(buf, n, "%s/%s", dir, name);
+    if (len < 0 || (size_t)len >= n)
+        fail_msg("temporary path too long: %s/%s", dir, name);
+    return buf;
+}
 
 #endif
