@@ -2,6 +2,7 @@
 # exit codes, messages with file:line, rules as data, and submissions that
 # are refused, stored atomically and never lose an earlier one.
 . "$(dirname "$0")/lib.sh"
+plan 47
 R=$ROOT/tests/rules
 cd "$ROOT" || exit 1
 
@@ -19,6 +20,8 @@ mkdir "$TMP/empty"
 check_exit "check empty folder exits 2"         2 "$TOW" check "$TMP/empty"
 if ls entries/*.msl >/dev/null 2>&1; then
   check_exit "sample entries all legal"         0 "$TOW" check entries
+else
+  skip 1 "no sample entries in entries/: sample entries all legal"
 fi
 
 # ---- the message names the line and the numbers ----
@@ -53,6 +56,8 @@ check_grep "malformed rules name file:line" "bad\.txt:$bad_line: .*unit" "$TMP/b
 if command -v jq >/dev/null; then
   n=$(jq length "$TMP/all.json"); want=$(ls "$R"/*.msl | wc -l)
   [ "$n" -eq "$want" ] && ok "json: one object per entry" || not_ok "json: $n objects, $want entries"
+else
+  skip_missing jq 1 "json: one object per entry"
 fi
 
 # ---- tow submit ----
@@ -102,4 +107,6 @@ check_exit "entry with #include refused by submit" 1 "$TOW" submit "$TMP/inc/mai
 if command -v jq >/dev/null; then
   got=$(jq -r '.sha256' "$TMP/s.json"); want=$(sha256sum "$R/house_copy.msl" | cut -d' ' -f1)
   [ "$got" = "$want" ] && ok "submit --json gives the checksum" || not_ok "submit --json sha256 $got"
+else
+  skip_missing jq 1 "submit --json gives the checksum"
 fi

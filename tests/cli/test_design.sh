@@ -3,6 +3,7 @@
 # what the file says, a start that breaks the rules is repaired, and wrong
 # calls fail with a message. Small budgets against the house muscle only.
 . "$(dirname "$0")/lib.sh"
+plan 33
 cd "$ROOT" || exit 1
 H=constraints/house.msl
 
@@ -81,4 +82,6 @@ assert abs(-x1 - float(sys.argv[2])) < 1e-6, (x1, sys.argv[2])" "$TMP/vs.json" "
 if command -v gnuplot > /dev/null; then
   check "sensitivity plot" "$TOW" design --evals 30 --against "$H" --out "$TMP/p.msl" --plot "$TMP/sens" --quiet
   [ -s "$TMP/sens.png" ] && [ -s "$TMP/sens.svg" ] && ok "plot files written" || not_ok "plot files written"
+else
+  skip_missing gnuplot 2 "sensitivity plot, plot files written"
 fi

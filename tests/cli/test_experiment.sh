@@ -2,6 +2,7 @@
 # test_experiment.sh - tow isometric, tow isokinetic, tow sweep and tow plot
 # from the command line: the files they promise, their shapes, exit codes.
 . "$(dirname "$0")/lib.sh"
+plan 64
 cd "$ROOT" || exit 1
 
 # png_size FILE -> "WIDTHxHEIGHT" from the IHDR chunk (bytes 16..23, big-endian)
@@ -94,10 +95,13 @@ check_png "foreign .mot: one panel" "$TMP/foreign.png" 900x450
 check_exit "plot unknown column" 2 "$TOW" plot "$TMP/forward.mot" --columns nope
 check_exit "plot missing file" 2 "$TOW" plot "$TMP/absent.mot"
 check_exit "plot bad --size" 2 "$TOW" plot "$TMP/forward.mot" --size 10x10
-TOW_GNUPLOT=$TMP/no-such-gnuplot "$TOW" plot "$TMP/forward.mot" --out "$TMP/none" > "$TMP/nognu.txt" 2>&1
+mkdir "$TMP/plottmp"
+TOW_GNUPLOT=$TMP/no-such-gnuplot TMPDIR=$TMP/plottmp "$TOW" plot "$TMP/forward.mot" --out "$TMP/none" > "$TMP/nognu.txt" 2>&1
 rc=$?
 [ "$rc" -eq 1 ] && ok "plot without gnuplot exits 1" || not_ok "plot without gnuplot exit $rc"
 check_grep "plot without gnuplot says what to install" 'gnuplot-nox' "$TMP/nognu.txt"
+[ -z "$(ls -A "$TMP/plottmp")" ] && ok "plot without gnuplot leaves no temporary folder in TMPDIR" \
+  || not_ok "plot without gnuplot leaves no temporary folder in TMPDIR ($(ls -A "$TMP/plottmp"))"
 
 # ---- sweep ----
 out=$TMP/sw

@@ -13,6 +13,7 @@
 # 5. Valgrind (when installed, and the program is not an ASan build): no
 #    leak in `tow simulate` and `tow tournament`.
 . "$(dirname "$0")/lib.sh"
+plan 108
 H=$ROOT/tests/hostile
 LIMIT=10
 # Under SANITIZE=1 a sanitizer report must not pass for exit 1 ("illegal").
@@ -169,9 +170,9 @@ else ok "the page escapes <script> in names"; fi
 
 # ---- 5. valgrind ----
 if ! command -v valgrind > /dev/null; then
-  echo "ok # skip valgrind not installed"
+  skip_missing valgrind 2 "the leak check of tow simulate and tow tournament"
 elif ldd "$TOW" 2>/dev/null | grep -q 'libasan'; then
-  echo "ok # skip valgrind: $TOW is an ASan build (ASan finds leaks itself)"
+  skip 2 "valgrind not under ASan: $TOW is an ASan build (ASan finds leaks itself)"
 else
   VG=(timeout 120 valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=99)
   "${VG[@]}" "$TOW" simulate "$ROOT/examples/tug_of_war.msl" --out "$TMP/vg.mot" > "$TMP/vg1.out" 2>&1

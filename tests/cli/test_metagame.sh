@@ -4,6 +4,7 @@
 # replay of its file gives, a seed gives the same folder whatever --jobs, and
 # wrong calls fail. Small budgets against two sample entries.
 . "$(dirname "$0")/lib.sh"
+plan 18
 cd "$ROOT" || exit 1
 P="entries/sprinter.msl entries/steady.msl"
 
@@ -35,6 +36,8 @@ check "same seed, same designs whatever --jobs" diff -r "$TMP/a/population" "$TM
 if command -v gnuplot > /dev/null; then
   check "metagame with its plot" "$TOW" metagame --against $P --rounds 2 --evals 20 --out "$TMP/p" --quiet
   [ -s "$TMP/p/margins.png" ] && [ -s "$TMP/p/margins.svg" ] && ok "margins plot written" || not_ok "margins plot written"
+else
+  skip_missing gnuplot 2 "metagame with its plot, margins plot written"
 fi
 check_exit "--help exits 0" 0 "$TOW" metagame --help
 check_exit "unknown mode exits 2" 2 "$TOW" metagame --mode best --against $P --out "$TMP/x"

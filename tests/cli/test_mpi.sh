@@ -7,19 +7,17 @@
 # entry that cannot be simulated (the failure rule, wherever it is played);
 # more ranks than matches; a failure only rank 0 sees (the output folder)
 # ends every rank with rank 0's status; a command without batches runs once.
-# Skipped with "ok # skip" where mpirun or bin/tow-mpi is missing.
+# Every check is skipped ("ok # skip missing mpirun: ...", one line each,
+# as many as the plan) where mpirun or bin/tow-mpi is missing.
 . "$(dirname "$0")/lib.sh"
+plan 94
 
 TOW_MPI=${TOW_MPI:-}
 TOW_MPI_TEST=${TOW_MPI_TEST:-}
-if ! command -v mpirun > /dev/null 2>&1; then
-  echo "ok # skip tow-mpi tests: mpirun not found (install Open MPI: openmpi-bin)"
-  exit 0
-fi
-if [ -z "$TOW_MPI" ] || [ ! -x "$TOW_MPI" ]; then
-  echo "ok # skip tow-mpi tests: bin/tow-mpi was not built (no mpicc)"
-  exit 0
-fi
+command -v mpirun > /dev/null 2>&1 \
+  || skip_rest_missing mpirun "tow-mpi tests (install Open MPI: openmpi-bin)"
+[ -n "$TOW_MPI" ] && [ -x "$TOW_MPI" ] \
+  || skip_rest_missing mpicc "tow-mpi tests: bin/tow-mpi was not built (libopenmpi-dev)"
 # mpirun refuses root unless told; the test containers run as root.
 if [ "$(id -u)" -eq 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -43,6 +41,8 @@ if [ -n "$TOW_MPI_TEST" ] && [ -x "$TOW_MPI_TEST" ]; then
     && ! grep -q '^not ok' "$TMP/div.out" \
     && ok "ranks given different batches are stopped with a message" \
     || not_ok "ranks given different batches are stopped with a message (exit $rc)"
+else
+  skip_missing mpicc 57 "the backend's own test: it was not built (libopenmpi-dev)"
 fi
 
 # ---- A field: the sample entries, variants, and one that cannot be simulated ----
@@ -171,4 +171,6 @@ mpi 3 "$TOW_MPI" check "$D" --rules "$TMP/rules.txt" > "$TMP/check.3.out" 2>&1; 
 # ---- bin/tow knows nothing of MPI ----
 if command -v ldd > /dev/null 2>&1; then
   ! ldd "$TOW" | grep -qi 'libmpi' && ok "bin/tow does not link MPI" || not_ok "bin/tow does not link MPI"
+else
+  skip 1 "no ldd: bin/tow does not link MPI"
 fi

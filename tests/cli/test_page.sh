@@ -6,16 +6,13 @@
 # it reached, connectors, champion, legend). TOW_SCREENS=DIR keeps
 # screenshots there. Skips with "ok # skip" without chromium or node.
 . "$(dirname "$0")/lib.sh"
+plan 53
 
 CHROME=$(command -v chromium || command -v chromium-browser || true)
-if [ -z "$CHROME" ]; then
-  echo "ok # skip no chromium (Debian: apt-get install chromium)"
-  exit 0
-fi
-if ! command -v node > /dev/null || [ ! -d "$ROOT/tests/browser/node_modules/puppeteer-core" ]; then
-  echo "ok # skip no node or puppeteer-core (scripts/install-deps installs both)"
-  exit 0
-fi
+[ -n "$CHROME" ] || skip_rest_missing chromium "the pages in a browser (Debian: apt-get install chromium)"
+command -v node > /dev/null || skip_rest_missing node "the pages in a browser (scripts/install-deps)"
+[ -d "$ROOT/tests/browser/node_modules/puppeteer-core" ] \
+  || skip_rest_missing puppeteer-core "the pages in a browser (scripts/install-deps runs npm ci)"
 export CHROME
 page() {   # page NAME PAGE [args...]
   local name=$1 file=$2; shift 2

@@ -5,6 +5,7 @@
 # file, exit codes. Also the overwrite protection of every other command
 # that writes files (plot, isometric, isokinetic, sweep).
 . "$(dirname "$0")/lib.sh"
+plan 28
 cd "$ROOT" || exit 1
 
 E=entries/sprinter.msl
@@ -60,6 +61,8 @@ if [ -n "$CHROME" ]; then
   else
     echo "ok # skip no pdftotext (poppler-utils)"
   fi
+else
+  skip_missing chromium 3 "the PDF: written, 3 to 8 pages, the lab's sections"
 fi
 
 # An illegal entry: still a report, which says why.

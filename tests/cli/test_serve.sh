@@ -5,6 +5,7 @@
 # sha256sum, status codes, JSON fields read with jq), never about speed;
 # the only time limits are guards against a hang.
 . "$(dirname "$0")/lib.sh"
+plan 144
 
 for tool in curl jq sha256sum timeout; do
   command -v $tool > /dev/null || { not_ok "$tool is installed (bash scripts/install-deps)"; exit 0; }
@@ -98,6 +99,8 @@ other=$(hostname -I 2> /dev/null | tr ' ' '\n' | grep -E '^[0-9.]+$' | grep -v '
 if [ -n "$other" ]; then
   code=$(curl -s -o /dev/null -w '%{http_code}' --max-time 10 "http://$other:$PORT/")
   eq "serve: not reachable on $other (only loopback)" "$code" 000
+else
+  skip 1 "this machine has no address but loopback: serve not reachable on another address"
 fi
 
 code=$(req home "$URL/")

@@ -4,6 +4,7 @@
 # says is what the server stored. TOW_BROWSER_SHOTS=DIR keeps the
 # screenshots (home, legal, illegal, mine .png).
 . "$(dirname "$0")/lib.sh"
+plan 15
 
 B=$ROOT/tests/browser
 CHROMIUM=${CHROMIUM:-/usr/bin/chromium}

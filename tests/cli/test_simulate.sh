@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tow simulate from the command line: files in, summary and .mot out, errors.
 . "$(dirname "$0")/lib.sh"
+plan 20
 cd "$ROOT"
 
 # The lab's two-muscle file: a .mot with SPEC section 6's header and columns.
