@@ -168,16 +168,30 @@ static const knot TENDON[] = {
     {12.0, 345.0, -0.0006694105891421301},
 };
 
-static void check_knots(const tow_function *f, const knot *k, int n)
+/* Between points: SEVAL of the same spline. */
+static const knot ACTIVE_BETWEEN[] = {
+    /* the optimum l~ = 1 is 1.0001979: the spline overshoots 1 a little
+     * between 0.86125 and 1.045, still rising there */
+    {1.0, 1.0001979005855892, 0.063351134367600301},
+    {0.8, 0.92741887079866769, 0.4533274647467197},
+    {1.3, 0.58357981177334883, -2.4223720952725647},
+};
+
+static const knot TENDON_BETWEEN[] = {
+    {0.005, 0.052962504582298987, 14.320845868504341},
+    {0.05, 1.6931877829276931, 39.033630500216127},
+};
+
+/* The spline has value y and FMM's slope at each x. */
+static void check_points(const tow_function *f, const knot *k, int n)
 {
-    assert_int_equal(f->n, n);
     for (int i = 0; i < n; i++) {
-        /* The spline passes through every point SPEC lists... */
         assert_close(tow_function_eval(f, k[i].x), k[i].y, 1e-12 * (1.0 + fabs(k[i].y)));
-        /* ...with FMM's slope there. */
         assert_close(tow_function_slope(f, k[i].x), k[i].slope, 1e-9 * (1.0 + fabs(k[i].slope)));
     }
 }
+
+#define COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
 static void active_force_length(void **state)
 {
@@ -185,15 +199,10 @@ static void active_force_length(void **state)
     tow_muscle m;
     build(MUSCLE7, &m);
     const tow_function *f = &m.active_curve;
-    check_knots(f, ACTIVE, (int)(sizeof ACTIVE / sizeof ACTIVE[0]));
-    /* Between points (SEVAL): the optimum l~ = 1 is 1.0001979 (the spline
-     * overshoots 1 a little between 0.86125 and 1.045), rising there. */
-    assert_close(tow_function_eval(f, 1.0), 1.0001979005855892, 1e-12);
-    assert_close(tow_function_slope(f, 1.0), 0.063351134367600301, 1e-9);
-    assert_close(tow_function_eval(f, 0.8), 0.92741887079866769, 1e-12);
-    assert_close(tow_function_slope(f, 0.8), 0.4533274647467197, 1e-9);
-    assert_close(tow_function_eval(f, 1.3), 0.58357981177334883, 1e-12);
-    assert_close(tow_function_slope(f, 1.3), -2.4223720952725647, 1e-9);
+    /* The spline passes through every point SPEC lists, with FMM's slopes. */
+    assert_int_equal(f->n, COUNT(ACTIVE));
+    check_points(f, ACTIVE, COUNT(ACTIVE));
+    check_points(f, ACTIVE_BETWEEN, COUNT(ACTIVE_BETWEEN));
     /* Outside the data: linear with the end slope. l~ = 2.5: 0 + 0.5 * 0.00094013. */
     assert_close(tow_function_eval(f, 2.5), 0.5 * 0.00094013154945344994, 1e-14);
     assert_close(tow_function_eval(f, -0.5), -0.5 * -0.0015195953337018011, 1e-14);
@@ -215,11 +224,9 @@ static void tendon_force_strain(void **state)
     tow_muscle m;
     build(MUSCLE7, &m);
     const tow_function *f = &m.tendon_curve;
-    check_knots(f, TENDON, (int)(sizeof TENDON / sizeof TENDON[0]));
-    assert_close(tow_function_eval(f, 0.005), 0.052962504582298987, 1e-12);
-    assert_close(tow_function_slope(f, 0.005), 14.320845868504341, 1e-9);
-    assert_close(tow_function_eval(f, 0.05), 1.6931877829276931, 1e-12);
-    assert_close(tow_function_slope(f, 0.05), 39.033630500216127, 1e-9);
+    assert_int_equal(f->n, COUNT(TENDON));
+    check_points(f, TENDON, COUNT(TENDON));
+    check_points(f, TENDON_BETWEEN, COUNT(TENDON_BETWEEN));
     /* Beyond 12: linear with the end slope, 345 - 1 * 0.00066941. */
     assert_close(tow_function_eval(f, 13.0), 345.0 - 0.0006694105891421301, 1e-10);
 
