@@ -11,6 +11,7 @@
 # "alice.msl". No control byte may reach stdout, stderr or bracket.txt, and
 # the look-alikes are noted.
 . "$(dirname "$0")/lib.sh"
+plan 19
 cd "$ROOT" || exit 1
 
 H=constraints/house.msl
