@@ -214,3 +214,6 @@ fuzz: $(FUZZ_BIN)
 	$(FUZZ_BIN) $(FUZZ_ARGS) -dict=tests/fuzz/msl.dict -max_total_time=$(SECONDS) \
 	  -print_final_stats=1 -artifact_prefix=tests/fuzz/regressions/ \
 	  $(FUZZ_DIR)/corpus $(FUZZ_SEED)
+
+# The header dependencies the compiler wrote (-MMD -MP), one .d beside each object.
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

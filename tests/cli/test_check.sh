@@ -2,7 +2,7 @@
 # exit codes, messages with file:line, rules as data, and submissions that
 # are refused, stored atomically and never lose an earlier one.
 . "$(dirname "$0")/lib.sh"
-plan 47
+plan 56
 R=$ROOT/tests/rules
 cd "$ROOT" || exit 1
 
