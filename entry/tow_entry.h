@@ -25,6 +25,7 @@
 
 #include <jansson.h>
 #include <stddef.h>
+#include <time.h>
 
 #include "tow.h"
 #include "tow_rules.h"
@@ -210,5 +211,43 @@ typedef struct {
  * these very bytes). 0, or -1 with the reason in diag (nothing changed). */
 int tow_store_submission(const char *dir, const char *name, const char *text, long length,
                          tow_store_result *out, tow_diag_list *diag);
+
+/* ---- Reading the store: the only code that knows its file names ---- */
+
+#define TOW_STORE_CURRENT 0     /* the version number of the current entry */
+
+/* One stored version of a submission. */
+typedef struct {
+    long number;                /* TOW_STORE_CURRENT for the current entry; N >= 1 for the
+                                   N-th version kept (1 the oldest) */
+    char file[TOW_STORE_NAME_MAX + 32]; /* its file name in the folder (for pages and logs;
+                                   only the store builds or parses it) */
+    time_t stored;              /* when it was stored (the file's modification time) */
+    long bytes;                 /* its size */
+} tow_store_version;
+
+/* The versions of name in dir in the order they were stored: the kept ones
+ * oldest first, then the current entry (the last stored) when there is one.
+ * Only regular files count (a symbolic link or folder of such a name is not
+ * a version). *out is allocated (free it); returns the count (0: nothing
+ * stored), or -1 with the reason in diag (folder unreadable, out of memory). */
+int tow_store_versions(const char *dir, const char *name, tow_store_version **out,
+                       tow_diag_list *diag);
+
+/* The bytes of version number (TOW_STORE_CURRENT, or N) of name in dir, at
+ * most TOW_MSL_MAX_FILE_BYTES, NUL-terminated in *text (free it), their
+ * number in *length. 0, or -1 with the reason in diag (no such version, not
+ * a regular file, unreadable); *text is NULL then. */
+int tow_store_read(const char *dir, const char *name, long number, char **text, long *length,
+                   tow_diag_list *diag);
+
+/* Which version of name the file name file in a store folder is:
+ * TOW_STORE_CURRENT, N for a kept one, -1 when it is not one of name's. */
+long tow_store_version_of(const char *file, const char *name);
+
+/* The current entry's file name, NAME.msl: what the messages about a
+ * submission call it (the label tow_entry_load_text gets). 0, or -1 when
+ * size is too small. */
+int tow_store_label(const char *name, char *buf, size_t size);
 
 #endif

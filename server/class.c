@@ -8,19 +8,15 @@
  * the roster (the tournament plays them too); and the tournament button. */
 #include "server_internal.h"
 
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 /* One student's line. */
 typedef struct {
-    int submitted;                  /* 1: NAME.msl exists and was read */
+    int submitted;                  /* 1: a current entry is stored and was read */
     int versions;                   /* stored versions (current and kept) */
     time_t stored;                  /* when the current entry was stored */
     tow_entry entry;                /* the current entry judged (built when legal) */
@@ -55,25 +51,6 @@ static void free_view(class_view *v)
     free(v->others);
 }
 
-/* Count every student's versions in one walk of the folder. */
-static int count_versions(tow_srv *s, class_view *v)
-{
-    DIR *dir = opendir(s->opt->submissions_dir);
-    if (!dir) {
-        tow_srv_log(s, "cannot read %s: %s", s->opt->submissions_dir, strerror(errno));
-        return -1;
-    }
-    struct dirent *d;
-    while ((d = readdir(dir)))
-        for (int i = 0; i < v->n; i++)
-            if (tow_srv_version_number(d->d_name, s->roster.students[i].name) >= 0) {
-                v->rows[i].versions++;
-                break;
-            }
-    closedir(dir);
-    return 0;
-}
-
 static int add_duplicate(class_view *v, int a, int b, const char *kind)
 {
     duplicate *p = realloc(v->dups, (size_t)(v->dup_count + 1) * sizeof *p);
@@ -98,7 +75,8 @@ static int find_others(tow_srv *s, class_view *v)
             continue;
         int ours = 0;
         for (int k = 0; k < v->n && !ours; k++)
-            ours = tow_srv_version_number(scan.items[i].name, s->roster.students[k].name) == 0;
+            ours = tow_store_version_of(scan.items[i].name, s->roster.students[k].name) ==
+                   TOW_STORE_CURRENT;
         if (ours)
             continue;
         char **p = realloc(v->others, (size_t)(v->other_count + 1) * sizeof *p);
@@ -121,21 +99,32 @@ static int build_view(tow_srv *s, class_view *v)
     if (!(v->rows = calloc((size_t)s->roster.count + 1, sizeof *v->rows)))
         return -1;
     v->n = s->roster.count;
-    if (count_versions(s, v) != 0)
-        return -1;
     tow_entry_options opt = {&s->rules};
+    const char *dir = s->opt->submissions_dir;
     for (int i = 0; i < v->n; i++) {
         class_row *row = &v->rows[i];
         const char *name = s->roster.students[i].name;
-        char path[4400], label[TOW_STORE_NAME_MAX + 8], err[256], *text = NULL;
+        tow_store_version *versions;
+        tow_diag_list diag = {0};
+        int count = tow_store_versions(dir, name, &versions, &diag);
+        if (count < 0) {
+            tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list versions");
+            tow_diag_free(&diag);
+            return -1;
+        }
+        /* The current entry, if any, is the last one stored. */
+        int current = count > 0 && versions[count - 1].number == TOW_STORE_CURRENT;
+        row->versions = count;
+        row->stored = current ? versions[count - 1].stored : 0;
+        free(versions);
+        char label[TOW_STORE_NAME_MAX + 8], *text = NULL;
         long len;
-        struct stat st;
-        snprintf(path, sizeof path, "%s/%s.msl", s->opt->submissions_dir, name);
-        snprintf(label, sizeof label, "%s.msl", name);
-        if (lstat(path, &st) != 0 || !S_ISREG(st.st_mode) ||
-            tow_read_file(path, TOW_MSL_MAX_FILE_BYTES, &text, &len, err, sizeof err) != 0)
+        int readable = current && tow_store_read(dir, name, TOW_STORE_CURRENT, &text, &len,
+                                                 &diag) == 0;
+        tow_diag_free(&diag);
+        if (!readable)
             continue;
-        row->stored = st.st_mtime;
+        tow_store_label(name, label, sizeof label);
         int rc = tow_entry_load_text(label, text, len, NULL, NULL, &opt, &row->entry);
         free(text);
         if (rc != 0)

@@ -128,10 +128,7 @@ typedef struct {
 
 /* One stored version of a student's entry. */
 typedef struct {
-    char file[TOW_STORE_NAME_MAX + 32]; /* NAME.msl or NAME.msl.~N~ */
-    long number;                        /* N of a kept version, 0 for the current entry */
-    time_t stored;                      /* when it was stored (the file's mtime) */
-    long bytes;                         /* its size */
+    tow_store_version store;            /* what the store says of it (number, file, when) */
     tow_verdict verdict;                /* its verdict now */
 } tow_version;
 
@@ -184,9 +181,6 @@ void tow_srv_verdict_of(tow_srv *s, const tow_entry *e, int want_pull, tow_verdi
 
 /* The qualifying pull of a built muscle against the house muscle, m. */
 double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id);
-
-/* Is file NAME.msl (0) or a kept version NAME.msl.~N~ (N)? -1 otherwise. */
-long tow_srv_version_number(const char *file, const char *name);
 
 /* A student's stored versions, current first, then kept ones newest first.
  * *out allocated (free it); returns the count, or -1 (folder unreadable,

@@ -1,22 +1,17 @@
 /* student.c - a student's stored versions and their verdicts
  * (server_internal.h).
  *
- * The versions are the store's own files: DIR/NAME.msl (the current entry)
- * and DIR/NAME.msl.~N~ (the earlier ones tow_store_submission kept), so
- * the page shows what is on disk, whichever door stored it. Each is judged
+ * The versions are the store's (tow_store_versions: the current entry and
+ * the earlier ones tow_store_submission kept), so the page shows what is on
+ * disk, whichever door stored it. Each is judged
  * by the server's rules now; verdicts and qualifying pulls are cached by
  * SHA-256, as the same bytes always get the same verdict. */
 #include "server_internal.h"
 
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 /* ---- Verdicts ---- */
 
@@ -119,86 +114,45 @@ int tow_srv_verdict(tow_srv *s, const char *name, const char *text, long len, in
 
 /* ---- Versions ---- */
 
-long tow_srv_version_number(const char *file, const char *name)
-{
-    size_t n = strlen(name);
-    if (strncmp(file, name, n) || strncmp(file + n, ".msl", 4))
-        return -1;
-    const char *rest = file + n + 4;
-    if (!*rest)
-        return 0;
-    if (strncmp(rest, ".~", 2))
-        return -1;
-    char *end;
-    long k = strtol(rest + 2, &end, 10);
-    return end != rest + 2 && k > 0 && !strcmp(end, "~") ? k : -1;
-}
-
-static int by_version(const void *pa, const void *pb)
-{
-    const tow_version *a = pa, *b = pb;
-    if ((a->number == 0) != (b->number == 0))
-        return a->number == 0 ? -1 : 1;     /* the current entry first */
-    return a->number < b->number ? 1 : a->number > b->number ? -1 : 0;   /* newest first */
-}
-
 int tow_srv_versions(tow_srv *s, const char *name, int want_pull, tow_version **out)
 {
     *out = NULL;
-    int dfd = open(s->opt->submissions_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    DIR *dir = dfd >= 0 ? fdopendir(dfd) : NULL;
-    if (!dir) {
-        if (dfd >= 0)
-            close(dfd);
-        tow_srv_log(s, "cannot read %s: %s", s->opt->submissions_dir, strerror(errno));
+    const char *dir = s->opt->submissions_dir;
+    tow_store_version *stored;
+    tow_diag_list diag = {0};
+    int count = tow_store_versions(dir, name, &stored, &diag);
+    if (count < 0) {
+        tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list the versions");
+        tow_diag_free(&diag);
         return -1;
     }
-    int count = 0, cap = 0, rc = 0;
-    tow_version *v = NULL;
-    struct dirent *d;
-    while (rc == 0 && (d = readdir(dir))) {
-        long k = tow_srv_version_number(d->d_name, name);
-        struct stat st;
-        if (k < 0 || strlen(d->d_name) >= sizeof v->file ||
-            fstatat(dfd, d->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
-            continue;
-        if (count == cap) {
-            int ncap = cap ? 2 * cap : 8;
-            tow_version *p = realloc(v, (size_t)ncap * sizeof *p);
-            if (!p) {
-                rc = -1;
-                break;
-            }
-            v = p;
-            cap = ncap;
-        }
-        tow_version *x = &v[count];
-        memset(x, 0, sizeof *x);
-        memcpy(x->file, d->d_name, strlen(d->d_name) + 1);   /* fits: checked above */
-        x->number = k;
-        x->stored = st.st_mtime;
-        x->bytes = (long)st.st_size;
-        count++;
+    tow_version *v = calloc((size_t)count + 1, sizeof *v);
+    if (!v) {
+        free(stored);
+        return -1;
     }
-    closedir(dir);
-    if (rc == 0 && count > 1)
-        qsort(v, (size_t)count, sizeof *v, by_version);
-    /* Judge each version (outside the folder walk: a judgment takes a while). */
+    /* The page shows the current entry first, then the kept ones newest
+     * first: the store's order (oldest first, current last) reversed. */
+    for (int i = 0; i < count; i++)
+        v[i].store = stored[count - 1 - i];
+    free(stored);
+    /* Judge each version. Each is labelled as the submission (NAME.msl). */
+    char label[TOW_STORE_NAME_MAX + 8];
+    tow_store_label(name, label, sizeof label);
+    int rc = 0;
     for (int i = 0; rc == 0 && i < count; i++) {
-        char path[4400], err[256], *text = NULL;
-        long len = 0;
-        snprintf(path, sizeof path, "%s/%s", s->opt->submissions_dir, v[i].file);
-        if (tow_read_file(path, TOW_MSL_MAX_FILE_BYTES, &text, &len, err, sizeof err) != 0) {
+        char *text;
+        long len;
+        if (tow_store_read(dir, name, v[i].store.number, &text, &len, &diag) != 0) {
             snprintf(v[i].verdict.broken, sizeof v[i].verdict.broken, "unreadable");
             v[i].verdict.pull_m = NAN;
             continue;
         }
-        char label[TOW_STORE_NAME_MAX + 8];
-        snprintf(label, sizeof label, "%s.msl", name);
         if (tow_srv_verdict(s, label, text, len, want_pull, &v[i].verdict) != 0)
             rc = -1;
         free(text);
     }
+    tow_diag_free(&diag);
     if (rc != 0) {
         free(v);
         return -1;
@@ -235,18 +189,18 @@ int tow_student_fragment(tow_srv *s, int student, tow_strbuf *b)
     int rc = 0;
     for (int i = 0; rc == 0 && i < n; i++) {
         char label[64], when[64], pull[64], verdict[200];
-        if (v[i].number == 0)
+        if (v[i].store.number == TOW_STORE_CURRENT)
             snprintf(label, sizeof label, "current");
         else
-            snprintf(label, sizeof label, "kept ~%ld~", v[i].number);
-        format_time(when, sizeof when, v[i].stored);
+            snprintf(label, sizeof label, "kept ~%ld~", v[i].store.number);
+        format_time(when, sizeof when, v[i].store.stored);
         format_pull(pull, sizeof pull, &v[i].verdict);
         if (v[i].verdict.valid)
             snprintf(verdict, sizeof verdict, "legal");
         else
             snprintf(verdict, sizeof verdict, "ILLEGAL: %s", v[i].verdict.broken);
         tow_page_value row[] = {
-            {"class", v[i].number == 0 ? "current" : "kept", NULL},
+            {"class", v[i].store.number == TOW_STORE_CURRENT ? "current" : "kept", NULL},
             {"label", label, NULL},
             {"stored", when, NULL},
             {"sha256", v[i].verdict.sha256, NULL},
@@ -260,7 +214,7 @@ int tow_student_fragment(tow_srv *s, int student, tow_strbuf *b)
     char summary[300];
     if (n == 0)
         snprintf(summary, sizeof summary, "Nothing stored yet: upload your entry above.");
-    else if (v[0].number != 0)
+    else if (v[0].store.number != TOW_STORE_CURRENT)
         snprintf(summary, sizeof summary, "No current entry (only kept versions).");
     else if (v[0].verdict.has_pull && isfinite(v[0].verdict.pull_m))
         snprintf(summary, sizeof summary, "Your current entry pulls the block %.3f mm %s at "
@@ -305,16 +259,16 @@ static enum MHD_Result student_json(struct MHD_Connection *c, tow_request *r, in
     int bad = !arr;
     for (int i = 0; !bad && i < n; i++) {
         char when[32];
-        tow_deadline_format(v[i].stored, when, sizeof when);
-        json_t *o = json_pack("{s:s, s:b, s:I, s:s, s:I, s:s, s:b, s:s, s:o}", "file", v[i].file,
-                              "current", v[i].number == 0, "number", (json_int_t)v[i].number,
-                              "stored", when, "bytes", (json_int_t)v[i].bytes, "sha256",
+        tow_deadline_format(v[i].store.stored, when, sizeof when);
+        json_t *o = json_pack("{s:s, s:b, s:I, s:s, s:I, s:s, s:b, s:s, s:o}", "file", v[i].store.file,
+                              "current", v[i].store.number == TOW_STORE_CURRENT, "number", (json_int_t)v[i].store.number,
+                              "stored", when, "bytes", (json_int_t)v[i].store.bytes, "sha256",
                               v[i].verdict.sha256, "valid", v[i].verdict.valid, "broken",
                               v[i].verdict.broken, "qualifying_pull_m",
                               num_or_null(v[i].verdict.has_pull, v[i].verdict.pull_m));
         bad = !o || json_array_append_new(arr, o) != 0;
     }
-    int cur = n > 0 && v[0].number == 0;
+    int cur = n > 0 && v[0].store.number == TOW_STORE_CURRENT;
     json_t *top = bad ? NULL
                       : json_pack("{s:s, s:o, s:o, s:o}", "name", name, "versions", arr,
                                   "qualifying_pull_m",

@@ -3,7 +3,7 @@
  * The same two calls as `tow submit --as NAME`: the entry pipeline judges
  * the uploaded bytes (tow_entry_load_text, no #include: an upload has no
  * folder), and when they are legal the store keeps exactly those bytes as
- * DIR/NAME.msl (tow_store_submission: atomic, the earlier version kept).
+ * the current entry (tow_store_submission: atomic, the earlier version kept).
  * NAME is the student's roster name, never anything the upload says. The
  * answer is the object `tow check --json` prints, plus what was stored. */
 #include "server_internal.h"
@@ -134,7 +134,7 @@ enum MHD_Result tow_handle_submit(struct MHD_Connection *c, tow_request *r, int 
     tow_srv *s = r->srv;
     const char *name = s->roster.students[student].name;
     char label[TOW_STORE_NAME_MAX + 8];
-    snprintf(label, sizeof label, "%s.msl", name);
+    tow_store_label(name, label, sizeof label);
     outcome u;
     memset(&u, 0, sizeof u);
     /* tow_strbuf's text is NUL-terminated; an empty upload has none yet. */

@@ -11,6 +11,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "tow.h"
 #include "tow_bracket.h"
@@ -446,6 +447,142 @@ static void test_split_spec(void **state)
     assert_string_equal(name, "");
 }
 
+/* ---- The submission store ---- */
+
+static void store(const char *dir, const char *name, const char *text, size_t len)
+{
+    tow_store_result res;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_submission(dir, name, text, (long)len, &res, &d), 0);
+    assert_int_equal(d.count, 0);
+}
+
+static void assert_version_bytes(const char *dir, const char *name, long number,
+                                 const char *want, size_t len)
+{
+    char *text;
+    long n;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_read(dir, name, number, &text, &n, &d), 0);
+    assert_int_equal(n, (long)len);
+    assert_memory_equal(text, want, len);
+    assert_int_equal(text[len], '\0');
+    free(text);
+    assert_int_equal(d.count, 0);
+}
+
+/* Three uploads of one name: listed oldest first, the current entry (the
+ * last stored) last; every version reads back byte for byte. */
+static void test_store_versions_in_order(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/tow-store-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    /* bytes a text reader could change: CR LF, a byte above 127, no final newline */
+    static const char v1[] = "first\r\nversion \xe9", v2[] = "second\n", v3[] = "third";
+    store(dir, "alice", v1, sizeof v1 - 1);
+    store(dir, "alice", v2, sizeof v2 - 1);
+    store(dir, "alice", v2, sizeof v2 - 1);     /* the same bytes again: no new version */
+    store(dir, "alice", v3, sizeof v3 - 1);
+    store(dir, "alice2", v1, sizeof v1 - 1);    /* another name that starts the same */
+
+    tow_store_version *v;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_versions(dir, "alice", &v, &d), 3);
+    assert_int_equal(v[0].number, 1);
+    assert_int_equal(v[1].number, 2);
+    assert_int_equal(v[2].number, TOW_STORE_CURRENT);
+    assert_int_equal(v[0].bytes, (long)sizeof v1 - 1);
+    assert_int_equal(v[1].bytes, (long)sizeof v2 - 1);
+    assert_int_equal(v[2].bytes, (long)sizeof v3 - 1);
+    assert_true(v[0].stored > 0);
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(tow_store_version_of(v[i].file, "alice"), v[i].number);
+    free(v);
+    assert_version_bytes(dir, "alice", TOW_STORE_CURRENT, v3, sizeof v3 - 1);
+    assert_version_bytes(dir, "alice", 1, v1, sizeof v1 - 1);
+    assert_version_bytes(dir, "alice", 2, v2, sizeof v2 - 1);
+    assert_int_equal(tow_store_versions(dir, "alice2", &v, &d), 1);
+    assert_int_equal(v[0].number, TOW_STORE_CURRENT);
+    free(v);
+    assert_int_equal(tow_store_versions(dir, "bob", &v, &d), 0);
+    free(v);
+    assert_int_equal(d.count, 0);
+
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", dir, "alice.msl");
+    unlink(path);
+    snprintf(path, sizeof path, "%s/%s", dir, "alice.msl.~1~");
+    unlink(path);
+    snprintf(path, sizeof path, "%s/%s", dir, "alice.msl.~2~");
+    unlink(path);
+    snprintf(path, sizeof path, "%s/%s", dir, "alice2.msl");
+    unlink(path);
+    snprintf(path, sizeof path, "%s/%s", dir, ".alice.msl.lock");
+    unlink(path);
+    snprintf(path, sizeof path, "%s/%s", dir, ".alice2.msl.lock");
+    unlink(path);
+    assert_int_equal(rmdir(dir), 0);
+}
+
+/* A version that is not there is an error with a message, and no text. */
+static void test_store_missing_version(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/tow-store-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char *text = (char *)"unset";
+    long n = -5;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_read(dir, "carol", TOW_STORE_CURRENT, &text, &n, &d), -1);
+    assert_null(text);
+    assert_int_equal(n, 0);
+    assert_int_equal(d.error_count, 1);
+    assert_non_null(strstr(d.items[0].message, "carol has no current entry"));
+    tow_diag_free(&d);
+    store(dir, "carol", "one", 3);
+    store(dir, "carol", "two", 3);
+    assert_int_equal(tow_store_read(dir, "carol", 2, &text, &n, &d), -1);
+    assert_null(text);
+    assert_non_null(strstr(d.items[0].message, "carol has no version 2"));
+    tow_diag_free(&d);
+    assert_version_bytes(dir, "carol", 1, "one", 3);
+    assert_int_equal(tow_store_read(dir, "carol", -1, &text, &n, &d), -1);
+    assert_int_equal(d.error_count, 1);
+    tow_diag_free(&d);
+    /* a folder that is not there: listing fails with a message */
+    tow_store_version *v;
+    assert_int_equal(tow_store_versions("/nonexistent/tow-store", "carol", &v, &d), -1);
+    assert_null(v);
+    assert_int_equal(d.error_count, 1);
+    tow_diag_free(&d);
+    char path[256];
+    const char *files[] = {"carol.msl", "carol.msl.~1~", ".carol.msl.lock"};
+    for (int i = 0; i < 3; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        assert_int_equal(unlink(path), 0);
+    }
+    assert_int_equal(rmdir(dir), 0);
+}
+
+/* Which version a file name is: only the exact names count. */
+static void test_store_version_of(void **state)
+{
+    (void)state;
+    assert_int_equal(tow_store_version_of("dave.msl", "dave"), TOW_STORE_CURRENT);
+    assert_int_equal(tow_store_version_of("dave.msl.~12~", "dave"), 12);
+    assert_int_equal(tow_store_version_of("dave.msl.~0~", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave.msl.~1", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave.msl~", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave.MSL", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave2.msl", "dave"), -1);
+    assert_int_equal(tow_store_version_of(".dave.msl.lock", "dave"), -1);
+    char label[16];
+    assert_int_equal(tow_store_label("dave", label, sizeof label), 0);
+    assert_string_equal(label, "dave.msl");
+    assert_int_equal(tow_store_label("dave", label, 8), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -464,6 +601,9 @@ int main(void)
         cmocka_unit_test(test_split_spec),
         cmocka_unit_test(test_activation_integral_closed_form),
         cmocka_unit_test(test_optional_rules_close_the_loophole),
+        cmocka_unit_test(test_store_versions_in_order),
+        cmocka_unit_test(test_store_missing_version),
+        cmocka_unit_test(test_store_version_of),
     };
     return cmocka_run_group_tests(tests, rules_setup, rules_teardown);
 }

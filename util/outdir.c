@@ -516,6 +516,21 @@ static int same_bytes(int dfd, const char *name, const void *data, size_t len)
     return same;
 }
 
+long tow_backup_number(const char *file, const char *name)
+{
+    size_t n = strlen(name);
+    if (strncmp(file, name, n))
+        return -1;
+    const char *rest = file + n;
+    if (!*rest)
+        return 0;
+    if (strncmp(rest, ".~", 2))
+        return -1;
+    char *end;
+    long k = strtol(rest + 2, &end, 10);
+    return end != rest + 2 && k > 0 && !strcmp(end, "~") ? k : -1;
+}
+
 /* Highest N of an existing NAME.~N~ in dfd, 0 when none. */
 static long last_backup(int dfd, const char *name)
 {
@@ -527,16 +542,11 @@ static long last_backup(int dfd, const char *name)
         return 0;
     }
     rewinddir(dir);
-    size_t n = strlen(name);
     long best = 0;
     struct dirent *e;
     while ((e = readdir(dir))) {
-        const char *s = e->d_name;
-        if (strncmp(s, name, n) || strncmp(s + n, ".~", 2))
-            continue;
-        char *end;
-        long k = strtol(s + n + 2, &end, 10);
-        if (k > best && end != s + n + 2 && !strcmp(end, "~"))
+        long k = tow_backup_number(e->d_name, name);
+        if (k > best)
             best = k;
     }
     closedir(dir);

@@ -178,4 +178,8 @@ typedef enum {
 int tow_write_file(const char *path, const void *data, size_t len, tow_replace_policy policy,
                    char *backup, size_t backup_size, int *unchanged, tow_diag_list *diag);
 
+/* Which of name's numbered backups (TOW_REPLACE_BACKUP) the file name file
+ * is: 0 for name itself, N for name.~N~ (N >= 1), -1 for any other name. */
+long tow_backup_number(const char *file, const char *name);
+
 #endif
