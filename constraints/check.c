@@ -7,6 +7,12 @@
  * already broken is reported as skipped rather than failed, so an entry that
  * breaks one rule reports exactly that one rule.
  *
+ * The checker is the one writer of a tow_check_report: what the entry
+ * pipeline finds besides the rules (an unreadable file, the muscle
+ * selection, the builder's refusals, the optional activation integral,
+ * which needs the built model) goes in through the tow_check_* functions at
+ * the end of this file, with the same fields and the same count.
+ *
  * The excitation integral is computed on the very function the simulator
  * builds (tow_function with held ends, integrated clamped to [0, 1] by
  * tow_function_integral_clamped): no second integrator that could disagree
@@ -76,6 +82,44 @@ typedef struct {
     int out_of_memory;          /* set when any allocation failed */
 } ctx;
 
+/* The one place a result enters a report: the checker's rules below and
+ * the entry pipeline's findings (the tow_check_* functions at the end) both
+ * come through here. A failure counts as a violation. 0, or -1 when memory
+ * ran out (nothing appended). */
+static int append(tow_check_report *r, tow_rule_id rule, tow_check_status status, double value,
+                  double min, double max, double limit, const char *unit, const char *file,
+                  int line, const char *message)
+{
+    if (r->result_count == r->result_capacity) {
+        int cap = r->result_capacity ? 2 * r->result_capacity : 32;
+        tow_check_result *items = realloc(r->results, (size_t)cap * sizeof *items);
+        if (!items)
+            return -1;
+        r->results = items;
+        r->result_capacity = cap;
+    }
+    tow_check_result *res = &r->results[r->result_count];
+    res->rule = rule;
+    res->status = status;
+    res->value = value;
+    res->min = min;
+    res->max = max;
+    res->limit = limit;
+    res->unit = unit;
+    res->file = file ? strdup(file) : NULL;
+    res->line = line;
+    res->message = strdup(message);
+    if (!res->message || (file && !res->file)) {
+        free(res->file);
+        free(res->message);
+        return -1;
+    }
+    r->result_count++;
+    if (status == TOW_CHECK_FAIL)
+        r->violation_count++;
+    return 0;
+}
+
 /* Where a value was written; the entry itself when it was not. */
 static tow_srcloc loc_or_file(const ctx *c, tow_srcloc where)
 {
@@ -95,43 +139,15 @@ static void add_result(ctx *c, tow_rule_id rule, tow_check_status status, double
                        double min, double max, double limit, const char *unit,
                        tow_srcloc where, const char *fmt, ...)
 {
-    tow_check_report *r = c->report;
-    if (r->result_count == r->result_capacity) {
-        int cap = r->result_capacity ? 2 * r->result_capacity : 32;
-        tow_check_result *items = realloc(r->results, (size_t)cap * sizeof *items);
-        if (!items) {
-            c->out_of_memory = 1;
-            return;
-        }
-        r->results = items;
-        r->result_capacity = cap;
-    }
     char buf[1024];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
     where = loc_or_file(c, where);
-    tow_check_result *res = &r->results[r->result_count];
-    res->rule = rule;
-    res->status = status;
-    res->value = value;
-    res->min = min;
-    res->max = max;
-    res->limit = limit;
-    res->unit = unit;
-    res->file = where.file ? strdup(where.file) : NULL;
-    res->line = where.line;
-    res->message = strdup(buf);
-    if (!res->message || (where.file && !res->file)) {
-        free(res->file);
-        free(res->message);
+    if (append(c->report, rule, status, value, min, max, limit, unit, where.file, where.line,
+               buf) != 0)
         c->out_of_memory = 1;
-        return;
-    }
-    r->result_count++;
-    if (status == TOW_CHECK_FAIL)
-        r->violation_count++;
 }
 
 /* A result with no numbers (pass/skip/off notes, shape rules). */
@@ -782,17 +798,17 @@ static void check_fixed(ctx *c, const tow_msl_muscle *m)
 
 /* ---- Entry points ------------------------------------------------------------------ */
 
-static void init_report(tow_check_report *out, const char *path, ctx *c)
+int tow_check_report_start(tow_check_report *r, const char *path, int file_count)
 {
-    memset(out, 0, sizeof *out);
-    out->derived.area_cm2 = NAN;
-    out->derived.volume_cm3 = NAN;
-    out->derived.vmax_per_s = NAN;
-    out->derived.power_W = NAN;
-    out->derived.excitation_integral_s = NAN;
-    out->path = strdup(path ? path : "(entry)");
-    if (!out->path)
-        c->out_of_memory = 1;
+    memset(r, 0, sizeof *r);
+    r->derived.area_cm2 = NAN;
+    r->derived.volume_cm3 = NAN;
+    r->derived.vmax_per_s = NAN;
+    r->derived.power_W = NAN;
+    r->derived.excitation_integral_s = NAN;
+    r->file_count = file_count;
+    r->path = strdup(path ? path : "(entry)");
+    return r->path ? 0 : -1;
 }
 
 static int finish(ctx *c)
@@ -805,8 +821,8 @@ static int finish(ctx *c)
 int tow_check_msl(const tow_rules *rules, const tow_msl_file *file, tow_check_report *out)
 {
     ctx c = {rules, file, out, 0};
-    init_report(out, file->path, &c);
-    out->file_count = file->file_count;
+    if (tow_check_report_start(out, file->path, file->file_count) != 0)
+        c.out_of_memory = 1;
     if (!check_one_muscle(&c))
         return finish(&c);
     check_self_contained(&c);
@@ -819,6 +835,115 @@ int tow_check_msl(const tow_rules *rules, const tow_msl_file *file, tow_check_re
     check_time_constants(&c, m);
     check_fixed(&c, m);
     return finish(&c);
+}
+
+/* ---- The entry pipeline's findings ---------------------------------------------- */
+
+int tow_check_violation(tow_check_report *r, tow_rule_id rule, const char *file, int line,
+                        const char *message)
+{
+    r->valid = 0;
+    return append(r, rule, TOW_CHECK_FAIL, NAN, NAN, NAN, NAN, "", file, line,
+                  message ? message : "broken");
+}
+
+int tow_check_unreadable(tow_check_report *r, const char *path, const tow_diag_list *diag)
+{
+    int rc = tow_check_report_start(r, path, 0);
+    r->read_failed = 1;
+    for (int i = 0; i < diag->count; i++) {
+        const tow_diag *d = &diag->items[i];
+        if (d->level == TOW_DIAG_ERROR)
+            rc |= tow_check_violation(r, TOW_RULE_UNREADABLE, d->file ? d->file : path, d->line,
+                                      d->message);
+        else
+            tow_diag_add(&r->warnings, TOW_DIAG_WARNING, d->file, d->line, "%s", d->message);
+    }
+    if (r->violation_count == 0)
+        rc |= tow_check_violation(r, TOW_RULE_UNREADABLE, path, 0, "the file cannot be read");
+    return rc;
+}
+
+int tow_check_unbuildable(tow_check_report *r, const char *path, const tow_diag_list *diag)
+{
+    int rc = 0, added = 0;
+    for (int i = 0; i < diag->count; i++) {
+        const tow_diag *d = &diag->items[i];
+        if (d->level != TOW_DIAG_ERROR)
+            continue;
+        rc |= tow_check_violation(r, TOW_RULE_MODEL, d->file ? d->file : path, d->line,
+                                  d->message);
+        added++;
+    }
+    if (!added)
+        rc |= tow_check_violation(r, TOW_RULE_MODEL, path, 0, "the model cannot be built");
+    return rc;
+}
+
+int tow_check_unjudged(tow_check_report *r, const char *path, int file_count,
+                       const char *muscle)
+{
+    if (tow_check_report_start(r, path, file_count) != 0 ||
+        (muscle && !(r->muscle = strdup(muscle))))
+        return -1;
+    r->valid = 1;
+    return 0;
+}
+
+void tow_check_incomplete(tow_check_report *r)
+{
+    r->valid = 0;
+}
+
+void tow_check_keep_warnings(tow_check_report *r, const tow_diag_list *diag, int prepend)
+{
+    tow_diag_list w = {0};
+    for (int i = 0; i < diag->count; i++) {
+        const tow_diag *d = &diag->items[i];
+        if (d->level == TOW_DIAG_WARNING)
+            tow_diag_add(&w, TOW_DIAG_WARNING, d->file, d->line, "%s", d->message);
+    }
+    if (prepend) {
+        tow_diag_move(&w, &r->warnings);
+        r->warnings = w;
+    } else {
+        tow_diag_move(&r->warnings, &w);
+        tow_diag_free(&w);
+    }
+}
+
+int tow_check_activation(const tow_rules *rules, const tow_muscle *m, tow_check_report *r)
+{
+    const tow_rules_range *lim = &rules->activation_integral_s;
+    if (!lim->has_max)
+        return 0;
+    /* The result points where the excitation is written. */
+    int i = 0;
+    const tow_check_result *exc = tow_check_find(r, TOW_RULE_EXCITATION_INTEGRAL, &i);
+    const char *file = exc ? exc->file : r->path;   /* the string, not the slot: append may */
+    int line = exc ? exc->line : 0;                 /* move the results, not their strings */
+    double v;
+    tow_diag_list d = {0};
+    char msg[600];
+    int rc;
+    if (tow_rules_activation_integral_s(rules, m, &v, &d) != 0) {
+        snprintf(msg, sizeof msg, "activation integral: %s",
+                 d.count ? d.items[0].message : "cannot be computed");
+        rc = tow_check_violation(r, TOW_RULE_ACTIVATION_INTEGRAL, file, line, msg);
+    } else {
+        char sv[64], sl[64];
+        tow_format_pair(sv, sl, sizeof sv, v, lim->max, 4);
+        int ok = tow_rules_in_range(rules, lim, v);
+        snprintf(msg, sizeof msg, "activation integral %s s %s %s s (from %g to %g s, "
+                 "activation from 0 at the start of the match)", sv, ok ? "<=" : ">", sl,
+                 rules->excitation_from_s, rules->excitation_to_s);
+        rc = append(r, TOW_RULE_ACTIVATION_INTEGRAL, ok ? TOW_CHECK_PASS : TOW_CHECK_FAIL, v,
+                    NAN, lim->max, ok ? NAN : lim->max, "s", file, line, msg);
+        if (!ok || rc != 0)
+            r->valid = 0;
+    }
+    tow_diag_free(&d);
+    return rc;
 }
 
 const tow_check_result *tow_check_find(const tow_check_report *r, tow_rule_id rule, int *index)

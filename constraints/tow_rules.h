@@ -251,6 +251,43 @@ typedef struct {
 int tow_check_msl(const tow_rules *rules, const tow_msl_file *file,
                   tow_check_report *out);
 
+/* ---- The entry pipeline's findings (entry/entry.c) ----------------------- */
+/* The checker writes every report; the pipeline gives it what it found
+ * besides the rules through these. Each returns 0, or -1 when memory ran
+ * out (the report is then incomplete and not valid). */
+
+/* An empty report of path (no results, not valid yet), derived values NAN. */
+int tow_check_report_start(tow_check_report *r, const char *path, int file_count);
+
+/* A violation of rule found outside the rules' checks (the muscle
+ * selection, rule `one_muscle`): the report is not valid. */
+int tow_check_violation(tow_check_report *r, tow_rule_id rule, const char *file, int line,
+                        const char *message);
+
+/* The verdict on a file the reader refused: a new report, read_failed, the
+ * reader's errors as `unreadable` violations and its warnings kept. */
+int tow_check_unreadable(tow_check_report *r, const char *path, const tow_diag_list *diag);
+
+/* The builder's refusals (errors of diag) as `model` violations. */
+int tow_check_unbuildable(tow_check_report *r, const char *path, const tow_diag_list *diag);
+
+/* A new report of a file read without rules: valid, the muscle's name. */
+int tow_check_unjudged(tow_check_report *r, const char *path, int file_count,
+                       const char *muscle);
+
+/* Memory ran out while the report was made: it is incomplete, not valid. */
+void tow_check_incomplete(tow_check_report *r);
+
+/* Add the warnings of diag (its errors left out) before (prepend) or after
+ * the report's own. */
+void tow_check_keep_warnings(tow_check_report *r, const tow_diag_list *diag, int prepend);
+
+/* The optional rule activation_integral, judged on the built model m (the
+ * activation is simulated, which tow_check_msl never does): nothing when
+ * the rules switch it off, else one result, a pass or a violation, at the
+ * excitation's file and line. */
+int tow_check_activation(const tow_rules *rules, const tow_muscle *m, tow_check_report *r);
+
 /* Results of one rule: the first one at or after *index, or NULL. */
 const tow_check_result *tow_check_find(const tow_check_report *r, tow_rule_id rule, int *index);
 

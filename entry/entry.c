@@ -39,134 +39,10 @@ int tow_entry_split_spec(const char *spec, char *path, size_t path_size, char *n
 
 /* ---- The verdict ------------------------------------------------------------ */
 
-/* A rule result appended to a report the checker made: the pipeline's own
- * findings (reader failure, builder refusals, the muscle selection) go into
- * the same list with the same fields. */
-static int add_violation(tow_check_report *r, tow_rule_id rule, const char *file, int line,
-                         const char *message)
-{
-    if (r->result_count == r->result_capacity) {
-        int cap = r->result_capacity ? 2 * r->result_capacity : 16;
-        tow_check_result *items = realloc(r->results, (size_t)cap * sizeof *items);
-        if (!items)
-            return -1;
-        r->results = items;
-        r->result_capacity = cap;
-    }
-    tow_check_result *x = &r->results[r->result_count];
-    memset(x, 0, sizeof *x);
-    x->rule = rule;
-    x->status = TOW_CHECK_FAIL;
-    x->value = x->min = x->max = x->limit = NAN;
-    x->unit = "";
-    x->file = file ? strdup(file) : NULL;
-    x->line = line;
-    x->message = strdup(message ? message : "broken");
-    if (!x->message || (file && !x->file)) {
-        free(x->file);
-        free(x->message);
-        return -1;
-    }
-    r->result_count++;
-    r->violation_count++;
-    r->valid = 0;
-    return 0;
-}
-
-static int start_report(tow_check_report *r, const char *path)
-{
-    memset(r, 0, sizeof *r);
-    r->derived.area_cm2 = r->derived.volume_cm3 = r->derived.vmax_per_s = NAN;
-    r->derived.power_W = r->derived.excitation_integral_s = NAN;
-    r->path = strdup(path ? path : "(entry)");
-    return r->path ? 0 : -1;
-}
-
-/* The reader's errors as `unreadable` violations, its warnings kept. */
-static int unreadable(tow_check_report *r, const char *path, const tow_diag_list *diag)
-{
-    r->read_failed = 1;
-    int rc = 0;
-    for (int i = 0; i < diag->count; i++) {
-        const tow_diag *d = &diag->items[i];
-        if (d->level == TOW_DIAG_ERROR)
-            rc |= add_violation(r, TOW_RULE_UNREADABLE, d->file ? d->file : path, d->line,
-                                d->message);
-        else
-            tow_diag_add(&r->warnings, TOW_DIAG_WARNING, d->file, d->line, "%s", d->message);
-    }
-    if (r->violation_count == 0)
-        rc |= add_violation(r, TOW_RULE_UNREADABLE, path, 0, "the file cannot be read");
-    return rc;
-}
-
-/* Warnings of one stage appended to the report's, errors left out. */
-static void keep_warnings(tow_check_report *r, const tow_diag_list *diag, int prepend)
-{
-    tow_diag_list w = {0};
-    for (int i = 0; i < diag->count; i++) {
-        const tow_diag *d = &diag->items[i];
-        if (d->level == TOW_DIAG_WARNING)
-            tow_diag_add(&w, TOW_DIAG_WARNING, d->file, d->line, "%s", d->message);
-    }
-    if (prepend) {
-        tow_diag_move(&w, &r->warnings);
-        r->warnings = w;
-    } else {
-        tow_diag_move(&r->warnings, &w);
-        tow_diag_free(&w);
-    }
-}
-
-/* The optional rule activation_integral, judged on the built model (the
- * activation is simulated, which the pure checker never does). */
-static int judge_activation(tow_check_report *r, const tow_rules *rules, const tow_muscle *m)
-{
-    const tow_rules_range *lim = &rules->activation_integral_s;
-    if (!lim->has_max)
-        return 0;
-    int i = 0;
-    const tow_check_result *exc = tow_check_find(r, TOW_RULE_EXCITATION_INTEGRAL, &i);
-    const char *file = exc ? exc->file : r->path;
-    int line = exc ? exc->line : 0;
-    double v;
-    tow_diag_list d = {0};
-    int rc = tow_rules_activation_integral_s(rules, m, &v, &d);
-    char msg[600];
-    if (rc != 0) {
-        snprintf(msg, sizeof msg, "activation integral: %s",
-                 d.count ? d.items[0].message : "cannot be computed");
-        tow_diag_free(&d);
-        return add_violation(r, TOW_RULE_ACTIVATION_INTEGRAL, file, line, msg);
-    }
-    tow_diag_free(&d);
-    char sv[64], sl[64];
-    tow_format_pair(sv, sl, sizeof sv, v, lim->max, 4);
-    int ok = tow_rules_in_range(rules, lim, v);
-    snprintf(msg, sizeof msg, "activation integral %s s %s %s s (from %g to %g s, activation "
-             "from 0 at the start of the match)", sv, ok ? "<=" : ">", sl,
-             rules->excitation_from_s, rules->excitation_to_s);
-    if (!ok) {
-        if (add_violation(r, TOW_RULE_ACTIVATION_INTEGRAL, file, line, msg) != 0)
-            return -1;
-        r->results[r->result_count - 1].value = v;
-        r->results[r->result_count - 1].limit = lim->max;
-        r->results[r->result_count - 1].max = lim->max;
-        r->results[r->result_count - 1].unit = "s";
-        return 0;
-    }
-    if (add_violation(r, TOW_RULE_ACTIVATION_INTEGRAL, file, line, msg) != 0)
-        return -1;
-    /* a pass: the same record, with its status */
-    tow_check_result *x = &r->results[r->result_count - 1];
-    x->status = TOW_CHECK_PASS;
-    x->value = v;
-    x->max = lim->max;
-    x->unit = "s";
-    r->violation_count--;
-    r->valid = r->violation_count == 0 && !r->read_failed;
-    return 0;
-}
+/* The checker (constraints/check.c) writes the report: the rules' results,
+ * and what this pipeline finds besides them (reader failure, the muscle
+ * selection, builder refusals, the activation integral of the built model)
+ * through its tow_check_* functions, with the same fields. */
 
 /* The muscle list of a file, in one line. */
 static void muscle_names(const tow_msl_file *f, char *buf, size_t size)
@@ -196,7 +72,7 @@ static int selected_muscle(tow_check_report *r, const tow_msl_file *f, const cha
         muscle_names(f, names, sizeof names);
         snprintf(msg, sizeof msg, "no muscle named '%s' in this file (it has %s)", select,
                  f->muscle_count ? names : "no muscle besides defaultmuscle");
-        *oom |= add_violation(r, TOW_RULE_ONE_MUSCLE, f->path, 0, msg);
+        *oom |= tow_check_violation(r, TOW_RULE_ONE_MUSCLE, f->path, 0, msg);
         return -1;
     }
     if (f->muscle_count == 1)
@@ -208,26 +84,9 @@ static int selected_muscle(tow_check_report *r, const tow_msl_file *f, const cha
     } else {
         snprintf(msg, sizeof msg, "no muscle besides defaultmuscle: an entry has exactly one");
     }
-    *oom |= add_violation(r, TOW_RULE_ONE_MUSCLE, f->path, f->muscle_count > 1
+    *oom |= tow_check_violation(r, TOW_RULE_ONE_MUSCLE, f->path, f->muscle_count > 1
                           ? f->muscles[1].where.line : 0, msg);
     return -1;
-}
-
-/* The builder's refusals as `model` violations: anything it cannot build
- * is illegal, with its file and line. */
-static int builder_errors(tow_check_report *r, const tow_diag_list *diag, const char *path)
-{
-    int rc = 0, added = 0;
-    for (int i = 0; i < diag->count; i++) {
-        const tow_diag *d = &diag->items[i];
-        if (d->level != TOW_DIAG_ERROR)
-            continue;
-        rc |= add_violation(r, TOW_RULE_MODEL, d->file ? d->file : path, d->line, d->message);
-        added++;
-    }
-    if (!added)
-        rc |= add_violation(r, TOW_RULE_MODEL, path, 0, "the model cannot be built");
-    return rc;
 }
 
 static int judge(const tow_entry_options *opt, int read_rc, tow_msl_file *file,
@@ -235,11 +94,8 @@ static int judge(const tow_entry_options *opt, int read_rc, tow_msl_file *file,
 {
     tow_check_report *r = &e->report;
     int oom = 0;
-    if (read_rc != 0) {
-        memset(r, 0, sizeof *r);
-        oom |= start_report(r, e->path) | unreadable(r, e->path, diag);
-        return oom ? -1 : 0;
-    }
+    if (read_rc != 0)
+        return tow_check_unreadable(r, e->path, diag);
     /* The checker judges one muscle: the selected one, alone, as if the
      * file held only it (a real SIMM model holds dozens). */
     memset(r, 0, sizeof *r);
@@ -247,30 +103,23 @@ static int judge(const tow_entry_options *opt, int read_rc, tow_msl_file *file,
     tow_check_report pre;
     memset(&pre, 0, sizeof pre);
     if (k == -2) {
-        oom |= start_report(&pre, e->path);
+        oom |= tow_check_report_start(&pre, e->path, file->file_count);
         k = selected_muscle(&pre, file, e->select, &oom);
     }
     if (k < 0) {
         *r = pre;
-        r->file_count = file->file_count;
-        keep_warnings(r, diag, 1);
+        tow_check_keep_warnings(r, diag, 1);
         return oom ? -1 : 0;
     }
     tow_check_report_free(&pre);
     tow_msl_file view = *file;
     view.muscle_count = 1;
     view.muscles = &file->muscles[k];
-    if (opt && opt->rules) {
-        if (tow_check_msl(opt->rules, &view, r) != 0)
-            oom = 1;
-    } else {
-        oom |= start_report(r, e->path);
-        r->file_count = file->file_count;
-        r->valid = 1;
-        if (file->muscles[k].name && !(r->muscle = strdup(file->muscles[k].name)))
-            oom = 1;
-    }
-    keep_warnings(r, diag, 1);
+    if (opt && opt->rules)
+        oom |= tow_check_msl(opt->rules, &view, r) != 0;
+    else
+        oom |= tow_check_unjudged(r, e->path, file->file_count, file->muscles[k].name);
+    tow_check_keep_warnings(r, diag, 1);
     /* Build whatever the checker said. A refusal of an entry the checker
      * passed is its one violation; one the checker already failed keeps the
      * checker's reasons (the builder would mostly repeat them). */
@@ -278,18 +127,18 @@ static int judge(const tow_entry_options *opt, int read_rc, tow_msl_file *file,
     if (tow_model_build(&file->muscles[k], &e->model, &bdiag) == 0) {
         e->built = 1;
         if (opt && opt->rules)
-            oom |= judge_activation(r, opt->rules, &e->model);
+            oom |= tow_check_activation(opt->rules, &e->model, r);
     } else if (r->violation_count == 0) {
-        oom |= builder_errors(r, &bdiag, e->path);
+        oom |= tow_check_unbuildable(r, e->path, &bdiag);
     }
-    keep_warnings(r, &bdiag, 0);
+    tow_check_keep_warnings(r, &bdiag, 0);
     tow_diag_free(&bdiag);
-    if (r->violation_count > 0 || oom) {
-        r->valid = 0;
-        if (e->built) {
-            tow_muscle_free(&e->model);
-            e->built = 0;
-        }
+    if (oom)
+        tow_check_incomplete(r);
+    /* Only a legal entry keeps its model. */
+    if (!r->valid && e->built) {
+        tow_muscle_free(&e->model);
+        e->built = 0;
     }
     return oom ? -1 : 0;
 }
@@ -320,7 +169,7 @@ int tow_entry_load_text(const char *name, const char *text, long length, const c
 {
     if (start_entry(out, name, name, select) != 0 ||
         !(out->text = malloc((size_t)(length > 0 ? length : 0) + 1))) {
-        start_report(&out->report, name);
+        tow_check_report_start(&out->report, name, 0);
         return -1;
     }
     memcpy(out->text, text, (size_t)(length > 0 ? length : 0));
@@ -338,7 +187,7 @@ int tow_entry_load(const char *spec, const tow_entry_options *opt, tow_entry *ou
         name[0] = '\0';
     }
     if (start_entry(out, spec, path, name) != 0) {
-        start_report(&out->report, spec);
+        tow_check_report_start(&out->report, spec, 0);
         return -1;
     }
     char err[512];

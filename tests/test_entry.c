@@ -447,6 +447,143 @@ static void test_split_spec(void **state)
     assert_string_equal(name, "");
 }
 
+/* The lab's rules with activation_integral_max set to limit ("off" too). */
+static void rules_with_activation_max(const char *limit, tow_rules *out)
+{
+    char *rtext, err[256];
+    long rlen;
+    assert_int_equal(tow_read_file(TOW_SOURCE_ROOT "/constraints/rules.txt", 1 << 20, &rtext,
+                                   &rlen, err, sizeof err), 0);
+    tow_strbuf b = {0};
+    for (const char *p = rtext; *p;) {
+        const char *nl = strchr(p, '\n');
+        size_t n = nl ? (size_t)(nl - p + 1) : strlen(p);
+        if (!strncmp(p, "activation_integral_max", 23))
+            tow_strbuf_printf(&b, "activation_integral_max %s\n", limit);
+        else
+            tow_strbuf_add(&b, p, n);
+        p += n;
+    }
+    char *text = tow_strbuf_finish(&b);
+    tow_diag_list d = {0};
+    assert_int_equal(tow_rules_parse("activation.txt", text, strlen(text), out, &d), 0);
+    tow_diag_free(&d);
+    free(text);
+    free(rtext);
+}
+
+static int results_of(const tow_entry *e, tow_rule_id rule)
+{
+    int n = 0, i = 0;
+    while (tow_check_find(&e->report, rule, &i))
+        n++;
+    return n;
+}
+
+/* Rule activation_integral (rules.txt, optional), judged on the built model:
+ * off -> no result; kept -> one pass with its value and limit; broken -> one
+ * violation; a pass beside another rule's violation leaves that one the only
+ * violation. Its result points where the excitation is written. */
+static void test_activation_verdicts(void **state)
+{
+    (void)state;
+    tow_rules off, half;
+    rules_with_activation_max("off", &off);
+    rules_with_activation_max("0.5 s", &half);
+    tow_entry_options o_off = {&off}, o_half = {&half};
+    const double house_integral = 0.5 - 0.015 * (1.0 - exp(-0.5 / 0.015));
+    char *house = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "0.0", "");
+    tow_entry e;
+
+    /* off: not judged at all */
+    assert_int_equal(tow_entry_load_text("house.msl", house, (long)strlen(house), NULL, NULL,
+                                         &o_off, &e), 0);
+    assert_true(e.report.valid);
+    assert_int_equal(results_of(&e, TOW_RULE_ACTIVATION_INTEGRAL), 0);
+    tow_entry_free(&e);
+
+    /* kept: one pass with the numbers */
+    assert_int_equal(tow_entry_load_text("house.msl", house, (long)strlen(house), NULL, NULL,
+                                         &o_half, &e), 0);
+    assert_true(e.report.valid);
+    assert_true(e.built);
+    assert_int_equal(e.report.violation_count, 0);
+    assert_int_equal(results_of(&e, TOW_RULE_ACTIVATION_INTEGRAL), 1);
+    int i = 0;
+    const tow_check_result *r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
+    i = 0;
+    const tow_check_result *exc = tow_check_find(&e.report, TOW_RULE_EXCITATION_INTEGRAL, &i);
+    assert_int_equal(r->status, TOW_CHECK_PASS);
+    assert_close(r->value, house_integral, 1e-9);
+    assert_close(r->max, 0.5, 0.0);
+    assert_true(isnan(r->min) && isnan(r->limit));
+    assert_string_equal(r->unit, "s");
+    assert_string_equal(r->file, exc->file);
+    assert_int_equal(r->line, exc->line);
+    assert_true(r->line > 0);
+    assert_non_null(strstr(r->message, "activation integral 0.485"));
+    assert_non_null(strstr(r->message, "s <= 0.5 s (from 0 to 1 s"));
+    tow_entry_free(&e);
+
+    /* a pass beside a broken pennation: the pennation is the one violation */
+    char *pennate = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "40.0", "");
+    assert_int_equal(tow_entry_load_text("pennate.msl", pennate, (long)strlen(pennate), NULL,
+                                         NULL, &o_half, &e), 0);
+    assert_false(e.report.valid);
+    assert_false(e.built);
+    assert_int_equal(e.report.violation_count, 1);
+    assert_true(broke(&e, TOW_RULE_PENNATION));
+    i = 0;
+    r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
+    assert_non_null(r);
+    assert_int_equal(r->status, TOW_CHECK_PASS);
+    tow_entry_free(&e);
+
+    /* broken: a constant 0.5 excitation (integral 0.5, the limit) holds the
+     * activation at 0.5 after its rise: integral 0.5 (1 - tau (1 - e^-1/tau))
+     * with tau = 32.5 ms; under a limit of 0.45 s it breaks the rule only */
+    tow_rules tight;
+    rules_with_activation_max("0.45 s", &tight);
+    tow_entry_options o_tight = {&tight};
+    char *steady = entry_text("step_function", "(0, 0.5)", "", "0.0", "");
+    assert_int_equal(tow_entry_load_text("steady.msl", steady, (long)strlen(steady), NULL, NULL,
+                                         &o_tight, &e), 0);
+    assert_false(e.report.valid);
+    assert_false(e.built);
+    assert_int_equal(e.report.violation_count, 1);
+    assert_int_equal(results_of(&e, TOW_RULE_ACTIVATION_INTEGRAL), 1);
+    i = 0;
+    r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
+    double tau = 0.05 - 0.035 * 0.5;
+    assert_int_equal(r->status, TOW_CHECK_FAIL);
+    assert_close(r->value, 0.5 * (1.0 - tau * (1.0 - exp(-1.0 / tau))), 1e-9);
+    assert_close(r->limit, 0.45, 0.0);
+    assert_close(r->max, 0.45, 0.0);
+    assert_string_equal(r->unit, "s");
+    assert_non_null(strstr(r->message, "s > 0.45 s (from 0 to 1 s"));
+    tow_entry_free(&e);
+    /* the same entry under the limit of 0.5 s: legal and built */
+    assert_int_equal(tow_entry_load_text("steady.msl", steady, (long)strlen(steady), NULL, NULL,
+                                         &o_half, &e), 0);
+    assert_true(e.report.valid);
+    assert_true(e.built);
+    tow_entry_free(&e);
+
+    /* without rules: nothing judged */
+    tow_entry_options none = {NULL};
+    assert_int_equal(tow_entry_load_text("steady.msl", steady, (long)strlen(steady), NULL, NULL,
+                                         &none, &e), 0);
+    assert_true(e.report.valid);
+    assert_int_equal(e.report.result_count, 0);
+    tow_entry_free(&e);
+    free(house);
+    free(pennate);
+    free(steady);
+    tow_rules_free(&off);
+    tow_rules_free(&half);
+    tow_rules_free(&tight);
+}
+
 /* ---- The submission store ---- */
 
 static void store(const char *dir, const char *name, const char *text, size_t len)
@@ -601,6 +738,7 @@ int main(void)
         cmocka_unit_test(test_split_spec),
         cmocka_unit_test(test_activation_integral_closed_form),
         cmocka_unit_test(test_optional_rules_close_the_loophole),
+        cmocka_unit_test(test_activation_verdicts),
         cmocka_unit_test(test_store_versions_in_order),
         cmocka_unit_test(test_store_missing_version),
         cmocka_unit_test(test_store_version_of),
