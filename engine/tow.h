@@ -1,12 +1,16 @@
 /* tow.h - the one public header of the tug-of-war engine.
  *
  * The data path, one stage per header:
- *   tow_msl.h       .msl text -> parsed muscle description (reader)
+ *   tow_msl.h       .msl text -> parsed muscle description (reader, msl/)
  *   tow_model.h     parsed description -> immutable muscle model; the physics
  *   tow_sim.h       models -> simulation (CVODE) -> result, trajectory, .mot files
- * with tow_function.h (curves and excitations) and tow_diag.h (file:line
- * diagnostics) under all of them. The rules check (constraints/) and the
- * tournament (bracket/) sit on top and include only this header. */
+ *   tow_experiment.h the lab's experiments on one muscle (isometric, isokinetic, ...)
+ * with tow_function.h (curves and excitations, function/) and tow_diag.h
+ * (file:line diagnostics, util/) under all of them. The layers above
+ * (constraints/, entry/, match/, bracket/, ... in the order of the Makefile's
+ * LAYERS) include this header for the engine, and besides it the headers of
+ * their own and lower layers only: each folder is compiled with the -I paths
+ * of itself and the layers below it, so reaching up does not build. */
 #ifndef TOW_H
 #define TOW_H
 

@@ -162,7 +162,7 @@ void tow_match_decide(tow_match_result *r, const tow_bracket_entry *left,
                       const tow_bracket_entry *right);
 
 /* The a priori bound on the x(1) error of one run at rtol that took steps
- * solver steps, m (see TOW_MATCH_BOUND_PER_RTOL_M). */
+ * solver steps, m (see TOW_MATCH_BOUND_M_PER_RTOL_STEP). */
 double tow_match_bound_m(double rtol, long steps);
 
 /* 1 when every x(1) within x1_bound_m of x1_m gives the same verdict of
