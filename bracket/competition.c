@@ -6,7 +6,6 @@
  * stage's (report/publish.c). */
 #include "tow_bracket.h"
 
-#include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,14 +66,9 @@ static int load_field(const tow_competition_options *opt, tow_competition *c)
     }
     for (int k = 0; k < n; k++) {
         tow_field_entrant *en = &c->field.entrants[k];
-        tow_bracket_entry *e = &c->entries[k];
         const char *slash = strrchr(en->entry.path, '/');
-        snprintf(e->id, sizeof e->id, "%s", en->id);
-        snprintf(e->file, sizeof e->file, "%s", slash ? slash + 1 : en->entry.path);
-        snprintf(e->muscle_name, sizeof e->muscle_name, "%s", en->entry.model.name);
-        snprintf(e->sha256, sizeof e->sha256, "%s", en->entry.sha256);
-        e->qualifying_pull_m = NAN;
-        e->muscle = &en->entry.model;
+        tow_match_entrant(&c->entries[k], en->id, slash ? slash + 1 : en->entry.path,
+                          &en->entry.model, en->entry.sha256);
     }
     c->n = n;
     return 0;
@@ -110,34 +104,43 @@ int tow_competition_load(const tow_competition_options *opt, tow_competition *c)
 
 /* ---- Seeding's house muscle ---- */
 
+int tow_house_load(const char *given, char *path, size_t path_size, tow_muscle *model,
+                   tow_bracket_entry *entry, tow_diag_list *diag)
+{
+    if (given)
+        snprintf(path, path_size, "%s", given);
+    else if (tow_rules_find_data("house.msl", path, path_size) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "cannot find the house muscle "
+                     "(constraints/house.msl beside the program, or $TOW_DATA_DIR/house.msl); "
+                     "give --house FILE");
+        return -1;
+    }
+    if (tow_entry_load_one(path, model, diag) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "the house muscle must load with exactly "
+                     "one muscle");
+        return -1;
+    }
+    tow_match_entrant(entry, "house", "house.msl", model, NULL);
+    entry->reference = 1;
+    return 0;
+}
+
 /* Load the house muscle (only pull seeding needs one) into c. 1 when loaded,
  * 0 when not needed, -1 on error (logged). */
 static int load_house(const tow_competition_options *opt, tow_competition *c)
 {
     if (opt->seeding.kind != TOW_BRACKET_SEEDING_PULL || c->n == 0)
         return 0;
-    if (opt->house_path)
-        snprintf(c->house_path, sizeof c->house_path, "%s", opt->house_path);
-    else if (tow_rules_find_data("house.msl", c->house_path, sizeof c->house_path) != 0) {
-        say(opt, "cannot find the house muscle; give --house FILE or "
-                 "--seeding name|random:SEED|list:FILE");
-        return -1;
-    }
     tow_diag_list diag = {0};
-    int rc = tow_entry_load_one(c->house_path, &c->house_model, &diag);
-    if (rc != 0) {
-        say_diag(opt, &diag);
-        say(opt, "the house muscle '%s' must load with exactly one muscle", c->house_path);
-    }
+    int rc = tow_house_load(opt->house_path, c->house_path, sizeof c->house_path,
+                            &c->house_model, &c->house, &diag);
+    say_diag(opt, &diag);
     tow_diag_free(&diag);
-    if (rc != 0)
+    if (rc != 0) {
+        say(opt, "pull seeding needs the house muscle (or seed with --seeding "
+                 "name|random:SEED|list:FILE)");
         return -1;
-    tow_bracket_entry *house = &c->house;
-    snprintf(house->id, sizeof house->id, "house");
-    snprintf(house->file, sizeof house->file, "house.msl");
-    snprintf(house->muscle_name, sizeof house->muscle_name, "%s", c->house_model.name);
-    house->reference = 1;
-    house->muscle = &c->house_model;
+    }
     return 1;
 }
 

@@ -223,6 +223,16 @@ int tow_competition_play(const tow_competition_options *opt, tow_competition *c,
 
 void tow_competition_free(tow_competition *c);
 
+/* The house muscle, the one loader: the file given, or the shipped
+ * constraints/house.msl when given is NULL (tow_rules_find_data), into path;
+ * loaded with exactly one muscle into *model (owned: tow_muscle_free); and
+ * as the reference entry of the qualifying pulls into *entry (id "house",
+ * file "house.msl", reference 1, entry->muscle = model, so *model must not
+ * move). 0, or -1 with the reasons and one line that says what is wrong in
+ * diag (nothing to free then). */
+int tow_house_load(const char *given, char *path, size_t path_size, tow_muscle *model,
+                   tow_bracket_entry *entry, tow_diag_list *diag);
+
 /* One line "PROG: message" on opt->log (rank 0 alone under tow-mpi), written
  * at once so that other threads' lines never cut into it. */
 void tow_competition_say(const tow_competition_options *opt, const char *fmt, ...)

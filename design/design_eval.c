@@ -120,12 +120,10 @@ static int load_model(const tow_design_problem *pb, const tow_design_point *p, b
     m->loaded = 1;
     if (rc != 0)
         return -1;
-    tow_entry_make_id(name, m->player.id, sizeof m->player.id);
-    snprintf(m->player.file, sizeof m->player.file, "%s.msl", m->player.id);
-    if (m->entry.built) {
-        snprintf(m->player.muscle_name, sizeof m->player.muscle_name, "%s", m->entry.model.name);
-        m->player.muscle = &m->entry.model;
-    }
+    char id[TOW_ENTRY_ID_MAX], file[TOW_ENTRY_ID_MAX + 8];
+    tow_entry_make_id(name, id, sizeof id);
+    snprintf(file, sizeof file, "%s.msl", id);
+    tow_match_entrant(&m->player, id, file, m->entry.built ? &m->entry.model : NULL, NULL);
     return 0;
 }
 

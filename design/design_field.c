@@ -10,7 +10,6 @@
 #include "tow_entry.h"
 
 #include <limits.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -76,12 +75,11 @@ static int push(tow_design_field *f, tow_entry *en, const char *id, const char *
     }
     tow_entry_take_model(en, &f->models[f->count]);
     tow_bracket_entry *e = &f->entries[f->count];
-    memset(e, 0, sizeof *e);
-    tow_entry_make_id(id, e->id, sizeof e->id);
-    snprintf(e->file, sizeof e->file, "%s", file);
-    snprintf(e->muscle_name, sizeof e->muscle_name, "%s", f->models[f->count].name);
+    char clean[TOW_ENTRY_ID_MAX];
+    tow_entry_make_id(id, clean, sizeof clean);
+    tow_match_entrant(e, clean, file, &f->models[f->count], NULL);
+    e->muscle = NULL;           /* tow_design_field_finish points it: models may still move */
     e->reference = reference;   /* the house plays oriented as in a qualifying pull */
-    e->qualifying_pull_m = NAN;
     f->texts[f->count] = text;
     f->sources[f->count] = src;
     f->count++;

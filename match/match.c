@@ -37,6 +37,18 @@ void tow_match_sim_options(tow_sim_options *opt, int with_trajectory)
     opt->sample_interval_s = with_trajectory ? TOW_MATCH_SAMPLE_S : 0.0;
 }
 
+void tow_match_entrant(tow_bracket_entry *out, const char *id, const char *file,
+                       const tow_muscle *muscle, const char *sha256)
+{
+    memset(out, 0, sizeof *out);
+    snprintf(out->id, sizeof out->id, "%s", id ? id : "");
+    snprintf(out->file, sizeof out->file, "%s", file ? file : "");
+    snprintf(out->muscle_name, sizeof out->muscle_name, "%s", muscle ? muscle->name : "");
+    snprintf(out->sha256, sizeof out->sha256, "%s", sha256 ? sha256 : "");
+    out->qualifying_pull_m = NAN;
+    out->muscle = muscle;
+}
+
 /* 1 when a should be muscle 1 of the canonical simulation of {a, b}. The
  * key must not depend on the request, so it is the house flag, then the id
  * (unique in a run). */

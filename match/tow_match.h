@@ -74,6 +74,14 @@ typedef struct {
     const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */
 } tow_bracket_entry;
 
+/* The one way to make an entrant (match.c): id copied as given (the caller
+ * makes it output-safe, e.g. tow_entry_make_id), file for display, the
+ * model (not owned; NULL for one that does not play) and its muscle name,
+ * sha256 of the bytes (NULL: not known, ""); not seeded, no qualifying pull
+ * yet (NAN), not the reference (set reference = 1 for the house muscle). */
+void tow_match_entrant(tow_bracket_entry *out, const char *id, const char *file,
+                       const tow_muscle *muscle, const char *sha256);
+
 /* ---- One match (match.c) ---- */
 
 typedef enum {
