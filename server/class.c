@@ -161,51 +161,48 @@ static int build_view(tow_srv *s, class_view *v)
 
 static char *view_json(tow_srv *s, const class_view *v)
 {
-    json_t *students = json_array(), *dups = json_array(), *others = json_array();
-    int bad = !students || !dups || !others;
-    for (int i = 0; !bad && i < v->n; i++) {
+    tow_json b = {0};
+    json_t *top = tow_json_object(&b);
+    json_t *students = tow_json_set(&b, top, "students", tow_json_array(&b));
+    json_t *dups = tow_json_set(&b, top, "duplicates", tow_json_array(&b));
+    json_t *others = tow_json_set(&b, top, "others", tow_json_array(&b));
+    for (int i = 0; !b.failed && i < v->n; i++) {
         const class_row *row = &v->rows[i];
+        int sub = row->submitted;
         char when[32] = "";
-        if (row->submitted)
+        if (sub)
             tow_deadline_format(row->stored, when, sizeof when);
-        json_t *o = json_pack(
-            "{s:s, s:b, s:i, s:o, s:o, s:o, s:o, s:o}", "name", s->roster.students[i].name,
-            "submitted", row->submitted, "versions", row->versions, "stored",
-            row->submitted ? json_string(when) : json_null(), "sha256",
-            row->submitted ? json_string(row->entry.sha256) : json_null(), "valid",
-            row->submitted ? json_boolean(row->verdict.valid) : json_null(), "broken",
-            row->submitted ? json_string(row->verdict.broken) : json_null(), "qualifying_pull_m",
-            row->verdict.has_pull && isfinite(row->verdict.pull_m) ? json_real(row->verdict.pull_m)
-                                                                   : json_null());
-        bad = !o || json_array_append_new(students, o) != 0;
+        json_t *o = tow_json_append(&b, students, tow_json_object(&b));
+        tow_json_set(&b, o, "name", json_string(s->roster.students[i].name));
+        tow_json_set(&b, o, "submitted", json_boolean(sub));
+        tow_json_set(&b, o, "versions", json_integer(row->versions));
+        tow_json_set(&b, o, "stored", sub ? json_string(when) : json_null());
+        tow_json_set(&b, o, "sha256", sub ? json_string(row->entry.sha256) : json_null());
+        tow_json_set(&b, o, "valid", sub ? json_boolean(row->verdict.valid) : json_null());
+        tow_json_set(&b, o, "broken", sub ? json_string(row->verdict.broken) : json_null());
+        tow_json_set(&b, o, "qualifying_pull_m",
+                     row->verdict.has_pull && isfinite(row->verdict.pull_m)
+                         ? json_real(row->verdict.pull_m)
+                         : json_null());
     }
-    for (int i = 0; !bad && i < v->dup_count; i++) {
+    for (int i = 0; !b.failed && i < v->dup_count; i++) {
         const duplicate *d = &v->dups[i];
-        json_t *o = json_pack("{s:[s,s], s:s, s:s}", "students", s->roster.students[d->a].name,
-                              s->roster.students[d->b].name, "kind", d->kind, "sha256",
-                              v->rows[d->a].entry.sha256);
-        bad = !o || json_array_append_new(dups, o) != 0;
+        json_t *o = tow_json_append(&b, dups, tow_json_object(&b));
+        json_t *pair = tow_json_set(&b, o, "students", tow_json_array(&b));
+        tow_json_append(&b, pair, json_string(s->roster.students[d->a].name));
+        tow_json_append(&b, pair, json_string(s->roster.students[d->b].name));
+        tow_json_set(&b, o, "kind", json_string(d->kind));
+        tow_json_set(&b, o, "sha256", json_string(v->rows[d->a].entry.sha256));
     }
-    for (int i = 0; !bad && i < v->other_count; i++) {
-        char *clean = tow_utf8_clean(v->others[i]);
-        bad = !clean || json_array_append_new(others, json_string(clean)) != 0;
-        free(clean);
-    }
+    for (int i = 0; !b.failed && i < v->other_count; i++)
+        tow_json_append(&b, others, tow_json_str(v->others[i]));
     char when[32] = "";
     if (v->published)
         tow_deadline_format(v->published_at, when, sizeof when);
-    json_t *top = NULL;
-    if (!bad)
-        top = json_pack("{s:O, s:O, s:O, s:o, s:o}", "students", students, "duplicates", dups,
-                        "others", others, "deadline",
-                        s->deadline_text[0] ? json_string(s->deadline_text) : json_null(),
-                        "published", v->published ? json_string(when) : json_null());
-    json_decref(students);
-    json_decref(dups);
-    json_decref(others);
-    char *text = top ? json_dumps(top, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
-    json_decref(top);
-    return text;
+    tow_json_set(&b, top, "deadline",
+                 s->deadline_text[0] ? json_string(s->deadline_text) : json_null());
+    tow_json_set(&b, top, "published", v->published ? json_string(when) : json_null());
+    return tow_json_dump(&b, top, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
 }
 
 /* ---- HTML ---- */

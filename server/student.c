@@ -20,12 +20,7 @@ double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id)
     /* Seeding's qualifying pull (bracket/seeding.c): the entry on the left
      * against the house muscle, how far it pulled toward its own side. */
     tow_bracket_entry me;
-    memset(&me, 0, sizeof me);
-    snprintf(me.id, sizeof me.id, "%s", id);
-    snprintf(me.file, sizeof me.file, "%s", id);
-    snprintf(me.muscle_name, sizeof me.muscle_name, "%s", m->name);
-    me.qualifying_pull_m = NAN;
-    me.muscle = m;
+    tow_match_entrant(&me, id, id, m, NULL);
     tow_match_result res;
     tow_match_play(&me, &s->house, 0, &res);
     double pull = tow_match_pull_m(&res, 0);
@@ -255,35 +250,33 @@ static enum MHD_Result student_json(struct MHD_Connection *c, tow_request *r, in
     int n = tow_srv_versions(s, name, 1, &v);
     if (n < 0)
         return tow_respond_error(c, r, 500, "cannot list your versions now; try again");
-    json_t *arr = json_array();
-    int bad = !arr;
-    for (int i = 0; !bad && i < n; i++) {
+    tow_json b = {0};
+    json_t *top = tow_json_object(&b);
+    tow_json_set(&b, top, "name", json_string(name));
+    json_t *arr = tow_json_set(&b, top, "versions", tow_json_array(&b));
+    for (int i = 0; !b.failed && i < n; i++) {
+        const tow_store_version *at = &v[i].store;
+        const tow_verdict *vd = &v[i].verdict;
         char when[32];
-        tow_deadline_format(v[i].store.stored, when, sizeof when);
-        json_t *o = json_pack("{s:s, s:b, s:I, s:s, s:I, s:s, s:b, s:s, s:o}", "file", v[i].store.file,
-                              "current", v[i].store.number == TOW_STORE_CURRENT, "number", (json_int_t)v[i].store.number,
-                              "stored", when, "bytes", (json_int_t)v[i].store.bytes, "sha256",
-                              v[i].verdict.sha256, "valid", v[i].verdict.valid, "broken",
-                              v[i].verdict.broken, "qualifying_pull_m",
-                              num_or_null(v[i].verdict.has_pull, v[i].verdict.pull_m));
-        bad = !o || json_array_append_new(arr, o) != 0;
+        tow_deadline_format(at->stored, when, sizeof when);
+        json_t *o = tow_json_append(&b, arr, tow_json_object(&b));
+        tow_json_set(&b, o, "file", json_string(at->file));
+        tow_json_set(&b, o, "current", json_boolean(at->number == TOW_STORE_CURRENT));
+        tow_json_set(&b, o, "number", json_integer(at->number));
+        tow_json_set(&b, o, "stored", json_string(when));
+        tow_json_set(&b, o, "bytes", json_integer(at->bytes));
+        tow_json_set(&b, o, "sha256", json_string(vd->sha256));
+        tow_json_set(&b, o, "valid", json_boolean(vd->valid));
+        tow_json_set(&b, o, "broken", json_string(vd->broken));
+        tow_json_set(&b, o, "qualifying_pull_m", num_or_null(vd->has_pull, vd->pull_m));
     }
     int cur = n > 0 && v[0].store.number == TOW_STORE_CURRENT;
-    json_t *top = bad ? NULL
-                      : json_pack("{s:s, s:o, s:o, s:o}", "name", name, "versions", arr,
-                                  "qualifying_pull_m",
-                                  num_or_null(cur && v[0].verdict.has_pull,
-                                              cur ? v[0].verdict.pull_m : NAN),
-                                  "deadline", s->deadline_text[0]
-                                                  ? json_string(s->deadline_text)
-                                                  : json_null());
-    if (!top && !bad)
-        arr = NULL;             /* json_pack's "o" took it even on failure */
-    if (bad)
-        json_decref(arr);
+    tow_json_set(&b, top, "qualifying_pull_m",
+                 num_or_null(cur && v[0].verdict.has_pull, cur ? v[0].verdict.pull_m : NAN));
+    tow_json_set(&b, top, "deadline",
+                 s->deadline_text[0] ? json_string(s->deadline_text) : json_null());
     free(v);
-    char *text = top ? json_dumps(top, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
-    json_decref(top);
+    char *text = tow_json_dump(&b, top, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
     enum MHD_Result rc = text ? tow_respond(c, r, 200, "json", text, strlen(text))
                               : tow_respond_error(c, r, 500, "out of memory");
     free(text);

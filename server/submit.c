@@ -22,26 +22,20 @@ typedef struct {
     tow_verdict verdict;            /* summary and qualifying pull (legal entries) */
 } outcome;
 
-static int set_new(json_t *o, const char *key, json_t *v)
-{
-    return v && json_object_set_new(o, key, v) == 0 ? 0 : -1;
-}
-
 static char *answer_json(const char *name, const outcome *u)
 {
+    tow_json b = {0};
     json_t *o = tow_entry_json(&u->entry);
     if (!o)
         return NULL;
-    int bad = set_new(o, "name", json_string(name));
-    bad |= set_new(o, "stored", json_boolean(u->stored));
-    bad |= set_new(o, "unchanged", json_boolean(u->unchanged));
-    bad |= set_new(o, "backup", u->backup[0] ? json_string(u->backup) : json_null());
-    bad |= set_new(o, "qualifying_pull_m", u->verdict.has_pull && isfinite(u->verdict.pull_m)
-                                               ? json_real(u->verdict.pull_m)
-                                               : json_null());
-    char *text = bad ? NULL : json_dumps(o, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
-    json_decref(o);
-    return text;
+    tow_json_set(&b, o, "name", json_string(name));
+    tow_json_set(&b, o, "stored", json_boolean(u->stored));
+    tow_json_set(&b, o, "unchanged", json_boolean(u->unchanged));
+    tow_json_set(&b, o, "backup", u->backup[0] ? json_string(u->backup) : json_null());
+    tow_json_set(&b, o, "qualifying_pull_m", u->verdict.has_pull && isfinite(u->verdict.pull_m)
+                                                 ? json_real(u->verdict.pull_m)
+                                                 : json_null());
+    return tow_json_dump(&b, o, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
 }
 
 /* The violations and warnings as list items, escaped. */
