@@ -66,13 +66,15 @@ enum MHD_Result tow_handle_tournament(struct MHD_Connection *c, tow_request *r)
         out = tow_respond_error(c, r, 500, "the tournament could not be run; the server's log "
                                            "says why");
     } else if (r->api) {
-        json_t *o = json_pack("{s:b, s:i, s:i, s:i, s:o, s:s}", "ok", rc == 0, "files",
-                              res.file_count, "entrants", res.entrant_count, "excluded",
-                              res.excluded_count, "champion",
-                              res.winner[0] ? json_string(res.winner) : json_null(), "page",
-                              "/results/");
-        char *text = o ? json_dumps(o, JSON_INDENT(2)) : NULL;
-        json_decref(o);
+        tow_json b = {0};
+        json_t *o = tow_json_object(&b);
+        tow_json_set(&b, o, "ok", json_boolean(rc == 0));
+        tow_json_set(&b, o, "files", json_integer(res.file_count));
+        tow_json_set(&b, o, "entrants", json_integer(res.entrant_count));
+        tow_json_set(&b, o, "excluded", json_integer(res.excluded_count));
+        tow_json_set(&b, o, "champion", res.winner[0] ? json_string(res.winner) : json_null());
+        tow_json_set(&b, o, "page", json_string("/results/"));
+        char *text = tow_json_dump(&b, o, JSON_INDENT(2));
         out = text ? tow_respond(c, r, 200, "json", text, strlen(text))
                    : tow_respond_error(c, r, 500, "out of memory");
         free(text);

@@ -98,12 +98,12 @@ enum MHD_Result tow_respond_error_with(struct MHD_Connection *c, tow_request *r,
                                        const char *const *extra)
 {
     if (r->api) {
-        char *clean = tow_utf8_clean(message);  /* jansson takes only valid UTF-8 */
-        json_t *o = clean ? json_pack("{s:s, s:i}", "error", clean, "status", (int)status)
-                          : NULL;
-        free(clean);
-        char *text = o ? json_dumps(o, JSON_COMPACT) : NULL;
-        json_decref(o);
+        tow_json b = {0};
+        json_t *o = tow_json_object(&b);
+        tow_json_set(&b, o, "error", tow_json_str(message));  /* cleaned: jansson takes only
+                                                                  valid UTF-8 */
+        tow_json_set(&b, o, "status", json_integer((int)status));
+        char *text = tow_json_dump(&b, o, JSON_COMPACT);
         enum MHD_Result rc = text ? tow_respond_with(c, r, status, "json", text, strlen(text),
                                                      extra)
                                   : MHD_NO;
