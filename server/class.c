@@ -105,13 +105,9 @@ static int build_view(tow_srv *s, class_view *v)
         class_row *row = &v->rows[i];
         const char *name = s->roster.students[i].name;
         tow_store_version *versions;
-        tow_diag_list diag = {0};
-        int count = tow_store_versions(dir, name, &versions, &diag);
-        if (count < 0) {
-            tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list versions");
-            tow_diag_free(&diag);
+        int count = tow_srv_stored(s, name, &versions);
+        if (count < 0)
             return -1;
-        }
         /* The current entry, if any, is the last one stored. */
         int current = count > 0 && versions[count - 1].number == TOW_STORE_CURRENT;
         row->versions = count;
@@ -119,6 +115,7 @@ static int build_view(tow_srv *s, class_view *v)
         free(versions);
         char label[TOW_STORE_NAME_MAX + 8], *text = NULL;
         long len;
+        tow_diag_list diag = {0};
         int readable = current && tow_store_read(dir, name, TOW_STORE_CURRENT, &text, &len,
                                                  &diag) == 0;
         tow_diag_free(&diag);

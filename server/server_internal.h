@@ -182,6 +182,10 @@ void tow_srv_verdict_of(tow_srv *s, const tow_entry *e, int want_pull, tow_verdi
 /* The qualifying pull of a built muscle against the house muscle, m. */
 double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id);
 
+/* What the store lists of a student's versions (tow_store_versions), its
+ * reason logged when it fails. The count, or -1. */
+int tow_srv_stored(tow_srv *s, const char *name, tow_store_version **out);
+
 /* A student's stored versions, current first, then kept ones newest first.
  * *out allocated (free it); returns the count, or -1 (folder unreadable,
  * memory). want_pull: compute the pull of every legal version. */

@@ -109,18 +109,25 @@ int tow_srv_verdict(tow_srv *s, const char *name, const char *text, long len, in
 
 /* ---- Versions ---- */
 
+int tow_srv_stored(tow_srv *s, const char *name, tow_store_version **out)
+{
+    tow_diag_list diag = {0};
+    int count = tow_store_versions(s->opt->submissions_dir, name, out, &diag);
+    if (count < 0)
+        tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list the versions");
+    tow_diag_free(&diag);
+    return count;
+}
+
 int tow_srv_versions(tow_srv *s, const char *name, int want_pull, tow_version **out)
 {
     *out = NULL;
     const char *dir = s->opt->submissions_dir;
     tow_store_version *stored;
     tow_diag_list diag = {0};
-    int count = tow_store_versions(dir, name, &stored, &diag);
-    if (count < 0) {
-        tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list the versions");
-        tow_diag_free(&diag);
+    int count = tow_srv_stored(s, name, &stored);
+    if (count < 0)
         return -1;
-    }
     tow_version *v = calloc((size_t)count + 1, sizeof *v);
     if (!v) {
         free(stored);

@@ -787,9 +787,88 @@ static void test_report_page_has_its_modules(void **state)
     tow_bracket_free(&b);
 }
 
+/* The one house loader: the file given, or $TOW_DATA_DIR/house.msl; the
+ * reference entrant made by tow_match_entrant; one message when it fails. */
+static void test_house_load(void **state)
+{
+    (void)state;
+    char path[4096];
+    tow_muscle m;
+    tow_bracket_entry h;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_house_load(TOW_SOURCE_ROOT "/constraints/house.msl", path, sizeof path,
+                                    &m, &h, &d), 0);
+    assert_int_equal(d.error_count, 0);
+    assert_string_equal(path, TOW_SOURCE_ROOT "/constraints/house.msl");
+    assert_string_equal(h.id, "house");
+    assert_string_equal(h.file, "house.msl");
+    assert_string_equal(h.muscle_name, m.name);
+    assert_string_equal(h.sha256, "");
+    assert_int_equal(h.reference, 1);
+    assert_int_equal(h.seed, 0);
+    assert_true(isnan(h.qualifying_pull_m));
+    assert_ptr_equal(h.muscle, &m);
+    assert_close(m.max_force_N, 350.0, 0.0);
+    tow_muscle_free(&m);
+
+    /* not given: found through $TOW_DATA_DIR */
+    const char *old = getenv("TOW_DATA_DIR");
+    char *saved = old ? strdup(old) : NULL;
+    setenv("TOW_DATA_DIR", TOW_SOURCE_ROOT "/constraints", 1);
+    assert_int_equal(tow_house_load(NULL, path, sizeof path, &m, &h, &d), 0);
+    assert_string_equal(path, TOW_SOURCE_ROOT "/constraints/house.msl");
+    assert_int_equal(h.reference, 1);
+    tow_muscle_free(&m);
+    /* nowhere to be found (nothing beside the test program either) */
+    setenv("TOW_DATA_DIR", "/nonexistent", 1);
+    assert_int_equal(tow_house_load(NULL, path, sizeof path, &m, &h, &d), -1);
+    assert_int_equal(d.error_count, 1);
+    assert_non_null(strstr(d.items[0].message, "cannot find the house muscle"));
+    tow_diag_free(&d);
+    if (saved)
+        setenv("TOW_DATA_DIR", saved, 1);
+    else
+        unsetenv("TOW_DATA_DIR");
+    free(saved);
+    /* a file with no muscle: the reader's reasons, then the one line */
+    assert_int_equal(tow_house_load(TOW_SOURCE_ROOT "/constraints/rules.txt", path, sizeof path,
+                                    &m, &h, &d), -1);
+    assert_true(d.error_count >= 1);
+    assert_string_equal(d.items[d.count - 1].message,
+                        "the house muscle must load with exactly one muscle");
+    tow_diag_free(&d);
+}
+
+/* The entrant constructor copies what it is given and nothing else. */
+static void test_match_entrant(void **state)
+{
+    (void)state;
+    tow_muscle m;
+    fixture_house(&m, "probe");
+    tow_bracket_entry e;
+    memset(&e, 0x5a, sizeof e);
+    tow_match_entrant(&e, "alice", "alice file.msl", &m, "ab12");
+    assert_string_equal(e.id, "alice");
+    assert_string_equal(e.file, "alice file.msl");
+    assert_string_equal(e.muscle_name, m.name);
+    assert_string_equal(e.sha256, "ab12");
+    assert_int_equal(e.reference, 0);
+    assert_int_equal(e.seed, 0);
+    assert_true(isnan(e.qualifying_pull_m));
+    assert_ptr_equal(e.muscle, &m);
+    tow_match_entrant(&e, "nobody", NULL, NULL, NULL);
+    assert_string_equal(e.file, "");
+    assert_string_equal(e.muscle_name, "");
+    assert_string_equal(e.sha256, "");
+    assert_null(e.muscle);
+    tow_muscle_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_house_load),
+        cmocka_unit_test(test_match_entrant),
         cmocka_unit_test(test_seed_slots_16_known),
         cmocka_unit_test(test_bracket_sizes_1_to_33),
         cmocka_unit_test(test_seeds_1_2_meet_only_in_final),

@@ -472,12 +472,20 @@ static void rules_with_activation_max(const char *limit, tow_rules *out)
     free(rtext);
 }
 
-static int results_of(const tow_entry *e, tow_rule_id rule)
+/* Judge text under opt, expecting valid (legal and built, or neither) and
+ * this many violations; the activation_integral result, at most one, or NULL. */
+static const tow_check_result *activation_of(const char *text, const tow_entry_options *opt,
+                                             int valid, int violations, tow_entry *e)
 {
-    int n = 0, i = 0;
-    while (tow_check_find(&e->report, rule, &i))
-        n++;
-    return n;
+    assert_int_equal(tow_entry_load_text("probe.msl", text, (long)strlen(text), NULL, NULL, opt,
+                                         e), 0);
+    assert_int_equal(e->report.valid, valid);
+    assert_int_equal(e->built, valid);
+    assert_int_equal(e->report.violation_count, violations);
+    int i = 0;
+    const tow_check_result *r = tow_check_find(&e->report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
+    assert_null(tow_check_find(&e->report, TOW_RULE_ACTIVATION_INTEGRAL, &i));
+    return r;
 }
 
 /* Rule activation_integral (rules.txt, optional), judged on the built model:
@@ -487,34 +495,30 @@ static int results_of(const tow_entry *e, tow_rule_id rule)
 static void test_activation_verdicts(void **state)
 {
     (void)state;
-    tow_rules off, half;
+    tow_rules off, half, tight;
     rules_with_activation_max("off", &off);
     rules_with_activation_max("0.5 s", &half);
-    tow_entry_options o_off = {&off}, o_half = {&half};
-    const double house_integral = 0.5 - 0.015 * (1.0 - exp(-0.5 / 0.015));
+    rules_with_activation_max("0.45 s", &tight);
+    tow_entry_options o_off = {&off}, o_half = {&half}, o_tight = {&tight}, none = {NULL};
     char *house = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "0.0", "");
+    char *pennate = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "40.0", "");
+    /* a constant 0.5 excitation (integral 0.5, the limit) holds the activation
+     * at 0.5 after its rise: integral 0.5 (1 - tau (1 - e^-1/tau)), tau 32.5 ms */
+    char *steady = entry_text("step_function", "(0, 0.5)", "", "0.0", "");
+    const double tau = 0.05 - 0.035 * 0.5;
     tow_entry e;
 
     /* off: not judged at all */
-    assert_int_equal(tow_entry_load_text("house.msl", house, (long)strlen(house), NULL, NULL,
-                                         &o_off, &e), 0);
-    assert_true(e.report.valid);
-    assert_int_equal(results_of(&e, TOW_RULE_ACTIVATION_INTEGRAL), 0);
+    assert_null(activation_of(house, &o_off, 1, 0, &e));
     tow_entry_free(&e);
 
-    /* kept: one pass with the numbers */
-    assert_int_equal(tow_entry_load_text("house.msl", house, (long)strlen(house), NULL, NULL,
-                                         &o_half, &e), 0);
-    assert_true(e.report.valid);
-    assert_true(e.built);
-    assert_int_equal(e.report.violation_count, 0);
-    assert_int_equal(results_of(&e, TOW_RULE_ACTIVATION_INTEGRAL), 1);
+    /* kept: one pass with the numbers, where the excitation is written */
+    const tow_check_result *r = activation_of(house, &o_half, 1, 0, &e);
     int i = 0;
-    const tow_check_result *r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
-    i = 0;
     const tow_check_result *exc = tow_check_find(&e.report, TOW_RULE_EXCITATION_INTEGRAL, &i);
+    assert_non_null(r);
     assert_int_equal(r->status, TOW_CHECK_PASS);
-    assert_close(r->value, house_integral, 1e-9);
+    assert_close(r->value, 0.5 - 0.015 * (1.0 - exp(-0.5 / 0.015)), 1e-9);
     assert_close(r->max, 0.5, 0.0);
     assert_true(isnan(r->min) && isnan(r->limit));
     assert_string_equal(r->unit, "s");
@@ -526,35 +530,13 @@ static void test_activation_verdicts(void **state)
     tow_entry_free(&e);
 
     /* a pass beside a broken pennation: the pennation is the one violation */
-    char *pennate = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "40.0", "");
-    assert_int_equal(tow_entry_load_text("pennate.msl", pennate, (long)strlen(pennate), NULL,
-                                         NULL, &o_half, &e), 0);
-    assert_false(e.report.valid);
-    assert_false(e.built);
-    assert_int_equal(e.report.violation_count, 1);
+    r = activation_of(pennate, &o_half, 0, 1, &e);
     assert_true(broke(&e, TOW_RULE_PENNATION));
-    i = 0;
-    r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
-    assert_non_null(r);
     assert_int_equal(r->status, TOW_CHECK_PASS);
     tow_entry_free(&e);
 
-    /* broken: a constant 0.5 excitation (integral 0.5, the limit) holds the
-     * activation at 0.5 after its rise: integral 0.5 (1 - tau (1 - e^-1/tau))
-     * with tau = 32.5 ms; under a limit of 0.45 s it breaks the rule only */
-    tow_rules tight;
-    rules_with_activation_max("0.45 s", &tight);
-    tow_entry_options o_tight = {&tight};
-    char *steady = entry_text("step_function", "(0, 0.5)", "", "0.0", "");
-    assert_int_equal(tow_entry_load_text("steady.msl", steady, (long)strlen(steady), NULL, NULL,
-                                         &o_tight, &e), 0);
-    assert_false(e.report.valid);
-    assert_false(e.built);
-    assert_int_equal(e.report.violation_count, 1);
-    assert_int_equal(results_of(&e, TOW_RULE_ACTIVATION_INTEGRAL), 1);
-    i = 0;
-    r = tow_check_find(&e.report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
-    double tau = 0.05 - 0.035 * 0.5;
+    /* broken under a limit of 0.45 s: that rule only */
+    r = activation_of(steady, &o_tight, 0, 1, &e);
     assert_int_equal(r->status, TOW_CHECK_FAIL);
     assert_close(r->value, 0.5 * (1.0 - tau * (1.0 - exp(-1.0 / tau))), 1e-9);
     assert_close(r->limit, 0.45, 0.0);
@@ -562,20 +544,15 @@ static void test_activation_verdicts(void **state)
     assert_string_equal(r->unit, "s");
     assert_non_null(strstr(r->message, "s > 0.45 s (from 0 to 1 s"));
     tow_entry_free(&e);
-    /* the same entry under the limit of 0.5 s: legal and built */
-    assert_int_equal(tow_entry_load_text("steady.msl", steady, (long)strlen(steady), NULL, NULL,
-                                         &o_half, &e), 0);
-    assert_true(e.report.valid);
-    assert_true(e.built);
+    /* the same entry under the limit of 0.5 s: legal, a pass */
+    r = activation_of(steady, &o_half, 1, 0, &e);
+    assert_int_equal(r->status, TOW_CHECK_PASS);
     tow_entry_free(&e);
-
     /* without rules: nothing judged */
-    tow_entry_options none = {NULL};
-    assert_int_equal(tow_entry_load_text("steady.msl", steady, (long)strlen(steady), NULL, NULL,
-                                         &none, &e), 0);
-    assert_true(e.report.valid);
+    assert_null(activation_of(steady, &none, 1, 0, &e));
     assert_int_equal(e.report.result_count, 0);
     tow_entry_free(&e);
+
     free(house);
     free(pennate);
     free(steady);
@@ -606,6 +583,17 @@ static void assert_version_bytes(const char *dir, const char *name, long number,
     assert_int_equal(text[len], '\0');
     free(text);
     assert_int_equal(d.count, 0);
+}
+
+/* Remove the test's store folder: exactly these files are in it. */
+static void remove_store(const char *dir, const char *const *files, int n)
+{
+    char path[256];
+    for (int i = 0; i < n; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        assert_int_equal(unlink(path), 0);
+    }
+    assert_int_equal(rmdir(dir), 0);
 }
 
 /* Three uploads of one name: listed oldest first, the current entry (the
@@ -646,20 +634,9 @@ static void test_store_versions_in_order(void **state)
     free(v);
     assert_int_equal(d.count, 0);
 
-    char path[256];
-    snprintf(path, sizeof path, "%s/%s", dir, "alice.msl");
-    unlink(path);
-    snprintf(path, sizeof path, "%s/%s", dir, "alice.msl.~1~");
-    unlink(path);
-    snprintf(path, sizeof path, "%s/%s", dir, "alice.msl.~2~");
-    unlink(path);
-    snprintf(path, sizeof path, "%s/%s", dir, "alice2.msl");
-    unlink(path);
-    snprintf(path, sizeof path, "%s/%s", dir, ".alice.msl.lock");
-    unlink(path);
-    snprintf(path, sizeof path, "%s/%s", dir, ".alice2.msl.lock");
-    unlink(path);
-    assert_int_equal(rmdir(dir), 0);
+    const char *files[] = {"alice.msl", "alice.msl.~1~", "alice.msl.~2~", "alice2.msl",
+                           ".alice.msl.lock", ".alice2.msl.lock"};
+    remove_store(dir, files, 6);
 }
 
 /* A version that is not there is an error with a message, and no text. */
@@ -693,13 +670,8 @@ static void test_store_missing_version(void **state)
     assert_null(v);
     assert_int_equal(d.error_count, 1);
     tow_diag_free(&d);
-    char path[256];
     const char *files[] = {"carol.msl", "carol.msl.~1~", ".carol.msl.lock"};
-    for (int i = 0; i < 3; i++) {
-        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
-        assert_int_equal(unlink(path), 0);
-    }
-    assert_int_equal(rmdir(dir), 0);
+    remove_store(dir, files, 3);
 }
 
 /* Which version a file name is: only the exact names count. */
