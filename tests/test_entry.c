@@ -11,6 +11,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "tow.h"
@@ -428,6 +429,238 @@ static void test_optional_rules_close_the_loophole(void **state)
     tow_diag_free(&d);
 }
 
+/* ---- One muscle stored alone (issue 22 item 5) ---- */
+
+/* Every muscle of the sample models and entries, written as a file of its
+ * own, builds the same muscle and gets the same verdict (valid, and the
+ * same rules broken) as the selection it came from. */
+static void test_muscle_written_alone(void **state)
+{
+    (void)state;
+    const char *files[] = {"tests/msl/whole_model.msl", "tests/msl/functions.msl",
+                           "tests/msl/lab_tug.msl", "tests/msl/ghost_floor.msl",
+                           "tests/msl/adversary_spline999.msl", "entries/sprinter.msl",
+                           "constraints/house.msl", "tests/msl/include_main.msl"};
+    int written = 0;
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s", TOW_SOURCE_ROOT, files[f]);
+        tow_msl_file parsed;
+        tow_diag_list d = {0};
+        if (tow_msl_read(path, &parsed, &d) != 0) {
+            tow_msl_free(&parsed);
+            tow_diag_free(&d);
+            continue;
+        }
+        tow_diag_free(&d);
+        for (int k = 0; k < parsed.muscle_count; k++) {
+            char spec[700];
+            snprintf(spec, sizeof spec, "%s:%s", path, parsed.muscles[k].name);
+            tow_entry sel, alone;
+            tow_entry_options none = {NULL}, opt = {&rules};
+            /* the physics: without rules, every muscle that builds */
+            assert_int_equal(tow_entry_load(spec, &none, &sel), 0);
+            char *text = tow_entry_muscle_text(&parsed, k, "a comment with */ in it");
+            assert_non_null(text);
+            assert_int_equal(tow_entry_load_text("alone.msl", text, (long)strlen(text), NULL,
+                                                 NULL, &none, &alone), 0);
+            assert_int_equal(sel.built, alone.built);
+            if (sel.built) {
+                assert_true(tow_entry_same_physics(&sel.model, &alone.model));
+                written++;
+            }
+            tow_entry_free(&sel);
+            tow_entry_free(&alone);
+            /* the verdict under the rules */
+            assert_int_equal(tow_entry_load(spec, &opt, &sel), 0);
+            assert_int_equal(tow_entry_load_text("alone.msl", text, (long)strlen(text), NULL,
+                                                 NULL, &opt, &alone), 0);
+            if (!broke(&sel, TOW_RULE_SELF_CONTAINED)) {
+                assert_int_equal(sel.report.valid, alone.report.valid);
+                for (int r = 0; r < TOW_RULE_COUNT; r++)
+                    assert_int_equal(broke(&sel, (tow_rule_id)r), broke(&alone, (tow_rule_id)r));
+            }
+            tow_entry_free(&sel);
+            tow_entry_free(&alone);
+            free(text);
+        }
+        tow_msl_free(&parsed);
+    }
+    assert_true(written >= 8);
+}
+
+/* The reproducer: two.msl holds a legal `good` (inheriting from
+ * defaultmuscle, its excitation a named function) and an illegal `other`.
+ * tow submit two.msl:good used to store the whole file, which is illegal
+ * (one_muscle); now the verdict is the stored text's, and it is legal. */
+static void test_load_alone(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/tow_alone_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[600], spec[700];
+    snprintf(path, sizeof path, "%s/two.msl", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("begindynamicparameters\ntimescale\nactivation_timeconstant\n"
+          "deactivation_timeconstant\nenddynamicparameters\n"
+          "#define F0 350.0\n"
+          "beginmuscle defaultmuscle\nmuscle_model 7\noptimal_fiber_length 0.1\n"
+          "tendon_slack_length 0.2\npennation_angle 0.0\ntimescale 0.2\n"
+          "activation_timeconstant 0.015\ndeactivation_timeconstant 0.05\nendmuscle\n"
+          "beginmuscle good\nmax_force F0\nexcitation f1(time)\nendmuscle\n"
+          "beginmuscle other\nmax_force 9000\nbeginexcitation time\n(0, 1)\nendexcitation\n"
+          "endmuscle\n"
+          "beginstepfunction f1\n(0.0, 0.0)\n(0.5, 1.0)\nendstepfunction\n", f);
+    fclose(f);
+    tow_entry_options opt = {&rules};
+    tow_entry e, stored;
+    snprintf(spec, sizeof spec, "%s:good", path);
+    assert_int_equal(tow_entry_load_alone(spec, "carl.msl", &opt, &e), 0);
+    assert_true(e.report.valid);
+    assert_true(e.written_out);
+    assert_string_equal(e.spec, spec);
+    assert_string_equal(e.path, "carl.msl");
+    assert_null(strstr(e.text, "other"));
+    assert_null(strstr(e.text, "defaultmuscle\n"));
+    /* what is stored, judged alone, is what submit said */
+    assert_int_equal(tow_entry_load_text("carl.msl", e.text, e.bytes, NULL, NULL, &opt, &stored),
+                     0);
+    assert_true(stored.report.valid);
+    assert_string_equal(stored.sha256, e.sha256);
+    assert_plays(&stored);
+    tow_entry_free(&stored);
+    tow_entry_free(&e);
+    /* an illegal selection keeps its own verdict; nothing is written out */
+    snprintf(spec, sizeof spec, "%s:other", path);
+    assert_int_equal(tow_entry_load_alone(spec, "dan.msl", &opt, &e), 0);
+    assert_false(e.report.valid);
+    assert_false(e.written_out);
+    assert_true(broke(&e, TOW_RULE_VOLUME));
+    tow_entry_free(&e);
+    /* a whole file is judged as it is */
+    assert_int_equal(tow_entry_load_alone(path, "two.msl", &opt, &e), 0);
+    assert_false(e.report.valid);
+    assert_true(broke(&e, TOW_RULE_ONE_MUSCLE));
+    assert_false(e.written_out);
+    tow_entry_free(&e);
+    unlink(path);
+    rmdir(dir);
+}
+
+/* ---- Unique ids (issue 22 item 7) ---- */
+
+/* The rule as it was (quadratic per clash, cubic in all): the reference the
+ * linear one must agree with, id for id. */
+static void unique_ids_reference(char (*ids)[TOW_ENTRY_ID_MAX], int n)
+{
+    for (int i = 1; i < n; i++) {
+        int clash = 0;
+        for (int j = 0; j < i && !clash; j++)
+            clash = !strcmp(ids[i], ids[j]);
+        if (!clash)
+            continue;
+        char base[TOW_ENTRY_ID_MAX];
+        memcpy(base, ids[i], sizeof base);
+        for (int k = 2; clash; k++) {
+            snprintf(ids[i], TOW_ENTRY_ID_MAX, "%.*s-%d", TOW_ENTRY_ID_MAX - 13, base, k);
+            clash = 0;
+            for (int j = 0; j < n && !clash; j++)
+                clash = j != i && !strcmp(ids[i], ids[j]);
+        }
+    }
+}
+
+/* Random fields over names built to clash (an id that is another's
+ * suffixed form, long ids that clash once truncated) give the same ids as
+ * the old rule. */
+static void test_unique_ids_as_before(void **state)
+{
+    (void)state;
+    static const char *pool[] = {"a", "a-2", "a-3", "a-2-2", "b", "a_b", "entry", "a-10",
+                                 "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx1",
+                                 "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx2",
+                                 "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx-2"};
+    enum { POOL = sizeof pool / sizeof pool[0], N = 24 };
+    char a[N][TOW_ENTRY_ID_MAX], b[N][TOW_ENTRY_ID_MAX];
+    unsigned seed = 12345;
+    for (int trial = 0; trial < 2000; trial++) {
+        int n = 1 + trial % N;
+        for (int i = 0; i < n; i++) {
+            seed = seed * 1103515245u + 12345u;
+            snprintf(a[i], sizeof a[i], "%s", pool[(seed >> 16) % POOL]);
+            memcpy(b[i], a[i], sizeof b[i]);
+        }
+        assert_int_equal(tow_entry_unique_ids(a, n), 0);
+        unique_ids_reference(b, n);
+        for (int i = 0; i < n; i++)
+            assert_string_equal(a[i], b[i]);
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < i; j++)
+                assert_string_not_equal(a[i], a[j]);
+    }
+    char c[3][TOW_ENTRY_ID_MAX] = {"a", "a", "a-2"};
+    assert_int_equal(tow_entry_unique_ids(c, 3), 0);
+    assert_string_equal(c[0], "a");
+    assert_string_equal(c[1], "a-3");
+    assert_string_equal(c[2], "a-2");
+}
+
+/* Issue 22: 2,025 files whose names are two non-ASCII characters all have
+ * the id "____"; making them unique took 3.5 s (cubic). 4,000 of them now
+ * take well under a second (the old rule: over a minute). */
+static void test_unique_ids_linear(void **state)
+{
+    (void)state;
+    enum { N = 4000 };
+    char (*ids)[TOW_ENTRY_ID_MAX] = calloc(N, sizeof *ids);
+    assert_non_null(ids);
+    for (int i = 0; i < N; i++)
+        tow_entry_make_id("\xc3\xa9\xc3\xa8.msl", ids[i], sizeof ids[i]);
+    assert_string_equal(ids[0], "____");
+    clock_t t0 = clock();
+    assert_int_equal(tow_entry_unique_ids(ids, N), 0);
+    double s = (double)(clock() - t0) / CLOCKS_PER_SEC;
+    assert_true(s < 1.0);
+    assert_string_equal(ids[0], "____");
+    assert_string_equal(ids[1], "____-2");
+    assert_string_equal(ids[N - 1], "____-4000");
+    free(ids);
+}
+
+/* ---- Names that look alike (issue 22 item 6) ---- */
+
+/* "аlice" (Cyrillic а) is "alice" on a screen; "paypa1" is "paypal" (TR39
+ * maps 1 to l); equal names are one name, not a look-alike. */
+static void test_lookalikes(void **state)
+{
+    (void)state;
+    const char *names[] = {"alice", "bob", "\xd0\xb0lice", "paypal", "bob", "paypa1", "carol"};
+    enum { N = sizeof names / sizeof names[0] };
+    int group[N];
+    assert_int_equal(tow_entry_lookalikes(names, N, group), 2);
+    assert_int_equal(group[0], 0);
+    assert_int_equal(group[2], 0);
+    assert_int_equal(group[3], 3);
+    assert_int_equal(group[5], 3);
+    assert_int_equal(group[1], -1);         /* "bob" twice: the same name */
+    assert_int_equal(group[4], -1);
+    assert_int_equal(group[6], -1);
+    tow_diag_list notes = {0};
+    const char *who[N] = {"a", "b", "c", "d", "e", "f", "g"};
+    assert_int_equal(tow_entry_lookalike_notes("muscles", names, who, N, &notes), 2);
+    assert_int_equal(notes.count, 2);
+    assert_non_null(strstr(notes.items[0].message,
+                           "muscles 'alice' (a), '\xd0\xb0lice' (c) look alike"));
+    assert_non_null(strstr(notes.items[1].message, "'paypal' (d), 'paypa1' (f)"));
+    tow_diag_free(&notes);
+    /* a control in a name is cleaned in the note, and the name still compared */
+    const char *evil[] = {"x\xe2\x80\xaey", "x?y"};
+    assert_int_equal(tow_entry_lookalike_notes("files", evil, NULL, 2, &notes), 1);
+    assert_null(strstr(notes.items[0].message, "\xe2\x80\xae"));
+    tow_diag_free(&notes);
+}
+
 /* The spec splits at the last ':' only after a .msl name. */
 static void test_split_spec(void **state)
 {
@@ -708,6 +941,11 @@ int main(void)
         cmocka_unit_test(test_include_breaks_self_contained),
         cmocka_unit_test(test_select_a_muscle_of_a_whole_model),
         cmocka_unit_test(test_split_spec),
+        cmocka_unit_test(test_muscle_written_alone),
+        cmocka_unit_test(test_load_alone),
+        cmocka_unit_test(test_unique_ids_as_before),
+        cmocka_unit_test(test_unique_ids_linear),
+        cmocka_unit_test(test_lookalikes),
         cmocka_unit_test(test_activation_integral_closed_form),
         cmocka_unit_test(test_optional_rules_close_the_loophole),
         cmocka_unit_test(test_activation_verdicts),

@@ -135,6 +135,14 @@ eq "illegal: its line" "$(jq -r '.violations[0].line' "$TMP/bad.json")" 12
 check "illegal: the current entry is unchanged" cmp "$SUBS/alice.msl" "$V1"
 eq "illegal: no version was added" "$(ls "$SUBS" | wc -l)" 1
 
+# A model of several muscles: the portal stores whole files only, so it is
+# refused (one_muscle) with how to store one muscle, and nothing is stored.
+code=$(req multi.json -H "Authorization: Bearer $ALICE" -F "file=@$ROOT/tests/msl/whole_model.msl" "$URL/api/submit")
+eq "several muscles: not stored" "$(jq -r .stored "$TMP/multi.json")" false
+eq "several muscles: rule one_muscle, saying how to store one" \
+  "$(jq -r '.violations[0].rule' "$TMP/multi.json"):$(jq -r '.violations[0].message' "$TMP/multi.json" | grep -c 'upload a file that holds it alone')" "one_muscle:1"
+eq "several muscles: no version was added" "$(ls "$SUBS" | wc -l)" 1
+
 # A second version: the first kept as alice.msl.~1~; the same bytes again change nothing.
 V2=$(version alice 2)
 code=$(req up2.json -H "Authorization: Bearer $ALICE" -F "file=@$V2" "$URL/api/submit")
@@ -266,6 +274,17 @@ eq "tournament: the student page's pull is seeding's" \
 code=$(req t.html --data-urlencode "token=$INST" "$URL/instructor/tournament")
 eq "tournament: the page's button answers 303" "$code" 303
 check_grep "tournament: and goes to /results/" '^Location: /results/' "$TMP/t.html.h"
+
+# Names that look alike (issue 22): erin's muscle "sprіnter" has a Cyrillic і
+# (U+0456) for alice's "sprinter"; the instructor's page says so.
+sed 's/^beginmuscle sprinter/beginmuscle spr\xd1\x96nter/' "$V4" > "$TMP/v/erin.msl"
+code=$(req look1 -H "Authorization: Bearer $(tok erin)" -F "file=@$TMP/v/erin.msl" "$URL/api/submit")
+eq "look-alikes: erin's entry is legal and stored" "$(jq -r .stored "$TMP/look1")" true
+req class2.json -H "Authorization: Bearer $INST" "$URL/api/class" > /dev/null
+eq "look-alikes: one note, the two muscle names with their students" \
+  "$(jq -r '.lookalikes | length' "$TMP/class2.json"):$(jq -r '.lookalikes[0]' "$TMP/class2.json" | grep -c "^muscles 'sprinter' (alice), 'spr$(printf '\xd1\x96')nter' (erin) look alike")" "1:1"
+req class2.html --data-urlencode "token=$INST" "$URL/instructor" > /dev/null
+check_grep "look-alikes: on the instructor's page" "<li><bdi>muscles &#39;sprinter&#39; \(alice\), &#39;spr$(printf '\xd1\x96')nter&#39; \(erin\) look alike" "$TMP/class2.html"
 
 # Only the published files: no listing, no hidden file, no way out.
 ln -s "$ROSTER" "$PUB/roster.html"
