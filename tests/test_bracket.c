@@ -787,6 +787,20 @@ static void test_report_page_has_its_modules(void **state)
     tow_bracket_free(&b);
 }
 
+/* e is the entrant of muscle m (not seeded, no qualifying pull yet). */
+static void assert_entrant(const tow_bracket_entry *e, const char *id, const char *file,
+                           const tow_muscle *m, const char *sha256, int reference)
+{
+    assert_string_equal(e->id, id);
+    assert_string_equal(e->file, file);
+    assert_string_equal(e->muscle_name, m->name);
+    assert_string_equal(e->sha256, sha256);
+    assert_int_equal(e->reference, reference);
+    assert_int_equal(e->seed, 0);
+    assert_true(isnan(e->qualifying_pull_m));
+    assert_ptr_equal(e->muscle, m);
+}
+
 /* The one house loader: the file given, or $TOW_DATA_DIR/house.msl; the
  * reference entrant made by tow_match_entrant; one message when it fails. */
 static void test_house_load(void **state)
@@ -800,14 +814,7 @@ static void test_house_load(void **state)
                                     &m, &h, &d), 0);
     assert_int_equal(d.error_count, 0);
     assert_string_equal(path, TOW_SOURCE_ROOT "/constraints/house.msl");
-    assert_string_equal(h.id, "house");
-    assert_string_equal(h.file, "house.msl");
-    assert_string_equal(h.muscle_name, m.name);
-    assert_string_equal(h.sha256, "");
-    assert_int_equal(h.reference, 1);
-    assert_int_equal(h.seed, 0);
-    assert_true(isnan(h.qualifying_pull_m));
-    assert_ptr_equal(h.muscle, &m);
+    assert_entrant(&h, "house", "house.msl", &m, "", 1);
     assert_close(m.max_force_N, 350.0, 0.0);
     tow_muscle_free(&m);
 
@@ -848,14 +855,7 @@ static void test_match_entrant(void **state)
     tow_bracket_entry e;
     memset(&e, 0x5a, sizeof e);
     tow_match_entrant(&e, "alice", "alice file.msl", &m, "ab12");
-    assert_string_equal(e.id, "alice");
-    assert_string_equal(e.file, "alice file.msl");
-    assert_string_equal(e.muscle_name, m.name);
-    assert_string_equal(e.sha256, "ab12");
-    assert_int_equal(e.reference, 0);
-    assert_int_equal(e.seed, 0);
-    assert_true(isnan(e.qualifying_pull_m));
-    assert_ptr_equal(e.muscle, &m);
+    assert_entrant(&e, "alice", "alice file.msl", &m, "ab12", 0);
     tow_match_entrant(&e, "nobody", NULL, NULL, NULL);
     assert_string_equal(e.file, "");
     assert_string_equal(e.muscle_name, "");
