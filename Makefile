@@ -214,9 +214,3 @@ fuzz: $(FUZZ_BIN)
 	$(FUZZ_BIN) $(FUZZ_ARGS) -dict=tests/fuzz/msl.dict -max_total_time=$(SECONDS) \
 	  -print_final_stats=1 -artifact_prefix=tests/fuzz/regressions/ \
 	  $(FUZZ_DIR)/corpus $(FUZZ_SEED)
-
-# The header dependencies the compiler wrote (-MMD -MP above): without them
-# a changed header rebuilt nothing that includes it (a struct that grew a
-# field left stale objects in the program). After `all`, so that a rule of
-# these files never becomes the default goal.
--include $(wildcard $(BUILD)/*/*.d $(BUILD)/tests/*/*.d)
