@@ -74,6 +74,14 @@ typedef struct {
     const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */
 } tow_bracket_entry;
 
+/* The one way to make an entrant (match.c): id copied as given (the caller
+ * makes it output-safe, e.g. tow_entry_make_id), file for display, the
+ * model (not owned; NULL for one that does not play) and its muscle name,
+ * sha256 of the bytes (NULL: not known, ""); not seeded, no qualifying pull
+ * yet (NAN), not the reference (set reference = 1 for the house muscle). */
+void tow_match_entrant(tow_bracket_entry *out, const char *id, const char *file,
+                       const tow_muscle *muscle, const char *sha256);
+
 /* ---- One match (match.c) ---- */
 
 typedef enum {
@@ -162,7 +170,7 @@ void tow_match_decide(tow_match_result *r, const tow_bracket_entry *left,
                       const tow_bracket_entry *right);
 
 /* The a priori bound on the x(1) error of one run at rtol that took steps
- * solver steps, m (see TOW_MATCH_BOUND_PER_RTOL_M). */
+ * solver steps, m (see TOW_MATCH_BOUND_M_PER_RTOL_STEP). */
 double tow_match_bound_m(double rtol, long steps);
 
 /* 1 when every x(1) within x1_bound_m of x1_m gives the same verdict of

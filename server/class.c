@@ -8,19 +8,15 @@
  * the roster (the tournament plays them too); and the tournament button. */
 #include "server_internal.h"
 
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 /* One student's line. */
 typedef struct {
-    int submitted;                  /* 1: NAME.msl exists and was read */
+    int submitted;                  /* 1: a current entry is stored and was read */
     int versions;                   /* stored versions (current and kept) */
     time_t stored;                  /* when the current entry was stored */
     tow_entry entry;                /* the current entry judged (built when legal) */
@@ -58,25 +54,6 @@ static void free_view(class_view *v)
     tow_diag_free(&v->lookalikes);
 }
 
-/* Count every student's versions in one walk of the folder. */
-static int count_versions(tow_srv *s, class_view *v)
-{
-    DIR *dir = opendir(s->opt->submissions_dir);
-    if (!dir) {
-        tow_srv_log(s, "cannot read %s: %s", s->opt->submissions_dir, strerror(errno));
-        return -1;
-    }
-    struct dirent *d;
-    while ((d = readdir(dir)))
-        for (int i = 0; i < v->n; i++)
-            if (tow_srv_version_number(d->d_name, s->roster.students[i].name) >= 0) {
-                v->rows[i].versions++;
-                break;
-            }
-    closedir(dir);
-    return 0;
-}
-
 static int add_duplicate(class_view *v, int a, int b, const char *kind)
 {
     duplicate *p = realloc(v->dups, (size_t)(v->dup_count + 1) * sizeof *p);
@@ -101,7 +78,8 @@ static int find_others(tow_srv *s, class_view *v)
             continue;
         int ours = 0;
         for (int k = 0; k < v->n && !ours; k++)
-            ours = tow_srv_version_number(scan.items[i].name, s->roster.students[k].name) == 0;
+            ours = tow_store_version_of(scan.items[i].name, s->roster.students[k].name) ==
+                   TOW_STORE_CURRENT;
         if (ours)
             continue;
         char **p = realloc(v->others, (size_t)(v->other_count + 1) * sizeof *p);
@@ -134,7 +112,7 @@ static int find_lookalikes(tow_srv *s, class_view *v)
             rc = -1;
             break;
         }
-        snprintf(label[k], len, "%s.msl", s->roster.students[i].name);
+        tow_store_label(s->roster.students[i].name, label[k], len);   /* fits: name + .msl */
         name[k] = label[k];
         k++;
     }
@@ -164,21 +142,29 @@ static int build_view(tow_srv *s, class_view *v)
     if (!(v->rows = calloc((size_t)s->roster.count + 1, sizeof *v->rows)))
         return -1;
     v->n = s->roster.count;
-    if (count_versions(s, v) != 0)
-        return -1;
     tow_entry_options opt = {&s->rules};
+    const char *dir = s->opt->submissions_dir;
     for (int i = 0; i < v->n; i++) {
         class_row *row = &v->rows[i];
         const char *name = s->roster.students[i].name;
-        char path[4400], label[TOW_STORE_NAME_MAX + 8], err[256], *text = NULL;
+        tow_store_version *versions;
+        int count = tow_srv_stored(s, name, &versions);
+        if (count < 0)
+            return -1;
+        /* The current entry, if any, is the last one stored. */
+        int current = count > 0 && versions[count - 1].number == TOW_STORE_CURRENT;
+        row->versions = count;
+        row->stored = current ? versions[count - 1].stored : 0;
+        free(versions);
+        char label[TOW_STORE_NAME_MAX + 8], *text = NULL;
         long len;
-        struct stat st;
-        snprintf(path, sizeof path, "%s/%s.msl", s->opt->submissions_dir, name);
-        snprintf(label, sizeof label, "%s.msl", name);
-        if (lstat(path, &st) != 0 || !S_ISREG(st.st_mode) ||
-            tow_read_file(path, TOW_MSL_MAX_FILE_BYTES, &text, &len, err, sizeof err) != 0)
+        tow_diag_list diag = {0};
+        int readable = current && tow_store_read(dir, name, TOW_STORE_CURRENT, &text, &len,
+                                                 &diag) == 0;
+        tow_diag_free(&diag);
+        if (!readable)
             continue;
-        row->stored = st.st_mtime;
+        tow_store_label(name, label, sizeof label);
         int rc = tow_entry_load_text(label, text, len, NULL, NULL, &opt, &row->entry);
         free(text);
         if (rc != 0)
@@ -215,55 +201,51 @@ static int build_view(tow_srv *s, class_view *v)
 
 static char *view_json(tow_srv *s, const class_view *v)
 {
-    json_t *students = json_array(), *dups = json_array(), *others = json_array(),
-           *looks = json_array();
-    int bad = !students || !dups || !others || !looks;
-    for (int i = 0; !bad && i < v->n; i++) {
+    tow_json b = {0};
+    json_t *top = tow_json_object(&b);
+    json_t *students = tow_json_set(&b, top, "students", tow_json_array(&b));
+    json_t *dups = tow_json_set(&b, top, "duplicates", tow_json_array(&b));
+    json_t *others = tow_json_set(&b, top, "others", tow_json_array(&b));
+    json_t *looks = tow_json_set(&b, top, "lookalikes", tow_json_array(&b));
+    for (int i = 0; !b.failed && i < v->n; i++) {
         const class_row *row = &v->rows[i];
+        int sub = row->submitted;
         char when[32] = "";
-        if (row->submitted)
+        if (sub)
             tow_deadline_format(row->stored, when, sizeof when);
-        json_t *o = json_pack(
-            "{s:s, s:b, s:i, s:o, s:o, s:o, s:o, s:o}", "name", s->roster.students[i].name,
-            "submitted", row->submitted, "versions", row->versions, "stored",
-            row->submitted ? json_string(when) : json_null(), "sha256",
-            row->submitted ? json_string(row->entry.sha256) : json_null(), "valid",
-            row->submitted ? json_boolean(row->verdict.valid) : json_null(), "broken",
-            row->submitted ? json_string(row->verdict.broken) : json_null(), "qualifying_pull_m",
-            row->verdict.has_pull && isfinite(row->verdict.pull_m) ? json_real(row->verdict.pull_m)
-                                                                   : json_null());
-        bad = !o || json_array_append_new(students, o) != 0;
+        json_t *o = tow_json_append(&b, students, tow_json_object(&b));
+        tow_json_set(&b, o, "name", json_string(s->roster.students[i].name));
+        tow_json_set(&b, o, "submitted", json_boolean(sub));
+        tow_json_set(&b, o, "versions", json_integer(row->versions));
+        tow_json_set(&b, o, "stored", sub ? json_string(when) : json_null());
+        tow_json_set(&b, o, "sha256", sub ? json_string(row->entry.sha256) : json_null());
+        tow_json_set(&b, o, "valid", sub ? json_boolean(row->verdict.valid) : json_null());
+        tow_json_set(&b, o, "broken", sub ? json_string(row->verdict.broken) : json_null());
+        tow_json_set(&b, o, "qualifying_pull_m",
+                     row->verdict.has_pull && isfinite(row->verdict.pull_m)
+                         ? json_real(row->verdict.pull_m)
+                         : json_null());
     }
-    for (int i = 0; !bad && i < v->dup_count; i++) {
+    for (int i = 0; !b.failed && i < v->dup_count; i++) {
         const duplicate *d = &v->dups[i];
-        json_t *o = json_pack("{s:[s,s], s:s, s:s}", "students", s->roster.students[d->a].name,
-                              s->roster.students[d->b].name, "kind", d->kind, "sha256",
-                              v->rows[d->a].entry.sha256);
-        bad = !o || json_array_append_new(dups, o) != 0;
+        json_t *o = tow_json_append(&b, dups, tow_json_object(&b));
+        json_t *pair = tow_json_set(&b, o, "students", tow_json_array(&b));
+        tow_json_append(&b, pair, json_string(s->roster.students[d->a].name));
+        tow_json_append(&b, pair, json_string(s->roster.students[d->b].name));
+        tow_json_set(&b, o, "kind", json_string(d->kind));
+        tow_json_set(&b, o, "sha256", json_string(v->rows[d->a].entry.sha256));
     }
-    for (int i = 0; !bad && i < v->other_count; i++) {
-        char *clean = tow_utf8_clean(v->others[i]);
-        bad = !clean || json_array_append_new(others, json_string(clean)) != 0;
-        free(clean);
-    }
-    for (int i = 0; !bad && i < v->lookalikes.count; i++)   /* names cleaned already */
-        bad = json_array_append_new(looks, json_string(v->lookalikes.items[i].message)) != 0;
+    for (int i = 0; !b.failed && i < v->other_count; i++)
+        tow_json_append(&b, others, tow_json_str(v->others[i]));
+    for (int i = 0; !b.failed && i < v->lookalikes.count; i++)   /* names cleaned already */
+        tow_json_append(&b, looks, json_string(v->lookalikes.items[i].message));
     char when[32] = "";
     if (v->published)
         tow_deadline_format(v->published_at, when, sizeof when);
-    json_t *top = NULL;
-    if (!bad)
-        top = json_pack("{s:O, s:O, s:O, s:O, s:o, s:o}", "students", students, "duplicates",
-                        dups, "others", others, "lookalikes", looks, "deadline",
-                        s->deadline_text[0] ? json_string(s->deadline_text) : json_null(),
-                        "published", v->published ? json_string(when) : json_null());
-    json_decref(students);
-    json_decref(dups);
-    json_decref(others);
-    json_decref(looks);
-    char *text = top ? json_dumps(top, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
-    json_decref(top);
-    return text;
+    tow_json_set(&b, top, "deadline",
+                 s->deadline_text[0] ? json_string(s->deadline_text) : json_null());
+    tow_json_set(&b, top, "published", v->published ? json_string(when) : json_null());
+    return tow_json_dump(&b, top, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
 }
 
 /* ---- HTML ---- */

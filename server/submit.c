@@ -3,7 +3,7 @@
  * The same two calls as `tow submit --as NAME`: the entry pipeline judges
  * the uploaded bytes (tow_entry_load_text, no #include: an upload has no
  * folder), and when they are legal the store keeps exactly those bytes as
- * DIR/NAME.msl (tow_store_submission: atomic, the earlier version kept).
+ * the current entry (tow_store_submission: atomic, the earlier version kept).
  * NAME is the student's roster name, never anything the upload says. The
  * answer is the object `tow check --json` prints, plus what was stored. */
 #include "server_internal.h"
@@ -22,26 +22,20 @@ typedef struct {
     tow_verdict verdict;            /* summary and qualifying pull (legal entries) */
 } outcome;
 
-static int set_new(json_t *o, const char *key, json_t *v)
-{
-    return v && json_object_set_new(o, key, v) == 0 ? 0 : -1;
-}
-
 static char *answer_json(const char *name, const outcome *u)
 {
+    tow_json b = {0};
     json_t *o = tow_entry_json(&u->entry);
     if (!o)
         return NULL;
-    int bad = set_new(o, "name", json_string(name));
-    bad |= set_new(o, "stored", json_boolean(u->stored));
-    bad |= set_new(o, "unchanged", json_boolean(u->unchanged));
-    bad |= set_new(o, "backup", u->backup[0] ? json_string(u->backup) : json_null());
-    bad |= set_new(o, "qualifying_pull_m", u->verdict.has_pull && isfinite(u->verdict.pull_m)
-                                               ? json_real(u->verdict.pull_m)
-                                               : json_null());
-    char *text = bad ? NULL : json_dumps(o, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
-    json_decref(o);
-    return text;
+    tow_json_set(&b, o, "name", json_string(name));
+    tow_json_set(&b, o, "stored", json_boolean(u->stored));
+    tow_json_set(&b, o, "unchanged", json_boolean(u->unchanged));
+    tow_json_set(&b, o, "backup", u->backup[0] ? json_string(u->backup) : json_null());
+    tow_json_set(&b, o, "qualifying_pull_m", u->verdict.has_pull && isfinite(u->verdict.pull_m)
+                                                 ? json_real(u->verdict.pull_m)
+                                                 : json_null());
+    return tow_json_dump(&b, o, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
 }
 
 /* The violations and warnings as list items, escaped. */
@@ -134,7 +128,7 @@ enum MHD_Result tow_handle_submit(struct MHD_Connection *c, tow_request *r, int 
     tow_srv *s = r->srv;
     const char *name = s->roster.students[student].name;
     char label[TOW_STORE_NAME_MAX + 8];
-    snprintf(label, sizeof label, "%s.msl", name);
+    tow_store_label(name, label, sizeof label);
     outcome u;
     memset(&u, 0, sizeof u);
     /* tow_strbuf's text is NUL-terminated; an empty upload has none yet. */

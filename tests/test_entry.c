@@ -680,6 +680,251 @@ static void test_split_spec(void **state)
     assert_string_equal(name, "");
 }
 
+/* The lab's rules with activation_integral_max set to limit ("off" too). */
+static void rules_with_activation_max(const char *limit, tow_rules *out)
+{
+    char *rtext, err[256];
+    long rlen;
+    assert_int_equal(tow_read_file(TOW_SOURCE_ROOT "/constraints/rules.txt", 1 << 20, &rtext,
+                                   &rlen, err, sizeof err), 0);
+    tow_strbuf b = {0};
+    for (const char *p = rtext; *p;) {
+        const char *nl = strchr(p, '\n');
+        size_t n = nl ? (size_t)(nl - p + 1) : strlen(p);
+        if (!strncmp(p, "activation_integral_max", 23))
+            tow_strbuf_printf(&b, "activation_integral_max %s\n", limit);
+        else
+            tow_strbuf_add(&b, p, n);
+        p += n;
+    }
+    char *text = tow_strbuf_finish(&b);
+    tow_diag_list d = {0};
+    assert_int_equal(tow_rules_parse("activation.txt", text, strlen(text), out, &d), 0);
+    tow_diag_free(&d);
+    free(text);
+    free(rtext);
+}
+
+/* Judge text under opt, expecting valid (legal and built, or neither) and
+ * this many violations; the activation_integral result, at most one, or NULL. */
+static const tow_check_result *activation_of(const char *text, const tow_entry_options *opt,
+                                             int valid, int violations, tow_entry *e)
+{
+    assert_int_equal(tow_entry_load_text("probe.msl", text, (long)strlen(text), NULL, NULL, opt,
+                                         e), 0);
+    assert_int_equal(e->report.valid, valid);
+    assert_int_equal(e->built, valid);
+    assert_int_equal(e->report.violation_count, violations);
+    int i = 0;
+    const tow_check_result *r = tow_check_find(&e->report, TOW_RULE_ACTIVATION_INTEGRAL, &i);
+    assert_null(tow_check_find(&e->report, TOW_RULE_ACTIVATION_INTEGRAL, &i));
+    return r;
+}
+
+/* Rule activation_integral (rules.txt, optional), judged on the built model:
+ * off -> no result; kept -> one pass with its value and limit; broken -> one
+ * violation; a pass beside another rule's violation leaves that one the only
+ * violation. Its result points where the excitation is written. */
+static void test_activation_verdicts(void **state)
+{
+    (void)state;
+    tow_rules off, half, tight;
+    rules_with_activation_max("off", &off);
+    rules_with_activation_max("0.5 s", &half);
+    rules_with_activation_max("0.45 s", &tight);
+    tow_entry_options o_off = {&off}, o_half = {&half}, o_tight = {&tight}, none = {NULL};
+    char *house = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "0.0", "");
+    char *pennate = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "40.0", "");
+    /* a constant 0.5 excitation (integral 0.5, the limit) holds the activation
+     * at 0.5 after its rise: integral 0.5 (1 - tau (1 - e^-1/tau)), tau 32.5 ms */
+    char *steady = entry_text("step_function", "(0, 0.5)", "", "0.0", "");
+    const double tau = 0.05 - 0.035 * 0.5;
+    tow_entry e;
+
+    /* off: not judged at all */
+    assert_null(activation_of(house, &o_off, 1, 0, &e));
+    tow_entry_free(&e);
+
+    /* kept: one pass with the numbers, where the excitation is written */
+    const tow_check_result *r = activation_of(house, &o_half, 1, 0, &e);
+    int i = 0;
+    const tow_check_result *exc = tow_check_find(&e.report, TOW_RULE_EXCITATION_INTEGRAL, &i);
+    assert_non_null(r);
+    assert_int_equal(r->status, TOW_CHECK_PASS);
+    assert_close(r->value, 0.5 - 0.015 * (1.0 - exp(-0.5 / 0.015)), 1e-9);
+    assert_close(r->max, 0.5, 0.0);
+    assert_true(isnan(r->min) && isnan(r->limit));
+    assert_string_equal(r->unit, "s");
+    assert_string_equal(r->file, exc->file);
+    assert_int_equal(r->line, exc->line);
+    assert_true(r->line > 0);
+    assert_non_null(strstr(r->message, "activation integral 0.485"));
+    assert_non_null(strstr(r->message, "s <= 0.5 s (from 0 to 1 s"));
+    tow_entry_free(&e);
+
+    /* a pass beside a broken pennation: the pennation is the one violation */
+    r = activation_of(pennate, &o_half, 0, 1, &e);
+    assert_true(broke(&e, TOW_RULE_PENNATION));
+    assert_int_equal(r->status, TOW_CHECK_PASS);
+    tow_entry_free(&e);
+
+    /* broken under a limit of 0.45 s: that rule only */
+    r = activation_of(steady, &o_tight, 0, 1, &e);
+    assert_int_equal(r->status, TOW_CHECK_FAIL);
+    assert_close(r->value, 0.5 * (1.0 - tau * (1.0 - exp(-1.0 / tau))), 1e-9);
+    assert_close(r->limit, 0.45, 0.0);
+    assert_close(r->max, 0.45, 0.0);
+    assert_string_equal(r->unit, "s");
+    assert_non_null(strstr(r->message, "s > 0.45 s (from 0 to 1 s"));
+    tow_entry_free(&e);
+    /* the same entry under the limit of 0.5 s: legal, a pass */
+    r = activation_of(steady, &o_half, 1, 0, &e);
+    assert_int_equal(r->status, TOW_CHECK_PASS);
+    tow_entry_free(&e);
+    /* without rules: nothing judged */
+    assert_null(activation_of(steady, &none, 1, 0, &e));
+    assert_int_equal(e.report.result_count, 0);
+    tow_entry_free(&e);
+
+    free(house);
+    free(pennate);
+    free(steady);
+    tow_rules_free(&off);
+    tow_rules_free(&half);
+    tow_rules_free(&tight);
+}
+
+/* ---- The submission store ---- */
+
+static void store(const char *dir, const char *name, const char *text, size_t len)
+{
+    tow_store_result res;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_submission(dir, name, text, (long)len, &res, &d), 0);
+    assert_int_equal(d.count, 0);
+}
+
+static void assert_version_bytes(const char *dir, const char *name, long number,
+                                 const char *want, size_t len)
+{
+    char *text;
+    long n;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_read(dir, name, number, &text, &n, &d), 0);
+    assert_int_equal(n, (long)len);
+    assert_memory_equal(text, want, len);
+    assert_int_equal(text[len], '\0');
+    free(text);
+    assert_int_equal(d.count, 0);
+}
+
+/* Remove the test's store folder: exactly these files are in it. */
+static void remove_store(const char *dir, const char *const *files, int n)
+{
+    char path[256];
+    for (int i = 0; i < n; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        assert_int_equal(unlink(path), 0);
+    }
+    assert_int_equal(rmdir(dir), 0);
+}
+
+/* Three uploads of one name: listed oldest first, the current entry (the
+ * last stored) last; every version reads back byte for byte. */
+static void test_store_versions_in_order(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/tow-store-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    /* bytes a text reader could change: CR LF, a byte above 127, no final newline */
+    static const char v1[] = "first\r\nversion \xe9", v2[] = "second\n", v3[] = "third";
+    store(dir, "alice", v1, sizeof v1 - 1);
+    store(dir, "alice", v2, sizeof v2 - 1);
+    store(dir, "alice", v2, sizeof v2 - 1);     /* the same bytes again: no new version */
+    store(dir, "alice", v3, sizeof v3 - 1);
+    store(dir, "alice2", v1, sizeof v1 - 1);    /* another name that starts the same */
+
+    tow_store_version *v;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_versions(dir, "alice", &v, &d), 3);
+    assert_int_equal(v[0].number, 1);
+    assert_int_equal(v[1].number, 2);
+    assert_int_equal(v[2].number, TOW_STORE_CURRENT);
+    assert_int_equal(v[0].bytes, (long)sizeof v1 - 1);
+    assert_int_equal(v[1].bytes, (long)sizeof v2 - 1);
+    assert_int_equal(v[2].bytes, (long)sizeof v3 - 1);
+    assert_true(v[0].stored > 0);
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(tow_store_version_of(v[i].file, "alice"), v[i].number);
+    free(v);
+    assert_version_bytes(dir, "alice", TOW_STORE_CURRENT, v3, sizeof v3 - 1);
+    assert_version_bytes(dir, "alice", 1, v1, sizeof v1 - 1);
+    assert_version_bytes(dir, "alice", 2, v2, sizeof v2 - 1);
+    assert_int_equal(tow_store_versions(dir, "alice2", &v, &d), 1);
+    assert_int_equal(v[0].number, TOW_STORE_CURRENT);
+    free(v);
+    assert_int_equal(tow_store_versions(dir, "bob", &v, &d), 0);
+    free(v);
+    assert_int_equal(d.count, 0);
+
+    const char *files[] = {"alice.msl", "alice.msl.~1~", "alice.msl.~2~", "alice2.msl",
+                           ".alice.msl.lock", ".alice2.msl.lock"};
+    remove_store(dir, files, 6);
+}
+
+/* A version that is not there is an error with a message, and no text. */
+static void test_store_missing_version(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/tow-store-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char *text = (char *)"unset";
+    long n = -5;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_store_read(dir, "carol", TOW_STORE_CURRENT, &text, &n, &d), -1);
+    assert_null(text);
+    assert_int_equal(n, 0);
+    assert_int_equal(d.error_count, 1);
+    assert_non_null(strstr(d.items[0].message, "carol has no current entry"));
+    tow_diag_free(&d);
+    store(dir, "carol", "one", 3);
+    store(dir, "carol", "two", 3);
+    assert_int_equal(tow_store_read(dir, "carol", 2, &text, &n, &d), -1);
+    assert_null(text);
+    assert_non_null(strstr(d.items[0].message, "carol has no version 2"));
+    tow_diag_free(&d);
+    assert_version_bytes(dir, "carol", 1, "one", 3);
+    assert_int_equal(tow_store_read(dir, "carol", -1, &text, &n, &d), -1);
+    assert_int_equal(d.error_count, 1);
+    tow_diag_free(&d);
+    /* a folder that is not there: listing fails with a message */
+    tow_store_version *v;
+    assert_int_equal(tow_store_versions("/nonexistent/tow-store", "carol", &v, &d), -1);
+    assert_null(v);
+    assert_int_equal(d.error_count, 1);
+    tow_diag_free(&d);
+    const char *files[] = {"carol.msl", "carol.msl.~1~", ".carol.msl.lock"};
+    remove_store(dir, files, 3);
+}
+
+/* Which version a file name is: only the exact names count. */
+static void test_store_version_of(void **state)
+{
+    (void)state;
+    assert_int_equal(tow_store_version_of("dave.msl", "dave"), TOW_STORE_CURRENT);
+    assert_int_equal(tow_store_version_of("dave.msl.~12~", "dave"), 12);
+    assert_int_equal(tow_store_version_of("dave.msl.~0~", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave.msl.~1", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave.msl~", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave.MSL", "dave"), -1);
+    assert_int_equal(tow_store_version_of("dave2.msl", "dave"), -1);
+    assert_int_equal(tow_store_version_of(".dave.msl.lock", "dave"), -1);
+    char label[16];
+    assert_int_equal(tow_store_label("dave", label, sizeof label), 0);
+    assert_string_equal(label, "dave.msl");
+    assert_int_equal(tow_store_label("dave", label, 8), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -703,6 +948,10 @@ int main(void)
         cmocka_unit_test(test_lookalikes),
         cmocka_unit_test(test_activation_integral_closed_form),
         cmocka_unit_test(test_optional_rules_close_the_loophole),
+        cmocka_unit_test(test_activation_verdicts),
+        cmocka_unit_test(test_store_versions_in_order),
+        cmocka_unit_test(test_store_missing_version),
+        cmocka_unit_test(test_store_version_of),
     };
     return cmocka_run_group_tests(tests, rules_setup, rules_teardown);
 }
