@@ -84,7 +84,9 @@ void tow_match_decide(tow_match_result *r, const tow_bracket_entry *left,
         r->tiebreak = TOW_MATCH_TIEBREAK_X_INTEGRAL;
         return;
     }
-    /* Tie 2: the more economical muscle (smaller excitation integral). */
+    /* Tie 2: the more economical muscle (smaller excitation integral). The
+     * integrals are exact (a quadrature of the clamped excitation, exact for
+     * its cubic pieces), so the band needs no certification. */
     double e0 = r->excitation_integral_s[0], e1 = r->excitation_integral_s[1];
     if (fabs(e0 - e1) > TOW_MATCH_TIE_EXCITATION_S) {
         r->winner_side = e0 < e1 ? 0 : 1;
@@ -140,7 +142,14 @@ void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *righ
     /* No orientation of our own: tow_simulate already runs every pair in one
      * canonical orientation and mirrors it, so swapping left and right
      * negates x(t) bit for bit. */
-    match_run(left, right, with_trajectory, out);
+    match_run(left, right, with_trajectory, 0, out);
+    tow_match_decide(out, left, right);
+}
+
+void tow_match_play_replayed(const tow_bracket_entry *left, const tow_bracket_entry *right,
+                             int with_trajectory, int replays, tow_match_result *out)
+{
+    match_run(left, right, with_trajectory, replays, out);
     tow_match_decide(out, left, right);
 }
 
@@ -149,6 +158,12 @@ void tow_match_play_fn(const tow_bracket_entry *left, const tow_bracket_entry *r
 {
     (void)ctx;
     tow_match_play(left, right, with_trajectory, out);
+}
+
+void tow_match_play_replayed_fn(const tow_bracket_entry *left, const tow_bracket_entry *right,
+                                int with_trajectory, tow_match_result *out, void *ctx)
+{
+    tow_match_play_replayed(left, right, with_trajectory, ctx ? *(const int *)ctx : 0, out);
 }
 
 int tow_match_thin_trajectory(tow_match_result *r, double interval_s)

@@ -10,8 +10,10 @@
  * decide the match: ok, replayed, failure, failure_rule, runs, the decided
  * run's tolerance, solver and bounds, certain, x1, x_dot1, x integral,
  * excitation integrals, peaks, support hits, steps and the trajectory.
- * Never fails: when every attempt fails, failure_rule says who is blamed. */
+ * At least min_replays certification replays are played (0 for a match:
+ * only those its verdict needs). Never fails: when every attempt fails,
+ * failure_rule says who is blamed. */
 void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
-               int with_trajectory, tow_match_result *out);
+               int with_trajectory, int min_replays, tow_match_result *out);
 
 #endif

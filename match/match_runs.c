@@ -18,8 +18,22 @@
  * which bounds the tighter one's. The last certification tolerance decides
  * in any case (certain says whether its bound held the verdict). Most
  * matches are decided by their first run: only x(1) within about 1.4e-4 m
- * of the tie band replays. Two muscles that never pull (engine:
- * tow_muscle_never_pulls) tie exactly, x(t) = 0, with nothing to bound.
+ * of the tie band replays.
+ *
+ * Tie-breaks: the x integral is a solver state, bounded like x(1) (per
+ * second of the match). The excitation integrals are not: each is
+ * tow_muscle_excitation_integral, an exact quadrature of the clamped
+ * excitation function (function/: the pieces cut where they cross 0 and 1,
+ * three-point Gauss-Legendre on each cubic piece, exact for degree 5),
+ * the same at every tolerance, so their dead band is certain as computed.
+ *
+ * Exact ties (exact_tie): when x(t) = 0 is the exact solution, the tie is
+ * certain from the first run, with bounds 0 and no replay: the two entries
+ * build to the same physics (entry/: tow_entry_same_physics; by the mirror
+ * symmetry of the system the block never moves), neither ever pulls
+ * (engine: tow_muscle_never_pulls), or the run kept x at 0 bit for bit (the
+ * two tendon forces agreed exactly at every evaluation: the same physics
+ * over this match, e.g. constants a law never reads).
  */
 #include "match_internal.h"
 
@@ -123,15 +137,28 @@ int tow_match_verdict_certain(double x1_m, double x1_bound_m, double x_integral_
            ai + x_integral_bound_m_s <= TOW_MATCH_TIE_X_INTEGRAL_M_S;
 }
 
-/* Is x(t) = 0 the exact solution of this match? Both muscles pull with
- * zero force from the start at the centred path (tow_muscle_never_pulls),
- * so nothing ever moves the block from x = 0. */
-static int at_rest_exactly(const tow_muscle *a, const tow_muscle *b, const tow_sim_options *opt)
+/* Is x(t) = 0 the exact solution of this match (the first run's numbers
+ * in out)? See the file comment. */
+static int exact_tie(const tow_muscle *a, const tow_muscle *b, const tow_sim_options *opt,
+                     const tow_match_result *out)
 {
-    /* with the block centred, both paths are TOW_PATH_LENGTH_M long */
-    return opt->motion == TOW_MOTION_FREE && opt->start_m == 0.0 &&
-           tow_muscle_never_pulls(a, TOW_PATH_LENGTH_M, opt->passive_on, opt->duration_s) &&
-           tow_muscle_never_pulls(b, TOW_PATH_LENGTH_M, opt->passive_on, opt->duration_s);
+    if (opt->motion != TOW_MOTION_FREE || opt->start_m != 0.0)
+        return 0;
+    /* Mirror images: the forces of the two sides are equal while x = 0, so
+     * x stays 0. */
+    if (tow_entry_same_physics(a, b))
+        return 1;
+    if (out->x1_m != 0.0 || out->x_integral_m_s != 0.0 || out->x_dot1_m_s != 0.0 ||
+        out->support_hits != 0)
+        return 0;
+    /* Both muscles pull with zero force from the start at the centred path
+     * (both paths are TOW_PATH_LENGTH_M long there). */
+    if (tow_muscle_never_pulls(a, TOW_PATH_LENGTH_M, opt->passive_on, opt->duration_s) &&
+        tow_muscle_never_pulls(b, TOW_PATH_LENGTH_M, opt->passive_on, opt->duration_s))
+        return 1;
+    /* The run stayed at x = 0 bit for bit: F2 - F1 was exactly 0 at every
+     * evaluation (the x integral, a solver state, would otherwise not be 0). */
+    return out->peak_force_N[0] == out->peak_force_N[1];
 }
 
 static tow_match_failure rule_for(tow_sim_blame b)
@@ -142,7 +169,7 @@ static tow_match_failure rule_for(tow_sim_blame b)
 }
 
 void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
-               int with_trajectory, tow_match_result *out)
+               int with_trajectory, int min_replays, tow_match_result *out)
 {
     memset(out, 0, sizeof *out);
     const tow_muscle *a = left->muscle, *b = right->muscle;
@@ -193,18 +220,19 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
     take_result(out, &res, &last, bound);
     tow_sim_result_free(&res);
 
-    /* Two muscles that never pull leave the block at rest: x = 0 exactly,
-     * no error to bound (the run agrees, or the usual certification runs). */
-    if (out->x1_m == 0.0 && out->x_integral_m_s == 0.0 && out->support_hits == 0 &&
-        at_rest_exactly(a, b, &last.opt)) {
+    /* An exact tie: x(t) = 0 is the exact solution, no error to bound. */
+    if (exact_tie(a, b, &last.opt, out)) {
+        out->exact_tie = 1;
+        out->x1_m = out->x_dot1_m_s = out->x_integral_m_s = 0.0; /* the run agrees */
         out->x1_bound_m = 0.0;
         out->x_integral_bound_m_s = 0.0;
     }
-    /* Certification: tighter ERK runs until the verdict is certain. */
+    /* Certification: tighter ERK runs until the verdict is certain (and at
+     * least min_replays of them, for a caller that ranks the numbers). */
     const double ladder[2] = {TOW_MATCH_CERTIFY_RTOL_1, TOW_MATCH_CERTIFY_RTOL_2};
     out->certain = tow_match_verdict_certain(out->x1_m, out->x1_bound_m, out->x_integral_m_s,
                                              out->x_integral_bound_m_s);
-    for (int k = 0; k < 2 && !out->certain; k++) {
+    for (int k = 0; k < 2 && !out->exact_tie && (!out->certain || k < min_replays); k++) {
         if (ladder[k] >= last.opt.rtol)
             continue; /* already that tight (a replay of the failure chain) */
         run_plan p = plan(with_trajectory, TOW_SOLVER_ERK, ladder[k], ladder[k] / 100.0,

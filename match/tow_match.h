@@ -28,11 +28,13 @@
 
 #define TOW_MATCH_DURATION_S       1.0    /* one second of pulling */
 #define TOW_MATCH_TIE_X_M          1e-6   /* |x(1)| at or below this is a tie */
-/* The tie-break quantities are compared with a dead band too: identical
- * entries give values that differ only by rounding, and rounding must not
- * decide a match. */
-#define TOW_MATCH_TIE_X_INTEGRAL_M_S 1e-9 /* |integral of x| at or below this: no side */
-#define TOW_MATCH_TIE_EXCITATION_S 1e-9   /* excitation integrals closer than this are equal */
+/* The tie-break quantities have dead bands too (SPEC 5): no difference a
+ * student cannot see (a nanosecond trim of a step time, rounding noise)
+ * may decide a match. Each band decides only when its quantity is certainly
+ * outside it or certainly inside (tow_match_verdict_certain). */
+#define TOW_MATCH_TIE_X_INTEGRAL_M_S 1e-6 /* |integral of x| at or below this: no side */
+#define TOW_MATCH_TIE_EXCITATION_S 1e-6   /* excitation integrals that differ by this or
+                                             less are equal */
 #define TOW_MATCH_REPLAY_RTOL_FACTOR 0.01 /* a failed match is replayed at rtol times this */
 #define TOW_MATCH_BDF_RTOL         1e-8   /* then with CVODE BDF at this rtol (where BDF was
                                              validated, README "Accuracy") */
@@ -80,7 +82,9 @@ typedef enum {
     TOW_MATCH_TIEBREAK_NONE = 0,       /* decided by the side of x(1) */
     TOW_MATCH_TIEBREAK_X_INTEGRAL,     /* tie: the side the block spent more of the match on */
     TOW_MATCH_TIEBREAK_EXCITATION,     /* then: the smaller excitation integral */
-    TOW_MATCH_TIEBREAK_SEED,           /* then: the better (lower) seed, then the smaller id */
+    TOW_MATCH_TIEBREAK_SEED,           /* then: the better (lower) seed (in a seeded run equal
+                                          pulls drew their seeds by lot); without seeds the
+                                          smaller id */
     TOW_MATCH_TIEBREAK_FAILURE         /* no simulation finished; the side whose state
                                           stopped it lost (the failure rule) */
 } tow_match_tiebreak;
@@ -117,10 +121,15 @@ typedef struct {
     double x1_bound_m;               /* bound on |x1 - exact x(1)| for that run, m: the a priori
                                         tow_match_bound_m(rtol, its steps), or for a replay how
                                         far it moved x(1) from the looser run if that is more */
-    double x_integral_bound_m_s;     /* the same for the x integral, m s */
+    double x_integral_bound_m_s;     /* the same for the x integral, m s (the excitation
+                                        integrals need none: exact quadratures) */
     int certain;                     /* 1: every x(1) (and, for a tie, every x integral) within
                                         the bounds gives the same verdict; 0: the last
                                         certification tolerance decided without that */
+    int exact_tie;                   /* 1: x(t) = 0 is the exact solution (the two entries
+                                        build to the same physics, neither ever pulls, or the
+                                        run stayed at x = 0 bit for bit): a certain tie from
+                                        the first run, bounds 0 */
     double x1_m;                     /* block position at t = 1 s, m (+ = right); 0 on failure */
     double margin_m;                 /* |x1_m|, m */
     double x_dot1_m_s;               /* block velocity at t = 1 s, m/s */
@@ -154,6 +163,14 @@ void tow_match_sim_options(tow_sim_options *opt, int with_trajectory);
 void tow_match_play(const tow_bracket_entry *left, const tow_bracket_entry *right,
                     int with_trajectory, tow_match_result *out);
 
+/* tow_match_play, then at least `replays` certification replays (at most
+ * 2: TOW_MATCH_CERTIFY_RTOL_1, _2) whatever its own verdict needs, unless
+ * the tie is exact. For a number that must be known more precisely than the
+ * match's verdict needs: the qualifying pulls, ranked against each other
+ * (bracket/seeding.c). The same runs a match that needed them plays. */
+void tow_match_play_replayed(const tow_bracket_entry *left, const tow_bracket_entry *right,
+                             int with_trajectory, int replays, tow_match_result *out);
+
 /* Apply the SPEC 5 decision chain to the numbers already in r (x1_m,
  * x_integral_m_s, excitation_integral_s, failure_rule) and the entries'
  * seeds: sets margin_m, winner_side and tiebreak. Pure; the unit tests call
@@ -167,8 +184,11 @@ double tow_match_bound_m(double rtol, long steps);
 
 /* 1 when every x(1) within x1_bound_m of x1_m gives the same verdict of
  * SPEC 5 (a win for one side, or a tie), and, for a certain tie, every x
- * integral within its bound the same first tie-break step (its dead band is
- * TOW_MATCH_TIE_X_INTEGRAL_M_S; the later steps are exact). Pure. */
+ * integral within its bound the same first tie-break step (certainly
+ * outside its dead band TOW_MATCH_TIE_X_INTEGRAL_M_S, or certainly inside).
+ * The later steps need no bound: the excitation integrals are exact
+ * quadratures of the clamped input (independent of the solver), the seeds
+ * are integers. Pure. */
 int tow_match_verdict_certain(double x1_m, double x1_bound_m, double x_integral_m_s,
                               double x_integral_bound_m_s);
 
@@ -202,6 +222,11 @@ typedef void (*tow_match_fn)(const tow_bracket_entry *left, const tow_bracket_en
 /* The tow_match_fn that calls tow_match_play (ctx unused). */
 void tow_match_play_fn(const tow_bracket_entry *left, const tow_bracket_entry *right,
                        int with_trajectory, tow_match_result *out, void *ctx);
+
+/* The tow_match_fn that calls tow_match_play_replayed; ctx points to the
+ * int number of replays. */
+void tow_match_play_replayed_fn(const tow_bracket_entry *left, const tow_bracket_entry *right,
+                                int with_trajectory, tow_match_result *out, void *ctx);
 
 typedef struct {
     const tow_bracket_entry *left;   /* muscle 1 */

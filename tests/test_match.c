@@ -421,11 +421,141 @@ static void certainty_of_a_verdict(void **state)
     assert_true(tow_match_verdict_certain(-2e-6, 0.9e-6, 0.0, 0.0));
     assert_false(tow_match_verdict_certain(-2e-6, 1.1e-6, 0.0, 0.0));
     assert_true(tow_match_verdict_certain(0.3, 1e-5, 0.0, 0.0));
-    /* ties: then the x integral's dead band (1e-9 m s) */
+    /* ties: then the x integral's dead band (SPEC 5: 1e-6 m s) */
     assert_true(tow_match_verdict_certain(0.0, 0.5e-6, 1e-3, 1e-4));
     assert_false(tow_match_verdict_certain(0.0, 0.5e-6, 1e-3, 2e-3));
     assert_true(tow_match_verdict_certain(0.0, 0.5e-6, 0.0, 0.5e-9));
     assert_false(tow_match_verdict_certain(0.9e-6, 0.2e-6, 1e-3, 1e-6));
+    assert_true(tow_match_verdict_certain(0.0, 1e-7, 1.5e-6, 0.4e-6));  /* certainly outside */
+    assert_false(tow_match_verdict_certain(0.0, 1e-7, 1.2e-6, 0.4e-6)); /* straddles 1e-6 */
+    assert_true(tow_match_verdict_certain(0.0, 1e-7, 5e-7, 4e-7));      /* certainly inside */
+    assert_true(tow_match_verdict_certain(0.0, 1e-7, -5e-7, 4e-7));
+}
+
+/* SPEC 5's tie chain on hand-made numbers: x(1) = 0, the x integral
+ * +3e-5 m s (the block spent more of the match on the right), excitation
+ * integrals 0.3 s (left) and 0.4 s (right). The x integral comes first:
+ * the right wins. (Swapped, the excitation would give it to the left.)
+ * Then each band: 1e-6 m s for the x integral, 1e-6 s for the excitation
+ * integrals, then the better seed. */
+static void tie_break_order_and_bands_of_spec(void **state)
+{
+    (void)state;
+    tow_bracket_entry l, r;
+    ref_entry(&l, NULL, "l", 2);
+    ref_entry(&r, NULL, "r", 1);
+    tow_match_result m;
+    memset(&m, 0, sizeof m);
+    m.ok = 1;
+    m.x1_m = 0.0;
+    m.x_integral_m_s = 3e-5;
+    m.excitation_integral_s[0] = 0.3;
+    m.excitation_integral_s[1] = 0.4;
+    tow_match_decide(&m, &l, &r);
+    assert_int_equal(m.winner_side, 1);
+    assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_X_INTEGRAL);
+    /* within the x integral's band (|integral| <= 1e-6 m s): the excitation */
+    m.x_integral_m_s = 0.9e-6;
+    tow_match_decide(&m, &l, &r);
+    assert_int_equal(m.winner_side, 0);
+    assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_EXCITATION);
+    m.x_integral_m_s = -1.1e-6; /* outside it, on the left */
+    tow_match_decide(&m, &l, &r);
+    assert_int_equal(m.winner_side, 0);
+    assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_X_INTEGRAL);
+    /* excitation integrals 0.9e-6 s apart are equal: the better seed (right) */
+    m.x_integral_m_s = 0.0;
+    m.excitation_integral_s[1] = 0.3 + 0.9e-6;
+    tow_match_decide(&m, &l, &r);
+    assert_int_equal(m.winner_side, 1);
+    assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_SEED);
+    m.excitation_integral_s[1] = 0.3 + 1.1e-6; /* 1.1e-6 s: the left is more economical */
+    tow_match_decide(&m, &l, &r);
+    assert_int_equal(m.winner_side, 0);
+    assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_EXCITATION);
+}
+
+/* Issue 22's reproducer: `zed`, the house muscle with its excitation step
+ * at 0.500000003 s instead of 0.5 s, against copies of the house muscle.
+ * zed is physically no stronger (x(1) about 1.6e-10 m, within the tie band)
+ * and its excitation integral is 3e-9 s smaller: it won every match by
+ * excitation_integral when the band was 1e-9 s. A difference no student can
+ * see decides nothing: the tie goes to the better seed, whichever side zed
+ * plays, and the verdict is certified (replayed until the x integral is
+ * certainly inside its 1e-6 m s band). */
+static void nanosecond_trim_buys_no_economy(void **state)
+{
+    (void)state;
+    static const double t[] = {0.0, 0.500000003}, u[] = {0.0, 1.0};
+    tow_muscle zed, copy;
+    fixture_muscle(&zed, "zed", 350, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP, t, u, 2);
+    fixture_house(&copy, "house");
+    assert_true(fabs(tow_muscle_excitation_integral(&copy, 0, 1) -
+                     tow_muscle_excitation_integral(&zed, 0, 1) - 3e-9) < 1e-12);
+    for (int zed_seed = 1; zed_seed <= 2; zed_seed++) {
+        tow_bracket_entry ez, ec;
+        ref_entry(&ez, &zed, "zed", zed_seed);
+        ref_entry(&ec, &copy, "copy", 3 - zed_seed);
+        for (int side = 0; side < 2; side++) {
+            tow_match_result m;
+            play_from(side, &ez, &ec, &m);
+            int zed_side = side;
+            assert_true(m.ok);
+            assert_true(fabs(m.x1_m) < 1e-9);
+            assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_SEED);
+            assert_int_equal(m.winner_side == zed_side, zed_seed == 1);
+            assert_true(m.certain);
+            assert_false(m.exact_tie);          /* not the same physics */
+            assert_true(m.runs >= 2);            /* 1.35e-4 m of bound first */
+            assert_true(fabs(m.x_integral_m_s) + m.x_integral_bound_m_s <=
+                        TOW_MATCH_TIE_X_INTEGRAL_M_S);
+            tow_match_result_free(&m);
+        }
+    }
+    tow_muscle_free(&zed);
+    tow_muscle_free(&copy);
+}
+
+/* Identical entries (the normal case: `tow design` gives every student the
+ * same muscle) tie certainly in one run: the same physics under other
+ * names, x(t) = 0 exactly. So does a muscle whose file differs only beyond
+ * the match (an excitation point at 1.5 s): the run stays at x = 0 bit for
+ * bit. Issue 22: each such match took three runs and stayed uncertain. */
+static void identical_entries_tie_certainly_in_one_run(void **state)
+{
+    (void)state;
+    static const double t[] = {0.0, 0.5, 1.5}, u[] = {0.0, 1.0, 1.0};
+    tow_muscle a, b, later;
+    fixture_house(&a, "alice");
+    fixture_house(&b, "bob");
+    fixture_muscle(&later, "later", 350, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_STEP, t, u, 3);
+    assert_true(tow_entry_same_physics(&a, &b));
+    assert_false(tow_entry_same_physics(&a, &later));
+    tow_bracket_entry ea, eb, el;
+    ref_entry(&ea, &a, "alice", 2);
+    ref_entry(&eb, &b, "bob", 1);
+    ref_entry(&el, &later, "later", 3);
+    const tow_bracket_entry *pairs[2][2] = {{&ea, &eb}, {&ea, &el}};
+    for (int p = 0; p < 2; p++)
+        for (int side = 0; side < 2; side++) {
+            tow_match_result m;
+            play_from(side, pairs[p][0], pairs[p][1], &m);
+            assert_int_equal(m.runs, 1);
+            assert_true(m.certain && m.exact_tie);
+            assert_true(m.x1_m == 0.0 && m.x_integral_m_s == 0.0 && m.x1_bound_m == 0.0);
+            assert_int_equal(m.tiebreak, TOW_MATCH_TIEBREAK_SEED);
+            /* the better seed: bob against alice, alice against later */
+            assert_int_equal(m.winner_side, p == 0 ? 1 - side : side);
+            tow_match_result_free(&m);
+        }
+    /* a qualifying-pull style replay request changes nothing for them */
+    tow_match_result m;
+    tow_match_play_replayed(&ea, &eb, 0, 2, &m);
+    assert_int_equal(m.runs, 1);
+    tow_match_result_free(&m);
+    tow_muscle_free(&a);
+    tow_muscle_free(&b);
+    tow_muscle_free(&later);
 }
 
 int main(void)
@@ -441,6 +571,9 @@ int main(void)
         cmocka_unit_test(failed_qualifying_pull_ranks_last),
         cmocka_unit_test(certainty_of_a_verdict),
         cmocka_unit_test(ties_of_muscles_that_never_pull_are_exact),
+        cmocka_unit_test(tie_break_order_and_bands_of_spec),
+        cmocka_unit_test(nanosecond_trim_buys_no_economy),
+        cmocka_unit_test(identical_entries_tie_certainly_in_one_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
