@@ -5,6 +5,7 @@
  * competition `tow tournament` plays; the output folder is the report
  * stage's (report/publish.c). */
 #include "tow_bracket.h"
+#include "tow_util.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -155,10 +156,29 @@ int tow_competition_play(const tow_competition_options *opt, tow_competition *c,
         return -1;
     c->have_house = have_house;
 
+    /* The lots among equal pulls: the instructor's draw seed, or one derived
+     * from the inputs (the same inputs draw the same lots). */
+    tow_bracket_seeding seeding = opt->seeding;
+    if (seeding.kind == TOW_BRACKET_SEEDING_PULL) {
+        char rules_sha[TOW_SHA256_HEX_SIZE] = "", house_sha[TOW_SHA256_HEX_SIZE] = "";
+        if (!opt->draw_seed_given) {
+            if (opt->rules && opt->rules->path &&
+                tow_sha256_file(opt->rules->path, 1L << 24, rules_sha) != 0)
+                rules_sha[0] = '\0';
+            if (c->have_house && tow_sha256_file(c->house_path, 1L << 24, house_sha) != 0)
+                house_sha[0] = '\0';
+        }
+        c->have_draw = 1;
+        c->draw_seed_given = opt->draw_seed_given;
+        c->draw_seed = opt->draw_seed_given
+                           ? opt->draw_seed
+                           : tow_bracket_draw_seed(c->entries, n, rules_sha, house_sha);
+        seeding.draw_seed = c->draw_seed;
+    }
     tow_diag_list diag = {0};
     int rc = 0;
     c->order = calloc((size_t)n + 1, sizeof *c->order);
-    if (!c->order || tow_bracket_seed(c->entries, n, &opt->seeding,
+    if (!c->order || tow_bracket_seed(c->entries, n, &seeding,
                                       c->have_house ? &c->house : NULL, &ro, c->order,
                                       &diag) != 0) {
         if (!c->order)

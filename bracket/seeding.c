@@ -1,10 +1,12 @@
 /* seeding.c - who is seed 1 (SPEC section 5, issue 4).
  *
  * Default: a qualifying pull, each entry against the house muscle, ranked by
- * how far it pulls the block toward its own side at t = 1 s. Alternatives:
- * random:SEED (reproducible from SEED alone), list:FILE (the instructor's
- * order) and name. Every method yields a total order, so seeding never
- * depends on anything but the entries and the option. */
+ * how far it pulls the block toward its own side at t = 1 s; pulls are
+ * certified against each other like a match's x(1), and equal pulls (within
+ * TOW_BRACKET_PULL_EQUAL_M) are ordered by lot (issue 22; tow_bracket.h says
+ * how). Alternatives: random:SEED (reproducible from SEED alone), list:FILE
+ * (the instructor's order) and name. Every method yields a total order, so
+ * seeding never depends on anything but the entries and the option. */
 #include "tow_bracket.h"
 #include "tow_util.h"
 
@@ -68,6 +70,20 @@ uint64_t tow_bracket_splitmix64(uint64_t *state)
     return z ^ (z >> 31);
 }
 
+/* Fisher-Yates over a[0..n) driven by splitmix64 from *state; the
+ * multiply-shift maps the 64-bit draw to [0, i] with negligible bias for
+ * class sizes. random:SEED and the lots among equal pulls both draw so. */
+static void shuffle(int *a, int n, uint64_t *state)
+{
+    for (int i = n - 1; i > 0; i--) {
+        uint64_t r = tow_bracket_splitmix64(state);
+        int j = (int)(((r >> 32) * (uint64_t)(i + 1)) >> 32);
+        int t = a[i];
+        a[i] = a[j];
+        a[j] = t;
+    }
+}
+
 /* qsort context (qsort has none): the entries being ranked. */
 static const tow_bracket_entry *rank_entries;
 
@@ -77,6 +93,17 @@ static int by_id(const void *pa, const void *pb)
     return strcmp(rank_entries[a].id, rank_entries[b].id);
 }
 
+/* The order a group of equal pulls is drawn from: by the files' bytes (their
+ * SHA-256), the id only between byte-identical files. */
+static int by_content(const void *pa, const void *pb)
+{
+    int a = *(const int *)pa, b = *(const int *)pb;
+    int c = strcmp(rank_entries[a].sha256, rank_entries[b].sha256);
+    return c ? c : strcmp(rank_entries[a].id, rank_entries[b].id);
+}
+
+/* Best pull first (a failed pull is -INFINITY, last); equal values by
+ * content, so that the sort is a total order (the lot reorders them). */
 static int by_pull(const void *pa, const void *pb)
 {
     int a = *(const int *)pa, b = *(const int *)pb;
@@ -85,7 +112,35 @@ static int by_pull(const void *pa, const void *pb)
         return -1;
     if (x < y)
         return 1;
-    return strcmp(rank_entries[a].id, rank_entries[b].id);
+    return by_content(pa, pb);
+}
+
+uint64_t tow_bracket_draw_seed(const tow_bracket_entry *entries, int n, const char *rules_sha256,
+                               const char *house_sha256)
+{
+    int *idx = malloc((size_t)(n > 0 ? n : 1) * sizeof *idx);
+    tow_strbuf b = {0};
+    tow_strbuf_printf(&b, "tow draw seed 1\nrules %s\nhouse %s\n",
+                      rules_sha256 && *rules_sha256 ? rules_sha256 : "none",
+                      house_sha256 && *house_sha256 ? house_sha256 : "none");
+    for (int i = 0; idx && i < n; i++)
+        idx[i] = i;
+    rank_entries = entries;
+    if (idx)
+        qsort(idx, (size_t)n, sizeof *idx, by_content);
+    for (int i = 0; idx && i < n; i++)
+        tow_strbuf_printf(&b, "entry %s\n", entries[idx[i]].sha256);
+    free(idx);
+    char *text = tow_strbuf_finish(&b);
+    char hex[TOW_SHA256_HEX_SIZE];
+    tow_sha256_hex(text ? text : "", text ? strlen(text) : 0, hex);
+    free(text);
+    uint64_t seed = 0;
+    for (int i = 0; i < 16; i++) {
+        char c = hex[i];
+        seed = seed << 4 | (uint64_t)(c <= '9' ? c - '0' : c - 'a' + 10);
+    }
+    return seed;
 }
 
 /* Trim a list line: strip a '#' comment and surrounding white space. */
@@ -158,6 +213,151 @@ static int seed_from_list(const tow_bracket_entry *entries, int n, const char *p
     return 0;
 }
 
+/* ---- Pull seeding ---- */
+
+/* Is the relation of two pulls (equal within the band, or farther apart)
+ * the same for every value within their bounds? Entries that build to the
+ * same physics pull exactly the same (the same simulation bit for bit). */
+static int pulls_certain(const tow_bracket_entry *a, const tow_bracket_entry *b)
+{
+    double p = a->qualifying_pull_m, q = b->qualifying_pull_m;
+    if (!isfinite(p) || !isfinite(q))
+        return 1;                           /* failed pulls rank last, unreplayed */
+    double d = fabs(p - q), bound = a->qualifying_pull_bound_m + b->qualifying_pull_bound_m;
+    if (d + bound <= TOW_BRACKET_PULL_EQUAL_M || d - bound > TOW_BRACKET_PULL_EQUAL_M)
+        return 1;
+    return a->muscle && b->muscle && tow_entry_same_physics(a->muscle, b->muscle);
+}
+
+/* Take over the pull of res (entry on the left) into e. */
+static void take_pull(tow_bracket_entry *e, const tow_match_result *res, tow_diag_list *diag)
+{
+    e->qualifying_pull_m = tow_match_pull_m(res, 0);
+    e->qualifying_pull_bound_m = res->ok ? res->x1_bound_m : 0.0;
+    /* A pull that cannot be simulated ranks last: counted as 0 m it ranked
+     * above every entry that loses to the house (issue 17). */
+    if (!res->ok) {
+        e->qualifying_pull_m = -INFINITY;
+        tow_diag_add(diag, TOW_DIAG_WARNING, e->file, 0,
+                     "qualifying pull failed to simulate (%s); ranked last",
+                     res->failure ? res->failure : "unknown");
+    }
+}
+
+/* Play the pulls of the entries pick[0..k) against the house (replays 0:
+ * as a match, else with that many certification replays); returns the runs. */
+static long play_pulls(tow_bracket_entry *entries, const int *pick, int k, int replays,
+                       const tow_bracket_entry *house, const tow_bracket_run_options *run,
+                       tow_diag_list *diag)
+{
+    tow_match_job *jobs = malloc((size_t)(k > 0 ? k : 1) * sizeof *jobs);
+    tow_match_result *res = calloc((size_t)(k > 0 ? k : 1), sizeof *res);
+    if (!jobs || !res) {
+        free(jobs);
+        free(res);
+        return -1;
+    }
+    /* The entry is muscle 1 (left); the engine's canonical orientation makes
+     * that choice irrelevant. */
+    for (int i = 0; i < k; i++) {
+        jobs[i].left = &entries[pick[i]];
+        jobs[i].right = house;
+    }
+    if (replays == 0)
+        tow_match_run_all(jobs, k, run->threads, 0, run->play, run->play_ctx, res);
+    else
+        tow_match_run_all(jobs, k, run->threads, 0, tow_match_play_replayed_fn, &replays, res);
+    long runs = 0;
+    for (int i = 0; i < k; i++) {
+        take_pull(&entries[pick[i]], &res[i], replays == 0 ? diag : NULL);
+        runs += res[i].runs;
+        tow_match_result_free(&res[i]);
+    }
+    free(jobs);
+    free(res);
+    return runs;
+}
+
+static int seed_by_pull(tow_bracket_entry *entries, int n, const tow_bracket_seeding *how,
+                        const tow_bracket_entry *house, const tow_bracket_run_options *run,
+                        int *order, tow_diag_list *diag)
+{
+    int *pick = malloc((size_t)n * sizeof *pick);
+    char *unsure = calloc((size_t)n, 1);
+    if (!pick || !unsure) {
+        free(pick);
+        free(unsure);
+        return -1;
+    }
+    for (int i = 0; i < n; i++)
+        pick[i] = i;
+    if (run->progress)
+        run->progress("qualifying pull against the house muscle", run->hook_ctx);
+    long runs = play_pulls(entries, pick, n, 0, house, run, diag);
+    /* Certification: replay, one tolerance tighter each time, every pull
+     * whose relation to another is not yet certain; the last tolerance
+     * ranks them in any case (as it decides a match). */
+    int replayed = 0;
+    for (int replays = 1; runs >= 0 && replays <= 2; replays++) {
+        memset(unsure, 0, (size_t)n);
+        for (int i = 0; i < n; i++)
+            for (int j = i + 1; j < n; j++)
+                if ((!unsure[i] || !unsure[j]) && !pulls_certain(&entries[i], &entries[j]))
+                    unsure[i] = unsure[j] = 1;
+        int k = 0;
+        for (int i = 0; i < n; i++)
+            if (unsure[i])
+                pick[k++] = i;
+        if (k == 0)
+            break;
+        long more = play_pulls(entries, pick, k, replays, house, run, NULL);
+        runs = more < 0 ? -1 : runs + more;
+        replayed += replays == 1 ? k : 0;
+    }
+    if (runs < 0) {
+        free(pick);
+        free(unsure);
+        return -1;
+    }
+    /* Best first, then groups of equal pulls, each ordered by lot. */
+    rank_entries = entries;
+    qsort(order, (size_t)n, sizeof *order, by_pull);
+    uint64_t state = how->draw_seed;
+    int groups = 0;
+    for (int first = 0; first < n;) {
+        int end = first + 1;
+        while (end < n) {
+            double a = entries[order[end - 1]].qualifying_pull_m;
+            double b = entries[order[end]].qualifying_pull_m;
+            if (isfinite(b) ? a - b > TOW_BRACKET_PULL_EQUAL_M : isfinite(a))
+                break;
+            end++;
+        }
+        int among = end - first;
+        for (int s = first; s < end; s++) {
+            entries[order[s]].lot_group = among > 1 ? groups + 1 : 0;
+            entries[order[s]].lot_among = among > 1 ? among : 0;
+        }
+        if (among > 1) {
+            groups++;
+            qsort(order + first, (size_t)among, sizeof *order, by_content);
+            shuffle(order + first, among, &state);
+        }
+        first = end;
+    }
+    if (run->progress) {
+        char msg[200];
+        snprintf(msg, sizeof msg,
+                 "qualifying pull: %ld runs for %d entries (%d replayed to rank close pulls), "
+                 "%d group%s of equal pulls ordered by lot",
+                 runs, n, replayed, groups, groups == 1 ? "" : "s");
+        run->progress(msg, run->hook_ctx);
+    }
+    free(pick);
+    free(unsure);
+    return 0;
+}
+
 int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seeding *how,
                      const tow_bracket_entry *house, const tow_bracket_run_options *run,
                      int *seed_order, tow_diag_list *diag)
@@ -165,6 +365,8 @@ int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seedin
     for (int i = 0; i < n; i++) {
         seed_order[i] = i;
         entries[i].qualifying_pull_m = NAN;
+        entries[i].qualifying_pull_bound_m = 0.0;
+        entries[i].lot_group = entries[i].lot_among = 0;
     }
     rank_entries = entries;
     qsort(seed_order, (size_t)n, sizeof *seed_order, by_id);
@@ -173,16 +375,8 @@ int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seedin
     case TOW_BRACKET_SEEDING_NAME:
         break;
     case TOW_BRACKET_SEEDING_RANDOM: {
-        /* Fisher-Yates from the name order; the multiply-shift maps the
-         * 64-bit draw to [0, i] with negligible bias for class sizes. */
-        uint64_t state = how->random_seed;
-        for (int i = n - 1; i > 0; i--) {
-            uint64_t r = tow_bracket_splitmix64(&state);
-            int j = (int)(((r >> 32) * (uint64_t)(i + 1)) >> 32);
-            int t = seed_order[i];
-            seed_order[i] = seed_order[j];
-            seed_order[j] = t;
-        }
+        uint64_t state = how->random_seed;  /* from the name order */
+        shuffle(seed_order, n, &state);
         break;
     }
     case TOW_BRACKET_SEEDING_LIST: {
@@ -206,7 +400,7 @@ int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seedin
             return -1;
         break;
     }
-    case TOW_BRACKET_SEEDING_PULL: {
+    case TOW_BRACKET_SEEDING_PULL:
         if (n == 0)
             break;                          /* nobody to pull: no house needed */
         if (!house || !house->muscle) {
@@ -215,40 +409,9 @@ int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seedin
                          "or choose --seeding name|random:SEED|list:FILE");
             return -1;
         }
-        tow_match_job *jobs = malloc((size_t)(n > 0 ? n : 1) * sizeof *jobs);
-        tow_match_result *res = calloc((size_t)(n > 0 ? n : 1), sizeof *res);
-        if (!jobs || !res) {
-            free(jobs);
-            free(res);
+        if (seed_by_pull(entries, n, how, house, run, seed_order, diag) != 0)
             return -1;
-        }
-        /* The entry is muscle 1 (left); match.c's canonical orientation makes
-         * that choice irrelevant. */
-        for (int i = 0; i < n; i++) {
-            jobs[i].left = &entries[i];
-            jobs[i].right = house;
-        }
-        if (run->progress)
-            run->progress("qualifying pull against the house muscle", run->hook_ctx);
-        tow_match_run_all(jobs, n, run->threads, 0, run->play, run->play_ctx, res);
-        for (int i = 0; i < n; i++) {
-            entries[i].qualifying_pull_m = tow_match_pull_m(&res[i], 0);
-            /* A pull that cannot be simulated ranks last: counted as 0 m it
-             * ranked above every entry that loses to the house (issue 17). */
-            if (!res[i].ok) {
-                entries[i].qualifying_pull_m = -INFINITY;
-                tow_diag_add(diag, TOW_DIAG_WARNING, entries[i].file, 0,
-                             "qualifying pull failed to simulate (%s); ranked last",
-                             res[i].failure ? res[i].failure : "unknown");
-            }
-            tow_match_result_free(&res[i]);
-        }
-        free(jobs);
-        free(res);
-        rank_entries = entries;
-        qsort(seed_order, (size_t)n, sizeof *seed_order, by_pull);
         break;
-    }
     }
     for (int s = 0; s < n; s++)
         entries[seed_order[s]].seed = s + 1;

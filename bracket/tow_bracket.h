@@ -60,7 +60,13 @@ typedef struct {
     tow_bracket_seeding_kind kind;   /* method */
     uint64_t random_seed;            /* SEED of random:SEED */
     char list_path[4096];            /* FILE of list:FILE */
+    uint64_t draw_seed;              /* pull: the draw seed of the lots among equal pulls
+                                        (tow_competition_play fills it in) */
 } tow_bracket_seeding;
+
+/* Qualifying pulls within this of each other are equal (SPEC 5), m; equal
+ * pulls are ordered by lot. */
+#define TOW_BRACKET_PULL_EQUAL_M   1e-6
 
 /* Parse "pull", "random:SEED", "list:FILE" or "name". 0, or -1 with a message in err. */
 int tow_bracket_seeding_parse(const char *arg, tow_bracket_seeding *out, char *err, size_t err_size);
@@ -72,9 +78,24 @@ const char *tow_bracket_seeding_name(tow_bracket_seeding_kind k);
 uint64_t tow_bracket_splitmix64(uint64_t *state);
 
 /* Seed entries[0..n) (given in name order): sets entries[i].seed (1..n) and,
- * for pull seeding, qualifying_pull_m (house must then be non-NULL). Pull
- * ties fall back to id order. Writes seed_order[s - 1] = entry index of seed
- * s. Returns 0, or -1 with an error in diag (unreadable list, no house). */
+ * for pull seeding, qualifying_pull_m, its bound and the lot fields (house
+ * must then be non-NULL). Pull seeding (SPEC 5):
+ *  - each entry pulls against the house muscle (run->play); a pull whose
+ *    order against another's is not certain within their bounds (equal
+ *    within TOW_BRACKET_PULL_EQUAL_M, or farther apart than that) is
+ *    replayed at the match's certification tolerances (tow_match_play_replayed,
+ *    the real match whatever run->play is; a synthetic play with bounds 0
+ *    needs none). Entries that build to the same physics pull exactly the same;
+ *  - equal pulls form groups: a chain of pulls each within the band of the
+ *    next is one group (equality must be an equivalence); failed pulls rank
+ *    last, as one group;
+ *  - each group of two or more is ordered by lot: Fisher-Yates driven by
+ *    splitmix64 from how->draw_seed, one stream over the groups in seed
+ *    order, over the group sorted by the SHA-256 of the entry files (only
+ *    byte-identical files fall back to their id). Never by names, ids or
+ *    file order otherwise.
+ * Writes seed_order[s - 1] = entry index of seed s. Returns 0, or -1 with
+ * an error in diag (unreadable list, no house). */
 int tow_bracket_seed(tow_bracket_entry *entries, int n, const tow_bracket_seeding *how,
                      const tow_bracket_entry *house, const tow_bracket_run_options *run,
                      int *seed_order, tow_diag_list *diag);
@@ -188,7 +209,17 @@ typedef struct {
     const char *prog;               /* prefix of every log line, e.g. "tow tournament" */
     const char *command_line;       /* the command as typed, for the report's provenance
                                        (without --jobs, which changes no result); NULL: none */
+    int draw_seed_given;            /* 1: draw_seed is the instructor's (--draw-seed) */
+    uint64_t draw_seed;             /* the lots' draw seed when given; otherwise derived
+                                       (tow_bracket_draw_seed) */
 } tow_competition_options;
+
+/* The default draw seed of pull seeding: the first 64 bits of the SHA-256
+ * of the rules file's and the house muscle's SHA-256 (NULL: "none") and the
+ * entrants' file hashes, sorted, so that a rerun with the same inputs draws
+ * the same lots whatever the files are called. */
+uint64_t tow_bracket_draw_seed(const tow_bracket_entry *entries, int n, const char *rules_sha256,
+                               const char *house_sha256);
 
 /* A competition, loaded and then played: everything its report reads. */
 typedef struct {
@@ -203,6 +234,9 @@ typedef struct {
     tow_bracket_entry house;        /* it as the reference entry of the qualifying pulls */
     char house_path[TOW_COMPETITION_PATH_MAX]; /* its file ("" without a house) */
     int *order;                     /* order[s - 1] = entry index of seed s (owned) */
+    int have_draw;                  /* 1 for pull seeding: draw_seed drew the lots */
+    int draw_seed_given;            /* 1 when draw_seed came from the options */
+    uint64_t draw_seed;             /* the lots' draw seed */
     tow_bracket bracket;            /* the tournament (league == 0) */
     tow_league league;              /* the league (league == 1) */
     int winner;                     /* entry index of the champion or the league's leader,

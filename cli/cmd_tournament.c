@@ -14,7 +14,9 @@
 #include "tow_entry.h"
 #include "tow_rules.h"
 
+#include <errno.h>
 #include <getopt.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,6 +30,8 @@ typedef struct {
     tow_bracket_seeding seeding;    /* --seeding */
     int threads;                    /* --jobs */
     int motion;                     /* 0 with --no-motion */
+    int draw_seed_given;            /* 1 with --draw-seed */
+    uint64_t draw_seed;             /* --draw-seed N */
 } args;
 
 static void usage(FILE *out, const char *cmd)
@@ -47,6 +51,9 @@ static void usage(FILE *out, const char *cmd)
             "                     random:SEED, list:FILE (ids or file names, best first), name\n"
             "  --house FILE       house muscle for the qualifying pull (default: the shipped\n"
             "                     constraints/house.msl)\n"
+            "  --draw-seed N      seed of the lots that order equal qualifying pulls (within\n"
+            "                     0.001 mm); default: derived from the entry files' and the\n"
+            "                     rules' SHA-256, so a rerun draws the same (results.json)\n"
             "  --jobs N           matches played in parallel (default: all cores); results\n"
             "                     are identical whatever N\n"
             "  --no-motion        no matches/*.mot and no curves in the page (faster)\n"
@@ -69,6 +76,7 @@ static int parse(int argc, char **argv, args *a)
         {"out", required_argument, NULL, 'o'},
         {"rules", required_argument, NULL, 'r'},
         {"house", required_argument, NULL, 'H'},
+        {"draw-seed", required_argument, NULL, 'd'},
         {"seeding", required_argument, NULL, 's'},
         {"jobs", required_argument, NULL, 'j'},
         {"no-motion", no_argument, NULL, 'n'},
@@ -106,6 +114,19 @@ static int parse(int argc, char **argv, args *a)
                 return -1;
             }
             break;
+        case 'd': {
+            char *end = NULL;
+            errno = 0;
+            unsigned long long d = strtoull(v, &end, 0);
+            if (!*v || *end || errno || *v == '-' || *v == '+' || *v == ' ') {
+                fprintf(stderr, "tow %s: --draw-seed wants a non-negative integer below 2^64, "
+                                "got '%s'\n", a->cmd, v);
+                return -1;
+            }
+            a->draw_seed_given = 1;
+            a->draw_seed = (uint64_t)d;
+            break;
+        }
         case 'j':
             if (cli_long(a->cmd, "--jobs", v, 1, 1024, &n))
                 return -1;
@@ -153,7 +174,8 @@ static int run(int argc, char **argv, int league)
         return 1;
     }
     tow_competition_options opt = {league, a.dir, a.out, &rules, a.house, a.seeding,
-                                   a.threads, a.motion, stderr, prog, command};
+                                   a.threads, a.motion, stderr, prog, command,
+                                   a.draw_seed_given, a.draw_seed};
     tow_competition_result res;
     int rc = tow_competition_run(&opt, &res) == 0 ? 0 : 1;
     if (res.text)

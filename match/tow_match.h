@@ -71,6 +71,12 @@ typedef struct {
     int seed;                        /* 1 = best; 0 until seeded */
     double qualifying_pull_m;        /* how far it pulled the block toward its own side at
                                         t = 1 s against the house muscle, m; NAN if not run */
+    double qualifying_pull_bound_m;  /* bound on that pull's error after its certification
+                                        replays, m (0 when exact or not run) */
+    int lot_group;                   /* pull seeding: 1-based number of its group of equal
+                                        pulls (within TOW_BRACKET_PULL_EQUAL_M) whose seeds
+                                        were drawn by lot; 0 when its pull equals no other */
+    int lot_among;                   /* the size of that group (0 when lot_group is 0) */
     char sha256[TOW_SHA256_HEX_SIZE];/* SHA-256 of the entry file's bytes as checked, 64 hex
                                         digits ("" when not known): provenance in the report */
     const tow_muscle *muscle;        /* the immutable model (not owned; shared by threads) */

@@ -99,7 +99,10 @@ static void slot_html(tow_strbuf *b, const tow_report *rep, int e, int round, in
     tow_strbuf_printf(b, "\" data-round=\"%d\" title=\"", round);
     html_esc(b, en->id);
     tow_strbuf_puts(b, " (seed ");
-    tow_strbuf_printf(b, "%d; muscle ", en->seed);
+    tow_strbuf_printf(b, "%d", en->seed);
+    if (rep->have_draw && en->lot_group > 0)
+        tow_strbuf_printf(b, " by lot among %d equal pulls", en->lot_among);
+    tow_strbuf_puts(b, "; muscle ");
     html_esc(b, en->muscle_name);
     tow_strbuf_printf(b, ")\"><span class=\"seed\">(%d)</span><span class=\"nm\">", en->seed);
     html_esc(b, en->id);
@@ -203,13 +206,12 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
                               tow_report_mm(m->result.x1_m, mm, sizeof mm),
                               m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? ", tie-break " : "",
                               m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
-                                  ? tow_match_tiebreak_name(m->result.tiebreak) : "");
+                                  ? tow_report_tiebreak_text(m, rep->entries) : "");
             slot_html(b, rep, m->left, r, m->winner == m->left, NULL);
             slot_html(b, rep, m->right, r, m->winner == m->right, NULL);
             tow_strbuf_printf(b, "<div class=\"x1\">x(1) = %s mm", mm);
             if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
-                tow_strbuf_printf(b, ", tie-break: %s",
-                                  tow_match_tiebreak_name(m->result.tiebreak));
+                tow_strbuf_printf(b, ", tie-break: %s", tow_report_tiebreak_text(m, rep->entries));
             if (!m->result.ok)
                 tow_strbuf_puts(b, ", simulation failed");
             tow_strbuf_puts(b, "</div></div>\n");

@@ -53,6 +53,19 @@ const char *tow_report_mm(double x_m, char *buf, size_t size)
     return buf;
 }
 
+int tow_report_seed_drawn(const tow_bracket_match *m, const tow_bracket_entry *entries)
+{
+    const tow_bracket_entry *l = &entries[m->left], *r = &entries[m->right];
+    return m->result.tiebreak == TOW_MATCH_TIEBREAK_SEED && l->lot_group > 0 &&
+           l->lot_group == r->lot_group;
+}
+
+const char *tow_report_tiebreak_text(const tow_bracket_match *m, const tow_bracket_entry *entries)
+{
+    return tow_report_seed_drawn(m, entries) ? "seed (drawn)"
+                                             : tow_match_tiebreak_name(m->result.tiebreak);
+}
+
 const char *tow_report_date_utc(char *buf, size_t size)
 {
     time_t t = time(NULL);

@@ -77,7 +77,7 @@ static void on_match(tow_bracket_match *m, void *ctx)
             tow_report_mm(m->result.x1_m, mm, sizeof mm),
             m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? ", tie-break " : "",
             m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
-                ? tow_match_tiebreak_name(m->result.tiebreak) : "");
+                ? tow_report_tiebreak_text(m, h->entries) : "");
     if (!m->result.ok)
         say(h->opt, "  %s vs %s: simulation failed (%s); decided by the failure rule", l->id,
             r->id, m->result.failure ? m->result.failure : "?");
@@ -206,7 +206,8 @@ static int publish(const tow_competition_options *opt, tow_outdir *dir,
                       .date_utc = tow_report_date_utc(date, sizeof date),
                       .field = &c->field, .rule_set = opt->rules,
                       .house_entry = c->have_house ? &c->house : NULL,
-                      .entry_link_dir = "entries"};
+                      .entry_link_dir = "entries", .have_draw = c->have_draw,
+                      .draw_seed_given = c->draw_seed_given, .draw_seed = c->draw_seed};
     return write_outputs(opt, dir, &rep, &c->field, text_out);
 }
 

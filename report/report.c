@@ -9,6 +9,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -83,7 +84,70 @@ json_t *report_match_json(const tow_report *rep, const tow_bracket_match *m)
     json_object_set_new(o, "x1_bound", r->ok ? jnum(r->x1_bound_m) : json_null());
     json_object_set_new(o, "certain", json_boolean(r->ok && r->certain));
     json_object_set_new(o, "motion_file", m->mot_file ? json_string(m->mot_file) : json_null());
-    return o;
+    /* issue 22: the seeds that decided were drawn by lot among equal pulls */
+    tow_json jb = {0};
+    tow_json_set(&jb, o, "seed_drawn",
+                 json_boolean(rep->entries && tow_report_seed_drawn(m, rep->entries)));
+    return tow_json_finish(&jb, o);
+}
+
+/* Entry indexes in seed order (by_seed[s - 1]; -1 where no entry has seed
+ * s): caller frees; NULL when out of memory. */
+static int *seed_index(const tow_report *rep)
+{
+    int n = rep->entry_count;
+    int *by_seed = malloc((size_t)(n > 0 ? n : 1) * sizeof *by_seed);
+    for (int s = 0; by_seed && s < n; s++)
+        by_seed[s] = -1;
+    for (int i = 0; by_seed && i < n; i++)
+        if (rep->entries[i].seed >= 1 && rep->entries[i].seed <= n)
+            by_seed[rep->entries[i].seed - 1] = i;
+    return by_seed;
+}
+
+/* The draw of pull seeding (issue 22): its seed and every lot drawn, each
+ * group of equal pulls with the seeds it filled and its entries in the order
+ * the lot gave. null without pull seeding; NULL when out of memory. */
+static json_t *draw_json(const tow_report *rep)
+{
+    if (!rep->have_draw)
+        return json_null();
+    tow_json b = {0};
+    json_t *o = tow_json_object(&b), *lots = tow_json_array(&b);
+    char seed[24];
+    snprintf(seed, sizeof seed, "%" PRIu64, rep->draw_seed);
+    tow_json_set(&b, o, "seed", json_string(seed));
+    tow_json_set(&b, o, "seed_from", json_string(rep->draw_seed_given
+                                                     ? "--draw-seed"
+                                                     : "SHA-256 of the rules, the house muscle "
+                                                       "and the entry files (sorted)"));
+    tow_json_set(&b, o, "equal_pulls_within", tow_json_num(TOW_BRACKET_PULL_EQUAL_M));
+    int *by_seed = seed_index(rep);
+    if (!by_seed)
+        b.failed = 1;
+    for (int s = 0; by_seed && s < rep->entry_count;) {
+        int e = by_seed[s];
+        int among = e >= 0 ? rep->entries[e].lot_among : 0;
+        if (e < 0 || rep->entries[e].lot_group <= 0 || among < 2 || s + among > rep->entry_count) {
+            s++;
+            continue;
+        }
+        json_t *lot = tow_json_object(&b), *seeds = tow_json_array(&b), *drawn = tow_json_array(&b);
+        tow_json_set(&b, lot, "group", json_integer(rep->entries[e].lot_group));
+        tow_json_set(&b, lot, "among", json_integer(among));
+        tow_json_append(&b, seeds, json_integer(s + 1));
+        tow_json_append(&b, seeds, json_integer(s + among));
+        tow_json_set(&b, lot, "seeds", seeds);
+        for (int k = s; k < s + among; k++)
+            tow_json_append(&b, drawn, json_string(by_seed[k] >= 0 ? rep->entries[by_seed[k]].id
+                                                                   : ""));
+        tow_json_set(&b, lot, "drawn", drawn);
+        tow_json_append(&b, lots, lot);
+        s += among;
+    }
+    free(by_seed);
+    tow_json_set(&b, o, "lots", lots);
+    return tow_json_finish(&b, o);
 }
 
 static json_t *entrants_json(const tow_report *rep)
@@ -102,7 +166,18 @@ static json_t *entrants_json(const tow_report *rep)
             json_object_set_new(o, "seed", json_integer(e->seed));
             json_object_set_new(o, "qualifying_pull", jnum(e->qualifying_pull_m));
             json_object_set_new(o, "sha256", e->sha256[0] ? json_string(e->sha256) : json_null());
-            json_array_append_new(a, o);
+            tow_json jb = {0};
+            tow_json_set(&jb, o, "qualifying_pull_bound",
+                         isfinite(e->qualifying_pull_m) ? tow_json_num(e->qualifying_pull_bound_m)
+                                                        : json_null());
+            json_t *lot = json_null();
+            if (e->lot_group > 0) {
+                lot = tow_json_object(&jb);
+                tow_json_set(&jb, lot, "group", json_integer(e->lot_group));
+                tow_json_set(&jb, lot, "among", json_integer(e->lot_among));
+            }
+            tow_json_set(&jb, o, "seed_by_lot", lot);
+            json_array_append_new(a, tow_json_finish(&jb, o));
         }
     }
     return a;
@@ -234,6 +309,7 @@ static json_t *results_root(const tow_report *rep, int streamed)
     json_object_set_new(root, "rules_sha256", rep->rules_sha256 ? json_string(rep->rules_sha256)
                                                                 : json_null());
     json_object_set_new(root, "seeding", json_string(rep->seeding ? rep->seeding : "name"));
+    json_object_set_new(root, "draw", draw_json(rep));
     json_object_set_new(root, "house", rep->house ? jstr(rep->house) : json_null());
     json_object_set_new(root, "house_sha256", rep->house_sha256 ? json_string(rep->house_sha256)
                                                                 : json_null());
@@ -357,6 +433,32 @@ char *tow_report_results_json(const tow_report *rep)
 
 /* ---- bracket.txt ---- */
 
+/* Where a lot decided a seed: "seed 3 by lot among 5 equal pulls: ID",
+ * after a blank line when lead. Returns the lines written. */
+static int text_lots(tow_strbuf *b, const tow_report *rep, int lead)
+{
+    int *by_seed = rep->have_draw ? seed_index(rep) : NULL;
+    int shown = 0;
+    for (int s = 0; by_seed && s < rep->entry_count; s++) {
+        int e = by_seed[s];
+        if (e < 0 || rep->entries[e].lot_group <= 0)
+            continue;
+        const tow_bracket_entry *en = &rep->entries[e];
+        if (!shown++)
+            tow_strbuf_printf(b, "%sSeeds by lot (draw seed %" PRIu64 ", %s; qualifying pulls "
+                                 "within 0.001 mm are equal):\n",
+                              lead ? "\n" : "", rep->draw_seed,
+                              rep->draw_seed_given ? "given" : "derived from the inputs");
+        char mm[32];
+        tow_strbuf_printf(b, "  seed %d by lot among %d equal pulls: %s (pull %s mm)\n", en->seed,
+                          en->lot_among, en->id,
+                          isfinite(en->qualifying_pull_m)
+                              ? tow_report_mm(en->qualifying_pull_m, mm, sizeof mm) : "failed");
+    }
+    free(by_seed);
+    return shown;
+}
+
 static void text_disq(tow_strbuf *b, const tow_report *rep)
 {
     if (rep->disq_count == 0)
@@ -383,6 +485,7 @@ char *tow_report_text(const tow_report *rep)
         tow_strbuf_printf(&b, "Tug of war tournament: %d entrant%s, bracket of %d, seeding %s\n",
                     rep->entry_count, rep->entry_count == 1 ? "" : "s", br->size,
                     rep->seeding ? rep->seeding : "name");
+        text_lots(&b, rep, 1);
         for (int r = 1; r <= br->rounds; r++) {
             char buf[32];
             tow_strbuf_printf(&b, "\n%s\n", tow_report_round_name(r, br->rounds, buf, sizeof buf));
@@ -410,7 +513,7 @@ char *tow_report_text(const tow_report *rep)
                             rep->entries[rt].id, tow_report_mm(m->result.x1_m, mm, sizeof mm),
                             rep->entries[m->winner].id);
                 if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
-                    tow_strbuf_printf(&b, " (tie-break: %s)", tow_match_tiebreak_name(m->result.tiebreak));
+                    tow_strbuf_printf(&b, " (tie-break: %s)", tow_report_tiebreak_text(m, rep->entries));
                 if (!m->result.ok)
                     tow_strbuf_puts(&b, " (simulation failed: failure rule)");
                 tow_strbuf_puts(&b, "\n");
@@ -426,6 +529,8 @@ char *tow_report_text(const tow_report *rep)
         const tow_league *lg = rep->league;
         tow_strbuf_printf(&b, "Tug of war league: %d entrant%s, %d match%s\n\n", lg->n,
                     lg->n == 1 ? "" : "s", lg->match_count, lg->match_count == 1 ? "" : "es");
+        if (text_lots(&b, rep, 0))
+            tow_strbuf_puts(&b, "\n");
         tow_strbuf_printf(&b, "  %4s  %-24s %6s %4s %4s %4s %14s\n", "rank", "entry", "points", "won",
                     "tied", "lost", "total margin");
         for (int i = 0; i < lg->n; i++) {

@@ -202,15 +202,26 @@ static void legend_html(tow_strbuf *b, const tow_report *rep)
         "page, in bracket.txt, in results.json (x1_mm) and on the terminal.</dd>\n"
         "<dt>A tie and the tie-break chain</dt><dd>|x(1)| &le; 0.001 mm (1e-6 m) is a tie, "
         "decided in order by <ol><li><b>x_integral</b>: the side the block spent more of the "
-        "match on (the integral of x over the second);</li><li><b>excitation_integral</b>: "
-        "the entrant that used less excitation;</li><li><b>seed</b>: the better (lower) "
-        "seed.</li></ol> Each match says which rule decided when it was not x(1).</dd>\n");
+        "match on (the integral of x over the second), when it is more than 1e-6 m&nbsp;s "
+        "(0.001 mm for a second);</li><li><b>excitation_integral</b>: the entrant that used "
+        "less excitation, when the two integrals differ by more than 1e-6 s;</li><li><b>seed</b>: "
+        "the better (lower) seed; <b>seed (drawn)</b> when the two seeds were drawn by lot "
+        "among equal qualifying pulls.</li></ol> Each rule decides only when its number is "
+        "certainly beyond its band: a match near a band is played again at tighter "
+        "tolerances until the solver's error cannot change the verdict. A difference no one "
+        "can see (a nanosecond later step, rounding) decides nothing. Two entries that build "
+        "to the same muscle tie exactly. Each match says which rule decided when it was not "
+        "x(1).</dd>\n");
     if (rep->bracket)
         tow_strbuf_puts(b,
             "<dt>Seeding</dt><dd><b>pull</b>: before the tournament every entrant pulls "
             "against the house muscle (a legal reference muscle shipped with the rules); the "
             "<b>qualifying pull</b> is how far, in mm, it drew the block toward its own side in "
-            "that one second. The largest pull is seed 1. Seeds are placed in the standard "
+            "that one second. The largest pull is seed 1. Pulls within 0.001 mm (1e-6 m) of "
+            "each other are equal (certified like a match), and equal pulls are ordered by "
+            "<b>lot</b>, drawn from the draw seed in results.json (given with --draw-seed or "
+            "derived from the files, so a rerun draws the same), never by names or file "
+            "order; the entrants table says where a lot decided. Seeds are placed in the standard "
             "order (1 and 2 can meet only in the Final); when the field is not a power of two "
             "the top seeds get a <b>bye</b>: they go straight to round 2, shown as a dashed "
             "chip.</dd>\n"
@@ -353,9 +364,13 @@ static void entrants_html(tow_strbuf *b, const tow_report *rep, char **paths)
             tow_strbuf_puts(b, links ? "</a>" : "");
             tow_strbuf_puts(b, "</td><td class=\"l\">");
             html_esc(b, e->muscle_name);
-            tow_strbuf_printf(b, "</td><td>%s</td><td class=\"l\">",
+            tow_strbuf_printf(b, "</td><td>%s",
                               isfinite(e->qualifying_pull_m)
                                   ? tow_report_mm(e->qualifying_pull_m, mm, sizeof mm) : "-");
+            if (rep->have_draw && e->lot_group > 0)
+                tow_strbuf_printf(b, "<br><small>seed %d by lot among %d equal pulls</small>",
+                                  e->seed, e->lot_among);
+            tow_strbuf_puts(b, "</td><td class=\"l\">");
             result_text(b, rep, i);
             tow_strbuf_printf(b, "</td><td class=\"l mono\" title=\"%s\">%.12s</td></tr>\n",
                               e->sha256, e->sha256[0] ? e->sha256 : "-");
@@ -387,7 +402,7 @@ static void entry_matches_html(tow_strbuf *b, const tow_report *rep, int e)
                           m->winner == e ? "won" : "lost",
                           m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? " on tie-break " : "",
                           m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
-                              ? tow_match_tiebreak_name(m->result.tiebreak) : "");
+                              ? tow_report_tiebreak_text(m, rep->entries) : "");
         if (m->mot_file) {
             tow_strbuf_puts(b, "<a href=\"");
             html_esc(b, m->mot_file);
@@ -482,6 +497,7 @@ static void provenance_html(tow_strbuf *b, const tow_report *rep)
 
 static json_t *page_data(const tow_report *rep, char **paths)
 {
+    tow_json jb = {0};
     json_t *root = json_object(), *ents = json_array(), *ms = json_array();
     json_object_set_new(root, "kind", json_string(rep->kind));
     json_object_set_new(root, "rounds", json_integer(rounds_of(rep)));
@@ -509,13 +525,14 @@ static json_t *page_data(const tow_report *rep, char **paths)
         json_object_set_new(o, "x1_mm", json_string(tow_report_mm(m->result.x1_m, mm, sizeof mm)));
         json_object_set_new(o, "tiebreak", json_string(tow_match_tiebreak_name(m->result.tiebreak)));
         json_object_set_new(o, "ok", json_boolean(m->result.ok));
+        tow_json_set(&jb, o, "seed_drawn", json_boolean(tow_report_seed_drawn(m, rep->entries)));
         if (i < PAGE_MAX_CURVE_MATCHES)
             report_trajectory_json(o, &m->result.trajectory);
         json_array_append_new(ms, o);
     }
     json_object_set_new(root, "entries", ents);
     json_object_set_new(root, "matches", ms);
-    return root;
+    return tow_json_finish(&jb, root); /* NULL (the page fails) if a checked step failed */
 }
 
 char *tow_report_html(const tow_report *rep)

@@ -43,6 +43,15 @@ const char *tow_report_match_label(int round, int index, int rounds, char *buf, 
  * unit. "n/a" when not finite. Returns buf (16 bytes are enough). */
 const char *tow_report_mm(double x_m, char *buf, size_t size);
 
+/* 1 when the seed tie-break decided m between two entries whose seeds were
+ * drawn by lot in one group of equal qualifying pulls (entries: the match's
+ * entrants, indexed by m->left and m->right). */
+int tow_report_seed_drawn(const tow_bracket_match *m, const tow_bracket_entry *entries);
+
+/* The rule that decided m as every output names it: the results.json word
+ * (tow_match_tiebreak_name), or "seed (drawn)" when tow_report_seed_drawn. */
+const char *tow_report_tiebreak_text(const tow_bracket_match *m, const tow_bracket_entry *entries);
+
 /* The date of a run, UTC ISO 8601 ("2026-12-16T05:41:39Z"): now, or
  * SOURCE_DATE_EPOCH when it is set (reproducible outputs). buf >= 21 bytes. */
 const char *tow_report_date_utc(char *buf, size_t size);
@@ -76,6 +85,10 @@ typedef struct {
                                         opponent; NULL: no sweeps */
     const char *entry_link_dir;      /* folder (relative to the page) holding copies of the
                                         entry files as ID.msl, or NULL for no links */
+    int have_draw;                   /* 1 for pull seeding: equal pulls were ordered by lot
+                                        (the entries' lot_group, lot_among) */
+    int draw_seed_given;             /* 1 when the draw seed was given (--draw-seed) */
+    uint64_t draw_seed;              /* the draw seed */
 } tow_report;
 
 /* results.json text (caller frees). NULL on memory failure. Contains nothing

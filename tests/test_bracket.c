@@ -427,7 +427,8 @@ static void test_seeding_methods(void **state)
     tow_diag_free(&diag);
     unlink(path);
 
-    /* pull: ranked by the pull against the house, ties by id. */
+    /* pull: ranked by the pull against the house; equal pulls (e02 and e04
+     * pull 1 mm each, e07 2 mm) by lot (below). */
     tow_bracket_entry all[N + 1];
     make_entries(all, N + 1);
     all[N].reference = 1;
@@ -438,11 +439,41 @@ static void test_seeding_methods(void **state)
     run = run_with(synth_play, &s, 2);
     assert_int_equal(tow_bracket_seeding_parse("pull", &how, err, sizeof err), 0);
     assert_int_equal(tow_bracket_seed(all, N, &how, &all[N], &run, order, NULL), 0);
-    static const int want[N] = {2, 4, 0, 6, 1, 3, 5};   /* 5, 4, 3, 2 (e07), 1 (e02, e04), 0 */
+    static const int want[N] = {2, 4, 0, 6, -1, -1, 5};  /* 5, 4, 3, 2 (e07), 1 (e02, e04), 0 */
     for (int i = 0; i < N; i++)
-        assert_int_equal(order[i], want[i]);
+        if (want[i] >= 0)
+            assert_int_equal(order[i], want[i]);
+    assert_true((order[4] == 1 && order[5] == 3) || (order[4] == 3 && order[5] == 1));
+    assert_int_equal(all[1].lot_group, 1);
+    assert_int_equal(all[1].lot_among, 2);
+    assert_int_equal(all[2].lot_group, 0);
     assert_close(all[2].qualifying_pull_m, 1e-3 * (5 - 2), 1e-15);
     assert_int_equal(tow_bracket_seed(all, N, &how, NULL, &run, order, NULL), -1);
+
+    /* The lot among equal pulls (SPEC 5): from the draw seed, never by ids.
+     * The two files' contents differ (their SHA-256); whichever ids they
+     * carry, the same draw seed gives the same content the same seed, and
+     * over draw seeds both orders occur. */
+    snprintf(all[1].sha256, sizeof all[1].sha256, "%064d", 1);
+    snprintf(all[3].sha256, sizeof all[3].sha256, "%064d", 2);
+    int first_of[32], both[2] = {0, 0};
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1) {                 /* swap the ids of the two equal entries */
+            snprintf(all[1].id, sizeof all[1].id, "e04");
+            snprintf(all[3].id, sizeof all[3].id, "e02");
+        }
+        for (int d = 0; d < 32; d++) {
+            how.draw_seed = (uint64_t)d * 0x9e3779b97f4a7c15ULL;
+            assert_int_equal(tow_bracket_seed(all, N, &how, &all[N], &run, order, NULL), 0);
+            if (pass == 0) {
+                first_of[d] = order[4];
+                both[order[4] == 1]++;
+            } else {
+                assert_int_equal(order[4], first_of[d]);
+            }
+        }
+    }
+    assert_true(both[0] > 0 && both[1] > 0);
 }
 
 /* ---- League ---- */

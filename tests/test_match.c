@@ -334,6 +334,62 @@ static void failed_qualifying_pull_ranks_last(void **state)
     tow_match_thread_done();
 }
 
+/* Issue 22's seeding reproducer: copies of one design and a copy whose
+ * pulse starts 3 ns later. Its qualifying pull is about 1e-12 m larger,
+ * which made it seed 1 (and the bye) by rounding, while the run's own bound
+ * was 1.35e-4 m. Now the pulls are replayed until they are certainly within
+ * 1e-6 m of each other: one group of equal pulls, ordered by lot, so the
+ * trim's seed follows the draw seed, and over a few draws it is not always
+ * the best; the same draw seed always draws the same. */
+static void equal_pulls_are_certified_and_drawn_by_lot(void **state)
+{
+    (void)state;
+    enum { N = 5 };
+    static const double t[] = {0.0, 0.3}, u[] = {0.0, 0.9};
+    static const double tt[] = {0.0, 0.300000003}, ut[] = {0.0, 0.9};
+    tow_muscle m[N], house;
+    for (int i = 0; i < N - 1; i++)
+        fixture_muscle(&m[i], "copy", 300, 0.1, 0.2, 5, 5, 0.012, 0.048, TOW_FN_STEP, t, u, 2);
+    fixture_muscle(&m[N - 1], "trim", 300, 0.1, 0.2, 5, 5, 0.012, 0.048, TOW_FN_STEP, tt, ut, 2);
+    fixture_house(&house, "house");
+    tow_bracket_entry e[N], eh;
+    static const char *ids[N] = {"a", "b", "c", "d", "trim"};
+    for (int i = 0; i < N; i++) {
+        ref_entry(&e[i], &m[i], ids[i], 0);
+        /* the files differ only by their muscle name: distinct contents */
+        snprintf(e[i].sha256, sizeof e[i].sha256, "%064d", i);
+    }
+    ref_entry(&eh, &house, "house", 0);
+    eh.reference = 1;
+    tow_bracket_run_options run = {.threads = 2, .play = tow_match_play_fn};
+    int best[N] = {0}, order[N], again[N];
+    for (uint64_t draw = 0; draw < 8; draw++) {
+        tow_bracket_seeding how = {.kind = TOW_BRACKET_SEEDING_PULL, .draw_seed = draw};
+        assert_int_equal(tow_bracket_seed(e, N, &how, &eh, &run, order, NULL), 0);
+        for (int i = 0; i < N; i++) {
+            assert_int_equal(e[i].lot_group, 1);
+            assert_int_equal(e[i].lot_among, N);
+            for (int j = 0; j < N; j++)   /* certainly equal (SPEC 5: within 1e-6 m) */
+                assert_true(fabs(e[i].qualifying_pull_m - e[j].qualifying_pull_m) +
+                                e[i].qualifying_pull_bound_m + e[j].qualifying_pull_bound_m <=
+                            TOW_BRACKET_PULL_EQUAL_M);
+        }
+        assert_true(e[N - 1].qualifying_pull_m != e[0].qualifying_pull_m); /* not the same run */
+        best[order[0]]++;
+        assert_int_equal(tow_bracket_seed(e, N, &how, &eh, &run, again, NULL), 0);
+        assert_memory_equal(order, again, sizeof order);
+    }
+    assert_true(best[N - 1] < 8);   /* the trim is not seed 1 whatever the draw */
+    int winners = 0;
+    for (int i = 0; i < N; i++)
+        winners += best[i] > 0;
+    assert_true(winners >= 2);
+    for (int i = 0; i < N; i++)
+        tow_muscle_free(&m[i]);
+    tow_muscle_free(&house);
+    tow_match_thread_done();
+}
+
 /* Muscles that never pull (tow_muscle_never_pulls): fibers beyond the
  * active range at slack (l0 6 cm on a 30 cm path with a 19 cm tendon:
  * l~ = 1.83, where the default fAL is at most 0), a tendon longer than the
@@ -574,6 +630,7 @@ int main(void)
         cmocka_unit_test(tie_break_order_and_bands_of_spec),
         cmocka_unit_test(nanosecond_trim_buys_no_economy),
         cmocka_unit_test(identical_entries_tie_certainly_in_one_run),
+        cmocka_unit_test(equal_pulls_are_certified_and_drawn_by_lot),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

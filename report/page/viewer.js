@@ -151,7 +151,7 @@ var TowViewer = (function () {
       cur = m; curIndex = i;
       var L = D.entries[m.left], R = D.entries[m.right];
       info.textContent = m.label + ': ' + L.id + ' (left) vs ' + R.id + ' (right): x(1) = ' + m.x1_mm + ' mm, ' +
-        D.entries[m.winner].id + ' wins' + (m.tiebreak !== 'none' ? ' on the tie-break ' + m.tiebreak : '') +
+        D.entries[m.winner].id + ' wins' + (m.tiebreak !== 'none' ? ' on the tie-break ' + m.tiebreak + (m.seed_drawn ? ' (drawn)' : '') : '') +
         (m.ok === false ? ' (simulation failed: failure rule)' : '');
       document.querySelectorAll('.match.sel').forEach(function (e) { e.classList.remove('sel'); });
       var box = document.getElementById('match-' + i);

@@ -266,3 +266,86 @@ grep -q "my notes" "$O/index.html.~1~" && ok "a user's file in OUT is kept as a 
 [ ! -e "$O/index.html.~2~" ] && ok "the run's own earlier files are replaced, not backed up" \
   || not_ok "the run's own earlier files are replaced, not backed up"
 check_exit "--out=DIR form" 0 "$TOW" tournament "$D" --out="$TMP/eq" --no-motion
+
+# ---- ties no one can buy (issue 22, SPEC 5) ----
+# Three copies of the house muscle and zed, the same with its excitation step
+# at 0.500000003 s: physically no stronger, its excitation integral 3e-9 s
+# smaller. A difference within SPEC's bands (1e-6 m s, 1e-6 s) decides
+# nothing: every match is a tie decided by seed, the seeds drawn by lot among
+# four equal pulls, and zed is champion only in the draws that make it seed 1.
+Z=$TMP/zed
+mkdir -p "$Z"
+for c in copy1 copy2 copy3; do
+  sed "s/^beginmuscle house/beginmuscle $c/" "$ROOT/constraints/house.msl" > "$Z/$c.msl"
+done
+sed -e 's/^beginmuscle house/beginmuscle zed/' -e 's/^(0\.5, 1\.0)/(0.500000003, 1.0)/' \
+  "$ROOT/constraints/house.msl" > "$Z/zed.msl"
+grep -q '^(0.500000003, 1.0)' "$Z/zed.msl" && ok "zed's step is 3 ns late" || not_ok "zed's step is 3 ns late"
+zed_ok=1; zed_best=0
+for d in 1 2 3 4 5 6 7 8; do
+  "$TOW" tournament "$Z" --out "$TMP/zo$d" --no-motion --draw-seed "$d" > "$TMP/zo$d.txt" 2>&1 || zed_ok=0
+  json "$TMP/zo$d/results.json" '
+seed = {e["id"]: e["seed"] for e in d["entrants"]}
+assert d["draw"]["seed"] == "'"$d"'" and d["draw"]["seed_from"] == "--draw-seed"
+assert [l["among"] for l in d["draw"]["lots"]] == [4], d["draw"]
+assert all(e["seed_by_lot"] == {"group": 1, "among": 4} for e in d["entrants"])
+for m in d["matches"]:
+    assert m["tiebreak"] == "seed" and m["seed_drawn"] and m["certain"], m
+    assert m["winner"] == min((m["left"], m["right"]), key=seed.get), m
+assert seed[d["champion"]] == 1
+print(seed["zed"])' > "$TMP/zseed" 2>&1 || zed_ok=0
+  [ "$(cat "$TMP/zseed")" = 1 ] && zed_best=$((zed_best + 1))
+done
+[ "$zed_ok" = 1 ] && ok "a 3 ns trim wins no tie: every match decided by seed, drawn by lot" \
+  || not_ok "a 3 ns trim wins no tie: every match decided by seed, drawn by lot ($(cat "$TMP/zseed"))"
+[ "$zed_best" -lt 8 ] && ok "zed is seed 1 only by the draw ($zed_best of 8 draws)" \
+  || not_ok "zed is seed 1 in every draw"
+check_grep "bracket.txt says where a lot decided" 'seed 1 by lot among 4 equal pulls' "$TMP/zo1/bracket.txt"
+check_grep "bracket.txt names a drawn seed tie-break" 'tie-break: seed \(drawn\)' "$TMP/zo1/bracket.txt"
+check_grep "the page says where a lot decided" 'by lot among 4 equal pulls' "$TMP/zo1/index.html"
+
+# The default draw seed comes from the inputs, not from names: a rerun draws
+# the same; the same files under other names draw the same seed for the same
+# contents.
+"$TOW" tournament "$Z" --out "$TMP/zd1" --no-motion > /dev/null 2>&1
+"$TOW" tournament "$Z" --out "$TMP/zd2" --no-motion > /dev/null 2>&1
+R=$TMP/zed_renamed
+mkdir -p "$R"
+for f in "$Z"/*.msl; do cp "$f" "$R/zz_$(basename "$f" .msl | tr a-z A-Z).msl"; done
+"$TOW" tournament "$R" --out "$TMP/zd3" --no-motion > /dev/null 2>&1
+by_content() { json "$1" 'print(d["draw"]["seed"], sorted((e["sha256"], e["seed"]) for e in d["entrants"]))'; }
+[ -n "$(by_content "$TMP/zd1/results.json")" ] \
+  && [ "$(by_content "$TMP/zd1/results.json")" = "$(by_content "$TMP/zd2/results.json")" ] \
+  && ok "a rerun draws the same lots" || not_ok "a rerun draws the same lots"
+[ "$(by_content "$TMP/zd1/results.json")" = "$(by_content "$TMP/zd3/results.json")" ] \
+  && ok "renaming the files changes no lot" || not_ok "renaming the files changes no lot"
+json "$TMP/zd1/results.json" 'assert d["draw"]["seed_from"].startswith("SHA-256")' \
+  && ok "results.json records the derived draw seed" || not_ok "results.json records the derived draw seed"
+check_exit "--draw-seed wants a non-negative integer" 2 "$TOW" tournament "$Z" --draw-seed -1
+check_exit "--draw-seed rejects garbage" 2 "$TOW" league "$Z" --draw-seed 12x
+
+# A league of identical entries and one 3 ns trim: the copies' matches are
+# certain ties in one run (the same physics), the trim's are ties certified
+# by replays, and the trim is no better than any copy.
+L=$TMP/same
+mkdir -p "$L"
+for i in 01 02 03 04 05 06 07 08 09 10 11; do
+  sed "s/^beginmuscle steady/beginmuscle c$i/" "$ROOT/entries/steady.msl" > "$L/c$i.msl"
+done
+sed -e 's/^beginmuscle steady/beginmuscle trim/' -e 's/^ *(0\.5, 1)/(0.500000003, 1)/' \
+  "$ROOT/entries/steady.msl" > "$L/trim.msl"
+grep -q '^(0.500000003, 1)' "$L/trim.msl" && ok "the trim is 3 ns late" || not_ok "the trim is 3 ns late"
+"$TOW" league "$L" --out "$TMP/lo" --no-motion > /dev/null 2>&1
+json "$TMP/lo/results.json" '
+ms = d["matches"]
+assert len(ms) == 66
+for m in ms:
+    trim = "trim" in (m["left"], m["right"])
+    assert m["certain"] and m["tiebreak"] == "seed" and m["seed_drawn"], m
+    assert (m["runs"] > 1) == trim, m
+st = {s["id"]: s for s in d["standings"]}
+assert all(s["points"] == 5.5 and s["ties"] == 11 for s in d["standings"])
+assert st["trim"]["rank"] > 1
+assert [l["among"] for l in d["draw"]["lots"]] == [12]' \
+  && ok "identical entries tie certainly in one run; the trim is no better than a copy" \
+  || not_ok "identical entries tie certainly in one run; the trim is no better than a copy"
