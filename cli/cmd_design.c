@@ -10,8 +10,7 @@
 #include "cli_util.h"
 #include "tow_entry.h"
 #include "commands.h"
-#include "check_report.h"
-#include "design_output.h"
+#include "design_options.h"
 #include "tow_plot.h"
 
 #include <stdio.h>
@@ -37,6 +36,14 @@ static void usage(FILE *out)
           "Exit status: 0 a legal design was written; 1 the search failed (or found\n"
           "nothing legal); 2 a wrong call or a file that cannot be used.\n", out);
 }
+
+/* The command line of `tow design`. */
+typedef struct {
+    design_common c;            /* the options shared with `tow metagame` */
+    const char *start;          /* --start FILE, or NULL */
+    const char *out;            /* --out: the entry to write */
+    const char *plot;           /* --plot PREFIX: the sensitivity plot, or NULL */
+} design_args;
 
 enum { OPT_START = 1, OPT_OUT, OPT_PLOT, OPT_HELP };
 
@@ -89,45 +96,105 @@ static int parse(int argc, char **argv, design_args *a)
     return design_common_finish("design", &a->c);
 }
 
-/* A --start file as a design point. */
-static int load_start(const design_args *a, const tow_design_space *sp, tow_design_point *p)
+/* A --start file as the search's first start. 0 or -1 (printed). */
+static int load_start(const char *path, const tow_design_job *job, tow_design_point *p)
 {
     tow_diag_list diag = {0};
-    tow_muscle start;
-    int rc = tow_entry_load_one(a->start, &start, &diag);
+    char why[256];
+    int moved = tow_design_job_start_point(job, path, p, why, sizeof why, &diag);
     tow_diag_print(&diag, stderr);
     tow_diag_free(&diag);
-    if (rc) {
-        fprintf(stderr, "tow design: --start %s must load as exactly one muscle\n", a->start);
-        return -1;
-    }
-    char why[256];
-    int clamped = tow_design_point_from_model(sp, &start, p, why, sizeof why);
-    tow_muscle_free(&start);
-    if (clamped < 0) {
-        fprintf(stderr, "tow design: --start %s: %s\n", a->start, why);
-        return -1;
-    }
-    if (clamped > 0)
+    if (moved == -1)
+        fprintf(stderr, "tow design: --start %s must load as exactly one muscle\n", path);
+    else if (moved == -2)
+        fprintf(stderr, "tow design: --start %s: %s\n", path, why);
+    else if (moved > 0)
         fprintf(stderr, "tow design: warning: --start %s: %d variable%s moved into the rules' "
-                        "ranges\n", a->start, clamped, clamped == 1 ? "" : "s");
+                        "ranges\n", path, moved, moved == 1 ? "" : "s");
+    return moved < 0 ? -1 : 0;
+}
+
+/* The search with its progress line. 0, or the exit status. */
+static int search(const design_args *a, tow_design_job *job, tow_design_outcome *oc)
+{
+    design_progress ps;
+    design_progress_init(&ps, "design");
+    if (!a->c.quiet) {
+        job->search.progress = design_on_progress;
+        job->search.progress_ctx = &ps;
+    }
+    tow_diag_list diag = {0};
+    int run = tow_design_job_run(job, oc, &diag);
+    if (!a->c.quiet && ps.tty)
+        fputc('\n', stderr);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    if (run == TOW_DESIGN_RUN_MEMORY)
+        fprintf(stderr, "tow design: out of memory\n");
+    return run == 0 ? 0 : run == TOW_DESIGN_RUN_FAILED ? 1 : 2;
+}
+
+/* Write the entry (an existing --out kept as FILE.~N~) and judge the written
+ * file exactly as `tow check` judges it. 0, or the exit status. */
+static int write_entry(const design_args *a, const char *text, const tow_rules *rules,
+                       tow_entry *chk)
+{
+    tow_diag_list diag = {0};
+    char kept[4400] = "";
+    int rc = tow_write_file(a->out, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept,
+                            NULL, &diag);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    if (rc != 0)
+        return 2;
+    if (kept[0])
+        fprintf(stderr, "tow design: the previous %s is kept as %s\n", a->out, kept);
+    tow_entry_options judge = {rules};
+    if (tow_entry_load(a->out, &judge, chk) != 0 || !chk->report.valid) {
+        fprintf(stderr, "tow design: internal error: the written entry %s does not pass the "
+                        "check (see tow check %s)\n", a->out, a->out);
+        return 1;
+    }
     return 0;
 }
 
-/* The answer as written against the --validate field (no variants: the
- * file itself, as a tournament would play it). */
-static int validate(const design_args *a, const tow_design_space *sp,
-                    const tow_design_field *field, const tow_design_point *best,
-                    tow_design_eval *out)
+/* The answer as a file, checked, plotted and reported. The exit status. */
+static int report(const design_args *a, const tow_rules *rules, const tow_design_job *job,
+                  const tow_design_outcome *oc)
 {
-    tow_design_problem pb;
-    design_problem(&a->c, sp, field, &pb);
-    pb.variants = 0;
-    if (tow_design_evaluate(&pb, best, out) != 0) {
+    tow_design_report rep = {a->out, a->plot, rules, &a->c.job, job, oc, NULL};
+    char *comment = tow_design_report_comment(&rep);
+    char *text = comment ? tow_design_msl_text(&oc->res->best, a->c.job.name, comment) : NULL;
+    char *json = NULL;
+    free(comment);
+    if (!text) {
         fprintf(stderr, "tow design: out of memory\n");
-        return -1;
+        return 2;
     }
-    return 0;
+    /* Under tow-mpi every rank has played every batch and holds the same
+     * answer; rank 0 alone writes it (two writers would race, the second
+     * keeping the first's file as a backup) and the others exit with its
+     * status. */
+    if (!tow_parallel_is_root()) {
+        free(text);
+        return 0;
+    }
+    tow_entry chk;
+    memset(&chk, 0, sizeof chk);
+    int status = write_entry(a, text, rules, &chk);
+    rep.check = &chk.report;
+    if (status == 0 && a->plot && tow_design_plot_sensitivity(&rep, a->plot) != 0)
+        status = 1;
+    if (status == 0 && a->c.json && !(json = tow_design_report_json(&rep)))
+        status = 2;     /* (out of memory: nothing printed) */
+    if (status == 0 && json)
+        printf("%s\n", json);
+    else if (status == 0)
+        tow_design_report_text(&rep, stdout);
+    tow_entry_free(&chk);
+    free(json);
+    free(text);
+    return status;
 }
 
 int cmd_design(int argc, char **argv)
@@ -137,125 +204,25 @@ int cmd_design(int argc, char **argv)
     if (rc)
         return rc > 0 ? 0 : 2;
     tow_rules rules;
-    if (tow_cli_load_rules("tow design", a.c.rules, &rules) != 0)
-        return 2;
-    int status = 2;
-    tow_design_field field, vfield;
-    tow_design_field_init(&field);
-    tow_design_field_init(&vfield);
-    tow_design_result *res = calloc(1, sizeof *res);
-    tow_design_point *start = malloc(sizeof *start);
-    tow_design_eval validation = {0};
-    int have_validation = 0;
-    tow_design_sensitivity rows[TOW_DESIGN_VARS_MAX];
-    char *text = NULL, *comment = NULL;
-    tow_diag_list diag = {0};
-    tow_design_space space;
-    if (!res || !start) {
-        fprintf(stderr, "tow design: out of memory\n");
-        goto out;
+    tow_design_job job;
+    tow_design_outcome oc;
+    tow_design_point start;
+    memset(&oc, 0, sizeof oc);
+    int rules_loaded, status = design_setup("design", &a.c, &rules, &rules_loaded, &job);
+    if (!rules_loaded)
+        return status;
+    if (status == 0 && a.start && load_start(a.start, &job, &start) != 0)
+        status = 2;
+    if (status == 0 && a.start) {
+        job.search.starts = &start;
+        job.search.start_count = 1;
     }
-    if (tow_design_space_init(&space, &rules, a.c.family, a.c.shape, &diag) != 0) {
-        tow_diag_print(&diag, stderr);
-        goto out;
-    }
-    if (design_load_fields("design", &a.c, &rules, &field, &vfield) != 0)
-        goto out;
-    if (a.start && load_start(&a, &space, start) != 0)
-        goto out;
-
-    tow_design_problem pb;
-    design_problem(&a.c, &space, &field, &pb);
-    tow_design_options opt;
-    design_search_options(&a.c, &opt);
-    opt.starts = a.start ? start : NULL;
-    opt.start_count = a.start ? 1 : 0;
-    design_progress ps;
-    design_progress_init(&ps, "design");
-    if (!a.c.quiet) {
-        opt.progress = design_on_progress;
-        opt.progress_ctx = &ps;
-    }
-    double t0 = design_now_s();
-    int run = tow_design_run(&pb, &opt, res, &diag);
-    double search_s = design_now_s() - t0;
-    if (!a.c.quiet && ps.tty)
-        fputc('\n', stderr);
-    tow_diag_print(&diag, stderr);
-    if (run != 0) {
-        status = 1;
-        goto out;
-    }
-    long sens_evals = tow_design_sensitivity_table(&pb, &res->best, res->best_eval.objective, rows);
-    if (sens_evals < 0) {
-        fprintf(stderr, "tow design: out of memory\n");
-        goto out;
-    }
-    if (vfield.count > 0) {
-        if (validate(&a, &space, &vfield, &res->best, &validation) != 0)
-            goto out;
-        have_validation = 1;
-    }
-
-    design_report rep = {&a, &rules, &pb, &field, res, rows, &vfield,
-                         have_validation ? &validation : NULL, search_s, sens_evals, NULL};
-    comment = design_comment(&rep);
-    text = comment ? tow_design_msl_text(&res->best, a.c.name, comment) : NULL;
-    if (!text) {
-        fprintf(stderr, "tow design: out of memory\n");
-        goto out;
-    }
-    /* Under tow-mpi every rank has played every batch and holds the same
-     * answer; rank 0 alone writes it (two writers would race, the second
-     * keeping the first's file as a backup) and the others exit with its
-     * status. */
-    if (!tow_parallel_is_root()) {
-        status = 0;
-        goto out;
-    }
-    /* Never destroy a user's file: an existing --out is kept as FILE.~N~. */
-    char kept[4400] = "";
-    if (tow_write_file(a.out, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept, NULL,
-                       &diag) != 0) {
-        tow_diag_print(&diag, stderr);
-        goto out;
-    }
-    if (kept[0])
-        fprintf(stderr, "tow design: the previous %s is kept as %s\n", a.out, kept);
-    /* The written file, judged exactly as `tow check` judges it. */
-    tow_entry chk;
-    tow_entry_options judge = {&rules};
-    if (tow_entry_load(a.out, &judge, &chk) != 0 || !chk.report.valid) {
-        fprintf(stderr, "tow design: internal error: the written entry %s does not pass the "
-                        "check (see tow check %s)\n", a.out, a.out);
-        tow_entry_free(&chk);
-        status = 1;
-        goto out;
-    }
-    rep.check = &chk.report;
-    if (a.plot && design_plot_sensitivity(&rep, a.plot) != 0) {
-        tow_entry_free(&chk);
-        status = 1;
-        goto out;
-    }
-    if (a.c.json)
-        design_print_json(&rep, stdout);
-    else
-        design_print_text(&rep, stdout);
-    tow_entry_free(&chk);
-    status = 0;
-out:
-    free(text);
-    free(comment);
-    if (have_validation)
-        tow_design_eval_free(&validation);
-    if (res)
-        tow_design_result_free(res);
-    free(res);
-    free(start);
-    tow_design_field_free(&field);
-    tow_design_field_free(&vfield);
-    tow_diag_free(&diag);
+    if (status == 0)
+        status = search(&a, &job, &oc);
+    if (status == 0)
+        status = report(&a, &rules, &job, &oc);
+    tow_design_outcome_free(&oc);
+    tow_design_job_free(&job);
     tow_rules_free(&rules);
     return status;
 }

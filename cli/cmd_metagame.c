@@ -5,9 +5,8 @@
  * rounds (each a `tow design` against the population as it stands), print
  * each round's row and standings as it ends, and write the folder. */
 #include "cli_util.h"
-#include "check_report.h"
 #include "commands.h"
-#include "metagame_output.h"
+#include "design_options.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,6 +41,16 @@ static void usage(FILE *out)
           "reported, not an error); 1 a round's search failed or the folder could not be\n"
           "written; 2 a wrong call or a file that cannot be used.\n", out);
 }
+
+/* The command line of `tow metagame`. */
+typedef struct {
+    design_common c;            /* the options shared with `tow design` */
+    int rounds;                 /* --rounds */
+    tow_metagame_mode mode;     /* --mode */
+    int warm_start;             /* 0 with --cold: no start from the previous design */
+    const char *out;            /* --out DIR */
+    int plot;                   /* 0 with --no-plot */
+} metagame_args;
 
 enum { OPT_ROUNDS = 1, OPT_MODE, OPT_COLD, OPT_OUT, OPT_NO_PLOT, OPT_HELP };
 
@@ -107,7 +116,7 @@ static int parse(int argc, char **argv, metagame_args *a)
                 argv[optind]);
         return -1;
     }
-    if (a->c.validate_count > 0) {
+    if (a->c.job.validate_count > 0) {
         fprintf(stderr, "tow metagame: --validate is for tow design (check the written\n"
                         "population with tow league instead)\n");
         return -1;
@@ -128,14 +137,30 @@ static void on_round(const tow_metagame_round *r, const tow_design_field *pop, v
     if (!rp->quiet && rp->progress.tty)
         fputc('\n', stderr);
     if (!rp->printed_header) {
-        metagame_table_header(stdout);
+        tow_metagame_table_header(stdout);
         rp->printed_header = 1;
     }
-    metagame_table_row(stdout, r, pop);
-    metagame_standings(stdout, r, pop, METAGAME_STANDINGS_SHOWN);
+    tow_metagame_table_row(stdout, r, pop);
+    tow_metagame_standings(stdout, r, pop, METAGAME_STANDINGS_SHOWN);
     fflush(stdout);
     snprintf(rp->prefix, sizeof rp->prefix, "metagame round %d", r->round + 1);
     design_progress_init(&rp->progress, rp->prefix);
+}
+
+/* Write the folder: whatever rounds were played, also after a failed round. */
+static int write_folder(const metagame_args *a, const tow_metagame_result *res,
+                        const tow_design_field *pop, double t0)
+{
+    if (res->round_count == 0)
+        return 0;
+    tow_diag_list diag = {0};
+    int rc = tow_metagame_write(a->out, a->plot, a->mode, &a->c.job, res, pop, &diag);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    if (rc == 0)
+        printf("wrote %s/ (%d rounds in %.1f s)\n", a->out, res->round_count,
+               tow_design_now_s() - t0);
+    return rc;
 }
 
 int cmd_metagame(int argc, char **argv)
@@ -145,30 +170,16 @@ int cmd_metagame(int argc, char **argv)
     if (rc)
         return rc > 0 ? 0 : 2;
     tow_rules rules;
-    if (tow_cli_load_rules("tow metagame", a.c.rules, &rules) != 0)
-        return 2;
-    int status = 2;
-    tow_design_field pop, none;
-    tow_design_field_init(&pop);
-    tow_design_field_init(&none);
+    tow_design_job job;
     tow_metagame_result res;
     memset(&res, 0, sizeof res);
-    tow_diag_list diag = {0};
-    tow_design_space space;
-    if (tow_design_space_init(&space, &rules, a.c.family, a.c.shape, &diag) != 0) {
-        tow_diag_print(&diag, stderr);
+    int rules_loaded, status = design_setup("metagame", &a.c, &rules, &rules_loaded, &job);
+    if (!rules_loaded)
+        return status;
+    if (status != 0)
         goto out;
-    }
-    if (design_load_fields("metagame", &a.c, &rules, &pop, &none) != 0)
-        goto out;
-    tow_design_problem template;
-    design_problem(&a.c, &space, &pop, &template);
-    tow_metagame_options mo;
-    memset(&mo, 0, sizeof mo);
-    mo.rounds = a.rounds;
-    mo.mode = a.mode;
-    mo.warm_start = a.warm_start;
-    design_search_options(&a.c, &mo.search);
+    tow_metagame_options mo = {.rounds = a.rounds, .mode = a.mode, .search = job.search,
+                               .warm_start = a.warm_start};
     round_printer rp = {0, a.c.quiet, {0}, "metagame round 1"};
     design_progress_init(&rp.progress, rp.prefix);
     if (!a.c.quiet) {
@@ -176,24 +187,19 @@ int cmd_metagame(int argc, char **argv)
         mo.search.progress_ctx = &rp.progress;
     }
     printf("tow metagame: %d rounds, mode %s, %d initial members, %ld evaluations per round\n",
-           a.rounds, tow_metagame_mode_name(a.mode), pop.count, a.c.evals);
-    double t0 = design_now_s();
-    int run = tow_metagame_run(&pop, &template, &mo, on_round, &rp, &res, &diag);
+           a.rounds, tow_metagame_mode_name(a.mode), job.train.count, a.c.job.evals);
+    double t0 = tow_design_now_s();
+    tow_diag_list diag = {0};
+    int run = tow_metagame_run(&job.train, &job.problem, &mo, on_round, &rp, &res, &diag);
     tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
     status = run == 0 ? 0 : 1;
     /* Under tow-mpi rank 0 alone writes the folder (see cmd_design.c). */
-    if (!tow_parallel_is_root())
-        goto out;
-    /* Whatever rounds were played are written, also after a failed round. */
-    if (res.round_count > 0 && metagame_write(&a, &res, &pop) != 0)
+    if (tow_parallel_is_root() && write_folder(&a, &res, &job.train, t0) != 0)
         status = 1;
-    else if (res.round_count > 0)
-        printf("wrote %s/ (%d rounds in %.1f s)\n", a.out, res.round_count, design_now_s() - t0);
 out:
     tow_metagame_result_free(&res);
-    tow_design_field_free(&pop);
-    tow_design_field_free(&none);
-    tow_diag_free(&diag);
+    tow_design_job_free(&job);
     tow_rules_free(&rules);
     return status;
 }

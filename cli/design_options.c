@@ -1,11 +1,11 @@
 /* design_options.c - see design_options.h. */
 #include "design_options.h"
 
+#include "check_report.h"
 #include "cli_util.h"
 
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 /* Option codes above the printable range, so commands can add their own letters. */
@@ -41,18 +41,7 @@ const int DESIGN_COMMON_COUNT = (int)(sizeof DESIGN_COMMON_OPTIONS / sizeof DESI
 void design_common_defaults(design_common *a)
 {
     memset(a, 0, sizeof *a);
-    a->archetypes = -1;
-    a->objective = TOW_DESIGN_OBJ_WORST;
-    a->evals = TOW_DESIGN_EVALS_DEFAULT;
-    a->seed = 1;
-    a->family = TOW_EXC_TRAIN;
-    a->variants = TOW_DESIGN_VARIANTS_DEFAULT;
-    tow_design_options o;
-    tow_design_options_default(&o);
-    a->global_fraction = o.global_fraction;
-    a->local_starts = o.local_starts;
-    a->name = "designed";
-    a->threads = tow_match_default_threads();
+    tow_design_job_options_default(&a->job);
 }
 
 /* --against PATH [PATH...]: the paths up to the next option. */
@@ -60,8 +49,8 @@ static int take_paths(const char *cmd, const char *opt, const char *v, int argc,
                       const char **paths, int *count)
 {
     for (;;) {
-        if (*count == DESIGN_PATHS_MAX) {
-            fprintf(stderr, "tow %s: at most %d %s paths\n", cmd, DESIGN_PATHS_MAX, opt);
+        if (*count == TOW_DESIGN_PATHS_MAX) {
+            fprintf(stderr, "tow %s: at most %d %s paths\n", cmd, TOW_DESIGN_PATHS_MAX, opt);
             return -1;
         }
         paths[(*count)++] = v;
@@ -76,19 +65,20 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
 {
     long n;
     double d;
+    tow_design_job_options *o = &a->job;
     switch (c) {
     case OPT_AGAINST:
-        return take_paths(cmd, "--against", v, argc, argv, a->against, &a->against_count) ? -1 : 1;
+        return take_paths(cmd, "--against", v, argc, argv, o->against, &o->against_count) ? -1 : 1;
     case OPT_VALIDATE:
-        return take_paths(cmd, "--validate", v, argc, argv, a->validate, &a->validate_count) ? -1 : 1;
+        return take_paths(cmd, "--validate", v, argc, argv, o->validate, &o->validate_count) ? -1 : 1;
     case OPT_OBJECTIVE:
-        if (tow_design_objective_parse(v, &a->objective) != 0) {
+        if (tow_design_objective_parse(v, &o->objective) != 0) {
             fprintf(stderr, "tow %s: --objective takes worst, mean or wins, found '%s'\n", cmd, v);
             return -1;
         }
         return 1;
     case OPT_FAMILY:
-        if (tow_design_family_parse(v, &a->family) != 0) {
+        if (tow_design_family_parse(v, &o->family) != 0) {
             fprintf(stderr, "tow %s: --family takes train, pulses or grid, found '%s'\n", cmd, v);
             return -1;
         }
@@ -96,27 +86,27 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
         return 1;
     case OPT_ARCHETYPES:
         if (cli_long(cmd, "--archetypes", v, 0, 10000, &n)) return -1;
-        a->archetypes = (int)n;
+        o->archetypes = (int)n;
         return 1;
     case OPT_EVALS:
         if (cli_long(cmd, "--evals", v, 1, 100000000L, &n)) return -1;
-        a->evals = n;
+        o->evals = n;
         return 1;
     case OPT_SEED:
         if (cli_long(cmd, "--seed", v, 0, 2147483647L, &n)) return -1;
-        a->seed = (unsigned long)n;
+        o->seed = (unsigned long)n;
         return 1;
     case OPT_PULSES: case OPT_KNOTS: case OPT_SLOTS: {
         long hi = c == OPT_PULSES ? TOW_DESIGN_PULSES_MAX : TOW_DESIGN_SHAPE_MAX;
         const char *opt = c == OPT_PULSES ? "--pulses" : c == OPT_KNOTS ? "--knots" : "--slots";
         if (cli_long(cmd, opt, v, 1, hi, &n)) return -1;
-        a->shape = (int)n;
+        o->shape = (int)n;
         a->shape_option = c == OPT_PULSES ? 'p' : c == OPT_KNOTS ? 'k' : 'g';
         return 1;
     }
     case OPT_VARIANTS:
         if (cli_long(cmd, "--variants", v, 0, TOW_DESIGN_VARIANTS_MAX, &n)) return -1;
-        a->variants = (int)n;
+        o->variants = (int)n;
         return 1;
     case OPT_GLOBAL:
         if (cli_double(cmd, "--global", v, &d)) return -1;
@@ -125,15 +115,15 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
                     cmd, v);
             return -1;
         }
-        a->global_fraction = d;
+        o->global_fraction = d;
         return 1;
     case OPT_LOCAL_STARTS:
         if (cli_long(cmd, "--local-starts", v, 1, TOW_DESIGN_STARTS_MAX + 1, &n)) return -1;
-        a->local_starts = (int)n;
+        o->local_starts = (int)n;
         return 1;
     case OPT_JOBS:
         if (cli_long(cmd, "--jobs", v, 1, 1024, &n)) return -1;
-        a->threads = (int)n;
+        o->threads = (int)n;
         return 1;
     case OPT_RULES: case OPT_NAME:
         if (!*v) {
@@ -141,8 +131,8 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
                     c == OPT_RULES ? "rules" : "name");
             return -1;
         }
-        if (c == OPT_RULES) a->rules = v;
-        else a->name = v;
+        if (c == OPT_RULES) a->rules = o->rules_path = v;
+        else o->name = v;
         return 1;
     case OPT_JSON:  a->json = 1;  return 1;
     case OPT_QUIET: a->quiet = 1; return 1;
@@ -158,94 +148,45 @@ int design_common_finish(const char *cmd, design_common *a)
         {'g', TOW_EXC_GRID, "--slots"}};
     for (int i = 0; i < 3; i++)
         if (a->shape_option == shapes[i].opt) {
-            if (a->family_given && a->family != shapes[i].family) {
+            if (a->family_given && a->job.family != shapes[i].family) {
                 fprintf(stderr, "tow %s: %s belongs to --family %s, not %s\n", cmd, shapes[i].name,
-                        tow_design_family_name(shapes[i].family), tow_design_family_name(a->family));
+                        tow_design_family_name(shapes[i].family), tow_design_family_name(a->job.family));
                 return -1;
             }
-            a->family = shapes[i].family;
+            a->job.family = shapes[i].family;
         }
     /* The name becomes a keyword argument in the file: keep it one plain token. */
-    for (const char *ch = a->name; *ch; ch++)
+    for (const char *ch = a->job.name; *ch; ch++)
         if (!((*ch >= 'A' && *ch <= 'Z') || (*ch >= 'a' && *ch <= 'z') ||
               (*ch >= '0' && *ch <= '9') || *ch == '_' || *ch == '-' || *ch == '.')) {
             fprintf(stderr, "tow %s: --name may hold only letters, digits, '_', '-' and '.'\n", cmd);
             return -1;
         }
-    if (!strcmp(a->name, "defaultmuscle")) {
+    if (!strcmp(a->job.name, "defaultmuscle")) {
         fprintf(stderr, "tow %s: --name defaultmuscle is SIMM's inherited-values muscle\n", cmd);
         return -1;
     }
     return 0;
 }
 
-/* Print diag's messages prefixed by the command, then empty it. */
-static void flush_diag(tow_diag_list *diag)
+int design_setup(const char *cmd, const design_common *a, tow_rules *rules, int *rules_loaded,
+                 tow_design_job *job)
 {
-    tow_diag_print(diag, stderr);
-    tow_diag_free(diag);
-}
-
-int design_load_fields(const char *cmd, const design_common *a, const tow_rules *rules,
-                       tow_design_field *train, tow_design_field *validate)
-{
-    char house[4096] = "";
-    int have_house = tow_rules_find_data("house.msl", house, sizeof house) == 0;
+    char prog[64];
+    snprintf(prog, sizeof prog, "tow %s", cmd);
+    memset(job, 0, sizeof *job);
+    *rules_loaded = tow_cli_load_rules(prog, a->rules, rules) == 0;
+    if (!*rules_loaded)
+        return 2;
     tow_diag_list diag = {0};
-    int rc = 0;
-    if (a->against_count == 0) {
-        rc = tow_design_field_add_archetypes(train, rules, a->archetypes >= 0
-                                                               ? a->archetypes
-                                                               : TOW_DESIGN_ARCHETYPES_DEFAULT, &diag);
-        if (rc == 0 && tow_design_field_add_shipped(train, rules, &diag) < 0)
-            rc = -1;
-    } else {
-        for (int i = 0; rc == 0 && i < a->against_count; i++)
-            rc = tow_design_field_add_path(train, rules, a->against[i], have_house ? house : NULL,
-                                           &diag);
-        if (rc == 0 && a->archetypes > 0)
-            rc = tow_design_field_add_archetypes(train, rules, a->archetypes, &diag);
-    }
-    for (int i = 0; rc == 0 && i < a->validate_count; i++)
-        rc = tow_design_field_add_path(validate, rules, a->validate[i], have_house ? house : NULL,
-                                       &diag);
-    flush_diag(&diag);
-    if (rc != 0)
-        return -1;
-    if (train->count == 0) {
+    int rc = tow_design_job_init(job, &a->job, rules, &diag);
+    tow_diag_print(&diag, stderr);
+    tow_diag_free(&diag);
+    if (rc == TOW_DESIGN_JOB_NO_OPPONENT)
         fprintf(stderr, "tow %s: no legal opponent to design against (give --against)\n", cmd);
-        return -1;
-    }
-    if (a->validate_count > 0 && validate->count == 0) {
+    else if (rc == TOW_DESIGN_JOB_NO_VALIDATE)
         fprintf(stderr, "tow %s: no legal entry in the --validate field\n", cmd);
-        return -1;
-    }
-    tow_design_field_finish(train);
-    tow_design_field_finish(validate);
-    return 0;
-}
-
-void design_problem(const design_common *a, const tow_design_space *space,
-                    const tow_design_field *field, tow_design_problem *pb)
-{
-    memset(pb, 0, sizeof *pb);
-    pb->space = space;
-    pb->opponents = field->entries;
-    pb->opponent_count = field->count;
-    pb->objective = a->objective;
-    pb->variants = a->variants;
-    pb->variant_seed = (uint64_t)a->seed;
-    pb->threads = a->threads;
-    pb->name = a->name;
-}
-
-void design_search_options(const design_common *a, tow_design_options *opt)
-{
-    tow_design_options_default(opt);
-    opt->evals = a->evals;
-    opt->seed = a->seed;
-    opt->global_fraction = a->global_fraction;
-    opt->local_starts = a->local_starts;
+    return rc ? 2 : 0;
 }
 
 void design_common_usage(FILE *out)
@@ -286,13 +227,6 @@ void design_common_usage(FILE *out)
         TOW_DESIGN_VARIANTS_DEFAULT, TOW_DESIGN_VARIANTS_MAX, TOW_DESIGN_LOCAL_STARTS_DEFAULT);
 }
 
-double design_now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 void design_progress_init(design_progress *p, const char *prefix)
 {
     memset(p, 0, sizeof *p);
@@ -304,7 +238,7 @@ void design_progress_init(design_progress *p, const char *prefix)
 void design_on_progress(const tow_design_progress *p, void *ctx)
 {
     design_progress *ps = ctx;
-    double t = design_now_s();
+    double t = tow_design_now_s();
     long tenth = p->budget > 0 ? 10 * p->evals / p->budget : 0;
     int stage_changed = ps->last_stage != p->stage;
     if (ps->tty ? !(stage_changed || t - ps->last_s >= 0.2)

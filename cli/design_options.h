@@ -1,5 +1,5 @@
 /* design_options.h - the options `tow design` and `tow metagame` share, the
- * fields they load and the progress line (cli/design_options.c). The
+ * setup they share and the progress line (cli/design_options.c). The
  * commands only parse and print; the work is design/tow_design.h's. */
 #ifndef TOW_DESIGN_OPTIONS_H
 #define TOW_DESIGN_OPTIONS_H
@@ -9,29 +9,13 @@
 
 #include "tow_design.h"
 
-#define DESIGN_PATHS_MAX 256        /* --against or --validate paths */
-
-/* Options of the search and its fields. */
+/* Options of the search and its fields: the job's (design/tow_design.h) and
+ * how the command shows it. */
 typedef struct {
-    const char *against[DESIGN_PATHS_MAX]; /* training opponents: files and folders */
-    int against_count;          /* 0: the default training population */
-    int archetypes;             /* --archetypes N: generated archetypes to add (-1: the
-                                   default, 24 with the default population, 0 with --against) */
-    const char *validate[DESIGN_PATHS_MAX]; /* --validate: a field never trained on */
-    int validate_count;
-    tow_design_objective objective; /* --objective */
-    long evals;                 /* --evals: search budget */
-    unsigned long seed;         /* --seed */
-    tow_design_family family;   /* --family */
+    tow_design_job_options job; /* fields, objective, budget, seed, family, ... */
     int family_given;           /* 1 when --family was given */
-    int shape;                  /* --pulses, --knots or --slots (0: the family's default) */
-    char shape_option;          /* 'p', 'k' or 'g' for the option that set shape, else 0 */
-    int variants;               /* --variants: perturbed copies per candidate */
-    double global_fraction;     /* --global: ISRES share of the budget */
-    int local_starts;           /* --local-starts */
+    char shape_option;          /* 'p', 'k' or 'g' for the option that set job.shape, else 0 */
     const char *rules;          /* --rules FILE, or NULL for the default */
-    const char *name;           /* --name: muscle name (stem in the metagame) */
-    int threads;                /* --jobs */
     int json;                   /* --json */
     int quiet;                  /* --quiet: no progress line */
 } design_common;
@@ -51,17 +35,12 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
 /* After parsing: the family a shape option implies, name checks. 0 or -1. */
 int design_common_finish(const char *cmd, design_common *a);
 
-/* The training field (the default population without --against) and the
- * validation field, finished. Warnings printed. 0, or -1 after printing why. */
-int design_load_fields(const char *cmd, const design_common *a, const tow_rules *rules,
-                       tow_design_field *train, tow_design_field *validate);
-
-/* The problem over a field: space, field, objective, variants, seed, threads. */
-void design_problem(const design_common *a, const tow_design_space *space,
-                    const tow_design_field *field, tow_design_problem *pb);
-
-/* The search options of the arguments (budget, seed, global share, starts). */
-void design_search_options(const design_common *a, tow_design_options *opt);
+/* The shared setup of `tow design` and `tow metagame`: the rules and the job
+ * (space, fields, problem, search options), warnings and errors printed.
+ * 0, or the exit status 2 (free rules and job in either case: rules only
+ * when it loaded, *rules_loaded says). */
+int design_setup(const char *cmd, const design_common *a, tow_rules *rules, int *rules_loaded,
+                 tow_design_job *job);
 
 /* The option lines of the shared options for --help. */
 void design_common_usage(FILE *out);
@@ -78,8 +57,5 @@ typedef struct {
 
 void design_progress_init(design_progress *p, const char *prefix);
 void design_on_progress(const tow_design_progress *p, void *ctx);
-
-/* Monotonic seconds (reports only, never a file). */
-double design_now_s(void);
 
 #endif

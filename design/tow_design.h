@@ -22,6 +22,11 @@
  *   design_population.c  the archetypes: what a strong class submits, generated from
  *                        the rules
  *   design_metagame.c    iterated best responses over a population
+ *   design_job.c         the setup `tow design` and `tow metagame` share, and the design
+ *                        search with its sensitivity and validation
+ *   design_report.c      the designed entry's comment, the text and JSON reports
+ *   design_plot.c        the sensitivity bar chart
+ *   metagame_report.c    the metagame's tables, files and margins plot
  * docs/design.md explains the choices and the traps.
  *
  * Determinism, and the seam for another backend: every batch of matches is one
@@ -29,13 +34,17 @@
  * fixed order; the only random numbers come from the user's seed (ISRES,
  * the perturbation signs). So a seed gives the same file whatever the
  * thread count, and a backend that plays a batch elsewhere (MPI) gives the
- * same bits as long as it fills the same slots. Nothing here prints. */
+ * same bits as long as it fills the same slots. Nothing here prints but the
+ * reports at the end, into the stream their caller gives. */
 #ifndef TOW_DESIGN_H
 #define TOW_DESIGN_H
 
+#include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "tow_bracket.h"
+#include "tow_plot.h"
 #include "tow_rules.h"
 
 /* ---- Parameterization (design_space.c, design_excitation.c) ---- */
@@ -547,5 +556,137 @@ int tow_metagame_run(tow_design_field *pop, const tow_design_problem *template,
                      void *ctx, tow_metagame_result *out, tow_diag_list *diag);
 
 void tow_metagame_result_free(tow_metagame_result *r);
+
+/* ---- A design job: the setup `tow design` and `tow metagame` share (design_job.c) ---- */
+
+#define TOW_DESIGN_PATHS_MAX 256    /* --against or --validate paths */
+
+/* What a job is asked for (the front ends' options, parsed). */
+typedef struct {
+    const char *against[TOW_DESIGN_PATHS_MAX]; /* training opponents: files and folders */
+    int against_count;          /* 0: the default training population */
+    int archetypes;             /* generated archetypes to add (-1: the default,
+                                   TOW_DESIGN_ARCHETYPES_DEFAULT without against, 0 with) */
+    const char *validate[TOW_DESIGN_PATHS_MAX]; /* a field never trained on */
+    int validate_count;
+    tow_design_objective objective; /* what the search maximizes */
+    long evals;                 /* search budget, evaluations */
+    unsigned long seed;         /* the variants' signs and ISRES */
+    tow_design_family family;   /* the excitation family */
+    int shape;                  /* pulses, knots or slots of the family (0: its default) */
+    int variants;               /* perturbed copies per candidate */
+    double global_fraction;     /* ISRES share of the budget */
+    int local_starts;           /* starts of the successive halving */
+    const char *rules_path;     /* the rules file as given (NULL: the shipped one), for reports */
+    const char *name;           /* the muscle's name (the name stem in the metagame) */
+    int threads;                /* matches of one batch in parallel */
+} tow_design_job_options;
+
+/* The defaults of `tow design`: worst case, TOW_DESIGN_EVALS_DEFAULT, seed 1,
+ * the train family, all cores. */
+void tow_design_job_options_default(tow_design_job_options *o);
+
+/* The space, the fields and the problem of a job. problem points into the
+ * job itself (space, train), so a job is not moved after tow_design_job_init. */
+typedef struct {
+    tow_design_space space;     /* the rules' design space for the family */
+    tow_design_field train;     /* the training field, finished */
+    tow_design_field validate;  /* the validation field, finished (count 0: none) */
+    tow_design_problem problem; /* the search's problem over train */
+    tow_design_options search;  /* budget, seed, global share, starts */
+} tow_design_job;
+
+#define TOW_DESIGN_JOB_FAILED (-1)      /* diag says why */
+#define TOW_DESIGN_JOB_NO_OPPONENT (-2) /* no legal opponent in the training field */
+#define TOW_DESIGN_JOB_NO_VALIDATE (-3) /* validation paths given, no legal entry in them */
+
+/* Set up a job: the space, the training field (the default population
+ * without against), the validation field, the problem and the search
+ * options. Warnings go to diag. 0, or one of the codes above; free the job
+ * in every case. */
+int tow_design_job_init(tow_design_job *job, const tow_design_job_options *o,
+                        const tow_rules *rules, tow_diag_list *diag);
+void tow_design_job_free(tow_design_job *job);
+
+/* A muscle file (exactly one muscle) as a design point of the job's space,
+ * moved into the rules' ranges. Returns how many variables were moved (>= 0),
+ * -1 when the file does not load as one muscle (diag), or -2 when it cannot
+ * be a point of the space (why says so). */
+int tow_design_job_start_point(const tow_design_job *job, const char *path,
+                               tow_design_point *p, char *why, size_t why_size,
+                               tow_diag_list *diag);
+
+/* What `tow design` reports about a search: the answer, its sensitivity and
+ * its pulls against the validation field. */
+typedef struct {
+    tow_design_result *res;     /* the search's answer (owned) */
+    tow_design_sensitivity rows[TOW_DESIGN_VARS_MAX]; /* space.var_count rows */
+    long sensitivity_evals;     /* evaluations the table used */
+    tow_design_eval validation; /* the answer as written against job->validate */
+    int have_validation;        /* 1 when validation holds something */
+    double search_s;            /* wall time of the search, s (reports only, never a file) */
+} tow_design_outcome;
+
+#define TOW_DESIGN_RUN_FAILED (-1)  /* the search failed (diag) */
+#define TOW_DESIGN_RUN_MEMORY (-2)  /* out of memory */
+
+/* Run the job's search (job->search, with its starts and progress), then the
+ * sensitivity table and the validation. 0 or a code above; free the outcome
+ * in every case. */
+int tow_design_job_run(const tow_design_job *job, tow_design_outcome *out, tow_diag_list *diag);
+void tow_design_outcome_free(tow_design_outcome *out);
+
+/* Monotonic seconds (for reports, never for a file). */
+double tow_design_now_s(void);
+
+/* ---- What `tow design` writes and shows (design_report.c, design_plot.c) ---- */
+
+#define TOW_DESIGN_ACTIVE_TOL 1e-3  /* a constraint within this fraction of its limit is
+                                       active (a finite local search stops near, not on, a
+                                       limit); a variable within this fraction of its range
+                                       from a bound is at the bound */
+
+typedef struct {
+    const char *out;            /* the entry file (named in the comment and the reports) */
+    const char *plot;           /* the sensitivity plot's prefix, or NULL */
+    const tow_rules *rules;     /* the rules judged by */
+    const tow_design_job_options *opt; /* what was asked */
+    const tow_design_job *job;  /* the space, the fields, the problem */
+    const tow_design_outcome *outcome; /* what the search found */
+    const tow_check_report *check; /* the written file's check (for the reports) */
+} tow_design_report;
+
+/* The comment for the top of the entry (caller frees): objective against
+ * each opponent, active constraints, how it was found, seed and budget.
+ * Deterministic: nothing from the clock or the thread count. NULL on memory. */
+char *tow_design_report_comment(const tow_design_report *r);
+
+/* The text report, printed to out. */
+void tow_design_report_text(const tow_design_report *r, FILE *out);
+
+/* The JSON report (caller frees), or NULL when out of memory. */
+char *tow_design_report_json(const tow_design_report *r);
+
+/* The sensitivity table as a bar chart PREFIX.png and PREFIX.svg (an
+ * existing file kept as a numbered backup). 0, or -1 after printing why. */
+int tow_design_plot_sensitivity(const tow_design_report *r, const char *prefix);
+
+/* ---- What `tow metagame` shows and writes (metagame_report.c) ---- */
+
+/* The header line and one row of the per-round table (text). */
+void tow_metagame_table_header(FILE *out);
+void tow_metagame_table_row(FILE *out, const tow_metagame_round *r, const tow_design_field *pop);
+
+/* The top `top` standings after a round (0: all). */
+void tow_metagame_standings(FILE *out, const tow_metagame_round *r, const tow_design_field *pop,
+                            int top);
+
+/* Write the folder dir: rounds.txt, rounds.csv, standings.txt, metagame.json,
+ * population/NN_ID.msl for every member of the final population and (when
+ * plot) margins.png and margins.svg. mode and o say what was played. 0, or
+ * -1 with the reason in diag (or printed, for the plot). */
+int tow_metagame_write(const char *dir, int plot, tow_metagame_mode mode,
+                       const tow_design_job_options *o, const tow_metagame_result *res,
+                       const tow_design_field *pop, tow_diag_list *diag);
 
 #endif

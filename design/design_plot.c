@@ -1,18 +1,19 @@
 /* design_plot.c - the sensitivity of the design's objective to each
- * variable as a bar chart (design_output.h), through plot_render.
+ * variable as a bar chart (tow_design.h), through plot_render.
  *
  * One pair of bars per variable: the objective change (mm) when it moves by
  * -5 % and +5 %. A move that is not possible (a bound, a broken rule, a zero
  * value) has no bar and is marked under the axis, so the active limits show
  * as missing bars on one side. */
-#include "design_output.h"
+#include "tow_design.h"
 #include "tow_plot.h"
 
 #include <stdlib.h>
 
-int design_plot_sensitivity(const design_report *r, const char *prefix)
+int tow_design_plot_sensitivity(const tow_design_report *r, const char *prefix)
 {
-    const tow_design_space *sp = r->pb->space;
+    const tow_design_space *sp = &r->job->space;
+    const tow_design_sensitivity *rows = r->outcome->rows;
     plot_session ps;
     if (plot_begin(&ps, "design"))
         return -1;
@@ -28,10 +29,10 @@ int design_plot_sensitivity(const design_report *r, const char *prefix)
     }
     /* index, name, change at -5 % and +5 % in mm ("NaN": not possible). */
     for (int i = 0; i < sp->var_count; i++) {
-        fprintf(d, "%d \"%s\"", i, r->rows[i].name);
+        fprintf(d, "%d \"%s\"", i, rows[i].name);
         for (int k = 0; k < 2; k++) {
-            if (r->rows[i].status[k] == TOW_SENS_LEGAL)
-                fprintf(d, " %.9g", 1000.0 * r->rows[i].delta[k]);
+            if (rows[i].status[k] == TOW_SENS_LEGAL)
+                fprintf(d, " %.9g", 1000.0 * rows[i].delta[k]);
             else
                 fprintf(d, " NaN");
         }
@@ -46,8 +47,8 @@ int design_plot_sensitivity(const design_report *r, const char *prefix)
         goto out;
     fprintf(f, "set title 'sensitivity of the %s objective (%s, %d opponents): change when one "
                "variable moves by 5 %%'\n",
-            tow_design_objective_name(r->args->c.objective), tow_design_family_name(sp->family),
-            r->res->best_eval.opponent_count);
+            tow_design_objective_name(r->opt->objective), tow_design_family_name(sp->family),
+            r->outcome->res->best_eval.opponent_count);
     fputs("set grid ytics\nset ylabel 'objective change (mm)'\nset style data histograms\n"
           "set style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
           "set boxwidth 0.9\nset xtics rotate by -45 scale 0 font ',8'\nset key top right\n"

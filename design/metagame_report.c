@@ -1,22 +1,21 @@
-/* metagame_output.c - the tables, files and plot of `tow metagame`
- * (metagame_output.h). Everything written is built from the result alone
+/* metagame_report.c - the tables, files and plot of `tow metagame`
+ * (tow_design.h). Everything written is built from the result alone
  * (nothing from the clock), so a seed gives the same folder. */
-#include "metagame_output.h"
+#include "tow_design.h"
 #include "tow_plot.h"
 
-#include <jansson.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-void metagame_table_header(FILE *out)
+void tow_metagame_table_header(FILE *out)
 {
     fprintf(out, "%5s  %-24s %6s %7s %11s %11s  %-24s %11s %11s %7s  %s\n", "round", "design",
             "before", "wins", "worst_mm", "mean_mm", "worst_against", "prev_vs_mm",
             "objective", "evals", "status");
 }
 
-void metagame_table_row(FILE *out, const tow_metagame_round *r, const tow_design_field *pop)
+void tow_metagame_table_row(FILE *out, const tow_metagame_round *r, const tow_design_field *pop)
 {
     char prev[32];
     if (isnan(r->previous_vs_new_m))
@@ -29,7 +28,7 @@ void metagame_table_row(FILE *out, const tow_metagame_round *r, const tow_design
             prev, r->objective, r->evals, r->ok ? "ok" : "FAILED");
 }
 
-void metagame_standings(FILE *out, const tow_metagame_round *r, const tow_design_field *pop,
+void tow_metagame_standings(FILE *out, const tow_metagame_round *r, const tow_design_field *pop,
                         int top)
 {
     int n = top > 0 && top < r->standing_count ? top : r->standing_count;
@@ -45,7 +44,7 @@ void metagame_standings(FILE *out, const tow_metagame_round *r, const tow_design
     }
 }
 
-static char *rounds_text(const metagame_args *a, const tow_metagame_result *res,
+static char *rounds_text(tow_metagame_mode mode, const tow_design_job_options *o, const tow_metagame_result *res,
                          const tow_design_field *pop)
 {
     char *buf = NULL;
@@ -58,11 +57,11 @@ static char *rounds_text(const metagame_args *a, const tow_metagame_result *res,
                "worst_mm / mean_mm: the round's design as written against the members before it;\n"
                "prev_vs_mm: the previous round's design against it (negative: the new one wins);\n"
                "status ok: it beats every member before it.\n\n",
-            res->round_count, tow_metagame_mode_name(a->mode), res->initial_count, a->c.evals,
-            a->c.seed, a->c.variants);
-    metagame_table_header(f);
+            res->round_count, tow_metagame_mode_name(mode), res->initial_count, o->evals, o->seed,
+            o->variants);
+    tow_metagame_table_header(f);
     for (int i = 0; i < res->round_count; i++)
-        metagame_table_row(f, &res->rounds[i], pop);
+        tow_metagame_table_row(f, &res->rounds[i], pop);
     if (fclose(f)) {
         free(buf);
         return NULL;
@@ -98,7 +97,7 @@ static char *standings_text(const tow_metagame_result *res, const tow_design_fie
     if (!f)
         return NULL;
     for (int i = 0; i < res->round_count; i++) {
-        metagame_standings(f, &res->rounds[i], pop, 0);
+        tow_metagame_standings(f, &res->rounds[i], pop, 0);
         fputc('\n', f);
     }
     if (fclose(f)) {
@@ -108,60 +107,60 @@ static char *standings_text(const tow_metagame_result *res, const tow_design_fie
     return buf;
 }
 
-static char *result_json(const metagame_args *a, const tow_metagame_result *res,
-                         const tow_design_field *pop)
+#define SET(o, k, v) tow_json_set(&b, (o), (k), (v))
+#define ADD(a, v) tow_json_append(&b, (a), (v))
+
+static void round_json(tow_json *bp, json_t *x, const tow_metagame_round *r,
+                       const tow_design_field *pop)
 {
-    json_t *o = json_object();
-    json_object_set_new(o, "mode", json_string(tow_metagame_mode_name(a->mode)));
-    json_object_set_new(o, "seed", json_integer((json_int_t)a->c.seed));
-    json_object_set_new(o, "evals_per_round", json_integer(a->c.evals));
-    json_object_set_new(o, "variants", json_integer(a->c.variants));
-    json_object_set_new(o, "initial_count", json_integer(res->initial_count));
-    json_t *members = json_array();
-    for (int i = 0; i < pop->count; i++) {
-        json_t *m = json_object();
-        json_object_set_new(m, "id", json_string(pop->entries[i].id));
-        json_object_set_new(m, "source", json_string(pop->sources[i]));
-        json_array_append_new(members, m);
+    tow_json b = {0};
+    SET(x, "round", json_integer(r->round));
+    SET(x, "design", json_string(pop->entries[r->member].id));
+    SET(x, "before", json_integer(r->before_count));
+    SET(x, "ok", json_boolean(r->ok));
+    SET(x, "wins", json_integer(r->wins));
+    SET(x, "worst_pull_m", json_real(r->worst_pull_m));
+    SET(x, "mean_pull_m", json_real(r->mean_pull_m));
+    SET(x, "worst_against", json_string(pop->entries[r->worst_opponent].id));
+    SET(x, "previous_vs_new_m",
+        isnan(r->previous_vs_new_m) ? json_null() : json_real(r->previous_vs_new_m));
+    SET(x, "objective", json_real(r->objective));
+    SET(x, "evals", json_integer(r->evals));
+    json_t *st = SET(x, "standings", tow_json_array(&b));
+    for (int k = 0; k < r->standing_count; k++) {
+        const tow_metagame_standing *s = &r->standings[k];
+        json_t *y = ADD(st, tow_json_object(&b));
+        SET(y, "rank", json_integer(s->rank));
+        SET(y, "member", json_string(pop->entries[s->member].id));
+        SET(y, "points", json_real(s->points));
+        SET(y, "wins", json_integer(s->wins));
+        SET(y, "worst_pull_m", json_real(s->worst_pull_m));
+        SET(y, "mean_pull_m", json_real(s->mean_pull_m));
     }
-    json_object_set_new(o, "population", members);
-    json_t *rounds = json_array();
-    for (int i = 0; i < res->round_count; i++) {
-        const tow_metagame_round *r = &res->rounds[i];
-        json_t *x = json_object();
-        json_object_set_new(x, "round", json_integer(r->round));
-        json_object_set_new(x, "design", json_string(pop->entries[r->member].id));
-        json_object_set_new(x, "before", json_integer(r->before_count));
-        json_object_set_new(x, "ok", json_boolean(r->ok));
-        json_object_set_new(x, "wins", json_integer(r->wins));
-        json_object_set_new(x, "worst_pull_m", json_real(r->worst_pull_m));
-        json_object_set_new(x, "mean_pull_m", json_real(r->mean_pull_m));
-        json_object_set_new(x, "worst_against", json_string(pop->entries[r->worst_opponent].id));
-        json_object_set_new(x, "previous_vs_new_m",
-                            isnan(r->previous_vs_new_m) ? json_null() : json_real(r->previous_vs_new_m));
-        json_object_set_new(x, "objective", json_real(r->objective));
-        json_object_set_new(x, "evals", json_integer(r->evals));
-        json_t *st = json_array();
-        for (int k = 0; k < r->standing_count; k++) {
-            const tow_metagame_standing *s = &r->standings[k];
-            json_t *y = json_object();
-            json_object_set_new(y, "rank", json_integer(s->rank));
-            json_object_set_new(y, "member", json_string(pop->entries[s->member].id));
-            json_object_set_new(y, "points", json_real(s->points));
-            json_object_set_new(y, "wins", json_integer(s->wins));
-            json_object_set_new(y, "worst_pull_m", json_real(s->worst_pull_m));
-            json_object_set_new(y, "mean_pull_m", json_real(s->mean_pull_m));
-            json_array_append_new(st, y);
-        }
-        json_object_set_new(x, "standings", st);
-        json_array_append_new(rounds, x);
-    }
-    json_object_set_new(o, "rounds", rounds);
-    char *text = json_dumps(o, JSON_INDENT(2) | JSON_REAL_PRECISION(12));
-    json_decref(o);
-    return text;
+    bp->failed |= b.failed;
 }
 
+static char *result_json(tow_metagame_mode mode, const tow_design_job_options *o,
+                         const tow_metagame_result *res, const tow_design_field *pop)
+{
+    tow_json b = {0};
+    json_t *root = tow_json_object(&b);
+    SET(root, "mode", json_string(tow_metagame_mode_name(mode)));
+    SET(root, "seed", json_integer((json_int_t)o->seed));
+    SET(root, "evals_per_round", json_integer(o->evals));
+    SET(root, "variants", json_integer(o->variants));
+    SET(root, "initial_count", json_integer(res->initial_count));
+    json_t *members = SET(root, "population", tow_json_array(&b));
+    for (int i = 0; i < pop->count; i++) {
+        json_t *m = ADD(members, tow_json_object(&b));
+        SET(m, "id", json_string(pop->entries[i].id));
+        SET(m, "source", json_string(pop->sources[i]));
+    }
+    json_t *rounds = SET(root, "rounds", tow_json_array(&b));
+    for (int i = 0; i < res->round_count; i++)
+        round_json(&b, ADD(rounds, tow_json_object(&b)), &res->rounds[i], pop);
+    return tow_json_dump(&b, root, JSON_INDENT(2) | JSON_REAL_PRECISION(12));
+}
 /* The margins plot, margins.png and margins.svg in the output folder
  * (atomic, in its manifest, like every other file there). */
 static int write_plot(const tow_metagame_result *res, const tow_design_field *pop,
@@ -223,7 +222,7 @@ out:
 static int put(tow_outdir *d, const char *name, char *text, tow_diag_list *diag)
 {
     if (!text) {
-        fprintf(stderr, "tow metagame: out of memory\n");
+        tow_diag_add(diag, TOW_DIAG_ERROR, tow_outdir_path(d), 0, "%s: out of memory", name);
         return -1;
     }
     int rc = tow_outdir_write(d, name, text, strlen(text), diag);
@@ -231,32 +230,30 @@ static int put(tow_outdir *d, const char *name, char *text, tow_diag_list *diag)
     return rc;
 }
 
-int metagame_write(const metagame_args *a, const tow_metagame_result *res,
-                   const tow_design_field *pop)
+int tow_metagame_write(const char *path, int plot, tow_metagame_mode mode,
+                       const tow_design_job_options *o, const tow_metagame_result *res,
+                       const tow_design_field *pop, tow_diag_list *diag)
 {
-    tow_diag_list diag = {0};
-    tow_outdir *dir = tow_outdir_open(a->out, 1, &diag);
-    tow_outdir *sub = dir ? tow_outdir_sub(dir, "population", &diag) : NULL;
+    tow_outdir *dir = tow_outdir_open(path, 1, diag);
+    tow_outdir *sub = dir ? tow_outdir_sub(dir, "population", diag) : NULL;
     int rc = sub ? 0 : -1;
     if (rc == 0)
-        rc = put(dir, "rounds.txt", rounds_text(a, res, pop), &diag);
+        rc = put(dir, "rounds.txt", rounds_text(mode, o, res, pop), diag);
     if (rc == 0)
-        rc = put(dir, "rounds.csv", rounds_csv(res, pop), &diag);
+        rc = put(dir, "rounds.csv", rounds_csv(res, pop), diag);
     if (rc == 0)
-        rc = put(dir, "standings.txt", standings_text(res, pop), &diag);
+        rc = put(dir, "standings.txt", standings_text(res, pop), diag);
     if (rc == 0)
-        rc = put(dir, "metagame.json", result_json(a, res, pop), &diag);
+        rc = put(dir, "metagame.json", result_json(mode, o, res, pop), diag);
     for (int i = 0; rc == 0 && i < pop->count; i++) {
         char name[TOW_ENTRY_ID_MAX + 16];
         snprintf(name, sizeof name, "%02d_%s.msl", i + 1, pop->entries[i].id);
-        rc = tow_outdir_write(sub, name, pop->texts[i], strlen(pop->texts[i]), &diag);
+        rc = tow_outdir_write(sub, name, pop->texts[i], strlen(pop->texts[i]), diag);
     }
-    if (rc == 0 && a->plot)
-        rc = write_plot(res, pop, dir, &diag);
+    if (rc == 0 && plot)
+        rc = write_plot(res, pop, dir, diag);
     if (rc == 0)
-        rc = tow_outdir_finish(dir, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+        rc = tow_outdir_finish(dir, diag);
     tow_outdir_close(sub);
     tow_outdir_close(dir);
     return rc;

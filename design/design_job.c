@@ -1,0 +1,148 @@
+/* design_job.c - the setup `tow design` and `tow metagame` share, and the
+ * search of `tow design` with what its reports need (tow_design.h): the
+ * front ends parse options into a tow_design_job_options and print. */
+#include "tow_design.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+void tow_design_job_options_default(tow_design_job_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->archetypes = -1;
+    o->objective = TOW_DESIGN_OBJ_WORST;
+    o->evals = TOW_DESIGN_EVALS_DEFAULT;
+    o->seed = 1;
+    o->family = TOW_EXC_TRAIN;
+    o->variants = TOW_DESIGN_VARIANTS_DEFAULT;
+    tow_design_options d;
+    tow_design_options_default(&d);
+    o->global_fraction = d.global_fraction;
+    o->local_starts = d.local_starts;
+    o->name = "designed";
+    o->threads = tow_match_default_threads();
+}
+
+/* The training and validation fields: the default population (archetypes
+ * and the shipped designs) without against, else the paths given. */
+static int load_fields(tow_design_job *job, const tow_design_job_options *o,
+                       const tow_rules *rules, tow_diag_list *diag)
+{
+    char house[4096] = "";
+    const char *h = tow_rules_find_data("house.msl", house, sizeof house) == 0 ? house : NULL;
+    int rc = 0;
+    if (o->against_count == 0) {
+        int n = o->archetypes >= 0 ? o->archetypes : TOW_DESIGN_ARCHETYPES_DEFAULT;
+        rc = tow_design_field_add_archetypes(&job->train, rules, n, diag);
+        if (rc == 0 && tow_design_field_add_shipped(&job->train, rules, diag) < 0)
+            rc = -1;
+    } else {
+        for (int i = 0; rc == 0 && i < o->against_count; i++)
+            rc = tow_design_field_add_path(&job->train, rules, o->against[i], h, diag);
+        if (rc == 0 && o->archetypes > 0)
+            rc = tow_design_field_add_archetypes(&job->train, rules, o->archetypes, diag);
+    }
+    for (int i = 0; rc == 0 && i < o->validate_count; i++)
+        rc = tow_design_field_add_path(&job->validate, rules, o->validate[i], h, diag);
+    if (rc != 0)
+        return TOW_DESIGN_JOB_FAILED;
+    if (job->train.count == 0)
+        return TOW_DESIGN_JOB_NO_OPPONENT;
+    if (o->validate_count > 0 && job->validate.count == 0)
+        return TOW_DESIGN_JOB_NO_VALIDATE;
+    tow_design_field_finish(&job->train);
+    tow_design_field_finish(&job->validate);
+    return 0;
+}
+
+int tow_design_job_init(tow_design_job *job, const tow_design_job_options *o,
+                        const tow_rules *rules, tow_diag_list *diag)
+{
+    memset(job, 0, sizeof *job);
+    tow_design_field_init(&job->train);
+    tow_design_field_init(&job->validate);
+    if (tow_design_space_init(&job->space, rules, o->family, o->shape, diag) != 0)
+        return TOW_DESIGN_JOB_FAILED;
+    int rc = load_fields(job, o, rules, diag);
+    if (rc != 0)
+        return rc;
+    tow_design_problem *pb = &job->problem;
+    pb->space = &job->space;
+    pb->opponents = job->train.entries;
+    pb->opponent_count = job->train.count;
+    pb->objective = o->objective;
+    pb->variants = o->variants;
+    pb->variant_seed = (uint64_t)o->seed;
+    pb->threads = o->threads;
+    pb->name = o->name;
+    tow_design_options_default(&job->search);
+    job->search.evals = o->evals;
+    job->search.seed = o->seed;
+    job->search.global_fraction = o->global_fraction;
+    job->search.local_starts = o->local_starts;
+    return 0;
+}
+
+void tow_design_job_free(tow_design_job *job)
+{
+    tow_design_field_free(&job->train);
+    tow_design_field_free(&job->validate);
+}
+
+int tow_design_job_start_point(const tow_design_job *job, const char *path,
+                               tow_design_point *p, char *why, size_t why_size,
+                               tow_diag_list *diag)
+{
+    tow_muscle start;
+    if (tow_entry_load_one(path, &start, diag) != 0)
+        return -1;
+    int moved = tow_design_point_from_model(&job->space, &start, p, why, why_size);
+    tow_muscle_free(&start);
+    return moved < 0 ? -2 : moved;
+}
+
+double tow_design_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int tow_design_job_run(const tow_design_job *job, tow_design_outcome *out, tow_diag_list *diag)
+{
+    memset(out, 0, sizeof *out);
+    if (!(out->res = calloc(1, sizeof *out->res)))
+        return TOW_DESIGN_RUN_MEMORY;
+    double t0 = tow_design_now_s();
+    int run = tow_design_run(&job->problem, &job->search, out->res, diag);
+    out->search_s = tow_design_now_s() - t0;
+    if (run != 0)
+        return TOW_DESIGN_RUN_FAILED;
+    out->sensitivity_evals = tow_design_sensitivity_table(&job->problem, &out->res->best,
+                                                          out->res->best_eval.objective, out->rows);
+    if (out->sensitivity_evals < 0)
+        return TOW_DESIGN_RUN_MEMORY;
+    if (job->validate.count == 0)
+        return 0;
+    /* The answer as written (no variants: the file itself, as a tournament
+     * would play it) against the field it never trained on. */
+    tow_design_problem pb = job->problem;
+    pb.opponents = job->validate.entries;
+    pb.opponent_count = job->validate.count;
+    pb.variants = 0;
+    if (tow_design_evaluate(&pb, &out->res->best, &out->validation) != 0)
+        return TOW_DESIGN_RUN_MEMORY;
+    out->have_validation = 1;
+    return 0;
+}
+
+void tow_design_outcome_free(tow_design_outcome *out)
+{
+    if (out->have_validation)
+        tow_design_eval_free(&out->validation);
+    if (out->res)
+        tow_design_result_free(out->res);
+    free(out->res);
+    memset(out, 0, sizeof *out);
+}
