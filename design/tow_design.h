@@ -27,6 +27,8 @@
  *   design_report.c      the designed entry's comment, the text and JSON reports
  *   design_plot.c        the sensitivity bar chart
  *   metagame_report.c    the metagame's tables, files and margins plot
+ *   ratio_study.c        the lab's isometric and isokinetic experiments: runs, tables, files
+ *   sweep_study.c        one design parameter of an entry against an opponent
  * docs/design.md explains the choices and the traps.
  *
  * Determinism, and the seam for another backend: every batch of matches is one
@@ -44,6 +46,7 @@
 #include <stdio.h>
 
 #include "tow_bracket.h"
+#include "tow_experiment.h"
 #include "tow_plot.h"
 #include "tow_rules.h"
 
@@ -688,5 +691,132 @@ void tow_metagame_standings(FILE *out, const tow_metagame_round *r, const tow_de
 int tow_metagame_write(const char *dir, int plot, tow_metagame_mode mode,
                        const tow_design_job_options *o, const tow_metagame_result *res,
                        const tow_design_field *pop, tow_diag_list *diag);
+
+/* ---- The lab's exploration experiments as studies (ratio_study.c, sweep_study.c) ----
+ * `tow isometric`, `tow isokinetic` and `tow sweep`: the runs are
+ * engine/experiment.c's; a study loads the muscles, runs them, and lays out
+ * what the commands show and write (tables, CSV, .mot text, figures). */
+
+#define TOW_RATIO_STUDY_MAX 32      /* ratios of one study */
+
+/* What a ratio study is asked for. */
+typedef struct {
+    const char *name;           /* "isometric" or "isokinetic": names the files and the table */
+    const char *muscle_file;    /* base muscle (one muscle, or the second of two), or NULL for
+                                   the built-in one (tow_experiment_base_muscle) */
+    double ratios[TOW_RATIO_STUDY_MAX]; /* lsT / l0 values, positive, none repeated */
+    int ratio_count;
+    tow_ratio_options opt;      /* motion, sum, passive, duration, tolerances */
+} tow_ratio_study_options;
+
+/* The defaults of `tow isometric` (isometric = 1: block held at 0, ratios
+ * 0.5,1,2,4,8) or `tow isokinetic` (0: from -0.05 m at 0.1 m/s, ratios 0.5,1,2). */
+void tow_ratio_study_defaults(tow_ratio_study_options *o, const char *name, int isometric);
+
+/* Options a study cannot run with (non-positive tolerances, lengths or
+ * durations, a block that would leave the path): 0, or -1 with the message
+ * (without the command's name) in msg. */
+int tow_ratio_study_check(const tow_ratio_study_options *o, char *msg, size_t size);
+
+typedef struct {
+    tow_ratio_study_options opt; /* a copy of what was asked */
+    tow_muscle base;            /* the base muscle (owned) */
+    tow_ratio_result res[TOW_RATIO_STUDY_MAX]; /* res[0 .. done - 1] (owned) */
+    int done;                   /* ratios run */
+} tow_ratio_study;
+
+/* Load the base muscle. 0, or -1 (diag). Free the study in every case. */
+int tow_ratio_study_init(tow_ratio_study *s, const tow_ratio_study_options *o,
+                         tow_diag_list *diag);
+
+/* Run the next ratio (s->opt.ratios[s->done]). 0, or -1 (diag). */
+int tow_ratio_study_run_next(tow_ratio_study *s, tow_diag_list *diag);
+
+/* The .mot file name of ratio i ("isometric_ratio_2.mot"). */
+void tow_ratio_study_mot_name(const tow_ratio_study *s, int i, char *buf, size_t size);
+
+/* The recorded run of result i as .mot text (caller frees; NULL on memory). */
+char *tow_ratio_study_mot_text(const tow_ratio_study *s, int i);
+
+/* The table of every ratio run, as the command prints it. */
+void tow_ratio_study_table(const tow_ratio_study *s, FILE *out);
+
+/* The table as CSV text (caller frees; NULL on memory). */
+char *tow_ratio_study_csv(const tow_ratio_study *s);
+
+/* The overlay (force and l/l0 against time, one curve per ratio) as NAME.png
+ * and NAME.svg in dir. 0, or -1 after printing why. */
+int tow_ratio_study_plot(const tow_ratio_study *s, tow_outdir *dir, const char *name);
+
+void tow_ratio_study_free(tow_ratio_study *s);
+
+#define TOW_SWEEP_STUDY_MAX_POINTS 1000
+
+/* What a sweep is asked for. */
+typedef struct {
+    const char *entry_file;     /* the entry (one muscle), muscle 1 on the left */
+    const char *opponent_file;  /* the opponent (one muscle) */
+    const char *rules_file;     /* rules for the volume and within_rules, or NULL: shipped */
+    tow_sweep_param param;      /* the parameter swept */
+    double lo, hi;              /* its range, in its unit */
+    int n;                      /* values, 1 to TOW_SWEEP_STUDY_MAX_POINTS */
+    int coupled;                /* 1: keep the coupled quantities (the rules' budget) */
+    double rtol;                /* solver tolerance, or 0 for the tournament's */
+    double atol_x_m;            /* absolute tolerance on x, m, or 0 for the tournament's */
+} tow_sweep_study_options;
+
+/* "NAME=LO:HI:N" into o's param, lo, hi and n. 0, or -1 with the message
+ * (without the command's name) in msg. */
+int tow_sweep_study_parse_param(const char *text, tow_sweep_study_options *o, char *msg,
+                                size_t size);
+
+/* One value of the sweep with what the rules say of it. */
+typedef struct {
+    tow_sweep_point match;      /* the variant and its match */
+    double volume_cm3;          /* its volume (the rules' formula) */
+    double power_W;             /* its power F0 vmax l0 */
+    int legal;                  /* 1: its architecture and time constants are within the rules */
+} tow_sweep_row;
+
+typedef struct {
+    tow_sweep_study_options opt; /* a copy of what was asked */
+    tow_muscle entry, opponent; /* (owned) */
+    tow_rules rules;            /* (owned) */
+    tow_sweep_row *rows;        /* opt.n rows after the run (owned) */
+    double own_value;           /* the entry's own value of the parameter */
+    double own_x_final_m;       /* x(1) of the entry as submitted against the opponent */
+} tow_sweep_study;
+
+#define TOW_SWEEP_STUDY_FAILED (-1)     /* diag says why */
+#define TOW_SWEEP_STUDY_NO_RULES (-2)   /* no rules file given and no shipped one found */
+
+/* Load both muscles and the rules, and check every value of the range
+ * before any match, so a bad range fails at once. 0 or a code above; free
+ * the study in every case. */
+int tow_sweep_study_init(tow_sweep_study *s, const tow_sweep_study_options *o,
+                         tow_diag_list *diag);
+
+/* Play every variant and the entry as submitted, under tournament
+ * conditions (with the tolerances asked for), and judge each variant by the
+ * rules. 0, or -1 (diag). */
+int tow_sweep_study_run(tow_sweep_study *s, tow_diag_list *diag);
+
+/* The margin's verdict: "entry", "opponent" or "tie" (within the tie band). */
+const char *tow_sweep_verdict(double margin_m);
+
+/* The header lines and the table, as `tow sweep` prints them. */
+void tow_sweep_study_table(const tow_sweep_study *s, FILE *out);
+
+/* The parameter's name (the files are sweep_NAME.csv, sweep_NAME.png). */
+const char *tow_sweep_study_param_name(const tow_sweep_study *s);
+
+/* The table as CSV text (caller frees; NULL on memory). */
+char *tow_sweep_study_csv(const tow_sweep_study *s);
+
+/* The margin against the value as NAME.png and NAME.svg in dir, the entry
+ * as submitted circled, jumps not joined. 0, or -1 after printing why. */
+int tow_sweep_study_plot(const tow_sweep_study *s, tow_outdir *dir, const char *name);
+
+void tow_sweep_study_free(tow_sweep_study *s);
 
 #endif

@@ -1,0 +1,270 @@
+/* ratio_study.c - the lab's exploration phase over tendon-to-fiber ratios
+ * (lab VII-C.1 isometric, VII-C.2 isokinetic; tow_design.h): the base
+ * muscle, one run per ratio (engine/experiment.c), and what `tow isometric`
+ * and `tow isokinetic` show and write: the table, the CSV, the .mot text
+ * and the overlay figure. */
+#include "tow_design.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define OVERLAY_WIDTH_PX 900
+#define OVERLAY_HEIGHT_PX 800
+
+void tow_ratio_study_defaults(tow_ratio_study_options *o, const char *name, int isometric)
+{
+    static const double iso_ratios[] = {0.5, 1, 2, 4, 8}, kin_ratios[] = {0.5, 1, 2};
+    memset(o, 0, sizeof *o);
+    o->name = name;
+    tow_ratio_options_default(&o->opt);
+    o->ratio_count = isometric ? 5 : 3;
+    memcpy(o->ratios, isometric ? iso_ratios : kin_ratios, (size_t)o->ratio_count * sizeof(double));
+    if (isometric) {
+        o->opt.motion = TOW_MOTION_FIXED;
+    } else {
+        o->opt.motion = TOW_MOTION_SPEED;
+        o->opt.speed_m_s = 0.1;
+        o->opt.start_m = -0.05;
+    }
+}
+
+int tow_ratio_study_check(const tow_ratio_study_options *o, char *msg, size_t size)
+{
+    const tow_ratio_options *r = &o->opt;
+    if (!(r->rtol > 0) || !(r->atol_x_m > 0)) {
+        snprintf(msg, size, "--rtol and --atol must be > 0");
+        return -1;
+    }
+    if (!(r->sum_length_m > 0) || !(r->duration_s > 0) || !(r->sample_interval_s > 0) ||
+        r->sample_interval_s > r->duration_s) {
+        snprintf(msg, size, "--sum and --duration must be > 0 and --interval in (0, duration]");
+        return -1;
+    }
+    /* The path 0.3 - x must stay positive for the whole run. */
+    double x_end = r->start_m + (r->motion == TOW_MOTION_FIXED ? 0.0 : r->speed_m_s * r->duration_s);
+    if (fabs(r->start_m) >= TOW_PATH_LENGTH_M || fabs(x_end) >= TOW_PATH_LENGTH_M) {
+        snprintf(msg, size, "the block would be at x = %g m; keep |x| < %g m over the run "
+                            "(change --start, --speed or --duration)",
+                 fabs(r->start_m) >= TOW_PATH_LENGTH_M ? r->start_m : x_end, TOW_PATH_LENGTH_M);
+        return -1;
+    }
+    return 0;
+}
+
+int tow_ratio_study_init(tow_ratio_study *s, const tow_ratio_study_options *o,
+                         tow_diag_list *diag)
+{
+    memset(s, 0, sizeof *s);
+    s->opt = *o;
+    if (!o->muscle_file) {
+        if (tow_experiment_base_muscle(&s->base) == 0)
+            return 0;
+        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "%s: out of memory", o->name);
+        return -1;
+    }
+    /* One muscle, or two: the second (the lab's muscle_2) is used. */
+    tow_muscle *models = NULL;
+    int n = tow_entry_load_models(o->muscle_file, &models, diag);
+    if (n < 0)
+        return -1;
+    int rc = -1;
+    if (n == 1 || n == 2) {
+        rc = tow_muscle_copy(&s->base, &models[n - 1]);
+        if (rc)
+            tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "%s: out of memory", o->name);
+    } else {
+        tow_diag_add(diag, TOW_DIAG_ERROR, o->muscle_file, 0,
+                     "expected one muscle (or two: the second is used), found %d", n);
+    }
+    tow_entry_free_models(models, n);
+    return rc;
+}
+
+int tow_ratio_study_run_next(tow_ratio_study *s, tow_diag_list *diag)
+{
+    int i = s->done++;
+    return tow_ratio_run(&s->base, s->opt.ratios[i], &s->opt.opt, &s->res[i], diag);
+}
+
+void tow_ratio_study_mot_name(const tow_ratio_study *s, int i, char *buf, size_t size)
+{
+    snprintf(buf, size, "%s_ratio_%g.mot", s->opt.name, s->opt.ratios[i]);
+}
+
+char *tow_ratio_study_mot_text(const tow_ratio_study *s, int i)
+{
+    const tow_ratio_result *r = &s->res[i];
+    char title[128];
+    snprintf(title, sizeof title, "%s_%s_ratio_%g", r->muscle.name, s->opt.name, r->ratio);
+    return tow_mot_text(title, &r->run.trajectory, NULL, r->muscle.name);
+}
+
+void tow_ratio_study_table(const tow_ratio_study *s, FILE *out)
+{
+    const tow_ratio_options *o = &s->opt.opt;
+    const tow_muscle *base = &s->base;
+    int iso = o->motion == TOW_MOTION_FIXED;
+    fprintf(out, "tow %s: %s (F0 %g N, alpha0 %g deg, vmax %g l0/s), lsT + l0 = %g m, passive "
+                 "force %s\n", s->opt.name, base->name, base->max_force_N,
+            base->pennation_angle_rad * 180.0 / M_PI, 1.0 / base->timescale_s, o->sum_length_m,
+            o->passive_on ? "on" : "off");
+    if (iso)
+        fprintf(out, "block held at x = %g m, full excitation from t = 0, %g s recorded\n",
+                o->start_m, o->duration_s);
+    else
+        fprintf(out, "block from x = %g m at %g m/s, full excitation from t = 0, %g s recorded\n",
+                o->start_m, o->speed_m_s, o->duration_s);
+    /* Active and passive apart (the lab times the active force); with
+     * passive force off the passive columns are 0. */
+    fprintf(out, "%7s %8s %8s %11s %11s %10s %13s %10s %11s %9s %9s\n", "lsT/l0", "l0 (m)",
+            "lsT (m)", iso ? "steady (N)" : "final (N)", "peak (N)", "t_peak (s)",
+            "active pk (N)", "t_act (s)", "passive0 (N)", "t50 (s)", "t90 (s)");
+    for (int i = 0; i < s->done; i++) {
+        const tow_ratio_result *r = &s->res[i];
+        char t50[32] = "-", t90[32] = "-";
+        if (isfinite(r->t50_s)) snprintf(t50, sizeof t50, "%.4f", r->t50_s);
+        if (isfinite(r->t90_s)) snprintf(t90, sizeof t90, "%.4f", r->t90_s);
+        fprintf(out, "%7g %8.4f %8.4f %11.3f %11.3f %10.3f %13.3f %10.3f %11.3f %9s %9s%s\n",
+                r->ratio, r->optimal_fiber_length_m, r->tendon_slack_length_m,
+                iso ? r->steady_force_N : r->final_force_N, r->peak_force_N, r->peak_time_s,
+                r->active_peak_force_N, r->active_peak_time_s, r->passive_start_N, t50, t90,
+                iso && !r->settled ? "  (not settled)" : "");
+    }
+    if (iso)
+        fprintf(out, "t50, t90: the whole force reaching 50 %% and 90 %% of its steady value\n");
+    else
+        fprintf(out, "t50, t90: the active part reaching 50 %% and 90 %% of its peak (active pk, "
+                     "at t_act);\npassive0: what the passive fiber carries at t = 0\n");
+}
+
+/* A CSV number: empty when not defined (NAN), so spreadsheets see a blank. */
+static void csv_num(tow_strbuf *b, double v)
+{
+    if (isfinite(v))
+        tow_strbuf_printf(b, "%.9g", v);
+    tow_strbuf_puts(b, ",");
+}
+
+char *tow_ratio_study_csv(const tow_ratio_study *s)
+{
+    tow_strbuf b = {0};
+    tow_strbuf_puts(&b, "ratio,l0_m,lsT_m,steady_force_N,final_force_N,peak_force_N,peak_time_s,"
+                        "active_peak_force_N,active_peak_time_s,passive_start_N,passive_peak_N,"
+                        "t50_s,t90_s,rise_reference_N,settled,settle_time_s,mot\n");
+    for (int i = 0; i < s->done; i++) {
+        const tow_ratio_result *r = &s->res[i];
+        char mot[256];
+        tow_ratio_study_mot_name(s, i, mot, sizeof mot);
+        tow_strbuf_printf(&b, "%g,", r->ratio);
+        const double cols[] = {r->optimal_fiber_length_m, r->tendon_slack_length_m,
+                               r->steady_force_N, r->final_force_N, r->peak_force_N,
+                               r->peak_time_s, r->active_peak_force_N, r->active_peak_time_s,
+                               r->passive_start_N, r->passive_peak_N, r->t50_s, r->t90_s,
+                               r->rise_reference_N};
+        for (size_t k = 0; k < sizeof cols / sizeof cols[0]; k++)
+            csv_num(&b, cols[k]);
+        if (s->opt.opt.motion == TOW_MOTION_FIXED)
+            tow_strbuf_printf(&b, "%d,%g,", r->settled, r->settle_time_s);
+        else
+            tow_strbuf_puts(&b, ",,");
+        tow_strbuf_printf(&b, "%s\n", mot);
+    }
+    return tow_strbuf_finish(&b);
+}
+
+/* One gnuplot data block per ratio (blocks separated by two blank lines):
+ * time, tendon force, l/l0. 0 or -1. */
+static int overlay_data(const tow_ratio_study *s, const char *path)
+{
+    FILE *d = fopen(path, "w");
+    if (!d)
+        return -1;
+    for (int i = 0; i < s->done; i++) {
+        const tow_trajectory *tr = &s->res[i].run.trajectory;
+        fprintf(d, "# lsT/l0 = %g\n", s->res[i].ratio);
+        for (int k = 0; k < tr->count; k++)
+            fprintf(d, "%.10g %.10g %.10g\n", tr->rows[k].time_s, tr->rows[k].tendon_force_N[1],
+                    tr->rows[k].fiber_length_m[1] / s->res[i].optimal_fiber_length_m);
+        fputs("\n\n", d);
+    }
+    return fclose(d) ? -1 : 0;
+}
+
+/* The script: (a) force against time, (b) l/l0 against time, one colour per
+ * ratio; isometric adds each ratio's steady force as a dotted line. */
+static char *overlay_body(const tow_ratio_study *s, const char *data)
+{
+    char *body = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&body, &size);
+    if (!f)
+        return NULL;
+    const tow_ratio_options *o = &s->opt.opt;
+    int iso = o->motion == TOW_MOTION_FIXED;
+    fputs("set grid\nset autoscale xfix\nset key outside right top\n"
+          "set lmargin at screen 0.10\nset rmargin at screen 0.75\n", f);
+    if (iso)
+        fprintf(f, "set multiplot layout 2,1 title 'isometric, block at x = %g m, lsT + l0 = %g m, "
+                   "passive force %s'\n", o->start_m, o->sum_length_m, o->passive_on ? "on" : "off");
+    else
+        fprintf(f, "set multiplot layout 2,1 title 'isokinetic, x = %g m + %g m/s t, lsT + l0 = "
+                   "%g m, passive force %s'\n", o->start_m, o->speed_m_s, o->sum_length_m,
+                o->passive_on ? "on" : "off");
+    fputs("set title '(a) muscle force'\nset ylabel 'tendon force (N)'\nunset xlabel\nplot ", f);
+    for (int i = 0; i < s->done; i++) {
+        const tow_ratio_result *r = &s->res[i];
+        if (i)
+            fputs(", \\\n     ", f);
+        plot_quote(f, data);
+        fprintf(f, " index %d using 1:2 with lines lt %d lw 2 title 'lsT/l0 = %g'", i, i + 1,
+                r->ratio);
+        if (iso && isfinite(r->steady_force_N))
+            fprintf(f, ", %.9g with lines lt %d dt 3 lw 1 notitle", r->steady_force_N, i + 1);
+    }
+    if (iso)
+        fputs(", NaN with lines lt -1 dt 3 lw 1 title 'steady force'", f);
+    fputs("\nset title '(b) fiber length'\nset ylabel 'fiber length / l0'\n"
+          "set xlabel 'time (s)'\nplot ", f);
+    for (int i = 0; i < s->done; i++) {
+        if (i)
+            fputs(", \\\n     ", f);
+        plot_quote(f, data);
+        fprintf(f, " index %d using 1:3 with lines lt %d lw 2 title 'lsT/l0 = %g'", i, i + 1,
+                s->res[i].ratio);
+    }
+    fputs("\nunset multiplot\n", f);
+    if (fclose(f)) {
+        free(body);
+        return NULL;
+    }
+    return body;
+}
+
+int tow_ratio_study_plot(const tow_ratio_study *s, tow_outdir *dir, const char *name)
+{
+    plot_session ps;
+    if (plot_begin(&ps, s->opt.name))
+        return -1;
+    int rc = -1;
+    char data[300];
+    plot_path(&ps, "ratios.dat", data, sizeof data);
+    char *body = NULL;
+    if (overlay_data(s, data) != 0)
+        fprintf(stderr, "tow %s: cannot write the plot data %s\n", s->opt.name, data);
+    else if ((body = overlay_body(s, data))) {
+        plot_dest dest = {dir, TOW_REPLACE_BACKUP};
+        rc = plot_render(&ps, name, &dest, OVERLAY_WIDTH_PX, OVERLAY_HEIGHT_PX, body);
+    }
+    free(body);
+    plot_end(&ps);
+    return rc;
+}
+
+void tow_ratio_study_free(tow_ratio_study *s)
+{
+    for (int i = 0; i < s->done; i++)
+        tow_ratio_result_free(&s->res[i]);
+    s->done = 0;
+    tow_muscle_free(&s->base);
+}
