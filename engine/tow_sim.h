@@ -8,6 +8,7 @@
 
 #include "tow_diag.h"
 #include "tow_model.h"
+#include "tow_plot.h"
 
 /* The mechanical system (SPEC section 1). */
 #define TOW_BLOCK_MASS_KG      20.0
@@ -141,5 +142,17 @@ typedef struct {
 int tow_mot_read(const char *path, tow_mot_table *out, tow_diag_list *diag);
 int tow_mot_column(const tow_mot_table *t, const char *name); /* index or -1 */
 void tow_mot_free(tow_mot_table *t);
+
+/* `tow plot`: read the motion files paths[0 .. n-1] (at most
+ * PLOT_COLUMNS_MAX_TABLES) and plot their columns against time
+ * (plot_columns, engine/mot_plot.c) as PREFIX.png and PREFIX.svg. prefix:
+ * the name given (a trailing .png or .svg is taken off), or NULL for the
+ * first file without .mot or .sto (FILE_overlay for several); the name used
+ * goes to prefix_out. force: replace existing files, else keep them as
+ * numbered backups. Returns 0, 1 or 2 as plot_columns (2 also for a file
+ * that cannot be read or holds nothing to plot), after printing why. */
+int tow_mot_plot(const char *const *paths, int n, const plot_columns_options *o,
+                 const char *prefix, int force, char *prefix_out, size_t size,
+                 plot_columns_size *out);
 
 #endif

@@ -1,5 +1,6 @@
 /* tow_plot.h - pictures and printouts made by other programs: figures
- * through gnuplot (plot_render.c) and pages printed to PDF by headless
+ * through gnuplot (plot_render.c; columns.c lays out columns of tables
+ * against time) and pages printed to PDF by headless
  * Chromium (pdf_print.c). Both run their program as a subprocess and check
  * its exit status, so a missing program is an error with a message, never a
  * silently absent figure. */
@@ -70,5 +71,45 @@ void plot_end(plot_session *s);
  * bytes (caller frees), *len their number. 0, or -1 after printing why
  * (prefixed "tow CMD:") and what to do. */
 int pdf_print(const char *cmd, const char *html_path, char **pdf, long *len);
+
+/* ---- Columns of tables against time, in panels (columns.c) ---- */
+
+/* A table of time series as read from a file (a .mot: engine/motion.c reads
+ * it): column names and a row-major table. Not owned: pointers into the
+ * caller's data. */
+typedef struct {
+    const char *path;           /* where it came from (keys, titles, messages) */
+    const char *title;          /* its name line, or NULL */
+    int column_count;
+    char **columns;             /* column names */
+    int row_count;
+    const double *values;       /* row_count x column_count */
+    int in_degrees;             /* angles in degrees (a Storage file's inDegrees=yes) */
+} plot_table;
+
+#define PLOT_COLUMNS_MAX_TABLES 8   /* tables overlaid in one figure */
+#define PLOT_COLUMNS_WIDTH_PX 900   /* default figure width */
+#define PLOT_COLUMNS_PANEL_HEIGHT_PX 260 /* default height per panel ... */
+#define PLOT_COLUMNS_MIN_HEIGHT_PX 450   /* ... and at least this */
+
+typedef struct {
+    const char *columns;        /* "a,b,c": the columns to plot (each in some table), or NULL
+                                   for the default figure (the lab's Figure 3 for a motion) */
+    const char *title;          /* figure title, or NULL: the muscles' names */
+    int width_px, height_px;    /* figure size, 0: the defaults above */
+} plot_columns_options;
+
+typedef struct {
+    int width_px, height_px;    /* the figure's size */
+    int panels;                 /* panels drawn */
+} plot_columns_size;
+
+/* Plot the columns of tables[0 .. n-1] (at most PLOT_COLUMNS_MAX_TABLES)
+ * against time as PREFIX.png and PREFIX.svg (dest as for plot_render);
+ * messages are `tow plot`'s. Returns 0 (size filled), 1 when gnuplot or the
+ * files failed, 2 when the call cannot be drawn (a column no table has, too
+ * many kinds of quantity), after printing why. */
+int plot_columns(const plot_table *tables, int n, const plot_columns_options *o,
+                 const char *prefix, const plot_dest *dest, plot_columns_size *size);
 
 #endif

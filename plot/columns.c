@@ -1,0 +1,427 @@
+/* columns.c - columns of time-series tables against time as one figure of
+ * panels (tow_plot.h), for `tow plot` and anything else with Storage-like
+ * tables.
+ *
+ * Columns are grouped into panels by the quantity their name says
+ * (x -> block translation in mm... NAME_force -> tendon force in N), one
+ * panel per quantity, because curves sharing an axis must share a unit.
+ * Without a column list a tug-of-war motion gives the lab's Figure 3:
+ * (a) activations, (b) block translation, (c) muscle forces, then
+ * (d) excitations in a panel of their own, drawn as steps where they step
+ * (a dashed line on top of an activation, or on the 0 and 1 of the frame,
+ * could not be read). A column that never changes (x of an isometric run)
+ * is left out of the default figure. Several tables are overlaid: one line
+ * style per table, one colour per muscle. */
+#include "tow_plot.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_PANELS 8
+#define PLOT_WIDTH_PX PLOT_COLUMNS_WIDTH_PX
+
+static int table_column(const plot_table *t, const char *name)
+{
+    for (int i = 0; i < t->column_count; i++)
+        if (strcmp(t->columns[i], name) == 0)
+            return i;
+    return -1;
+}
+
+/* A quantity: which columns it covers, its axis label and panel title. */
+typedef struct {
+    const char *name;           /* exact column name, or NULL to match by suffix */
+    const char *suffix;         /* column name ending (when name is NULL) */
+    const char *axis;           /* y axis label with unit */
+    const char *title;          /* panel title */
+    double scale;               /* plotted value = column value x scale (m -> mm) */
+    int unit_range;             /* 1: values in [0, 1]: a little room beyond the frame */
+    int default_plot;           /* position in the default figure (1-based), 0: not in it */
+} quantity;
+
+/* _activation_dot must come before _activation so the longer suffix wins. */
+static const quantity quantities[] = {
+    {NULL, "_activation_dot", "activation rate (1/s)", "activation rates", 1, 0, 0},
+    {NULL, "_activation", "activation (0..1)", "activations", 1, 1, 1},
+    {"x", NULL, "x (mm)", "block translation", 1000, 0, 2},
+    {NULL, "_force", "tendon force (N)", "muscle forces", 1, 0, 3},
+    {NULL, "_excitation", "excitation (0..1)", "excitations", 1, 1, 4},
+    {"x_dot", NULL, "x_dot (m/s)", "block velocity", 1, 0, 0},
+    {NULL, "_fiber_length", "fiber length (m)", "fiber lengths", 1, 0, 0},
+};
+#define NQ ((int)(sizeof quantities / sizeof quantities[0]))
+#define Q_OTHER NQ              /* a column no quantity names */
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n > k && !strcmp(s + n - k, suffix);
+}
+
+static int quantity_of(const char *column)
+{
+    for (int q = 0; q < NQ; q++)
+        if (quantities[q].name ? !strcmp(column, quantities[q].name)
+                               : ends_with(column, quantities[q].suffix))
+            return q;
+    return Q_OTHER;
+}
+
+/* The muscle a per-muscle column belongs to ("muscle_2" of "muscle_2_force"),
+ * so one muscle keeps one colour across panels. Copies into buf; "" if none. */
+static void muscle_of(const char *column, int q, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    if (q < NQ && !quantities[q].name) {
+        size_t len = strlen(column) - strlen(quantities[q].suffix);
+        snprintf(buf, n, "%.*s", (int)len, column);
+    }
+}
+
+/* One file with the columns chosen from it. */
+typedef struct {
+    const char *path;
+    plot_table t;               /* (a copy of the caller's: pointers only) */
+    int time_col;
+    int nsel;
+    int *sel;                   /* column indices */
+} plot_file;
+
+/* Does column c change at all over the file? */
+static int varies(const plot_table *t, int c)
+{
+    for (int r = 1; r < t->row_count; r++)
+        if (t->values[(size_t)r * t->column_count + c] != t->values[c])
+            return 1;
+    return 0;
+}
+
+/* Choose the columns of one file: --columns (those it has), else the
+ * default figure (columns that vary), else every column but time. */
+static int select_columns(const plot_columns_options *a, plot_file *pf)
+{
+    const plot_table *t = &pf->t;
+    int n = 0;
+    pf->sel = malloc(((size_t)t->column_count + 1) * 4 * sizeof *pf->sel);
+    if (!pf->sel)
+        return -1;
+    if (a->columns) {
+        char *list = strdup(a->columns), *save = NULL;
+        if (!list)
+            return -1;
+        for (char *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
+            int c = table_column(t, name);
+            if (c >= 0 && n < 4 * t->column_count)
+                pf->sel[n++] = c;
+        }
+        free(list);
+        pf->nsel = n;
+        return 0;
+    }
+    for (int order = 1; order <= NQ; order++)
+        for (int q = 0; q < NQ; q++)
+            if (quantities[q].default_plot == order)
+                for (int c = 0; c < t->column_count; c++)
+                    if (c != pf->time_col && quantity_of(t->columns[c]) == q && varies(t, c))
+                        pf->sel[n++] = c;
+    if (n == 0)     /* not a tug-of-war motion, or nothing moves: every column */
+        for (int c = 0; c < t->column_count; c++)
+            if (c != pf->time_col)
+                pf->sel[n++] = c;
+    pf->nsel = n;
+    return 0;
+}
+
+/* Every --columns name must be in at least one file. */
+static int check_columns(const plot_columns_options *a, const plot_file *files, int nf)
+{
+    if (!a->columns)
+        return 0;
+    char *list = strdup(a->columns), *save = NULL;
+    int rc = 0, n = 0;
+    for (char *name = strtok_r(list, ",", &save); name && !rc; name = strtok_r(NULL, ",", &save)) {
+        n++;
+        int found = 0;
+        for (int f = 0; f < nf; f++)
+            found |= table_column(&files[f].t, name) >= 0;
+        if (!found) {
+            fprintf(stderr, "tow plot: %s has no column '%s'; its columns are:", files[0].path, name);
+            for (int k = 0; k < files[0].t.column_count; k++)
+                fprintf(stderr, " %s", files[0].t.columns[k]);
+            fputc('\n', stderr);
+            rc = -1;
+        }
+    }
+    free(list);
+    if (!rc && n == 0) {
+        fprintf(stderr, "tow plot: --columns lists no column\n");
+        rc = -1;
+    }
+    return rc;
+}
+
+/* Panels: one per distinct axis label, in the order the columns come. */
+typedef struct {
+    const char *axis;           /* y axis label (with unit) */
+    const char *title;          /* panel title */
+    int quantity;               /* its quantity (Q_OTHER for others) */
+} panel;
+
+static const char *other_axis(const plot_table *t)
+{
+    return t->in_degrees ? "value (deg where angular)" : "value";
+}
+
+static int panel_of(panel *p, int *np, const plot_table *t, int c)
+{
+    int q = quantity_of(t->columns[c]);
+    const char *axis = q < NQ ? quantities[q].axis : other_axis(t);
+    int k = 0;
+    while (k < *np && strcmp(p[k].axis, axis))
+        k++;
+    if (k == *np) {
+        if (*np == MAX_PANELS) {
+            fprintf(stderr, "tow plot: at most %d kinds of quantity in one figure; plot the "
+                            "others with a second --columns\n", MAX_PANELS);
+            return -1;
+        }
+        p[k].axis = axis;
+        p[k].title = q < NQ ? quantities[q].title : "other columns";
+        p[k].quantity = q;
+        (*np)++;
+    }
+    return k;
+}
+
+/* Data file for gnuplot: time then the selected columns, scaled. */
+static int write_data(const char *path, const plot_file *pf)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -1;
+    const plot_table *t = &pf->t;
+    for (int r = 0; r < t->row_count; r++) {
+        const double *row = t->values + (size_t)r * t->column_count;
+        fprintf(f, "%.12g", row[pf->time_col]);
+        for (int s = 0; s < pf->nsel; s++) {
+            int q = quantity_of(t->columns[pf->sel[s]]);
+            fprintf(f, " %.12g", row[pf->sel[s]] * (q < NQ ? quantities[q].scale : 1.0));
+        }
+        fputc('\n', f);
+    }
+    return fclose(f);
+}
+
+/* The muscles of a file, in order: "muscle_1 and muscle_2". */
+static void muscles_text(const plot_table *t, char *buf, size_t size)
+{
+    char seen[4][128];
+    int n = 0;
+    buf[0] = '\0';
+    for (int c = 0; c < t->column_count && n < 4; c++) {
+        if (!ends_with(t->columns[c], "_force"))
+            continue;
+        char m[128];
+        muscle_of(t->columns[c], quantity_of(t->columns[c]), m, sizeof m);
+        snprintf(seen[n++], sizeof seen[0], "%s", m);
+    }
+    if (n == 1)
+        snprintf(buf, size, "%s", seen[0]);
+    else if (n >= 2)
+        snprintf(buf, size, "%s (left) vs %s (right)", seen[0], seen[1]);
+}
+
+static const char *base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+static char *make_body(const plot_columns_options *a, const plot_file *files, int nf, const panel *p, int np,
+                       char data[][300])
+{
+    char *body = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&body, &size);
+    if (!f)
+        return NULL;
+    char title[1024], who[512];
+    muscles_text(&files[0].t, who, sizeof who);
+    if (a->title)
+        snprintf(title, sizeof title, "%s", a->title);
+    else if (nf > 1)
+        snprintf(title, sizeof title, "%s%s%s (solid) and %d more file%s (dashed, dotted ...)",
+                 who, who[0] ? ": " : "", base_name(files[0].path), nf - 1, nf > 2 ? "s" : "");
+    else if (who[0])
+        snprintf(title, sizeof title, "%s (%s)", who, base_name(files[0].path));
+    else
+        snprintf(title, sizeof title, "%s", files[0].t.title && *files[0].t.title
+                                                ? files[0].t.title : base_name(files[0].path));
+    /* Muscles in order of first appearance over all files, for stable colours. */
+    char muscles[16][160];
+    int nm = 0;
+    /* Room on the right for the longest key entry (about 7.5 px a character
+     * at the 10 pt font, and the line sample), so the key never covers a curve. */
+    size_t longest = 0;
+    for (int fi = 0; fi < nf; fi++)
+        for (int s = 0; s < files[fi].nsel; s++) {
+            size_t n = strlen(files[fi].t.columns[files[fi].sel[s]]) +
+                       (nf > 1 ? strlen(base_name(files[fi].path)) + 2 : 0);
+            if (n > longest)
+                longest = n;
+        }
+    double rmargin = 1.0 - (longest * 7.5 + 90.0) / (a->width_px ? a->width_px : PLOT_WIDTH_PX);
+    rmargin = rmargin < 0.45 ? 0.45 : rmargin > 0.85 ? 0.85 : rmargin;
+    fprintf(f, "set grid\nset autoscale xfix\nset key outside right top\n"
+               "set lmargin at screen 0.10\nset rmargin at screen %.3f\n", rmargin);
+    fprintf(f, "set multiplot layout %d,1 title ", np);
+    plot_quote(f, title);
+    fputc('\n', f);
+    for (int k = 0; k < np; k++) {
+        int q = p[k].quantity;
+        fprintf(f, "set title '(%c) %s'\nset ylabel ", 'a' + k, p[k].title);
+        plot_quote(f, p[k].axis);
+        fputc('\n', f);
+        /* 0..1 quantities get room beyond the frame, so a curve at 0 or 1
+         * is not hidden by it. */
+        if (q < NQ && quantities[q].unit_range)
+            fputs("set yrange [-0.05:1.05]\n", f);
+        else
+            fputs("set autoscale y\n", f);
+        if (k == np - 1) {
+            fputs("set xlabel ", f);
+            plot_quote(f, files[0].time_col == table_column(&files[0].t, "time")
+                              ? "time (s)" : files[0].t.columns[files[0].time_col]);
+            fputc('\n', f);
+        } else {
+            fputs("unset xlabel\n", f);
+        }
+        fputs("plot ", f);
+        int first = 1;
+        for (int fi = 0; fi < nf; fi++) {
+            const plot_file *pf = &files[fi];
+            for (int s = 0; s < pf->nsel; s++) {
+                const char *col = pf->t.columns[pf->sel[s]];
+                int cq = quantity_of(col);
+                const char *axis = cq < NQ ? quantities[cq].axis : other_axis(&pf->t);
+                if (strcmp(axis, p[k].axis))
+                    continue;
+                char m[160];
+                muscle_of(col, cq, m, sizeof m);
+                int colour = 0;
+                if (m[0]) {
+                    while (colour < nm && strcmp(muscles[colour], m))
+                        colour++;
+                    if (colour == nm && nm < 16)
+                        snprintf(muscles[nm++], sizeof muscles[0], "%s", m);
+                    colour++; /* gnuplot line types start at 1 */
+                }
+                if (!first)
+                    fputs(", \\\n     ", f);
+                first = 0;
+                plot_quote(f, data[fi]);
+                /* Excitations step where their .mot rows step: draw them as steps. */
+                fprintf(f, " using 1:%d with %s", s + 2,
+                        cq < NQ && !strcmp(quantities[cq].suffix ? quantities[cq].suffix : "",
+                                           "_excitation") ? "steps" : "lines");
+                if (colour)
+                    fprintf(f, " lt %d", colour);
+                else if (cq < NQ && quantities[cq].name)
+                    fputs(" lt -1", f); /* x, x_dot: the block, in black */
+                fprintf(f, " dt %d lw 2 title ", fi + 1);
+                char key[600];
+                if (nf > 1)
+                    snprintf(key, sizeof key, "%s: %s", base_name(pf->path), col);
+                else
+                    snprintf(key, sizeof key, "%s", col);
+                plot_quote(f, key);
+            }
+        }
+        fputc('\n', f);
+    }
+    fputs("unset multiplot\n", f);
+    if (fclose(f)) {
+        free(body);
+        return NULL;
+    }
+    return body;
+}
+
+/* Choose every table's columns and the panels they make. 0, or -1 after
+ * printing why. */
+static int layout(const plot_columns_options *o, plot_file *files, int nf, panel *panels, int *np)
+{
+    for (int fi = 0; fi < nf; fi++) {
+        plot_file *pf = &files[fi];
+        pf->time_col = table_column(&pf->t, "time");
+        if (pf->time_col < 0)
+            pf->time_col = 0; /* not a Storage time series: the first column is the abscissa */
+        if (select_columns(o, pf)) {
+            fprintf(stderr, "tow plot: out of memory\n");
+            return -1;
+        }
+    }
+    if (check_columns(o, files, nf))
+        return -1;
+    *np = 0;
+    for (int fi = 0; fi < nf; fi++)
+        for (int s = 0; s < files[fi].nsel; s++)
+            if (panel_of(panels, np, &files[fi].t, files[fi].sel[s]) < 0)
+                return -1;
+    return 0;
+}
+
+/* The data files and the script, rendered. 0, or 1 after printing why. */
+static int draw(const plot_columns_options *o, const plot_file *files, int nf,
+                const panel *panels, int np, const char *prefix, const plot_dest *dest,
+                plot_columns_size *size)
+{
+    plot_session ps;
+    if (plot_begin(&ps, "plot"))
+        return 2;
+    int rc = 2;
+    char data[PLOT_COLUMNS_MAX_TABLES][300], *body = NULL;
+    for (int fi = 0; fi < nf; fi++) {
+        char name[32];
+        snprintf(name, sizeof name, "data%d.dat", fi);
+        plot_path(&ps, name, data[fi], sizeof data[fi]);
+        if (write_data(data[fi], &files[fi])) {
+            fprintf(stderr, "tow plot: cannot write the plot data %s\n", data[fi]);
+            goto out;
+        }
+    }
+    if (!(body = make_body(o, files, nf, panels, np, data))) {
+        fprintf(stderr, "tow plot: out of memory\n");
+        goto out;
+    }
+    size->width_px = o->width_px ? o->width_px : PLOT_WIDTH_PX;
+    size->height_px = o->height_px ? o->height_px
+                                   : (np * PLOT_COLUMNS_PANEL_HEIGHT_PX > PLOT_COLUMNS_MIN_HEIGHT_PX
+                                          ? np * PLOT_COLUMNS_PANEL_HEIGHT_PX
+                                          : PLOT_COLUMNS_MIN_HEIGHT_PX);
+    size->panels = np;
+    rc = plot_render(&ps, prefix, dest, size->width_px, size->height_px, body) ? 1 : 0;
+out:
+    plot_end(&ps);
+    free(body);
+    return rc;
+}
+
+int plot_columns(const plot_table *tables, int n, const plot_columns_options *o,
+                 const char *prefix, const plot_dest *dest, plot_columns_size *size)
+{
+    plot_file files[PLOT_COLUMNS_MAX_TABLES];
+    memset(files, 0, sizeof files);
+    int nf = n < PLOT_COLUMNS_MAX_TABLES ? n : PLOT_COLUMNS_MAX_TABLES;
+    for (int fi = 0; fi < nf; fi++) {
+        files[fi].path = tables[fi].path;
+        files[fi].t = tables[fi];
+    }
+    panel panels[MAX_PANELS];
+    int np = 0;
+    int rc = layout(o, files, nf, panels, &np) ? 2 : draw(o, files, nf, panels, np, prefix,
+                                                          dest, size);
+    for (int fi = 0; fi < nf; fi++)
+        free(files[fi].sel);
+    return rc;
+}
