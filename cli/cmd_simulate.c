@@ -1,12 +1,9 @@
 /* cmd_simulate.c - `tow simulate`: one simulation, a summary, a .mot file. */
 #include "cli_util.h"
 #include "commands.h"
-#include "tow_bracket.h"
-#include "tow_entry.h"
+#include "tow_match.h"
 
 #include <getopt.h>
-#include <jansson.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,13 +40,10 @@ static void usage(FILE *out)
 }
 
 typedef struct {
-    const char *files[2];       /* one or two .msl paths */
-    int file_count;
     const char *out_path;       /* .mot to write, NULL for none */
     int force;                  /* --force: replace out_path without a backup */
-    int lone_left;              /* a single muscle goes left */
     int json;                   /* summary as JSON */
-    tow_sim_options sim;
+    tow_simulation_options run; /* the files, the side of a lone muscle, the engine's options */
 } sim_args;
 
 static int parse(int argc, char **argv, sim_args *a)
@@ -71,8 +65,8 @@ static int parse(int argc, char **argv, sim_args *a)
         {NULL, 0, NULL, 0},
     };
     memset(a, 0, sizeof *a);
-    tow_sim_options_default(&a->sim);
-    a->out_path = NULL;
+    tow_simulation_defaults(&a->run);
+    tow_sim_options *sim = &a->run.sim;
     int have_speed = 0, have_fixed = 0, c, idx;
     cli_getopt_reset();
     while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
@@ -85,26 +79,26 @@ static int parse(int argc, char **argv, sim_args *a)
         case 'j': a->json = 1; break;
         case 'F': a->force = 1; break;
         case 'o': a->out_path = strcmp(v, "-") ? v : NULL; break;
-        case 'd': a->sim.duration_s = x; break;
-        case 'x': a->sim.start_m = x; have_fixed = 1; break;
-        case 'v': a->sim.speed_m_s = x; have_speed = 1; break;
-        case 's': a->sim.start_m = x; break;
-        case 'r': a->sim.rtol = x; break;
-        case 'a': a->sim.atol_x_m = x; break;
-        case 'i': a->sim.sample_interval_s = x; break;
+        case 'd': sim->duration_s = x; break;
+        case 'x': sim->start_m = x; have_fixed = 1; break;
+        case 'v': sim->speed_m_s = x; have_speed = 1; break;
+        case 's': sim->start_m = x; break;
+        case 'r': sim->rtol = x; break;
+        case 'a': sim->atol_x_m = x; break;
+        case 'i': sim->sample_interval_s = x; break;
         case 'p':
             if (strcmp(v, "on") && strcmp(v, "off")) {
                 fprintf(stderr, "tow simulate: --passive takes on or off, found '%s'\n", v);
                 return -1;
             }
-            a->sim.passive_on = !strcmp(v, "on");
+            sim->passive_on = !strcmp(v, "on");
             break;
         case 'S':
             if (strcmp(v, "left") && strcmp(v, "right")) {
                 fprintf(stderr, "tow simulate: --side takes left or right, found '%s'\n", v);
                 return -1;
             }
-            a->lone_left = !strcmp(v, "left");
+            a->run.lone_left = !strcmp(v, "left");
             break;
         default:
             cli_bad_option("simulate", c, argc, argv);
@@ -112,15 +106,15 @@ static int parse(int argc, char **argv, sim_args *a)
         }
     }
     for (int i = optind; i < argc; i++) {
-        if (a->file_count < 2) {
-            a->files[a->file_count++] = argv[i];
+        if (a->run.file_count < 2) {
+            a->run.files[a->run.file_count++] = argv[i];
         } else {
             fprintf(stderr, "tow simulate: at most two .msl files, found a third: '%s'\n",
                     argv[i]);
             return -1;
         }
     }
-    if (a->file_count == 0) {
+    if (a->run.file_count == 0) {
         usage(stderr);
         return -1;
     }
@@ -128,136 +122,36 @@ static int parse(int argc, char **argv, sim_args *a)
         fprintf(stderr, "tow simulate: --fixed and --speed exclude each other\n");
         return -1;
     }
-    if (!(a->sim.duration_s > 0) || !(a->sim.rtol > 0) || !(a->sim.atol_x_m > 0) ||
-        a->sim.sample_interval_s < 0) {
-        fprintf(stderr, "tow simulate: --duration, --rtol and --atol must be > 0, --interval >= 0\n");
+    sim->motion = have_fixed ? TOW_MOTION_FIXED : have_speed ? TOW_MOTION_SPEED : TOW_MOTION_FREE;
+    char msg[256];
+    if (tow_simulation_check(&a->run, msg, sizeof msg)) {
+        fprintf(stderr, "tow simulate: %s\n", msg);
         return -1;
-    }
-    a->sim.motion = have_fixed ? TOW_MOTION_FIXED : have_speed ? TOW_MOTION_SPEED : TOW_MOTION_FREE;
-    if (a->sim.motion == TOW_MOTION_FREE && fabs(a->sim.start_m) > TOW_SUPPORT_GAP_M) {
-        fprintf(stderr, "tow simulate: --start must be within the supports, |x0| <= %g m\n",
-                TOW_SUPPORT_GAP_M);
-        return -1;
-    }
-    if (!a->out_path)
-        a->sim.sample_interval_s = a->sim.sample_interval_s > 0 ? a->sim.sample_interval_s : 0;
-    return 0;
-}
-
-/* The muscle names of a file, for the message that asks to pick some. */
-static void list_names(const tow_muscle *m, int n, char *buf, size_t size)
-{
-    buf[0] = '\0';
-    for (int i = 0; i < n; i++) {
-        size_t used = strlen(buf);
-        if (used + 8 >= size) {
-            snprintf(buf + used, size - used, ", ...");
-            return;
-        }
-        snprintf(buf + used, size - used, "%s%s", i ? ", " : "", m[i].name);
-    }
-}
-
-/* Load the muscles (the entry pipeline without rules): side[0] left
- * (muscle 1), side[1] right (muscle 2). */
-static int load(const sim_args *a, tow_muscle *side[2], tow_muscle *store[2], int counts[2],
-                tow_diag_list *diag)
-{
-    char names[1024];
-    for (int f = 0; f < a->file_count; f++) {
-        counts[f] = tow_entry_load_models(a->files[f], &store[f], diag);
-        if (counts[f] < 0)
-            return -1;
-    }
-    if (a->file_count == 2) {
-        for (int f = 0; f < 2; f++)
-            if (counts[f] != 1) {
-                list_names(store[f], counts[f], names, sizeof names);
-                tow_diag_add(diag, TOW_DIAG_ERROR, a->files[f], 0,
-                             "an entry file must hold exactly one muscle besides defaultmuscle; "
-                             "this one has %d%s%s%s: name one as %s:NAME", counts[f],
-                             counts[f] ? " (" : "", names, counts[f] ? ")" : "", a->files[f]);
-                return -1;
-            }
-        side[0] = &store[0][0];
-        side[1] = &store[1][0];
-        return 0;
-    }
-    if (counts[0] == 0 || counts[0] > 2) {
-        list_names(store[0], counts[0], names, sizeof names);
-        tow_diag_add(diag, TOW_DIAG_ERROR, a->files[0], 0,
-                     "expected one or two muscles besides defaultmuscle, found %d%s%s%s: pick "
-                     "them as %s:NAME [%s:NAME]", counts[0], counts[0] ? " (" : "", names,
-                     counts[0] ? ")" : "", a->files[0], a->files[0]);
-        return -1;
-    }
-    if (counts[0] == 2) {
-        side[0] = &store[0][0];
-        side[1] = &store[0][1];
-    } else {
-        side[a->lone_left ? 0 : 1] = &store[0][0];
     }
     return 0;
 }
 
-static const char *motion_name(tow_motion_kind k)
+/* The run as the --out .mot file. 0, or 2 after printing why. */
+static int write_motion(const sim_args *a, const tow_simulation *run)
 {
-    return k == TOW_MOTION_FIXED ? "fixed" : k == TOW_MOTION_SPEED ? "constant speed" : "free";
-}
-
-static void print_text(const sim_args *a, tow_muscle *side[2], const tow_sim_result *r)
-{
-    const char *n1 = side[0] ? side[0]->name : "(none)", *n2 = side[1] ? side[1]->name : "(none)";
-    tow_print_line(stdout, "left (muscle 1): %s    right (muscle 2): %s", n1, n2);  /* names cleaned */
-    printf("motion: %s, %g s, passive force %s, rtol %g\n", motion_name(a->sim.motion),
-           a->sim.duration_s, a->sim.passive_on ? "on" : "off", a->sim.rtol);
-    double x1 = r->x_final_m;
-    const char *verdict = fabs(x1) <= TOW_MATCH_TIE_X_M ? "a tie (|x| <= 1e-6 m)"
-                          : x1 < 0        ? "left side: muscle 1 wins"
-                                          : "right side: muscle 2 wins";
-    printf("x(%g s) = %+.9f m   %s\n", a->sim.duration_s, x1,
-           a->sim.motion == TOW_MOTION_FREE ? verdict : "(prescribed motion)");
-    for (int i = 0; i < 2; i++)
-        if (side[i])
-            printf("%-6s %-20s peak force %9.3f N   final %9.3f N   excitation integral %.6f\n",
-                   i ? "right" : "left", side[i]->name, r->peak_force_N[i], r->final_force_N[i],
-                   r->excitation_integral[i]);
-    printf("solver: %ld steps, %ld RHS evaluations, %ld restarts (%ld events), %d support hits\n",
-           r->steps, r->rhs_evals, r->restarts, r->events, r->support_hits);
-}
-
-static void print_json(const sim_args *a, tow_muscle *side[2], const tow_sim_result *r)
-{
-    json_t *o = json_object();
-    json_object_set_new(o, "x1", json_real(r->x_final_m));
-    json_object_set_new(o, "x_dot_final", json_real(r->x_dot_final_m_s));
-    json_object_set_new(o, "x_integral", json_real(r->x_integral_m_s));
-    json_object_set_new(o, "duration", json_real(a->sim.duration_s));
-    json_object_set_new(o, "motion", json_string(motion_name(a->sim.motion)));
-    json_object_set_new(o, "passive", json_boolean(a->sim.passive_on));
-    const char *winner = fabs(r->x_final_m) <= TOW_MATCH_TIE_X_M ? "tie" : r->x_final_m < 0 ? "left" : "right";
-    json_object_set_new(o, "winner_side", json_string(winner));
-    for (int i = 0; i < 2; i++) {
-        json_t *m = json_null();
-        if (side[i]) {
-            m = json_object();
-            json_object_set_new(m, "name", json_string(side[i]->name));
-            json_object_set_new(m, "peak_force", json_real(r->peak_force_N[i]));
-            json_object_set_new(m, "final_force", json_real(r->final_force_N[i]));
-            json_object_set_new(m, "excitation_integral", json_real(r->excitation_integral[i]));
-        }
-        json_object_set_new(o, i ? "right" : "left", m);
+    char *text = tow_simulation_mot(run);
+    char kept[4400] = "";
+    tow_diag_list diag = {0};
+    int rc = 0;
+    if (!text || tow_write_file(a->out_path, text, strlen(text),
+                                a->force ? TOW_REPLACE_FORCE : TOW_REPLACE_BACKUP, kept,
+                                sizeof kept, NULL, &diag)) {
+        if (!text)
+            fprintf(stderr, "tow simulate: out of memory\n");
+        tow_diag_print(&diag, stderr);
+        rc = 2;
+    } else if (!a->json) {
+        printf("wrote %s (%d rows)%s%s\n", a->out_path, run->result.trajectory.count,
+               kept[0] ? "; the previous file is kept as " : "", kept);
     }
-    json_t *s = json_object();
-    json_object_set_new(s, "steps", json_integer(r->steps));
-    json_object_set_new(s, "rhs_evals", json_integer(r->rhs_evals));
-    json_object_set_new(s, "restarts", json_integer(r->restarts));
-    json_object_set_new(s, "events", json_integer(r->events));
-    json_object_set_new(s, "support_hits", json_integer(r->support_hits));
-    json_object_set_new(o, "solver", s);
-    json_dumpf(o, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(12));
-    fputc('\n', stdout);
-    json_decref(o);
+    tow_diag_free(&diag);
+    free(text);
+    return rc;
 }
 
 int cmd_simulate(int argc, char **argv)
@@ -267,59 +161,27 @@ int cmd_simulate(int argc, char **argv)
     if (rc)
         return rc > 0 ? 0 : 2;
     if (!a.out_path)
-        a.sim.sample_interval_s = 0;
+        a.run.sim.sample_interval_s = 0;
     tow_diag_list diag = {0};
-    tow_muscle *side[2] = {NULL, NULL}, *store[2] = {NULL, NULL};
-    int counts[2] = {0, 0};
-    int status = 0;
-    if (load(&a, side, store, counts, &diag)) {
-        tow_diag_print(&diag, stderr);
-        status = 2;
-        goto out;
-    }
-    tow_diag_print(&diag, stderr); /* warnings */
+    tow_simulation run;
+    int status = tow_simulation_load(&run, &a.run, &diag) ? 2 : 0;
+    tow_diag_print(&diag, stderr); /* the errors, or the warnings */
     tow_diag_free(&diag);
-    tow_sim_result r;
-    if (tow_simulate(side[0], side[1], &a.sim, &r, &diag)) {
+    if (status == 0 && tow_simulation_run(&run, &diag)) {
         tow_diag_print(&diag, stderr);
-        tow_sim_result_free(&r);
         status = 1;
-        goto out;
     }
-    if (a.json)
-        print_json(&a, side, &r);
-    else
-        print_text(&a, side, &r);
-    if (a.out_path) {
-        /* The motion's name line names the muscles ("design_vs_house"), so a
-         * plot of it is titled by what was simulated. */
-        char title[2 * TOW_NAME_MAX + 8];
-        if (side[0] && side[1])
-            snprintf(title, sizeof title, "%s_vs_%s", side[0]->name, side[1]->name);
-        else
-            snprintf(title, sizeof title, "%s", side[0] ? side[0]->name : side[1]->name);
-        char *text = tow_mot_text(title, &r.trajectory, side[0] ? side[0]->name : NULL,
-                                  side[1] ? side[1]->name : NULL);
-        char kept[4400] = "";
-        if (!text || tow_write_file(a.out_path, text, strlen(text),
-                                    a.force ? TOW_REPLACE_FORCE : TOW_REPLACE_BACKUP, kept,
-                                    sizeof kept, NULL, &diag)) {
-            if (!text)
-                fprintf(stderr, "tow simulate: out of memory\n");
-            tow_diag_print(&diag, stderr);
-            status = 2;
-        } else if (!a.json) {
-            printf("wrote %s (%d rows)%s%s\n", a.out_path, r.trajectory.count,
-                   kept[0] ? "; the previous file is kept as " : "", kept);
-        }
-        free(text);
-    } else if (!a.json) {
+    char *json = status == 0 && a.json ? tow_simulation_json(&run) : NULL;
+    if (json)
+        printf("%s\n", json);
+    else if (status == 0 && !a.json)
+        tow_simulation_text(&run, stdout);
+    free(json);
+    if (status == 0 && a.out_path)
+        status = write_motion(&a, &run);
+    else if (status == 0 && !a.json)
         printf("no motion file written (give --out FILE.mot for one)\n");
-    }
-    tow_sim_result_free(&r);
-out:
-    for (int f = 0; f < 2; f++)
-        tow_entry_free_models(store[f], counts[f] > 0 ? counts[f] : 0);
+    tow_simulation_free(&run);
     tow_diag_free(&diag);
     return status;
 }

@@ -260,4 +260,53 @@ int tow_parallel_is_root(void);
  * process calls it at the same point. */
 int tow_parallel_root_int(int v);
 
+/* ---- One simulation as `tow simulate` runs it (simulate.c) ----
+ * Not a match: the model as its file describes it (passive force on by
+ * default), any motion, one or two muscles from one or two files. */
+
+typedef struct {
+    const char *files[2];       /* one .msl (one or two muscles) or two (one muscle each) */
+    int file_count;
+    int lone_left;              /* a single muscle goes left (muscle 1), else right */
+    tow_sim_options sim;        /* motion, duration, passive force, tolerances, sampling */
+} tow_simulation_options;
+
+/* The engine's defaults (tow_sim_options_default), no files. */
+void tow_simulation_defaults(tow_simulation_options *o);
+
+/* Options the engine cannot run (a duration, a tolerance not > 0, a negative
+ * interval, a free block outside the supports): 0, or -1 with the message
+ * (without the command's name) in msg. */
+int tow_simulation_check(const tow_simulation_options *o, char *msg, size_t size);
+
+typedef struct {
+    tow_simulation_options opt; /* a copy of what was asked */
+    tow_muscle *side[2];        /* muscle 1 (left) and muscle 2 (right), NULL when absent */
+    tow_muscle *store[2];       /* the muscles of each file (owned) */
+    int counts[2];              /* muscles in each file */
+    tow_sim_result result;      /* the run (owned after tow_simulation_run) */
+    int ran;                    /* 1 when result holds a run */
+} tow_simulation;
+
+/* Load the muscles through the entry pipeline without rules. 0, or -1
+ * (diag: also a file with the wrong number of muscles, naming them).
+ * Warnings go to diag as well. Free s in every case. */
+int tow_simulation_load(tow_simulation *s, const tow_simulation_options *o,
+                        tow_diag_list *diag);
+
+/* Simulate. 0, or -1 (diag). */
+int tow_simulation_run(tow_simulation *s, tow_diag_list *diag);
+
+/* The summary as `tow simulate` prints it. */
+void tow_simulation_text(const tow_simulation *s, FILE *out);
+
+/* The summary as JSON (caller frees), or NULL when out of memory. */
+char *tow_simulation_json(const tow_simulation *s);
+
+/* The run as .mot text named after the muscles ("a_vs_b"); caller frees,
+ * NULL when out of memory. */
+char *tow_simulation_mot(const tow_simulation *s);
+
+void tow_simulation_free(tow_simulation *s);
+
 #endif
