@@ -25,6 +25,7 @@
 
 #include <jansson.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "tow.h"
 #include "tow_rules.h"
@@ -262,5 +263,46 @@ typedef struct {
  * these very bytes). 0, or -1 with the reason in diag (nothing changed). */
 int tow_store_submission(const char *dir, const char *name, const char *text, long length,
                          tow_store_result *out, tow_diag_list *diag);
+
+/* ---- `tow check` over files and folders (check_run.c) -------------------------------------- */
+
+/* The report as text: the verdict line, each violation and warning as
+ * "file:line: message", then (when detailed) every rule and the derived
+ * values. The one text form of a check (tow check, tow submit, tow report). */
+void tow_check_report_text(FILE *out, const tow_check_report *r, int detailed);
+
+typedef struct {
+    tow_entry *entries;         /* the entries judged, in order (owned) */
+    int count;
+    tow_scan_item *skipped;     /* files of the folders that are not entrants (owned) */
+    int skipped_count;
+    int any_unreadable;         /* some entry could not be read */
+    int any_illegal;            /* some entry breaks a rule (or could not be read) */
+    char **specs;               /* every entry spec collected, in order (owned) */
+    int spec_count, spec_capacity;
+} tow_check_run;
+
+#define TOW_CHECK_RUN_MEMORY (-1)       /* out of memory collecting the arguments */
+#define TOW_CHECK_RUN_SCAN (-2)         /* a folder cannot be read (diag) */
+#define TOW_CHECK_RUN_EMPTY (-3)        /* a folder holds no .msl file */
+#define TOW_CHECK_RUN_ENTRY_MEMORY (-4) /* out of memory judging an entry */
+
+/* Judge args[0 .. n-1]: each a file (FILE or FILE:NAME, a missing one is
+ * reported unreadable) or a folder, which stands for the entrants the
+ * tournament's scanner finds in it (in name order; the files it skips are
+ * listed with their reasons). Stops at the first argument that fails:
+ * 0, or a code above with *bad naming the argument (or the entry). Free run
+ * in every case. */
+int tow_check_run_args(tow_check_run *run, char *const *args, int n, const tow_rules *rules,
+                       const char **bad, tow_diag_list *diag);
+void tow_check_run_free(tow_check_run *run);
+
+/* What `tow check` prints: the rules' path, each entry's report (detailed
+ * unless summary), the skipped files, and the table when several. */
+void tow_check_run_text(FILE *out, const tow_check_run *run, const char *rules_path, int summary);
+
+/* The verdicts as a JSON array (caller frees; NULL when out of memory):
+ * tow_entry_json per entry, then {file, valid, entrant, skipped} per skipped file. */
+char *tow_check_run_json(const tow_check_run *run);
 
 #endif
