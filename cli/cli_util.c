@@ -35,6 +35,17 @@ int cli_long(const char *cmd, const char *opt, const char *text, long lo, long h
     return 0;
 }
 
+int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
+             const char *second, int *out)
+{
+    if (strcmp(v, first) && strcmp(v, second)) {
+        fprintf(stderr, "tow %s: %s takes %s or %s, found '%s'\n", cmd, opt, first, second, v);
+        return -1;
+    }
+    *out = !strcmp(v, first);
+    return 0;
+}
+
 void cli_getopt_reset(void)
 {
     opterr = 0;

@@ -14,6 +14,12 @@ int cli_double(const char *cmd, const char *opt, const char *text, double *out);
 /* Parse an integer in [lo, hi]; same contract. */
 int cli_long(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 
+/* A value that is one of two words (on|off, left|right): *out = 1 for
+ * the first. On anything else print "tow CMD: --side takes left or right,
+ * found 'x'" and return -1. */
+int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
+             const char *second, int *out);
+
 /* Before getopt_long: a fresh scan (glibc: optind 0), no messages of its
  * own (ours name the command). Option strings start with ':' so that a
  * missing value is told apart from an unknown option. */

@@ -127,16 +127,6 @@ static int parse_ratios(const char *cmd, const char *text, double *out, int *cou
     return 0;
 }
 
-static int parse_on_off(const char *cmd, const char *opt, const char *v, int *out)
-{
-    if (strcmp(v, "on") && strcmp(v, "off")) {
-        fprintf(stderr, "tow %s: %s takes on or off, found '%s'\n", cmd, opt, v);
-        return -1;
-    }
-    *out = !strcmp(v, "on");
-    return 0;
-}
-
 /* ---- tow isometric / tow isokinetic -------------------------------------- */
 
 typedef struct {
@@ -253,7 +243,7 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
                 return -1;
             break;
         case 'p':
-            if (parse_on_off(cmd, "--passive", v, &o->passive_on))
+            if (cli_word(cmd, "--passive", v, "on", "off", &o->passive_on))
                 return -1;
             break;
         case 'S': o->sum_length_m = x; break;
@@ -441,11 +431,8 @@ static int sweep_parse(int argc, char **argv, sweep_args *a)
             have_param = 1;
             break;
         case 'c':
-            if (strcmp(v, "rules") && strcmp(v, "none")) {
-                fprintf(stderr, "tow sweep: --coupling takes rules or none, found '%s'\n", v);
+            if (cli_word("sweep", "--coupling", v, "rules", "none", &a->study.coupled))
                 return -1;
-            }
-            a->study.coupled = !strcmp(v, "rules");
             break;
         case 'A': a->study.opponent_file = v; break;
         case 'o': a->out_dir = v; break;

@@ -58,6 +58,68 @@ static void usage(FILE *out)
             TOW_SERVER_DEFAULT_REQUEST_S);
 }
 
+/* Option c (of cmd_serve's table) with value v into o: 1 when it is one of
+ * these, 0 when not, -1 after printing why the value is wrong. */
+static int serve_option(int c, const char *v, tow_server_options *o)
+{
+    long n;
+    char err[300];
+    switch (c) {
+    case 's': o->submissions_dir = v; break;
+    case 'r': o->roster_path = v; break;
+    case 'b': o->bind_addr = v; break;
+    case 'i': o->instructor_token_path = v; break;
+    case 'P': o->publish_dir = v; break;
+    case 'R': o->rules_path = v; break;
+    case 'H': o->house_path = v; break;
+    case 'p':
+        if (cli_long("serve", "--port", v, 0, 65535, &n))
+            return -1;
+        o->port = (int)n;
+        break;
+    case 'd':
+        if (tow_deadline_parse(v, &o->deadline, err, sizeof err) != 0) {
+            fprintf(stderr, PROG ": --deadline %s\n", err);
+            return -1;
+        }
+        o->has_deadline = 1;
+        break;
+    case 'm':
+        if (cli_long("serve", "--max-body", v, 1024, 64L * 1024 * 1024, &n))
+            return -1;
+        o->max_body_bytes = n;
+        break;
+    case 'c':
+        if (cli_long("serve", "--connections", v, 1, 100000, &n))
+            return -1;
+        o->max_connections = (int)n;
+        break;
+    case 'a':
+        if (cli_long("serve", "--rate", v, 1, 1000000, &n))
+            return -1;
+        o->rate_per_minute = (int)n;
+        break;
+    case 't':
+        if (cli_long("serve", "--timeout", v, 1, 86400, &n))
+            return -1;
+        o->idle_timeout_s = (int)n;
+        break;
+    case 'T':
+        if (cli_long("serve", "--request-timeout", v, 1, 86400, &n))
+            return -1;
+        o->request_timeout_s = (int)n;
+        break;
+    case 'j':
+        if (cli_long("serve", "--jobs", v, 1, 1024, &n))
+            return -1;
+        o->threads = (int)n;
+        break;
+    default:
+        return 0;
+    }
+    return 1;
+}
+
 int cmd_serve(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -83,65 +145,19 @@ int cmd_serve(int argc, char **argv)
     tow_server_default_options(&o);
     o.threads = tow_match_default_threads();
     int c;
-    long n;
-    char err[300];
     cli_getopt_reset();
     while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's': o.submissions_dir = optarg; break;
-        case 'r': o.roster_path = optarg; break;
-        case 'b': o.bind_addr = optarg; break;
-        case 'i': o.instructor_token_path = optarg; break;
-        case 'P': o.publish_dir = optarg; break;
-        case 'R': o.rules_path = optarg; break;
-        case 'H': o.house_path = optarg; break;
-        case 'p':
-            if (cli_long("serve", "--port", optarg, 0, 65535, &n))
-                return 2;
-            o.port = (int)n;
-            break;
-        case 'd':
-            if (tow_deadline_parse(optarg, &o.deadline, err, sizeof err) != 0) {
-                fprintf(stderr, PROG ": --deadline %s\n", err);
-                return 2;
-            }
-            o.has_deadline = 1;
-            break;
-        case 'm':
-            if (cli_long("serve", "--max-body", optarg, 1024, 64L * 1024 * 1024, &n))
-                return 2;
-            o.max_body_bytes = n;
-            break;
-        case 'c':
-            if (cli_long("serve", "--connections", optarg, 1, 100000, &n))
-                return 2;
-            o.max_connections = (int)n;
-            break;
-        case 'a':
-            if (cli_long("serve", "--rate", optarg, 1, 1000000, &n))
-                return 2;
-            o.rate_per_minute = (int)n;
-            break;
-        case 't':
-            if (cli_long("serve", "--timeout", optarg, 1, 86400, &n))
-                return 2;
-            o.idle_timeout_s = (int)n;
-            break;
-        case 'T':
-            if (cli_long("serve", "--request-timeout", optarg, 1, 86400, &n))
-                return 2;
-            o.request_timeout_s = (int)n;
-            break;
-        case 'j':
-            if (cli_long("serve", "--jobs", optarg, 1, 1024, &n))
-                return 2;
-            o.threads = (int)n;
-            break;
-        case 'h': usage(stdout); return 0;
-        default:
-            cli_bad_option("serve", c, argc, argv);
+        int handled = serve_option(c, optarg, &o);
+        if (handled < 0)
             return 2;
+        if (handled)
+            continue;
+        if (c == 'h') {
+            usage(stdout);
+            return 0;
         }
+        cli_bad_option("serve", c, argc, argv);
+        return 2;
     }
     if (optind < argc) {
         fprintf(stderr, PROG ": unexpected argument '%s'; see 'tow serve --help'\n", argv[optind]);

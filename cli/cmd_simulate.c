@@ -46,6 +46,36 @@ typedef struct {
     tow_simulation_options run; /* the files, the side of a lone muscle, the engine's options */
 } sim_args;
 
+/* After the options: the files, the motion, the engine's limits. 0 or -1. */
+static int finish(int argc, char **argv, int have_fixed, int have_speed, sim_args *a)
+{
+    for (int i = optind; i < argc; i++) {
+        if (a->run.file_count < 2) {
+            a->run.files[a->run.file_count++] = argv[i];
+        } else {
+            fprintf(stderr, "tow simulate: at most two .msl files, found a third: '%s'\n",
+                    argv[i]);
+            return -1;
+        }
+    }
+    if (a->run.file_count == 0) {
+        usage(stderr);
+        return -1;
+    }
+    if (have_fixed && have_speed) {
+        fprintf(stderr, "tow simulate: --fixed and --speed exclude each other\n");
+        return -1;
+    }
+    a->run.sim.motion = have_fixed ? TOW_MOTION_FIXED : have_speed ? TOW_MOTION_SPEED
+                                                                : TOW_MOTION_FREE;
+    char msg[256];
+    if (tow_simulation_check(&a->run, msg, sizeof msg)) {
+        fprintf(stderr, "tow simulate: %s\n", msg);
+        return -1;
+    }
+    return 0;
+}
+
 static int parse(int argc, char **argv, sim_args *a)
 {
     static const struct option opts[] = {
@@ -66,7 +96,6 @@ static int parse(int argc, char **argv, sim_args *a)
     };
     memset(a, 0, sizeof *a);
     tow_simulation_defaults(&a->run);
-    tow_sim_options *sim = &a->run.sim;
     int have_speed = 0, have_fixed = 0, c, idx;
     cli_getopt_reset();
     while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
@@ -79,56 +108,27 @@ static int parse(int argc, char **argv, sim_args *a)
         case 'j': a->json = 1; break;
         case 'F': a->force = 1; break;
         case 'o': a->out_path = strcmp(v, "-") ? v : NULL; break;
-        case 'd': sim->duration_s = x; break;
-        case 'x': sim->start_m = x; have_fixed = 1; break;
-        case 'v': sim->speed_m_s = x; have_speed = 1; break;
-        case 's': sim->start_m = x; break;
-        case 'r': sim->rtol = x; break;
-        case 'a': sim->atol_x_m = x; break;
-        case 'i': sim->sample_interval_s = x; break;
+        case 'd': a->run.sim.duration_s = x; break;
+        case 'x': a->run.sim.start_m = x; have_fixed = 1; break;
+        case 'v': a->run.sim.speed_m_s = x; have_speed = 1; break;
+        case 's': a->run.sim.start_m = x; break;
+        case 'r': a->run.sim.rtol = x; break;
+        case 'a': a->run.sim.atol_x_m = x; break;
+        case 'i': a->run.sim.sample_interval_s = x; break;
         case 'p':
-            if (strcmp(v, "on") && strcmp(v, "off")) {
-                fprintf(stderr, "tow simulate: --passive takes on or off, found '%s'\n", v);
+            if (cli_word("simulate", "--passive", v, "on", "off", &a->run.sim.passive_on))
                 return -1;
-            }
-            sim->passive_on = !strcmp(v, "on");
             break;
         case 'S':
-            if (strcmp(v, "left") && strcmp(v, "right")) {
-                fprintf(stderr, "tow simulate: --side takes left or right, found '%s'\n", v);
+            if (cli_word("simulate", "--side", v, "left", "right", &a->run.lone_left))
                 return -1;
-            }
-            a->run.lone_left = !strcmp(v, "left");
             break;
         default:
             cli_bad_option("simulate", c, argc, argv);
             return -1;
         }
     }
-    for (int i = optind; i < argc; i++) {
-        if (a->run.file_count < 2) {
-            a->run.files[a->run.file_count++] = argv[i];
-        } else {
-            fprintf(stderr, "tow simulate: at most two .msl files, found a third: '%s'\n",
-                    argv[i]);
-            return -1;
-        }
-    }
-    if (a->run.file_count == 0) {
-        usage(stderr);
-        return -1;
-    }
-    if (have_fixed && have_speed) {
-        fprintf(stderr, "tow simulate: --fixed and --speed exclude each other\n");
-        return -1;
-    }
-    sim->motion = have_fixed ? TOW_MOTION_FIXED : have_speed ? TOW_MOTION_SPEED : TOW_MOTION_FREE;
-    char msg[256];
-    if (tow_simulation_check(&a->run, msg, sizeof msg)) {
-        fprintf(stderr, "tow simulate: %s\n", msg);
-        return -1;
-    }
-    return 0;
+    return finish(argc, argv, have_fixed, have_speed, a);
 }
 
 /* The run as the --out .mot file. 0, or 2 after printing why. */
