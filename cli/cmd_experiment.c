@@ -87,46 +87,6 @@ static int out_finish(tow_outdir *d)
     return rc;
 }
 
-/* "a,b,c" -> numbers; each must be positive, none repeated (they name files). */
-static int parse_ratios(const char *cmd, const char *text, double *out, int *count)
-{
-    char *list = strdup(text), *save = NULL;
-    if (!list)
-        return -1;
-    int n = 0;
-    for (char *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        double r;
-        if (cli_double(cmd, "--ratios", tok, &r)) {
-            free(list);
-            return -1;
-        }
-        if (!(r > 0)) {
-            fprintf(stderr, "tow %s: --ratios: lsT/l0 must be positive, found %g\n", cmd, r);
-            free(list);
-            return -1;
-        }
-        for (int k = 0; k < n; k++)
-            if (out[k] == r) {
-                fprintf(stderr, "tow %s: --ratios lists %g twice\n", cmd, r);
-                free(list);
-                return -1;
-            }
-        if (n == MAX_RATIOS) {
-            fprintf(stderr, "tow %s: --ratios: at most %d ratios\n", cmd, MAX_RATIOS);
-            free(list);
-            return -1;
-        }
-        out[n++] = r;
-    }
-    free(list);
-    if (n == 0) {
-        fprintf(stderr, "tow %s: --ratios lists no ratio (e.g. --ratios 0.5,1,2)\n", cmd);
-        return -1;
-    }
-    *count = n;
-    return 0;
-}
-
 /* ---- tow isometric / tow isokinetic -------------------------------------- */
 
 typedef struct {
@@ -227,6 +187,7 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
         {NULL, 0, NULL, 0},
     };
     int c, idx;
+    char msg[256];
     cli_getopt_reset();
     while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
         const char *v = optarg;
@@ -239,8 +200,10 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
         case 'm': a->study.muscle_file = v; break;
         case 'o': a->out_dir = v; break;
         case 'R':
-            if (parse_ratios(cmd, v, a->study.ratios, &a->study.ratio_count))
+            if (tow_ratio_study_parse_ratios(&a->study, v, msg, sizeof msg)) {
+                fprintf(stderr, "tow %s: %s\n", cmd, msg);
                 return -1;
+            }
             break;
         case 'p':
             if (cli_word(cmd, "--passive", v, "on", "off", &o->passive_on))
@@ -270,7 +233,6 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
                         "FILE[:NAME]\n", cmd, argv[optind]);
         return -1;
     }
-    char msg[256];
     if (tow_ratio_study_check(&a->study, msg, sizeof msg)) {
         fprintf(stderr, "tow %s: %s\n", cmd, msg);
         return -1;

@@ -5,6 +5,7 @@
  * and the overlay figure. */
 #include "tow_design.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +28,38 @@ void tow_ratio_study_defaults(tow_ratio_study_options *o, const char *name, int 
         o->opt.speed_m_s = 0.1;
         o->opt.start_m = -0.05;
     }
+}
+
+int tow_ratio_study_parse_ratios(tow_ratio_study_options *o, const char *text, char *msg,
+                                 size_t size)
+{
+    char *list = strdup(text), *save = NULL, *end;
+    int n = 0, rc = 0;
+    if (!list)
+        rc = snprintf(msg, size, "out of memory");
+    for (char *tok = list ? strtok_r(list, ",", &save) : NULL; tok && !rc;
+         tok = strtok_r(NULL, ",", &save)) {
+        errno = 0;
+        double r = strtod(tok, &end);
+        if (end == tok || *end || errno == ERANGE || !isfinite(r))
+            rc = snprintf(msg, size, "--ratios expects a number, found '%s'", tok);
+        else if (!(r > 0))
+            rc = snprintf(msg, size, "--ratios: lsT/l0 must be positive, found %g", r);
+        for (int k = 0; k < n && !rc; k++)
+            if (o->ratios[k] == r)
+                rc = snprintf(msg, size, "--ratios lists %g twice", r);
+        if (!rc && n == TOW_RATIO_STUDY_MAX)
+            rc = snprintf(msg, size, "--ratios: at most %d ratios", TOW_RATIO_STUDY_MAX);
+        if (!rc)
+            o->ratios[n++] = r;
+    }
+    free(list);
+    if (!rc && n == 0)
+        rc = snprintf(msg, size, "--ratios lists no ratio (e.g. --ratios 0.5,1,2)");
+    if (rc)
+        return -1;
+    o->ratio_count = n;
+    return 0;
 }
 
 int tow_ratio_study_check(const tow_ratio_study_options *o, char *msg, size_t size)

@@ -713,6 +713,12 @@ typedef struct {
  * 0.5,1,2,4,8) or `tow isokinetic` (0: from -0.05 m at 0.1 m/s, ratios 0.5,1,2). */
 void tow_ratio_study_defaults(tow_ratio_study_options *o, const char *name, int isometric);
 
+/* "a,b,c" as the study's ratios: numbers, each positive, none repeated
+ * (they name the files), at most TOW_RATIO_STUDY_MAX. 0, or -1 with the
+ * message (without the command's name) in msg. */
+int tow_ratio_study_parse_ratios(tow_ratio_study_options *o, const char *text, char *msg,
+                                 size_t size);
+
 /* Options a study cannot run with (non-positive tolerances, lengths or
  * durations, a block that would leave the path): 0, or -1 with the message
  * (without the command's name) in msg. */

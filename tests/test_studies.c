@@ -63,6 +63,23 @@ static void ratio_check_keeps_the_block_on_the_path(void **state)
     assert_int_equal(tow_ratio_study_check(&o, msg, sizeof msg), -1);
 }
 
+static void ratio_list_names_files_once(void **state)
+{
+    (void)state;
+    tow_ratio_study_options o;
+    char msg[256];
+    tow_ratio_study_defaults(&o, "isometric", 1);
+    assert_int_equal(tow_ratio_study_parse_ratios(&o, "3,0.25", msg, sizeof msg), 0);
+    assert_int_equal(o.ratio_count, 2);
+    assert_true(o.ratios[0] == 3 && o.ratios[1] == 0.25);
+    assert_int_equal(tow_ratio_study_parse_ratios(&o, "1,2,1", msg, sizeof msg), -1);
+    assert_string_equal(msg, "--ratios lists 1 twice");
+    assert_int_equal(tow_ratio_study_parse_ratios(&o, "1,0", msg, sizeof msg), -1);
+    assert_int_equal(tow_ratio_study_parse_ratios(&o, "1,x", msg, sizeof msg), -1);
+    assert_int_equal(tow_ratio_study_parse_ratios(&o, ",", msg, sizeof msg), -1);
+    assert_int_equal(o.ratio_count, 2);     /* a refused list leaves the count */
+}
+
 static void ratio_study_lays_out_its_files(void **state)
 {
     (void)state;
@@ -312,6 +329,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ratio_defaults_are_the_labs),
         cmocka_unit_test(ratio_check_keeps_the_block_on_the_path),
+        cmocka_unit_test(ratio_list_names_files_once),
         cmocka_unit_test(ratio_study_lays_out_its_files),
         cmocka_unit_test(sweep_param_parses_name_lo_hi_n),
         cmocka_unit_test(sweep_verdict_has_the_tie_band),
