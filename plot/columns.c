@@ -237,31 +237,28 @@ static const char *base_name(const char *path)
     return s ? s + 1 : path;
 }
 
-static char *make_body(const plot_columns_options *a, const plot_file *files, int nf, const panel *p, int np,
-                       char data[][300])
+/* The figure's title: the one given, else the muscles and the file(s). */
+static void figure_title(const plot_columns_options *a, const plot_file *files, int nf,
+                         char *title, size_t size)
 {
-    char *body = NULL;
-    size_t size = 0;
-    FILE *f = open_memstream(&body, &size);
-    if (!f)
-        return NULL;
-    char title[1024], who[512];
+    char who[512];
     muscles_text(&files[0].t, who, sizeof who);
     if (a->title)
-        snprintf(title, sizeof title, "%s", a->title);
+        snprintf(title, size, "%s", a->title);
     else if (nf > 1)
-        snprintf(title, sizeof title, "%s%s%s (solid) and %d more file%s (dashed, dotted ...)",
+        snprintf(title, size, "%s%s%s (solid) and %d more file%s (dashed, dotted ...)",
                  who, who[0] ? ": " : "", base_name(files[0].path), nf - 1, nf > 2 ? "s" : "");
     else if (who[0])
-        snprintf(title, sizeof title, "%s (%s)", who, base_name(files[0].path));
+        snprintf(title, size, "%s (%s)", who, base_name(files[0].path));
     else
-        snprintf(title, sizeof title, "%s", files[0].t.title && *files[0].t.title
-                                                ? files[0].t.title : base_name(files[0].path));
-    /* Muscles in order of first appearance over all files, for stable colours. */
-    char muscles[16][160];
-    int nm = 0;
-    /* Room on the right for the longest key entry (about 7.5 px a character
-     * at the 10 pt font, and the line sample), so the key never covers a curve. */
+        snprintf(title, size, "%s", files[0].t.title && *files[0].t.title
+                                        ? files[0].t.title : base_name(files[0].path));
+}
+
+/* Room on the right for the longest key entry (about 7.5 px a character
+ * at the 10 pt font, and the line sample), so the key never covers a curve. */
+static double right_margin(const plot_columns_options *a, const plot_file *files, int nf)
+{
     size_t longest = 0;
     for (int fi = 0; fi < nf; fi++)
         for (int s = 0; s < files[fi].nsel; s++) {
@@ -271,73 +268,112 @@ static char *make_body(const plot_columns_options *a, const plot_file *files, in
                 longest = n;
         }
     double rmargin = 1.0 - (longest * 7.5 + 90.0) / (a->width_px ? a->width_px : PLOT_WIDTH_PX);
-    rmargin = rmargin < 0.45 ? 0.45 : rmargin > 0.85 ? 0.85 : rmargin;
+    return rmargin < 0.45 ? 0.45 : rmargin > 0.85 ? 0.85 : rmargin;
+}
+
+/* Panel k's title, axis, range and (on the last) the time label. */
+static void panel_header(FILE *f, const panel *p, int k, int np, const plot_file *files)
+{
+    int q = p[k].quantity;
+    fprintf(f, "set title '(%c) %s'\nset ylabel ", 'a' + k, p[k].title);
+    plot_quote(f, p[k].axis);
+    fputc('\n', f);
+    /* 0..1 quantities get room beyond the frame, so a curve at 0 or 1
+     * is not hidden by it. */
+    if (q < NQ && quantities[q].unit_range)
+        fputs("set yrange [-0.05:1.05]\n", f);
+    else
+        fputs("set autoscale y\n", f);
+    if (k == np - 1) {
+        fputs("set xlabel ", f);
+        plot_quote(f, files[0].time_col == table_column(&files[0].t, "time")
+                          ? "time (s)" : files[0].t.columns[files[0].time_col]);
+        fputc('\n', f);
+    } else {
+        fputs("unset xlabel\n", f);
+    }
+}
+
+/* Muscles in order of first appearance over all files, for stable colours. */
+typedef struct {
+    char names[16][160];
+    int count;
+} palette;
+
+/* The colour of a muscle (gnuplot line types start at 1); 0 for none. */
+static int colour_of(palette *pal, const char *muscle)
+{
+    if (!muscle[0])
+        return 0;
+    int colour = 0;
+    while (colour < pal->count && strcmp(pal->names[colour], muscle))
+        colour++;
+    if (colour == pal->count && pal->count < 16)
+        snprintf(pal->names[pal->count++], sizeof pal->names[0], "%s", muscle);
+    return colour + 1;
+}
+
+/* The plot command of one panel: every selected column on its axis. */
+static void panel_curves(FILE *f, const plot_file *files, int nf, const panel *pk,
+                         char data[][300], palette *pal)
+{
+    fputs("plot ", f);
+    int first = 1;
+    for (int fi = 0; fi < nf; fi++) {
+        const plot_file *pf = &files[fi];
+        for (int s = 0; s < pf->nsel; s++) {
+            const char *col = pf->t.columns[pf->sel[s]];
+            int cq = quantity_of(col);
+            const char *axis = cq < NQ ? quantities[cq].axis : other_axis(&pf->t);
+            if (strcmp(axis, pk->axis))
+                continue;
+            char m[160];
+            muscle_of(col, cq, m, sizeof m);
+            int colour = colour_of(pal, m);
+            if (!first)
+                fputs(", \\\n     ", f);
+            first = 0;
+            plot_quote(f, data[fi]);
+            /* Excitations step where their .mot rows step: draw them as steps. */
+            fprintf(f, " using 1:%d with %s", s + 2,
+                    cq < NQ && !strcmp(quantities[cq].suffix ? quantities[cq].suffix : "",
+                                       "_excitation") ? "steps" : "lines");
+            if (colour)
+                fprintf(f, " lt %d", colour);
+            else if (cq < NQ && quantities[cq].name)
+                fputs(" lt -1", f); /* x, x_dot: the block, in black */
+            fprintf(f, " dt %d lw 2 title ", fi + 1);
+            char key[600];
+            if (nf > 1)
+                snprintf(key, sizeof key, "%s: %s", base_name(pf->path), col);
+            else
+                snprintf(key, sizeof key, "%s", col);
+            plot_quote(f, key);
+        }
+    }
+    fputc('\n', f);
+}
+
+static char *make_body(const plot_columns_options *a, const plot_file *files, int nf,
+                       const panel *p, int np, char data[][300])
+{
+    char *body = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&body, &size);
+    if (!f)
+        return NULL;
+    char title[1024];
+    figure_title(a, files, nf, title, sizeof title);
     fprintf(f, "set grid\nset autoscale xfix\nset key outside right top\n"
-               "set lmargin at screen 0.10\nset rmargin at screen %.3f\n", rmargin);
+               "set lmargin at screen 0.10\nset rmargin at screen %.3f\n",
+            right_margin(a, files, nf));
     fprintf(f, "set multiplot layout %d,1 title ", np);
     plot_quote(f, title);
     fputc('\n', f);
+    palette pal = {.count = 0};
     for (int k = 0; k < np; k++) {
-        int q = p[k].quantity;
-        fprintf(f, "set title '(%c) %s'\nset ylabel ", 'a' + k, p[k].title);
-        plot_quote(f, p[k].axis);
-        fputc('\n', f);
-        /* 0..1 quantities get room beyond the frame, so a curve at 0 or 1
-         * is not hidden by it. */
-        if (q < NQ && quantities[q].unit_range)
-            fputs("set yrange [-0.05:1.05]\n", f);
-        else
-            fputs("set autoscale y\n", f);
-        if (k == np - 1) {
-            fputs("set xlabel ", f);
-            plot_quote(f, files[0].time_col == table_column(&files[0].t, "time")
-                              ? "time (s)" : files[0].t.columns[files[0].time_col]);
-            fputc('\n', f);
-        } else {
-            fputs("unset xlabel\n", f);
-        }
-        fputs("plot ", f);
-        int first = 1;
-        for (int fi = 0; fi < nf; fi++) {
-            const plot_file *pf = &files[fi];
-            for (int s = 0; s < pf->nsel; s++) {
-                const char *col = pf->t.columns[pf->sel[s]];
-                int cq = quantity_of(col);
-                const char *axis = cq < NQ ? quantities[cq].axis : other_axis(&pf->t);
-                if (strcmp(axis, p[k].axis))
-                    continue;
-                char m[160];
-                muscle_of(col, cq, m, sizeof m);
-                int colour = 0;
-                if (m[0]) {
-                    while (colour < nm && strcmp(muscles[colour], m))
-                        colour++;
-                    if (colour == nm && nm < 16)
-                        snprintf(muscles[nm++], sizeof muscles[0], "%s", m);
-                    colour++; /* gnuplot line types start at 1 */
-                }
-                if (!first)
-                    fputs(", \\\n     ", f);
-                first = 0;
-                plot_quote(f, data[fi]);
-                /* Excitations step where their .mot rows step: draw them as steps. */
-                fprintf(f, " using 1:%d with %s", s + 2,
-                        cq < NQ && !strcmp(quantities[cq].suffix ? quantities[cq].suffix : "",
-                                           "_excitation") ? "steps" : "lines");
-                if (colour)
-                    fprintf(f, " lt %d", colour);
-                else if (cq < NQ && quantities[cq].name)
-                    fputs(" lt -1", f); /* x, x_dot: the block, in black */
-                fprintf(f, " dt %d lw 2 title ", fi + 1);
-                char key[600];
-                if (nf > 1)
-                    snprintf(key, sizeof key, "%s: %s", base_name(pf->path), col);
-                else
-                    snprintf(key, sizeof key, "%s", col);
-                plot_quote(f, key);
-            }
-        }
-        fputc('\n', f);
+        panel_header(f, p, k, np, files);
+        panel_curves(f, files, nf, &p[k], data, &pal);
     }
     fputs("unset multiplot\n", f);
     if (fclose(f)) {
