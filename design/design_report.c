@@ -46,23 +46,15 @@ static void print_validation(FILE *f, const char *indent, const tow_design_repor
                 v->nominal_pull_m[i], v->won[i] ? "won" : "lost");
 }
 
-char *tow_design_report_comment(const tow_design_report *r)
+/* The comment's opening: the file, the objective, the pull against each opponent. */
+static void comment_pulls(FILE *f, const tow_design_report *r, const char *file)
 {
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    if (!f)
-        return NULL;
-    const tow_design_result *res = r->outcome->res;
     const tow_design_problem *pb = &r->job->problem;
-    const tow_design_space *sp = pb->space;
-    const tow_design_point *p = &res->best;
-    const tow_design_eval *e = &res->best_eval;
+    const tow_design_eval *e = &r->outcome->res->best_eval;
     const tow_design_job_options *a = r->opt;
     const char *obj = tow_design_objective_name(a->objective);
-    const char *base = strrchr(r->out, '/');
     fprintf(f, "   %s - a tug-of-war entry designed by `tow design` (see docs/design.md).\n\n",
-            base ? base + 1 : r->out);
+            file);
     fprintf(f, "   Objective (%s): %s pull toward this muscle's own side at t = 1 s over\n"
                "   %d opponent%s = %+.6f; %d of %d matches won as written. Rules: %s.\n",
             obj, !strcmp(obj, "worst") ? "the smallest" : !strcmp(obj, "mean") ? "the mean"
@@ -86,6 +78,14 @@ char *tow_design_report_comment(const tow_design_report *r)
         fputc('\n', f);
         print_validation(f, "   ", r);
     }
+}
+
+/* The optimum: its constraints, the variables at a bound, derived values,
+ * the excitation variables. */
+static void comment_optimum(FILE *f, const tow_design_report *r)
+{
+    const tow_design_space *sp = &r->job->space;
+    const tow_design_point *p = &r->outcome->res->best;
     fprintf(f, "\n   Constraints at the optimum (active: within %g %% of the limit):\n",
             100 * TOW_DESIGN_ACTIVE_TOL);
     for (int c = 0; c < sp->constraint_count; c++) {
@@ -121,6 +121,12 @@ char *tow_design_report_comment(const tow_design_report *r)
         fprintf(f, "%s %s %.6g", (i - TOW_DV_ARCH_COUNT) % 4 == 0 ? "\n    " : "",
                 tow_design_var_name(sp, i, name, sizeof name), p->v[i]);
     }
+}
+
+/* How the search found it: stages, starts, seed and budget. */
+static void comment_search(FILE *f, const tow_design_report *r, const char *file)
+{
+    const tow_design_result *res = r->outcome->res;
     fprintf(f, "\n   How it was found: %s.\n", res->found_by);
     if (res->global_ran)
         fprintf(f, "   Global stage: NLopt ISRES, %ld evaluations (code %d).\n", res->evals_global,
@@ -130,8 +136,23 @@ char *tow_design_report_comment(const tow_design_report *r)
         print_start_line(f, "     ", &res->starts[i]);
     fprintf(f, "   Polish: %ld evaluations; %d epoch%s of at most %d evaluations.\n",
             res->evals_polish, res->epochs, res->epochs == 1 ? "" : "s", TOW_DESIGN_EVALS_DEFAULT);
-    fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", a->seed, a->evals, res->evals);
-    fprintf(f, "   Check it with: tow check %s\n", base ? base + 1 : r->out);
+    fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", r->opt->seed, r->opt->evals,
+            res->evals);
+    fprintf(f, "   Check it with: tow check %s\n", file);
+}
+
+char *tow_design_report_comment(const tow_design_report *r)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f)
+        return NULL;
+    const char *base = strrchr(r->out, '/');
+    const char *file = base ? base + 1 : r->out;
+    comment_pulls(f, r, file);
+    comment_optimum(f, r);
+    comment_search(f, r, file);
     if (fclose(f) != 0) {
         free(buf);
         return NULL;
