@@ -208,9 +208,7 @@ int cmd_design(int argc, char **argv)
     tow_design_outcome oc;
     tow_design_point start;
     memset(&oc, 0, sizeof oc);
-    int rules_loaded, status = design_setup("design", &a.c, &rules, &rules_loaded, &job);
-    if (!rules_loaded)
-        return status;
+    int status = design_setup("design", &a.c, &rules, &job);
     if (status == 0 && a.start && load_start(a.start, &job, &start) != 0)
         status = 2;
     if (status == 0 && a.start) {

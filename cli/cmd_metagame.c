@@ -173,9 +173,7 @@ int cmd_metagame(int argc, char **argv)
     tow_design_job job;
     tow_metagame_result res;
     memset(&res, 0, sizeof res);
-    int rules_loaded, status = design_setup("metagame", &a.c, &rules, &rules_loaded, &job);
-    if (!rules_loaded)
-        return status;
+    int status = design_setup("metagame", &a.c, &rules, &job);
     if (status != 0)
         goto out;
     tow_metagame_options mo = {.rounds = a.rounds, .mode = a.mode, .search = job.search,

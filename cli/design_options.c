@@ -169,14 +169,12 @@ int design_common_finish(const char *cmd, design_common *a)
     return 0;
 }
 
-int design_setup(const char *cmd, const design_common *a, tow_rules *rules, int *rules_loaded,
-                 tow_design_job *job)
+int design_setup(const char *cmd, const design_common *a, tow_rules *rules, tow_design_job *job)
 {
     char prog[64];
     snprintf(prog, sizeof prog, "tow %s", cmd);
     memset(job, 0, sizeof *job);
-    *rules_loaded = tow_cli_load_rules(prog, a->rules, rules) == 0;
-    if (!*rules_loaded)
+    if (tow_cli_load_rules(prog, a->rules, rules) != 0)
         return 2;
     tow_diag_list diag = {0};
     int rc = tow_design_job_init(job, &a->job, rules, &diag);

@@ -37,10 +37,8 @@ int design_common_finish(const char *cmd, design_common *a);
 
 /* The shared setup of `tow design` and `tow metagame`: the rules and the job
  * (space, fields, problem, search options), warnings and errors printed.
- * 0, or the exit status 2 (free rules and job in either case: rules only
- * when it loaded, *rules_loaded says). */
-int design_setup(const char *cmd, const design_common *a, tow_rules *rules, int *rules_loaded,
-                 tow_design_job *job);
+ * 0, or the exit status 2; free rules and job in either case. */
+int design_setup(const char *cmd, const design_common *a, tow_rules *rules, tow_design_job *job);
 
 /* The option lines of the shared options for --help. */
 void design_common_usage(FILE *out);
