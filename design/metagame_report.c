@@ -161,62 +161,50 @@ static char *result_json(tow_metagame_mode mode, const tow_design_job_options *o
         round_json(&b, ADD(rounds, tow_json_object(&b)), &res->rounds[i], pop);
     return tow_json_dump(&b, root, JSON_INDENT(2) | JSON_REAL_PRECISION(12));
 }
-/* The margins plot, margins.png and margins.svg in the output folder
- * (atomic, in its manifest, like every other file there). */
-static int write_plot(const tow_metagame_result *res, const tow_design_field *pop,
-                      tow_outdir *dir, tow_diag_list *diag)
+
+static int margins_data(FILE *const *out, const void *ctx)
 {
-    plot_session ps;
-    if (plot_begin(&ps, "metagame"))
-        return -1;
-    int rc = -1;
-    char *body = NULL;
-    size_t size = 0;
-    char data[300];
-    plot_path(&ps, "margins.dat", data, sizeof data);
-    FILE *d = fopen(data, "w");
-    if (!d)
-        goto out;
+    const tow_metagame_result *res = ctx;
     for (int i = 0; i < res->round_count; i++) {
         const tow_metagame_round *r = &res->rounds[i];
-        fprintf(d, "%d %.9g %.9g ", r->round, 1000 * r->worst_pull_m, 1000 * r->mean_pull_m);
+        fprintf(out[0], "%d %.9g %.9g ", r->round, 1000 * r->worst_pull_m, 1000 * r->mean_pull_m);
         if (isnan(r->previous_vs_new_m))
-            fprintf(d, "NaN\n");
+            fprintf(out[0], "NaN\n");
         else
-            fprintf(d, "%.9g\n", 1000 * r->previous_vs_new_m);
+            fprintf(out[0], "%.9g\n", 1000 * r->previous_vs_new_m);
     }
-    if (fclose(d))
-        goto out;
-    FILE *f = open_memstream(&body, &size);
-    if (!f)
-        goto out;
-    /* Two panels: the mean pull is tens of mm, the worst pull and the
-     * previous design's pull against the new one are hundredths of a mm
-     * among strong designs; on one axis those two would sit on the zero
-     * line. The lower panel marks the tie band (|x(1)| <= 0.001 mm). */
+    return 0;
+}
+
+/* Two panels: the mean pull is tens of mm, the worst pull and the
+ * previous design's pull against the new one are hundredths of a mm
+ * among strong designs; on one axis those two would sit on the zero
+ * line. The lower panel marks the tie band (|x(1)| <= 0.001 mm). */
+static void margins_body(FILE *f, const char *const *paths, const void *ctx)
+{
+    const tow_metagame_result *res = ctx;
     fprintf(f, "set multiplot layout 2,1 title 'tow metagame: each round''s design against "
                "the %d+ members before it'\n", res->initial_count);
     fputs("set grid\nset xtics 1\nset datafile missing 'NaN'\nset key top right\n"
           "set offsets 0.2, 0.2, graph 0.15, graph 0.15\nset xzeroaxis lt -1\n"
           "set ylabel 'mean pull (mm)'\nunset xlabel\nplot ", f);
-    plot_quote(f, data);
+    plot_quote(f, paths[0]);
     fputs(" using 1:3 with linespoints pt 5 title 'new design: mean pull vs. everything "
           "before it'\nset xlabel 'round'\nset ylabel 'pull (mm)'\nset key below\nplot ", f);
-    plot_quote(f, data);
+    plot_quote(f, paths[0]);
     fputs(" using 1:2 with linespoints lw 2 pt 7 title 'new design: worst pull vs. everything "
           "before it', '' using 1:4 with linespoints pt 9 title 'previous round''s design vs. "
           "the new one', 0.001 with lines dt 2 lc rgb 'gray50' title 'tie band (0.001 mm)', "
           "-0.001 with lines dt 2 lc rgb 'gray50' notitle\nunset multiplot\n", f);
-    if (fclose(f))
-        goto out;
-    (void)pop;
-    (void)diag;
-    plot_dest dest = {dir, TOW_REPLACE_BACKUP};       /* into the output folder, in its manifest */
-    rc = plot_render(&ps, "margins", &dest, 900, 720, body);
-out:
-    free(body);
-    plot_end(&ps);
-    return rc;
+}
+
+/* The margins plot, margins.png and margins.svg in the output folder
+ * (atomic, in its manifest, like every other file there). */
+static int write_plot(const tow_metagame_result *res, tow_outdir *dir)
+{
+    plot_figure fig = {"metagame", 900, 720, 1, {"margins.dat"}, margins_data, margins_body, res};
+    plot_dest dest = {dir, TOW_REPLACE_BACKUP};
+    return plot_figure_render(&fig, "margins", &dest);
 }
 
 static int put(tow_outdir *d, const char *name, char *text, tow_diag_list *diag)
@@ -251,7 +239,7 @@ int tow_metagame_write(const char *path, int plot, tow_metagame_mode mode,
         rc = tow_outdir_write(sub, name, pop->texts[i], strlen(pop->texts[i]), diag);
     }
     if (rc == 0 && plot)
-        rc = write_plot(res, pop, dir, diag);
+        rc = write_plot(res, dir);
     if (rc == 0)
         rc = tow_outdir_finish(dir, diag);
     tow_outdir_close(sub);

@@ -207,12 +207,11 @@ char *tow_ratio_study_csv(const tow_ratio_study *s)
 }
 
 /* One gnuplot data block per ratio (blocks separated by two blank lines):
- * time, tendon force, l/l0. 0 or -1. */
-static int overlay_data(const tow_ratio_study *s, const char *path)
+ * time, tendon force, l/l0. */
+static int overlay_data(FILE *const *out, const void *ctx)
 {
-    FILE *d = fopen(path, "w");
-    if (!d)
-        return -1;
+    const tow_ratio_study *s = ctx;
+    FILE *d = out[0];
     for (int i = 0; i < s->done; i++) {
         const tow_trajectory *tr = &s->res[i].run.trajectory;
         fprintf(d, "# lsT/l0 = %g\n", s->res[i].ratio);
@@ -221,18 +220,15 @@ static int overlay_data(const tow_ratio_study *s, const char *path)
                     tr->rows[k].fiber_length_m[1] / s->res[i].optimal_fiber_length_m);
         fputs("\n\n", d);
     }
-    return fclose(d) ? -1 : 0;
+    return 0;
 }
 
 /* The script: (a) force against time, (b) l/l0 against time, one colour per
  * ratio; isometric adds each ratio's steady force as a dotted line. */
-static char *overlay_body(const tow_ratio_study *s, const char *data)
+static void overlay_body(FILE *f, const char *const *paths, const void *ctx)
 {
-    char *body = NULL;
-    size_t size = 0;
-    FILE *f = open_memstream(&body, &size);
-    if (!f)
-        return NULL;
+    const tow_ratio_study *s = ctx;
+    const char *data = paths[0];
     const tow_ratio_options *o = &s->opt.opt;
     int iso = o->motion == TOW_MOTION_FIXED;
     fputs("set grid\nset autoscale xfix\nset key outside right top\n"
@@ -267,31 +263,14 @@ static char *overlay_body(const tow_ratio_study *s, const char *data)
                 s->res[i].ratio);
     }
     fputs("\nunset multiplot\n", f);
-    if (fclose(f)) {
-        free(body);
-        return NULL;
-    }
-    return body;
 }
 
 int tow_ratio_study_plot(const tow_ratio_study *s, tow_outdir *dir, const char *name)
 {
-    plot_session ps;
-    if (plot_begin(&ps, s->opt.name))
-        return -1;
-    int rc = -1;
-    char data[300];
-    plot_path(&ps, "ratios.dat", data, sizeof data);
-    char *body = NULL;
-    if (overlay_data(s, data) != 0)
-        fprintf(stderr, "tow %s: cannot write the plot data %s\n", s->opt.name, data);
-    else if ((body = overlay_body(s, data))) {
-        plot_dest dest = {dir, TOW_REPLACE_BACKUP};
-        rc = plot_render(&ps, name, &dest, OVERLAY_WIDTH_PX, OVERLAY_HEIGHT_PX, body);
-    }
-    free(body);
-    plot_end(&ps);
-    return rc;
+    plot_figure fig = {s->opt.name, OVERLAY_WIDTH_PX, OVERLAY_HEIGHT_PX, 1, {"ratios.dat"},
+                       overlay_data, overlay_body, s};
+    plot_dest dest = {dir, TOW_REPLACE_BACKUP};
+    return plot_figure_render(&fig, name, &dest);
 }
 
 void tow_ratio_study_free(tow_ratio_study *s)

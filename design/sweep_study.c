@@ -256,30 +256,24 @@ static int is_jump(const tow_sweep_row *rows, int n, int i)
 
 /* The data files: margins in mm (a class reads 12.3 mm, not 0.0123 m),
  * a blank line where the margin jumps so gnuplot draws no slope there; and
- * the entry as submitted. 0 or -1. */
-static int sweep_data(const tow_sweep_study *s, const char *data, const char *mark)
+ * the entry as submitted. */
+static int sweep_data(FILE *const *out, const void *ctx)
 {
-    FILE *d = fopen(data, "w");
-    if (!d)
-        return -1;
+    const tow_sweep_study *s = ctx;
     for (int i = 0; i < s->opt.n; i++) {
         if (i && is_jump(s->rows, s->opt.n, i))
-            fputc('\n', d);
-        fprintf(d, "%.12g %.12g\n", s->rows[i].match.value, 1000.0 * s->rows[i].match.margin_m);
+            fputc('\n', out[0]);
+        fprintf(out[0], "%.12g %.12g\n", s->rows[i].match.value,
+                1000.0 * s->rows[i].match.margin_m);
     }
-    if (fclose(d) || !(d = fopen(mark, "w")))
-        return -1;
-    fprintf(d, "%.12g %.12g\n", s->own_value, 1000.0 * (0.0 - s->own_x_final_m));
-    return fclose(d) ? -1 : 0;
+    fprintf(out[1], "%.12g %.12g\n", s->own_value, 1000.0 * (0.0 - s->own_x_final_m));
+    return 0;
 }
 
-static char *sweep_body(const tow_sweep_study *s, const char *data, const char *mark)
+static void sweep_body(FILE *f, const char *const *paths, const void *ctx)
 {
-    char *body = NULL;
-    size_t size = 0;
-    FILE *f = open_memstream(&body, &size);
-    if (!f)
-        return NULL;
+    const tow_sweep_study *s = ctx;
+    const char *data = paths[0], *mark = paths[1];
     const char *name = tow_sweep_param_name(s->opt.param), *unit = tow_sweep_param_unit(s->opt.param);
     fputs("set grid\nset autoscale xfix\nset offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n"
           "set key below horizontal\nset title ", f);
@@ -296,31 +290,14 @@ static char *sweep_body(const tow_sweep_study *s, const char *data, const char *
     fputs(", \\\n     ", f);
     plot_quote(f, mark);
     fputs(" using 1:2 with points lt 7 pt 6 ps 3 lw 2 title 'as submitted'\n", f);
-    if (fclose(f)) {
-        free(body);
-        return NULL;
-    }
-    return body;
 }
 
 int tow_sweep_study_plot(const tow_sweep_study *s, tow_outdir *dir, const char *name)
 {
-    plot_session ps;
-    if (plot_begin(&ps, "sweep"))
-        return -1;
-    int rc = -1;
-    char data[300], mark[300], *body = NULL;
-    plot_path(&ps, "sweep.dat", data, sizeof data);
-    plot_path(&ps, "submitted.dat", mark, sizeof mark);
-    if (sweep_data(s, data, mark) == 0 && (body = sweep_body(s, data, mark))) {
-        plot_dest dest = {dir, TOW_REPLACE_BACKUP};
-        rc = plot_render(&ps, name, &dest, SWEEP_WIDTH_PX, SWEEP_HEIGHT_PX, body);
-    }
-    if (rc && !body)
-        fprintf(stderr, "tow sweep: cannot write the plot data in %s\n", ps.dir);
-    free(body);
-    plot_end(&ps);
-    return rc;
+    plot_figure fig = {"sweep", SWEEP_WIDTH_PX, SWEEP_HEIGHT_PX, 2,
+                       {"sweep.dat", "submitted.dat"}, sweep_data, sweep_body, s};
+    plot_dest dest = {dir, TOW_REPLACE_BACKUP};
+    return plot_figure_render(&fig, name, &dest);
 }
 
 void tow_sweep_study_free(tow_sweep_study *s)

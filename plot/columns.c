@@ -193,23 +193,33 @@ static int panel_of(panel *p, int *np, const plot_table *t, int c)
     return k;
 }
 
-/* Data file for gnuplot: time then the selected columns, scaled. */
-static int write_data(const char *path, const plot_file *pf)
+/* What a figure of columns draws from. */
+typedef struct {
+    const plot_columns_options *o;
+    const plot_file *files;
+    int nf;
+    const panel *panels;
+    int np;
+} figure;
+
+/* A data file per table for gnuplot: time then the selected columns, scaled. */
+static int write_data(FILE *const *out, const void *ctx)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return -1;
-    const plot_table *t = &pf->t;
-    for (int r = 0; r < t->row_count; r++) {
-        const double *row = t->values + (size_t)r * t->column_count;
-        fprintf(f, "%.12g", row[pf->time_col]);
-        for (int s = 0; s < pf->nsel; s++) {
-            int q = quantity_of(t->columns[pf->sel[s]]);
-            fprintf(f, " %.12g", row[pf->sel[s]] * (q < NQ ? quantities[q].scale : 1.0));
+    const figure *fg = ctx;
+    for (int fi = 0; fi < fg->nf; fi++) {
+        const plot_file *pf = &fg->files[fi];
+        const plot_table *t = &pf->t;
+        for (int r = 0; r < t->row_count; r++) {
+            const double *row = t->values + (size_t)r * t->column_count;
+            fprintf(out[fi], "%.12g", row[pf->time_col]);
+            for (int s = 0; s < pf->nsel; s++) {
+                int q = quantity_of(t->columns[pf->sel[s]]);
+                fprintf(out[fi], " %.12g", row[pf->sel[s]] * (q < NQ ? quantities[q].scale : 1.0));
+            }
+            fputc('\n', out[fi]);
         }
-        fputc('\n', f);
     }
-    return fclose(f);
+    return 0;
 }
 
 /* The muscles of a file, in order: "muscle_1 and muscle_2". */
@@ -315,7 +325,7 @@ static int colour_of(palette *pal, const char *muscle)
 
 /* The plot command of one panel: every selected column on its axis. */
 static void panel_curves(FILE *f, const plot_file *files, int nf, const panel *pk,
-                         char data[][300], palette *pal)
+                         const char *const *data, palette *pal)
 {
     fputs("plot ", f);
     int first = 1;
@@ -354,33 +364,23 @@ static void panel_curves(FILE *f, const plot_file *files, int nf, const panel *p
     fputc('\n', f);
 }
 
-static char *make_body(const plot_columns_options *a, const plot_file *files, int nf,
-                       const panel *p, int np, char data[][300])
+static void make_body(FILE *f, const char *const *data, const void *ctx)
 {
-    char *body = NULL;
-    size_t size = 0;
-    FILE *f = open_memstream(&body, &size);
-    if (!f)
-        return NULL;
+    const figure *fg = ctx;
     char title[1024];
-    figure_title(a, files, nf, title, sizeof title);
+    figure_title(fg->o, fg->files, fg->nf, title, sizeof title);
     fprintf(f, "set grid\nset autoscale xfix\nset key outside right top\n"
                "set lmargin at screen 0.10\nset rmargin at screen %.3f\n",
-            right_margin(a, files, nf));
-    fprintf(f, "set multiplot layout %d,1 title ", np);
+            right_margin(fg->o, fg->files, fg->nf));
+    fprintf(f, "set multiplot layout %d,1 title ", fg->np);
     plot_quote(f, title);
     fputc('\n', f);
     palette pal = {.count = 0};
-    for (int k = 0; k < np; k++) {
-        panel_header(f, p, k, np, files);
-        panel_curves(f, files, nf, &p[k], data, &pal);
+    for (int k = 0; k < fg->np; k++) {
+        panel_header(f, fg->panels, k, fg->np, fg->files);
+        panel_curves(f, fg->files, fg->nf, &fg->panels[k], data, &pal);
     }
     fputs("unset multiplot\n", f);
-    if (fclose(f)) {
-        free(body);
-        return NULL;
-    }
-    return body;
 }
 
 /* Choose every table's columns and the panels they make. 0, or -1 after
@@ -407,40 +407,26 @@ static int layout(const plot_columns_options *o, plot_file *files, int nf, panel
     return 0;
 }
 
-/* The data files and the script, rendered. 0, or 1 after printing why. */
+/* The data files and the script, rendered. 0, or 1 (gnuplot) or 2 after printing why. */
 static int draw(const plot_columns_options *o, const plot_file *files, int nf,
                 const panel *panels, int np, const char *prefix, const plot_dest *dest,
                 plot_columns_size *size)
 {
-    plot_session ps;
-    if (plot_begin(&ps, "plot"))
-        return 2;
-    int rc = 2;
-    char data[PLOT_COLUMNS_MAX_TABLES][300], *body = NULL;
-    for (int fi = 0; fi < nf; fi++) {
-        char name[32];
-        snprintf(name, sizeof name, "data%d.dat", fi);
-        plot_path(&ps, name, data[fi], sizeof data[fi]);
-        if (write_data(data[fi], &files[fi])) {
-            fprintf(stderr, "tow plot: cannot write the plot data %s\n", data[fi]);
-            goto out;
-        }
-    }
-    if (!(body = make_body(o, files, nf, panels, np, data))) {
-        fprintf(stderr, "tow plot: out of memory\n");
-        goto out;
-    }
+    static const char *names[] = {"data0.dat", "data1.dat", "data2.dat", "data3.dat",
+                                  "data4.dat", "data5.dat", "data6.dat", "data7.dat"};
+    figure fg = {o, files, nf, panels, np};
     size->width_px = o->width_px ? o->width_px : PLOT_WIDTH_PX;
     size->height_px = o->height_px ? o->height_px
                                    : (np * PLOT_COLUMNS_PANEL_HEIGHT_PX > PLOT_COLUMNS_MIN_HEIGHT_PX
                                           ? np * PLOT_COLUMNS_PANEL_HEIGHT_PX
                                           : PLOT_COLUMNS_MIN_HEIGHT_PX);
     size->panels = np;
-    rc = plot_render(&ps, prefix, dest, size->width_px, size->height_px, body) ? 1 : 0;
-out:
-    plot_end(&ps);
-    free(body);
-    return rc;
+    plot_figure fig = {"plot", size->width_px, size->height_px, nf, {NULL}, write_data,
+                       make_body, &fg};
+    for (int fi = 0; fi < nf; fi++)
+        fig.files[fi] = names[fi];
+    int rc = plot_figure_render(&fig, prefix, dest);
+    return rc == 0 ? 0 : rc == -1 ? 1 : 2;
 }
 
 int plot_columns(const plot_table *tables, int n, const plot_columns_options *o,

@@ -181,3 +181,50 @@ void plot_end(plot_session *s)
     rmdir(s->dir);
     s->dir[0] = '\0';
 }
+
+/* The script fig->body writes, in memory (caller frees), or NULL. */
+static char *figure_body(const plot_figure *fig, const char *const *paths)
+{
+    char *body = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&body, &size);
+    if (!f)
+        return NULL;
+    fig->body(f, paths, fig->ctx);
+    if (fclose(f) != 0) {
+        free(body);
+        return NULL;
+    }
+    return body;
+}
+
+int plot_figure_render(const plot_figure *fig, const char *name, const plot_dest *dest)
+{
+    plot_session ps;
+    if (plot_begin(&ps, fig->cmd))
+        return -2;
+    char buf[PLOT_FIGURE_FILES_MAX][300];
+    const char *paths[PLOT_FIGURE_FILES_MAX];
+    FILE *out[PLOT_FIGURE_FILES_MAX] = {NULL};
+    int n = fig->file_count < PLOT_FIGURE_FILES_MAX ? fig->file_count : PLOT_FIGURE_FILES_MAX;
+    int bad = 0, rc = -2;
+    for (int i = 0; i < n; i++) {
+        plot_path(&ps, fig->files[i], buf[i], sizeof buf[i]);
+        paths[i] = buf[i];
+        bad |= !(out[i] = fopen(buf[i], "w"));
+    }
+    if (!bad)
+        bad = fig->data(out, fig->ctx) != 0;
+    for (int i = 0; i < n; i++)
+        bad |= out[i] && fclose(out[i]) != 0;
+    char *body = NULL;
+    if (bad)
+        fprintf(stderr, "tow %s: cannot write the plot data in %s\n", fig->cmd, ps.dir);
+    else if (!(body = figure_body(fig, paths)))
+        fprintf(stderr, "tow %s: out of memory\n", fig->cmd);
+    else
+        rc = plot_render(&ps, name, dest, fig->width_px, fig->height_px, body) ? -1 : 0;
+    free(body);
+    plot_end(&ps);
+    return rc;
+}

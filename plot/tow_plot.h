@@ -61,6 +61,26 @@ void plot_strip_extension(char *prefix);
 /* Remove the temporary folder (unless keep). */
 void plot_end(plot_session *s);
 
+/* A whole figure the one way: a session, its data files written by data(),
+ * the script by body() (it names the data files by their paths), rendered
+ * as for plot_render, the session removed. */
+#define PLOT_FIGURE_FILES_MAX 8
+typedef struct {
+    const char *cmd;            /* for messages ("tow CMD: ...") */
+    int width_px, height_px;    /* the figure's size */
+    int file_count;             /* data files, 1 to PLOT_FIGURE_FILES_MAX */
+    const char *files[PLOT_FIGURE_FILES_MAX]; /* their names in the session folder */
+    int (*data)(FILE *const *out, const void *ctx); /* write them (open for writing, closed
+                                   and checked afterwards); 0 or -1 */
+    void (*body)(FILE *out, const char *const *paths, const void *ctx); /* the script */
+    const void *ctx;            /* passed to both */
+} plot_figure;
+
+/* Make fig as name (see plot_render). 0, or after printing why -1 when
+ * gnuplot or the figure's files failed, -2 when the data or the script
+ * could not be written. */
+int plot_figure_render(const plot_figure *fig, const char *name, const plot_dest *dest);
+
 /* pdf_print.h - a page printed to PDF by headless Chromium (`tow report`'s
  * lab-report draft). Chromium runs as a subprocess ($TOW_CHROMIUM, else
  * chromium, else chromium-browser) with a fresh profile, no network
