@@ -37,7 +37,8 @@
  * the perturbation signs). So a seed gives the same file whatever the
  * thread count, and a backend that plays a batch elsewhere (MPI) gives the
  * same bits as long as it fills the same slots. Nothing here prints but the
- * reports at the end, into the stream their caller gives. */
+ * reports and studies at the end: into the stream their caller gives, and a
+ * figure that cannot be made says why on stderr (as plot/ does). */
 #ifndef TOW_DESIGN_H
 #define TOW_DESIGN_H
 
