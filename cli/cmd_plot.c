@@ -121,7 +121,8 @@ int cmd_plot(int argc, char **argv)
     int rc = parse(argc, argv, &a);
     if (rc)
         return rc > 0 ? 0 : 2;
-    plot_columns_options o = {a.columns, a.title, a.width_px, a.height_px};
+    plot_columns_options o = {.columns = a.columns, .title = a.title, .width_px = a.width_px,
+                              .height_px = a.height_px};
     plot_columns_size size;
     char prefix[4096];
     rc = tow_mot_plot(a.files, a.file_count, &o, a.prefix, a.force, prefix, sizeof prefix, &size);

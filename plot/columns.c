@@ -1,17 +1,11 @@
 /* columns.c - columns of time-series tables against time as one figure of
- * panels (tow_plot.h), for `tow plot` and anything else with Storage-like
- * tables.
- *
- * Columns are grouped into panels by the quantity their name says
- * (x -> block translation in mm... NAME_force -> tendon force in N), one
- * panel per quantity, because curves sharing an axis must share a unit.
- * Without a column list a tug-of-war motion gives the lab's Figure 3:
- * (a) activations, (b) block translation, (c) muscle forces, then
- * (d) excitations in a panel of their own, drawn as steps where they step
- * (a dashed line on top of an activation, or on the 0 and 1 of the frame,
- * could not be read). A column that never changes (x of an isometric run)
- * is left out of the default figure. Several tables are overlaid: one line
- * style per table, one colour per muscle. */
+ * panels (tow_plot.h). What a column is (its axis, unit, scale, colour
+ * group, place in the default figure) is the caller's: a style function
+ * says it, so this file knows tables and panels, not what they hold.
+ * Columns that share an axis share a panel, in the order they come; without
+ * a column list the default figure is the columns a style places in it,
+ * in that order, leaving out any that never changes. Several tables are
+ * overlaid: one line style per table, one colour per group. */
 #include "tow_plot.h"
 
 #include <stdlib.h>
@@ -28,56 +22,6 @@ static int table_column(const plot_table *t, const char *name)
     return -1;
 }
 
-/* A quantity: which columns it covers, its axis label and panel title. */
-typedef struct {
-    const char *name;           /* exact column name, or NULL to match by suffix */
-    const char *suffix;         /* column name ending (when name is NULL) */
-    const char *axis;           /* y axis label with unit */
-    const char *title;          /* panel title */
-    double scale;               /* plotted value = column value x scale (m -> mm) */
-    int unit_range;             /* 1: values in [0, 1]: a little room beyond the frame */
-    int default_plot;           /* position in the default figure (1-based), 0: not in it */
-} quantity;
-
-/* _activation_dot must come before _activation so the longer suffix wins. */
-static const quantity quantities[] = {
-    {NULL, "_activation_dot", "activation rate (1/s)", "activation rates", 1, 0, 0},
-    {NULL, "_activation", "activation (0..1)", "activations", 1, 1, 1},
-    {"x", NULL, "x (mm)", "block translation", 1000, 0, 2},
-    {NULL, "_force", "tendon force (N)", "muscle forces", 1, 0, 3},
-    {NULL, "_excitation", "excitation (0..1)", "excitations", 1, 1, 4},
-    {"x_dot", NULL, "x_dot (m/s)", "block velocity", 1, 0, 0},
-    {NULL, "_fiber_length", "fiber length (m)", "fiber lengths", 1, 0, 0},
-};
-#define NQ ((int)(sizeof quantities / sizeof quantities[0]))
-#define Q_OTHER NQ              /* a column no quantity names */
-
-static int ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), k = strlen(suffix);
-    return n > k && !strcmp(s + n - k, suffix);
-}
-
-static int quantity_of(const char *column)
-{
-    for (int q = 0; q < NQ; q++)
-        if (quantities[q].name ? !strcmp(column, quantities[q].name)
-                               : ends_with(column, quantities[q].suffix))
-            return q;
-    return Q_OTHER;
-}
-
-/* The muscle a per-muscle column belongs to ("muscle_2" of "muscle_2_force"),
- * so one muscle keeps one colour across panels. Copies into buf; "" if none. */
-static void muscle_of(const char *column, int q, char *buf, size_t n)
-{
-    buf[0] = '\0';
-    if (q < NQ && !quantities[q].name) {
-        size_t len = strlen(column) - strlen(quantities[q].suffix);
-        snprintf(buf, n, "%.*s", (int)len, column);
-    }
-}
-
 /* One file with the columns chosen from it. */
 typedef struct {
     const char *path;
@@ -85,6 +29,7 @@ typedef struct {
     int time_col;
     int nsel;
     int *sel;                   /* column indices */
+    plot_column_style *style;   /* every column's, from the options' style function */
 } plot_file;
 
 /* Does column c change at all over the file? */
@@ -118,13 +63,11 @@ static int select_columns(const plot_columns_options *a, plot_file *pf)
         pf->nsel = n;
         return 0;
     }
-    for (int order = 1; order <= NQ; order++)
-        for (int q = 0; q < NQ; q++)
-            if (quantities[q].default_plot == order)
-                for (int c = 0; c < t->column_count; c++)
-                    if (c != pf->time_col && quantity_of(t->columns[c]) == q && varies(t, c))
-                        pf->sel[n++] = c;
-    if (n == 0)     /* not a tug-of-war motion, or nothing moves: every column */
+    for (int order = 1; order <= PLOT_COLUMNS_MAX_ORDER; order++)
+        for (int c = 0; c < t->column_count; c++)
+            if (c != pf->time_col && pf->style[c].default_order == order && varies(t, c))
+                pf->sel[n++] = c;
+    if (n == 0)     /* no column in the default figure, or nothing moves: every column */
         for (int c = 0; c < t->column_count; c++)
             if (c != pf->time_col)
                 pf->sel[n++] = c;
@@ -164,18 +107,12 @@ static int check_columns(const plot_columns_options *a, const plot_file *files, 
 typedef struct {
     const char *axis;           /* y axis label (with unit) */
     const char *title;          /* panel title */
-    int quantity;               /* its quantity (Q_OTHER for others) */
+    int unit_range;             /* its values lie in [0, 1] */
 } panel;
 
-static const char *other_axis(const plot_table *t)
+static int panel_of(panel *p, int *np, const plot_file *pf, int c)
 {
-    return t->in_degrees ? "value (deg where angular)" : "value";
-}
-
-static int panel_of(panel *p, int *np, const plot_table *t, int c)
-{
-    int q = quantity_of(t->columns[c]);
-    const char *axis = q < NQ ? quantities[q].axis : other_axis(t);
+    const char *axis = pf->style[c].axis;
     int k = 0;
     while (k < *np && strcmp(p[k].axis, axis))
         k++;
@@ -186,8 +123,8 @@ static int panel_of(panel *p, int *np, const plot_table *t, int c)
             return -1;
         }
         p[k].axis = axis;
-        p[k].title = q < NQ ? quantities[q].title : "other columns";
-        p[k].quantity = q;
+        p[k].title = pf->style[c].title;
+        p[k].unit_range = pf->style[c].unit_range;
         (*np)++;
     }
     return k;
@@ -212,33 +149,12 @@ static int write_data(FILE *const *out, const void *ctx)
         for (int r = 0; r < t->row_count; r++) {
             const double *row = t->values + (size_t)r * t->column_count;
             fprintf(out[fi], "%.12g", row[pf->time_col]);
-            for (int s = 0; s < pf->nsel; s++) {
-                int q = quantity_of(t->columns[pf->sel[s]]);
-                fprintf(out[fi], " %.12g", row[pf->sel[s]] * (q < NQ ? quantities[q].scale : 1.0));
-            }
+            for (int s = 0; s < pf->nsel; s++)
+                fprintf(out[fi], " %.12g", row[pf->sel[s]] * pf->style[pf->sel[s]].scale);
             fputc('\n', out[fi]);
         }
     }
     return 0;
-}
-
-/* The muscles of a file, in order: "muscle_1 and muscle_2". */
-static void muscles_text(const plot_table *t, char *buf, size_t size)
-{
-    char seen[4][128];
-    int n = 0;
-    buf[0] = '\0';
-    for (int c = 0; c < t->column_count && n < 4; c++) {
-        if (!ends_with(t->columns[c], "_force"))
-            continue;
-        char m[128];
-        muscle_of(t->columns[c], quantity_of(t->columns[c]), m, sizeof m);
-        snprintf(seen[n++], sizeof seen[0], "%s", m);
-    }
-    if (n == 1)
-        snprintf(buf, size, "%s", seen[0]);
-    else if (n >= 2)
-        snprintf(buf, size, "%s (left) vs %s (right)", seen[0], seen[1]);
 }
 
 static const char *base_name(const char *path)
@@ -251,8 +167,7 @@ static const char *base_name(const char *path)
 static void figure_title(const plot_columns_options *a, const plot_file *files, int nf,
                          char *title, size_t size)
 {
-    char who[512];
-    muscles_text(&files[0].t, who, sizeof who);
+    const char *who = a->subject ? a->subject : "";
     if (a->title)
         snprintf(title, size, "%s", a->title);
     else if (nf > 1)
@@ -284,13 +199,12 @@ static double right_margin(const plot_columns_options *a, const plot_file *files
 /* Panel k's title, axis, range and (on the last) the time label. */
 static void panel_header(FILE *f, const panel *p, int k, int np, const plot_file *files)
 {
-    int q = p[k].quantity;
     fprintf(f, "set title '(%c) %s'\nset ylabel ", 'a' + k, p[k].title);
     plot_quote(f, p[k].axis);
     fputc('\n', f);
     /* 0..1 quantities get room beyond the frame, so a curve at 0 or 1
      * is not hidden by it. */
-    if (q < NQ && quantities[q].unit_range)
+    if (p[k].unit_range)
         fputs("set yrange [-0.05:1.05]\n", f);
     else
         fputs("set autoscale y\n", f);
@@ -333,25 +247,19 @@ static void panel_curves(FILE *f, const plot_file *files, int nf, const panel *p
         const plot_file *pf = &files[fi];
         for (int s = 0; s < pf->nsel; s++) {
             const char *col = pf->t.columns[pf->sel[s]];
-            int cq = quantity_of(col);
-            const char *axis = cq < NQ ? quantities[cq].axis : other_axis(&pf->t);
-            if (strcmp(axis, pk->axis))
+            const plot_column_style *st = &pf->style[pf->sel[s]];
+            if (strcmp(st->axis, pk->axis))
                 continue;
-            char m[160];
-            muscle_of(col, cq, m, sizeof m);
-            int colour = colour_of(pal, m);
+            int colour = colour_of(pal, st->group);
             if (!first)
                 fputs(", \\\n     ", f);
             first = 0;
             plot_quote(f, data[fi]);
-            /* Excitations step where their .mot rows step: draw them as steps. */
-            fprintf(f, " using 1:%d with %s", s + 2,
-                    cq < NQ && !strcmp(quantities[cq].suffix ? quantities[cq].suffix : "",
-                                       "_excitation") ? "steps" : "lines");
+            fprintf(f, " using 1:%d with %s", s + 2, st->steps ? "steps" : "lines");
             if (colour)
                 fprintf(f, " lt %d", colour);
-            else if (cq < NQ && quantities[cq].name)
-                fputs(" lt -1", f); /* x, x_dot: the block, in black */
+            else if (st->black)
+                fputs(" lt -1", f);
             fprintf(f, " dt %d lw 2 title ", fi + 1);
             char key[600];
             if (nf > 1)
@@ -383,6 +291,25 @@ static void make_body(FILE *f, const char *const *data, const void *ctx)
     fputs("unset multiplot\n", f);
 }
 
+/* Without a style function every column is a value of its own kind. */
+static void plain_style(const plot_table *t, int column, plot_column_style *out)
+{
+    memset(out, 0, sizeof *out);
+    out->axis = t->in_degrees ? "value (deg where angular)" : "value";
+    out->title = "other columns";
+    out->scale = 1;
+}
+
+/* Every column's style. 0 or -1 (memory). */
+static int styles(const plot_columns_options *o, plot_file *pf)
+{
+    if (!(pf->style = calloc((size_t)pf->t.column_count + 1, sizeof *pf->style)))
+        return -1;
+    for (int c = 0; c < pf->t.column_count; c++)
+        (o->style ? o->style : plain_style)(&pf->t, c, &pf->style[c]);
+    return 0;
+}
+
 /* Choose every table's columns and the panels they make. 0, or -1 after
  * printing why. */
 static int layout(const plot_columns_options *o, plot_file *files, int nf, panel *panels, int *np)
@@ -392,7 +319,7 @@ static int layout(const plot_columns_options *o, plot_file *files, int nf, panel
         pf->time_col = table_column(&pf->t, "time");
         if (pf->time_col < 0)
             pf->time_col = 0; /* not a Storage time series: the first column is the abscissa */
-        if (select_columns(o, pf)) {
+        if (styles(o, pf) || select_columns(o, pf)) {
             fprintf(stderr, "tow plot: out of memory\n");
             return -1;
         }
@@ -402,7 +329,7 @@ static int layout(const plot_columns_options *o, plot_file *files, int nf, panel
     *np = 0;
     for (int fi = 0; fi < nf; fi++)
         for (int s = 0; s < files[fi].nsel; s++)
-            if (panel_of(panels, np, &files[fi].t, files[fi].sel[s]) < 0)
+            if (panel_of(panels, np, &files[fi], files[fi].sel[s]) < 0)
                 return -1;
     return 0;
 }
@@ -443,7 +370,9 @@ int plot_columns(const plot_table *tables, int n, const plot_columns_options *o,
     int np = 0;
     int rc = layout(o, files, nf, panels, &np) ? 2 : draw(o, files, nf, panels, np, prefix,
                                                           dest, size);
-    for (int fi = 0; fi < nf; fi++)
+    for (int fi = 0; fi < nf; fi++) {
         free(files[fi].sel);
+        free(files[fi].style);
+    }
     return rc;
 }

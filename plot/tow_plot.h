@@ -112,11 +112,33 @@ typedef struct {
 #define PLOT_COLUMNS_PANEL_HEIGHT_PX 260 /* default height per panel ... */
 #define PLOT_COLUMNS_MIN_HEIGHT_PX 450   /* ... and at least this */
 
+/* How one column is drawn: which panel (columns with one axis share one),
+ * how its values are scaled, its colour group and its place in the
+ * default figure. Axis and title must outlive the figure (literals). */
+typedef struct {
+    const char *axis;           /* y axis label with unit */
+    const char *title;          /* the title of its panel */
+    double scale;               /* plotted value = column value x scale (m -> mm) */
+    int unit_range;             /* 1: values in [0, 1]: a little room beyond the frame */
+    int steps;                  /* 1: drawn as steps (it steps where its rows step) */
+    int black;                  /* 1: drawn in black when it has no group */
+    char group[160];            /* curves of one group share a colour ("": none) */
+    int default_order;          /* position in the default figure, 1 to
+                                   PLOT_COLUMNS_MAX_ORDER; 0: not in it */
+} plot_column_style;
+
+#define PLOT_COLUMNS_MAX_ORDER 16
+
+typedef void (*plot_column_style_fn)(const plot_table *t, int column, plot_column_style *out);
+
 typedef struct {
     const char *columns;        /* "a,b,c": the columns to plot (each in some table), or NULL
-                                   for the default figure (the lab's Figure 3 for a motion) */
-    const char *title;          /* figure title, or NULL: the muscles' names */
+                                   for the default figure */
+    const char *title;          /* figure title, or NULL: from the subject and the files */
     int width_px, height_px;    /* figure size, 0: the defaults above */
+    plot_column_style_fn style; /* what each column is; NULL: every one a plain value */
+    const char *subject;        /* what the first table shows, for the default title
+                                   ("a (left) vs b (right)"), or NULL */
 } plot_columns_options;
 
 typedef struct {
