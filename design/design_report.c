@@ -46,6 +46,26 @@ static void print_validation(FILE *f, const char *indent, const tow_design_repor
                 v->nominal_pull_m[i], v->won[i] ? "won" : "lost");
 }
 
+/* The pull against each training opponent (as written, then robust when
+ * there are variants), then the validation field: as the entry's comment
+ * shows them (comment = 1: indented, bare numbers) or the text report (m). */
+static void print_pulls(FILE *f, const tow_design_report *r, int comment)
+{
+    const tow_design_eval *e = &r->outcome->res->best_eval;
+    const char *indent = comment ? "     " : "  ", *unit = comment ? "" : " m";
+    for (int i = 0; i < e->opponent_count; i++) {
+        fprintf(f, "%s%-28s %+.6f%s", indent, r->job->train.entries[i].id, e->nominal_pull_m[i],
+                unit);
+        if (r->job->problem.variants > 0)
+            fprintf(f, "%s%+.6f%s", comment ? " " : "  ", e->pull_m[i], unit);
+        fprintf(f, "  %s\n", e->won[i] ? "won" : "lost");
+    }
+    if (r->outcome->have_validation) {
+        fputc('\n', f);
+        print_validation(f, comment ? "   " : "", r);
+    }
+}
+
 /* The comment's opening: the file, the objective, the pull against each opponent. */
 static void comment_pulls(FILE *f, const tow_design_report *r, const char *file)
 {
@@ -68,16 +88,7 @@ static void comment_pulls(FILE *f, const tow_design_report *r, const char *file)
     fprintf(f, "\n   Against each opponent (pull toward this muscle's side at t = 1 s, m, as\n"
                "   written%s; the engine mirrors matches exactly, so the same as muscle 1 or 2):\n",
             pb->variants > 0 ? ", then the robust pull" : "");
-    for (int i = 0; i < e->opponent_count; i++) {
-        fprintf(f, "     %-28s %+.6f", r->job->train.entries[i].id, e->nominal_pull_m[i]);
-        if (pb->variants > 0)
-            fprintf(f, " %+.6f", e->pull_m[i]);
-        fprintf(f, "  %s\n", e->won[i] ? "won" : "lost");
-    }
-    if (r->outcome->have_validation) {
-        fputc('\n', f);
-        print_validation(f, "   ", r);
-    }
+    print_pulls(f, r, 1);
 }
 
 /* The optimum: its constraints, the variables at a bound, derived values,
@@ -180,16 +191,7 @@ void tow_design_report_text(const tow_design_report *r, FILE *out)
             a->threads == 1 ? "" : "s", res->found_by);
     fprintf(out, "\nagainst each opponent (pull toward own side at t = 1 s, as written%s):\n",
             pb->variants > 0 ? "; robust" : "");
-    for (int i = 0; i < e->opponent_count; i++) {
-        fprintf(out, "  %-28s %+.6f m", r->job->train.entries[i].id, e->nominal_pull_m[i]);
-        if (pb->variants > 0)
-            fprintf(out, "  %+.6f m", e->pull_m[i]);
-        fprintf(out, "  %s\n", e->won[i] ? "won" : "lost");
-    }
-    if (r->outcome->have_validation) {
-        fputc('\n', out);
-        print_validation(out, "", r);
-    }
+    print_pulls(out, r, 0);
     fprintf(out, "\nstarts (as given -> after local search):\n");
     for (int i = 0; i < res->start_count; i++)
         if (res->starts[i].local_run || i < 8)
