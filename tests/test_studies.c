@@ -278,8 +278,8 @@ static void design_job_over_one_opponent(void **state)
     assert_true(job.search.seed == 42);
     tow_design_job_free(&job);
     /* a validation field without a legal entry */
-    char dir[] = "/tmp/tow_studies_XXXXXX";
-    assert_non_null(mkdtemp(dir));
+    char dir[4096];
+    assert_non_null(mkdtemp(tow_test_tmp_path(dir, sizeof dir, "tow_studies_XXXXXX")));
     o.validate[0] = dir;
     o.validate_count = 1;
     assert_int_equal(tow_design_job_init(&job, &o, &rules, &d), TOW_DESIGN_JOB_NO_VALIDATE);
@@ -314,8 +314,8 @@ static void check_run_over_the_sample_entries(void **state)
     json_decref(j);
     free(json);
     tow_check_run_free(&run);
-    char dir[] = "/tmp/tow_studies_XXXXXX";
-    assert_non_null(mkdtemp(dir));
+    char dir[4096];
+    assert_non_null(mkdtemp(tow_test_tmp_path(dir, sizeof dir, "tow_studies_XXXXXX")));
     args[0] = dir;
     assert_int_equal(tow_check_run_args(&run, args, 1, &rules, &bad, &d), TOW_CHECK_RUN_EMPTY);
     assert_ptr_equal(bad, dir);
