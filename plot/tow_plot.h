@@ -1,5 +1,6 @@
 /* tow_plot.h - pictures and printouts made by other programs: figures
- * through gnuplot (plot_render.c) and pages printed to PDF by headless
+ * through gnuplot (plot_render.c; columns.c lays out columns of tables
+ * against time) and pages printed to PDF by headless
  * Chromium (pdf_print.c). Both run their program as a subprocess and check
  * its exit status, so a missing program is an error with a message, never a
  * silently absent figure. */
@@ -60,6 +61,26 @@ void plot_strip_extension(char *prefix);
 /* Remove the temporary folder (unless keep). */
 void plot_end(plot_session *s);
 
+/* A whole figure the one way: a session, its data files written by data(),
+ * the script by body() (it names the data files by their paths), rendered
+ * as for plot_render, the session removed. */
+#define PLOT_FIGURE_FILES_MAX 8
+typedef struct {
+    const char *cmd;            /* for messages ("tow CMD: ...") */
+    int width_px, height_px;    /* the figure's size */
+    int file_count;             /* data files, 1 to PLOT_FIGURE_FILES_MAX */
+    const char *files[PLOT_FIGURE_FILES_MAX]; /* their names in the session folder */
+    int (*data)(FILE *const *out, const void *ctx); /* write them (open for writing, closed
+                                   and checked afterwards); 0 or -1 */
+    void (*body)(FILE *out, const char *const *paths, const void *ctx); /* the script */
+    const void *ctx;            /* passed to both */
+} plot_figure;
+
+/* Make fig as name (see plot_render). 0, or after printing why -1 when
+ * gnuplot or the figure's files failed, -2 when the data or the script
+ * could not be written. */
+int plot_figure_render(const plot_figure *fig, const char *name, const plot_dest *dest);
+
 /* pdf_print.h - a page printed to PDF by headless Chromium (`tow report`'s
  * lab-report draft). Chromium runs as a subprocess ($TOW_CHROMIUM, else
  * chromium, else chromium-browser) with a fresh profile, no network
@@ -70,5 +91,67 @@ void plot_end(plot_session *s);
  * bytes (caller frees), *len their number. 0, or -1 after printing why
  * (prefixed "tow CMD:") and what to do. */
 int pdf_print(const char *cmd, const char *html_path, char **pdf, long *len);
+
+/* ---- Columns of tables against time, in panels (columns.c) ---- */
+
+/* A table of time series as read from a file (a .mot: engine/motion.c reads
+ * it): column names and a row-major table. Not owned: pointers into the
+ * caller's data. */
+typedef struct {
+    const char *path;           /* where it came from (keys, titles, messages) */
+    const char *title;          /* its name line, or NULL */
+    int column_count;
+    char **columns;             /* column names */
+    int row_count;
+    const double *values;       /* row_count x column_count */
+    int in_degrees;             /* angles in degrees (a Storage file's inDegrees=yes) */
+} plot_table;
+
+#define PLOT_COLUMNS_MAX_TABLES 8   /* tables overlaid in one figure */
+#define PLOT_COLUMNS_WIDTH_PX 900   /* default figure width */
+#define PLOT_COLUMNS_PANEL_HEIGHT_PX 260 /* default height per panel ... */
+#define PLOT_COLUMNS_MIN_HEIGHT_PX 450   /* ... and at least this */
+
+/* How one column is drawn: which panel (columns with one axis share one),
+ * how its values are scaled, its colour group and its place in the
+ * default figure. Axis and title must outlive the figure (literals). */
+typedef struct {
+    const char *axis;           /* y axis label with unit */
+    const char *title;          /* the title of its panel */
+    double scale;               /* plotted value = column value x scale (m -> mm) */
+    int unit_range;             /* 1: values in [0, 1]: a little room beyond the frame */
+    int steps;                  /* 1: drawn as steps (it steps where its rows step) */
+    int black;                  /* 1: drawn in black when it has no group */
+    char group[160];            /* curves of one group share a colour ("": none) */
+    int default_order;          /* position in the default figure, 1 to
+                                   PLOT_COLUMNS_MAX_ORDER; 0: not in it */
+} plot_column_style;
+
+#define PLOT_COLUMNS_MAX_ORDER 16
+
+typedef void (*plot_column_style_fn)(const plot_table *t, int column, plot_column_style *out);
+
+typedef struct {
+    const char *columns;        /* "a,b,c": the columns to plot (each in some table), or NULL
+                                   for the default figure */
+    const char *title;          /* figure title, or NULL: from the subject and the files */
+    int width_px, height_px;    /* figure size, 0: the defaults above */
+    plot_column_style_fn style; /* what each column is; NULL: every one a plain value */
+    const char *subject;        /* what the first table shows, for the default title
+                                   ("a (left) vs b (right)"), or NULL */
+} plot_columns_options;
+
+typedef struct {
+    int width_px, height_px;    /* the figure's size */
+    int panels;                 /* panels drawn */
+} plot_columns_size;
+
+/* Plot the columns of tables[0 .. n-1] (at most PLOT_COLUMNS_MAX_TABLES)
+ * against time as PREFIX.png and PREFIX.svg (dest as for plot_render);
+ * messages are `tow plot`'s. Returns 0 (size filled), 1 when gnuplot or the
+ * files failed, 2 when the call cannot be drawn (a column no table has, too
+ * many kinds of quantity), after printing why. */
+int plot_columns(const plot_table *tables, int n, const plot_columns_options *o,
+                 const char *prefix, const plot_dest *dest, plot_columns_size *size);
 
 #endif
