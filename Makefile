@@ -145,7 +145,8 @@ $(BUILD)/tests/bench_%: tests/bench_%.c $(LIB)
 	$(CC) $(CFLAGS) $(ALL_INC) -Itests $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
 # The server's load driver is an HTTP client: libcurl.
-$(BUILD)/tests/bench_serve: LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
+$(BUILD)/tests/bench_serve $(BUILD)/tests/bench_serve_attack: \
+  LDLIBS += $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
 
 # Benchmarks print `name: value` figures (issues 7, 15); they are not tests.
 bench: $(TOW) $(BENCH_BIN) $(MPI_PROGS)
