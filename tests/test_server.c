@@ -6,6 +6,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "server_internal.h"
@@ -144,6 +145,39 @@ static void test_roster_weak_token_is_a_warning(void **state)
     unlink(ipath);
     free(path);
     free(ipath);
+}
+
+/* ---- Temporaries a SIGKILL left ---- */
+
+static void test_stale_temporaries_removed(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/tow-test-temps-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    pid_t child = fork();
+    if (child == 0)
+        _exit(0);
+    waitpid(child, NULL, 0);                    /* a writer that is gone */
+    char dead[300], live[300], entry[300], lock[300];
+    snprintf(dead, sizeof dead, "%s/.alice.msl.tmp.%ld.3", dir, (long)child);
+    snprintf(live, sizeof live, "%s/.bob.msl.tmp.%ld.1", dir, (long)getppid());
+    snprintf(entry, sizeof entry, "%s/alice.msl", dir);
+    snprintf(lock, sizeof lock, "%s/.alice.msl.lock", dir);
+    const char *all[] = {dead, live, entry, lock};
+    for (int i = 0; i < 4; i++) {
+        FILE *f = fopen(all[i], "w");
+        assert_non_null(f);
+        fclose(f);
+    }
+    assert_int_equal(tow_remove_stale_temps(dir), 1);
+    assert_int_not_equal(access(dead, F_OK), 0);
+    assert_int_equal(access(live, F_OK), 0);    /* its writer runs: kept */
+    assert_int_equal(access(entry, F_OK), 0);
+    assert_int_equal(access(lock, F_OK), 0);
+    assert_int_equal(tow_remove_stale_temps(dir), 0);
+    for (int i = 1; i < 4; i++)
+        unlink(all[i]);
+    rmdir(dir);
 }
 
 /* ---- Rate ---- */
@@ -321,6 +355,7 @@ int main(void)
         cmocka_unit_test(test_roster_reads_names_and_tokens),
         cmocka_unit_test(test_roster_errors_never_show_a_token),
         cmocka_unit_test(test_roster_weak_token_is_a_warning),
+        cmocka_unit_test(test_stale_temporaries_removed),
         cmocka_unit_test(test_rate_bucket),
         cmocka_unit_test(test_deadline_parse),
         cmocka_unit_test(test_html_escape),

@@ -387,25 +387,37 @@ static void remove_entry(int topfd, const char *entry)
         close(dfd);
 }
 
-/* Temporaries of a killed run of ours in one folder. */
-static void remove_stale_temps(int dfd)
+/* Temporaries of a killed run of ours in one folder: how many removed. */
+static int remove_stale_temps(int dfd)
 {
     int fd = dup(dfd);
     DIR *dir = fd >= 0 ? fdopendir(fd) : NULL;
     if (!dir) {
         if (fd >= 0)
             close(fd);
-        return;
+        return 0;
     }
     rewinddir(dir);
     struct dirent *e;
+    int removed = 0;
     while ((e = readdir(dir))) {
         struct stat st;
         if (stale_temp(e->d_name) && fstatat(dfd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 &&
-            S_ISREG(st.st_mode))
-            unlinkat(dfd, e->d_name, 0);
+            S_ISREG(st.st_mode) && unlinkat(dfd, e->d_name, 0) == 0)
+            removed++;
     }
     closedir(dir);
+    return removed;
+}
+
+int tow_remove_stale_temps(const char *folder)
+{
+    int dfd = open(folder, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0)
+        return 0;
+    int removed = remove_stale_temps(dfd);
+    close(dfd);
+    return removed;
 }
 
 int tow_outdir_keep_earlier(tow_outdir *d)

@@ -156,6 +156,12 @@ int tow_outdir_keep_earlier(tow_outdir *d);
 /* Close (subfolders before their parent). NULL is allowed. */
 void tow_outdir_close(tow_outdir *d);
 
+/* Remove the temporaries a killed writer left in folder (".NAME.tmp.PID.N"
+ * of tow_write_file and output folders, whose PID is no running process;
+ * a live writer's are kept). How many were removed (0 if folder cannot be
+ * read). */
+int tow_remove_stale_temps(const char *folder);
+
 /* The manifest's file name in an output folder. */
 #define TOW_OUTDIR_MANIFEST ".tow-manifest"
 
