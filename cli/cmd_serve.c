@@ -41,21 +41,31 @@ static void usage(FILE *out)
             "  --house FILE       house muscle (default: the shipped constraints/house.msl)\n"
             "  --max-body BYTES   request body limit, 413 above (default %ld)\n"
             "  --connections N    open connections at once (default %d)\n"
+            "  --per-ip N         connections at once from one address (default %d; a class\n"
+            "                     behind one NAT address needs about 2 per student); the\n"
+            "                     next %d are answered 503 with Retry-After, more are closed\n"
             "  --rate N           uploads per student per minute, in bursts of N (default %d)\n"
             "  --timeout S        close a connection silent for S seconds (default %d)\n"
             "  --request-timeout S  cut off a request still arriving after S seconds\n"
             "                     (default %d)\n"
+            "  --header-timeout S cut off a request whose headers are not all in after S\n"
+            "                     seconds (default %d)\n"
+            "  --allow-weak-tokens  accept roster tokens under 128 bits (22 characters),\n"
+            "                     with a warning, instead of refusing to start\n"
             "  --jobs N           matches in parallel when the tournament runs (default: all\n"
             "                     cores)\n"
             "  --help             this text\n\n"
             "Prints `listening on http://ADDR:PORT/` on stdout once it serves; the log\n"
-            "(one line per request, never a token) goes to stderr. SIGTERM or SIGINT\n"
-            "(Ctrl-C): stop accepting, answer the requests in flight, exit.\n\n"
+            "(one line per request, never a token; refusals counted once a second) goes\n"
+            "to stderr. Wrong tokens from one address are throttled (429, Retry-After).\n"
+            "SIGTERM or SIGINT (Ctrl-C): stop accepting, answer the requests in flight,\n"
+            "exit.\n\n"
             "Exit status: 0 stopped by SIGTERM or SIGINT, 1 cannot start (roster, rules,\n"
             "folder or port: the log says which and what to do), 2 wrong call.\n",
             TOW_SERVER_DEFAULT_PORT, TOW_SERVER_DEFAULT_BIND, TOW_SERVER_DEFAULT_MAX_BODY,
-            TOW_SERVER_DEFAULT_CONNECTIONS, TOW_SERVER_DEFAULT_RATE, TOW_SERVER_DEFAULT_IDLE_S,
-            TOW_SERVER_DEFAULT_REQUEST_S);
+            TOW_SERVER_DEFAULT_CONNECTIONS, TOW_SERVER_DEFAULT_PER_IP, TOW_SERVER_PER_IP_SPARE,
+            TOW_SERVER_DEFAULT_RATE, TOW_SERVER_DEFAULT_IDLE_S, TOW_SERVER_DEFAULT_REQUEST_S,
+            TOW_SERVER_DEFAULT_HEADER_S);
 }
 
 int cmd_serve(int argc, char **argv)
@@ -76,6 +86,9 @@ int cmd_serve(int argc, char **argv)
         {"timeout", required_argument, NULL, 't'},
         {"request-timeout", required_argument, NULL, 'T'},
         {"jobs", required_argument, NULL, 'j'},
+        {"per-ip", required_argument, NULL, 'I'},
+        {"header-timeout", required_argument, NULL, 'E'},
+        {"allow-weak-tokens", no_argument, NULL, 'W'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
@@ -137,6 +150,17 @@ int cmd_serve(int argc, char **argv)
                 return 2;
             o.threads = (int)n;
             break;
+        case 'I':
+            if (cli_long("serve", "--per-ip", optarg, 1, 100000, &n))
+                return 2;
+            o.per_ip = (int)n;
+            break;
+        case 'E':
+            if (cli_long("serve", "--header-timeout", optarg, 1, 86400, &n))
+                return 2;
+            o.header_timeout_s = (int)n;
+            break;
+        case 'W': o.allow_weak_tokens = 1; break;
         case 'h': usage(stdout); return 0;
         default:
             cli_bad_option("serve", c, argc, argv);

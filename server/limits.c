@@ -4,10 +4,15 @@
  * The rate is a token bucket: a student may upload rate_per_minute times
  * at once (a class's last minute before the deadline), then one more each
  * 60/rate seconds. It bounds what one token can make the server judge and
- * store; the connection limit and the timeouts bound everyone else. */
+ * store; the connection limits and the timeouts bound everyone else.
+ *
+ * Client addresses: each has a share of the connections (--per-ip) and a
+ * backoff after failed logins (TOW_LOGIN_*), kept in one fixed table. */
 #include "server_internal.h"
 
 #include <ctype.h>
+#include <math.h>
+#include <netinet/in.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +46,94 @@ int tow_rate_take(double *tokens, double *updated_s, int per_minute, double now_
     }
     *retry_s = (1.0 - *tokens) / per_s;
     return 0;
+}
+
+/* ---- Client addresses: connections and failed logins ---- */
+
+static int addr_key(const struct sockaddr *sa, unsigned char key[TOW_ADDR_KEY])
+{
+    memset(key, 0, TOW_ADDR_KEY);
+    if (sa && sa->sa_family == AF_INET) {
+        key[0] = 4;
+        memcpy(key + 1, &((const struct sockaddr_in *)sa)->sin_addr, 4);
+        return 0;
+    }
+    if (sa && sa->sa_family == AF_INET6) {
+        const unsigned char *b = ((const struct sockaddr_in6 *)sa)->sin6_addr.s6_addr;
+        static const unsigned char mapped[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0xff, 0xff};
+        if (!memcmp(b, mapped, 12)) {       /* ::ffff:a.b.c.d is a.b.c.d */
+            key[0] = 4;
+            memcpy(key + 1, b + 12, 4);
+        } else {                            /* a /64 is one host's (or one network's) */
+            key[0] = 6;
+            memcpy(key + 1, b, 8);
+        }
+        return 0;
+    }
+    return -1;
+}
+
+/* A slot that holds nothing worth keeping. */
+static int addr_idle(const tow_addr *a, double now_s)
+{
+    return a->conns == 0 && now_s >= a->blocked_until_s &&
+           (a->fails == 0 || now_s - a->last_fail_s > TOW_LOGIN_FORGET_S);
+}
+
+tow_addr *tow_addr_find(tow_addr *table, const struct sockaddr *sa, double now_s, int create)
+{
+    unsigned char key[TOW_ADDR_KEY];
+    if (!table || addr_key(sa, key) != 0)
+        return NULL;
+    unsigned h = 2166136261u;               /* FNV-1a */
+    for (int i = 0; i < TOW_ADDR_KEY; i++)
+        h = (h ^ key[i]) * 16777619u;
+    tow_addr *reuse = NULL;
+    for (int k = 0; k < TOW_ADDR_SLOTS; k++) {
+        tow_addr *a = &table[(h + (unsigned)k) % TOW_ADDR_SLOTS];
+        if (!memcmp(a->key, key, TOW_ADDR_KEY))
+            return a;
+        if (a->key[0] == 0) {               /* never used: the address is not further on */
+            if (!reuse)
+                reuse = a;
+            break;
+        }
+        if (!reuse && addr_idle(a, now_s))
+            reuse = a;
+    }
+    if (!create || !reuse)
+        return NULL;
+    memset(reuse, 0, sizeof *reuse);
+    memcpy(reuse->key, key, TOW_ADDR_KEY);
+    return reuse;
+}
+
+double tow_login_wait_s(int fails)
+{
+    if (fails <= TOW_LOGIN_FREE_FAILS)
+        return 0.0;
+    int k = fails - TOW_LOGIN_FREE_FAILS - 1;
+    return k >= 6 ? TOW_LOGIN_MAX_WAIT_S : fmin(TOW_LOGIN_MAX_WAIT_S, (double)(1 << k));
+}
+
+int tow_login_allowed(const tow_addr *a, double now_s, double *retry_s)
+{
+    if (!a || now_s >= a->blocked_until_s)
+        return 1;
+    *retry_s = a->blocked_until_s - now_s;
+    return 0;
+}
+
+void tow_login_failed(tow_addr *a, double now_s)
+{
+    if (!a)
+        return;
+    if (a->fails > 0 && now_s - a->last_fail_s > TOW_LOGIN_FORGET_S)
+        a->fails = 0;
+    if (a->fails < 1000000)
+        a->fails++;
+    a->last_fail_s = now_s;
+    a->blocked_until_s = now_s + tow_login_wait_s(a->fails);
 }
 
 /* ---- The deadline ---- */

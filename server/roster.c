@@ -111,9 +111,31 @@ static char *next_line(char **cursor)
     return s;
 }
 
-/* Check a token's characters and length; messages never quote it. */
+/* Does a roster's first column look like a token rather than a name (the
+ * columns swapped, TOKEN NAME)? As long as a strong token and made of
+ * upper case, lower case and digits alike, or longer than a strong token
+ * with a short second column. A name like that is refused too: better a
+ * clear error than a token printed as a name. */
+static int looks_like_token(const char *first, const char *second)
+{
+    size_t n = strlen(first);
+    if (n < TOW_TOKEN_STRONG_CHARS)
+        return 0;
+    int upper = 0, lower = 0, digit = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!tow_token_char((unsigned char)first[i]))
+            return 0;
+        upper |= first[i] >= 'A' && first[i] <= 'Z';
+        lower |= first[i] >= 'a' && first[i] <= 'z';
+        digit |= first[i] >= '0' && first[i] <= '9';
+    }
+    return (upper && lower && digit) || strlen(second) < TOW_TOKEN_STRONG_CHARS;
+}
+
+/* Check a token's characters and length; messages never quote it. A token
+ * under 128 bits is refused, or only warned about when allow_weak. */
 static int token_ok(const char *file, int line, const char *who, const char *tok,
-                    tow_diag_list *diag)
+                    int allow_weak, tow_diag_list *diag)
 {
     size_t n = strlen(tok);
     for (size_t i = 0; i < n; i++)
@@ -127,10 +149,17 @@ static int token_ok(const char *file, int line, const char *who, const char *tok
                      "characters (make tokens with tow roster)", who, TOW_TOKEN_MAX_CHARS);
         return -1;
     }
+    if (n < TOW_TOKEN_STRONG_CHARS && !allow_weak) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, file, line, "%s's token has only %zu characters "
+                     "(under 128 bits) and could be guessed; make tokens of %d or more with "
+                     "tow roster (it makes %d), or start the server with --allow-weak-tokens",
+                     who, n, TOW_TOKEN_STRONG_CHARS, TOW_TOKEN_CHARS);
+        return -1;
+    }
     if (n < TOW_TOKEN_STRONG_CHARS)
         tow_diag_add(diag, TOW_DIAG_WARNING, file, line, "%s's token has only %zu characters "
-                     "and could be guessed; tokens of %d or more (tow roster makes %d) are safe",
-                     who, n, TOW_TOKEN_STRONG_CHARS, TOW_TOKEN_CHARS);
+                     "and could be guessed (--allow-weak-tokens); tokens of %d or more (tow "
+                     "roster makes %d) are safe", who, n, TOW_TOKEN_STRONG_CHARS, TOW_TOKEN_CHARS);
     return 0;
 }
 
@@ -162,7 +191,7 @@ static void wipe_free(char *text, long len)
     free(text);
 }
 
-int tow_roster_load(const char *path, tow_roster *out, tow_diag_list *diag)
+int tow_roster_load(const char *path, int allow_weak, tow_roster *out, tow_diag_list *diag)
 {
     memset(out, 0, sizeof *out);
     char *text;
@@ -184,6 +213,12 @@ int tow_roster_load(const char *path, tow_roster *out, tow_diag_list *diag)
                          "a line; make a roster with tow roster NAME...)");
             continue;
         }
+        if (looks_like_token(name, tok)) {
+            tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "the first column looks like a "
+                         "token, not a name: are the columns swapped? Lines are NAME TOKEN "
+                         "(make a roster with tow roster NAME...)");
+            continue;
+        }
         if (!tow_store_name_valid(name)) {
             char *clean = tow_utf8_clean(name);
             tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "'%s' is not a name: 1 to %d "
@@ -192,7 +227,7 @@ int tow_roster_load(const char *path, tow_roster *out, tow_diag_list *diag)
             free(clean);
             continue;
         }
-        if (token_ok(path, lineno, name, tok, diag) != 0)
+        if (token_ok(path, lineno, name, tok, allow_weak, diag) != 0)
             continue;
         if (out->count == cap) {
             int ncap = cap ? 2 * cap : 32;
@@ -235,7 +270,8 @@ int tow_roster_load(const char *path, tow_roster *out, tow_diag_list *diag)
     return 0;
 }
 
-int tow_roster_load_instructor(tow_roster *r, const char *path, tow_diag_list *diag)
+int tow_roster_load_instructor(tow_roster *r, const char *path, int allow_weak,
+                               tow_diag_list *diag)
 {
     char *text;
     long len;
@@ -254,7 +290,7 @@ int tow_roster_load_instructor(tow_roster *r, const char *path, tow_diag_list *d
                      "a token made by tow roster)");
     else if (tok[strcspn(tok, " \t")])
         tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "expected the token alone on its line");
-    else if (token_ok(path, lineno, "the instructor", tok, diag) == 0) {
+    else if (token_ok(path, lineno, "the instructor", tok, allow_weak, diag) == 0) {
         hash_token(tok, strlen(tok), r->instructor_hash);
         rc = 0;
         for (int i = 0; i < r->count; i++)

@@ -11,7 +11,10 @@
  *
  * The access log has a line per request: time, client, method, the path
  * (only the paths we serve: a mistyped URL could hold a token), status,
- * who, duration. Never a header, a token or a body. */
+ * who, duration, every field through util's one cleaner. Never a header,
+ * a token or a body. Refusals an attacker can repeat at will (503 over
+ * the per-address limit, 429 while an address waits after failed logins)
+ * are counted and said once a second instead (server.c). */
 #include "server_internal.h"
 
 #include <arpa/inet.h>
@@ -131,17 +134,56 @@ static int bearer_token(struct MHD_Connection *c, tow_request *r)
     return 1;
 }
 
-static int who_asks(tow_request *r)
+#define TOW_WHO_WAIT (-3)           /* not looked up: the address waits after failed logins */
+
+/* Who holds the token, unless the client's address must wait after failed
+ * logins (then TOW_WHO_WAIT, and *retry_s). A token nobody holds counts as
+ * a failed login of the address. Checked, looked up and counted under one
+ * lock, so parallel guesses wait like consecutive ones. */
+static int login(tow_request *r, const char *token, size_t len, double *retry_s)
 {
-    if (r->token_bad || r->token_len == 0)
-        return TOW_WHO_NOBODY;
+    tow_srv *s = r->srv;
+    tow_addr *a = r->conn ? r->conn->addr : NULL;
+    pthread_mutex_lock(&s->lock);
+    double now = tow_now_s();
+    int who = TOW_WHO_WAIT;
+    if (tow_login_allowed(a, now, retry_s)) {
+        who = tow_roster_lookup(&s->roster, token, len);
+        if (who == TOW_WHO_NOBODY)
+            tow_login_failed(a, now);
+    }
+    pthread_mutex_unlock(&s->lock);
+    return who;
+}
+
+static int who_asks(tow_request *r, double *retry_s)
+{
+    if (r->token_len == 0 && !r->token_bad)
+        return TOW_WHO_NOBODY;      /* no token: not a failed login */
+    if (r->token_bad)               /* longer than any token: a wrong one */
+        return login(r, "", 0, retry_s);
     /* A browser's form may add a newline or blanks around a pasted token. */
     size_t a = 0, n = r->token_len;
     while (a < n && (r->token[a] == ' ' || r->token[a] == '\r' || r->token[a] == '\n'))
         a++;
     while (n > a && (r->token[n - 1] == ' ' || r->token[n - 1] == '\r' || r->token[n - 1] == '\n'))
         n--;
-    return tow_roster_lookup(&r->srv->roster, r->token + a, n - a);
+    return login(r, r->token + a, n - a, retry_s);
+}
+
+/* 429 to an address that must wait after failed logins. Counted, and said
+ * on the log once a second with the other refusals, not a line each. */
+static enum MHD_Result refuse_login(struct MHD_Connection *c, tow_request *r, double retry_s)
+{
+    char msg[240], after[32];
+    long secs = (long)retry_s + 1;
+    snprintf(after, sizeof after, "%ld", secs);
+    snprintf(msg, sizeof msg, "too many wrong tokens from your address: try again in %ld s "
+             "(ask the instructor if you lost your token; nothing was read or stored)", secs);
+    const char *h[] = {"Retry-After", after, NULL};
+    atomic_fetch_add(&r->srv->refused_429, 1);
+    r->quiet = 1;
+    return tow_respond_error_with(c, r, 429, msg, h);
 }
 
 static void forget_token(tow_request *r)
@@ -207,8 +249,11 @@ static enum MHD_Result dispatch(struct MHD_Connection *c, tow_request *r, const 
         return tow_respond_error(c, r, 400, "the form could not be read (send "
                                             "multipart/form-data, as a browser or curl -F does)");
     int sent_token = r->token_len > 0 || r->token_bad;
-    int who = who_asks(r);
+    double wait_s = 0;
+    int who = who_asks(r, &wait_s);
     forget_token(r);
+    if (who == TOW_WHO_WAIT)
+        return refuse_login(c, r, wait_s);
     if (who == TOW_WHO_NOBODY)
         return tow_respond_error(c, r, 401, sent_token
                                                 ? "this token is not on the roster: check it "
@@ -256,6 +301,18 @@ static enum MHD_Result first_call(struct MHD_Connection *c, tow_request *r, cons
     tow_srv *s = r->srv;
     if (atomic_load(&s->stopping))
         return tow_respond_error(c, r, 503, "the server is stopping; try again in a minute");
+    if (r->conn && r->conn->over_cap) {
+        /* Past this address's share: an answer, not a reset, then closed.
+         * Counted and said once a second, not a log line each. */
+        char msg[240], after[16];
+        snprintf(after, sizeof after, "%d", TOW_SERVER_RETRY_AFTER_S);
+        snprintf(msg, sizeof msg, "too many connections from your address at once (more than "
+                 "%d): try again in %d s", s->opt->per_ip, TOW_SERVER_RETRY_AFTER_S);
+        const char *h[] = {"Retry-After", after, "Connection", "close", NULL};
+        atomic_fetch_add(&s->refused_503, 1);
+        r->quiet = 1;
+        return tow_respond_error_with(c, r, 503, msg, h);
+    }
     if (r->route == TOW_ROUTE_NOT_FOUND)
         return tow_respond_error(c, r, 404, "no such page (the upload form is at /)");
     if (!method_ok(r->route, method))
@@ -271,6 +328,14 @@ static enum MHD_Result first_call(struct MHD_Connection *c, tow_request *r, cons
             return dispatch(c, r, "");      /* 413 before reading a byte of it */
         }
     }
+    if (needs_token(r->route)) {
+        double wait_s = 0;
+        pthread_mutex_lock(&s->lock);
+        int allowed = tow_login_allowed(r->conn ? r->conn->addr : NULL, tow_now_s(), &wait_s);
+        pthread_mutex_unlock(&s->lock);
+        if (!allowed)
+            return refuse_login(c, r, wait_s);      /* before a byte of the body */
+    }
     int b = needs_token(r->route) ? bearer_token(c, r) : 0;
     if (b < 0) {
         forget_token(r);
@@ -279,7 +344,12 @@ static enum MHD_Result first_call(struct MHD_Connection *c, tow_request *r, cons
     }
     if (b > 0) {
         /* Known already: refuse a wrong token or a closed deadline before the body. */
-        int who = tow_roster_lookup(&s->roster, r->token, r->token_len);
+        double wait_s = 0;
+        int who = login(r, r->token, r->token_len, &wait_s);
+        if (who == TOW_WHO_WAIT) {
+            forget_token(r);
+            return refuse_login(c, r, wait_s);
+        }
         if (who == TOW_WHO_NOBODY) {
             forget_token(r);
             return tow_respond_error(c, r, 401, "this token is not on the roster: check it "
@@ -306,15 +376,39 @@ static enum MHD_Result first_call(struct MHD_Connection *c, tow_request *r, cons
 
 /* ---- The handler ---- */
 
-static void clean_path(char *dst, size_t size, const char *url, tow_route route)
+/* A field of the log line: through the one cleaner (util's
+ * tow_utf8_clean), so no client byte can end the line, start a fake one or
+ * drive the terminal; cut to size. */
+static void log_field(char *dst, size_t size, const char *text)
 {
-    if (route == TOW_ROUTE_NOT_FOUND) {
-        snprintf(dst, size, "(unknown path)");
-        return;
-    }
-    char *clean = tow_utf8_clean(url);
+    char *clean = tow_utf8_clean(text);
     snprintf(dst, size, "%s", clean ? clean : "?");
     free(clean);
+}
+
+/* The method as logged: one of HTTP's, or "(other method)" (a method is
+ * the client's free text, and could be anything, a token included). */
+static void log_method(char *dst, size_t size, const char *method)
+{
+    static const char *const known[] = {"GET", "HEAD", "POST", "PUT", "DELETE", "OPTIONS",
+                                        "PATCH", "TRACE", "CONNECT"};
+    for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
+        if (!strcmp(method, known[i])) {
+            log_field(dst, size, method);
+            return;
+        }
+    log_field(dst, size, "(other method)");
+}
+
+/* The path as logged: only a route we serve. An unknown path, and a
+ * /results/ path that named no published file, are "(unknown path)": the
+ * client chose those bytes, and a mistyped URL could hold a token. */
+static void log_path(char *dst, size_t size, const tow_request *r)
+{
+    int served = r->route != TOW_ROUTE_NOT_FOUND &&
+                 (r->route != TOW_ROUTE_RESULTS ||
+                  (r->queued && (r->status == 200 || r->status == 301)));
+    log_field(dst, size, served ? r->path : "(unknown path)");
 }
 
 enum MHD_Result tow_route_request(void *cls, struct MHD_Connection *c, const char *url,
@@ -331,12 +425,17 @@ enum MHD_Result tow_route_request(void *cls, struct MHD_Connection *c, const cha
         r->started_s = tow_now_s();
         r->route = route_of(url, &r->api);
         r->post = !strcmp(method, "POST");
-        snprintf(r->method, sizeof r->method, "%.15s", method);
-        clean_path(r->path, sizeof r->path, url, r->route);
+        log_method(r->method, sizeof r->method, method);
+        snprintf(r->path, sizeof r->path, "%s", r->route == TOW_ROUTE_NOT_FOUND ? "" : url);
         snprintf(r->who, sizeof r->who, "-");
         const union MHD_ConnectionInfo *ci =
             MHD_get_connection_info(c, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
         r->conn = ci ? ci->socket_context : NULL;
+        if (r->conn) {
+            pthread_mutex_lock(&s->lock);
+            r->conn->headers_in = 1;    /* the header timeout is met */
+            pthread_mutex_unlock(&s->lock);
+        }
         *con_cls = r;
         atomic_fetch_add(&s->in_flight, 1);
         return first_call(c, r, method);
@@ -375,6 +474,7 @@ void tow_route_completed(void *cls, struct MHD_Connection *c, void **con_cls,
         pthread_mutex_lock(&s->lock);
         conn->request_started_s = tow_now_s();     /* the next request's clock starts now */
         conn->receiving = 1;
+        conn->headers_in = 0;
         pthread_mutex_unlock(&s->lock);
     }
     if (!r)
@@ -395,10 +495,14 @@ void tow_route_completed(void *cls, struct MHD_Connection *c, void **con_cls,
                       : toe == MHD_REQUEST_TERMINATED_CLIENT_ABORT ? " (client went away)"
                       : toe == MHD_REQUEST_TERMINATED_DAEMON_SHUTDOWN ? " (server stopped)"
                       : " (connection error)";
-    char status[8];
+    char status[8], path[sizeof r->path + 16], who[sizeof r->who], client[sizeof addr];
     snprintf(status, sizeof status, "%u", r->status);
-    tow_srv_log(s, "%s %s %s %s %s %.1f ms%s", addr, r->method, r->path,
-                r->queued ? status : "-", r->who, 1000.0 * (tow_now_s() - r->started_s), end);
+    log_path(path, sizeof path, r);
+    log_field(who, sizeof who, r->who);
+    log_field(client, sizeof client, addr);
+    if (!r->quiet)      /* refusals under attack are counted instead (server.c) */
+        tow_srv_log(s, "%s %s %s %s %s %.1f ms%s", client, r->method, path,
+                    r->queued ? status : "-", who, 1000.0 * (tow_now_s() - r->started_s), end);
     if (r->pp)
         MHD_destroy_post_processor(r->pp);
     tow_strbuf_free(&r->file);

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #define REAP_INTERVAL_S 0.25        /* how often the reaper looks */
+#define MHD_LINES_PER_S 5           /* libmicrohttpd's messages said a second, at most */
 
 void tow_server_default_options(tow_server_options *o)
 {
@@ -38,6 +39,8 @@ void tow_server_default_options(tow_server_options *o)
     o->rate_per_minute = TOW_SERVER_DEFAULT_RATE;
     o->idle_timeout_s = TOW_SERVER_DEFAULT_IDLE_S;
     o->request_timeout_s = TOW_SERVER_DEFAULT_REQUEST_S;
+    o->header_timeout_s = TOW_SERVER_DEFAULT_HEADER_S;
+    o->per_ip = TOW_SERVER_DEFAULT_PER_IP;
     o->threads = 1;
     o->log = stderr;
     o->out = stdout;
@@ -62,16 +65,31 @@ void tow_srv_log(tow_srv *s, const char *fmt, ...)
     fflush(log);
 }
 
-/* MHD's own messages (a failed bind, a connection limit reached). */
+/* MHD's own messages (a failed bind, a connection limit reached). A
+ * refused connection is only counted: an attacker reopening connections
+ * would otherwise write a line each (the reaper says the count once a
+ * second). The rest go through the one cleaner, like every logged field. */
 static void mhd_log(void *cls, const char *fmt, va_list ap)
 {
     tow_srv *s = cls;
     char msg[512];
     vsnprintf(msg, sizeof msg, fmt, ap);
+    if (strstr(msg, "connection limit") || strstr(msg, "Connection limit")) {
+        atomic_fetch_add(&s->refused_mhd, 1);
+        return;
+    }
+    /* Any other message may be one a client can cause at will (closing a
+     * connection mid-request): a few lines a second, the rest counted. */
+    if (atomic_fetch_add(&s->mhd_lines, 1) >= MHD_LINES_PER_S) {
+        atomic_fetch_add(&s->mhd_unsaid, 1);
+        return;
+    }
     size_t n = strlen(msg);
     while (n > 0 && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))
         msg[--n] = '\0';
-    tow_srv_log(s, "libmicrohttpd: %s", msg);
+    char *clean = tow_utf8_clean(msg);
+    tow_srv_log(s, "libmicrohttpd: %s", clean ? clean : "?");
+    free(clean);
 }
 
 static void print_diag(tow_srv *s, const tow_diag_list *diag)
@@ -102,7 +120,14 @@ static void on_connection(void *cls, struct MHD_Connection *c, void **socket_con
         k->fd = ci->connect_fd;
         k->request_started_s = tow_now_s();
         k->receiving = 1;
+        const union MHD_ConnectionInfo *ai =
+            MHD_get_connection_info(c, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
         pthread_mutex_lock(&s->lock);
+        /* Its address's share: past --per-ip it is answered 503 (routes.c);
+         * MHD itself closes the ones past the spare at once. */
+        k->addr = tow_addr_find(s->addrs, ai ? ai->client_addr : NULL, k->request_started_s, 1);
+        if (k->addr && ++k->addr->conns > s->opt->per_ip)
+            k->over_cap = 1;
         k->next = s->conns;
         if (s->conns)
             s->conns->prev = k;
@@ -114,6 +139,8 @@ static void on_connection(void *cls, struct MHD_Connection *c, void **socket_con
          * the same lock) never shuts down a descriptor reused by another. */
         tow_conn *k = *socket_context;
         pthread_mutex_lock(&s->lock);
+        if (k->addr)
+            k->addr->conns--;
         if (k->prev)
             k->prev->next = k->next;
         else
@@ -126,26 +153,82 @@ static void on_connection(void *cls, struct MHD_Connection *c, void **socket_con
     }
 }
 
-/* Cut off every request still arriving after the request timeout: shutting
- * the socket down wakes its thread, which sees the end and closes it. */
+/* Cut off every request whose headers are not all in after the header
+ * timeout (slowloris: a header byte every few seconds is never idle), or
+ * that is still arriving after the request timeout: shutting the socket
+ * down wakes its thread, which sees the end and closes it. */
 static void reap(tow_srv *s)
 {
     double now = tow_now_s();
-    int cut = 0;
     pthread_mutex_lock(&s->lock);
-    for (tow_conn *k = s->conns; k; k = k->next)
-        if (k->receiving && !k->reaped && now - k->request_started_s > s->opt->request_timeout_s) {
+    for (tow_conn *k = s->conns; k; k = k->next) {
+        if (!k->receiving || k->reaped)
+            continue;
+        double age = now - k->request_started_s;
+        int slow_headers = !k->headers_in && age > s->opt->header_timeout_s;
+        if (slow_headers || age > s->opt->request_timeout_s) {
             shutdown(k->fd, SHUT_RDWR);
             k->reaped = 1;
-            cut++;
+            if (slow_headers)
+                s->cut_headers++;
+            else
+                s->cut_request++;
         }
+    }
     pthread_mutex_unlock(&s->lock);
-    if (cut)
-        tow_srv_log(s, "cut off %d request%s still arriving after %d s", cut, cut == 1 ? "" : "s",
-                    s->opt->request_timeout_s);
+}
+
+/* What was refused or cut off since the last time, one line at most once a
+ * second (an attack must not fill the disk with a line a connection). */
+static void log_refusals(tow_srv *s, int now_anyway)
+{
+    double now = tow_now_s();
+    if (!now_anyway && now - s->refusals_logged_s < 1.0)
+        return;
+    s->refusals_logged_s = now;
+    long mhd = atomic_exchange(&s->refused_mhd, 0);
+    long busy = atomic_exchange(&s->refused_503, 0);
+    long logins = atomic_exchange(&s->refused_429, 0);
+    atomic_store(&s->mhd_lines, 0);
+    long unsaid = atomic_exchange(&s->mhd_unsaid, 0);
+    pthread_mutex_lock(&s->lock);
+    long headers = s->cut_headers, whole = s->cut_request;
+    s->cut_headers = s->cut_request = 0;
+    pthread_mutex_unlock(&s->lock);
+    if (mhd + busy + logins + headers + whole + unsaid == 0)
+        return;
+    char line[600] = "";
+    size_t n = 0;
+#define SAY(cond, ...) \
+    if (cond && n < sizeof line) \
+        n += (size_t)snprintf(line + n, sizeof line - n, __VA_ARGS__)
+    SAY(mhd, "; %ld connection%s closed at once (over %d from one address, or %d in all)", mhd,
+        mhd == 1 ? "" : "s", s->opt->per_ip + TOW_SERVER_PER_IP_SPARE, s->opt->max_connections);
+    SAY(busy, "; %ld answered 503 (over %d connections from one address)", busy,
+        s->opt->per_ip);
+    SAY(logins, "; %ld login%s answered 429 (an address waiting after failed logins)", logins,
+        logins == 1 ? "" : "s");
+    SAY(headers, "; %ld request%s cut off (headers not in after %d s)", headers,
+        headers == 1 ? "" : "s", s->opt->header_timeout_s);
+    SAY(whole, "; %ld request%s cut off (still arriving after %d s)", whole,
+        whole == 1 ? "" : "s", s->opt->request_timeout_s);
+    SAY(unsaid, "; %ld more libmicrohttpd message%s not written (like the ones above)", unsaid,
+        unsaid == 1 ? "" : "s");
+#undef SAY
+    tow_srv_log(s, "limits:%s", line + 1);
 }
 
 /* ---- Start ---- */
+
+/* Secrets (roster, instructor token) readable by other users of
+ * the machine are said on the log, with the fix. */
+static void warn_if_shared(tow_srv *s, const char *path)
+{
+    struct stat st;
+    if (path && stat(path, &st) == 0 && (st.st_mode & 077))
+        tow_srv_log(s, "warning: %s can be read by other users of this machine: chmod 600 %s",
+                    path, path);
+}
 
 /* The rules, roster, instructor token and house muscle; the folders. 0 or
  * -1 (said on the log). */
@@ -160,19 +243,21 @@ static int load(tow_srv *s)
         rc = -1;
     }
     tow_diag_free(&diag);
-    if (rc == 0 && tow_roster_load(o->roster_path, &s->roster, &diag) != 0)
+    if (rc == 0 && tow_roster_load(o->roster_path, o->allow_weak_tokens, &s->roster, &diag) != 0)
         rc = -1;
     print_diag(s, &diag);       /* errors, and warnings about weak tokens */
     tow_diag_free(&diag);
     if (rc == 0 && o->instructor_token_path &&
-        tow_roster_load_instructor(&s->roster, o->instructor_token_path, &diag) != 0)
+        tow_roster_load_instructor(&s->roster, o->instructor_token_path, o->allow_weak_tokens,
+                                   &diag) != 0)
         rc = -1;
     print_diag(s, &diag);
     tow_diag_free(&diag);
     struct stat st;
-    if (rc == 0 && stat(o->roster_path, &st) == 0 && (st.st_mode & 077))
-        tow_srv_log(s, "warning: %s can be read by other users of this machine: "
-                    "chmod 600 %s", o->roster_path, o->roster_path);
+    if (rc == 0) {
+        warn_if_shared(s, o->roster_path);
+        warn_if_shared(s, o->instructor_token_path);
+    }
     if (rc == 0) {
         if (o->house_path)
             snprintf(s->house_path, sizeof s->house_path, "%s", o->house_path);
@@ -214,6 +299,10 @@ static int load(tow_srv *s)
     }
     if (o->has_deadline)
         tow_deadline_format(o->deadline, s->deadline_text, sizeof s->deadline_text);
+    if (rc == 0 && !(s->addrs = calloc(TOW_ADDR_SLOTS, sizeof *s->addrs))) {
+        tow_srv_log(s, "out of memory");
+        rc = -1;
+    }
     if (rc == 0 && !(s->cache = calloc(TOW_VERDICT_CACHE, sizeof *s->cache))) {
         tow_srv_log(s, "out of memory");
         rc = -1;
@@ -254,7 +343,9 @@ static void unload(tow_srv *s)
     tow_rules_free(&s->rules);
     tow_roster_free(&s->roster);
     free(s->cache);
+    free(s->addrs);
 }
+
 
 int tow_server_run(const tow_server_options *o)
 {
@@ -286,11 +377,14 @@ int tow_server_run(const tow_server_options *o)
 
     unsigned flags = MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD |
                      MHD_USE_POLL | MHD_USE_ITC | MHD_USE_ERROR_LOG | (ipv6 ? MHD_USE_IPv6 : 0);
+    /* One address gets --per-ip connections served and a few more answered
+     * 503 (on_connection, routes.c); past those MHD closes them at once. */
     s.daemon = MHD_start_daemon(
         flags, (uint16_t)o->port, NULL, NULL, tow_route_request, &s,
         MHD_OPTION_EXTERNAL_LOGGER, mhd_log, &s,        /* first, to get every message */
         MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr,
         MHD_OPTION_CONNECTION_LIMIT, (unsigned)o->max_connections,
+        MHD_OPTION_PER_IP_CONNECTION_LIMIT, (unsigned)(o->per_ip + TOW_SERVER_PER_IP_SPARE),
         MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)o->idle_timeout_s,
         MHD_OPTION_NOTIFY_COMPLETED, tow_route_completed, &s,
         MHD_OPTION_NOTIFY_CONNECTION, on_connection, &s,
@@ -322,6 +416,7 @@ int tow_server_run(const tow_server_options *o)
         struct timespec wait = {0, (long)(REAP_INTERVAL_S * 1e9)};
         sig = sigtimedwait(&stop, NULL, &wait);
         reap(&s);
+        log_refusals(&s, 0);
     }
     atomic_store(&s.stopping, 1);
     MHD_socket listen = MHD_quiesce_daemon(s.daemon);
@@ -336,8 +431,10 @@ int tow_server_run(const tow_server_options *o)
         struct timespec nap = {0, 20 * 1000 * 1000};
         nanosleep(&nap, NULL);
         reap(&s);
+        log_refusals(&s, 0);
     }
     MHD_stop_daemon(s.daemon);
+    log_refusals(&s, 1);
     tow_srv_log(&s, "stopped");
     status = 0;
     pthread_sigmask(SIG_SETMASK, &old, NULL);

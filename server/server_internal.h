@@ -6,6 +6,7 @@
 
 #include <microhttpd.h>
 #include <pthread.h>
+#include <sys/socket.h>
 #include <stdatomic.h>
 #include <stddef.h>
 
@@ -41,14 +42,17 @@ typedef struct {
 /* Read a roster: NAME TOKEN a line, '#' comments, blank lines. Names are
  * submission names (tow_store_name_valid), tokens 1 to
  * TOW_TOKEN_MAX_CHARS characters of A-Z a-z 0-9 - _ . ~ (URL-safe). A
- * repeated name or token is an error; a short token a warning. Messages
- * name the line, never the token. 0, or -1 (diag). */
-int tow_roster_load(const char *path, tow_roster *out, tow_diag_list *diag);
+ * repeated name or token is an error, and so is a first column that looks
+ * like a token (swapped columns); a token under 128 bits
+ * (TOW_TOKEN_STRONG_CHARS) is an error, or a warning when allow_weak.
+ * Messages name the line, never the token. 0, or -1 (diag). */
+int tow_roster_load(const char *path, int allow_weak, tow_roster *out, tow_diag_list *diag);
 
 /* The instructor's token: the first line of path that is not blank or a
  * comment, with the token rules above; refused when a student holds it.
  * 0, or -1 (diag). */
-int tow_roster_load_instructor(tow_roster *r, const char *path, tow_diag_list *diag);
+int tow_roster_load_instructor(tow_roster *r, const char *path, int allow_weak,
+                               tow_diag_list *diag);
 
 /* Who holds token (len bytes): a student index, TOW_WHO_INSTRUCTOR or
  * TOW_WHO_NOBODY. Hashes the token and compares the digest with every
@@ -76,6 +80,41 @@ double tow_now_s(void);
  * bucket. A fresh bucket (updated_s 0) is full. */
 int tow_rate_take(double *tokens, double *updated_s, int per_minute, double now_s,
                   double *retry_s);
+
+/* What the server knows of one client address (IPv4, or an IPv6 /64: one
+ * host can hold a whole /64): its open connections and its failed logins. A fixed table (TOW_ADDR_SLOTS), open addressing; a
+ * slot with no connection and no failure to remember is reused. */
+#define TOW_ADDR_SLOTS 4096
+#define TOW_ADDR_KEY 17                 /* family byte + 16 address bytes */
+
+typedef struct {
+    unsigned char key[TOW_ADDR_KEY];    /* the address (key[0]: 4 or 6; 0: never used; an
+                                           IPv6 address by its first 64 bits) */
+    int conns;                          /* connections open now */
+    int fails;                          /* failed logins in a row (forgotten after
+                                           TOW_LOGIN_FORGET_S without one) */
+    double last_fail_s;                 /* monotonic time of the last failed login, s */
+    double blocked_until_s;             /* no login is tried before this, s */
+} tow_addr;
+
+#define TOW_LOGIN_FREE_FAILS 5          /* failed logins before the first wait */
+#define TOW_LOGIN_MAX_WAIT_S 60.0       /* the longest wait after a failed login */
+#define TOW_LOGIN_FORGET_S 600.0        /* failures this old are forgotten */
+
+/* The slot of address sa in table (TOW_ADDR_SLOTS), created when create;
+ * NULL when sa is not IPv4/IPv6 or the table is full of live slots. The
+ * caller holds the server's lock. */
+tow_addr *tow_addr_find(tow_addr *table, const struct sockaddr *sa, double now_s, int create);
+
+/* The wait after the fails-th failed login in a row: 0 for the first
+ * TOW_LOGIN_FREE_FAILS, then 1 s doubling to TOW_LOGIN_MAX_WAIT_S. */
+double tow_login_wait_s(int fails);
+
+/* May a login be tried from a now? 1, or 0 with the wait in *retry_s. */
+int tow_login_allowed(const tow_addr *a, double now_s, double *retry_s);
+
+/* A failed login from a: counted, and the next one waits. */
+void tow_login_failed(tow_addr *a, double now_s);
 
 /* ---- Pages (pages.c, pages/ embedded as server_pages.c) ------------------------------- */
 
@@ -145,6 +184,9 @@ typedef struct tow_conn {
                                            previous response), s */
     int receiving;                      /* 1 until the current request has arrived whole */
     int reaped;                         /* 1 once the reaper has cut it off */
+    int headers_in;                     /* 1 once the current request's headers arrived */
+    int over_cap;                       /* 1: opened beyond the per-address limit (503) */
+    tow_addr *addr;                     /* its client address's slot, or NULL */
     struct tow_conn *prev, *next;       /* the server's list */
 } tow_conn;
 
@@ -168,6 +210,16 @@ typedef struct {
     pthread_mutex_t log_lock;           /* keeps a group of diagnostic lines together (each
                                            single line is one stdio call anyway) */
     tow_conn *conns;                    /* open connections (the reaper's list) */
+    tow_addr *addrs;                    /* client addresses, TOW_ADDR_SLOTS (owned; the lock) */
+    /* Refusals, counted and said on the log once a second (not a line each). */
+    atomic_long refused_mhd;            /* connections MHD closed at once (a limit) */
+    atomic_long refused_503;            /* connections answered 503 over the per-address limit */
+    atomic_long refused_429;            /* logins refused while an address waits */
+    atomic_long mhd_lines;              /* libmicrohttpd messages written this second */
+    atomic_long mhd_unsaid;             /* and not written (over MHD_LINES_PER_S) */
+    long cut_headers;                   /* requests cut off: headers too slow (the lock) */
+    long cut_request;                   /* requests cut off: whole request too slow (the lock) */
+    double refusals_logged_s;           /* when they were last said */
 } tow_srv;
 
 /* A log line "tow serve: ..." (with the time), whole. Never give it a token. */
@@ -226,8 +278,11 @@ typedef struct {
     int queued;                         /* 1 once a response was queued */
     unsigned status;                    /* the status answered (for the log) */
     char who[TOW_STORE_NAME_MAX + 16];  /* who it was, for the log ("-" before auth) */
-    char path[160];                     /* the URL path, cleaned and cut, for the log */
-    char method[16];                    /* the method, for the log */
+    char path[160];                     /* the URL path of a route we serve, cut, for the
+                                           log (cleaned when logged; "" for no route) */
+    char method[24];                    /* the method, for the log (an HTTP one, or
+                                           "(other method)") */
+    int quiet;                          /* 1: counted with the refusals, no log line */
     double started_s;                   /* monotonic time it began, s */
     tow_conn *conn;                     /* its connection's reaper record, or NULL */
 } tow_request;

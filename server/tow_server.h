@@ -41,13 +41,20 @@
 #define TOW_SERVER_DEFAULT_RATE         10            /* uploads per token per minute */
 #define TOW_SERVER_DEFAULT_IDLE_S       10            /* a silent connection is closed */
 #define TOW_SERVER_DEFAULT_REQUEST_S    60            /* a request must arrive within this */
+#define TOW_SERVER_DEFAULT_HEADER_S     10            /* a request's headers must arrive within this */
+#define TOW_SERVER_DEFAULT_PER_IP       32            /* connections at once from one address */
+#define TOW_SERVER_PER_IP_SPARE         4             /* beyond the per-address limit, this many
+                                                         more are answered 503 (the next are
+                                                         closed at once by MHD) */
+#define TOW_SERVER_RETRY_AFTER_S        5             /* Retry-After of an over-limit 503 */
 
 /* Tokens: 18 random bytes (144 bits) from getrandom, as 24 base64url
  * characters (A-Z a-z 0-9 - _: safe in URLs, headers and files). */
 #define TOW_TOKEN_BYTES 18
 #define TOW_TOKEN_CHARS 24
 #define TOW_TOKEN_STRONG_CHARS 22       /* 128 bits in base64url: a roster token shorter than
-                                           this is accepted with a warning (it can be guessed) */
+                                           this is refused (it can be guessed), unless the
+                                           server is told --allow-weak-tokens */
 #define TOW_TOKEN_MAX_CHARS 256         /* longest token a roster may hold */
 
 typedef struct {
@@ -68,6 +75,11 @@ typedef struct {
     int rate_per_minute;                /* uploads per token per minute, also the burst size */
     int idle_timeout_s;                 /* a connection silent this long is closed, s */
     int request_timeout_s;              /* a request still arriving after this is cut off, s */
+    int header_timeout_s;               /* a request whose headers are not all in after this is
+                                           cut off, s (slowloris) */
+    int per_ip;                         /* connections at once from one client address */
+    int allow_weak_tokens;              /* 1: roster and instructor tokens under 128 bits are
+                                           accepted (with a warning) instead of refused */
     int threads;                        /* matches in parallel for the tournament (>= 1) */
     FILE *log;                          /* the access and event log (never a token) */
     FILE *out;                          /* where "listening on ..." goes (flushed) */

@@ -4,6 +4,7 @@
  * tests the server itself over HTTP.) */
 #include "testutil.h"
 
+#include <arpa/inet.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
@@ -73,7 +74,7 @@ static void test_roster_reads_names_and_tokens(void **state)
                             "carol.x-1 CCCCCCCCCCCCCCCCCCCCCCCC\n");
     tow_roster r;
     tow_diag_list d = {0};
-    assert_int_equal(tow_roster_load(path, &r, &d), 0);
+    assert_int_equal(tow_roster_load(path, 0, &r, &d), 0);
     assert_int_equal(d.count, 0);
     assert_int_equal(r.count, 3);
     assert_string_equal(r.students[0].name, "alice");
@@ -86,7 +87,7 @@ static void test_roster_reads_names_and_tokens(void **state)
     assert_int_equal(tow_roster_lookup(&r, "", 0), TOW_WHO_NOBODY);
     /* The instructor's token: first line that is not a comment. */
     char *ipath = write_temp("# instructor\nIIIIIIIIIIIIIIIIIIIIIIII\n");
-    assert_int_equal(tow_roster_load_instructor(&r, ipath, &d), 0);
+    assert_int_equal(tow_roster_load_instructor(&r, ipath, 0, &d), 0);
     assert_int_equal(tow_roster_lookup(&r, "IIIIIIIIIIIIIIIIIIIIIIII", 24), TOW_WHO_INSTRUCTOR);
     assert_int_equal(tow_roster_lookup(&r, "AAAAAAAAAAAAAAAAAAAAAAAA", 24), 0);
     tow_roster_free(&r);
@@ -109,7 +110,7 @@ static void test_roster_errors_never_show_a_token(void **state)
                             "frank a b\n");                         /* three fields */
     tow_roster r;
     tow_diag_list d = {0};
-    assert_int_equal(tow_roster_load(path, &r, &d), -1);
+    assert_int_equal(tow_roster_load(path, 0, &r, &d), -1);
     assert_int_equal(d.error_count, 6);
     assert_true(has_text(&d, "alice is in the roster twice"));
     assert_true(has_text(&d, "bob has the same token as alice"));
@@ -123,28 +124,143 @@ static void test_roster_errors_never_show_a_token(void **state)
     free(path);
 }
 
-static void test_roster_weak_token_is_a_warning(void **state)
+static void test_roster_weak_tokens_refused_unless_allowed(void **state)
 {
     (void)state;
     char *path = write_temp("alice short1\n");
     tow_roster r;
     tow_diag_list d = {0};
-    assert_int_equal(tow_roster_load(path, &r, &d), 0);
+    /* Under 128 bits: refused, naming the line, never the token. */
+    assert_int_equal(tow_roster_load(path, 0, &r, &d), -1);
+    assert_int_equal(d.error_count, 1);
+    assert_int_equal(d.items[0].line, 1);
+    assert_true(has_text(&d, "under 128 bits"));
+    assert_true(has_text(&d, "--allow-weak-tokens"));
+    assert_null(strstr(d.items[0].message, "short1"));
+    tow_diag_free(&d);
+    /* --allow-weak-tokens: a warning. */
+    assert_int_equal(tow_roster_load(path, 1, &r, &d), 0);
     assert_int_equal(d.error_count, 0);
     assert_int_equal(d.count, 1);
     assert_true(has_text(&d, "could be guessed"));
     assert_null(strstr(d.items[0].message, "short1"));
     /* The instructor may not hold a student's token. */
     char *ipath = write_temp("short1\n");
-    assert_int_equal(tow_roster_load_instructor(&r, ipath, &d), -1);
+    assert_int_equal(tow_roster_load_instructor(&r, ipath, 1, &d), -1);
     assert_true(has_text(&d, "alice's token too"));
     assert_int_equal(tow_roster_lookup(&r, "short1", 6), 0);
     tow_roster_free(&r);
     tow_diag_free(&d);
+    /* A weak instructor token is refused like a student's. */
+    char *rpath = write_temp("alice AAAAAAAAAAAAAAAAAAAAAAAA\n");
+    char *wpath = write_temp("# instructor\nweak\n");
+    assert_int_equal(tow_roster_load(rpath, 0, &r, &d), 0);
+    assert_int_equal(tow_roster_load_instructor(&r, wpath, 0, &d), -1);
+    assert_int_equal(d.items[d.count - 1].line, 2);
+    assert_true(has_text(&d, "the instructor's token has only 4 characters"));
+    assert_false(r.has_instructor);
+    tow_roster_free(&r);
+    tow_diag_free(&d);
     unlink(path);
     unlink(ipath);
+    unlink(rpath);
+    unlink(wpath);
     free(path);
     free(ipath);
+    free(rpath);
+    free(wpath);
+}
+
+static void test_roster_swapped_columns_refused(void **state)
+{
+    (void)state;
+    /* TOKEN NAME: a tow roster token first, or a long first column with a
+     * short second one (a token without digits). Never printed. */
+    char *path = write_temp("alice AAAAAAAAAAAAAAAAAAAAAAAA\n"
+                            "Zq3-x_Yt9LmP0aB7cD2eF4gH bob\n"
+                            "QWERTYqwertyQWERTYqwerty carol\n"
+                            "a_long_but_real_student_name_2024 DDDDDDDDDDDDDDDDDDDDDDDD\n");
+    tow_roster r;
+    tow_diag_list d = {0};
+    assert_int_equal(tow_roster_load(path, 1, &r, &d), -1);
+    assert_int_equal(d.error_count, 2);
+    int lines = 0;
+    for (int i = 0; i < d.count; i++) {
+        if (d.items[i].level == TOW_DIAG_ERROR)
+            lines = 10 * lines + d.items[i].line;
+        assert_null(strstr(d.items[i].message, "Zq3-x_Yt9LmP0aB7cD2eF4gH"));
+        assert_null(strstr(d.items[i].message, "QWERTYqwerty"));
+    }
+    assert_int_equal(lines, 23);
+    assert_true(has_text(&d, "the first column looks like a token"));
+    tow_diag_free(&d);
+    unlink(path);
+    free(path);
+}
+
+/* ---- Client addresses: connection shares and failed logins ---- */
+
+static void test_login_backoff(void **state)
+{
+    (void)state;
+    for (int k = 1; k <= TOW_LOGIN_FREE_FAILS; k++)
+        assert_true(tow_login_wait_s(k) == 0.0);
+    assert_true(tow_login_wait_s(TOW_LOGIN_FREE_FAILS + 1) == 1.0);
+    assert_true(tow_login_wait_s(TOW_LOGIN_FREE_FAILS + 2) == 2.0);
+    assert_true(tow_login_wait_s(TOW_LOGIN_FREE_FAILS + 3) == 4.0);
+    assert_true(tow_login_wait_s(TOW_LOGIN_FREE_FAILS + 6) == 32.0);
+    assert_true(tow_login_wait_s(TOW_LOGIN_FREE_FAILS + 7) == TOW_LOGIN_MAX_WAIT_S);
+    assert_true(tow_login_wait_s(1000000) == TOW_LOGIN_MAX_WAIT_S);
+
+    tow_addr a;
+    memset(&a, 0, sizeof a);
+    double retry = 0, t = 1000.0;
+    for (int k = 0; k < TOW_LOGIN_FREE_FAILS; k++) {
+        assert_int_equal(tow_login_allowed(&a, t, &retry), 1);
+        tow_login_failed(&a, t);
+    }
+    assert_int_equal(tow_login_allowed(&a, t, &retry), 1);
+    tow_login_failed(&a, t);                    /* the 6th: wait 1 s */
+    assert_int_equal(tow_login_allowed(&a, t + 0.5, &retry), 0);
+    assert_close(retry, 0.5, 1e-9);
+    assert_int_equal(tow_login_allowed(&a, t + 1.0, &retry), 1);
+    tow_login_failed(&a, t + 1.0);              /* the 7th: 2 s */
+    assert_int_equal(tow_login_allowed(&a, t + 2.5, &retry), 0);
+    assert_int_equal(tow_login_allowed(&a, t + 3.0, &retry), 1);
+    /* Forgotten after a quiet while: the next failure is a first one. */
+    tow_login_failed(&a, t + 3.0 + TOW_LOGIN_FORGET_S + 1);
+    assert_int_equal(a.fails, 1);
+    assert_int_equal(tow_login_allowed(&a, t + 3.0 + TOW_LOGIN_FORGET_S + 1, &retry), 1);
+}
+
+static void test_addr_table(void **state)
+{
+    (void)state;
+    tow_addr *t = calloc(TOW_ADDR_SLOTS, sizeof *t);
+    assert_non_null(t);
+    struct sockaddr_in a = {.sin_family = AF_INET}, b = {.sin_family = AF_INET};
+    inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+    inet_pton(AF_INET, "127.0.0.2", &b.sin_addr);
+    struct sockaddr_in6 m = {.sin6_family = AF_INET6};
+    inet_pton(AF_INET6, "::ffff:127.0.0.1", &m.sin6_addr);
+    assert_null(tow_addr_find(t, (struct sockaddr *)&a, 0, 0));     /* not created */
+    tow_addr *x = tow_addr_find(t, (struct sockaddr *)&a, 0, 1);
+    assert_non_null(x);
+    x->conns = 3;
+    assert_ptr_equal(tow_addr_find(t, (struct sockaddr *)&a, 0, 1), x);
+    assert_ptr_equal(tow_addr_find(t, (struct sockaddr *)&m, 0, 1), x); /* v4-mapped is v4 */
+    tow_addr *y = tow_addr_find(t, (struct sockaddr *)&b, 0, 1);
+    assert_non_null(y);
+    assert_ptr_not_equal(x, y);
+    assert_int_equal(y->conns, 0);
+    /* A full table of live addresses: none more (the caller treats it as no share). */
+    for (int i = 0; i < TOW_ADDR_SLOTS; i++)
+        t[i].key[0] = 6, t[i].conns = 1, t[i].key[1] = (unsigned char)(i >> 8),
+        t[i].key[2] = (unsigned char)i;
+    assert_null(tow_addr_find(t, (struct sockaddr *)&b, 0, 1));
+    t[7].conns = 0;                             /* one idle: reused */
+    assert_ptr_equal(tow_addr_find(t, (struct sockaddr *)&b, 0, 1), &t[7]);
+    free(t);
 }
 
 /* ---- Temporaries a SIGKILL left ---- */
@@ -354,7 +470,10 @@ int main(void)
         cmocka_unit_test(test_tokens_are_fresh_base64url),
         cmocka_unit_test(test_roster_reads_names_and_tokens),
         cmocka_unit_test(test_roster_errors_never_show_a_token),
-        cmocka_unit_test(test_roster_weak_token_is_a_warning),
+        cmocka_unit_test(test_roster_weak_tokens_refused_unless_allowed),
+        cmocka_unit_test(test_roster_swapped_columns_refused),
+        cmocka_unit_test(test_login_backoff),
+        cmocka_unit_test(test_addr_table),
         cmocka_unit_test(test_stale_temporaries_removed),
         cmocka_unit_test(test_rate_bucket),
         cmocka_unit_test(test_deadline_parse),

@@ -274,6 +274,20 @@ for p in "results/matches/" "results/.tow-manifest" "results/roster.html" "resul
   eq "no listing or escape: /$p is 404" "$(req esc404 --path-as-is "$URL/$p")" 404
 done
 
+# The log cannot lie (issue 25 item 3): a token in a /results/ path, a
+# forged record in a percent-encoded path, terminal escapes in the method.
+eq "log: /results/TOKEN is 404" "$(req rtok "$URL/results/$ALICE")" 404
+eq "log: /results/ with CR LF is 404" \
+  "$(req rforge --path-as-is "$URL/results/x%0d%0a2031-01-01T00:00:00Z%20127.0.0.1%20POST%20/api/submit%20200%20FORGED%201.0%20ms")" 404
+curl -s -o /dev/null --max-time 10 -X $'G\e[2J\rFAKE' "$URL/" > /dev/null
+curl -s -o /dev/null --max-time 10 -X "$ALICE" "$URL/" > /dev/null
+sleep 0.2
+if grep -q FORGED "$TMP/main.log"; then not_ok "log: a path that named no published file is not logged"; else ok "log: a path that named no published file is not logged"; fi
+check_grep "log: it is logged as (unknown path)" 'GET \(unknown path\) 404' "$TMP/main.log"
+if grep -q $'\e' "$TMP/main.log" || grep -q $'\r' "$TMP/main.log"; then not_ok "log: no escape or CR from a method"; else ok "log: no escape or CR from a method"; fi
+check_grep "log: an unknown method is logged as (other method)" '\(other method\) / 405' "$TMP/main.log"
+eq "log: every line is one record (starts with the program's name)" "$(grep -vc '^tow serve: ' "$TMP/main.log")" 0
+
 # No token in any page served, nor in the log.
 leak=0
 for t in $(grep -v '^#' "$ROSTER" | awk '{print $2}') "$INST"; do
@@ -467,3 +481,122 @@ if start term --submissions "$TMP/term" --roster "$ROSTER" --port 0; then
 else
   not_ok "SIGTERM in flight: server starts"
 fi
+
+# ---- a fair share of connections for each address (issue 25 item 1) -----------------------------
+# hold PORT N SECONDS: N silent connections from 127.0.0.2 (loopback, another
+# address), each reopened as soon as the server closes it, for SECONDS.
+hold() {
+  perl -MIO::Socket::INET -MIO::Select -e '
+    my ($port, $n, $secs) = @ARGV; my $end = time + $secs; my @s;
+    while (time < $end) {
+      for my $i (0 .. $n - 1) {
+        if ($s[$i] && IO::Select->new($s[$i])->can_read(0)) {
+          my $buf; my $r = sysread($s[$i], $buf, 4096);
+          if (!$r) { close $s[$i]; $s[$i] = undef; }
+        }
+        $s[$i] ||= IO::Socket::INET->new(PeerAddr => "127.0.0.1", PeerPort => $port,
+                                         LocalAddr => "127.0.0.2", Proto => "tcp");
+      }
+      select(undef, undef, undef, 0.02);
+    }' "$@"
+}
+mkdir -p "$TMP/fair"
+if start fair --submissions "$TMP/fair" --roster "$ROSTER" --port 0 --rate 1000 --connections 12 \
+     --per-ip 2 --timeout 30 --header-timeout 30; then
+  hold "$PORT" 40 8 &
+  HOLD=$!
+  sleep 1.5
+  codes=
+  for k in $(seq 1 10); do
+    codes="$codes$(curl -s -o /dev/null -w '%{http_code}' --max-time 5 -H "Authorization: Bearer $BOB" \
+      -F "file=@$(version fair $k)" "$URL/api/submit") "
+  done
+  eq "fair share: 40 silent connections from one address leave uploads from another working" \
+    "$codes" "200 200 200 200 200 200 200 200 200 200 "
+  wait "$HOLD"
+  sleep 1.2
+  if grep -q 'connection limit' "$TMP/fair.log"; then not_ok "fair share: no log line per refused connection"; else ok "fair share: no log line per refused connection"; fi
+  check_grep "fair share: refusals counted once a second" 'limits: [0-9]+ connections? closed at once \(over 6 from one address' "$TMP/fair.log"
+  n=$(grep -c 'limits: ' "$TMP/fair.log")
+  if [ "$n" -le 12 ]; then ok "fair share: at most a line a second ($n in ~10 s)"; else not_ok "fair share: at most a line a second ($n in ~10 s)"; fi
+  # Past the share, an answer rather than a reset: 503 with Retry-After.
+  exec 5<> "/dev/tcp/127.0.0.1/$PORT"; exec 6<> "/dev/tcp/127.0.0.1/$PORT"
+  sleep 0.3
+  code=$(req over -H "Authorization: Bearer $BOB" "$URL/api/me")
+  eq "fair share: the third connection of one address is answered 503" "$code" 503
+  check_grep "fair share: with Retry-After" '^Retry-After: [0-9]+' "$TMP/over.h"
+  check_grep "fair share: and says why" 'too many connections from your address' "$TMP/over"
+  exec 5<&- 6<&-
+  sleep 0.5
+  eq "fair share: once they close, served again" "$(req over2 -H "Authorization: Bearer $BOB" "$URL/api/me")" 200
+  stop
+else
+  not_ok "fair share: server starts"
+fi
+
+# ---- headers must arrive in time, even a byte at a time (slowloris) ----------------------------
+mkdir -p "$TMP/hdr"
+if start hdr --submissions "$TMP/hdr" --roster "$ROSTER" --port 0 --timeout 30 --request-timeout 60 --header-timeout 2; then
+  exec 4<> "/dev/tcp/127.0.0.1/$PORT"
+  printf 'GET / HTTP/1.1\r\nX-a: ' >&4
+  ( for i in $(seq 1 100); do printf 'a' 2> /dev/null >&4 || exit 0; sleep 0.3; done ) &
+  DRIB=$!
+  t0=$SECONDS
+  timeout 10 cat <&4 > /dev/null
+  rc=$?
+  kill "$DRIB" 2> /dev/null
+  exec 4<&-
+  eq "header timeout: a client dribbling its headers is cut off (not at the 60 s request timeout)" "$rc" 0
+  if [ $((SECONDS - t0)) -le 6 ]; then ok "header timeout: within a few seconds of --header-timeout 2"; else not_ok "header timeout: within a few seconds of --header-timeout 2 ($((SECONDS - t0)) s)"; fi
+  # A request whose headers are in is not cut by it: a slow body is the request timeout's.
+  eq "header timeout: a normal request is served" "$(req hdr1 "$URL/")" 200
+  sleep 1.2
+  check_grep "header timeout: said on the log" 'request cut off \(headers not in after 2 s\)' "$TMP/hdr.log"
+  stop
+else
+  not_ok "header timeout: server starts"
+fi
+
+# ---- credentials checked like the roster (issue 25 item 5) --------------------------------------
+mkdir -p "$TMP/cred"
+printf 'alice abc\n' > "$TMP/weak.txt"; chmod 600 "$TMP/weak.txt"
+check_exit "credentials: a token under 128 bits stops the server" 1 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0
+"$TOW" serve --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0 2> "$TMP/weak.log"
+check_grep "credentials: the error names the line and the way out" 'weak.txt:1: error: .*under 128 bits.*--allow-weak-tokens' "$TMP/weak.log"
+if start weak --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0 --allow-weak-tokens; then
+  ok "credentials: --allow-weak-tokens starts it"
+  check_grep "credentials: with a warning" 'warning: .*could be guessed' "$TMP/weak.log"
+  stop
+else
+  not_ok "credentials: --allow-weak-tokens starts it"
+fi
+printf '# swapped\n%s alice\n' "$ALICE" > "$TMP/swapped.txt"; chmod 600 "$TMP/swapped.txt"
+check_exit "credentials: a roster with swapped columns (TOKEN NAME) stops it" 1 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/swapped.txt" --port 0 --allow-weak-tokens
+"$TOW" serve --submissions "$TMP/cred" --roster "$TMP/swapped.txt" --port 0 --allow-weak-tokens 2> "$TMP/swapped.log"
+check_grep "credentials: naming the line" 'swapped.txt:2: error: the first column looks like a token' "$TMP/swapped.log"
+if grep -qF -- "$ALICE" "$TMP/swapped.log"; then not_ok "credentials: and never printing the token"; else ok "credentials: and never printing the token"; fi
+cp "$TMP/inst.txt" "$TMP/inst644.txt"; chmod 644 "$TMP/inst644.txt"
+if start inst644 --submissions "$TMP/cred" --roster "$ROSTER" --port 0 --instructor-token-file "$TMP/inst644.txt"; then
+  check_grep "credentials: an instructor token file others can read is warned about" "warning: .*inst644.txt can be read by other users.*chmod 600" "$TMP/inst644.log"
+  # Failed logins from one address: 5 free, then a wait that doubles (429, Retry-After).
+  codes=
+  for k in 1 2 3 4 5 6 7; do
+    codes="$codes$(req wrong$k -H "Authorization: Bearer wrong-token-number-$k-xxxxxxxx" "$URL/api/me") "
+  done
+  eq "throttle: 6 wrong tokens answered 401, then 429" "$codes" "401 401 401 401 401 401 429 "
+  check_grep "throttle: with Retry-After" '^Retry-After: [0-9]+' "$TMP/wrong7.h"
+  eq "throttle: even a right token waits (no oracle while throttled)" "$(req wait1 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 429
+  eq "throttle: a form token too" "$(req wait2 --data-urlencode "token=$ALICE" "$URL/me")" 429
+  eq "throttle: per address (127.0.0.2 is served)" \
+    "$(curl -s -o /dev/null -w '%{http_code}' --max-time 10 --interface 127.0.0.2 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 200
+  sleep 1.1
+  eq "throttle: after the wait, a right token is served" "$(req wait3 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 200
+  eq "throttle: and the next wrong one waits longer (2 s)" \
+    "$(req w8 -H "Authorization: Bearer wrong-8-xxxxxxxxxxxxxxxxxxx" "$URL/api/me") $(req w9 -H "Authorization: Bearer $ALICE" "$URL/api/me")" "401 429"
+  check_grep "throttle: Retry-After says the longer wait" '^Retry-After: [23]' "$TMP/w9.h"
+  eq "throttle: the home page is not throttled" "$(req home429 "$URL/")" 200
+  stop
+else
+  not_ok "credentials: server starts with a shared instructor token file"
+fi
+
