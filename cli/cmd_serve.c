@@ -50,14 +50,17 @@ static void usage(FILE *out)
             "                     (default %d)\n"
             "  --header-timeout S cut off a request whose headers are not all in after S\n"
             "                     seconds (default %d)\n"
+            "  --tls-cert FILE --tls-key FILE\n"
+            "                     serve HTTPS with this PEM certificate and private key\n"
             "  --allow-weak-tokens  accept roster tokens under 128 bits (22 characters),\n"
             "                     with a warning, instead of refusing to start\n"
             "  --jobs N           matches in parallel when the tournament runs (default: all\n"
             "                     cores)\n"
             "  --help             this text\n\n"
-            "Prints `listening on http://ADDR:PORT/` on stdout once it serves; the log\n"
-            "(one line per request, never a token; refusals counted once a second) goes\n"
-            "to stderr. Wrong tokens from one address are throttled (429, Retry-After).\n"
+            "Prints `listening on http://ADDR:PORT/` (https with TLS) on stdout once it\n"
+            "serves; the log (one line per request, never a token; refusals counted once\n"
+            "a second) goes to stderr. Wrong tokens from one address are throttled (429,\n"
+            "Retry-After). Without TLS, off loopback, tokens travel in clear: it warns.\n"
             "SIGTERM or SIGINT (Ctrl-C): stop accepting, answer the requests in flight,\n"
             "exit.\n\n"
             "Exit status: 0 stopped by SIGTERM or SIGINT, 1 cannot start (roster, rules,\n"
@@ -88,6 +91,8 @@ int cmd_serve(int argc, char **argv)
         {"jobs", required_argument, NULL, 'j'},
         {"per-ip", required_argument, NULL, 'I'},
         {"header-timeout", required_argument, NULL, 'E'},
+        {"tls-cert", required_argument, NULL, 'C'},
+        {"tls-key", required_argument, NULL, 'K'},
         {"allow-weak-tokens", no_argument, NULL, 'W'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
@@ -160,6 +165,8 @@ int cmd_serve(int argc, char **argv)
                 return 2;
             o.header_timeout_s = (int)n;
             break;
+        case 'C': o.tls_cert_path = optarg; break;
+        case 'K': o.tls_key_path = optarg; break;
         case 'W': o.allow_weak_tokens = 1; break;
         case 'h': usage(stdout); return 0;
         default:
@@ -174,6 +181,11 @@ int cmd_serve(int argc, char **argv)
     if (!o.submissions_dir || !o.roster_path) {
         fprintf(stderr, PROG ": %s is required; see 'tow serve --help'\n",
                 !o.submissions_dir ? "--submissions DIR" : "--roster FILE");
+        return 2;
+    }
+    if (!o.tls_cert_path != !o.tls_key_path) {
+        fprintf(stderr, PROG ": --tls-cert and --tls-key go together (a certificate and its "
+                        "private key); see 'tow serve --help'\n");
         return 2;
     }
     return tow_server_run(&o);

@@ -16,7 +16,9 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <arpa/inet.h>
 #include <netdb.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -220,7 +222,7 @@ static void log_refusals(tow_srv *s, int now_anyway)
 
 /* ---- Start ---- */
 
-/* Secrets (roster, instructor token) readable by other users of
+/* Secrets (roster, instructor token, TLS key) readable by other users of
  * the machine are said on the log, with the fix. */
 static void warn_if_shared(tow_srv *s, const char *path)
 {
@@ -257,6 +259,7 @@ static int load(tow_srv *s)
     if (rc == 0) {
         warn_if_shared(s, o->roster_path);
         warn_if_shared(s, o->instructor_token_path);
+        warn_if_shared(s, o->tls_key_path);
     }
     if (rc == 0) {
         if (o->house_path)
@@ -344,8 +347,56 @@ static void unload(tow_srv *s)
     tow_roster_free(&s->roster);
     free(s->cache);
     free(s->addrs);
+    free(s->tls_cert);
+    if (s->tls_key)
+        memset(s->tls_key, 0, (size_t)s->tls_key_len);
+    free(s->tls_key);
 }
 
+/* --tls-cert and --tls-key: both read, or neither given. 0 or -1 (said). */
+static int load_tls(tow_srv *s)
+{
+    const tow_server_options *o = s->opt;
+    if (!o->tls_cert_path && !o->tls_key_path)
+        return 0;
+    if (!o->tls_cert_path || !o->tls_key_path) {
+        tow_srv_log(s, "TLS needs both --tls-cert FILE and --tls-key FILE");
+        return -1;
+    }
+    if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
+        tow_srv_log(s, "this libmicrohttpd was built without TLS (GnuTLS), so --tls-cert cannot "
+                    "be used; install Debian's libmicrohttpd12 (built with GnuTLS), or put a "
+                    "TLS proxy in front of the server");
+        return -1;
+    }
+    char err[300];
+    long len;
+    if (tow_read_file(o->tls_cert_path, 1L << 20, &s->tls_cert, &len, err, sizeof err) != 0) {
+        tow_srv_log(s, "--tls-cert %s: %s", o->tls_cert_path, err);
+        return -1;
+    }
+    if (tow_read_file(o->tls_key_path, 1L << 20, &s->tls_key, &s->tls_key_len, err,
+                      sizeof err) != 0) {
+        tow_srv_log(s, "--tls-key %s: %s", o->tls_key_path, err);
+        return -1;
+    }
+    if (!strstr(s->tls_cert, "-----BEGIN CERTIFICATE-----") ||
+        !strstr(s->tls_key, "PRIVATE KEY-----")) {
+        tow_srv_log(s, "--tls-cert and --tls-key must be PEM files (-----BEGIN CERTIFICATE----- "
+                    "and -----BEGIN ... PRIVATE KEY-----), e.g. made by openssl req -x509");
+        return -1;
+    }
+    return 0;
+}
+
+/* Only this machine can reach addr (127.0.0.0/8, ::1, ::ffff:127.x). */
+static int loopback(const struct sockaddr_storage *addr)
+{
+    if (addr->ss_family == AF_INET)
+        return (ntohl(((const struct sockaddr_in *)addr)->sin_addr.s_addr) >> 24) == 127;
+    const struct in6_addr *a6 = &((const struct sockaddr_in6 *)addr)->sin6_addr;
+    return IN6_IS_ADDR_LOOPBACK(a6) || (IN6_IS_ADDR_V4MAPPED(a6) && a6->s6_addr[12] == 127);
+}
 
 int tow_server_run(const tow_server_options *o)
 {
@@ -361,7 +412,7 @@ int tow_server_run(const tow_server_options *o)
     struct sockaddr_storage addr;
     socklen_t addr_len = 0;
     int ipv6 = 0;
-    if (load(&s) != 0 || resolve(&s, &addr, &addr_len, &ipv6) != 0) {
+    if (load(&s) != 0 || load_tls(&s) != 0 || resolve(&s, &addr, &addr_len, &ipv6) != 0) {
         unload(&s);
         return 1;
     }
@@ -376,9 +427,15 @@ int tow_server_run(const tow_server_options *o)
     signal(SIGPIPE, SIG_IGN);
 
     unsigned flags = MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD |
-                     MHD_USE_POLL | MHD_USE_ITC | MHD_USE_ERROR_LOG | (ipv6 ? MHD_USE_IPv6 : 0);
+                     MHD_USE_POLL | MHD_USE_ITC | MHD_USE_ERROR_LOG | (ipv6 ? MHD_USE_IPv6 : 0) |
+                     (s.tls_cert ? MHD_USE_TLS : 0);
     /* One address gets --per-ip connections served and a few more answered
      * 503 (on_connection, routes.c); past those MHD closes them at once. */
+    struct MHD_OptionItem tls[] = {
+        {MHD_OPTION_HTTPS_MEM_CERT, 0, s.tls_cert},
+        {MHD_OPTION_HTTPS_MEM_KEY, 0, s.tls_key},
+        {MHD_OPTION_END, 0, NULL},
+    };
     s.daemon = MHD_start_daemon(
         flags, (uint16_t)o->port, NULL, NULL, tow_route_request, &s,
         MHD_OPTION_EXTERNAL_LOGGER, mhd_log, &s,        /* first, to get every message */
@@ -388,6 +445,7 @@ int tow_server_run(const tow_server_options *o)
         MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)o->idle_timeout_s,
         MHD_OPTION_NOTIFY_COMPLETED, tow_route_completed, &s,
         MHD_OPTION_NOTIFY_CONNECTION, on_connection, &s,
+        MHD_OPTION_ARRAY, s.tls_cert ? tls : tls + 2,
         MHD_OPTION_END);
     const union MHD_DaemonInfo *di =
         s.daemon ? MHD_get_daemon_info(s.daemon, MHD_DAEMON_INFO_BIND_PORT) : NULL;
@@ -401,11 +459,17 @@ int tow_server_run(const tow_server_options *o)
         return 1;
     }
     char url[128];
-    snprintf(url, sizeof url, ipv6 ? "http://[%s]:%u/" : "http://%s:%u/", o->bind_addr,
-             (unsigned)di->port);
-    tow_srv_log(&s, "%d students, rules %s, house %s, submissions %s, %s%s", s.roster.count,
+    snprintf(url, sizeof url, ipv6 ? "%s://[%s]:%u/" : "%s://%s:%u/",
+             s.tls_cert ? "https" : "http", o->bind_addr, (unsigned)di->port);
+    if (!loopback(&addr) && !s.tls_cert)
+        tow_srv_log(&s, "warning: --bind %s without TLS: every token, uploaded entry and page "
+                    "travels in clear over the network, where anyone on its path can read a "
+                    "token and submit as that student; give --tls-cert FILE --tls-key FILE (or "
+                    "put a TLS proxy in front)", o->bind_addr);
+    tow_srv_log(&s, "%d students, rules %s, house %s, submissions %s, %s%s%s", s.roster.count,
                 s.rules.path, s.house_path, o->submissions_dir,
-                o->has_deadline ? "deadline " : "no deadline", s.deadline_text);
+                o->has_deadline ? "deadline " : "no deadline", s.deadline_text,
+                s.tls_cert ? ", TLS" : "");
     if (o->out) {
         fprintf(o->out, "listening on %s\n", url);
         fflush(o->out);

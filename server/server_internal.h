@@ -220,6 +220,9 @@ typedef struct {
     long cut_headers;                   /* requests cut off: headers too slow (the lock) */
     long cut_request;                   /* requests cut off: whole request too slow (the lock) */
     double refusals_logged_s;           /* when they were last said */
+    char *tls_cert;                     /* PEM text of --tls-cert, NULL without TLS (owned) */
+    char *tls_key;                      /* PEM text of --tls-key (owned, wiped when freed) */
+    long tls_key_len;                   /* its length */
 } tow_srv;
 
 /* A log line "tow serve: ..." (with the time), whole. Never give it a token. */

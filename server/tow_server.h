@@ -80,6 +80,8 @@ typedef struct {
     int per_ip;                         /* connections at once from one client address */
     int allow_weak_tokens;              /* 1: roster and instructor tokens under 128 bits are
                                            accepted (with a warning) instead of refused */
+    const char *tls_cert_path;          /* PEM certificate (chain); with tls_key_path: HTTPS */
+    const char *tls_key_path;           /* PEM private key of tls_cert_path */
     int threads;                        /* matches in parallel for the tournament (>= 1) */
     FILE *log;                          /* the access and event log (never a token) */
     FILE *out;                          /* where "listening on ..." goes (flushed) */

@@ -33,7 +33,7 @@ start() {
     sleep 0.1
   done
   [ -n "$URL" ] || return 1
-  PORT=$(echo "$URL" | sed -n 's|^http://[^/]*:\([0-9]*\)/$|\1|p')
+  PORT=$(echo "$URL" | sed -n 's|^https\{0,1\}://[^/]*:\([0-9]*\)/$|\1|p')
   URL=${URL%/}                     # then "$URL/api/submit"
 }
 # stop: SIGTERM the server, wait; the exit status is stop's.
@@ -600,3 +600,46 @@ else
   not_ok "credentials: server starts with a shared instructor token file"
 fi
 
+# ---- TLS (issue 25 item 7) --------------------------------------------------------------------
+if command -v openssl > /dev/null; then
+  openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=127.0.0.1 \
+    -addext subjectAltName=IP:127.0.0.1 -keyout "$TMP/key.pem" -out "$TMP/cert.pem" 2> /dev/null
+  chmod 600 "$TMP/key.pem"
+  mkdir -p "$TMP/tls"
+  check_exit "TLS: --tls-cert without --tls-key is a wrong call" 2 "$TOW" serve --submissions "$TMP/tls" --roster "$ROSTER" --tls-cert "$TMP/cert.pem"
+  if start tls --submissions "$TMP/tls" --roster "$ROSTER" --port 0 --tls-cert "$TMP/cert.pem" --tls-key "$TMP/key.pem"; then
+    check_grep "TLS: listens on https" '^listening on https://127\.0\.0\.1:[0-9]+/$' "$TMP/tls.out"
+    eq "TLS: the form over HTTPS, the certificate checked" "$(req tlshome --cacert "$TMP/cert.pem" "$URL/")" 200
+    code=$(req tlsup.json --cacert "$TMP/cert.pem" -H "Authorization: Bearer $ALICE" -F "file=@$V1" "$URL/api/submit")
+    eq "TLS: an upload over HTTPS is stored" "$code $(jq -r .stored "$TMP/tlsup.json")" "200 true"
+    check "TLS: byte for byte" cmp "$TMP/tls/alice.msl" "$V1"
+    curl -s -o /dev/null --max-time 10 "$URL/"
+    eq "TLS: a certificate curl cannot check is refused by curl (exit 60)" "$?" 60
+    eq "TLS: plain HTTP to the port gets no page" \
+      "$(curl -s -o /dev/null -w '%{http_code}' --max-time 10 "http://127.0.0.1:$PORT/")" 000
+    if grep -q 'travels in clear' "$TMP/tls.log"; then not_ok "TLS: no clear-text warning"; else ok "TLS: no clear-text warning"; fi
+    stop
+  else
+    not_ok "TLS: starts with a self-signed certificate"; cat "$TMP/tls.log"
+  fi
+  chmod 644 "$TMP/key.pem"
+  if start tls2 --submissions "$TMP/tls" --roster "$ROSTER" --port 0 --tls-cert "$TMP/cert.pem" --tls-key "$TMP/key.pem"; then
+    check_grep "TLS: a key others can read is warned about" 'warning: .*key.pem can be read by other users' "$TMP/tls2.log"
+    stop
+  fi
+  printf 'not a certificate\n' > "$TMP/bad.pem"
+  check_exit "TLS: a file that is not PEM stops it" 1 "$TOW" serve --submissions "$TMP/tls" --roster "$ROSTER" --port 0 --tls-cert "$TMP/bad.pem" --tls-key "$TMP/key.pem"
+else
+  not_ok "TLS: openssl is installed (bash scripts/install-deps)"
+fi
+# Off loopback without TLS: a warning saying what travels in clear (started
+# and stopped at once; nothing is asked of it).
+if start clear --submissions "$TMP/tls" --roster "$ROSTER" --port 0 --bind 0.0.0.0; then
+  check_grep "bind: off loopback without TLS, a warning that tokens travel in clear" \
+    'warning: --bind 0\.0\.0\.0 without TLS: every token, uploaded entry and page travels in clear' "$TMP/clear.log"
+  stop
+fi
+if start loop --submissions "$TMP/tls" --roster "$ROSTER" --port 0; then
+  if grep -q 'travels in clear' "$TMP/loop.log"; then not_ok "bind: no such warning on loopback"; else ok "bind: no such warning on loopback"; fi
+  stop
+fi
