@@ -302,6 +302,14 @@ static int load(tow_srv *s)
     }
     if (o->has_deadline)
         tow_deadline_format(o->deadline, s->deadline_text, sizeof s->deadline_text);
+    if (rc == 0) {
+        /* Temporaries of uploads a SIGKILL interrupted (.NAME.msl.tmp.PID.N
+         * whose PID is gone); a live `tow submit` beside us keeps its own. */
+        int stale = tow_remove_stale_temps(o->submissions_dir);
+        if (stale > 0)
+            tow_srv_log(s, "removed %d temporar%s left in %s by an interrupted upload", stale,
+                        stale == 1 ? "y" : "ies", o->submissions_dir);
+    }
     if (rc == 0 && !(s->addrs = calloc(TOW_ADDR_SLOTS, sizeof *s->addrs))) {
         tow_srv_log(s, "out of memory");
         rc = -1;

@@ -382,7 +382,17 @@ if start kill --submissions "$TMP/kill" --roster "$R20" --port 0; then
   eq "SIGKILL: every upload answered 200 is stored" "$kept" 1
   eq "SIGKILL: no partial file under an entry's name (only hidden temporaries)" \
     "$(ls "$TMP/kill" | grep -vc '^s[0-9]*\.msl\(\.~[0-9]*~\)\?$')" 0
+  # Temporaries as an upload killed mid-write leaves them, and one of a
+  # writer still running (this shell): only the dead writer's go at start.
+  dead=$(bash -c 'echo $$')
+  echo partial > "$TMP/kill/.s01.msl.tmp.$dead.7"
+  echo partial > "$TMP/kill/.s02.msl.tmp.$dead.8"
+  echo partial > "$TMP/kill/.s03.msl.tmp.$$.1"
   if start kill2 --submissions "$TMP/kill" --roster "$R20" --port 0; then
+    eq "SIGKILL: a restart removes the temporaries of dead writers, keeps a live one's" \
+      "$(ls -A "$TMP/kill" | grep '\.tmp\.' | tr '\n' ' ')" ".s03.msl.tmp.$$.1 "
+    check_grep "SIGKILL: and says how many it removed" 'removed [0-9]+ temporar(y|ies) left in' "$TMP/kill2.log"
+    rm -f "$TMP/kill/.s03.msl.tmp.$$.1"
     t=$(awk '$1 == "s01" { print $2 }' "$R20")
     before=$(ls "$TMP/kill"/s01.msl* 2> /dev/null | wc -l)
     code=$(curl -s -o "$TMP/rk2.json" -w '%{http_code}' --max-time 60 -H "Authorization: Bearer $t" \
