@@ -570,8 +570,8 @@ fi
 # ---- credentials checked like the roster (issue 25 item 5) --------------------------------------
 mkdir -p "$TMP/cred"
 printf 'alice abc\n' > "$TMP/weak.txt"; chmod 600 "$TMP/weak.txt"
-check_exit "credentials: a token under 128 bits stops the server" 1 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0
-"$TOW" serve --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0 2> "$TMP/weak.log"
+check_exit "credentials: a token under 128 bits stops the server" 1 timeout 20 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0
+timeout 20 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0 2> "$TMP/weak.log"
 check_grep "credentials: the error names the line and the way out" 'weak.txt:1: error: .*under 128 bits.*--allow-weak-tokens' "$TMP/weak.log"
 if start weak --submissions "$TMP/cred" --roster "$TMP/weak.txt" --port 0 --allow-weak-tokens; then
   ok "credentials: --allow-weak-tokens starts it"
@@ -581,8 +581,8 @@ else
   not_ok "credentials: --allow-weak-tokens starts it"
 fi
 printf '# swapped\n%s alice\n' "$ALICE" > "$TMP/swapped.txt"; chmod 600 "$TMP/swapped.txt"
-check_exit "credentials: a roster with swapped columns (TOKEN NAME) stops it" 1 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/swapped.txt" --port 0 --allow-weak-tokens
-"$TOW" serve --submissions "$TMP/cred" --roster "$TMP/swapped.txt" --port 0 --allow-weak-tokens 2> "$TMP/swapped.log"
+check_exit "credentials: a roster with swapped columns (TOKEN NAME) stops it" 1 timeout 20 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/swapped.txt" --port 0 --allow-weak-tokens
+timeout 20 "$TOW" serve --submissions "$TMP/cred" --roster "$TMP/swapped.txt" --port 0 --allow-weak-tokens 2> "$TMP/swapped.log"
 check_grep "credentials: naming the line" 'swapped.txt:2: error: the first column looks like a token' "$TMP/swapped.log"
 if grep -qF -- "$ALICE" "$TMP/swapped.log"; then not_ok "credentials: and never printing the token"; else ok "credentials: and never printing the token"; fi
 cp "$TMP/inst.txt" "$TMP/inst644.txt"; chmod 644 "$TMP/inst644.txt"
@@ -616,7 +616,7 @@ if command -v openssl > /dev/null; then
     -addext subjectAltName=IP:127.0.0.1 -keyout "$TMP/key.pem" -out "$TMP/cert.pem" 2> /dev/null
   chmod 600 "$TMP/key.pem"
   mkdir -p "$TMP/tls"
-  check_exit "TLS: --tls-cert without --tls-key is a wrong call" 2 "$TOW" serve --submissions "$TMP/tls" --roster "$ROSTER" --tls-cert "$TMP/cert.pem"
+  check_exit "TLS: --tls-cert without --tls-key is a wrong call" 2 timeout 20 "$TOW" serve --submissions "$TMP/tls" --roster "$ROSTER" --tls-cert "$TMP/cert.pem"
   if start tls --submissions "$TMP/tls" --roster "$ROSTER" --port 0 --tls-cert "$TMP/cert.pem" --tls-key "$TMP/key.pem"; then
     check_grep "TLS: listens on https" '^listening on https://127\.0\.0\.1:[0-9]+/$' "$TMP/tls.out"
     eq "TLS: the form over HTTPS, the certificate checked" "$(req tlshome --cacert "$TMP/cert.pem" "$URL/")" 200
@@ -638,7 +638,7 @@ if command -v openssl > /dev/null; then
     stop
   fi
   printf 'not a certificate\n' > "$TMP/bad.pem"
-  check_exit "TLS: a file that is not PEM stops it" 1 "$TOW" serve --submissions "$TMP/tls" --roster "$ROSTER" --port 0 --tls-cert "$TMP/bad.pem" --tls-key "$TMP/key.pem"
+  check_exit "TLS: a file that is not PEM stops it" 1 timeout 20 "$TOW" serve --submissions "$TMP/tls" --roster "$ROSTER" --port 0 --tls-cert "$TMP/bad.pem" --tls-key "$TMP/key.pem"
 else
   not_ok "TLS: openssl is installed (bash scripts/install-deps)"
 fi
