@@ -16,6 +16,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_http.h"
+
 typedef struct {
     const char *url;                /* the upload endpoint */
     char token[300];                /* this client's roster token */
@@ -27,29 +29,6 @@ typedef struct {
 } client;
 
 static pthread_barrier_t start;
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* The answer, kept to check it says stored. */
-typedef struct {
-    char data[65536];               /* the first bytes of the answer */
-    size_t len;                     /* bytes kept */
-} answer;
-
-static size_t keep(char *p, size_t size, size_t n, void *ctx)
-{
-    answer *a = ctx;
-    size_t k = size * n, room = sizeof a->data - 1 - a->len;
-    memcpy(a->data + a->len, p, k < room ? k : room);
-    a->len += k < room ? k : room;
-    a->data[a->len] = '\0';
-    return size * n;
-}
 
 static void *run(void *arg)
 {
@@ -70,16 +49,16 @@ static void *run(void *arg)
         curl_mime_name(part, "file");
         curl_mime_filename(part, "entry.msl");
         curl_mime_data(part, body, (size_t)n);
-        answer a = {.len = 0};
+        bench_answer a = {.len = 0};
         curl_easy_setopt(h, CURLOPT_URL, c->url);
         curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers);
         curl_easy_setopt(h, CURLOPT_MIMEPOST, mime);
-        curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, keep);
+        curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, bench_keep);
         curl_easy_setopt(h, CURLOPT_WRITEDATA, &a);
         curl_easy_setopt(h, CURLOPT_TIMEOUT, 120L);
-        double t0 = now_s();
+        double t0 = bench_now_s();
         CURLcode rc = curl_easy_perform(h);
-        c->latency_s[k] = now_s() - t0;
+        c->latency_s[k] = bench_now_s() - t0;
         long status = 0;
         curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &status);
         if (rc != CURLE_OK || status != 200 || !strstr(a.data, "\"stored\": true"))
@@ -93,25 +72,6 @@ static void *run(void *arg)
     return NULL;
 }
 
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    char *buf = calloc(1, 1 << 20);
-    size_t n = buf ? fread(buf, 1, (1 << 20) - 1, f) : 0;
-    fclose(f);
-    if (buf)
-        buf[n] = '\0';
-    return buf;
-}
-
 int main(int argc, char **argv)
 {
     if (argc != 6) {
@@ -119,7 +79,7 @@ int main(int argc, char **argv)
         return 2;
     }
     int clients = atoi(argv[3]), uploads = atoi(argv[4]);
-    char *entry = slurp(argv[5]);
+    char *entry = bench_slurp(argv[5]);
     FILE *roster = fopen(argv[2], "r");
     if (clients < 1 || uploads < 1 || !entry || !roster) {
         fprintf(stderr, "bench_serve: bad arguments (CLIENTS, UPLOADS >= 1; readable files)\n");
@@ -154,15 +114,15 @@ int main(int argc, char **argv)
     for (int i = 0; i < clients; i++)
         pthread_create(&th[i], NULL, run, &c[i]);
     pthread_barrier_wait(&start);
-    double t0 = now_s();
+    double t0 = bench_now_s();
     int errors = 0;
     for (int i = 0; i < clients; i++) {
         pthread_join(th[i], NULL);
         errors += c[i].errors;
     }
-    double wall = now_s() - t0;
+    double wall = bench_now_s() - t0;
     size_t n = (size_t)clients * (size_t)uploads;
-    qsort(lat, n, sizeof *lat, by_value);
+    qsort(lat, n, sizeof *lat, bench_by_value);
     printf("serve_clients: %d\n", clients);
     printf("serve_uploads: %zu\n", n);
     printf("serve_uploads_per_s: %.1f\n", (double)n / wall);

@@ -34,19 +34,14 @@
 #include <string.h>
 #include <sys/socket.h>
 #include <time.h>
+
+#include "bench_http.h"
 #include <unistd.h>
 
 #define MAX_CONNS 1000
 #define MAX_REOPENS_PER_S 1000
 #define DRIBBLE_S 5.0               /* slowloris: a byte this often */
 #define WARMUP_S 2.0                /* the attack starts this long before the student */
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---- The attacker ---- */
 
@@ -96,9 +91,9 @@ static void *run_attack(void *arg)
     }
     for (int i = 0; i < a->conns; i++)
         s[i].fd = -1;
-    double budget = 0, budget_t = now_s(), sample_t = 0;
+    double budget = 0, budget_t = bench_now_s(), sample_t = 0;
     while (!atomic_load(&a->stop)) {
-        double t = now_s();
+        double t = bench_now_s();
         budget += (t - budget_t) * MAX_REOPENS_PER_S;
         if (budget > MAX_REOPENS_PER_S / 10.0)
             budget = MAX_REOPENS_PER_S / 10.0;
@@ -159,40 +154,6 @@ static void *run_attack(void *arg)
 
 /* ---- The student ---- */
 
-typedef struct {
-    char data[65536];
-    size_t len;
-} answer;
-
-static size_t keep(char *p, size_t size, size_t n, void *ctx)
-{
-    answer *a = ctx;
-    size_t k = size * n, room = sizeof a->data - 1 - a->len;
-    memcpy(a->data + a->len, p, k < room ? k : room);
-    a->len += k < room ? k : room;
-    a->data[a->len] = '\0';
-    return size * n;
-}
-
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    char *buf = calloc(1, 1 << 20);
-    size_t n = buf ? fread(buf, 1, (1 << 20) - 1, f) : 0;
-    fclose(f);
-    if (buf)
-        buf[n] = '\0';
-    return buf;
-}
-
 int main(int argc, char **argv)
 {
     if (argc != 6 && argc != 7) {
@@ -210,7 +171,7 @@ int main(int argc, char **argv)
     int slowloris = !strcmp(mode, "slowloris"), silent = !strcmp(mode, "silent");
     double seconds = atof(argv[5]);
     int conns = argc == 7 ? atoi(argv[6]) : slowloris ? 300 : 256;
-    char *entry = slurp(argv[3]);
+    char *entry = bench_slurp(argv[3]);
     FILE *roster = fopen(argv[2], "r");
     if ((!slowloris && !silent && strcmp(mode, "none")) || seconds <= 0 || seconds > 60 ||
         conns < 1 || conns > MAX_CONNS || !entry || !roster) {
@@ -250,8 +211,8 @@ int main(int argc, char **argv)
     char *body = malloc(elen + 128);
     int cap = 4096, n = 0, good = 0;
     double *lat = calloc((size_t)cap, sizeof *lat);
-    double end = now_s() + seconds;
-    while (h && body && lat && n < cap && now_s() < end) {
+    double end = bench_now_s() + seconds;
+    while (h && body && lat && n < cap && bench_now_s() < end) {
         int len = snprintf(body, elen + 128, "%s\n/* attack bench upload %d %ld */\n", entry, n,
                            (long)time(NULL));
         curl_mime *mime = curl_mime_init(h);
@@ -259,17 +220,17 @@ int main(int argc, char **argv)
         curl_mime_name(part, "file");
         curl_mime_filename(part, "entry.msl");
         curl_mime_data(part, body, (size_t)len);
-        answer ans = {.len = 0};
+        bench_answer ans = {.len = 0};
         curl_easy_setopt(h, CURLOPT_URL, url);
         curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers);
         curl_easy_setopt(h, CURLOPT_MIMEPOST, mime);
-        curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, keep);
+        curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, bench_keep);
         curl_easy_setopt(h, CURLOPT_WRITEDATA, &ans);
         curl_easy_setopt(h, CURLOPT_FORBID_REUSE, 1L);     /* a fresh connection each time */
         curl_easy_setopt(h, CURLOPT_TIMEOUT, 10L);
-        double t0 = now_s();
+        double t0 = bench_now_s();
         CURLcode rc = curl_easy_perform(h);
-        lat[n] = now_s() - t0;
+        lat[n] = bench_now_s() - t0;
         long status = 0;
         curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &status);
         good += rc == CURLE_OK && status == 200 && strstr(ans.data, "\"stored\": true");
@@ -281,7 +242,7 @@ int main(int argc, char **argv)
     atomic_store(&a.stop, 1);
     if (attacking)
         pthread_join(th, NULL);
-    qsort(lat, (size_t)n, sizeof *lat, by_value);
+    qsort(lat, (size_t)n, sizeof *lat, bench_by_value);
     printf("attack_%s_uploads: %d\n", mode, n);
     printf("attack_%s_succeeded: %d\n", mode, good);
     printf("attack_%s_success_percent: %.1f\n", mode, n ? 100.0 * good / n : 0.0);
