@@ -58,9 +58,12 @@ enum MHD_Result tow_handle_tournament(struct MHD_Connection *c, tow_request *r)
     tow_match_thread_done();
     pthread_mutex_unlock(&s->tournament_lock);
     int published = res.text != NULL;
+    /* The champion's id is a file name of the folder: cleaned like every logged field. */
+    char *champion = tow_utf8_clean(published ? (res.winner[0] ? res.winner : "none") : "");
     tow_srv_log(s, "tournament: %d entrants, %d do not play, %s%s", res.entrant_count,
                 res.excluded_count, published ? "published, champion " : "not published",
-                published ? (res.winner[0] ? res.winner : "none") : "");
+                champion ? champion : "?");
+    free(champion);
     enum MHD_Result out;
     if (!published) {
         out = tow_respond_error(c, r, 500, "the tournament could not be run; the server's log "
