@@ -20,15 +20,51 @@ LAYERS  := util plot function msl engine constraints entry match bracket design 
            server cli
 layer_inc = $(addprefix -I,$(wordlist 1,$(1),$(LAYERS)))
 ALL_INC := $(addprefix -I,$(LAYERS))
-LDLIBS  += -lsundials_arkode -lsundials_cvode $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd -licui18n -licuuc -licudata) -lpthread -lm
+OTHER_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lnlopt -ljansson -lnettle -lmicrohttpd -licui18n -licuuc -licudata) -lpthread -lm
 
+# SUNDIALS (issue 27, docs/sundials.md): Debian's library is built without
+# optimization, so scripts/build-sundials (run by scripts/install-deps)
+# builds ARKODE and CVODE from Debian's own source package, optimized and
+# hardened, static, into build/sundials. It is linked when it is there
+# (build/sundials/sundials.mk), Debian's otherwise; `make SUNDIALS=system`
+# forces Debian's, with its objects in build/sys (build/san-sys). Either
+# way the results are the same bits (tests/cli/test_sundials.sh).
+SUNDIALS ?= auto
+SUNDIALS_DIR := build/sundials
+ifneq ($(SUNDIALS),system)
+  -include $(SUNDIALS_DIR)/sundials.mk
+endif
+SYSTEM_SUNDIALS_LIBS := -lsundials_arkode -lsundials_cvode
+SYSTEM_SUNDIALS_DESC := $(shell dpkg-query -W -f='$${Version}' libsundials-dev 2>/dev/null), \
+  system (Debian libsundials-dev, built without optimization)
+ifdef SUNDIALS_PRIVATE_VERSION
+  SUNDIALS_USED  := private
+  SUNDIALS_LIBS  := $(SUNDIALS_DIR)/lib/libsundials_arkode.a $(SUNDIALS_DIR)/lib/libsundials_cvode.a
+  SUNDIALS_DESC  := $(SUNDIALS_PRIVATE_VERSION), private (build/sundials), $(SUNDIALS_PRIVATE_FLAGS)
+  CFLAGS         += -I$(SUNDIALS_DIR)/include
+else
+  SUNDIALS_USED  := system
+  SUNDIALS_LIBS  := $(SYSTEM_SUNDIALS_LIBS)
+  SUNDIALS_DESC  := $(SYSTEM_SUNDIALS_DESC)
+endif
+LDLIBS  += $(SUNDIALS_LIBS) $(OTHER_LIBS)
+
+SYS_SUFFIX := $(if $(filter system,$(SUNDIALS)),-sys)
 ifeq ($(SANITIZE),1)
   OPT     = -O1 -g -fno-omit-frame-pointer
   CFLAGS  += -fsanitize=address,undefined -fno-sanitize-recover=undefined
   LDFLAGS += -fsanitize=address,undefined
-  BUILD   := build/san
+  BUILD   := build/san$(SYS_SUFFIX)
 else
-  BUILD   := build/rel
+  BUILD   := $(if $(SYS_SUFFIX),build/sys,build/rel)
+endif
+# Which SUNDIALS a build folder's objects were compiled against: rewritten
+# only when that changes (e.g. the private build appears), and every object
+# depends on it, so a folder never mixes the two.
+SUNDIALS_ID := $(BUILD)/sundials.id
+ifeq ($(filter clean,$(MAKECMDGOALS)),)
+  $(shell mkdir -p $(BUILD) && { echo '$(SUNDIALS_DESC)' | cmp -s - $(SUNDIALS_ID) || \
+    echo '$(SUNDIALS_DESC)' > $(SUNDIALS_ID); })
 endif
 
 # (after BUILD is set: the patterns name its folders)
@@ -75,16 +111,24 @@ MPI_PROGS := $(if $(HAVE_MPI),$(TOW_MPI) $(MPI_TEST))
 
 all: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 
-# The Debian packages, installed when missing (quick when they are there).
+# The Debian packages, installed when missing (quick when they are there),
+# and the private SUNDIALS. The stamp is included, so make runs it first
+# and reads this file again: the build below then sees build/sundials.
 DEPS_STAMP := build/.deps-ok
-deps $(DEPS_STAMP): scripts/install-deps
+deps $(DEPS_STAMP): scripts/install-deps scripts/build-sundials
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
+ifeq ($(filter clean deps,$(MAKECMDGOALS)),)
+  include $(DEPS_STAMP)
+endif
 
 # Header dependencies come from the compiler (-MMD -MP: build/.../X.d).
-$(BUILD)/%.o: %.c | $(DEPS_STAMP)
+$(BUILD)/%.o: %.c $(SUNDIALS_ID) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(LAYER_INC) -c $< -o $@
+
+# `tow --version` says which SUNDIALS built the program.
+$(BUILD)/cli/tow.o: CFLAGS += -DTOW_SUNDIALS='"$(SUNDIALS_DESC)"'
 
 $(PAGES_C): $(PAGES) scripts/embed-pages
 	@mkdir -p $(dir $@)
@@ -106,15 +150,26 @@ $(LIB): $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-$(TOW): $(CLI_OBJ) $(LIB)
+$(TOW): $(CLI_OBJ) $(LIB) $(filter %.a,$(SUNDIALS_LIBS))
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
 
-$(BUILD)/mpi/%.o: mpi/%.c | $(DEPS_STAMP)
+# With the private SUNDIALS: the same objects linked with Debian's library
+# (only cli/tow.o again, for its --version), so tests/cli/test_sundials.sh
+# can compare the two programs' results bit for bit. Cheap: one link.
+SYS_TOW := $(if $(filter private,$(SUNDIALS_USED)),$(BUILD)/sys/tow)
+$(BUILD)/sys/cli/tow.o: cli/tow.c $(SUNDIALS_ID) | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -DTOW_SUNDIALS='"$(SYSTEM_SUNDIALS_DESC)"' $(ALL_INC) -c $< -o $@
+
+$(BUILD)/sys/tow: $(filter-out $(BUILD)/cli/tow.o,$(CLI_OBJ)) $(BUILD)/sys/cli/tow.o $(LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ $(SYSTEM_SUNDIALS_LIBS) $(OTHER_LIBS)
+
+$(BUILD)/mpi/%.o: mpi/%.c $(SUNDIALS_ID) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(MPICC) $(CFLAGS) $(ALL_INC) -Impi -c $< -o $@
 
-$(TOW_MPI): $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB)
+$(TOW_MPI): $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB) $(filter %.a,$(SUNDIALS_LIBS))
 	@mkdir -p bin
 	$(MPICC) $(LDFLAGS) -o $@ $(MPI_OBJ) $(CLI_CMD_OBJ) $(LIB) $(LDLIBS)
 
@@ -130,8 +185,9 @@ $(BUILD)/tests/%: tests/%.c $(LIB)
 # DIFF_FILES: size of the check-versus-tournament differential test (the full
 # 100,000 runs in `make sweep`); smaller under the sanitizers, which are slower.
 DIFF_FILES ?= $(if $(filter 1,$(SANITIZE)),4000,20000)
-check: $(TOW) $(TEST_BIN) $(MPI_PROGS)
+check: $(TOW) $(TEST_BIN) $(MPI_PROGS) $(SYS_TOW)
 	@TOW=$(abspath $(TOW)) TOW_DIFF_FILES=$(DIFF_FILES) \
+	  TOW_SYSTEM_SUNDIALS=$(if $(SYS_TOW),$(abspath $(SYS_TOW))) \
 	  TOW_MPI=$(if $(HAVE_MPI),$(abspath $(TOW_MPI))) \
 	  TOW_MPI_TEST=$(if $(HAVE_MPI),$(abspath $(MPI_TEST))) bash tests/run-all $(TEST_BIN)
 

@@ -7,6 +7,10 @@
 #include <stdio.h>
 #include <string.h>
 
+#ifndef TOW_SUNDIALS /* the Makefile says which SUNDIALS built the program */
+#define TOW_SUNDIALS "unknown"
+#endif
+
 typedef struct {
     const char *name;                   /* subcommand as typed */
     int (*run)(int argc, char **argv);  /* its entry point */
@@ -62,7 +66,7 @@ int tow_main(int argc, char **argv)
         return 2;
     }
     if (!strcmp(argv[1], "--version")) {
-        printf("tow %s\n", TOW_VERSION);
+        printf("tow %s\nSUNDIALS %s\n", TOW_VERSION, TOW_SUNDIALS);
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
