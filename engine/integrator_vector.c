@@ -89,22 +89,44 @@ static void scale(sunrealtype c, N_Vector x, N_Vector z)
     }
 }
 
-/* The sum of c[k] X[k] for k >= 1 added to acc, element by element in
- * order of k, for vectors of N elements. With N a constant the compiler
- * keeps acc in registers for the whole sum. */
-#define ADD_TERMS(N)                                                        \
-    do {                                                                    \
-        for (int k = 1; k < nvec; k++) {                                    \
-            const sunrealtype *xk = DATA(X[k]);                             \
-            sunrealtype ck = c[k];                                          \
-            for (int i = 0; i < (N); i++) acc[i] += ck * xk[i];             \
+/* z = sum of c[k] X[k] for vectors of exactly 7 or 9 elements, none of
+ * X[1..] being z: each element's sum is a local scalar (a register) from
+ * its first term to its one store, so no partial sum goes through memory.
+ * (Summing into a stack array, as before issue 27, had the compiler copy
+ * the array with `rep movsq` and reload it across two stores: store-
+ * forwarding stalls that cost more time than the instructions show.) Term
+ * by term from k = 0, as nvector_serial.c adds them: the same bits. When
+ * X[0] is z with c[0] = 1 (z += the rest), z's own elements start the sums. */
+#define EACH7(F) F(0) F(1) F(2) F(3) F(4) F(5) F(6)
+#define EACH9(F) EACH7(F) F(7) F(8)
+#define SUM_DECLARE(i) sunrealtype s##i;
+#define SUM_FROM_Z(i) s##i = zd[i];
+#define SUM_FROM_X0(i) s##i = c0 * x0[i];
+#define SUM_ADD(i) s##i += ck * xk[i];
+#define SUM_STORE(i) zd[i] = s##i;
+#define FIXED_LENGTH_COMBINATION(NAME, EACH)                                \
+    static void NAME(int nvec, const sunrealtype *c, N_Vector *X,           \
+                     sunrealtype *zd, int in_place)                         \
+    {                                                                       \
+        EACH(SUM_DECLARE)                                                   \
+        if (in_place) {                                                     \
+            EACH(SUM_FROM_Z)                                                \
+        } else {                                                            \
+            const sunrealtype c0 = c[0], *x0 = DATA(X[0]);                  \
+            EACH(SUM_FROM_X0)                                               \
         }                                                                   \
-    } while (0)
+        for (int k = 1; k < nvec; k++) {                                    \
+            const sunrealtype ck = c[k], *xk = DATA(X[k]);                  \
+            EACH(SUM_ADD)                                                   \
+        }                                                                   \
+        EACH(SUM_STORE)                                                     \
+    }
+FIXED_LENGTH_COMBINATION(combination7, EACH7)
+FIXED_LENGTH_COMBINATION(combination9, EACH9)
 
 /* z = sum of c[k] X[k], accumulated term by term from k = 0. The match's
- * state has 7 or 9 elements: those lengths sum in registers and store z
- * once, the same additions in the same order as storing after every term
- * (so the same bits), unless a later term is z itself. */
+ * state has 7 or 9 elements: those lengths go to the kernels above unless
+ * a later term is z itself. */
 static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
 {
     if (nvec < 1)
@@ -123,13 +145,12 @@ static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
     int aliased = 0;
     for (int k = 1; k < nvec; k++)
         aliased |= X[k] == z;
-    if (!aliased && (n == 7 || n == 9)) {
-        sunrealtype acc[9];
-        const sunrealtype *x0 = DATA(X[0]);
-        for (int i = 0; i < n; i++) acc[i] = in_place ? zd[i] : c[0] * x0[i];
-        if (n == 7) ADD_TERMS(7);
-        else ADD_TERMS(9);
-        for (int i = 0; i < n; i++) zd[i] = acc[i];
+    if (!aliased && n == 7) {
+        combination7(nvec, c, X, zd, in_place);
+        return 0;
+    }
+    if (!aliased && n == 9) {
+        combination9(nvec, c, X, zd, in_place);
         return 0;
     }
     if (!in_place) { /* z = c0 X0 first (in place when X0 is z) */
