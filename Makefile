@@ -62,7 +62,7 @@ endif
 # only when that changes (e.g. the private build appears), and every object
 # depends on it, so a folder never mixes the two.
 SUNDIALS_ID := $(BUILD)/sundials.id
-ifeq ($(filter clean,$(MAKECMDGOALS)),)
+ifeq ($(filter clean distclean,$(MAKECMDGOALS)),)
   $(shell mkdir -p $(BUILD) && { echo '$(SUNDIALS_DESC)' | cmp -s - $(SUNDIALS_ID) || \
     echo '$(SUNDIALS_DESC)' > $(SUNDIALS_ID); })
 endif
@@ -107,7 +107,7 @@ TOW_MPI  := bin/tow-mpi$(if $(filter 1,$(SANITIZE)),-san)
 MPI_TEST := $(BUILD)/tests/mpi/test_mpi_backend
 MPI_PROGS := $(if $(HAVE_MPI),$(TOW_MPI) $(MPI_TEST))
 
-.PHONY: all check tournament install clean bench sweep deps fuzz
+.PHONY: all check tournament install clean distclean bench sweep deps fuzz
 
 all: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 
@@ -118,7 +118,7 @@ DEPS_STAMP := build/.deps-ok
 deps $(DEPS_STAMP): scripts/install-deps scripts/build-sundials
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
-ifeq ($(filter clean deps,$(MAKECMDGOALS)),)
+ifeq ($(filter clean distclean deps,$(MAKECMDGOALS)),)
   include $(DEPS_STAMP)
 endif
 
@@ -237,7 +237,14 @@ install: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 	install -m 755 $(TOW) $(DESTDIR)$(PREFIX)/bin/tow
 	cp -r constraints/rules.txt constraints/house.msl constraints/population entries examples $(DESTDIR)$(PREFIX)/share/tow/
 
+# clean keeps the private SUNDIALS (build/sundials, its apt lists in
+# build/apt): it depends on nothing here, and rebuilding it costs a
+# minute of CPU. distclean removes it too.
 clean:
+	rm -rf bin out
+	@[ ! -d build ] || find build -mindepth 1 -maxdepth 1 ! -name sundials ! -name apt -exec rm -rf {} +
+
+distclean:
 	rm -rf build bin out
 
 # ---- Fuzzing (issue 8) --------------------------------------------------
