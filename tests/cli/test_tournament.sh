@@ -117,7 +117,7 @@ for e in d["entrants"]:
     assert e["sha256"] == sha(os.path.join(D, e["file"])), e["id"]
 assert d["rules_sha256"] == sha(os.path.join(root, "constraints/rules.txt")), d["rules_sha256"]
 assert d["house_sha256"] == sha(os.path.join(root, "constraints/house.msl"))
-version = subprocess.run([tow, "--version"], capture_output=True, text=True).stdout.strip()
+version = subprocess.run([tow, "--version"], capture_output=True, text=True).stdout.splitlines()[0]  # line 2: SUNDIALS
 assert d["tool"] == version, (d["tool"], version)
 assert d["command"] == "tow tournament " + D + " --out out", d["command"]
 assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", d["date"]), d["date"]
