@@ -65,17 +65,9 @@ static int load_field(const tow_competition_options *opt, tow_competition *c)
         say(opt, "out of memory");
         return -1;
     }
-    for (int k = 0; k < n; k++) {
-        tow_field_entrant *en = &c->field.entrants[k];
-        tow_bracket_entry *e = &c->entries[k];
-        const char *slash = strrchr(en->entry.path, '/');
-        snprintf(e->id, sizeof e->id, "%s", en->id);
-        snprintf(e->file, sizeof e->file, "%s", slash ? slash + 1 : en->entry.path);
-        snprintf(e->muscle_name, sizeof e->muscle_name, "%s", en->entry.model.name);
-        snprintf(e->sha256, sizeof e->sha256, "%s", en->entry.sha256);
-        e->qualifying_pull_m = NAN;
-        e->muscle = &en->entry.model;
-    }
+    for (int k = 0; k < n; k++)
+        tow_bracket_entry_init(&c->entries[k], c->field.entrants[k].id,
+                               &c->field.entrants[k].entry);
     c->n = n;
     return 0;
 }
@@ -110,35 +102,60 @@ int tow_competition_load(const tow_competition_options *opt, tow_competition *c)
 
 /* ---- Seeding's house muscle ---- */
 
+void tow_bracket_entry_init(tow_bracket_entry *e, const char *id, const tow_entry *en)
+{
+    memset(e, 0, sizeof *e);
+    const char *slash = strrchr(en->path, '/');
+    snprintf(e->id, sizeof e->id, "%s", id);
+    snprintf(e->file, sizeof e->file, "%s", slash ? slash + 1 : en->path);
+    snprintf(e->muscle_name, sizeof e->muscle_name, "%s", en->model.name);
+    snprintf(e->sha256, sizeof e->sha256, "%s", en->sha256);
+    e->qualifying_pull_m = NAN;
+    e->muscle = &en->model;
+}
+
+int tow_house_load(const char *path, tow_muscle *model, tow_bracket_entry *house,
+                   char *path_out, size_t path_size, tow_diag_list *diag)
+{
+    memset(house, 0, sizeof *house);
+    memset(model, 0, sizeof *model);
+    if (path)
+        snprintf(path_out, path_size, "%s", path);
+    else if (tow_rules_find_data("house.msl", path_out, path_size) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0,
+                     "cannot find the house muscle (constraints/house.msl beside the program)");
+        return -1;
+    }
+    if (tow_entry_load_one(path_out, model, diag) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path_out, 0,
+                     "the house muscle must load with exactly one muscle");
+        return -2;
+    }
+    snprintf(house->id, sizeof house->id, "house");
+    snprintf(house->file, sizeof house->file, "house.msl");
+    snprintf(house->muscle_name, sizeof house->muscle_name, "%s", model->name);
+    house->reference = 1;
+    house->qualifying_pull_m = NAN;
+    house->muscle = model;
+    return 0;
+}
+
 /* Load the house muscle (only pull seeding needs one) into c. 1 when loaded,
  * 0 when not needed, -1 on error (logged). */
 static int load_house(const tow_competition_options *opt, tow_competition *c)
 {
     if (opt->seeding.kind != TOW_BRACKET_SEEDING_PULL || c->n == 0)
         return 0;
-    if (opt->house_path)
-        snprintf(c->house_path, sizeof c->house_path, "%s", opt->house_path);
-    else if (tow_rules_find_data("house.msl", c->house_path, sizeof c->house_path) != 0) {
+    tow_diag_list diag = {0};
+    int rc = tow_house_load(opt->house_path, &c->house_model, &c->house, c->house_path,
+                            sizeof c->house_path, &diag);
+    if (rc == -1)
         say(opt, "cannot find the house muscle; give --house FILE or "
                  "--seeding name|random:SEED|list:FILE");
-        return -1;
-    }
-    tow_diag_list diag = {0};
-    int rc = tow_entry_load_one(c->house_path, &c->house_model, &diag);
-    if (rc != 0) {
-        say_diag(opt, &diag);
-        say(opt, "the house muscle '%s' must load with exactly one muscle", c->house_path);
-    }
+    if (rc == -2)
+        say_diag(opt, &diag);   /* the reasons, and what was expected */
     tow_diag_free(&diag);
-    if (rc != 0)
-        return -1;
-    tow_bracket_entry *house = &c->house;
-    snprintf(house->id, sizeof house->id, "house");
-    snprintf(house->file, sizeof house->file, "house.msl");
-    snprintf(house->muscle_name, sizeof house->muscle_name, "%s", c->house_model.name);
-    house->reference = 1;
-    house->muscle = &c->house_model;
-    return 1;
+    return rc == 0 ? 1 : -1;
 }
 
 /* ---- The play ---- */

@@ -47,6 +47,24 @@ typedef struct {
     tow_bracket_progress progress;   /* progress lines */
 } tow_bracket_run_options;
 
+/* ---- Entries of a competition (competition.c) ---- */
+
+/* e as the entrant `id` whose verdict and built model are en (the model is
+ * shared, not copied): file name (the path's last part), muscle name,
+ * SHA-256, not seeded, no qualifying pull. The one way an entry of a
+ * competition, a report or a study is made. */
+void tow_bracket_entry_init(tow_bracket_entry *e, const char *id, const tow_entry *en);
+
+/* The house muscle, the reference entry of qualifying pulls and reports:
+ * path (NULL: the shipped constraints/house.msl, tow_rules_find_data) must
+ * load with exactly one muscle into *model (owned by the caller: free it
+ * with tow_muscle_free); *house becomes its entry (id "house", file
+ * "house.msl", reference 1) pointing at *model; path_out (path_size bytes)
+ * receives the file used. 0; -1 when it cannot be found (diag says so);
+ * -2 when it does not load (diag has the reasons and what was expected). */
+int tow_house_load(const char *path, tow_muscle *model, tow_bracket_entry *house,
+                   char *path_out, size_t path_size, tow_diag_list *diag);
+
 /* ---- Seeding (seeding.c) ---- */
 
 typedef enum {

@@ -173,28 +173,17 @@ static int load(tow_srv *s)
     if (rc == 0 && stat(o->roster_path, &st) == 0 && (st.st_mode & 077))
         tow_srv_log(s, "warning: %s can be read by other users of this machine: "
                     "chmod 600 %s", o->roster_path, o->roster_path);
-    if (rc == 0) {
-        if (o->house_path)
-            snprintf(s->house_path, sizeof s->house_path, "%s", o->house_path);
-        else if (tow_rules_find_data("house.msl", s->house_path, sizeof s->house_path) != 0) {
-            tow_srv_log(s, "cannot find the house muscle (constraints/house.msl beside the "
-                        "program); give --house FILE");
-            rc = -1;
-        }
-    }
-    if (rc == 0 && tow_entry_load_one(s->house_path, &s->house_model, &diag) != 0) {
+    int house = rc == 0 ? tow_house_load(o->house_path, &s->house_model, &s->house,
+                                         s->house_path, sizeof s->house_path, &diag)
+                        : -1;
+    if (rc == 0 && house == -1)
+        tow_srv_log(s, "cannot find the house muscle (constraints/house.msl beside the "
+                    "program); give --house FILE");
+    else if (rc == 0 && house == -2)
         print_diag(s, &diag);
-        tow_srv_log(s, "the house muscle %s must load with exactly one muscle", s->house_path);
+    if (rc == 0 && house != 0)
         rc = -1;
-    } else if (rc == 0) {
-        s->have_house = 1;
-        snprintf(s->house.id, sizeof s->house.id, "house");
-        snprintf(s->house.file, sizeof s->house.file, "house.msl");
-        snprintf(s->house.muscle_name, sizeof s->house.muscle_name, "%s", s->house_model.name);
-        s->house.reference = 1;
-        s->house.qualifying_pull_m = NAN;
-        s->house.muscle = &s->house_model;
-    }
+    s->have_house = house == 0;
     tow_diag_free(&diag);
     if (rc == 0 && (stat(o->submissions_dir, &st) != 0 || !S_ISDIR(st.st_mode))) {
         tow_srv_log(s, "--submissions %s: no such folder (create it with mkdir)",
