@@ -16,7 +16,7 @@ CFLAGS  += -std=c11 $(OPT) -ffp-contract=off -Wall -Wextra -Wshadow -Wno-unused-
 # with the include paths of itself and the layers below it only, so a file
 # that reaches up to a later stage's header does not build. The tests and
 # the generated files see every layer.
-LAYERS  := util plot function msl engine constraints entry match bracket design report \
+LAYERS  := util plot function msl engine constraints entry match bracket design study report \
            server cli
 layer_inc = $(addprefix -I,$(wordlist 1,$(1),$(LAYERS)))
 ALL_INC := $(addprefix -I,$(LAYERS))
