@@ -1,13 +1,14 @@
 /* entry_report.c - `tow report`: one student's entry on its own.
  *
  * The matches (the entry on the left against the house muscle and the
- * sample entries, tournament conditions: passive force off, tow_match_play),
+ * sample entries, tournament conditions: passive force off),
  * the student's page (report.html: verdict, parameters against every limit,
  * the matches with the viewer, the entry's body in the lab's experiments,
  * the sensitivity of its margin) and a lab-report draft (lab_report.html,
  * with the lab's sections and the figures in place, printed to PDF by the
  * command). The pages share html.c and report/page/ with the tournament
- * page; the experiments are entry_analysis.c. */
+ * page. Everything shown comes from the entry's study (study/): the
+ * matches were played through the match seam before this renders. */
 #include "report_internal.h"
 
 #include <math.h>
@@ -15,114 +16,47 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A bracket entry for the match code: no seeds (the last tie-break is then
- * the ids' order), the entry itself is "entry". */
-static void as_entry(tow_bracket_entry *e, const char *id, const tow_muscle *m)
+/* The page data: entry 0 is the student's (with its study's body against
+ * the house muscle), entries 1.. the opponents; match k is against entry
+ * k + 1. */
+static json_t *report_data(const tow_entry_report_input *in)
 {
-    memset(e, 0, sizeof *e);
-    snprintf(e->id, sizeof e->id, "%s", id);
-    snprintf(e->muscle_name, sizeof e->muscle_name, "%s", m->name);
-    e->qualifying_pull_m = NAN;
-    e->muscle = m;
-}
-
-/* A safe file name from an opponent's name. */
-static void safe_name(char *buf, size_t size, const char *name)
-{
-    snprintf(buf, size, "%s", name);
-    for (char *p = buf; *p; p++)
-        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-", *p))
-            *p = '_';
-    if (buf[0] == '.')
-        buf[0] = '_';
-}
-
-int tow_entry_report_play(const tow_entry_report_input *in, tow_entry_report_runs *out,
-                          tow_diag_list *diag)
-{
-    memset(out, 0, sizeof *out);
-    int n = 1 + in->opponent_count;
-    out->matches = calloc((size_t)n, sizeof *out->matches);
-    if (!out->matches) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "out of memory");
-        return -1;
-    }
-    tow_bracket_entry me;
-    as_entry(&me, "entry", &in->entry->model);
-    for (int k = 0; k < n; k++) {
-        const tow_muscle *opp = k == 0 ? in->house : &in->opponents[k - 1];
-        const char *name = k == 0 ? "house" : in->opponent_names[k - 1];
-        tow_entry_report_match *m = &out->matches[k];
-        snprintf(m->opponent, sizeof m->opponent, "%s", name);
-        char safe[128];
-        safe_name(safe, sizeof safe, name);
-        snprintf(m->mot_name, sizeof m->mot_name, "vs-%s.mot", safe);
-        tow_bracket_entry them;
-        as_entry(&them, safe, opp);
-        tow_match_play(&me, &them, 1, &m->result);
-        out->match_count++;
-    }
-    return 0;
-}
-
-void tow_entry_report_runs_free(tow_entry_report_runs *r)
-{
-    if (!r)
-        return;
-    for (int k = 0; k < r->match_count; k++)
-        tow_match_result_free(&r->matches[k].result);
-    free(r->matches);
-    r->matches = NULL;
-    r->match_count = 0;
-}
-
-/* ---- Shared pieces of the two pages ---- */
-
-static const tow_muscle *opponent_of(const tow_entry_report_input *in, int k)
-{
-    return k == 0 ? in->house : &in->opponents[k - 1];
-}
-
-/* The page data: entry 0 is the student's (with its analysis against the
- * house muscle), entries 1.. the opponents; match k is against entry k + 1. */
-static json_t *report_data(const tow_entry_report_input *in, const tow_entry_report_runs *runs)
-{
-    json_t *root = json_object(), *ents = json_array(), *ms = json_array();
-    json_object_set_new(root, "kind", json_string("entry"));
-    json_object_set_new(root, "rounds", json_integer(0));
-    report_analysis a;
-    report_analyse(&in->entry->model, in->house, in->rules, &a);
-    json_array_append_new(ents, report_entry_json("entry", &in->entry->model, 0, "", &a,
-                                                  "the house muscle"));
-    report_analysis_free(&a);
-    for (int k = 0; k < runs->match_count; k++) {
-        json_t *e = report_entry_json(runs->matches[k].opponent, opponent_of(in, k), 0, "", NULL,
-                                      NULL);
-        json_array_append_new(ents, e);
-        const tow_match_result *r = &runs->matches[k].result;
+    const tow_study *st = in->study;
+    tow_json j = {0};
+    json_t *root = tow_json_object(&j);
+    tow_json_set(&j, root, "kind", json_string("entry"));
+    tow_json_set(&j, root, "rounds", json_integer(0));
+    json_t *ents = tow_json_set(&j, root, "entries", tow_json_array(&j));
+    json_t *ms = tow_json_set(&j, root, "matches", tow_json_array(&j));
+    tow_json_append(&j, ents, report_entry_json(&j, "entry", &in->entry->model, 0, "",
+                                                &st->shape, st->has_body ? &st->body : NULL,
+                                                "the house muscle"));
+    for (int k = 0; k < st->match_count; k++) {
+        const tow_study_match *sm = &st->matches[k];
+        tow_json_append(&j, ents, report_entry_json(&j, sm->opponent->id, sm->opponent->muscle,
+                                                    0, "", &sm->opponent_shape, NULL, NULL));
+        const tow_match_result *r = &sm->result;
         char label[192], mm[32];
-        snprintf(label, sizeof label, "against %s", runs->matches[k].opponent);
-        json_t *o = json_object();
-        json_object_set_new(o, "label", jstr(label));
-        json_object_set_new(o, "left", json_integer(0));
-        json_object_set_new(o, "right", json_integer(k + 1));
-        json_object_set_new(o, "winner", json_integer(r->winner_side == 0 ? 0 : k + 1));
-        json_object_set_new(o, "x1_mm", json_string(tow_report_mm(r->x1_m, mm, sizeof mm)));
-        json_object_set_new(o, "tiebreak", json_string(tow_match_tiebreak_name(r->tiebreak)));
-        json_object_set_new(o, "ok", json_boolean(r->ok));
-        report_trajectory_json(o, &r->trajectory);
-        json_array_append_new(ms, o);
+        snprintf(label, sizeof label, "against %s", sm->opponent->id);
+        json_t *o = tow_json_append(&j, ms, tow_json_object(&j));
+        tow_json_set(&j, o, "label", tow_json_str(label));
+        tow_json_set(&j, o, "left", json_integer(0));
+        tow_json_set(&j, o, "right", json_integer(k + 1));
+        tow_json_set(&j, o, "winner", json_integer(r->winner_side == 0 ? 0 : k + 1));
+        tow_json_set(&j, o, "x1_mm", json_string(tow_report_mm(r->x1_m, mm, sizeof mm)));
+        tow_json_set(&j, o, "tiebreak", json_string(tow_match_tiebreak_name(r->tiebreak)));
+        tow_json_set(&j, o, "ok", json_boolean(r->ok));
+        if (o)
+            report_trajectory_json(&j, o, &r->trajectory);
     }
-    json_object_set_new(root, "entries", ents);
-    json_object_set_new(root, "matches", ms);
-    return root;
+    return tow_json_finish(&j, root);
 }
 
-static int wins(const tow_entry_report_runs *runs)
+static int wins(const tow_study *st)
 {
     int w = 0;
-    for (int k = 0; k < runs->match_count; k++)
-        w += runs->matches[k].result.winner_side == 0;
+    for (int k = 0; k < st->match_count; k++)
+        w += st->matches[k].result.winner_side == 0;
     return w;
 }
 
@@ -161,30 +95,27 @@ static void verdict_html(tow_strbuf *b, const tow_entry_report_input *in)
     }
 }
 
-static void matches_table(tow_strbuf *b, const tow_entry_report_input *in,
-                          const tow_entry_report_runs *runs, int links)
+static void matches_table(tow_strbuf *b, const tow_entry_report_input *in, int links)
 {
+    const tow_study *st = in->study;
     tow_strbuf_puts(b, "<table id=\"matches\"><tr><th class=\"l\">opponent</th><th>x(1) (mm)</th>"
                        "<th>pull toward the entry (mm)</th><th class=\"l\">result</th>"
                        "<th>peak force, entry (N)</th><th>peak force, opponent (N)</th>");
     tow_strbuf_puts(b, links ? "<th class=\"l\">files</th></tr>\n" : "</tr>\n");
-    for (int k = 0; k < runs->match_count; k++) {
-        const tow_entry_report_match *m = &runs->matches[k];
+    for (int k = 0; k < st->match_count; k++) {
+        const tow_study_match *m = &st->matches[k];
         const tow_match_result *r = &m->result;
-        char mm[32], pull[32];
+        char mm[32], pull[32], result[96];
         tow_strbuf_puts(b, "<tr><td class=\"l\">");
         if (links)
             tow_strbuf_printf(b, "<a href=\"#viewer\" data-match=\"%d\">", k);
-        html_esc(b, m->opponent);
+        html_esc(b, m->opponent->id);
         tow_strbuf_puts(b, links ? "</a>" : "");
-        tow_strbuf_printf(b, "</td><td>%s</td><td>%s</td><td class=\"l\">%s%s%s%s</td>"
+        tow_strbuf_printf(b, "</td><td>%s</td><td>%s</td><td class=\"l\">%s%s</td>"
                              "<td>%.1f</td><td>%.1f</td>",
                           tow_report_mm(r->x1_m, mm, sizeof mm),
                           tow_report_mm(tow_match_pull_m(r, 0), pull, sizeof pull),
-                          r->winner_side == 0 ? "won" : "lost",
-                          r->tiebreak != TOW_MATCH_TIEBREAK_NONE ? " on tie-break " : "",
-                          r->tiebreak != TOW_MATCH_TIEBREAK_NONE ? tow_match_tiebreak_name(r->tiebreak)
-                                                                 : "",
+                          tow_report_result_text(r, 0, result, sizeof result),
                           r->ok ? "" : " (simulation failed)", r->peak_force_N[0],
                           r->peak_force_N[1]);
         if (links) {
@@ -217,7 +148,7 @@ static void provenance_table(tow_strbuf *b, const tow_entry_report_input *in)
 
 /* ---- report.html ---- */
 
-char *tow_entry_report_html(const tow_entry_report_input *in, const tow_entry_report_runs *runs)
+char *tow_entry_report_html(const tow_entry_report_input *in)
 {
     tow_strbuf b = {0};
     const tow_muscle *m = &in->entry->model;
@@ -236,7 +167,7 @@ char *tow_entry_report_html(const tow_entry_report_input *in, const tow_entry_re
     tow_strbuf_puts(&b, in->entry_file_link ? ")" : "");
     tow_strbuf_printf(&b, ". Tournament conditions (1 s, block free from rest at x = 0, passive "
                           "force off): it won %d of %d matches against the house muscle and the "
-                          "sample entries.</p>\n", wins(runs), runs->match_count);
+                          "sample entries.</p>\n", wins(in->study), in->study->match_count);
     tow_strbuf_puts(&b, "<nav class=\"toc\"><a href=\"#verdict\">Verdict</a><a href=\"#design\">"
                         "Design</a><a href=\"#matches-section\">Matches</a><a href=\"#viewer\">"
                         "Match viewer</a><a href=\"#experiments\">Experiments and sensitivity</a>"
@@ -250,19 +181,20 @@ char *tow_entry_report_html(const tow_entry_report_input *in, const tow_entry_re
     tow_strbuf_puts(&b, "</section>\n<section id=\"matches-section\"><h2>Matches</h2>\n"
                         "<p class=\"note\">The entry is muscle 1 (left) in every match: x(1) &lt; 0 "
                         "means it won. Click an opponent to watch the match.</p>\n");
-    matches_table(&b, in, runs, 1);
+    matches_table(&b, in, 1);
     tow_strbuf_puts(&b, "</section>\n");
-    char **labels = calloc((size_t)runs->match_count + 1, sizeof *labels);
-    for (int k = 0; labels && k < runs->match_count; k++) {
+    const tow_study *st = in->study;
+    char **labels = calloc((size_t)st->match_count + 1, sizeof *labels);
+    for (int k = 0; labels && k < st->match_count; k++) {
         tow_strbuf o = {0};
         char mm[32];
-        tow_strbuf_printf(&o, "against %s (x(1) = %s mm)", runs->matches[k].opponent,
-                          tow_report_mm(runs->matches[k].result.x1_m, mm, sizeof mm));
+        tow_strbuf_printf(&o, "against %s (x(1) = %s mm)", st->matches[k].opponent->id,
+                          tow_report_mm(st->matches[k].result.x1_m, mm, sizeof mm));
         labels[k] = tow_strbuf_finish(&o);
     }
     if (labels)
-        html_viewer(&b, (const char *const *)labels, runs->match_count);
-    for (int k = 0; labels && k < runs->match_count; k++)
+        html_viewer(&b, (const char *const *)labels, st->match_count);
+    for (int k = 0; labels && k < st->match_count; k++)
         free(labels[k]);
     free(labels);
     tow_strbuf_puts(&b, "<section id=\"experiments\"><h2>Experiments and sensitivity</h2>\n"
@@ -277,7 +209,7 @@ char *tow_entry_report_html(const tow_entry_report_input *in, const tow_entry_re
     tow_strbuf_puts(&b, "<section id=\"provenance\"><h2>Provenance</h2>\n");
     provenance_table(&b, in);
     tow_strbuf_puts(&b, "</section>\n");
-    html_tail(&b, report_data(in, runs));
+    html_tail(&b, report_data(in));
     return tow_strbuf_finish(&b);
 }
 
@@ -309,8 +241,7 @@ static void binding_limits(tow_strbuf *b, const tow_check_report *c)
         tow_strbuf_puts(b, "none");
 }
 
-char *tow_entry_report_lab_html(const tow_entry_report_input *in,
-                                const tow_entry_report_runs *runs)
+char *tow_entry_report_lab_html(const tow_entry_report_input *in)
 {
     tow_strbuf b = {0};
     const tow_muscle *m = &in->entry->model;
@@ -356,14 +287,15 @@ char *tow_entry_report_lab_html(const tow_entry_report_input *in,
     tow_strbuf_printf(&b, ". Verdict: %s.</p>\n", in->entry->report.valid ? "legal" : "ILLEGAL");
     tow_strbuf_printf(&b, "<h3>3.2 Prototype simulations</h3>\n<p>Table 2: the entry (left, "
                           "muscle 1) against the house muscle and the sample entries; it won %d "
-                          "of %d.</p>\n", wins(runs), runs->match_count);
-    matches_table(&b, in, runs, 0);
+                          "of %d.</p>\n", wins(in->study), in->study->match_count);
+    matches_table(&b, in, 0);
     tow_strbuf_printf(&b, "<div class=\"charts\" data-match-index=\"0\" data-min-width=\"300\"></div>\n<p>Figure 1: the "
                           "match against the house muscle (x(1) = %s mm): excitation, activation, "
                           "fiber length over l0 (green: where the fiber can make active force), "
                           "tendon force and block position.</p>\n",
-                      runs->match_count ? tow_report_mm(runs->matches[0].result.x1_m, mm, sizeof mm)
-                                        : "n/a");
+                      in->study->match_count
+                          ? tow_report_mm(in->study->matches[0].result.x1_m, mm, sizeof mm)
+                          : "n/a");
     tow_strbuf_puts(&b, "<h3>3.3 Isometric and isokinetic responses, sensitivity</h3>\n"
                         "<div class=\"charts\" data-entry-index=\"0\" data-min-width=\"300\"></div>\n<p>Figure 2: the "
                         "entry's own muscle fully excited from t = 0, passive force off: "
@@ -393,6 +325,6 @@ char *tow_entry_report_lab_html(const tow_entry_report_input *in,
                       in->date_utc ? in->date_utc : "");
     html_esc(&b, in->entry->text ? in->entry->text : "");
     tow_strbuf_puts(&b, "</pre>\n</div>\n");
-    html_tail(&b, report_data(in, runs));
+    html_tail(&b, report_data(in));
     return tow_strbuf_finish(&b);
 }

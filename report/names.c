@@ -68,3 +68,16 @@ const char *tow_report_date_utc(char *buf, size_t size)
         snprintf(buf, size, "unknown");
     return buf;
 }
+
+const char *tow_report_result_text(const tow_match_result *r, int side, char *buf, size_t size)
+{
+    const char *word = r->winner_side == side ? "won" : "lost";
+    if (r->tiebreak == TOW_MATCH_TIEBREAK_NONE)
+        snprintf(buf, size, "%s", word);
+    else if (r->tiebreak == TOW_MATCH_TIEBREAK_FAILURE)
+        snprintf(buf, size, "%s on tie-break %s", word, tow_match_tiebreak_name(r->tiebreak));
+    else    /* |x(1)| within the tie band: the chain of SPEC 5 decided */
+        snprintf(buf, size, "tie, %s on tie-break %s", word,
+                 tow_match_tiebreak_name(r->tiebreak));
+    return buf;
+}

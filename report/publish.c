@@ -6,16 +6,15 @@
  *   OUT/entries/ID.msl   the bytes each entrant was judged by
  *   OUT/bracket.txt, index.html, results.json, then the folder's manifest
  * Every file is written atomically inside the output folder (util's output
- * folder: no symlink followed). Under tow-mpi every rank plays and rank 0
- * alone writes. */
+ * folder: no symlink followed). What the page shows of each entrant is
+ * studied (study/) before anything renders. Under tow-mpi every rank plays
+ * and studies, and rank 0 alone writes. */
 #include "tow_report.h"
 
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-
-#define PAGE_SAMPLE_S 0.005         /* the page's copy of each trajectory: 5 ms */
 
 #define say tow_competition_say
 #define say_diag tow_competition_say_diag
@@ -104,7 +103,7 @@ static void on_match(tow_bracket_match *m, void *ctx)
         free(text);
         tow_diag_free(&diag);
     }
-    tow_match_thin_trajectory(&m->result, PAGE_SAMPLE_S);
+    tow_match_thin_trajectory(&m->result, TOW_STUDY_PAGE_SAMPLE_S);
 }
 
 /* OUT/entries/ID.msl: the bytes each entrant was judged by, so the page's
@@ -186,7 +185,7 @@ static int write_outputs(const tow_competition_options *opt, tow_outdir *out,
 /* The report of a played competition, with its provenance (issue 14):
  * what the results come from. */
 static int publish(const tow_competition_options *opt, tow_outdir *dir,
-                   const tow_competition *c, char **text_out)
+                   const tow_competition *c, const tow_study *studies, char **text_out)
 {
     char rules_sha[TOW_SHA256_HEX_SIZE], house_sha[TOW_SHA256_HEX_SIZE], date[32];
     int have_rules_sha = opt->rules->path &&
@@ -206,8 +205,33 @@ static int publish(const tow_competition_options *opt, tow_outdir *dir,
                       .date_utc = tow_report_date_utc(date, sizeof date),
                       .field = &c->field, .rule_set = opt->rules,
                       .house_entry = c->have_house ? &c->house : NULL,
-                      .entry_link_dir = "entries"};
+                      .studies = studies, .entry_link_dir = "entries"};
     return write_outputs(opt, dir, &rep, &c->field, text_out);
+}
+
+/* What the page shows of every entrant (its curves and, up to
+ * TOW_REPORT_MAX_ENTRY_REPORTS entrants, its entry report: body, sweeps and
+ * the match against the house muscle), studied on every rank of tow-mpi
+ * before rank 0 renders: the house matches are one batch of the seam. NULL
+ * on memory failure (logged). */
+static tow_study *study_entrants(const tow_competition_options *opt, const tow_competition *c)
+{
+    tow_study *studies = calloc((size_t)c->n + 1, sizeof *studies);
+    int reports = c->n <= TOW_REPORT_MAX_ENTRY_REPORTS;
+    tow_study_options so = {.house = reports && c->have_house ? &c->house : NULL,
+                            .rules = opt->rules, .body = reports,
+                            .threads = opt->threads > 0 ? opt->threads : 1};
+    tow_diag_list diag = {0};
+    if (!studies || tow_study_entries(c->entries, c->n, &so, studies, &diag) != 0) {
+        if (!studies)
+            say(opt, "out of memory");
+        say_diag(opt, &diag);
+        tow_study_free_all(studies, c->n);
+        free(studies);
+        studies = NULL;
+    }
+    tow_diag_free(&diag);
+    return studies;
 }
 
 int tow_competition_run(const tow_competition_options *opt, tow_competition_result *out)
@@ -233,11 +257,14 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
     }
     run_ctx h = {opt, c.entries, matches, 0, c.rounds};
     int played = tow_competition_play(opt, &c, on_match, progress, &h);
-    int rc = played;
-    /* Every other rank of tow-mpi played its share; rank 0 reports. */
+    tow_study *studies = played == 0 ? study_entrants(opt, &c) : NULL;
+    int rc = played == 0 && studies ? 0 : -1;
+    /* Every other rank of tow-mpi played and studied its share; rank 0 reports. */
     if (rc == 0 && tow_parallel_is_root() &&
-        (publish(opt, dir, &c, &out->text) != 0 || h.failures > 0))
+        (publish(opt, dir, &c, studies, &out->text) != 0 || h.failures > 0))
         rc = -1;
+    tow_study_free_all(studies, c.n);
+    free(studies);
     if (played == 0 && c.winner >= 0)
         snprintf(out->winner, sizeof out->winner, "%s", c.entries[c.winner].id);
     if (rc == 0 && tow_parallel_is_root()) {

@@ -17,11 +17,9 @@
 
 /* Page data: this many matches at most carry curves (a big league would
  * otherwise make a page no browser opens); heat map up to this many
- * entries; entry reports up to this many entrants (each runs about twenty
- * short simulations and adds ~10 kB). */
+ * entries; entry reports up to TOW_REPORT_MAX_ENTRY_REPORTS entrants. */
 #define PAGE_MAX_CURVE_MATCHES 2000
 #define PAGE_MAX_HEATMAP_ENTRIES 200
-#define PAGE_MAX_ENTRY_REPORTS 256
 
 typedef struct {
     const tow_bracket_match *m;     /* first match */
@@ -342,7 +340,7 @@ static void entrants_html(tow_strbuf *b, const tow_report *rep, char **paths)
                 continue;
             char mm[32];
             tow_strbuf_printf(b, "<tr data-entry=\"%s\"><td>%d</td><td class=\"l\">", e->id, e->seed);
-            if (rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS)
+            if (rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS)
                 tow_strbuf_printf(b, "<a href=\"#entry-%s\">%s</a>", e->id, e->id);
             else
                 html_esc(b, e->id);
@@ -482,40 +480,39 @@ static void provenance_html(tow_strbuf *b, const tow_report *rep)
 
 static json_t *page_data(const tow_report *rep, char **paths)
 {
-    json_t *root = json_object(), *ents = json_array(), *ms = json_array();
-    json_object_set_new(root, "kind", json_string(rep->kind));
-    json_object_set_new(root, "rounds", json_integer(rounds_of(rep)));
-    int reports = rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS;
+    tow_json j = {0};
+    json_t *root = tow_json_object(&j);
+    tow_json_set(&j, root, "kind", json_string(rep->kind));
+    tow_json_set(&j, root, "rounds", json_integer(rounds_of(rep)));
+    json_t *ents = tow_json_set(&j, root, "entries", tow_json_array(&j));
+    json_t *ms = tow_json_set(&j, root, "matches", tow_json_array(&j));
+    int reports = rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS;
     for (int i = 0; i < rep->entry_count; i++) {
         const tow_bracket_entry *e = &rep->entries[i];
-        report_analysis a;
-        if (reports)
-            report_analyse(e->muscle, rep->house_entry ? rep->house_entry->muscle : NULL,
-                           rep->rule_set, &a);
-        json_array_append_new(ents, report_entry_json(e->id, e->muscle, e->seed, paths[i],
-                                                      reports ? &a : NULL, "the house muscle"));
-        if (reports)
-            report_analysis_free(&a);
+        const tow_study *st = rep->studies ? &rep->studies[i] : NULL;
+        tow_json_append(&j, ents, report_entry_json(&j, e->id, e->muscle, e->seed, paths[i],
+                                                    st ? &st->shape : NULL,
+                                                    reports && st && st->has_body ? &st->body
+                                                                                  : NULL,
+                                                    "the house muscle"));
     }
     match_list l = page_matches(rep);
     for (int i = 0; i < l.count; i++) {
         const tow_bracket_match *m = &l.m[i];
         char label[64], mm[32];
-        json_t *o = json_object();
-        json_object_set_new(o, "label", json_string(label_of(rep, m, label, sizeof label)));
-        json_object_set_new(o, "left", json_integer(m->left));
-        json_object_set_new(o, "right", json_integer(m->right));
-        json_object_set_new(o, "winner", json_integer(m->winner));
-        json_object_set_new(o, "x1_mm", json_string(tow_report_mm(m->result.x1_m, mm, sizeof mm)));
-        json_object_set_new(o, "tiebreak", json_string(tow_match_tiebreak_name(m->result.tiebreak)));
-        json_object_set_new(o, "ok", json_boolean(m->result.ok));
-        if (i < PAGE_MAX_CURVE_MATCHES)
-            report_trajectory_json(o, &m->result.trajectory);
-        json_array_append_new(ms, o);
+        json_t *o = tow_json_append(&j, ms, tow_json_object(&j));
+        tow_json_set(&j, o, "label", json_string(label_of(rep, m, label, sizeof label)));
+        tow_json_set(&j, o, "left", json_integer(m->left));
+        tow_json_set(&j, o, "right", json_integer(m->right));
+        tow_json_set(&j, o, "winner", json_integer(m->winner));
+        tow_json_set(&j, o, "x1_mm", json_string(tow_report_mm(m->result.x1_m, mm, sizeof mm)));
+        tow_json_set(&j, o, "tiebreak",
+                     json_string(tow_match_tiebreak_name(m->result.tiebreak)));
+        tow_json_set(&j, o, "ok", json_boolean(m->result.ok));
+        if (i < PAGE_MAX_CURVE_MATCHES && o)
+            report_trajectory_json(&j, o, &m->result.trajectory);
     }
-    json_object_set_new(root, "entries", ents);
-    json_object_set_new(root, "matches", ms);
-    return root;
+    return tow_json_finish(&j, root);
 }
 
 char *tow_report_html(const tow_report *rep)
@@ -542,7 +539,7 @@ char *tow_report_html(const tow_report *rep)
                                  "<a href=\"#champion-box\">Final and champion</a>");
     tow_strbuf_puts(&b, "<a href=\"#viewer\">Match viewer</a><a href=\"#entrants-section\">Entrants"
                         "</a>");
-    if (rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS)
+    if (rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS)
         tow_strbuf_puts(&b, "<a href=\"#entry-reports\">Entry reports</a>");
     tow_strbuf_puts(&b, "<a href=\"#disq-section\">Disqualified</a><a href=\"#legend\">How to read "
                         "this page</a><a href=\"#provenance\">Provenance</a></nav>\n");
@@ -553,7 +550,7 @@ char *tow_report_html(const tow_report *rep)
         league_html(&b, rep);
     viewer_html(&b, rep);
     entrants_html(&b, rep, paths);
-    if (rep->field && rep->entry_count <= PAGE_MAX_ENTRY_REPORTS)
+    if (rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS)
         entry_reports_html(&b, rep, paths);
     disqualified_html(&b, rep);
     provenance_html(&b, rep);

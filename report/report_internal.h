@@ -2,7 +2,6 @@
 #ifndef TOW_REPORT_INTERNAL_H
 #define TOW_REPORT_INTERNAL_H
 
-#include "tow_experiment.h"
 #include "tow_report.h"
 #include "tow_util.h"
 
@@ -33,56 +32,22 @@ void html_tail(tow_strbuf *b, json_t *root);
  * (labels[i] for match i of the page data), charts, the animation. */
 void html_viewer(tow_strbuf *b, const char *const *labels, int count);
 
-/* ---- One entry's analysis (entry_analysis.c) ---- */
+/* ---- One entry's page data (entry_data.c) ---- */
 
-#define REPORT_SWEEP_POINTS 9       /* values per sensitivity sweep */
-#define REPORT_SWEEP_COUNT 2        /* fiber length (volume kept), tendon slack length */
-#define REPORT_CURVE_SAMPLE_S 0.005 /* samples of the body curves in the page */
-
-typedef struct {
-    tow_sweep_param param;          /* which parameter */
-    int n;                          /* values */
-    double value[REPORT_SWEEP_POINTS];   /* the parameter, in tow_sweep_param_unit */
-    double margin_m[REPORT_SWEEP_POINTS];/* -x(1) against the opponent, m */
-    double submitted;               /* the entry's own value */
-} report_sweep;
-
-typedef struct {
-    int ok;                         /* 1 when every run below finished */
-    tow_sim_result iso;             /* block held at x = 0, full excitation, 1 s */
-    tow_sim_result isok;            /* block from -0.05 m at +0.1 m/s, full excitation, 1 s */
-    double iso_t90_s;               /* first time the isometric force reaches 90 % of its
-                                       largest value in the run, s (NAN if never) */
-    double isok_peak_N;             /* largest isokinetic force, N */
-    double isok_peak_time_s;        /* when, s */
-    double submitted_margin_m;      /* the entry as submitted against the opponent, m */
-    int sweep_count;                /* sweeps run (0 without an opponent) */
-    report_sweep sweeps[REPORT_SWEEP_COUNT];
-} report_analysis;
-
-/* The fiber lengths over l0 between which the active force-length curve is
- * above zero: lo, hi (NAN, NAN if never). */
-void report_active_range(const tow_muscle *m, double *lo, double *hi);
-
-/* Run the entry's experiments: its body isometric and isokinetic (passive
- * force off, tournament conditions), and with an opponent the sweeps of
- * fiber length (volume kept) and tendon slack length over the rules' range
- * (or +-50 % without rules). Always fills out; free with report_analysis_free. */
-void report_analyse(const tow_muscle *m, const tow_muscle *opponent, const tow_rules *rules,
-                    report_analysis *out);
-void report_analysis_free(report_analysis *a);
-
-/* The page data of an entry: id, muscle, seed, l0, fal, exc, and report
- * (the analysis) when a is not NULL. */
-json_t *report_entry_json(const char *id, const tow_muscle *m, int seed, const char *path_text,
-                          const report_analysis *a, const char *opponent);
+/* The page data of an entry: id, path, seed, then muscle, l0, fal and exc
+ * from its shape (names only without a model or a shape), and report (its
+ * study's body) when a is not NULL. Steps go through the builder j. */
+json_t *report_entry_json(tow_json *j, const char *id, const tow_muscle *m, int seed,
+                          const char *path_text, const tow_study_shape *shape,
+                          const tow_study_body *a, const char *opponent);
 
 /* Static tables of an entry: parameters, and every rule with value, limits and
  * verdict (check may be NULL). */
 void report_entry_tables(tow_strbuf *b, const tow_muscle *m, const tow_check_report *check);
 
-/* The sample trajectory of a match in the page data (5 ms copy). */
-void report_trajectory_json(json_t *o, const tow_trajectory *tr);
+/* The sample trajectory of a match in the page data (its 5 ms copy) as
+ * keys t, x, a, l, f of o. */
+void report_trajectory_json(tow_json *j, json_t *o, const tow_trajectory *tr);
 
 /* ---- The bracket (bracket_html.c) ---- */
 

@@ -7,12 +7,14 @@
  *   report.c        results.json and bracket.txt
  *   report_html.c   index.html: bracket, legend, placements, provenance,
  *                   the match viewer and an entry report per entrant
- *   entry_report.c  one entry's report (parameters, limits, its body's
- *                   isometric and isokinetic curves, matches, sensitivity);
- *                   also `tow report`'s page and lab-report draft
- *   publish.c       a competition's output folder: plays it (bracket/) and
- *                   writes matches/, entries/, bracket.txt, index.html,
- *                   results.json
+ *   entry_data.c    an entry's page data and tables, from its study (study/)
+ *   entry_report.c  `tow report`'s page and lab-report draft for one entry
+ *   entry_run.c     `tow report` as one call: load, study, write
+ *   publish.c       a competition's output folder: plays it (bracket/),
+ *                   studies every entrant (study/) and writes matches/,
+ *                   entries/, bracket.txt, index.html, results.json
+ * Nothing here simulates or plays a match: what a page shows is computed
+ * before it is rendered (bracket/ and study/), on every process of tow-mpi.
  *   names.c         the one naming of rounds and the one rounding of
  *                   positions, used by every output and the terminal
  *   page/           the page's script and style, compiled in (scripts/embed-pages)
@@ -26,6 +28,7 @@
 #include "tow_bracket.h"
 #include "tow_entry.h"
 #include "tow_rules.h"
+#include "tow_study.h"
 
 /* ---- Names and numbers, one way everywhere (names.c) ---- */
 
@@ -73,7 +76,9 @@ typedef struct {
     const tow_rules *rule_set;       /* the rules the entries were judged by (limits shown in
                                         the entry reports), or NULL */
     const tow_bracket_entry *house_entry; /* the house muscle, the entry reports' sweep
-                                        opponent; NULL: no sweeps */
+                                        opponent; NULL: none */
+    const tow_study *studies;        /* one per entry (tow_study_entries), read by the page's
+                                        entry data and reports; NULL: names only */
     const char *entry_link_dir;      /* folder (relative to the page) holding copies of the
                                         entry files as ID.msl, or NULL for no links */
 } tow_report;
@@ -85,54 +90,88 @@ char *tow_report_results_json(const tow_report *rep);
 /* The text bracket (or league table) and the champion (caller frees). */
 char *tow_report_text(const tow_report *rep);
 
-/* The self-contained page (caller frees). Runs the entry reports'
- * experiments (a few short simulations per entrant) when rep->field is set. */
+/* Entry reports (their studies' bodies) are on the page up to this many
+ * entrants (each adds ~10 kB and about twenty short simulations to study). */
+#define TOW_REPORT_MAX_ENTRY_REPORTS 256
+
+/* The self-contained page (caller frees). Entry reports when rep->field and
+ * rep->studies are set and there are at most TOW_REPORT_MAX_ENTRY_REPORTS
+ * entrants. */
 char *tow_report_html(const tow_report *rep);
 
-/* ---- One entry's report (entry_report.c) ---- */
+/* ---- One entry's report (entry_report.c, entry_run.c) ---- */
 
-/* What `tow report` needs besides the entry. */
+/* What one entry's pages read. */
 typedef struct {
     const tow_entry *entry;          /* the entry's verdict and model (built) */
+    const tow_bracket_entry *me;     /* it as a competition entry (id, muscle) */
+    const tow_study *study;          /* its study: body, and matches house first */
     const char *entry_file_link;     /* link to the .msl from the page, or NULL */
     const tow_rules *rules;          /* limits to show, or NULL */
     const char *rules_sha256;        /* provenance, or NULL */
-    const tow_muscle *house;         /* the house muscle (opponent and sweep reference) */
-    const char *house_name;          /* its file name, for the page */
-    const tow_muscle *opponents;     /* more opponents (the sample entries), may be NULL */
-    const char *const *opponent_names; /* their names */
-    int opponent_count;              /* their number */
     const char *date_utc;            /* when, or NULL */
     const char *command_line;        /* as typed, or NULL */
     const char *mot_dir;             /* folder (relative to the page) where the matches'
                                         .mot files are written, or NULL for none */
 } tow_entry_report_input;
 
-/* One match of the entry report (entry on the left, as muscle 1). */
-typedef struct {
-    char opponent[128];              /* opponent's name */
-    char mot_name[192];              /* the .mot file name for it (a safe file name) */
-    tow_match_result result;         /* the match (with its 1 ms trajectory) */
-} tow_entry_report_match;
-
-/* The entry report computed: matches against the house muscle and each
- * opponent under tournament conditions (passive force off). */
-typedef struct {
-    int match_count;                 /* 1 + opponent_count */
-    tow_entry_report_match *matches; /* house first (owned) */
-} tow_entry_report_runs;
-
-/* Play the report's matches. 0, or -1 (memory; diag). */
-int tow_entry_report_play(const tow_entry_report_input *in, tow_entry_report_runs *out,
-                          tow_diag_list *diag);
-void tow_entry_report_runs_free(tow_entry_report_runs *r);
-
 /* The student's page (report.html) and the lab-report draft
- * (lab_report.html, printed to PDF by the command): caller frees; NULL on
- * memory failure. */
-char *tow_entry_report_html(const tow_entry_report_input *in, const tow_entry_report_runs *runs);
-char *tow_entry_report_lab_html(const tow_entry_report_input *in,
-                                const tow_entry_report_runs *runs);
+ * (lab_report.html): caller frees; NULL on memory failure. */
+char *tow_entry_report_html(const tow_entry_report_input *in);
+char *tow_entry_report_lab_html(const tow_entry_report_input *in);
+
+/* How one match ended for side (0 left, 1 right), as `tow report` says it:
+ * "won", "lost", "tie, won on tie-break seed" (a tie: |x(1)| <= 1e-6 m, and
+ * the tie-break that decided), "lost on tie-break failure" (the failure
+ * rule). Returns buf (64 bytes are enough). */
+const char *tow_report_result_text(const tow_match_result *r, int side, char *buf, size_t size);
+
+/* `tow report ENTRY.msl --out DIR` as one call. */
+typedef struct {
+    const char *entry_path;          /* ENTRY.msl (or FILE.msl:NAME) */
+    const char *out_dir;             /* the output folder (created one level deep) */
+    const tow_rules *rules;          /* the entry is judged by these (required) */
+    const char *house_path;          /* the house muscle; NULL: the shipped one */
+    const char *against_dir;         /* opponents besides the house muscle (its legal .msl
+                                        files, at most TOW_REPORT_OPPONENTS_MAX); NULL: the
+                                        shipped sample entries beside the rules */
+    int threads;                     /* matches played in parallel (>= 1) */
+    const char *command_line;        /* as typed, for the provenance; NULL: none */
+    int pdf;                         /* 1: print lab_report.pdf (headless Chromium,
+                                        plot/'s pdf_print); 0: no PDF */
+} tow_entry_report_options;
+
+#define TOW_REPORT_OPPONENTS_MAX 32  /* sample entries used as opponents at most */
+
+/* What it did, for the front end to print. */
+typedef struct {
+    int status;                      /* 0 written; 1 a file could not be written or the PDF
+                                        not printed (pdf_failed); 2 an entry or house file
+                                        that cannot be used */
+    tow_entry entry;                 /* the entry's verdict; built when it could be simulated
+                                        (an illegal entry is built without rules) */
+    tow_bracket_entry me;            /* it as a competition entry */
+    tow_study study;                 /* its study: matches against the house muscle first,
+                                        then the opponents (trajectories thinned) */
+    int pdf_failed;                  /* 1: the pages are written, the PDF is not */
+    char entry_name[256];            /* the entry file's name (DIR/NAME is its copy) */
+    tow_diag_list diag;              /* errors and warnings, in order */
+    tow_muscle house_model;          /* the house muscle's model (owned) */
+    tow_bracket_entry house;         /* it as the reference entry */
+    tow_field samples;               /* the opponents' folder (owned) */
+    tow_bracket_entry *opponents;    /* the opponents played (owned) */
+    int opponent_count;              /* their number */
+} tow_entry_report_result;
+
+/* Load the entry (with the rules; an illegal one is built without them so
+ * the page shows how it would play), the house muscle (tow_house_load) and
+ * the opponents, study the entry (tow_study_entry: its body and every match
+ * through the match seam), and write DIR/report.html, lab_report.html,
+ * lab_report.pdf, ENTRY.msl and matches/vs-ID.mot. Under tow-mpi every
+ * process studies, the root alone writes. Always fills out (free it with
+ * tow_entry_report_result_free). Returns out->status. */
+int tow_entry_report_run(const tow_entry_report_options *opt, tow_entry_report_result *out);
+void tow_entry_report_result_free(tow_entry_report_result *r);
 
 /* ---- A competition's output folder (publish.c) ---- */
 

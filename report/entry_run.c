@@ -1,0 +1,200 @@
+/* entry_run.c - `tow report ENTRY.msl --out DIR` as one library call
+ * (tow_entry_report_run), for the command, the server and the editor alike.
+ *
+ * The entry goes through the entry pipeline (tow_entry_load: verdict,
+ * model, SHA-256), the house muscle through the one house loader
+ * (tow_house_load), the opponents are the legal sample entries
+ * (tow_field_load); the study (study/) plays every match through the match
+ * seam before anything is written. Everything lands in DIR through util's
+ * output folder: atomic files, a manifest, a user's file kept as NAME.~N~. */
+#include "report_internal.h"
+#include "tow_plot.h"
+
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+/* The shipped sample entries: beside the rules file (share/tow/entries when
+ * installed, the repository's entries/ in a build tree). */
+static int find_samples(const char *rules_path, char *buf, size_t size)
+{
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", rules_path ? rules_path : "");
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = '\0';
+    else
+        snprintf(dir, sizeof dir, ".");
+    static const char *const candidates[] = {"entries", "../entries"};
+    for (size_t i = 0; i < sizeof candidates / sizeof candidates[0]; i++) {
+        struct stat st;
+        if (snprintf(buf, size, "%s/%s", dir, candidates[i]) >= (int)size)
+            continue;
+        if (stat(buf, &st) == 0 && S_ISDIR(st.st_mode))
+            return 0;
+    }
+    return -1;
+}
+
+/* The entry, judged by the rules; an illegal one that can still be built
+ * is built without them, so the student sees how it would play (the page
+ * says it would not). 0 when built. */
+static int load_entry(const tow_entry_report_options *opt, tow_entry_report_result *out)
+{
+    tow_entry_options eo = {opt->rules};
+    if (tow_entry_load(opt->entry_path, &eo, &out->entry) != 0) {
+        tow_diag_add(&out->diag, TOW_DIAG_ERROR, NULL, 0, "out of memory");
+        return -1;
+    }
+    if (!out->entry.built && out->entry.text) {
+        tow_entry loose;
+        if (tow_entry_load(opt->entry_path, NULL, &loose) == 0 && loose.built &&
+            tow_entry_take_model(&loose, &out->entry.model) == 0)
+            out->entry.built = 1;
+        tow_entry_free(&loose);
+    }
+    if (!out->entry.built)
+        return -1;
+    const char *slash = strrchr(out->entry.path, '/');
+    snprintf(out->entry_name, sizeof out->entry_name, "%s", slash ? slash + 1 : out->entry.path);
+    char id[TOW_ENTRY_ID_MAX];
+    tow_entry_make_id(out->entry_name, id, sizeof id);
+    tow_bracket_entry_init(&out->me, id, &out->entry);
+    return 0;
+}
+
+/* The house muscle and the legal sample entries (not the entry itself). */
+static int load_opponents(const tow_entry_report_options *opt, tow_entry_report_result *out)
+{
+    char house_path[PATH_MAX], dir[PATH_MAX];
+    if (tow_house_load(opt->house_path, &out->house_model, &out->house, house_path,
+                       sizeof house_path, &out->diag) != 0)
+        return -1;
+    tow_entry_options eo = {opt->rules};
+    int have = opt->against_dir ? (snprintf(dir, sizeof dir, "%s", opt->against_dir), 1)
+                                : find_samples(opt->rules->path, dir, sizeof dir) == 0;
+    if (have && tow_field_load(dir, &eo, NULL, NULL, &out->samples, &out->diag) != 0)
+        return -1;
+    out->opponents = calloc(TOW_REPORT_OPPONENTS_MAX + 1, sizeof *out->opponents);
+    if (!out->opponents) {
+        tow_diag_add(&out->diag, TOW_DIAG_ERROR, NULL, 0, "out of memory");
+        return -1;
+    }
+    for (int k = 0; k < out->samples.entrant_count &&
+                    out->opponent_count < TOW_REPORT_OPPONENTS_MAX; k++) {
+        const tow_field_entrant *en = &out->samples.entrants[k];
+        if (!strcmp(en->entry.sha256, out->entry.sha256))
+            continue;   /* the entry itself, if it is one of them */
+        tow_bracket_entry_init(&out->opponents[out->opponent_count++], en->id, &en->entry);
+    }
+    return 0;
+}
+
+static int write_one(tow_outdir *d, const char *name, const char *data, size_t len,
+                     tow_diag_list *diag)
+{
+    if (!data) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
+        return -1;
+    }
+    return tow_outdir_write(d, name, data, len, diag);
+}
+
+/* matches/vs-ID.mot at 1 ms, then the pages' light copy of each trajectory. */
+static int write_motion(tow_outdir *matches, tow_entry_report_result *out)
+{
+    for (int k = 0; k < out->study.match_count; k++) {
+        tow_study_match *m = &out->study.matches[k];
+        char title[300];
+        snprintf(title, sizeof title, "%s_vs_%s", out->entry.model.name, m->opponent->id);
+        char *text = tow_mot_text(title, &m->result.trajectory, out->entry.model.name,
+                                  m->opponent->id);
+        int bad = write_one(matches, m->mot_name, text, text ? strlen(text) : 0, &out->diag);
+        free(text);
+        if (bad)
+            return -1;
+    }
+    tow_study_thin(&out->study);
+    return 0;
+}
+
+/* DIR/ENTRY.msl, report.html, lab_report.html and (opt->pdf) lab_report.pdf. */
+static int write_pages(const tow_entry_report_options *opt, tow_outdir *dir,
+                       tow_entry_report_result *out)
+{
+    char rules_sha[TOW_SHA256_HEX_SIZE] = "", date[32];
+    tow_sha256_file(opt->rules->path, 1L << 24, rules_sha);
+    tow_entry_report_input in = {
+        .entry = &out->entry, .me = &out->me, .study = &out->study,
+        .entry_file_link = out->entry_name, .rules = opt->rules,
+        .rules_sha256 = rules_sha[0] ? rules_sha : NULL,
+        .date_utc = tow_report_date_utc(date, sizeof date), .command_line = opt->command_line,
+        .mot_dir = "matches"};
+    char *html = tow_entry_report_html(&in), *lab = tow_entry_report_lab_html(&in);
+    int rc = write_one(dir, out->entry_name, out->entry.text, (size_t)out->entry.bytes,
+                       &out->diag) ||
+             write_one(dir, "report.html", html, html ? strlen(html) : 0, &out->diag) ||
+             write_one(dir, "lab_report.html", lab, lab ? strlen(lab) : 0, &out->diag);
+    free(html);
+    free(lab);
+    if (rc || !opt->pdf)
+        return rc ? -1 : 0;
+    char abs[PATH_MAX], page[PATH_MAX + 32], *pdf = NULL;
+    long len = 0;
+    if (!realpath(opt->out_dir, abs)) {
+        tow_diag_add(&out->diag, TOW_DIAG_ERROR, opt->out_dir, 0, "cannot resolve the folder");
+        return -1;
+    }
+    snprintf(page, sizeof page, "%s/lab_report.html", abs);
+    if (pdf_print("report", page, &pdf, &len) != 0) {
+        out->pdf_failed = 1;
+        return -1;
+    }
+    rc = write_one(dir, "lab_report.pdf", pdf, (size_t)len, &out->diag);
+    free(pdf);
+    return rc;
+}
+
+int tow_entry_report_run(const tow_entry_report_options *opt, tow_entry_report_result *out)
+{
+    memset(out, 0, sizeof *out);
+    out->status = 2;
+    if (load_entry(opt, out) != 0 || load_opponents(opt, out) != 0)
+        return out->status;
+    /* Under tow-mpi every process studies, the root alone writes: only it
+     * opens the folder, and the others follow its success or failure. */
+    tow_outdir *dir = NULL, *matches = NULL;
+    if (tow_parallel_is_root() && (dir = tow_outdir_open(opt->out_dir, 1, &out->diag)))
+        matches = tow_outdir_sub(dir, "matches", &out->diag);
+    if (!tow_parallel_root_int(matches != NULL)) {
+        tow_outdir_close(dir);
+        return out->status;
+    }
+    out->status = 1;
+    tow_study_options so = {.house = &out->house, .field = out->opponents,
+                            .field_count = out->opponent_count, .rules = opt->rules, .body = 1,
+                            .threads = opt->threads > 0 ? opt->threads : 1,
+                            .with_trajectory = 1};
+    int rc = tow_study_entry(&out->me, &so, &out->study, &out->diag);
+    if (rc == 0 && tow_parallel_is_root())
+        rc = write_motion(matches, out) || write_pages(opt, dir, out) ||
+             tow_outdir_finish(dir, &out->diag);
+    if (rc == 0)
+        out->status = 0;
+    tow_outdir_close(matches);
+    tow_outdir_close(dir);
+    return out->status;
+}
+
+void tow_entry_report_result_free(tow_entry_report_result *r)
+{
+    tow_study_free(&r->study);
+    free(r->opponents);
+    tow_field_free(&r->samples);
+    tow_muscle_free(&r->house_model);
+    tow_entry_free(&r->entry);
+    tow_diag_free(&r->diag);
+    memset(r, 0, sizeof *r);
+}
