@@ -161,6 +161,21 @@ rc=$?
   && ok "rank 0 cannot open the output folder: every rank stops, exit 1, said once" \
   || not_ok "rank 0 cannot open the output folder: every rank stops, exit 1, said once (exit $rc)"
 
+# ---- tow report: every rank studies (its matches are batches), rank 0 writes ----
+# The same relative --out from the same place, so the command line in the
+# page is the same too; the date follows SOURCE_DATE_EPOCH.
+( cd "$TMP" && SOURCE_DATE_EPOCH=946684800 "$TOW" report "$ROOT/entries/sprinter.msl" \
+    --out rep --no-pdf > rep.s.out 2>&1; echo $? > rep.s.rc; mv rep rep.s )
+for n in 2 3; do
+  ( cd "$TMP" && SOURCE_DATE_EPOCH=946684800 mpirun -n "$n" --oversubscribe "$TOW_MPI" report \
+      "$ROOT/entries/sprinter.msl" --out rep --no-pdf > "rep.$n.out" 2>&1; echo $? > "rep.$n.rc"
+    mv rep "rep.$n" )
+  [ "$(cat "$TMP/rep.$n.rc")" = "$(cat "$TMP/rep.s.rc")" ] && cmp -s "$TMP/rep.s.out" "$TMP/rep.$n.out" \
+    && diff -r "$TMP/rep.s" "$TMP/rep.$n" > /dev/null \
+    && ok "report on $n ranks: the serial run's files byte for byte, printed once, same exit" \
+    || not_ok "report on $n ranks: the serial run's files byte for byte, printed once, same exit"
+done
+
 # ---- A command without batches: rank 0 runs it alone ----
 "$TOW" check "$D" --rules "$TMP/rules.txt" > "$TMP/check.s.out" 2>&1; src=$?
 mpi 3 "$TOW_MPI" check "$D" --rules "$TMP/rules.txt" > "$TMP/check.3.out" 2>&1; rc=$?

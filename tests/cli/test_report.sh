@@ -62,6 +62,17 @@ if [ -n "$CHROME" ]; then
   fi
 fi
 
+# An exact copy of the house muscle: the match against the house muscle is a
+# tie, and the report says which tie-break decided it (issue 22), as the
+# match seam decides it; it does not "win" by the order of the ids.
+cp constraints/house.msl "$TMP/copy.msl"
+"$TOW" report "$TMP/copy.msl" --out "$TMP/repc" --no-pdf > "$TMP/repc.out" 2>&1
+line=$(grep -- 'against house ' "$TMP/repc.out")
+echo "$line" | grep -q -- 'x(1) = +0.000 mm: tie, \(won\|lost\) on tie-break \(x_integral\|excitation_integral\|seed\)$' \
+  && grep -q '<td class="l">tie, \(won\|lost\) on tie-break ' "$TMP/repc/report.html" \
+  && ok "a copy of the house muscle: its house match is a tie, with the tie-break named" \
+  || not_ok "a copy of the house muscle: its house match is a tie, with the tie-break named ($line)"
+
 # An illegal entry: still a report, which says why.
 sed 's/^max_force .*/max_force 2000/' entries/steady.msl > "$TMP/strong.msl"
 "$TOW" report "$TMP/strong.msl" --out "$TMP/rep2" --no-pdf > "$TMP/rep2.out" 2>&1
