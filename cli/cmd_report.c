@@ -8,17 +8,11 @@
 #include "check_report.h"
 #include "cli_util.h"
 #include "commands.h"
-#include "tow_plot.h"
-#include "tow_entry.h"
 #include "tow_report.h"
 
-#include <errno.h>
 #include <getopt.h>
-#include <limits.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 typedef struct {
     const char *entry;          /* ENTRY.msl (or FILE.msl:NAME) */
