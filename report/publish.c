@@ -203,9 +203,7 @@ static int publish(const tow_competition_options *opt, tow_outdir *dir,
                       .league = opt->league ? &c->league : NULL, .motion = c->motion,
                       .command_line = opt->command_line,
                       .date_utc = tow_report_date_utc(date, sizeof date),
-                      .field = &c->field, .rule_set = opt->rules,
-                      .house_entry = c->have_house ? &c->house : NULL,
-                      .studies = studies, .entry_link_dir = "entries"};
+                      .field = &c->field, .studies = studies, .entry_link_dir = "entries"};
     return write_outputs(opt, dir, &rep, &c->field, text_out);
 }
 

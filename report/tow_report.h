@@ -73,12 +73,9 @@ typedef struct {
     const tow_field *field;          /* the entrants' verdicts in entries order (entries[k] is
                                         field->entrants[k]), for the entry reports; NULL: the
                                         page has no entry reports */
-    const tow_rules *rule_set;       /* the rules the entries were judged by (limits shown in
-                                        the entry reports), or NULL */
-    const tow_bracket_entry *house_entry; /* the house muscle, the entry reports' sweep
-                                        opponent; NULL: none */
-    const tow_study *studies;        /* one per entry (tow_study_entries), read by the page's
-                                        entry data and reports; NULL: names only */
+    const tow_study *studies;        /* one per entry (tow_study_entries: its curves, and its
+                                        body and sweeps against the house muscle), read by the
+                                        page's entry data and reports; NULL: names only */
     const char *entry_link_dir;      /* folder (relative to the page) holding copies of the
                                         entry files as ID.msl, or NULL for no links */
 } tow_report;
