@@ -4,7 +4,7 @@
  * Top to bottom: the placements (champion, runner-up, semifinalists), a
  * legend that says how to read every number, the bracket (bracket_html.c)
  * or the standings and heat map, the match viewer, the entrants with where
- * each one went, an entry report per entrant (entry_analysis.c), the
+ * each one went, an entry report per entrant (its study, entry_data.c), the
  * disqualified files with their reasons, and the provenance of the run.
  * Everything but the charts is static HTML, so it shows without scripts;
  * the scripts are report/page/ (html.c puts them in). */
