@@ -100,12 +100,12 @@ static void print_result(const report_args *a, const tow_entry_report_result *r)
     if (!r->entry.built) {
         tow_cli_print_report(stderr, &r->entry.report, 0);
         tow_diag_print(&r->diag, stderr);
-        fprintf(stderr, "tow report: %s cannot be simulated, so there is nothing to report "
-                        "beyond the check above\n", a->entry);
+        tow_print_line(stderr, "tow report: '%s' cannot be simulated, so there is nothing to "
+                               "report beyond the check above", a->entry);
         return;
     }
-    printf("%s: %s: %s\n", a->entry, r->entry.model.name, r->entry.report.valid ? "legal"
-                                                                                : "ILLEGAL");
+    tow_print_line(stdout, "'%s': %s: %s", a->entry, r->entry.model.name,
+                   r->entry.report.valid ? "legal" : "ILLEGAL");      /* names cleaned */
     if (!r->entry.report.valid)
         tow_cli_print_report(stdout, &r->entry.report, 0);
     for (int k = 0; k < r->study.match_count; k++) {
@@ -120,8 +120,9 @@ static void print_result(const report_args *a, const tow_entry_report_result *r)
         fprintf(stderr, "tow report: the pages are written; the PDF is not (--no-pdf skips "
                         "it)\n");
     if (r->status == 0)
-        printf("wrote %s/report.html, lab_report.html%s, %s and matches/ (%d matches)\n", a->out,
-               a->pdf ? ", lab_report.pdf" : "", r->entry_name, r->study.match_count);
+        tow_print_line(stdout, "wrote %s/report.html, lab_report.html%s, %s and matches/ "
+                       "(%d matches)", a->out, a->pdf ? ", lab_report.pdf" : "",
+                       r->entry_name, r->study.match_count);       /* names cleaned */
 }
 
 int cmd_report(int argc, char **argv)
