@@ -64,7 +64,8 @@ static void assert_same_entry(const tow_bracket_entry *a, const tow_bracket_entr
 
 static char *temp_dir(void)
 {
-    char *d = strdup("/tmp/tow-study-XXXXXX");
+    char path[4096];
+    char *d = strdup(tow_test_tmp_path(path, sizeof path, "tow-study-XXXXXX"));
     assert_non_null(d);
     assert_non_null(mkdtemp(d));
     return d;
@@ -72,7 +73,7 @@ static char *temp_dir(void)
 
 static void remove_dir(const char *d)
 {
-    char cmd[512];
+    char cmd[4200];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
     assert_int_equal(system(cmd), 0);
 }
@@ -177,7 +178,7 @@ static void test_study_entry_equals_direct_play(void **state)
 static void test_house_copy_report_says_tie(void **state)
 {
     (void)state;
-    char *dir = temp_dir(), copy[512], out[512], cmd[1200];
+    char *dir = temp_dir(), copy[4200], out[4200], cmd[8600];
     snprintf(copy, sizeof copy, "%s/copy.msl", dir);
     snprintf(out, sizeof out, "%s/out", dir);
     snprintf(cmd, sizeof cmd, "cp '%s' '%s'", HOUSE, copy);
@@ -201,7 +202,7 @@ static void test_house_copy_report_says_tie(void **state)
     assert_string_equal(text, want);
 
     /* The page's matches table says the same. */
-    char page[600];
+    char page[4300];
     snprintf(page, sizeof page, "%s/report.html", out);
     FILE *f = fopen(page, "rb");
     assert_non_null(f);

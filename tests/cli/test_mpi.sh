@@ -10,7 +10,7 @@
 # Every check is skipped ("ok # skip missing mpirun: ...", one line each,
 # as many as the plan) where mpirun or bin/tow-mpi is missing.
 . "$(dirname "$0")/lib.sh"
-plan 94
+plan 96
 
 TOW_MPI=${TOW_MPI:-}
 TOW_MPI_TEST=${TOW_MPI_TEST:-}
