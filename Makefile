@@ -81,11 +81,7 @@ deps $(DEPS_STAMP): scripts/install-deps
 	bash scripts/install-deps
 	@mkdir -p build && touch $(DEPS_STAMP)
 
-# Header dependencies come from the compiler (-MMD -MP: build/.../X.d),
-# read back here so that a changed header rebuilds every object that
-# includes it (without this, a struct that changes shape leaves objects
-# built against the old layout in libtow.a).
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(MPI_OBJ:.o=.d)
+# Header dependencies come from the compiler (-MMD -MP: build/.../X.d).
 $(BUILD)/%.o: %.c | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(LAYER_INC) -c $< -o $@
