@@ -66,12 +66,9 @@ static int load_field(const tow_competition_options *opt, tow_competition *c)
         say(opt, "out of memory");
         return -1;
     }
-    for (int k = 0; k < n; k++) {
-        tow_field_entrant *en = &c->field.entrants[k];
-        const char *slash = strrchr(en->entry.path, '/');
-        tow_match_entrant(&c->entries[k], en->id, slash ? slash + 1 : en->entry.path,
-                          &en->entry.model, en->entry.sha256);
-    }
+    for (int k = 0; k < n; k++)
+        tow_bracket_entry_init(&c->entries[k], c->field.entrants[k].id,
+                               &c->field.entrants[k].entry);
     c->n = n;
     return 0;
 }
@@ -111,6 +108,12 @@ int tow_competition_load(const tow_competition_options *opt, tow_competition *c)
 }
 
 /* ---- Seeding's house muscle ---- */
+
+void tow_bracket_entry_init(tow_bracket_entry *e, const char *id, const tow_entry *en)
+{
+    const char *slash = strrchr(en->path, '/');
+    tow_match_entrant(e, id, slash ? slash + 1 : en->path, &en->model, en->sha256);
+}
 
 int tow_house_load(const char *given, char *path, size_t path_size, tow_muscle *model,
                    tow_bracket_entry *entry, tow_diag_list *diag)

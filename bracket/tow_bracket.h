@@ -47,6 +47,13 @@ typedef struct {
     tow_bracket_progress progress;   /* progress lines */
 } tow_bracket_run_options;
 
+/* ---- Entries of a competition (competition.c) ---- */
+
+/* e as the entrant `id` whose verdict and built model are en (the model is
+ * shared, not copied): tow_match_entrant with the path's last part as the
+ * file name, the built model and the SHA-256 of its bytes. */
+void tow_bracket_entry_init(tow_bracket_entry *e, const char *id, const tow_entry *en);
+
 /* ---- Seeding (seeding.c) ---- */
 
 typedef enum {

@@ -5,7 +5,7 @@
 # file, exit codes. Also the overwrite protection of every other command
 # that writes files (plot, isometric, isokinetic, sweep).
 . "$(dirname "$0")/lib.sh"
-plan 28
+plan 29
 cd "$ROOT" || exit 1
 
 E=entries/sprinter.msl
@@ -64,6 +64,17 @@ if [ -n "$CHROME" ]; then
 else
   skip_missing chromium 3 "the PDF: written, 3 to 8 pages, the lab's sections"
 fi
+
+# An exact copy of the house muscle: the match against the house muscle is a
+# tie, and the report says which tie-break decided it (issue 22), as the
+# match seam decides it; it does not "win" by the order of the ids.
+cp constraints/house.msl "$TMP/copy.msl"
+"$TOW" report "$TMP/copy.msl" --out "$TMP/repc" --no-pdf > "$TMP/repc.out" 2>&1
+line=$(grep -- 'against house ' "$TMP/repc.out")
+echo "$line" | grep -q -- 'x(1) = +0.000 mm: tie, \(won\|lost\) on tie-break \(x_integral\|excitation_integral\|seed\)$' \
+  && grep -q '<td class="l">tie, \(won\|lost\) on tie-break ' "$TMP/repc/report.html" \
+  && ok "a copy of the house muscle: its house match is a tie, with the tie-break named" \
+  || not_ok "a copy of the house muscle: its house match is a tie, with the tie-break named ($line)"
 
 # An illegal entry: still a report, which says why.
 sed 's/^max_force .*/max_force 2000/' entries/steady.msl > "$TMP/strong.msl"
