@@ -5,7 +5,7 @@
 # sha256sum, status codes, JSON fields read with jq), never about speed;
 # the only time limits are guards against a hang.
 . "$(dirname "$0")/lib.sh"
-plan 150
+plan 200
 
 for tool in curl jq sha256sum timeout; do
   command -v $tool > /dev/null || { not_ok "$tool is installed (bash scripts/install-deps)"; exit 0; }

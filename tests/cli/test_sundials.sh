@@ -8,6 +8,7 @@
 # passive force on (pow and exp in the right-hand side) as a .mot file, and
 # an isometric sweep. A second of work, nothing built here.
 . "$(dirname "$0")/lib.sh"
+plan 7
 SYS=${TOW_SYSTEM_SUNDIALS:-$ROOT/build/rel/sys/tow}
 export TOW_DATA_DIR=$ROOT/constraints
 

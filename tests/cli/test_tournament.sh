@@ -4,7 +4,7 @@
 # harmless, --jobs does not change results.json, the page loads in headless
 # Chromium and shows the bracket.
 . "$(dirname "$0")/lib.sh"
-plan 47
+plan 60
 
 E=$ROOT/entries
 D=$TMP/entries
