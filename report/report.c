@@ -3,8 +3,10 @@
  * Reads the finished competition only. Untrusted text (file and muscle
  * names) is made valid UTF-8 before it reaches JSON and never reaches a file
  * path (ids do, and ids are sanitized). Nothing here depends on timing or
- * thread count, so the same entries give byte-identical files. The page
- * itself is report_html.c. */
+ * thread count, so the same entries give byte-identical files. Every
+ * jansson result goes through util's builder (tow_json): one failed step
+ * anywhere and the producer returns NULL, never a document with a part
+ * missing. The page itself is report_html.c. */
 #include "report_internal.h"
 
 #include <errno.h>
@@ -20,23 +22,6 @@
 
 #include <jansson.h>
 
-/* ---- JSON helpers ---- */
-
-/* A string that jansson accepts whatever bytes s holds. */
-json_t *jstr(const char *s)
-{
-    char *clean = tow_utf8_clean(s);
-    json_t *j = clean ? json_string(clean) : NULL;
-    free(clean);
-    return j ? j : json_null();
-}
-
-/* A number; JSON has no NaN or infinity, they become null. */
-json_t *jnum(double v)
-{
-    return isfinite(v) ? json_real(v) : json_null();
-}
-
 static const char *entry_id(const tow_report *rep, int i)
 {
     return i >= 0 && i < rep->entry_count ? rep->entries[i].id : "";
@@ -45,50 +30,50 @@ static const char *entry_id(const tow_report *rep, int i)
 json_t *report_match_json(const tow_report *rep, const tow_bracket_match *m)
 {
     const tow_match_result *r = &m->result;
-    json_t *o = json_object();
+    tow_json b = {0};
+    json_t *o = tow_json_object(&b);
     char label[64], mm[32];
     int rounds = rep->bracket ? rep->bracket->rounds : 0;
-    json_object_set_new(o, "round", json_integer(m->round));
-    json_object_set_new(o, "index", json_integer(m->index));
-    json_object_set_new(o, "label", json_string(tow_report_match_label(m->round, m->index, rounds,
-                                                                       label, sizeof label)));
-    json_object_set_new(o, "left", json_string(entry_id(rep, m->left)));
-    json_object_set_new(o, "right", json_string(entry_id(rep, m->right)));
-    json_object_set_new(o, "x1", jnum(r->x1_m));
-    json_object_set_new(o, "x1_mm", json_string(tow_report_mm(r->x1_m, mm, sizeof mm)));
-    json_object_set_new(o, "margin", jnum(r->margin_m));
-    json_object_set_new(o, "winner", json_string(entry_id(rep, m->winner)));
-    json_object_set_new(o, "loser", json_string(entry_id(rep, m->winner == m->left ? m->right
-                                                                                   : m->left)));
-    json_object_set_new(o, "tiebreak", json_string(tow_match_tiebreak_name(r->tiebreak)));
-    json_object_set_new(o, "x_dot1", jnum(r->x_dot1_m_s));
-    json_object_set_new(o, "x_integral", jnum(r->x_integral_m_s));
-    json_t *ex = json_array();
-    json_array_append_new(ex, jnum(r->excitation_integral_s[0]));
-    json_array_append_new(ex, jnum(r->excitation_integral_s[1]));
-    json_object_set_new(o, "excitation_integral", ex);
-    json_t *pk = json_array();
-    json_array_append_new(pk, jnum(r->peak_force_N[0]));
-    json_array_append_new(pk, jnum(r->peak_force_N[1]));
-    json_object_set_new(o, "peak_force", pk);
-    json_object_set_new(o, "support_hits", json_integer(r->support_hits));
-    json_object_set_new(o, "ok", json_boolean(r->ok));
-    json_object_set_new(o, "replayed", json_boolean(r->replayed));
-    json_object_set_new(o, "failure", r->failure ? jstr(r->failure) : json_null());
+    tow_json_set(&b, o, "round", json_integer(m->round));
+    tow_json_set(&b, o, "index", json_integer(m->index));
+    tow_json_set(&b, o, "label", json_string(tow_report_match_label(m->round, m->index, rounds,
+                                                                    label, sizeof label)));
+    tow_json_set(&b, o, "left", json_string(entry_id(rep, m->left)));
+    tow_json_set(&b, o, "right", json_string(entry_id(rep, m->right)));
+    tow_json_set(&b, o, "x1", tow_json_num(r->x1_m));
+    tow_json_set(&b, o, "x1_mm", json_string(tow_report_mm(r->x1_m, mm, sizeof mm)));
+    tow_json_set(&b, o, "margin", tow_json_num(r->margin_m));
+    tow_json_set(&b, o, "winner", json_string(entry_id(rep, m->winner)));
+    tow_json_set(&b, o, "loser", json_string(entry_id(rep, m->winner == m->left ? m->right
+                                                                                : m->left)));
+    tow_json_set(&b, o, "tiebreak", json_string(tow_match_tiebreak_name(r->tiebreak)));
+    tow_json_set(&b, o, "x_dot1", tow_json_num(r->x_dot1_m_s));
+    tow_json_set(&b, o, "x_integral", tow_json_num(r->x_integral_m_s));
+    json_t *ex = tow_json_array(&b);
+    tow_json_append(&b, ex, tow_json_num(r->excitation_integral_s[0]));
+    tow_json_append(&b, ex, tow_json_num(r->excitation_integral_s[1]));
+    tow_json_set(&b, o, "excitation_integral", ex);
+    json_t *pk = tow_json_array(&b);
+    tow_json_append(&b, pk, tow_json_num(r->peak_force_N[0]));
+    tow_json_append(&b, pk, tow_json_num(r->peak_force_N[1]));
+    tow_json_set(&b, o, "peak_force", pk);
+    tow_json_set(&b, o, "support_hits", json_integer(r->support_hits));
+    tow_json_set(&b, o, "ok", json_boolean(r->ok));
+    tow_json_set(&b, o, "replayed", json_boolean(r->replayed));
+    tow_json_set(&b, o, "failure", tow_json_str(r->failure));   /* null when none */
     /* certification (issue 17): the run that decided and its error bound */
-    json_object_set_new(o, "runs", json_integer(r->runs));
-    json_object_set_new(o, "rtol", r->ok ? jnum(r->decided_rtol) : json_null());
-    json_object_set_new(o, "solver", json_string(!r->ok ? "none"
-                                                 : r->decided_solver == TOW_SOLVER_BDF ? "bdf"
-                                                                                       : "erk"));
-    json_object_set_new(o, "x1_bound", r->ok ? jnum(r->x1_bound_m) : json_null());
-    json_object_set_new(o, "certain", json_boolean(r->ok && r->certain));
-    json_object_set_new(o, "motion_file", m->mot_file ? json_string(m->mot_file) : json_null());
+    tow_json_set(&b, o, "runs", json_integer(r->runs));
+    tow_json_set(&b, o, "rtol", r->ok ? tow_json_num(r->decided_rtol) : json_null());
+    tow_json_set(&b, o, "solver", json_string(!r->ok ? "none"
+                                              : r->decided_solver == TOW_SOLVER_BDF ? "bdf"
+                                                                                    : "erk"));
+    tow_json_set(&b, o, "x1_bound", r->ok ? tow_json_num(r->x1_bound_m) : json_null());
+    tow_json_set(&b, o, "certain", json_boolean(r->ok && r->certain));
+    tow_json_set(&b, o, "motion_file", m->mot_file ? json_string(m->mot_file) : json_null());
     /* issue 22: the seeds that decided were drawn by lot among equal pulls */
-    tow_json jb = {0};
-    tow_json_set(&jb, o, "seed_drawn",
+    tow_json_set(&b, o, "seed_drawn",
                  json_boolean(rep->entries && tow_report_seed_drawn(m, rep->entries)));
-    return tow_json_finish(&jb, o);
+    return tow_json_finish(&b, o);
 }
 
 /* Entry indexes in seed order (by_seed[s - 1]; -1 where no entry has seed
@@ -153,50 +138,51 @@ static json_t *draw_json(const tow_report *rep)
 static json_t *entrants_json(const tow_report *rep)
 {
     /* In seed order, which is the order people read a draw in. */
-    json_t *a = json_array();
+    tow_json b = {0};
+    json_t *a = tow_json_array(&b);
     for (int s = 1; s <= rep->entry_count; s++) {
         for (int i = 0; i < rep->entry_count; i++) {
             const tow_bracket_entry *e = &rep->entries[i];
             if (e->seed != s)
                 continue;
-            json_t *o = json_object();
-            json_object_set_new(o, "id", json_string(e->id));
-            json_object_set_new(o, "file", jstr(e->file));
-            json_object_set_new(o, "muscle", jstr(e->muscle_name));
-            json_object_set_new(o, "seed", json_integer(e->seed));
-            json_object_set_new(o, "qualifying_pull", jnum(e->qualifying_pull_m));
-            json_object_set_new(o, "sha256", e->sha256[0] ? json_string(e->sha256) : json_null());
-            tow_json jb = {0};
-            tow_json_set(&jb, o, "qualifying_pull_bound",
+            json_t *o = tow_json_object(&b);
+            tow_json_set(&b, o, "id", json_string(e->id));
+            tow_json_set(&b, o, "file", tow_json_str(e->file));
+            tow_json_set(&b, o, "muscle", tow_json_str(e->muscle_name));
+            tow_json_set(&b, o, "seed", json_integer(e->seed));
+            tow_json_set(&b, o, "qualifying_pull", tow_json_num(e->qualifying_pull_m));
+            tow_json_set(&b, o, "sha256", e->sha256[0] ? json_string(e->sha256) : json_null());
+            tow_json_set(&b, o, "qualifying_pull_bound",
                          isfinite(e->qualifying_pull_m) ? tow_json_num(e->qualifying_pull_bound_m)
                                                         : json_null());
             json_t *lot = json_null();
             if (e->lot_group > 0) {
-                lot = tow_json_object(&jb);
-                tow_json_set(&jb, lot, "group", json_integer(e->lot_group));
-                tow_json_set(&jb, lot, "among", json_integer(e->lot_among));
+                lot = tow_json_object(&b);
+                tow_json_set(&b, lot, "group", json_integer(e->lot_group));
+                tow_json_set(&b, lot, "among", json_integer(e->lot_among));
             }
-            tow_json_set(&jb, o, "seed_by_lot", lot);
-            json_array_append_new(a, tow_json_finish(&jb, o));
+            tow_json_set(&b, o, "seed_by_lot", lot);
+            tow_json_append(&b, a, o);
         }
     }
-    return a;
+    return tow_json_finish(&b, a);
 }
 
 static json_t *disq_json(const tow_report *rep)
 {
-    json_t *a = json_array();
+    tow_json b = {0};
+    json_t *a = tow_json_array(&b);
     for (int i = 0; i < rep->disq_count; i++) {
         const tow_excluded *d = &rep->disq[i];
-        json_t *o = json_object(), *rs = json_array();
-        json_object_set_new(o, "id", json_string(d->id));
-        json_object_set_new(o, "file", jstr(d->file));
+        json_t *o = tow_json_object(&b), *rs = tow_json_array(&b);
+        tow_json_set(&b, o, "id", json_string(d->id));
+        tow_json_set(&b, o, "file", tow_json_str(d->file));
         for (int k = 0; k < d->reason_count; k++)
-            json_array_append_new(rs, jstr(d->reasons[k]));
-        json_object_set_new(o, "reasons", rs);
-        json_array_append_new(a, o);
+            tow_json_append(&b, rs, tow_json_str(d->reasons[k]));
+        tow_json_set(&b, o, "reasons", rs);
+        tow_json_append(&b, a, o);
     }
-    return a;
+    return tow_json_finish(&b, a);
 }
 
 /* ---- results.json ----
@@ -261,10 +247,11 @@ static void stream_matches(tow_strbuf *b, const tow_report *rep, int depth)
 
 static json_t *pull_row(const tow_league *lg, int i)
 {
-    json_t *row = json_array();
+    tow_json b = {0};
+    json_t *row = tow_json_array(&b);
     for (int j = 0; row && j < lg->n; j++)
-        json_array_append_new(row, jnum(lg->pull_m[(size_t)i * lg->n + j]));
-    return row;
+        tow_json_append(&b, row, tow_json_num(lg->pull_m[(size_t)i * lg->n + j]));
+    return tow_json_finish(&b, row);
 }
 
 static void stream_pull(tow_strbuf *b, const tow_league *lg, int depth)
@@ -290,101 +277,100 @@ static const char *find_once(const char *text, const char *placeholder, int *dep
     return at;
 }
 
-/* The document without the streamed arrays (placeholders in their place). */
+/* The document without the streamed arrays (placeholders in their place);
+ * NULL when out of memory. */
 static json_t *results_root(const tow_report *rep, int streamed)
 {
-    json_t *root = json_object();
+    tow_json j = {0};
+    json_t *root = tow_json_object(&j);
     if (!root)
         return NULL;
-    json_object_set_new(root, "format", json_string("tow-results"));
-    json_object_set_new(root, "format_version", json_integer(1));
-    json_object_set_new(root, "kind", json_string(rep->kind));
-    json_object_set_new(root, "units", json_string("SI: m, m s, s, N"));
-    json_object_set_new(root, "tool", json_string("tow " TOW_VERSION));
-    json_object_set_new(root, "command", rep->command_line ? jstr(rep->command_line) : json_null());
+    tow_json_set(&j, root, "format", json_string("tow-results"));
+    tow_json_set(&j, root, "format_version", json_integer(1));
+    tow_json_set(&j, root, "kind", json_string(rep->kind));
+    tow_json_set(&j, root, "units", json_string("SI: m, m s, s, N"));
+    tow_json_set(&j, root, "tool", json_string("tow " TOW_VERSION));
+    tow_json_set(&j, root, "command", tow_json_str(rep->command_line));
     /* The one field that differs between two runs of the same command: on
      * a line of its own, so a comparison can leave it out. */
-    json_object_set_new(root, "date", rep->date_utc ? json_string(rep->date_utc) : json_null());
-    json_object_set_new(root, "rules", rep->rules ? jstr(rep->rules) : json_null());
-    json_object_set_new(root, "rules_sha256", rep->rules_sha256 ? json_string(rep->rules_sha256)
-                                                                : json_null());
-    json_object_set_new(root, "seeding", json_string(rep->seeding ? rep->seeding : "name"));
-    json_object_set_new(root, "draw", draw_json(rep));
-    json_object_set_new(root, "house", rep->house ? jstr(rep->house) : json_null());
-    json_object_set_new(root, "house_sha256", rep->house_sha256 ? json_string(rep->house_sha256)
-                                                                : json_null());
-    json_object_set_new(root, "motion", json_boolean(rep->motion));
-    json_object_set_new(root, "entrants", entrants_json(rep));
-    json_object_set_new(root, "disqualified", disq_json(rep));
+    tow_json_set(&j, root, "date", rep->date_utc ? json_string(rep->date_utc) : json_null());
+    tow_json_set(&j, root, "rules", tow_json_str(rep->rules));
+    tow_json_set(&j, root, "rules_sha256", rep->rules_sha256 ? json_string(rep->rules_sha256)
+                                                             : json_null());
+    tow_json_set(&j, root, "seeding", json_string(rep->seeding ? rep->seeding : "name"));
+    tow_json_set(&j, root, "draw", draw_json(rep));
+    tow_json_set(&j, root, "house", tow_json_str(rep->house));
+    tow_json_set(&j, root, "house_sha256", rep->house_sha256 ? json_string(rep->house_sha256)
+                                                             : json_null());
+    tow_json_set(&j, root, "motion", json_boolean(rep->motion));
+    tow_json_set(&j, root, "entrants", entrants_json(rep));
+    tow_json_set(&j, root, "disqualified", disq_json(rep));
 
     int champion = -1;
     if (rep->bracket) {
         const tow_bracket *b = rep->bracket;
-        json_object_set_new(root, "size", json_integer(b->size));
-        json_object_set_new(root, "rounds", json_integer(b->rounds));
-        json_t *byes = json_array();
+        tow_json_set(&j, root, "size", json_integer(b->size));
+        tow_json_set(&j, root, "rounds", json_integer(b->rounds));
+        json_t *byes = tow_json_array(&j);
         int *l0 = b->size ? tow_bracket_level(b, 0) : NULL;
         for (int k = 0; l0 && b->size > 1 && k < b->size / 2; k++) {
             int a = l0[2 * k], c = l0[2 * k + 1];
             if ((a < 0) != (c < 0)) {
-                json_t *o = json_object();
-                json_object_set_new(o, "round", json_integer(1));
-                json_object_set_new(o, "entry", json_string(entry_id(rep, a >= 0 ? a : c)));
-                json_array_append_new(byes, o);
+                json_t *o = tow_json_object(&j);
+                tow_json_set(&j, o, "round", json_integer(1));
+                tow_json_set(&j, o, "entry", json_string(entry_id(rep, a >= 0 ? a : c)));
+                tow_json_append(&j, byes, o);
             }
         }
-        json_object_set_new(root, "byes", byes);
+        tow_json_set(&j, root, "byes", byes);
         champion = b->champion;
     }
     if (rep->league) {
         const tow_league *lg = rep->league;
-        json_t *st = json_array();
+        json_t *st = tow_json_array(&j);
         for (int i = 0; i < lg->n && lg->standings; i++) {
             const tow_league_standing *s = &lg->standings[i];
-            json_t *o = json_object();
-            json_object_set_new(o, "rank", json_integer(s->rank));
-            json_object_set_new(o, "id", json_string(entry_id(rep, s->entry)));
-            json_object_set_new(o, "points", jnum(s->points));
-            json_object_set_new(o, "wins", json_integer(s->wins));
-            json_object_set_new(o, "ties", json_integer(s->ties));
-            json_object_set_new(o, "losses", json_integer(s->losses));
-            json_object_set_new(o, "head_to_head", jnum(s->head_to_head));
-            json_object_set_new(o, "total_margin", jnum(s->total_margin_m));
-            json_array_append_new(st, o);
+            json_t *o = tow_json_object(&j);
+            tow_json_set(&j, o, "rank", json_integer(s->rank));
+            tow_json_set(&j, o, "id", json_string(entry_id(rep, s->entry)));
+            tow_json_set(&j, o, "points", tow_json_num(s->points));
+            tow_json_set(&j, o, "wins", json_integer(s->wins));
+            tow_json_set(&j, o, "ties", json_integer(s->ties));
+            tow_json_set(&j, o, "losses", json_integer(s->losses));
+            tow_json_set(&j, o, "head_to_head", tow_json_num(s->head_to_head));
+            tow_json_set(&j, o, "total_margin", tow_json_num(s->total_margin_m));
+            tow_json_append(&j, st, o);
         }
-        json_object_set_new(root, "standings", st);
+        tow_json_set(&j, root, "standings", st);
         /* The margin matrix: rows and columns in entry (name) order. */
-        json_t *mx = json_object(), *ids = json_array(), *rows = json_array();
+        json_t *mx = tow_json_object(&j), *ids = tow_json_array(&j);
+        json_t *rows = streamed ? json_string(STREAM_PULL) : tow_json_array(&j);
         for (int i = 0; i < lg->n; i++) {
-            json_array_append_new(ids, json_string(entry_id(rep, i)));
+            tow_json_append(&j, ids, json_string(entry_id(rep, i)));
             if (!streamed)
-                json_array_append_new(rows, pull_row(lg, i));
+                tow_json_append(&j, rows, pull_row(lg, i));
         }
-        json_object_set_new(mx, "ids", ids);
-        json_object_set_new(mx, "meaning", json_string(
+        tow_json_set(&j, mx, "ids", ids);
+        tow_json_set(&j, mx, "meaning", json_string(
             "pull[i][j]: how far ids[i] pulled the block toward its own side at t = 1 s "
             "against ids[j], m"));
-        if (streamed) {
-            json_decref(rows);
-            rows = json_string(STREAM_PULL);
-        }
-        json_object_set_new(mx, "pull", rows);
-        json_object_set_new(root, "margin_matrix", mx);
+        tow_json_set(&j, mx, "pull", rows);
+        tow_json_set(&j, root, "margin_matrix", mx);
         champion = lg->n > 0 && lg->standings ? lg->standings[0].entry : -1;
     }
     if (streamed) {
-        json_object_set_new(root, "matches", json_string(STREAM_MATCHES));
+        tow_json_set(&j, root, "matches", json_string(STREAM_MATCHES));
     } else {
-        json_t *ms = json_array();
+        json_t *ms = tow_json_array(&j);
         for (int i = 0; rep->bracket && i < rep->bracket->match_count; i++)
-            json_array_append_new(ms, report_match_json(rep, &rep->bracket->matches[i]));
+            tow_json_append(&j, ms, report_match_json(rep, &rep->bracket->matches[i]));
         for (int i = 0; rep->league && i < rep->league->match_count; i++)
-            json_array_append_new(ms, report_match_json(rep, &rep->league->matches[i]));
-        json_object_set_new(root, "matches", ms);
+            tow_json_append(&j, ms, report_match_json(rep, &rep->league->matches[i]));
+        tow_json_set(&j, root, "matches", ms);
     }
-    json_object_set_new(root, "champion", champion >= 0 ? json_string(entry_id(rep, champion))
-                                                         : json_null());
-    return root;
+    tow_json_set(&j, root, "champion", champion >= 0 ? json_string(entry_id(rep, champion))
+                                                      : json_null());
+    return tow_json_finish(&j, root);
 }
 
 /* The whole document as one tree, printed by jansson. */

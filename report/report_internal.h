@@ -8,10 +8,7 @@
 #include <jansson.h>
 #include <stddef.h>
 
-json_t *jstr(const char *s);    /* string from untrusted bytes (cleaned to UTF-8) */
-json_t *jnum(double v);         /* number, null when not finite */
-
-/* The results.json object of one match. */
+/* The results.json object of one match; NULL when out of memory. */
 json_t *report_match_json(const tow_report *rep, const tow_bracket_match *m);
 
 /* ---- HTML pieces (html.c) ---- */
