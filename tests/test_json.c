@@ -7,10 +7,13 @@
  * spare, so a producer that ignores one failed set or append fails here. */
 #include "testutil.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "tow_bracket.h"
 #include "tow_entry.h"
+#include "tow_report.h"
 #include "tow_rules.h"
 
 #include "rules_fixture.h"
@@ -124,12 +127,115 @@ static void entry_json_is_whole_or_null(void **state)
     tow_entry_free(&e);
 }
 
+/* A played competition and its report as report/publish.c fills it (the
+ * parts results.json reads): the sample entries, a copy of one (two equal
+ * pulls, so the draw has a lot) and an entry that breaks a rule (so the
+ * disqualified list has reasons); pull seeding, no motion, one thread. */
+typedef struct {
+    char dir[4096];
+    tow_competition_options opt;
+    tow_competition c;
+    tow_report rep;
+} played;
+
+static void play(played *p, int league)
+{
+    tow_test_tmp_path(p->dir, sizeof p->dir, "tow-json-XXXXXX");
+    assert_non_null(mkdtemp(p->dir));
+    char cmd[3 * sizeof p->dir + 1024];
+    snprintf(cmd, sizeof cmd,
+             "cp '%s'/entries/*.msl '%s' && cp '%s/entries/sprinter.msl' '%s/twin.msl' && "
+             "cp '%s/tests/rules/power_fail.msl' '%s'",
+             TOW_SOURCE_ROOT, p->dir, TOW_SOURCE_ROOT, p->dir, TOW_SOURCE_ROOT, p->dir);
+    assert_int_equal(system(cmd), 0);
+    p->opt = (tow_competition_options){.league = league, .entries_dir = p->dir, .rules = &rules,
+                                       .house_path = TOW_SOURCE_ROOT "/constraints/house.msl",
+                                       .threads = 1, .motion = 0};
+    assert_int_equal(tow_competition_load(&p->opt, &p->c), 0);
+    assert_int_equal(tow_competition_play(&p->opt, &p->c, NULL, NULL, NULL), 0);
+    const tow_competition *c = &p->c;
+    p->rep = (tow_report){.kind = league ? "league" : "tournament", .entries = c->entries,
+                          .entry_count = c->n, .disq = c->field.excluded,
+                          .disq_count = c->field.excluded_count,
+                          .seeding = tow_bracket_seeding_name(p->opt.seeding.kind),
+                          .rules = rules.path, .rules_sha256 = NULL,
+                          .house = c->have_house ? c->house_path : NULL,
+                          .bracket = league ? NULL : &c->bracket,
+                          .league = league ? &c->league : NULL, .motion = c->motion,
+                          .command_line = "tow test", .date_utc = "2000-01-01T00:00:00Z",
+                          .have_draw = c->have_draw, .draw_seed_given = c->draw_seed_given,
+                          .draw_seed = c->draw_seed};
+}
+
+static void unplay(played *p)
+{
+    tow_competition_free(&p->c);
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", p->dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* results.json when the k-th jansson allocation fails, for every k: NULL,
+ * or exactly the reference when the k-th allocation was never asked for.
+ * The league asks for about 4,500 allocations and the tournament 1,100, so
+ * trying every k costs some 10 million allocations, under 2 s; should that
+ * grow too slow, stride k over the whole range rather than stop early. */
+static void results_json_whole_or_null(int league)
+{
+    played p;
+    play(&p, league);
+    char *want = tow_report_results_json(&p.rep);
+    assert_non_null(want);
+    assert_true(strstr(want, "\"disqualified\": [\n  {") != NULL);
+    assert_true(strstr(want, "\"lots\": [\n   {") != NULL);
+
+    json_set_alloc_funcs(counting_malloc, counting_free);
+    count_from_zero(-1);
+    char *again = tow_report_results_json(&p.rep);
+    long total = allocations;
+    assert_int_equal(outstanding, 0);
+    assert_non_null(again);
+    assert_string_equal(again, want);
+    free(again);
+    for (long k = 0; k <= total; k++) {
+        count_from_zero(k);
+        char *got = tow_report_results_json(&p.rep);
+        long asked = allocations;
+        assert_int_equal(outstanding, 0);       /* a failed build gives everything back */
+        if (got) {
+            assert_true(asked <= k);              /* no failure was swallowed */
+            assert_string_equal(got, want);
+            free(got);
+        } else {
+            assert_true(k < total);               /* with memory to spare it builds */
+        }
+    }
+    json_set_alloc_funcs(malloc, free);
+    assert_true(total > 1000);                  /* the document needs many: each part was tried */
+    free(want);
+    unplay(&p);
+}
+
+static void results_json_tournament_is_whole_or_null(void **state)
+{
+    (void)state;
+    results_json_whole_or_null(0);
+}
+
+static void results_json_league_is_whole_or_null(void **state)
+{
+    (void)state;
+    results_json_whole_or_null(1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(builder_records_failures),
         cmocka_unit_test(numbers_json_can_hold),
         cmocka_unit_test(entry_json_is_whole_or_null),
+        cmocka_unit_test(results_json_tournament_is_whole_or_null),
+        cmocka_unit_test(results_json_league_is_whole_or_null),
     };
     return cmocka_run_group_tests(tests, rules_setup, rules_teardown);
 }
