@@ -162,8 +162,10 @@ int tow_competition_play(const tow_competition_options *opt, tow_competition *c,
                          void *hook_ctx)
 {
     int n = c->n;
-    tow_bracket_run_options ro = {opt->threads > 0 ? opt->threads : 1, c->motion,
-                                  tow_match_play_fn, NULL, on_match, hook_ctx, progress};
+    tow_bracket_run_options ro = {.threads = opt->threads > 0 ? opt->threads : 1,
+                                  .with_trajectory = c->motion, .play = tow_match_play_fn,
+                                  .play_ctx = NULL, .on_match = on_match,
+                                  .hook_ctx = hook_ctx, .progress = progress};
     int have_house = load_house(opt, c);
     if (have_house < 0)
         return -1;

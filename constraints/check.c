@@ -820,7 +820,7 @@ static int finish(ctx *c)
 
 int tow_check_msl(const tow_rules *rules, const tow_msl_file *file, tow_check_report *out)
 {
-    ctx c = {rules, file, out, 0};
+    ctx c = {.rules = rules, .file = file, .report = out, .out_of_memory = 0};
     if (tow_check_report_start(out, file->path, file->file_count) != 0)
         c.out_of_memory = 1;
     if (!check_one_muscle(&c))

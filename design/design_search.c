@@ -72,10 +72,11 @@ static void progress(search *s)
 {
     if (!s->opt->progress)
         return;
-    tow_design_progress p = {s->stage,
-                             s->start_index >= 0 ? s->res->starts[s->start_index].name : NULL,
-                             s->res->evals, s->budget,
-                             s->have_best ? s->res->best_eval.objective : -INFINITY};
+    tow_design_progress p = {
+        .stage = s->stage,
+        .start = s->start_index >= 0 ? s->res->starts[s->start_index].name : NULL,
+        .evals = s->res->evals, .budget = s->budget,
+        .best_objective = s->have_best ? s->res->best_eval.objective : -INFINITY};
     s->opt->progress(&p, s->opt->progress_ctx);
 }
 

@@ -175,7 +175,7 @@ int tow_vmax_agrees(double vmax_per_s, double timescale_s)
 
 int tow_model_build(const tow_msl_muscle *s, tow_muscle *m, tow_diag_list *diag)
 {
-    build_ctx b = {s, diag, 0};
+    build_ctx b = {.src = s, .diag = diag, .failed = 0};
     memset(m, 0, sizeof *m);
     snprintf(m->name, sizeof m->name, "%s", s->name ? s->name : "muscle");
 

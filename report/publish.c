@@ -271,7 +271,8 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
         tow_competition_free(&c);
         return -1;
     }
-    run_ctx h = {opt, c.entries, matches, 0, c.rounds};
+    run_ctx h = {.opt = opt, .entries = c.entries, .matches = matches, .failures = 0,
+                 .rounds = c.rounds};
     int played = tow_competition_play(opt, &c, on_match, progress, &h);
     tow_study *studies = played == 0 ? study_entrants(opt, &c) : NULL;
     int rc = played == 0 && studies ? 0 : -1;

@@ -75,8 +75,11 @@ int main(int argc, char **argv)
     int n = tow_design_structured_starts(&sp, pts, names, TOW_DESIGN_STARTS_MAX);
     if (count < 1 || count > n)
         count = n;
-    tow_design_problem pb = {&sp, field.entries, field.count, NULL, TOW_DESIGN_OBJ_WORST,
-                             TOW_DESIGN_VARIANTS_DEFAULT, 1, 1, "designed"};
+    tow_design_problem pb = {.space = &sp, .opponents = field.entries,
+                             .opponent_count = field.count, .weights = NULL,
+                             .objective = TOW_DESIGN_OBJ_WORST,
+                             .variants = TOW_DESIGN_VARIANTS_DEFAULT, .variant_seed = 1,
+                             .threads = 1, .name = "designed"};
     long per_eval = tow_design_matches_per_eval(&pb);
     double *eval_us = malloc((size_t)count * sizeof *eval_us);
     double *direct_us = malloc((size_t)count * sizeof *direct_us);

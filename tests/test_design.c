@@ -43,7 +43,10 @@ static int setup(void **state)
     snprintf(f->house.id, sizeof f->house.id, "house");
     f->house.reference = 1;
     f->house.muscle = &f->house_model;
-    f->pb = (tow_design_problem){&f->space, &f->house, 1, NULL, TOW_DESIGN_OBJ_WORST, 0, 1, 2, "designed"};
+    f->pb = (tow_design_problem){.space = &f->space, .opponents = &f->house,
+                                 .opponent_count = 1, .weights = NULL,
+                                 .objective = TOW_DESIGN_OBJ_WORST, .variants = 0,
+                                 .variant_seed = 1, .threads = 2, .name = "designed"};
     *state = f;
     return 0;
 }

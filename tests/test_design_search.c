@@ -41,8 +41,10 @@ static int setup(void **state)
         }
     tow_diag_free(&diag);
     tow_design_field_finish(&f->field);
-    f->pb = (tow_design_problem){&f->space, f->field.entries, f->field.count, NULL,
-                                 TOW_DESIGN_OBJ_WORST, 0, 1, 2, "designed"};
+    f->pb = (tow_design_problem){.space = &f->space, .opponents = f->field.entries,
+                                 .opponent_count = f->field.count, .weights = NULL,
+                                 .objective = TOW_DESIGN_OBJ_WORST, .variants = 0,
+                                 .variant_seed = 1, .threads = 2, .name = "designed"};
     *state = f;
     return f->field.count == 3 ? 0 : -1;
 }
