@@ -51,7 +51,7 @@ static void field_progress(const char *file, int index, int count, int plays, vo
 
 static int load_field(const tow_competition_options *opt, tow_competition *c)
 {
-    tow_entry_options eo = {opt->rules};
+    tow_entry_options eo = {.rules = opt->rules};
     tow_diag_list diag = {0};
     if (tow_field_load(opt->entries_dir, &eo, field_progress, (void *)opt, &c->field,
                        &diag) != 0) {

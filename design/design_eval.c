@@ -114,7 +114,7 @@ static int load_model(const tow_design_problem *pb, const tow_design_point *p, b
     char *text = tow_design_msl_text(p, name, NULL);
     if (!text)
         return -1;
-    tow_entry_options opt = {pb->space->rules};
+    tow_entry_options opt = {.rules = pb->space->rules};
     int rc = tow_entry_load_text(name, text, (long)strlen(text), NULL, NULL, &opt, &m->entry);
     free(text);
     m->loaded = 1;

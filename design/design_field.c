@@ -90,7 +90,7 @@ int tow_design_field_add_text(tow_design_field *f, const tow_rules *rules, const
                               const char *file, const char *text, const char *source,
                               tow_diag_list *diag)
 {
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     tow_entry en;
     if (tow_entry_load_text(file, text, (long)strlen(text), NULL, NULL, &opt, &en) != 0) {
         tow_entry_free(&en);
@@ -113,7 +113,7 @@ int tow_design_field_add_text(tow_design_field *f, const tow_rules *rules, const
 static int add_file(tow_design_field *f, const tow_rules *rules, const char *spec,
                     const char *house, tow_diag_list *diag)
 {
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     tow_entry en;
     if (tow_entry_load(spec, &opt, &en) != 0) {
         tow_entry_free(&en);
@@ -142,7 +142,7 @@ static int add_file(tow_design_field *f, const tow_rules *rules, const char *spe
 static int add_dir(tow_design_field *f, const tow_rules *rules, const char *dir,
                    const char *house, tow_diag_list *diag)
 {
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     tow_field fd;
     if (tow_field_load(dir, &opt, NULL, NULL, &fd, diag) != 0)
         return -1;

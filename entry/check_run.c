@@ -209,7 +209,7 @@ static int judge(tow_check_run *run, const tow_rules *rules, const char **bad)
 {
     if (!(run->entries = calloc((size_t)run->spec_count + 1, sizeof *run->entries)))
         return TOW_CHECK_RUN_MEMORY;
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     for (; run->count < run->spec_count; run->count++) {
         tow_entry *e = &run->entries[run->count];
         if (tow_entry_load(run->specs[run->count], &opt, e) < 0) {

@@ -344,7 +344,7 @@ int tow_entry_load_models(const char *spec, tow_muscle **models, tow_diag_list *
     if (name[0]) {
         /* One named muscle: the pipeline's own selection and build. */
         tow_entry e;
-        tow_entry_options none = {NULL};
+        tow_entry_options none = {.rules = NULL};
         int rc = tow_entry_load(spec, &none, &e);
         tow_muscle *m = calloc(1, sizeof *m);
         int ok = rc == 0 && m && tow_entry_take_model(&e, m) == 0;

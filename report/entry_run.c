@@ -43,7 +43,7 @@ static int find_samples(const char *rules_path, char *buf, size_t size)
  * says it would not). 0 when built. */
 static int load_entry(const tow_entry_report_options *opt, tow_entry_report_result *out)
 {
-    tow_entry_options eo = {opt->rules};
+    tow_entry_options eo = {.rules = opt->rules};
     if (tow_entry_load(opt->entry_path, &eo, &out->entry) != 0) {
         tow_diag_add(&out->diag, TOW_DIAG_ERROR, NULL, 0, "out of memory");
         return -1;
@@ -72,7 +72,7 @@ static int load_opponents(const tow_entry_report_options *opt, tow_entry_report_
     if (tow_house_load(opt->house_path, house_path, sizeof house_path, &out->house_model,
                        &out->house, &out->diag) != 0)
         return -1;
-    tow_entry_options eo = {opt->rules};
+    tow_entry_options eo = {.rules = opt->rules};
     int have = opt->against_dir ? (snprintf(dir, sizeof dir, "%s", opt->against_dir), 1)
                                 : find_samples(opt->rules->path, dir, sizeof dir) == 0;
     if (have && tow_field_load(dir, &eo, NULL, NULL, &out->samples, &out->diag) != 0)

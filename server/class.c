@@ -142,7 +142,7 @@ static int build_view(tow_srv *s, class_view *v)
     if (!(v->rows = calloc((size_t)s->roster.count + 1, sizeof *v->rows)))
         return -1;
     v->n = s->roster.count;
-    tow_entry_options opt = {&s->rules};
+    tow_entry_options opt = {.rules = &s->rules};
     const char *dir = s->opt->submissions_dir;
     for (int i = 0; i < v->n; i++) {
         class_row *row = &v->rows[i];

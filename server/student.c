@@ -99,7 +99,7 @@ int tow_srv_verdict(tow_srv *s, const char *name, const char *text, long len, in
     if (cache_find(s, sha, want_pull, v))
         return 0;
     tow_entry e;
-    tow_entry_options opt = {&s->rules};
+    tow_entry_options opt = {.rules = &s->rules};
     int rc = tow_entry_load_text(name, text, len, NULL, NULL, &opt, &e);
     if (rc == 0)
         tow_srv_verdict_of(s, &e, want_pull, v);

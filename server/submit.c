@@ -134,7 +134,7 @@ enum MHD_Result tow_handle_submit(struct MHD_Connection *c, tow_request *r, int 
     /* tow_strbuf's text is NUL-terminated; an empty upload has none yet. */
     const char *text = r->file.data ? r->file.data : "";
     long len = (long)r->file.len;
-    tow_entry_options opt = {&s->rules};
+    tow_entry_options opt = {.rules = &s->rules};
     if (tow_entry_load_text(label, text, len, NULL, NULL, &opt, &u.entry) != 0) {
         tow_entry_free(&u.entry);
         return tow_respond_error(c, r, 500, "the server ran out of memory judging the entry; "

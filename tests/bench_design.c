@@ -102,7 +102,7 @@ int main(int argc, char **argv)
         tow_design_point *v = malloc((1 + pb.variants) * sizeof *v);
         tow_entry en[1 + TOW_DESIGN_VARIANTS_MAX];
         tow_bracket_entry player[1 + TOW_DESIGN_VARIANTS_MAX];
-        tow_entry_options opt = {&rules};
+        tow_entry_options opt = {.rules = &rules};
         for (int j = 0; j <= pb.variants; j++) {
             if (j == 0)
                 v[0] = pts[c];

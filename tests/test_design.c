@@ -66,7 +66,7 @@ static int check_text(const tow_rules *rules, const tow_design_point *p, tow_che
     char *text = tow_design_msl_text(p, "designed", "a comment with */ inside");
     assert_non_null(text);
     tow_entry e;
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     int rc = tow_entry_load_text("designed.msl", text, (long)strlen(text), NULL, NULL, &opt, &e);
     *rep = e.report;        /* the report moves out of the entry */
     memset(&e.report, 0, sizeof e.report);

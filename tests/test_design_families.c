@@ -55,7 +55,7 @@ static void check_text(const tow_rules *rules, const tow_design_point *p, tow_ch
     char *text = tow_design_msl_text(p, "designed", NULL);
     assert_non_null(text);
     tow_entry e;
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     assert_int_equal(tow_entry_load_text("designed.msl", text, (long)strlen(text), NULL, NULL,
                                          &opt, &e), 0);
     *rep = e.report;

@@ -45,7 +45,7 @@ static void test_archetypes_legal_and_fixed(void **state)
         assert_non_null(b);
         assert_string_equal(a, b);
         tow_entry e;
-        tow_entry_options opt = {&rules};
+        tow_entry_options opt = {.rules = &rules};
         assert_int_equal(tow_entry_load_text(ids[i], a, (long)strlen(a), NULL, NULL, &opt, &e), 0);
         if (!e.report.valid) {
             tow_diag_list d = {0};

@@ -65,7 +65,7 @@ static double replay_worst(const tow_rules *rules, const char *text,
                            const tow_bracket_entry *field, int n, int *wins)
 {
     tow_entry e;
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     assert_int_equal(tow_entry_load_text("x.msl", text, (long)strlen(text), NULL, NULL, &opt, &e), 0);
     assert_true(e.report.valid);
     tow_bracket_entry me;

@@ -176,7 +176,7 @@ static void test_check_legal_iff_tournament_plays(void **state)
     tow_diag_list d = {0};
     assert_int_equal(tow_rules_read(TOW_SOURCE_ROOT "/constraints/rules.txt", &rules, &d), 0);
     tow_entry house;
-    tow_entry_options opt = {&rules};
+    tow_entry_options opt = {.rules = &rules};
     assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/constraints/house.msl", &opt, &house), 0);
     assert_true(house.built);
 

@@ -44,7 +44,7 @@ static char *entry_text(const char *format, const char *points, const char *extr
 /* The verdict on text, as every command gets it. */
 static void judge(const char *text, tow_entry *e)
 {
-    tow_entry_options opt = {&rules};
+    tow_entry_options opt = {.rules = &rules};
     assert_int_equal(tow_entry_load_text("probe.msl", text, (long)strlen(text), NULL, NULL, &opt, e), 0);
 }
 
@@ -64,7 +64,7 @@ static void assert_plays(tow_entry *e)
     assert_true(e->report.valid);
     assert_true(e->built);
     tow_entry house;
-    tow_entry_options opt = {&rules};
+    tow_entry_options opt = {.rules = &rules};
     assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/constraints/house.msl", &opt, &house), 0);
     assert_true(house.built);
     tow_bracket_entry a, b;
@@ -271,7 +271,7 @@ static void test_include_breaks_self_contained(void **state)
 {
     (void)state;
     tow_entry e;
-    tow_entry_options opt = {&rules};
+    tow_entry_options opt = {.rules = &rules};
     assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/tests/rules/self_contained_fail.msl", &opt,
                                     &e), 0);
     assert_false(e.report.valid);
@@ -286,7 +286,7 @@ static void test_select_a_muscle_of_a_whole_model(void **state)
     (void)state;
     const char *model = TOW_SOURCE_ROOT "/tests/msl/whole_model.msl";
     tow_entry e;
-    tow_entry_options opt = {&rules};
+    tow_entry_options opt = {.rules = &rules};
     assert_int_equal(tow_entry_load(model, &opt, &e), 0);
     assert_false(e.report.valid);
     assert_true(broke(&e, TOW_RULE_ONE_MUSCLE));
@@ -388,7 +388,7 @@ static void test_optional_rules_close_the_loophole(void **state)
     tow_rules strict;
     tow_diag_list d = {0};
     assert_int_equal(tow_rules_parse("strict.txt", strict_text, strlen(strict_text), &strict, &d), 0);
-    tow_entry_options opt = {&strict};
+    tow_entry_options opt = {.rules = &strict};
 
     tow_strbuf t = {0};
     for (int i = 0; i < 1000; i++)      /* the rules' most points: on 1 ms, off 1 ms */
@@ -406,7 +406,7 @@ static void test_optional_rules_close_the_loophole(void **state)
     assert_true(r->value > 0.7);                /* a 0.5 excitation budget buys 0.7+ s of activation */
     tow_entry_free(&e);
     /* the same entry under the lab's rules: legal */
-    tow_entry_options lab = {&rules};
+    tow_entry_options lab = {.rules = &rules};
     assert_int_equal(tow_entry_load_text("train.msl", text, (long)strlen(text), NULL, NULL, &lab, &e), 0);
     assert_true(e.report.valid);
     tow_entry_free(&e);
@@ -457,7 +457,7 @@ static void test_muscle_written_alone(void **state)
             char spec[700];
             snprintf(spec, sizeof spec, "%s:%s", path, parsed.muscles[k].name);
             tow_entry sel, alone;
-            tow_entry_options none = {NULL}, opt = {&rules};
+            tow_entry_options none = {.rules = NULL}, opt = {.rules = &rules};
             /* the physics: without rules, every muscle that builds */
             assert_int_equal(tow_entry_load(spec, &none, &sel), 0);
             char *text = tow_entry_muscle_text(&parsed, k, "a comment with */ in it");
@@ -513,7 +513,7 @@ static void test_load_alone(void **state)
           "endmuscle\n"
           "beginstepfunction f1\n(0.0, 0.0)\n(0.5, 1.0)\nendstepfunction\n", f);
     fclose(f);
-    tow_entry_options opt = {&rules};
+    tow_entry_options opt = {.rules = &rules};
     tow_entry e, stored;
     snprintf(spec, sizeof spec, "%s:good", path);
     assert_int_equal(tow_entry_load_alone(spec, "carl.msl", &opt, &e), 0);
@@ -732,7 +732,8 @@ static void test_activation_verdicts(void **state)
     rules_with_activation_max("off", &off);
     rules_with_activation_max("0.5 s", &half);
     rules_with_activation_max("0.45 s", &tight);
-    tow_entry_options o_off = {&off}, o_half = {&half}, o_tight = {&tight}, none = {NULL};
+    tow_entry_options o_off = {.rules = &off}, o_half = {.rules = &half};
+    tow_entry_options o_tight = {.rules = &tight}, none = {.rules = NULL};
     char *house = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "0.0", "");
     char *pennate = entry_text("step_function", "(0, 0)\n(0.5, 1)", "", "40.0", "");
     /* a constant 0.5 excitation (integral 0.5, the limit) holds the activation

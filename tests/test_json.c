@@ -89,7 +89,7 @@ static void numbers_json_can_hold(void **state)
 static void entry_json_is_whole_or_null(void **state)
 {
     (void)state;
-    tow_entry_options opt = {&rules};
+    tow_entry_options opt = {.rules = &rules};
     tow_entry e;
     /* An illegal entry: violations, warnings and results all have members. */
     assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/tests/rules/self_contained_fail.msl", &opt,

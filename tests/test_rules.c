@@ -846,7 +846,7 @@ static int check_folder(const char *dir, int need_expect, int *count)
             continue;
         }
         tow_entry ent_;
-        tow_entry_options opt = {&r};
+        tow_entry_options opt = {.rules = &r};
         assert_int_equal(tow_entry_load(path, &opt, &ent_), 0);
         tow_check_report rep = ent_.report;     /* the report moves out of the ent_ */
         memset(&ent_.report, 0, sizeof ent_.report);

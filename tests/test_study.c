@@ -144,7 +144,7 @@ static void test_report_matches_are_the_tournaments(void **state)
 static void test_study_entry_equals_direct_play(void **state)
 {
     (void)state;
-    tow_entry_options eo = {&rules};
+    tow_entry_options eo = {.rules = &rules};
     tow_entry a, b;
     assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/entries/feather.msl", &eo, &a), 0);
     assert_int_equal(tow_entry_load(TOW_SOURCE_ROOT "/entries/quickfire.msl", &eo, &b), 0);

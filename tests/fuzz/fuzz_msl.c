@@ -51,7 +51,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    tow_entry_options opt = {have_rules ? &rules : NULL};
+    tow_entry_options opt = {.rules = have_rules ? &rules : NULL};
     tow_entry e;
     /* The pipeline takes the bytes as they are (NULs included: the reader
      * must refuse them); base_dir NULL refuses #include. */
