@@ -51,7 +51,7 @@ static void field_progress(const char *file, int index, int count, int plays, vo
 
 static int load_field(const tow_competition_options *opt, tow_competition *c)
 {
-    tow_entry_options eo = {opt->rules};
+    tow_entry_options eo = {.rules = opt->rules};
     tow_diag_list diag = {0};
     if (tow_field_load(opt->entries_dir, &eo, field_progress, (void *)opt, &c->field,
                        &diag) != 0) {
@@ -162,8 +162,10 @@ int tow_competition_play(const tow_competition_options *opt, tow_competition *c,
                          void *hook_ctx)
 {
     int n = c->n;
-    tow_bracket_run_options ro = {opt->threads > 0 ? opt->threads : 1, c->motion,
-                                  tow_match_play_fn, NULL, on_match, hook_ctx, progress};
+    tow_bracket_run_options ro = {.threads = opt->threads > 0 ? opt->threads : 1,
+                                  .with_trajectory = c->motion, .play = tow_match_play_fn,
+                                  .play_ctx = NULL, .on_match = on_match,
+                                  .hook_ctx = hook_ctx, .progress = progress};
     int have_house = load_house(opt, c);
     if (have_house < 0)
         return -1;

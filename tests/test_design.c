@@ -43,7 +43,10 @@ static int setup(void **state)
     snprintf(f->house.id, sizeof f->house.id, "house");
     f->house.reference = 1;
     f->house.muscle = &f->house_model;
-    f->pb = (tow_design_problem){&f->space, &f->house, 1, NULL, TOW_DESIGN_OBJ_WORST, 0, 1, 2, "designed"};
+    f->pb = (tow_design_problem){.space = &f->space, .opponents = &f->house,
+                                 .opponent_count = 1, .weights = NULL,
+                                 .objective = TOW_DESIGN_OBJ_WORST, .variants = 0,
+                                 .variant_seed = 1, .threads = 2, .name = "designed"};
     *state = f;
     return 0;
 }
@@ -63,7 +66,7 @@ static int check_text(const tow_rules *rules, const tow_design_point *p, tow_che
     char *text = tow_design_msl_text(p, "designed", "a comment with */ inside");
     assert_non_null(text);
     tow_entry e;
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     int rc = tow_entry_load_text("designed.msl", text, (long)strlen(text), NULL, NULL, &opt, &e);
     *rep = e.report;        /* the report moves out of the entry */
     memset(&e.report, 0, sizeof e.report);

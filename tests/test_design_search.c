@@ -41,8 +41,10 @@ static int setup(void **state)
         }
     tow_diag_free(&diag);
     tow_design_field_finish(&f->field);
-    f->pb = (tow_design_problem){&f->space, f->field.entries, f->field.count, NULL,
-                                 TOW_DESIGN_OBJ_WORST, 0, 1, 2, "designed"};
+    f->pb = (tow_design_problem){.space = &f->space, .opponents = f->field.entries,
+                                 .opponent_count = f->field.count, .weights = NULL,
+                                 .objective = TOW_DESIGN_OBJ_WORST, .variants = 0,
+                                 .variant_seed = 1, .threads = 2, .name = "designed"};
     *state = f;
     return f->field.count == 3 ? 0 : -1;
 }
@@ -63,7 +65,7 @@ static double replay_worst(const tow_rules *rules, const char *text,
                            const tow_bracket_entry *field, int n, int *wins)
 {
     tow_entry e;
-    tow_entry_options opt = {rules};
+    tow_entry_options opt = {.rules = rules};
     assert_int_equal(tow_entry_load_text("x.msl", text, (long)strlen(text), NULL, NULL, &opt, &e), 0);
     assert_true(e.report.valid);
     tow_bracket_entry me;
