@@ -5,27 +5,69 @@
  * names a match winner (the match objects are the tournament's), but a
  * league can honour a draw, so it does. Standings: points, then head-to-head
  * points among the entries level on points, then total margin (the sum of
- * the entry's pulls toward its own side), then seed, then id. */
+ * the entry's pulls toward its own side), then seed, then id.
+ *
+ * Total margins are compared with the tie band of a pull
+ * (TOW_MATCH_TIE_X_M): copies of one muscle and a copy trimmed by a
+ * nanosecond differ in total margin by rounding noise (1e-9 m), and no
+ * difference a student cannot see may decide a place. A band alone is not
+ * an order (a ~ b and b ~ c without a ~ c), so the entries level on points
+ * and head-to-head are sorted by margin and chained into groups: each
+ * margin within the band of the next one's is in its group. Within a group
+ * the seed decides, which pull seeding drew by lot among equal pulls. */
 #include "tow_bracket.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* 1 if standing a ranks before standing b. */
+/* 1 if standing a ranks before standing b. by_group: compare total margins
+ * by their margin_group (set by group_margins), else by value. */
 static int before(const tow_league_standing *a, const tow_league_standing *b,
-                  const tow_bracket_entry *entries)
+                  const tow_bracket_entry *entries, int by_group)
 {
     if (a->points != b->points)
         return a->points > b->points;
     if (a->head_to_head != b->head_to_head)
         return a->head_to_head > b->head_to_head;
-    if (a->total_margin_m != b->total_margin_m)
+    if (by_group && a->margin_group != b->margin_group)
+        return a->margin_group < b->margin_group;
+    if (!by_group && a->total_margin_m != b->total_margin_m)
         return a->total_margin_m > b->total_margin_m;
     int sa = entries[a->entry].seed, sb = entries[b->entry].seed;
     if (sa != sb)
         return sa > 0 && (sb <= 0 || sa < sb);
     return strcmp(entries[a->entry].id, entries[b->entry].id) < 0;
+}
+
+/* Insertion sort: stable, no global context, fine for class sizes. */
+static void sort_standings(tow_league_standing *st, int n, const tow_bracket_entry *entries,
+                           int by_group)
+{
+    for (int i = 1; i < n; i++) {
+        tow_league_standing key = st[i];
+        int j = i - 1;
+        while (j >= 0 && before(&key, &st[j], entries, by_group)) {
+            st[j + 1] = st[j];
+            j--;
+        }
+        st[j + 1] = key;
+    }
+}
+
+/* st sorted with margins by value: number the margin groups, a new group
+ * wherever the points or head-to-head change or the margin falls more than
+ * the band below the previous one. */
+static void group_margins(tow_league_standing *st, int n)
+{
+    int group = 0;
+    for (int i = 0; i < n; i++) {
+        if (i > 0 && (st[i].points != st[i - 1].points ||
+                      st[i].head_to_head != st[i - 1].head_to_head ||
+                      st[i - 1].total_margin_m - st[i].total_margin_m > TOW_MATCH_TIE_X_M))
+            group++;
+        st[i].margin_group = group;
+    }
 }
 
 int tow_league_rank(tow_league *lg, const tow_bracket_entry *entries)
@@ -63,16 +105,9 @@ int tow_league_rank(tow_league *lg, const tow_bracket_entry *entries)
                 st[i].head_to_head += pull > TOW_MATCH_TIE_X_M ? 1.0
                                       : pull < -TOW_MATCH_TIE_X_M ? 0.0 : 0.5;
             }
-    /* Insertion sort: stable, no global context, fine for class sizes. */
-    for (int i = 1; i < n; i++) {
-        tow_league_standing key = st[i];
-        int j = i - 1;
-        while (j >= 0 && before(&key, &st[j], entries)) {
-            st[j + 1] = st[j];
-            j--;
-        }
-        st[j + 1] = key;
-    }
+    sort_standings(st, n, entries, 0);
+    group_margins(st, n);
+    sort_standings(st, n, entries, 1);
     for (int i = 0; i < n; i++)
         st[i].rank = i + 1;
     return 0;

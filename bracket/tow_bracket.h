@@ -151,6 +151,10 @@ typedef struct {
     double points;                   /* 1 per win, 0.5 per tie (|x1| <= 1e-6 m), 0 per loss */
     double head_to_head;             /* points against the entries level on points with it */
     double total_margin_m;           /* sum of its pulls toward its own side over all matches, m */
+    int margin_group;                /* among the entries level on points and head-to-head,
+                                        which total-margin group (0 = largest margins): margins
+                                        within TOW_MATCH_TIE_X_M of the next are one group,
+                                        ordered by seed (league.c) */
     int wins, ties, losses;          /* counts by the position of the block */
     int rank;                        /* 1-based place in the standings */
 } tow_league_standing;
@@ -172,7 +176,7 @@ int tow_league_run(tow_league *lg, const tow_bracket_entry *entries, int n,
                    const tow_bracket_run_options *run, int batch);
 
 /* Standings from the filled pull_m (points, then head-to-head among entries
- * level on points, then total margin, then seed, then id). Called by
+ * level on points, then total margin outside the tie band, then seed, then id). Called by
  * tow_league_run; public for tests with synthetic results. 0 or -1. */
 int tow_league_rank(tow_league *lg, const tow_bracket_entry *entries);
 

@@ -543,6 +543,65 @@ static void test_league_standings(void **state)
     free(lg.standings);
 }
 
+/* Total margins within the tie band (1e-6 m) of each other decide nothing:
+ * three entries level on points and head-to-head whose margins differ by
+ * rounding noise are ordered by seed (drawn by lot in pull seeding), and
+ * margins chained through the band stay one group; margins farther apart
+ * than the band still decide. */
+static void test_league_margin_band(void **state)
+{
+    (void)state;
+    enum { N = 4 };
+    tow_bracket_entry e[N];
+    make_entries(e, N);
+    e[0].seed = 3;                   /* seeds against index order: the seed must decide */
+    e[2].seed = 1;
+    tow_league lg;
+    memset(&lg, 0, sizeof lg);
+    lg.n = N;
+    double p[N * N] = {0};
+#define SET(i, j, v) (p[(i) * N + (j)] = (v), p[(j) * N + (i)] = -(v))
+    /* A, B and C draw with each other (x1 = 0) and beat D. */
+    const double base = 0.001;
+    const double noise[3][3] = {{0, 1e-9, -1e-9},           /* a nanometre: noise */
+                                {0, 0.8e-6, 1.6e-6},         /* chained through the band */
+                                {0, 2e-4, 4e-4}};            /* far apart: the margin decides */
+    static const int want[3][3] = {{2, 1, 0}, {2, 1, 0}, {2, 1, 0}};
+    static const int want_far[3] = {2, 1, 0};  /* largest margin first: C, B, A */
+    for (int c = 0; c < 3; c++) {
+        memset(p, 0, sizeof p);
+        for (int k = 0; k < 3; k++)
+            SET(k, 3, base + noise[c][k]);
+        lg.pull_m = p;
+        assert_int_equal(tow_league_rank(&lg, e), 0);
+        for (int k = 0; k < 3; k++) {
+            assert_close(lg.standings[k].points, 2.0, 0);
+            assert_int_equal(lg.standings[k].entry, c < 2 ? want[c][k] : want_far[k]);
+        }
+        assert_int_equal(lg.standings[3].entry, 3);
+    }
+    /* The far case with the seeds the other way round: still by margin. */
+    e[0].seed = 1;
+    e[2].seed = 3;
+    memset(p, 0, sizeof p);
+    for (int k = 0; k < 3; k++)
+        SET(k, 3, base + noise[2][k]);
+#undef SET
+    assert_int_equal(tow_league_rank(&lg, e), 0);
+    assert_int_equal(lg.standings[0].entry, 2);
+    /* And the near case follows the seeds: A first now. */
+    memset(p, 0, sizeof p);
+    for (int k = 0; k < 3; k++) {
+        p[k * N + 3] = base + noise[0][k];
+        p[3 * N + k] = -(base + noise[0][k]);
+    }
+    assert_int_equal(tow_league_rank(&lg, e), 0);   /* it frees the last standings */
+    assert_int_equal(lg.standings[0].entry, 0);
+    assert_int_equal(lg.standings[1].entry, 1);
+    assert_int_equal(lg.standings[2].entry, 2);
+    free(lg.standings);
+}
+
 static void test_league_run_synthetic(void **state)
 {
     (void)state;
@@ -912,6 +971,7 @@ int main(void)
         cmocka_unit_test(test_splitmix64_reference),
         cmocka_unit_test(test_seeding_methods),
         cmocka_unit_test(test_league_standings),
+        cmocka_unit_test(test_league_margin_band),
         cmocka_unit_test(test_league_run_synthetic),
         cmocka_unit_test(test_ids),
         cmocka_unit_test(test_report_escaping_and_json),
