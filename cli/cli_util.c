@@ -35,6 +35,15 @@ int cli_long(const char *cmd, const char *opt, const char *text, long lo, long h
     return 0;
 }
 
+int cli_int(const char *cmd, const char *opt, const char *text, int lo, int hi, int *out)
+{
+    long v;
+    if (cli_long(cmd, opt, text, lo, hi, &v))
+        return -1;
+    *out = (int)v;
+    return 0;
+}
+
 int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
              const char *second, int *out)
 {

@@ -14,6 +14,9 @@ int cli_double(const char *cmd, const char *opt, const char *text, double *out);
 /* Parse an integer in [lo, hi]; same contract. */
 int cli_long(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
 
+/* The same for an int option value: *out is set only when text is good. */
+int cli_int(const char *cmd, const char *opt, const char *text, int lo, int hi, int *out);
+
 /* A value that is one of two words (on|off, left|right): *out = 1 for
  * the first. On anything else print "tow CMD: --side takes left or right,
  * found 'x'" and return -1. */

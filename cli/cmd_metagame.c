@@ -75,7 +75,6 @@ static int parse(int argc, char **argv, metagame_args *a)
     opts[n++] = (struct option){"help", no_argument, NULL, OPT_HELP};
     opts[n] = (struct option){NULL, 0, NULL, 0};
     int c, idx;
-    long v;
     cli_getopt_reset();
     while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
         int handled = design_common_option("metagame", c, optarg, argc, argv, &a->c);
@@ -86,9 +85,8 @@ static int parse(int argc, char **argv, metagame_args *a)
         switch (c) {
         case 'h': case OPT_HELP: usage(stdout); return 1;
         case OPT_ROUNDS:
-            if (cli_long("metagame", "--rounds", optarg, 1, 1000, &v))
+            if (cli_int("metagame", "--rounds", optarg, 1, 1000, &a->rounds))
                 return -1;
-            a->rounds = (int)v;
             break;
         case OPT_MODE:
             if (tow_metagame_mode_parse(optarg, &a->mode) != 0) {

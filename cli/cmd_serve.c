@@ -85,11 +85,7 @@ static int serve_option(int c, const char *v, tow_server_options *o)
     case 'P': o->publish_dir = v; break;
     case 'R': o->rules_path = v; break;
     case 'H': o->house_path = v; break;
-    case 'p':
-        if (cli_long("serve", "--port", v, 0, 65535, &n))
-            return -1;
-        o->port = (int)n;
-        break;
+    case 'p': return cli_int("serve", "--port", v, 0, 65535, &o->port) ? -1 : 1;
     case 'd':
         if (tow_deadline_parse(v, &o->deadline, err, sizeof err) != 0) {
             fprintf(stderr, PROG ": --deadline %s\n", err);
@@ -102,41 +98,15 @@ static int serve_option(int c, const char *v, tow_server_options *o)
             return -1;
         o->max_body_bytes = n;
         break;
-    case 'c':
-        if (cli_long("serve", "--connections", v, 1, 100000, &n))
-            return -1;
-        o->max_connections = (int)n;
-        break;
-    case 'a':
-        if (cli_long("serve", "--rate", v, 1, 1000000, &n))
-            return -1;
-        o->rate_per_minute = (int)n;
-        break;
-    case 't':
-        if (cli_long("serve", "--timeout", v, 1, 86400, &n))
-            return -1;
-        o->idle_timeout_s = (int)n;
-        break;
+    case 'c': return cli_int("serve", "--connections", v, 1, 100000, &o->max_connections) ? -1 : 1;
+    case 'a': return cli_int("serve", "--rate", v, 1, 1000000, &o->rate_per_minute) ? -1 : 1;
+    case 't': return cli_int("serve", "--timeout", v, 1, 86400, &o->idle_timeout_s) ? -1 : 1;
     case 'T':
-        if (cli_long("serve", "--request-timeout", v, 1, 86400, &n))
-            return -1;
-        o->request_timeout_s = (int)n;
-        break;
-    case 'j':
-        if (cli_long("serve", "--jobs", v, 1, 1024, &n))
-            return -1;
-        o->threads = (int)n;
-        break;
-    case 'I':
-        if (cli_long("serve", "--per-ip", v, 1, 100000, &n))
-            return -1;
-        o->per_ip = (int)n;
-        break;
+        return cli_int("serve", "--request-timeout", v, 1, 86400, &o->request_timeout_s) ? -1 : 1;
+    case 'j': return cli_int("serve", "--jobs", v, 1, 1024, &o->threads) ? -1 : 1;
+    case 'I': return cli_int("serve", "--per-ip", v, 1, 100000, &o->per_ip) ? -1 : 1;
     case 'E':
-        if (cli_long("serve", "--header-timeout", v, 1, 86400, &n))
-            return -1;
-        o->header_timeout_s = (int)n;
-        break;
+        return cli_int("serve", "--header-timeout", v, 1, 86400, &o->header_timeout_s) ? -1 : 1;
     case 'C': o->tls_cert_path = v; break;
     case 'K': o->tls_key_path = v; break;
     case 'W': o->allow_weak_tokens = 1; break;

@@ -94,7 +94,6 @@ static int parse(int argc, char **argv, args *a)
     while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
         const char *v = optarg;
         char err[256];
-        long n;
         switch (c) {
         case 'h': usage(stdout, a->cmd); return 1;
         case 'n': a->motion = 0; break;
@@ -128,9 +127,8 @@ static int parse(int argc, char **argv, args *a)
             break;
         }
         case 'j':
-            if (cli_long(a->cmd, "--jobs", v, 1, 1024, &n))
+            if (cli_int(a->cmd, "--jobs", v, 1, 1024, &a->threads))
                 return -1;
-            a->threads = (int)n;
             break;
         default:
             cli_bad_option(a->cmd, c, argc, argv);

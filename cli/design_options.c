@@ -85,9 +85,7 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
         a->family_given = 1;
         return 1;
     case OPT_ARCHETYPES:
-        if (cli_long(cmd, "--archetypes", v, 0, 10000, &n)) return -1;
-        o->archetypes = (int)n;
-        return 1;
+        return cli_int(cmd, "--archetypes", v, 0, 10000, &o->archetypes) ? -1 : 1;
     case OPT_EVALS:
         if (cli_long(cmd, "--evals", v, 1, 100000000L, &n)) return -1;
         o->evals = n;
@@ -99,15 +97,12 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
     case OPT_PULSES: case OPT_KNOTS: case OPT_SLOTS: {
         long hi = c == OPT_PULSES ? TOW_DESIGN_PULSES_MAX : TOW_DESIGN_SHAPE_MAX;
         const char *opt = c == OPT_PULSES ? "--pulses" : c == OPT_KNOTS ? "--knots" : "--slots";
-        if (cli_long(cmd, opt, v, 1, hi, &n)) return -1;
-        o->shape = (int)n;
+        if (cli_int(cmd, opt, v, 1, hi, &o->shape)) return -1;
         a->shape_option = c == OPT_PULSES ? 'p' : c == OPT_KNOTS ? 'k' : 'g';
         return 1;
     }
     case OPT_VARIANTS:
-        if (cli_long(cmd, "--variants", v, 0, TOW_DESIGN_VARIANTS_MAX, &n)) return -1;
-        o->variants = (int)n;
-        return 1;
+        return cli_int(cmd, "--variants", v, 0, TOW_DESIGN_VARIANTS_MAX, &o->variants) ? -1 : 1;
     case OPT_GLOBAL:
         if (cli_double(cmd, "--global", v, &d)) return -1;
         if (d < 0 || d > 1) {
@@ -118,13 +113,9 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
         o->global_fraction = d;
         return 1;
     case OPT_LOCAL_STARTS:
-        if (cli_long(cmd, "--local-starts", v, 1, TOW_DESIGN_STARTS_MAX + 1, &n)) return -1;
-        o->local_starts = (int)n;
-        return 1;
+        return cli_int(cmd, "--local-starts", v, 1, TOW_DESIGN_STARTS_MAX + 1, &o->local_starts) ? -1 : 1;
     case OPT_JOBS:
-        if (cli_long(cmd, "--jobs", v, 1, 1024, &n)) return -1;
-        o->threads = (int)n;
-        return 1;
+        return cli_int(cmd, "--jobs", v, 1, 1024, &o->threads) ? -1 : 1;
     case OPT_RULES: case OPT_NAME:
         if (!*v) {
             fprintf(stderr, "tow %s: --%s needs a non-empty value\n", cmd,
