@@ -55,6 +55,22 @@ int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
     return 0;
 }
 
+int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out)
+{
+    tow_diag_list diag = {0};
+    int rc = tow_rules_load(path, out, &diag);
+    if (rc < 0 && diag.count == 1 && !diag.items[0].file) {
+        fprintf(stderr, "%s: %s\n", prog, diag.items[0].message);   /* no default file */
+    } else if (rc < 0) {
+        fprintf(stderr, "%s: the rules file cannot be used:\n", prog);
+        tow_diag_print(&diag, stderr);
+    }
+    tow_diag_free(&diag);
+    if (rc < 0)
+        tow_rules_free(out);
+    return rc;
+}
+
 void cli_getopt_reset(void)
 {
     opterr = 0;

@@ -1,9 +1,11 @@
-/* cli_util.h - small helpers shared by the subcommands: option values and
- * option errors. (Loading muscles is the entry pipeline's, entry/.) */
+/* cli_util.h - small helpers shared by the subcommands: option values,
+ * option errors and the rules file. (Loading muscles is the entry
+ * pipeline's, entry/; a check's text is tow_check_report_text's.) */
 #ifndef TOW_CLI_UTIL_H
 #define TOW_CLI_UTIL_H
 
 #include "tow.h"
+#include "tow_rules.h"
 
 #include <stddef.h>
 
@@ -37,5 +39,10 @@ void cli_bad_option(const char *cmd, int c, int argc, char **argv);
  * leaving out the option `drop` and its value (--jobs N or --jobs=N; NULL
  * drops nothing). Truncated to size. */
 void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop);
+
+/* tow_rules_load (--rules FILE, or the default rules file when path is NULL)
+ * with its errors printed to stderr, prefixed with prog. 0, or -1 (out is
+ * then freed already). */
+int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out);
 
 #endif

@@ -5,8 +5,7 @@
  * Text output explains every verdict with the entry's numbers and source
  * lines; --json gives the same as data. Exit 0 when every entry is legal,
  * 1 when any breaks a rule, 2 when a file cannot be read or the call is
- * wrong. Also home of the rules loading shared with the other commands. */
-#include "check_report.h"
+ * wrong. */
 #include "commands.h"
 #include "cli_util.h"
 #include "tow_entry.h"
@@ -14,27 +13,6 @@
 #include <getopt.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* ---- Rules ------------------------------------------------------------------ */
-
-int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out)
-{
-    tow_diag_list diag = {0};
-    int rc = tow_rules_load(path, out, &diag);
-    if (rc < 0 && diag.count == 1 && !diag.items[0].file) {
-        fprintf(stderr, "%s: %s\n", prog, diag.items[0].message);   /* no default file */
-    } else if (rc < 0) {
-        fprintf(stderr, "%s: the rules file cannot be used:\n", prog);
-        tow_diag_print(&diag, stderr);
-    }
-    tow_diag_free(&diag);
-    return rc;
-}
-
-void tow_cli_print_report(FILE *out, const tow_check_report *r, int detailed)
-{
-    tow_check_report_text(out, r, detailed);
-}
 
 /* ---- The command ----------------------------------------------------------------------- */
 
@@ -92,10 +70,8 @@ int cmd_check(int argc, char **argv)
     }
 
     tow_rules rules;
-    if (tow_cli_load_rules("tow check", rules_path, &rules) < 0) {
-        tow_rules_free(&rules);
+    if (tow_cli_load_rules("tow check", rules_path, &rules) < 0)
         return 2;
-    }
     tow_check_run run;
     tow_diag_list diag = {0};
     const char *bad;

@@ -5,7 +5,6 @@
  * muscle, the opponents, the study with its matches through the match
  * seam, the pages, the PDF) is one library call, tow_entry_report_run
  * (report/entry_run.c), which `tow serve` and the editor can call too. */
-#include "check_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_report.h"
@@ -98,7 +97,7 @@ static void print_result(const report_args *a, const tow_entry_report_result *r)
     if (!tow_parallel_is_root())
         return;
     if (!r->entry.built) {
-        tow_cli_print_report(stderr, &r->entry.report, 0);
+        tow_check_report_text(stderr, &r->entry.report, 0);
         tow_diag_print(&r->diag, stderr);
         tow_print_line(stderr, "tow report: '%s' cannot be simulated, so there is nothing to "
                                "report beyond the check above", a->entry);
@@ -107,7 +106,7 @@ static void print_result(const report_args *a, const tow_entry_report_result *r)
     tow_print_line(stdout, "'%s': %s: %s", a->entry, r->entry.model.name,
                    r->entry.report.valid ? "legal" : "ILLEGAL");      /* names cleaned */
     if (!r->entry.report.valid)
-        tow_cli_print_report(stdout, &r->entry.report, 0);
+        tow_check_report_text(stdout, &r->entry.report, 0);
     for (int k = 0; k < r->study.match_count; k++) {
         const tow_study_match *m = &r->study.matches[k];
         char mm[32], result[96];

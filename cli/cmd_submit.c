@@ -8,7 +8,6 @@
  * kept as NAME.msl.~N~. The SHA-256 printed lets student and instructor
  * compare what was stored. Exit 0 stored (or unchanged), 1 refused (breaks
  * a rule), 2 unreadable or a wrong call or a failed write. */
-#include "check_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_entry.h"
@@ -119,10 +118,8 @@ int cmd_submit(int argc, char **argv)
         return 2;
     }
     tow_rules rules;
-    if (tow_cli_load_rules(PROG, rules_path, &rules) < 0) {
-        tow_rules_free(&rules);
+    if (tow_cli_load_rules(PROG, rules_path, &rules) < 0)
         return 2;
-    }
     /* The pipeline reads the file once; e.text is what is judged and stored
      * (for FILE.msl:NAME, the muscle NAME written as a file of its own). */
     tow_entry e;
@@ -159,7 +156,7 @@ int cmd_submit(int argc, char **argv)
         if (print_json(&e, outcome, stored ? &res : NULL) < 0 && status == 0)
             status = 2;
     } else {
-        tow_cli_print_report(stdout, &e.report, !stored);
+        tow_check_report_text(stdout, &e.report, !stored);
         /* names are the student's: every line cleaned, file names quoted */
         if (stored && e.written_out)
             tow_print_line(stdout, "'%s' stored as a file of its own: the muscle alone, with "

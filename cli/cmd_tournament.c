@@ -6,7 +6,6 @@
  * bracket.txt (also printed), matches/ *.mot and index.html, written
  * atomically inside --out, an earlier run's files removed only when that
  * run made them). `tow serve` publishes through the same call. */
-#include "check_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_bracket.h"
@@ -167,10 +166,8 @@ static int run(int argc, char **argv, int league)
 
     /* The rules: an unreadable rules file stops everything (never "no rules"). */
     tow_rules rules;
-    if (tow_cli_load_rules(prog, a.rules, &rules) != 0) {
-        tow_rules_free(&rules);
+    if (tow_cli_load_rules(prog, a.rules, &rules) != 0)
         return 1;
-    }
     tow_competition_options opt = {league, a.dir, a.out, &rules, a.house, a.seeding,
                                    a.threads, a.motion, stderr, prog, command,
                                    a.draw_seed_given, a.draw_seed};

@@ -1,7 +1,6 @@
 /* design_options.c - see design_options.h. */
 #include "design_options.h"
 
-#include "check_report.h"
 #include "cli_util.h"
 
 #include <stdlib.h>
