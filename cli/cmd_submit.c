@@ -1,11 +1,10 @@
 /* cmd_submit.c - `tow submit ENTRY.msl --to DIR [--as NAME]`: the student's way in.
  *
- * The entry is read once into memory (FILE.msl:MUSCLE: that muscle written
- * as a file of its own, tow_entry_load_alone); those very bytes are judged
- * by the entry pipeline (entry/: the verdict `tow check` and the tournament give)
- * and, when legal, stored by the submission store (entry/store.c, which
- * `tow serve` uses too): atomic, and an earlier submission of the same name
- * kept as NAME.msl.~N~. The SHA-256 printed lets student and instructor
+ * Options and printing only: entry/'s tow_submit reads the entry once
+ * (FILE.msl:MUSCLE: that muscle written as a file of its own), judges those
+ * very bytes as `tow check` and the tournament do and, when legal, stores
+ * them as `tow serve` does (atomic; an earlier submission of the same name
+ * kept as NAME.msl.~N~). The SHA-256 printed lets student and instructor
  * compare what was stored. Exit 0 stored (or unchanged), 1 refused (breaks
  * a rule), 2 unreadable or a wrong call or a failed write. */
 #include "cli_util.h"
@@ -13,13 +12,9 @@
 #include "tow_entry.h"
 
 #include <getopt.h>
-#include <stdlib.h>
-#include <string.h>
 #include <sys/stat.h>
 
 #define PROG "tow submit"
-
-/* ---- The command ---------------------------------------------------------------------------------- */
 
 static void usage(FILE *out)
 {
@@ -42,11 +37,13 @@ static void usage(FILE *out)
             "is 0.\n");
 }
 
-static int print_json(const tow_entry *e, const char *status, const tow_store_result *res)
+static int print_json(const tow_submission *s)
 {
+    const tow_entry *e = &s->entry;
+    const tow_store_result *res = s->status == 0 ? &s->stored : NULL;
     json_t *o = json_object();
     int bad = !o;
-    bad = bad || json_object_set_new(o, "status", json_string(status));
+    bad = bad || json_object_set_new(o, "status", json_string(s->outcome));
     if (res) {
         bad = bad || json_object_set_new(o, "stored", json_string(res->path));
         bad = bad || json_object_set_new(o, "bytes", json_integer(e->bytes));
@@ -62,6 +59,45 @@ static int print_json(const tow_entry *e, const char *status, const tow_store_re
     if (!bad)
         fputc('\n', stdout);
     return bad ? -1 : 0;
+}
+
+/* The submission name: --as NAME, or the entry file's own. 0, or -1 after saying why. */
+static int submission_name(const char *as, const char *entry, char *name, size_t size)
+{
+    if (as && !tow_store_name_valid(as)) {
+        tow_print_line(stderr, PROG ": --as '%s': a name has 1 to %d letters, digits, '_', '-' "
+                               "and '.' (not first)", as, TOW_STORE_NAME_MAX);
+        return -1;
+    }
+    if (as)
+        snprintf(name, size, "%s", as);
+    else if (tow_store_name_from_file(entry, name, size) != 0) {
+        tow_print_line(stderr, PROG ": '%s': the file name gives no submission name (1 to %d "
+                               "characters); use --as NAME", entry, TOW_STORE_NAME_MAX);
+        return -1;
+    }
+    return 0;
+}
+
+/* The outcome as text; names are the student's: every line cleaned, file names quoted. */
+static void print_text(const tow_submission *s, const char *entry)
+{
+    const tow_entry *e = &s->entry;
+    int stored = s->status == 0;
+    tow_check_report_text(stdout, &e->report, !stored);
+    if (stored && e->written_out)
+        tow_print_line(stdout, "'%s' stored as a file of its own: the muscle alone, with "
+                               "what it inherits from defaultmuscle written out", e->spec);
+    if (stored && s->stored.unchanged)
+        tow_print_line(stdout, "already stored, unchanged: '%s' (%ld bytes, sha256 %s)",
+                       s->stored.path, e->bytes, e->sha256);
+    else if (stored)
+        tow_print_line(stdout, "stored '%s' (%ld bytes, sha256 %s)", s->stored.path, e->bytes,
+                       e->sha256);
+    if (stored && s->stored.backup[0])
+        tow_print_line(stdout, "previous submission kept as '%s'", s->stored.backup);
+    if (!stored)
+        tow_print_line(stdout, "'%s': nothing stored", entry);
 }
 
 int cmd_submit(int argc, char **argv)
@@ -98,18 +134,8 @@ int cmd_submit(int argc, char **argv)
     }
     const char *entry = argv[optind];
     char name[TOW_STORE_NAME_MAX + 1];
-    if (as && !tow_store_name_valid(as)) {
-        tow_print_line(stderr, PROG ": --as '%s': a name has 1 to %d letters, digits, '_', '-' "
-                               "and '.' (not first)", as, TOW_STORE_NAME_MAX);
+    if (submission_name(as, entry, name, sizeof name) < 0)
         return 2;
-    }
-    if (as)
-        snprintf(name, sizeof name, "%s", as);
-    else if (tow_store_name_from_file(entry, name, sizeof name) != 0) {
-        tow_print_line(stderr, PROG ": '%s': the file name gives no submission name (1 to %d "
-                               "characters); use --as NAME", entry, TOW_STORE_NAME_MAX);
-        return 2;
-    }
     struct stat st;
     if (stat(to, &st) < 0 || !S_ISDIR(st.st_mode)) {
         /* not created here: a mistyped path must not become a stray folder */
@@ -120,61 +146,23 @@ int cmd_submit(int argc, char **argv)
     tow_rules rules;
     if (tow_cli_load_rules(PROG, rules_path, &rules) < 0)
         return 2;
-    /* The pipeline reads the file once; e.text is what is judged and stored
-     * (for FILE.msl:NAME, the muscle NAME written as a file of its own). */
-    tow_entry e;
-    tow_entry_options opt = {&rules};
-    char stored_name[TOW_STORE_NAME_MAX + 8];
-    snprintf(stored_name, sizeof stored_name, "%s.msl", name);
-    if (tow_entry_load_alone(entry, stored_name, &opt, &e) < 0) {
-        fprintf(stderr, PROG ": out of memory\n");
-        tow_entry_free(&e);
-        tow_rules_free(&rules);
-        return 2;
-    }
-    int status = 0;
-    const char *outcome = "stored";
-    tow_store_result res;
-    memset(&res, 0, sizeof res);
+    tow_submission s;
     tow_diag_list diag = {0};
-    if (e.report.read_failed) {
-        status = 2;
-        outcome = "unreadable";
-    } else if (!e.report.valid) {
-        status = 1;
-        outcome = "refused";
-    } else if (tow_store_submission(to, name, e.text, e.bytes, &res, &diag) < 0) {
-        tow_diag_print(&diag, stderr);
-        status = 2;
-        outcome = "failed";
-    } else if (res.unchanged) {
-        outcome = "unchanged";
-    }
-    tow_diag_free(&diag);
-    int stored = status == 0;
-    if (json) {
-        if (print_json(&e, outcome, stored ? &res : NULL) < 0 && status == 0)
-            status = 2;
+    int status = 2;
+    if (tow_submit(entry, to, name, &rules, &s, &diag) < 0) {
+        fprintf(stderr, PROG ": out of memory\n");
     } else {
-        tow_check_report_text(stdout, &e.report, !stored);
-        /* names are the student's: every line cleaned, file names quoted */
-        if (stored && e.written_out)
-            tow_print_line(stdout, "'%s' stored as a file of its own: the muscle alone, with "
-                                   "what it inherits from defaultmuscle written out", e.spec);
-        if (stored && res.unchanged)
-            tow_print_line(stdout, "already stored, unchanged: '%s' (%ld bytes, sha256 %s)",
-                           res.path, e.bytes, e.sha256);
-        else if (stored)
-            tow_print_line(stdout, "stored '%s' (%ld bytes, sha256 %s)", res.path, e.bytes,
-                           e.sha256);
-        if (stored && res.backup[0])
-            tow_print_line(stdout, "previous submission kept as '%s'", res.backup);
-        if (status == 1 || status == 2)
-            tow_print_line(stdout, "'%s': nothing stored", entry);
+        tow_diag_print(&diag, stderr);      /* why the store failed */
+        status = s.status;
+        if (!json)
+            print_text(&s, entry);
+        else if (print_json(&s) < 0 && status == 0)
+            status = 2;
     }
     if (fflush(stdout) != 0 && status == 0)
         status = 2;
-    tow_entry_free(&e);
+    tow_diag_free(&diag);
+    tow_submission_free(&s);
     tow_rules_free(&rules);
     return status;
 }

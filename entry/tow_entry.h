@@ -265,6 +265,27 @@ typedef struct {
 int tow_store_submission(const char *dir, const char *name, const char *text, long length,
                          tow_store_result *out, tow_diag_list *diag);
 
+/* What `tow submit` did with one entry (tow_submit). */
+typedef struct {
+    tow_entry entry;            /* the entry as judged: its verdict, text, bytes and SHA-256
+                                   (owned: tow_submission_free) */
+    tow_store_result stored;    /* where it went; meaningful when status is 0 */
+    const char *outcome;        /* "stored", "unchanged", "refused" (breaks a rule),
+                                   "unreadable" or "failed" (the store failed); static text */
+    int status;                 /* the exit status it means: 0 stored or already stored
+                                   unchanged, 1 refused, 2 unreadable or failed */
+} tow_submission;
+
+/* Submit the entry at spec ("FILE" or "FILE.msl:MUSCLE") to the store
+ * folder dir under name (tow_store_name_valid): read once and judged by
+ * rules as the file NAME.msl (tow_entry_load_alone: for FILE.msl:MUSCLE,
+ * the muscle written as a file of its own), and only when legal stored
+ * (tow_store_submission, whose failure reasons go to diag). Always fills
+ * out (free it with tow_submission_free). 0, or -1 when memory ran out. */
+int tow_submit(const char *spec, const char *dir, const char *name, const tow_rules *rules,
+               tow_submission *out, tow_diag_list *diag);
+void tow_submission_free(tow_submission *s);
+
 /* ---- Reading the store: the only code that knows its file names ---- */
 
 #define TOW_STORE_CURRENT 0     /* the version number of the current entry */
