@@ -55,6 +55,12 @@ int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
     return 0;
 }
 
+void cli_diag(tow_diag_list *diag)
+{
+    tow_diag_print(diag, stderr);
+    tow_diag_free(diag);
+}
+
 int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out)
 {
     tow_diag_list diag = {0};

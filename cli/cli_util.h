@@ -40,6 +40,9 @@ void cli_bad_option(const char *cmd, int c, int argc, char **argv);
  * drops nothing). Truncated to size. */
 void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop);
 
+/* Print diag's messages on stderr and empty it. */
+void cli_diag(tow_diag_list *diag);
+
 /* tow_rules_load (--rules FILE, or the default rules file when path is NULL)
  * with its errors printed to stderr, prefixed with prog. 0, or -1 (out is
  * then freed already). */

@@ -76,8 +76,7 @@ int cmd_check(int argc, char **argv)
     tow_diag_list diag = {0};
     const char *bad;
     int rc = tow_check_run_args(&run, argv + optind, argc - optind, &rules, &bad, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (rc == TOW_CHECK_RUN_MEMORY)
         fprintf(stderr, "tow check: out of memory\n");
     else if (rc == TOW_CHECK_RUN_EMPTY)

@@ -102,8 +102,7 @@ static int load_start(const char *path, const tow_design_job *job, tow_design_po
     tow_diag_list diag = {0};
     char why[256];
     int moved = tow_design_job_start_point(job, path, p, why, sizeof why, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (moved == -1)
         fprintf(stderr, "tow design: --start %s must load as exactly one muscle\n", path);
     else if (moved == -2)
@@ -127,8 +126,7 @@ static int search(const design_args *a, tow_design_job *job, tow_design_outcome 
     int run = tow_design_job_run(job, oc, &diag);
     if (!a->c.quiet && ps.tty)
         fputc('\n', stderr);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (run == TOW_DESIGN_RUN_MEMORY)
         fprintf(stderr, "tow design: out of memory\n");
     return run == 0 ? 0 : run == TOW_DESIGN_RUN_FAILED ? 1 : 2;
@@ -143,8 +141,7 @@ static int write_entry(const design_args *a, const char *text, const tow_rules *
     char kept[4400] = "";
     int rc = tow_write_file(a->out, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept,
                             NULL, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (rc != 0)
         return 2;
     if (kept[0])

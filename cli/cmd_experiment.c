@@ -60,8 +60,7 @@ static tow_outdir *open_out(const char *cmd, const char *path)
         return NULL;
     tow_diag_list diag = {0};
     tow_outdir *d = tow_outdir_open(path, 1, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     return d;
 }
 
@@ -72,8 +71,7 @@ static int out_write(tow_outdir *d, const char *name, const char *text)
     int rc = text ? tow_outdir_write(d, name, text, strlen(text), &diag) : -1;
     if (!text)
         fprintf(stderr, "%s/%s: out of memory\n", tow_outdir_path(d), name);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     return rc;
 }
 
@@ -82,8 +80,7 @@ static int out_finish(tow_outdir *d)
 {
     tow_diag_list diag = {0};
     int rc = tow_outdir_finish(d, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     return rc;
 }
 
@@ -240,13 +237,6 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
     return 0;
 }
 
-/* Print diag (and empty it). */
-static void flush(tow_diag_list *diag)
-{
-    tow_diag_print(diag, stderr);
-    tow_diag_free(diag);
-}
-
 /* Run every ratio, writing each one's .mot file as it comes. 0 or the exit status. */
 static int run_each(const char *cmd, tow_ratio_study *st, tow_outdir *out)
 {
@@ -254,7 +244,7 @@ static int run_each(const char *cmd, tow_ratio_study *st, tow_outdir *out)
     while (st->done < st->opt.ratio_count) {
         int i = st->done;
         if (tow_ratio_study_run_next(st, &diag)) {
-            flush(&diag);
+            cli_diag(&diag);
             fprintf(stderr, "tow %s: the run at lsT/l0 = %g failed\n", cmd, st->opt.ratios[i]);
             return 1;
         }
@@ -279,7 +269,7 @@ static int run_ratios(const char *cmd, int argc, char **argv)
     tow_ratio_study st;
     tow_diag_list diag = {0};
     rc = tow_ratio_study_init(&st, &a.study, &diag);
-    flush(&diag);
+    cli_diag(&diag);
     tow_outdir *out = rc ? NULL : open_out(cmd, a.out_dir);
     int status = out ? run_each(cmd, &st, out) : 2;
     char name[256];
@@ -441,14 +431,14 @@ int cmd_sweep(int argc, char **argv)
     tow_sweep_study st;
     tow_diag_list diag = {0};
     rc = tow_sweep_study_init(&st, &a.study, &diag);
-    flush(&diag);
+    cli_diag(&diag);
     if (rc == TOW_SWEEP_STUDY_NO_RULES)
         fprintf(stderr, "tow sweep: cannot find the shipped rules.txt; give one with --rules "
                         "FILE or set TOW_DATA_DIR\n");
     tow_outdir *out = rc ? NULL : open_out("sweep", a.out_dir);
     int status = out ? 0 : 2;
     if (status == 0 && tow_sweep_study_run(&st, &diag)) {
-        flush(&diag);
+        cli_diag(&diag);
         status = 3;     /* a match failed: exit 1, the folder left as it is */
     }
     tow_diag_free(&diag);

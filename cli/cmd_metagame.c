@@ -153,8 +153,7 @@ static int write_folder(const metagame_args *a, const tow_metagame_result *res,
         return 0;
     tow_diag_list diag = {0};
     int rc = tow_metagame_write(a->out, a->plot, a->mode, &a->c.job, res, pop, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (rc == 0)
         printf("wrote %s/ (%d rounds in %.1f s)\n", a->out, res->round_count,
                tow_design_now_s() - t0);
@@ -187,8 +186,7 @@ int cmd_metagame(int argc, char **argv)
     double t0 = tow_design_now_s();
     tow_diag_list diag = {0};
     int run = tow_metagame_run(&job.train, &job.problem, &mo, on_round, &rp, &res, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     status = run == 0 ? 0 : 1;
     /* Under tow-mpi rank 0 alone writes the folder (see cmd_design.c). */
     if (tow_parallel_is_root() && write_folder(&a, &res, &job.train, t0) != 0)

@@ -165,8 +165,7 @@ int cmd_simulate(int argc, char **argv)
     tow_diag_list diag = {0};
     tow_simulation run;
     int status = tow_simulation_load(&run, &a.run, &diag) ? 2 : 0;
-    tow_diag_print(&diag, stderr); /* the errors, or the warnings */
-    tow_diag_free(&diag);
+    cli_diag(&diag); /* the errors, or the warnings */
     if (status == 0 && tow_simulation_run(&run, &diag)) {
         tow_diag_print(&diag, stderr);
         status = 1;

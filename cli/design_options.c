@@ -168,8 +168,7 @@ int design_setup(const char *cmd, const design_common *a, tow_rules *rules, tow_
         return 2;
     tow_diag_list diag = {0};
     int rc = tow_design_job_init(job, &a->job, rules, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (rc == TOW_DESIGN_JOB_NO_OPPONENT)
         fprintf(stderr, "tow %s: no legal opponent to design against (give --against)\n", cmd);
     else if (rc == TOW_DESIGN_JOB_NO_VALIDATE)
