@@ -15,40 +15,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #define MAX_RATIOS TOW_RATIO_STUDY_MAX
 
 /* ---- Shared pieces ------------------------------------------------------- */
-
-/* mkdir -p: the output folder and its parents. */
-static int make_dirs(const char *cmd, const char *path)
-{
-    char buf[4096];
-    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
-        fprintf(stderr, "tow %s: --out path too long\n", cmd);
-        return -1;
-    }
-    for (char *p = buf + 1;; p++) {
-        if (*p == '/' || !*p) {
-            char c = *p;
-            *p = '\0';
-            if (mkdir(buf, 0777) && errno != EEXIST) {
-                fprintf(stderr, "tow %s: cannot create folder %s: %s\n", cmd, buf, strerror(errno));
-                return -1;
-            }
-            *p = c;
-            if (!c)
-                break;
-        }
-    }
-    struct stat st;
-    if (stat(path, &st) || !S_ISDIR(st.st_mode)) {
-        fprintf(stderr, "tow %s: --out %s exists and is not a folder; give a folder\n", cmd, path);
-        return -1;
-    }
-    return 0;
-}
 
 /* The output folder: its parents made as needed (mkdir -p), the folder
  * itself opened once and written through (util's output folder: atomic
@@ -56,8 +26,17 @@ static int make_dirs(const char *cmd, const char *path)
  * NAME.~N~). NULL after printing why. */
 static tow_outdir *open_out(const char *cmd, const char *path)
 {
-    if (make_dirs(cmd, path))
+    char failed[4096];
+    if (tow_make_dirs(path, failed, sizeof failed)) {
+        if (errno == ENAMETOOLONG)
+            fprintf(stderr, "tow %s: --out path too long\n", cmd);
+        else if (failed[0])
+            fprintf(stderr, "tow %s: cannot create folder %s: %s\n", cmd, failed, strerror(errno));
+        else
+            fprintf(stderr, "tow %s: --out %s exists and is not a folder; give a folder\n", cmd,
+                    path);
         return NULL;
+    }
     tow_diag_list diag = {0};
     tow_outdir *d = tow_outdir_open(path, 1, &diag);
     cli_diag(&diag);

@@ -213,6 +213,38 @@ static int listed(char *const *list, int count, const char *entry)
     return 0;
 }
 
+int tow_make_dirs(const char *path, char *failed, size_t size)
+{
+    char buf[4096];
+    if (size)
+        failed[0] = '\0';
+    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    for (char *p = buf + 1;; p++) {
+        if (*p == '/' || !*p) {
+            char c = *p;
+            *p = '\0';
+            if (mkdir(buf, 0777) && errno != EEXIST) {
+                int e = errno;
+                snprintf(failed, size, "%s", buf);
+                errno = e;
+                return -1;
+            }
+            *p = c;
+            if (!c)
+                break;
+        }
+    }
+    struct stat st;
+    if (stat(path, &st) || !S_ISDIR(st.st_mode)) {
+        errno = ENOTDIR;
+        return -1;
+    }
+    return 0;
+}
+
 tow_outdir *tow_outdir_open(const char *path, int create, tow_diag_list *diag)
 {
     if (create && mkdir(path, 0777) != 0 && errno != EEXIST) {

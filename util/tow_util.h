@@ -152,6 +152,13 @@ typedef struct tow_outdir tow_outdir;
  * opened is then fixed. NULL with the reason in diag. */
 tow_outdir *tow_outdir_open(const char *path, int create, tow_diag_list *diag);
 
+/* mkdir -p: make the folder path and every missing parent (mode 0777, less
+ * the umask). 0 when path is a folder afterwards. -1 with errno:
+ * ENAMETOOLONG when path has 4096 bytes or more; the errno of a mkdir that
+ * failed, with that folder's path in failed (of size); or, when path exists
+ * and is not a folder, ENOTDIR with failed "". */
+int tow_make_dirs(const char *path, char *failed, size_t size);
+
 /* A subfolder (one name, no '/'), created when missing; refused when the
  * name is a symlink or not a folder. Its writes are in the parent's manifest
  * as "name/file". NULL with the reason in diag. */
