@@ -9,11 +9,9 @@
 #include "tow_server.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 
 #define PROG "tow roster"
 
@@ -33,34 +31,20 @@ static void usage(FILE *out)
             TOW_TOKEN_CHARS, 8 * TOW_TOKEN_BYTES, TOW_STORE_NAME_MAX);
 }
 
+/* A fresh instructor token as the new file path. 0, or -1 after saying why. */
 static int write_instructor(const char *path)
 {
-    char tok[TOW_TOKEN_CHARS + 1];
-    if (tow_token_generate(tok) != 0) {
+    tow_token_file_status st = tow_token_file_create(path);
+    if (st == TOW_TOKEN_FILE_NO_RANDOM)
         fprintf(stderr, PROG ": the system gives no randomness (getrandom: %s)\n",
                 strerror(errno));
-        return -1;
-    }
-    /* O_EXCL: an instructor's existing token is never replaced by mistake. */
-    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0600);
-    if (fd < 0) {
+    else if (st == TOW_TOKEN_FILE_OPEN)
         fprintf(stderr, PROG ": --instructor-token-file %s: %s\n", path,
                 errno == EEXIST ? "exists (remove it first to make a new token)"
                                 : strerror(errno));
-        return -1;
-    }
-    char line[TOW_TOKEN_CHARS + 2];
-    int n = snprintf(line, sizeof line, "%s\n", tok);
-    int bad = write(fd, line, (size_t)n) != n || fsync(fd) != 0;
-    bad |= close(fd) != 0;
-    memset(tok, 0, sizeof tok);
-    memset(line, 0, sizeof line);
-    if (bad) {
+    else if (st == TOW_TOKEN_FILE_WRITE)
         fprintf(stderr, PROG ": cannot write %s: %s\n", path, strerror(errno));
-        unlink(path);
-        return -1;
-    }
-    return 0;
+    return st == TOW_TOKEN_FILE_OK ? 0 : -1;
 }
 
 int cmd_roster(int argc, char **argv)

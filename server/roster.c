@@ -8,10 +8,13 @@
 #include "server_internal.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <nettle/sha2.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/random.h>
+#include <unistd.h>
 
 #define ROSTER_MAX_BYTES (4L * 1024 * 1024) /* a roster of tens of thousands of lines */
 
@@ -85,6 +88,32 @@ int tow_token_generate(char out[TOW_TOKEN_CHARS + 1])
     out[TOW_TOKEN_CHARS] = '\0';
     memset(raw, 0, sizeof raw);
     return 0;
+}
+
+tow_token_file_status tow_token_file_create(const char *path)
+{
+    char tok[TOW_TOKEN_CHARS + 1];
+    if (tow_token_generate(tok) != 0)
+        return TOW_TOKEN_FILE_NO_RANDOM;
+    /* O_EXCL: an instructor's existing token is never replaced by mistake. */
+    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0600);
+    if (fd < 0) {
+        memset(tok, 0, sizeof tok);
+        return TOW_TOKEN_FILE_OPEN;
+    }
+    char line[TOW_TOKEN_CHARS + 2];
+    int n = snprintf(line, sizeof line, "%s\n", tok);
+    int bad = write(fd, line, (size_t)n) != n || fsync(fd) != 0;
+    bad |= close(fd) != 0;
+    memset(tok, 0, sizeof tok);
+    memset(line, 0, sizeof line);
+    if (bad) {
+        int e = errno;
+        unlink(path);
+        errno = e;
+        return TOW_TOKEN_FILE_WRITE;
+    }
+    return TOW_TOKEN_FILE_OK;
 }
 
 /* ---- Reading ---- */

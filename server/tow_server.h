@@ -102,6 +102,21 @@ int tow_server_run(const tow_server_options *o);
  * randomness (never a weaker fallback). */
 int tow_token_generate(char out[TOW_TOKEN_CHARS + 1]);
 
+/* Why tow_token_file_create failed (errno says more). */
+typedef enum {
+    TOW_TOKEN_FILE_OK = 0,
+    TOW_TOKEN_FILE_NO_RANDOM,   /* the system gives no randomness (getrandom) */
+    TOW_TOKEN_FILE_OPEN,        /* path cannot be created; EEXIST: it exists already */
+    TOW_TOKEN_FILE_WRITE        /* writing or syncing it failed (the file is removed) */
+} tow_token_file_status;
+
+/* A fresh instructor token (tow_token_generate) written as the one line of a
+ * new file path, mode 600: created exclusively (an existing token is never
+ * replaced), symlinks not followed, synced; the token is wiped from memory.
+ * The file tow_serve reads with --instructor-token-file. TOW_TOKEN_FILE_OK,
+ * or why not with errno set. */
+tow_token_file_status tow_token_file_create(const char *path);
+
 /* Parse an ISO-8601 date and time: YYYY-MM-DDTHH:MM[:SS] (or a space for
  * T) followed by Z, +HH:MM, -HH:MM, +HHMM or nothing (local time). 0, or
  * -1 with what to write instead in err. */
