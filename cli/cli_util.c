@@ -44,6 +44,16 @@ int cli_int(const char *cmd, const char *opt, const char *text, int lo, int hi, 
     return 0;
 }
 
+int cli_text(const char *cmd, const char *opt, const char *v, const char **out)
+{
+    if (!*v) {
+        fprintf(stderr, "tow %s: %s needs a non-empty value\n", cmd, opt);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
 int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
              const char *second, int *out)
 {

@@ -19,6 +19,10 @@ int cli_long(const char *cmd, const char *opt, const char *text, long lo, long h
 /* The same for an int option value: *out is set only when text is good. */
 int cli_int(const char *cmd, const char *opt, const char *text, int lo, int hi, int *out);
 
+/* A value that must not be empty (a path, a name): *out = v, or "tow CMD:
+ * --out needs a non-empty value" and -1. */
+int cli_text(const char *cmd, const char *opt, const char *v, const char **out);
+
 /* A value that is one of two words (on|off, left|right): *out = 1 for
  * the first. On anything else print "tow CMD: --side takes left or right,
  * found 'x'" and return -1. */

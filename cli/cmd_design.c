@@ -71,18 +71,16 @@ static int parse(int argc, char **argv, design_args *a)
             continue;
         switch (c) {
         case 'h': case OPT_HELP: usage(stdout); return 1;
-        case OPT_START: case OPT_OUT: case OPT_PLOT:
-            if (!*optarg) {
-                fprintf(stderr, "tow design: --%s needs a non-empty value\n", opts[idx].name);
+        case OPT_START: case OPT_OUT: case OPT_PLOT: {
+            char opt[16];
+            snprintf(opt, sizeof opt, "--%s", opts[idx].name);
+            if (cli_text("design", opt, optarg,
+                         c == OPT_START ? &a->start : c == OPT_OUT ? &a->out : &a->plot))
                 return -1;
-            }
-            if (c == OPT_START) a->start = optarg;
-            else if (c == OPT_OUT) a->out = optarg;
-            else {
+            if (c == OPT_PLOT)
                 plot_strip_extension(optarg); /* --plot fig.png: fig.png and fig.svg */
-                a->plot = optarg;
-            }
             break;
+        }
         default:
             cli_bad_option("design", c, argc, argv);
             return -1;

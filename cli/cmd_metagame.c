@@ -98,11 +98,8 @@ static int parse(int argc, char **argv, metagame_args *a)
         case OPT_COLD: a->warm_start = 0; break;
         case OPT_NO_PLOT: a->plot = 0; break;
         case OPT_OUT:
-            if (!*optarg) {
-                fprintf(stderr, "tow metagame: --out needs a non-empty value\n");
+            if (cli_text("metagame", "--out", optarg, &a->out))
                 return -1;
-            }
-            a->out = optarg;
             break;
         default:
             cli_bad_option("metagame", c, argc, argv);

@@ -97,14 +97,9 @@ static int parse(int argc, char **argv, args *a)
         case 'h': usage(stdout, a->cmd); return 1;
         case 'n': a->motion = 0; break;
         case 'o': case 'r': case 'H':
-            if (!*v) {
-                fprintf(stderr, "tow %s: %s needs a non-empty value\n", a->cmd,
-                        c == 'o' ? "--out" : c == 'r' ? "--rules" : "--house");
+            if (cli_text(a->cmd, c == 'o' ? "--out" : c == 'r' ? "--rules" : "--house", v,
+                         c == 'o' ? &a->out : c == 'r' ? &a->rules : &a->house))
                 return -1;
-            }
-            if (c == 'o') a->out = v;
-            else if (c == 'r') a->rules = v;
-            else a->house = v;
             break;
         case 's':
             if (tow_bracket_seeding_parse(v, &a->seeding, err, sizeof err) != 0) {

@@ -115,15 +115,11 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
         return cli_int(cmd, "--local-starts", v, 1, TOW_DESIGN_STARTS_MAX + 1, &o->local_starts) ? -1 : 1;
     case OPT_JOBS:
         return cli_int(cmd, "--jobs", v, 1, 1024, &o->threads) ? -1 : 1;
-    case OPT_RULES: case OPT_NAME:
-        if (!*v) {
-            fprintf(stderr, "tow %s: --%s needs a non-empty value\n", cmd,
-                    c == OPT_RULES ? "rules" : "name");
-            return -1;
-        }
-        if (c == OPT_RULES) a->rules = o->rules_path = v;
-        else o->name = v;
-        return 1;
+    case OPT_RULES:
+        a->rules = v;
+        return cli_text(cmd, "--rules", v, &o->rules_path) ? -1 : 1;
+    case OPT_NAME:
+        return cli_text(cmd, "--name", v, &o->name) ? -1 : 1;
     case OPT_JSON:  a->json = 1;  return 1;
     case OPT_QUIET: a->quiet = 1; return 1;
     }
