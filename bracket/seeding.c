@@ -28,6 +28,17 @@ const char *tow_bracket_seeding_name(tow_bracket_seeding_kind k)
     return "pull";
 }
 
+int tow_bracket_draw_seed_parse(const char *text, uint64_t *out)
+{
+    char *end = NULL;
+    errno = 0;
+    unsigned long long d = strtoull(text, &end, 0);
+    if (!*text || *end || errno || *text == '-' || *text == '+' || *text == ' ')
+        return -1;
+    *out = (uint64_t)d;
+    return 0;
+}
+
 int tow_bracket_seeding_parse(const char *arg, tow_bracket_seeding *out, char *err, size_t err_size)
 {
     memset(out, 0, sizeof *out);

@@ -78,6 +78,11 @@ typedef struct {
 /* Parse "pull", "random:SEED", "list:FILE" or "name". 0, or -1 with a message in err. */
 int tow_bracket_seeding_parse(const char *arg, tow_bracket_seeding *out, char *err, size_t err_size);
 
+/* Parse a draw seed (--draw-seed N): a non-negative integer below 2^64, in
+ * decimal, 0x hex or 0 octal, nothing before or after it (no sign, no
+ * space). 0, or -1 (*out untouched). */
+int tow_bracket_draw_seed_parse(const char *text, uint64_t *out);
+
 /* "pull", "random", "list", "name". */
 const char *tow_bracket_seeding_name(tow_bracket_seeding_kind k);
 

@@ -13,7 +13,6 @@
 #include "tow_entry.h"
 #include "tow_rules.h"
 
-#include <errno.h>
 #include <getopt.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -107,19 +106,14 @@ static int parse(int argc, char **argv, args *a)
                 return -1;
             }
             break;
-        case 'd': {
-            char *end = NULL;
-            errno = 0;
-            unsigned long long d = strtoull(v, &end, 0);
-            if (!*v || *end || errno || *v == '-' || *v == '+' || *v == ' ') {
+        case 'd':
+            if (tow_bracket_draw_seed_parse(v, &a->draw_seed) != 0) {
                 fprintf(stderr, "tow %s: --draw-seed wants a non-negative integer below 2^64, "
                                 "got '%s'\n", a->cmd, v);
                 return -1;
             }
             a->draw_seed_given = 1;
-            a->draw_seed = (uint64_t)d;
             break;
-        }
         case 'j':
             if (cli_int(a->cmd, "--jobs", v, 1, 1024, &a->threads))
                 return -1;
