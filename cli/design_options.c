@@ -141,15 +141,9 @@ int design_common_finish(const char *cmd, design_common *a)
             }
             a->job.family = shapes[i].family;
         }
-    /* The name becomes a keyword argument in the file: keep it one plain token. */
-    for (const char *ch = a->job.name; *ch; ch++)
-        if (!((*ch >= 'A' && *ch <= 'Z') || (*ch >= 'a' && *ch <= 'z') ||
-              (*ch >= '0' && *ch <= '9') || *ch == '_' || *ch == '-' || *ch == '.')) {
-            fprintf(stderr, "tow %s: --name may hold only letters, digits, '_', '-' and '.'\n", cmd);
-            return -1;
-        }
-    if (!strcmp(a->job.name, "defaultmuscle")) {
-        fprintf(stderr, "tow %s: --name defaultmuscle is SIMM's inherited-values muscle\n", cmd);
+    char why[96];
+    if (tow_design_name_check(a->job.name, why, sizeof why) != 0) {
+        fprintf(stderr, "tow %s: --name %s\n", cmd, why);
         return -1;
     }
     return 0;

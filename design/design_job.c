@@ -7,6 +7,21 @@
 #include <string.h>
 #include <time.h>
 
+int tow_design_name_check(const char *name, char *why, size_t why_size)
+{
+    for (const char *ch = name; *ch; ch++)
+        if (!((*ch >= 'A' && *ch <= 'Z') || (*ch >= 'a' && *ch <= 'z') ||
+              (*ch >= '0' && *ch <= '9') || *ch == '_' || *ch == '-' || *ch == '.')) {
+            snprintf(why, why_size, "may hold only letters, digits, '_', '-' and '.'");
+            return -1;
+        }
+    if (!strcmp(name, "defaultmuscle")) {
+        snprintf(why, why_size, "defaultmuscle is SIMM's inherited-values muscle");
+        return -1;
+    }
+    return 0;
+}
+
 void tow_design_job_options_default(tow_design_job_options *o)
 {
     memset(o, 0, sizeof *o);

@@ -586,6 +586,12 @@ typedef struct {
     int threads;                /* matches of one batch in parallel */
 } tow_design_job_options;
 
+/* Can name be a designed muscle's name? It becomes a keyword argument in
+ * the written file, so it is one plain token (letters, digits, '_', '-',
+ * '.'), and not "defaultmuscle" (SIMM's inherited-values muscle). 0, or -1
+ * with why ("may hold only ...") in why. */
+int tow_design_name_check(const char *name, char *why, size_t why_size);
+
 /* The defaults of `tow design`: worst case, TOW_DESIGN_EVALS_DEFAULT, seed 1,
  * the train family, all cores. */
 void tow_design_job_options_default(tow_design_job_options *o);
