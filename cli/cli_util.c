@@ -35,6 +35,25 @@ int cli_long(const char *cmd, const char *opt, const char *text, long lo, long h
     return 0;
 }
 
+int cli_int(const char *cmd, const char *opt, const char *text, int lo, int hi, int *out)
+{
+    long v;
+    if (cli_long(cmd, opt, text, lo, hi, &v))
+        return -1;
+    *out = (int)v;
+    return 0;
+}
+
+int cli_text(const char *cmd, const char *opt, const char *v, const char **out)
+{
+    if (!*v) {
+        fprintf(stderr, "tow %s: %s needs a non-empty value\n", cmd, opt);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
 int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
              const char *second, int *out)
 {
@@ -44,6 +63,28 @@ int cli_word(const char *cmd, const char *opt, const char *v, const char *first,
     }
     *out = !strcmp(v, first);
     return 0;
+}
+
+void cli_diag(tow_diag_list *diag)
+{
+    tow_diag_print(diag, stderr);
+    tow_diag_free(diag);
+}
+
+int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out)
+{
+    tow_diag_list diag = {0};
+    int rc = tow_rules_load(path, out, &diag);
+    if (rc < 0 && diag.count == 1 && !diag.items[0].file) {
+        fprintf(stderr, "%s: %s\n", prog, diag.items[0].message);   /* no default file */
+    } else if (rc < 0) {
+        fprintf(stderr, "%s: the rules file cannot be used:\n", prog);
+        tow_diag_print(&diag, stderr);
+    }
+    tow_diag_free(&diag);
+    if (rc < 0)
+        tow_rules_free(out);
+    return rc;
 }
 
 void cli_getopt_reset(void)

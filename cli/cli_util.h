@@ -1,9 +1,11 @@
-/* cli_util.h - small helpers shared by the subcommands: option values and
- * option errors. (Loading muscles is the entry pipeline's, entry/.) */
+/* cli_util.h - small helpers shared by the subcommands: option values,
+ * option errors and the rules file. (Loading muscles is the entry
+ * pipeline's, entry/; a check's text is tow_check_report_text's.) */
 #ifndef TOW_CLI_UTIL_H
 #define TOW_CLI_UTIL_H
 
 #include "tow.h"
+#include "tow_rules.h"
 
 #include <stddef.h>
 
@@ -13,6 +15,13 @@ int cli_double(const char *cmd, const char *opt, const char *text, double *out);
 
 /* Parse an integer in [lo, hi]; same contract. */
 int cli_long(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
+
+/* The same for an int option value: *out is set only when text is good. */
+int cli_int(const char *cmd, const char *opt, const char *text, int lo, int hi, int *out);
+
+/* A value that must not be empty (a path, a name): *out = v, or "tow CMD:
+ * --out needs a non-empty value" and -1. */
+int cli_text(const char *cmd, const char *opt, const char *v, const char **out);
 
 /* A value that is one of two words (on|off, left|right): *out = 1 for
  * the first. On anything else print "tow CMD: --side takes left or right,
@@ -34,5 +43,13 @@ void cli_bad_option(const char *cmd, int c, int argc, char **argv);
  * leaving out the option `drop` and its value (--jobs N or --jobs=N; NULL
  * drops nothing). Truncated to size. */
 void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop);
+
+/* Print diag's messages on stderr and empty it. */
+void cli_diag(tow_diag_list *diag);
+
+/* tow_rules_load (--rules FILE, or the default rules file when path is NULL)
+ * with its errors printed to stderr, prefixed with prog. 0, or -1 (out is
+ * then freed already). */
+int tow_cli_load_rules(const char *prog, const char *path, tow_rules *out);
 
 #endif

@@ -15,40 +15,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #define MAX_RATIOS TOW_RATIO_STUDY_MAX
 
 /* ---- Shared pieces ------------------------------------------------------- */
-
-/* mkdir -p: the output folder and its parents. */
-static int make_dirs(const char *cmd, const char *path)
-{
-    char buf[4096];
-    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
-        fprintf(stderr, "tow %s: --out path too long\n", cmd);
-        return -1;
-    }
-    for (char *p = buf + 1;; p++) {
-        if (*p == '/' || !*p) {
-            char c = *p;
-            *p = '\0';
-            if (mkdir(buf, 0777) && errno != EEXIST) {
-                fprintf(stderr, "tow %s: cannot create folder %s: %s\n", cmd, buf, strerror(errno));
-                return -1;
-            }
-            *p = c;
-            if (!c)
-                break;
-        }
-    }
-    struct stat st;
-    if (stat(path, &st) || !S_ISDIR(st.st_mode)) {
-        fprintf(stderr, "tow %s: --out %s exists and is not a folder; give a folder\n", cmd, path);
-        return -1;
-    }
-    return 0;
-}
 
 /* The output folder: its parents made as needed (mkdir -p), the folder
  * itself opened once and written through (util's output folder: atomic
@@ -56,12 +26,20 @@ static int make_dirs(const char *cmd, const char *path)
  * NAME.~N~). NULL after printing why. */
 static tow_outdir *open_out(const char *cmd, const char *path)
 {
-    if (make_dirs(cmd, path))
+    char failed[4096];
+    if (tow_make_dirs(path, failed, sizeof failed)) {
+        if (errno == ENAMETOOLONG)
+            fprintf(stderr, "tow %s: --out path too long\n", cmd);
+        else if (failed[0])
+            fprintf(stderr, "tow %s: cannot create folder %s: %s\n", cmd, failed, strerror(errno));
+        else
+            fprintf(stderr, "tow %s: --out %s exists and is not a folder; give a folder\n", cmd,
+                    path);
         return NULL;
+    }
     tow_diag_list diag = {0};
     tow_outdir *d = tow_outdir_open(path, 1, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     return d;
 }
 
@@ -72,8 +50,7 @@ static int out_write(tow_outdir *d, const char *name, const char *text)
     int rc = text ? tow_outdir_write(d, name, text, strlen(text), &diag) : -1;
     if (!text)
         fprintf(stderr, "%s/%s: out of memory\n", tow_outdir_path(d), name);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     return rc;
 }
 
@@ -82,8 +59,7 @@ static int out_finish(tow_outdir *d)
 {
     tow_diag_list diag = {0};
     int rc = tow_outdir_finish(d, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     return rc;
 }
 
@@ -240,13 +216,6 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
     return 0;
 }
 
-/* Print diag (and empty it). */
-static void flush(tow_diag_list *diag)
-{
-    tow_diag_print(diag, stderr);
-    tow_diag_free(diag);
-}
-
 /* Run every ratio, writing each one's .mot file as it comes. 0 or the exit status. */
 static int run_each(const char *cmd, tow_ratio_study *st, tow_outdir *out)
 {
@@ -254,7 +223,7 @@ static int run_each(const char *cmd, tow_ratio_study *st, tow_outdir *out)
     while (st->done < st->opt.ratio_count) {
         int i = st->done;
         if (tow_ratio_study_run_next(st, &diag)) {
-            flush(&diag);
+            cli_diag(&diag);
             fprintf(stderr, "tow %s: the run at lsT/l0 = %g failed\n", cmd, st->opt.ratios[i]);
             return 1;
         }
@@ -279,7 +248,7 @@ static int run_ratios(const char *cmd, int argc, char **argv)
     tow_ratio_study st;
     tow_diag_list diag = {0};
     rc = tow_ratio_study_init(&st, &a.study, &diag);
-    flush(&diag);
+    cli_diag(&diag);
     tow_outdir *out = rc ? NULL : open_out(cmd, a.out_dir);
     int status = out ? run_each(cmd, &st, out) : 2;
     char name[256];
@@ -441,14 +410,14 @@ int cmd_sweep(int argc, char **argv)
     tow_sweep_study st;
     tow_diag_list diag = {0};
     rc = tow_sweep_study_init(&st, &a.study, &diag);
-    flush(&diag);
+    cli_diag(&diag);
     if (rc == TOW_SWEEP_STUDY_NO_RULES)
         fprintf(stderr, "tow sweep: cannot find the shipped rules.txt; give one with --rules "
                         "FILE or set TOW_DATA_DIR\n");
     tow_outdir *out = rc ? NULL : open_out("sweep", a.out_dir);
     int status = out ? 0 : 2;
     if (status == 0 && tow_sweep_study_run(&st, &diag)) {
-        flush(&diag);
+        cli_diag(&diag);
         status = 3;     /* a match failed: exit 1, the folder left as it is */
     }
     tow_diag_free(&diag);

@@ -75,7 +75,6 @@ static int parse(int argc, char **argv, metagame_args *a)
     opts[n++] = (struct option){"help", no_argument, NULL, OPT_HELP};
     opts[n] = (struct option){NULL, 0, NULL, 0};
     int c, idx;
-    long v;
     cli_getopt_reset();
     while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
         int handled = design_common_option("metagame", c, optarg, argc, argv, &a->c);
@@ -86,9 +85,8 @@ static int parse(int argc, char **argv, metagame_args *a)
         switch (c) {
         case 'h': case OPT_HELP: usage(stdout); return 1;
         case OPT_ROUNDS:
-            if (cli_long("metagame", "--rounds", optarg, 1, 1000, &v))
+            if (cli_int("metagame", "--rounds", optarg, 1, 1000, &a->rounds))
                 return -1;
-            a->rounds = (int)v;
             break;
         case OPT_MODE:
             if (tow_metagame_mode_parse(optarg, &a->mode) != 0) {
@@ -100,11 +98,8 @@ static int parse(int argc, char **argv, metagame_args *a)
         case OPT_COLD: a->warm_start = 0; break;
         case OPT_NO_PLOT: a->plot = 0; break;
         case OPT_OUT:
-            if (!*optarg) {
-                fprintf(stderr, "tow metagame: --out needs a non-empty value\n");
+            if (cli_text("metagame", "--out", optarg, &a->out))
                 return -1;
-            }
-            a->out = optarg;
             break;
         default:
             cli_bad_option("metagame", c, argc, argv);
@@ -155,8 +150,7 @@ static int write_folder(const metagame_args *a, const tow_metagame_result *res,
         return 0;
     tow_diag_list diag = {0};
     int rc = tow_metagame_write(a->out, a->plot, a->mode, &a->c.job, res, pop, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (rc == 0)
         printf("wrote %s/ (%d rounds in %.1f s)\n", a->out, res->round_count,
                tow_design_now_s() - t0);
@@ -189,8 +183,7 @@ int cmd_metagame(int argc, char **argv)
     double t0 = tow_design_now_s();
     tow_diag_list diag = {0};
     int run = tow_metagame_run(&job.train, &job.problem, &mo, on_round, &rp, &res, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     status = run == 0 ? 0 : 1;
     /* Under tow-mpi rank 0 alone writes the folder (see cmd_design.c). */
     if (tow_parallel_is_root() && write_folder(&a, &res, &job.train, t0) != 0)

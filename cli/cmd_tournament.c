@@ -6,7 +6,6 @@
  * bracket.txt (also printed), matches/ *.mot and index.html, written
  * atomically inside --out, an earlier run's files removed only when that
  * run made them). `tow serve` publishes through the same call. */
-#include "check_report.h"
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_bracket.h"
@@ -14,7 +13,6 @@
 #include "tow_entry.h"
 #include "tow_rules.h"
 
-#include <errno.h>
 #include <getopt.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -94,19 +92,13 @@ static int parse(int argc, char **argv, args *a)
     while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
         const char *v = optarg;
         char err[256];
-        long n;
         switch (c) {
         case 'h': usage(stdout, a->cmd); return 1;
         case 'n': a->motion = 0; break;
         case 'o': case 'r': case 'H':
-            if (!*v) {
-                fprintf(stderr, "tow %s: %s needs a non-empty value\n", a->cmd,
-                        c == 'o' ? "--out" : c == 'r' ? "--rules" : "--house");
+            if (cli_text(a->cmd, c == 'o' ? "--out" : c == 'r' ? "--rules" : "--house", v,
+                         c == 'o' ? &a->out : c == 'r' ? &a->rules : &a->house))
                 return -1;
-            }
-            if (c == 'o') a->out = v;
-            else if (c == 'r') a->rules = v;
-            else a->house = v;
             break;
         case 's':
             if (tow_bracket_seeding_parse(v, &a->seeding, err, sizeof err) != 0) {
@@ -114,23 +106,17 @@ static int parse(int argc, char **argv, args *a)
                 return -1;
             }
             break;
-        case 'd': {
-            char *end = NULL;
-            errno = 0;
-            unsigned long long d = strtoull(v, &end, 0);
-            if (!*v || *end || errno || *v == '-' || *v == '+' || *v == ' ') {
+        case 'd':
+            if (tow_bracket_draw_seed_parse(v, &a->draw_seed) != 0) {
                 fprintf(stderr, "tow %s: --draw-seed wants a non-negative integer below 2^64, "
                                 "got '%s'\n", a->cmd, v);
                 return -1;
             }
             a->draw_seed_given = 1;
-            a->draw_seed = (uint64_t)d;
             break;
-        }
         case 'j':
-            if (cli_long(a->cmd, "--jobs", v, 1, 1024, &n))
+            if (cli_int(a->cmd, "--jobs", v, 1, 1024, &a->threads))
                 return -1;
-            a->threads = (int)n;
             break;
         default:
             cli_bad_option(a->cmd, c, argc, argv);
@@ -169,10 +155,8 @@ static int run(int argc, char **argv, int league)
 
     /* The rules: an unreadable rules file stops everything (never "no rules"). */
     tow_rules rules;
-    if (tow_cli_load_rules(prog, a.rules, &rules) != 0) {
-        tow_rules_free(&rules);
+    if (tow_cli_load_rules(prog, a.rules, &rules) != 0)
         return 1;
-    }
     tow_competition_options opt = {league, a.dir, a.out, &rules, a.house, a.seeding,
                                    a.threads, a.motion, stderr, prog, command,
                                    a.draw_seed_given, a.draw_seed};

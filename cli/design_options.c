@@ -1,7 +1,6 @@
 /* design_options.c - see design_options.h. */
 #include "design_options.h"
 
-#include "check_report.h"
 #include "cli_util.h"
 
 #include <stdlib.h>
@@ -85,9 +84,7 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
         a->family_given = 1;
         return 1;
     case OPT_ARCHETYPES:
-        if (cli_long(cmd, "--archetypes", v, 0, 10000, &n)) return -1;
-        o->archetypes = (int)n;
-        return 1;
+        return cli_int(cmd, "--archetypes", v, 0, 10000, &o->archetypes) ? -1 : 1;
     case OPT_EVALS:
         if (cli_long(cmd, "--evals", v, 1, 100000000L, &n)) return -1;
         o->evals = n;
@@ -99,15 +96,12 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
     case OPT_PULSES: case OPT_KNOTS: case OPT_SLOTS: {
         long hi = c == OPT_PULSES ? TOW_DESIGN_PULSES_MAX : TOW_DESIGN_SHAPE_MAX;
         const char *opt = c == OPT_PULSES ? "--pulses" : c == OPT_KNOTS ? "--knots" : "--slots";
-        if (cli_long(cmd, opt, v, 1, hi, &n)) return -1;
-        o->shape = (int)n;
+        if (cli_int(cmd, opt, v, 1, hi, &o->shape)) return -1;
         a->shape_option = c == OPT_PULSES ? 'p' : c == OPT_KNOTS ? 'k' : 'g';
         return 1;
     }
     case OPT_VARIANTS:
-        if (cli_long(cmd, "--variants", v, 0, TOW_DESIGN_VARIANTS_MAX, &n)) return -1;
-        o->variants = (int)n;
-        return 1;
+        return cli_int(cmd, "--variants", v, 0, TOW_DESIGN_VARIANTS_MAX, &o->variants) ? -1 : 1;
     case OPT_GLOBAL:
         if (cli_double(cmd, "--global", v, &d)) return -1;
         if (d < 0 || d > 1) {
@@ -118,22 +112,14 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
         o->global_fraction = d;
         return 1;
     case OPT_LOCAL_STARTS:
-        if (cli_long(cmd, "--local-starts", v, 1, TOW_DESIGN_STARTS_MAX + 1, &n)) return -1;
-        o->local_starts = (int)n;
-        return 1;
+        return cli_int(cmd, "--local-starts", v, 1, TOW_DESIGN_STARTS_MAX + 1, &o->local_starts) ? -1 : 1;
     case OPT_JOBS:
-        if (cli_long(cmd, "--jobs", v, 1, 1024, &n)) return -1;
-        o->threads = (int)n;
-        return 1;
-    case OPT_RULES: case OPT_NAME:
-        if (!*v) {
-            fprintf(stderr, "tow %s: --%s needs a non-empty value\n", cmd,
-                    c == OPT_RULES ? "rules" : "name");
-            return -1;
-        }
-        if (c == OPT_RULES) a->rules = o->rules_path = v;
-        else o->name = v;
-        return 1;
+        return cli_int(cmd, "--jobs", v, 1, 1024, &o->threads) ? -1 : 1;
+    case OPT_RULES:
+        a->rules = v;
+        return cli_text(cmd, "--rules", v, &o->rules_path) ? -1 : 1;
+    case OPT_NAME:
+        return cli_text(cmd, "--name", v, &o->name) ? -1 : 1;
     case OPT_JSON:  a->json = 1;  return 1;
     case OPT_QUIET: a->quiet = 1; return 1;
     }
@@ -155,15 +141,9 @@ int design_common_finish(const char *cmd, design_common *a)
             }
             a->job.family = shapes[i].family;
         }
-    /* The name becomes a keyword argument in the file: keep it one plain token. */
-    for (const char *ch = a->job.name; *ch; ch++)
-        if (!((*ch >= 'A' && *ch <= 'Z') || (*ch >= 'a' && *ch <= 'z') ||
-              (*ch >= '0' && *ch <= '9') || *ch == '_' || *ch == '-' || *ch == '.')) {
-            fprintf(stderr, "tow %s: --name may hold only letters, digits, '_', '-' and '.'\n", cmd);
-            return -1;
-        }
-    if (!strcmp(a->job.name, "defaultmuscle")) {
-        fprintf(stderr, "tow %s: --name defaultmuscle is SIMM's inherited-values muscle\n", cmd);
+    char why[96];
+    if (tow_design_name_check(a->job.name, why, sizeof why) != 0) {
+        fprintf(stderr, "tow %s: --name %s\n", cmd, why);
         return -1;
     }
     return 0;
@@ -178,8 +158,7 @@ int design_setup(const char *cmd, const design_common *a, tow_rules *rules, tow_
         return 2;
     tow_diag_list diag = {0};
     int rc = tow_design_job_init(job, &a->job, rules, &diag);
-    tow_diag_print(&diag, stderr);
-    tow_diag_free(&diag);
+    cli_diag(&diag);
     if (rc == TOW_DESIGN_JOB_NO_OPPONENT)
         fprintf(stderr, "tow %s: no legal opponent to design against (give --against)\n", cmd);
     else if (rc == TOW_DESIGN_JOB_NO_VALIDATE)
