@@ -41,20 +41,18 @@ static int print_json(const tow_submission *s)
 {
     const tow_entry *e = &s->entry;
     const tow_store_result *res = s->status == 0 ? &s->stored : NULL;
-    json_t *o = json_object();
-    int bad = !o;
-    bad = bad || json_object_set_new(o, "status", json_string(s->outcome));
+    tow_json b = {0};
+    json_t *o = tow_json_object(&b);
+    tow_json_set(&b, o, "status", json_string(s->outcome));
     if (res) {
-        bad = bad || json_object_set_new(o, "stored", json_string(res->path));
-        bad = bad || json_object_set_new(o, "bytes", json_integer(e->bytes));
-        bad = bad || json_object_set_new(o, "sha256", json_string(e->sha256));
-        bad = bad || json_object_set_new(o, "backup", res->backup[0]
-                                                          ? json_string(res->backup)
-                                                          : json_null());
+        tow_json_set(&b, o, "stored", json_string(res->path));
+        tow_json_set(&b, o, "bytes", json_integer(e->bytes));
+        tow_json_set(&b, o, "sha256", json_string(e->sha256));
+        tow_json_set(&b, o, "backup", res->backup[0] ? json_string(res->backup) : json_null());
     }
-    json_t *check = tow_entry_json(e);
-    bad = bad || !check || json_object_set_new(o, "check", check);
-    bad = bad || json_dumpf(o, stdout, JSON_INDENT(2)) < 0;
+    tow_json_set(&b, o, "check", tow_entry_json(e));
+    o = tow_json_finish(&b, o);
+    int bad = !o || json_dumpf(o, stdout, JSON_INDENT(2)) < 0;
     json_decref(o);
     if (!bad)
         fputc('\n', stdout);
