@@ -327,7 +327,7 @@ check_exit "--draw-seed rejects garbage" 2 "$TOW" league "$Z" --draw-seed 12x
 
 # A league of identical entries and one 3 ns trim: the copies' matches are
 # certain ties in one run (the same physics), the trim's are ties certified
-# by replays, and the trim is no better than any copy.
+# by replays, and the trim is no better than any copy: it is placed by the lot.
 L=$TMP/same
 mkdir -p "$L"
 for i in 01 02 03 04 05 06 07 08 09 10 11; do
@@ -346,7 +346,11 @@ for m in ms:
     assert (m["runs"] > 1) == trim, m
 st = {s["id"]: s for s in d["standings"]}
 assert all(s["points"] == 5.5 and s["ties"] == 11 for s in d["standings"])
-assert st["trim"]["rank"] > 1
+# Level on points and total margin within the band: the places follow the
+# seeds, which the lot drew, so the trim has exactly a copy'"'"'s chances.
+seed = {e["id"]: e["seed"] for e in d["entrants"]}
+ranked = sorted(d["standings"], key=lambda s: s["rank"])
+assert [seed[s["id"]] for s in ranked] == list(range(1, 13)), ranked
 assert [l["among"] for l in d["draw"]["lots"]] == [12]' \
   && ok "identical entries tie certainly in one run; the trim is no better than a copy" \
   || not_ok "identical entries tie certainly in one run; the trim is no better than a copy"
