@@ -114,10 +114,10 @@ static int load_start(const char *path, const tow_design_job *job, tow_design_po
 /* The search with its progress line. 0, or the exit status. */
 static int search(const design_args *a, tow_design_job *job, tow_design_outcome *oc)
 {
-    design_progress ps;
-    design_progress_init(&ps, "design");
+    tow_design_progress_line ps;
+    tow_design_progress_line_init(&ps, "design");
     if (!a->c.quiet) {
-        job->search.progress = design_on_progress;
+        job->search.progress = tow_design_progress_print;
         job->search.progress_ctx = &ps;
     }
     tow_diag_list diag = {0};
@@ -128,29 +128,6 @@ static int search(const design_args *a, tow_design_job *job, tow_design_outcome 
     if (run == TOW_DESIGN_RUN_MEMORY)
         fprintf(stderr, "tow design: out of memory\n");
     return run == 0 ? 0 : run == TOW_DESIGN_RUN_FAILED ? 1 : 2;
-}
-
-/* Write the entry (an existing --out kept as FILE.~N~) and judge the written
- * file exactly as `tow check` judges it. 0, or the exit status. */
-static int write_entry(const design_args *a, const char *text, const tow_rules *rules,
-                       tow_entry *chk)
-{
-    tow_diag_list diag = {0};
-    char kept[4400] = "";
-    int rc = tow_write_file(a->out, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept,
-                            NULL, &diag);
-    cli_diag(&diag);
-    if (rc != 0)
-        return 2;
-    if (kept[0])
-        fprintf(stderr, "tow design: the previous %s is kept as %s\n", a->out, kept);
-    tow_entry_options judge = {rules};
-    if (tow_entry_load(a->out, &judge, chk) != 0 || !chk->report.valid) {
-        fprintf(stderr, "tow design: internal error: the written entry %s does not pass the "
-                        "check (see tow check %s)\n", a->out, a->out);
-        return 1;
-    }
-    return 0;
 }
 
 /* The answer as a file, checked, plotted and reported. The exit status. */
@@ -176,7 +153,7 @@ static int report(const design_args *a, const tow_rules *rules, const tow_design
     }
     tow_entry chk;
     memset(&chk, 0, sizeof chk);
-    int status = write_entry(a, text, rules, &chk);
+    int status = tow_design_write_entry(a->out, text, rules, &chk, stderr);
     rep.check = &chk.report;
     if (status == 0 && a->plot && tow_design_plot_sensitivity(&rep, a->plot) != 0)
         status = 1;

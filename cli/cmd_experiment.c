@@ -2,66 +2,17 @@
  *   tow isometric   lab VII-C.1, force development over tendon/fiber ratios
  *   tow isokinetic  lab VII-C.2, the same with the block moving at constant speed
  *   tow sweep       one design parameter of an entry against an opponent
- * The studies are design/'s (ratio_study.c, sweep_study.c); this file
- * parses options, prints the tables and writes what the studies lay out
- * into the output folder. */
+ * The studies and their output folders are design/'s (ratio_study.c,
+ * sweep_study.c); this file parses the options and hands them over. */
 #include "cli_util.h"
 #include "commands.h"
 #include "tow_design.h"
 
-#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define MAX_RATIOS TOW_RATIO_STUDY_MAX
-
-/* ---- Shared pieces ------------------------------------------------------- */
-
-/* The output folder: its parents made as needed (mkdir -p), the folder
- * itself opened once and written through (util's output folder: atomic
- * files, no symlink followed, a manifest, a file of the user's kept as
- * NAME.~N~). NULL after printing why. */
-static tow_outdir *open_out(const char *cmd, const char *path)
-{
-    char failed[4096];
-    if (tow_make_dirs(path, failed, sizeof failed)) {
-        if (errno == ENAMETOOLONG)
-            fprintf(stderr, "tow %s: --out path too long\n", cmd);
-        else if (failed[0])
-            fprintf(stderr, "tow %s: cannot create folder %s: %s\n", cmd, failed, strerror(errno));
-        else
-            fprintf(stderr, "tow %s: --out %s exists and is not a folder; give a folder\n", cmd,
-                    path);
-        return NULL;
-    }
-    tow_diag_list diag = {0};
-    tow_outdir *d = tow_outdir_open(path, 1, &diag);
-    cli_diag(&diag);
-    return d;
-}
-
-/* Write text as name in d; messages (and backups kept) on stderr. 0 or -1. */
-static int out_write(tow_outdir *d, const char *name, const char *text)
-{
-    tow_diag_list diag = {0};
-    int rc = text ? tow_outdir_write(d, name, text, strlen(text), &diag) : -1;
-    if (!text)
-        fprintf(stderr, "%s/%s: out of memory\n", tow_outdir_path(d), name);
-    cli_diag(&diag);
-    return rc;
-}
-
-/* Finish the folder (manifest, an earlier run's leftovers removed). */
-static int out_finish(tow_outdir *d)
-{
-    tow_diag_list diag = {0};
-    int rc = tow_outdir_finish(d, &diag);
-    cli_diag(&diag);
-    return rc;
-}
 
 /* ---- tow isometric / tow isokinetic -------------------------------------- */
 
@@ -216,61 +167,13 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
     return 0;
 }
 
-/* Run every ratio, writing each one's .mot file as it comes. 0 or the exit status. */
-static int run_each(const char *cmd, tow_ratio_study *st, tow_outdir *out)
-{
-    tow_diag_list diag = {0};
-    while (st->done < st->opt.ratio_count) {
-        int i = st->done;
-        if (tow_ratio_study_run_next(st, &diag)) {
-            cli_diag(&diag);
-            fprintf(stderr, "tow %s: the run at lsT/l0 = %g failed\n", cmd, st->opt.ratios[i]);
-            return 1;
-        }
-        char mot[256];
-        tow_ratio_study_mot_name(st, i, mot, sizeof mot);
-        char *text = tow_ratio_study_mot_text(st, i);
-        int bad = out_write(out, mot, text);
-        free(text);
-        if (bad)
-            return 2;
-    }
-    tow_diag_free(&diag);
-    return 0;
-}
-
 static int run_ratios(const char *cmd, int argc, char **argv)
 {
     ratio_args a;
     int rc = ratio_parse(cmd, argc, argv, &a);
     if (rc)
         return rc > 0 ? 0 : 2;
-    tow_ratio_study st;
-    tow_diag_list diag = {0};
-    rc = tow_ratio_study_init(&st, &a.study, &diag);
-    cli_diag(&diag);
-    tow_outdir *out = rc ? NULL : open_out(cmd, a.out_dir);
-    int status = out ? run_each(cmd, &st, out) : 2;
-    char name[256];
-    snprintf(name, sizeof name, "%s.csv", cmd);
-    if (status == 0) {
-        tow_ratio_study_table(&st, stdout);
-        char *csv = tow_ratio_study_csv(&st);
-        status = out_write(out, name, csv) ? 2 : 0;
-        free(csv);
-    }
-    if (status == 0)
-        printf("wrote %d .mot files and %s/%s\n", st.opt.ratio_count, a.out_dir, name);
-    snprintf(name, sizeof name, "%s_force", cmd);
-    if (status == 0 && a.plot && tow_ratio_study_plot(&st, out, name))
-        status = 1;
-    else if (status == 0 && a.plot)
-        printf("wrote %s/%s.png and %s/%s.svg\n", a.out_dir, name, a.out_dir, name);
-    if (status == 0 && out_finish(out))
-        status = 2;
-    tow_ratio_study_free(&st);
-    tow_outdir_close(out);
-    return status;
+    return tow_ratio_study_write_folder(&a.study, a.out_dir, a.plot, stdout, stderr);
 }
 
 int cmd_isometric(int argc, char **argv) { return run_ratios("isometric", argc, argv); }
@@ -407,38 +310,5 @@ int cmd_sweep(int argc, char **argv)
     int rc = sweep_parse(argc, argv, &a);
     if (rc)
         return rc > 0 ? 0 : 2;
-    tow_sweep_study st;
-    tow_diag_list diag = {0};
-    rc = tow_sweep_study_init(&st, &a.study, &diag);
-    cli_diag(&diag);
-    if (rc == TOW_SWEEP_STUDY_NO_RULES)
-        fprintf(stderr, "tow sweep: cannot find the shipped rules.txt; give one with --rules "
-                        "FILE or set TOW_DATA_DIR\n");
-    tow_outdir *out = rc ? NULL : open_out("sweep", a.out_dir);
-    int status = out ? 0 : 2;
-    if (status == 0 && tow_sweep_study_run(&st, &diag)) {
-        cli_diag(&diag);
-        status = 3;     /* a match failed: exit 1, the folder left as it is */
-    }
-    tow_diag_free(&diag);
-    char file[256];
-    snprintf(file, sizeof file, "sweep_%s.csv", tow_sweep_study_param_name(&st));
-    /* The folder collects sweeps: each parameter's files stay until that
-     * parameter is swept again. */
-    char *csv = status ? NULL : (tow_sweep_study_table(&st, stdout), tow_sweep_study_csv(&st));
-    if (status == 0 && (!csv || tow_outdir_keep_earlier(out) || out_write(out, file, csv)))
-        status = 2;
-    free(csv);
-    if (status == 0)
-        printf("wrote %s/%s\n", a.out_dir, file);
-    snprintf(file, sizeof file, "sweep_%s", tow_sweep_study_param_name(&st));
-    if (status == 0 && a.plot && tow_sweep_study_plot(&st, out, file))
-        status = 1;
-    else if (status == 0 && a.plot)
-        printf("wrote %s/%s.png and %s/%s.svg\n", a.out_dir, file, a.out_dir, file);
-    if (out && status < 2 && out_finish(out))
-        status = 2;
-    tow_outdir_close(out);
-    tow_sweep_study_free(&st);
-    return status == 3 ? 1 : status;
+    return tow_sweep_study_write_folder(&a.study, a.out_dir, a.plot, stdout, stderr);
 }

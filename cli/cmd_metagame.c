@@ -122,7 +122,7 @@ static int parse(int argc, char **argv, metagame_args *a)
 typedef struct {
     int printed_header;         /* the table header is out */
     int quiet;                  /* --quiet */
-    design_progress progress;   /* the round's progress line */
+    tow_design_progress_line progress;   /* the round's progress line */
     char prefix[48];            /* its prefix */
 } round_printer;
 
@@ -139,7 +139,7 @@ static void on_round(const tow_metagame_round *r, const tow_design_field *pop, v
     tow_metagame_standings(stdout, r, pop, METAGAME_STANDINGS_SHOWN);
     fflush(stdout);
     snprintf(rp->prefix, sizeof rp->prefix, "metagame round %d", r->round + 1);
-    design_progress_init(&rp->progress, rp->prefix);
+    tow_design_progress_line_init(&rp->progress, rp->prefix);
 }
 
 /* Write the folder: whatever rounds were played, also after a failed round. */
@@ -173,9 +173,9 @@ int cmd_metagame(int argc, char **argv)
     tow_metagame_options mo = {.rounds = a.rounds, .mode = a.mode, .search = job.search,
                                .warm_start = a.warm_start};
     round_printer rp = {0, a.c.quiet, {0}, "metagame round 1"};
-    design_progress_init(&rp.progress, rp.prefix);
+    tow_design_progress_line_init(&rp.progress, rp.prefix);
     if (!a.c.quiet) {
-        mo.search.progress = design_on_progress;
+        mo.search.progress = tow_design_progress_print;
         mo.search.progress_ctx = &rp.progress;
     }
     printf("tow metagame: %d rounds, mode %s, %d initial members, %ld evaluations per round\n",

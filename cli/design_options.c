@@ -5,7 +5,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* Option codes above the printable range, so commands can add their own letters. */
 enum {
@@ -202,30 +201,4 @@ void design_common_usage(FILE *out)
         TOW_DESIGN_KNOTS_DEFAULT, TOW_DESIGN_SHAPE_MAX, TOW_DESIGN_PULSES_DEFAULT,
         TOW_DESIGN_PULSES_MAX, TOW_DESIGN_SLOTS_DEFAULT, TOW_DESIGN_SHAPE_MAX,
         TOW_DESIGN_VARIANTS_DEFAULT, TOW_DESIGN_VARIANTS_MAX, TOW_DESIGN_LOCAL_STARTS_DEFAULT);
-}
-
-void design_progress_init(design_progress *p, const char *prefix)
-{
-    memset(p, 0, sizeof *p);
-    p->prefix = prefix;
-    p->tty = isatty(fileno(stderr));
-    p->last_tenth = -1;
-}
-
-void design_on_progress(const tow_design_progress *p, void *ctx)
-{
-    design_progress *ps = ctx;
-    double t = tow_design_now_s();
-    long tenth = p->budget > 0 ? 10 * p->evals / p->budget : 0;
-    int stage_changed = ps->last_stage != p->stage;
-    if (ps->tty ? !(stage_changed || t - ps->last_s >= 0.2)
-                : !(stage_changed || tenth != ps->last_tenth))
-        return;
-    ps->last_s = t;
-    ps->last_tenth = tenth;
-    ps->last_stage = p->stage;
-    fprintf(stderr, "%s%s: %5ld/%ld evaluations  %-22.22s %-26.26s best %+.6f%s",
-            ps->tty ? "\r" : "", ps->prefix, p->evals, p->budget, p->stage,
-            p->start ? p->start : "", p->best_objective, ps->tty ? "" : "\n");
-    fflush(stderr);
 }

@@ -43,17 +43,5 @@ int design_setup(const char *cmd, const design_common *a, tow_rules *rules, tow_
 /* The option lines of the shared options for --help. */
 void design_common_usage(FILE *out);
 
-/* The progress line on stderr (one line rewritten on a terminal, tenths of
- * the budget otherwise); ctx is a design_progress. */
-typedef struct {
-    const char *prefix;         /* "design", "metagame round 2" */
-    int tty;                    /* stderr is a terminal */
-    double last_s;              /* when the line was last written (monotonic), s */
-    long last_tenth;            /* last tenth of the budget reported (not a terminal) */
-    const char *last_stage;     /* stage of the last line */
-} design_progress;
-
-void design_progress_init(design_progress *p, const char *prefix);
-void design_on_progress(const tow_design_progress *p, void *ctx);
 
 #endif

@@ -5,6 +5,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <time.h>
 
 int tow_design_name_check(const char *name, char *why, size_t why_size)
@@ -160,4 +161,30 @@ void tow_design_outcome_free(tow_design_outcome *out)
         tow_design_result_free(out->res);
     free(out->res);
     memset(out, 0, sizeof *out);
+}
+
+void tow_design_progress_line_init(tow_design_progress_line *p, const char *prefix)
+{
+    memset(p, 0, sizeof *p);
+    p->prefix = prefix;
+    p->tty = isatty(fileno(stderr));
+    p->last_tenth = -1;
+}
+
+void tow_design_progress_print(const tow_design_progress *p, void *ctx)
+{
+    tow_design_progress_line *ps = ctx;
+    double t = tow_design_now_s();
+    long tenth = p->budget > 0 ? 10 * p->evals / p->budget : 0;
+    int stage_changed = ps->last_stage != p->stage;
+    if (ps->tty ? !(stage_changed || t - ps->last_s >= 0.2)
+                : !(stage_changed || tenth != ps->last_tenth))
+        return;
+    ps->last_s = t;
+    ps->last_tenth = tenth;
+    ps->last_stage = p->stage;
+    fprintf(stderr, "%s%s: %5ld/%ld evaluations  %-22.22s %-26.26s best %+.6f%s",
+            ps->tty ? "\r" : "", ps->prefix, p->evals, p->budget, p->stage,
+            p->start ? p->start : "", p->best_objective, ps->tty ? "" : "\n");
+    fflush(stderr);
 }

@@ -1,6 +1,7 @@
 /* design_report.c - the designed entry's comment and the reports of
  * `tow design` (tow_design.h), built from the job and its outcome alone. */
 #include "tow_design.h"
+#include "tow_entry.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -353,4 +354,26 @@ char *tow_design_report_json(const tow_design_report *r)
     SET(o, "threads", json_integer(a->threads));
     sensitivity_json(&b, o, r);
     return tow_json_dump(&b, o, JSON_INDENT(2) | JSON_REAL_PRECISION(12));
+}
+
+int tow_design_write_entry(const char *path, const char *text, const tow_rules *rules,
+                           tow_entry *chk, FILE *err)
+{
+    tow_diag_list diag = {0};
+    char kept[4400] = "";
+    int rc = tow_write_file(path, text, strlen(text), TOW_REPLACE_BACKUP, kept, sizeof kept,
+                            NULL, &diag);
+    tow_diag_print(&diag, err);
+    tow_diag_free(&diag);
+    if (rc != 0)
+        return 2;
+    if (kept[0])
+        fprintf(err, "tow design: the previous %s is kept as %s\n", path, kept);
+    tow_entry_options judge = {rules};
+    if (tow_entry_load(path, &judge, chk) != 0 || !chk->report.valid) {
+        fprintf(err, "tow design: internal error: the written entry %s does not pass the "
+                     "check (see tow check %s)\n", path, path);
+        return 1;
+    }
+    return 0;
 }

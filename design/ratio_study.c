@@ -280,3 +280,102 @@ void tow_ratio_study_free(tow_ratio_study *s)
     s->done = 0;
     tow_muscle_free(&s->base);
 }
+
+/* ---- The study into an output folder ------------------------------------- */
+
+tow_outdir *tow_study_open_folder(const char *cmd, const char *path, FILE *err)
+{
+    char failed[4096];
+    if (tow_make_dirs(path, failed, sizeof failed)) {
+        if (errno == ENAMETOOLONG)
+            fprintf(err, "tow %s: --out path too long\n", cmd);
+        else if (failed[0])
+            fprintf(err, "tow %s: cannot create folder %s: %s\n", cmd, failed, strerror(errno));
+        else
+            fprintf(err, "tow %s: --out %s exists and is not a folder; give a folder\n", cmd,
+                    path);
+        return NULL;
+    }
+    tow_diag_list diag = {0};
+    tow_outdir *d = tow_outdir_open(path, 1, &diag);
+    tow_diag_print(&diag, err);
+    tow_diag_free(&diag);
+    return d;
+}
+
+int tow_study_folder_write(tow_outdir *d, const char *name, const char *text, FILE *err)
+{
+    tow_diag_list diag = {0};
+    int rc = text ? tow_outdir_write(d, name, text, strlen(text), &diag) : -1;
+    if (!text)
+        fprintf(err, "%s/%s: out of memory\n", tow_outdir_path(d), name);
+    tow_diag_print(&diag, err);
+    tow_diag_free(&diag);
+    return rc;
+}
+
+int tow_study_folder_finish(tow_outdir *d, FILE *err)
+{
+    tow_diag_list diag = {0};
+    int rc = tow_outdir_finish(d, &diag);
+    tow_diag_print(&diag, err);
+    tow_diag_free(&diag);
+    return rc;
+}
+
+/* Run every ratio, writing each one's .mot file as it comes. 0 or the exit status. */
+static int run_each(const char *cmd, tow_ratio_study *st, tow_outdir *dir, FILE *err)
+{
+    tow_diag_list diag = {0};
+    while (st->done < st->opt.ratio_count) {
+        int i = st->done;
+        if (tow_ratio_study_run_next(st, &diag)) {
+            tow_diag_print(&diag, err);
+            tow_diag_free(&diag);
+            fprintf(err, "tow %s: the run at lsT/l0 = %g failed\n", cmd, st->opt.ratios[i]);
+            return 1;
+        }
+        char mot[256];
+        tow_ratio_study_mot_name(st, i, mot, sizeof mot);
+        char *text = tow_ratio_study_mot_text(st, i);
+        int bad = tow_study_folder_write(dir, mot, text, err);
+        free(text);
+        if (bad)
+            return 2;
+    }
+    tow_diag_free(&diag);
+    return 0;
+}
+
+int tow_ratio_study_write_folder(const tow_ratio_study_options *o, const char *out_dir, int plot,
+                                 FILE *out, FILE *err)
+{
+    const char *cmd = o->name;
+    tow_ratio_study st;
+    tow_diag_list diag = {0};
+    int rc = tow_ratio_study_init(&st, o, &diag);
+    tow_diag_print(&diag, err);
+    tow_diag_free(&diag);
+    tow_outdir *dir = rc ? NULL : tow_study_open_folder(cmd, out_dir, err);
+    int status = dir ? run_each(cmd, &st, dir, err) : 2;
+    char name[256];
+    snprintf(name, sizeof name, "%s.csv", cmd);
+    if (status == 0) {
+        tow_ratio_study_table(&st, out);
+        char *csv = tow_ratio_study_csv(&st);
+        status = tow_study_folder_write(dir, name, csv, err) ? 2 : 0;
+        free(csv);
+    }
+    if (status == 0)
+        fprintf(out, "wrote %d .mot files and %s/%s\n", st.opt.ratio_count, out_dir, name);
+    snprintf(name, sizeof name, "%s_force", cmd);
+    if (status == 0 && plot && tow_ratio_study_plot(&st, dir, name))
+        status = 1;
+    else if (status == 0 && plot)
+        fprintf(out, "wrote %s/%s.png and %s/%s.svg\n", out_dir, name, out_dir, name);
+    if (status == 0 && tow_study_folder_finish(dir, err))
+        status = 2;
+    tow_ratio_study_free(&st);
+    tow_outdir_close(dir);
+    return status;
+}

@@ -308,3 +308,44 @@ void tow_sweep_study_free(tow_sweep_study *s)
     tow_muscle_free(&s->entry);
     tow_muscle_free(&s->opponent);
 }
+
+int tow_sweep_study_write_folder(const tow_sweep_study_options *o, const char *out_dir, int plot,
+                                 FILE *out, FILE *err)
+{
+    tow_sweep_study st;
+    tow_diag_list diag = {0};
+    int rc = tow_sweep_study_init(&st, o, &diag);
+    tow_diag_print(&diag, err);
+    tow_diag_free(&diag);
+    if (rc == TOW_SWEEP_STUDY_NO_RULES)
+        fprintf(err, "tow sweep: cannot find the shipped rules.txt; give one with --rules "
+                     "FILE or set TOW_DATA_DIR\n");
+    tow_outdir *dir = rc ? NULL : tow_study_open_folder("sweep", out_dir, err);
+    int status = dir ? 0 : 2;
+    if (status == 0 && tow_sweep_study_run(&st, &diag)) {
+        tow_diag_print(&diag, err);
+        status = 3;     /* a match failed: exit 1, the folder left as it is */
+    }
+    tow_diag_free(&diag);
+    char file[256];
+    snprintf(file, sizeof file, "sweep_%s.csv", tow_sweep_study_param_name(&st));
+    /* The folder collects sweeps: each parameter's files stay until that
+     * parameter is swept again. */
+    char *csv = status ? NULL : (tow_sweep_study_table(&st, out), tow_sweep_study_csv(&st));
+    if (status == 0 && (!csv || tow_outdir_keep_earlier(dir)
+                        || tow_study_folder_write(dir, file, csv, err)))
+        status = 2;
+    free(csv);
+    if (status == 0)
+        fprintf(out, "wrote %s/%s\n", out_dir, file);
+    snprintf(file, sizeof file, "sweep_%s", tow_sweep_study_param_name(&st));
+    if (status == 0 && plot && tow_sweep_study_plot(&st, dir, file))
+        status = 1;
+    else if (status == 0 && plot)
+        fprintf(out, "wrote %s/%s.png and %s/%s.svg\n", out_dir, file, out_dir, file);
+    if (dir && status < 2 && tow_study_folder_finish(dir, err))
+        status = 2;
+    tow_outdir_close(dir);
+    tow_sweep_study_free(&st);
+    return status == 3 ? 1 : status;
+}

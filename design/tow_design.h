@@ -649,6 +649,23 @@ void tow_design_outcome_free(tow_design_outcome *out);
 /* Monotonic seconds (for reports, never for a file). */
 double tow_design_now_s(void);
 
+/* A progress line on stderr for a search (one line rewritten on a terminal,
+ * tenths of the budget otherwise); ctx of tow_design_progress_print. */
+typedef struct {
+    const char *prefix;         /* "design", "metagame round 2" */
+    int tty;                    /* stderr is a terminal */
+    double last_s;              /* when the line was last written (monotonic), s */
+    long last_tenth;            /* last tenth of the budget reported (not a terminal) */
+    const char *last_stage;     /* stage of the last line */
+} tow_design_progress_line;
+
+/* A fresh line of that prefix (tty: is stderr a terminal). */
+void tow_design_progress_line_init(tow_design_progress_line *p, const char *prefix);
+
+/* The search's progress callback: writes the line when the stage changes, or
+ * every 0.2 s on a terminal, every tenth of the budget otherwise. */
+void tow_design_progress_print(const tow_design_progress *p, void *ctx);
+
 /* ---- What `tow design` writes and shows (design_report.c, design_plot.c) ---- */
 
 #define TOW_DESIGN_ACTIVE_TOL 1e-3  /* a constraint within this fraction of its limit is
@@ -670,6 +687,14 @@ typedef struct {
  * each opponent, active constraints, how it was found, seed and budget.
  * Deterministic: nothing from the clock or the thread count. NULL on memory. */
 char *tow_design_report_comment(const tow_design_report *r);
+
+/* Write the designed entry text to path (an existing file kept as
+ * FILE.~N~, said on err) and judge the written file exactly as `tow check`
+ * judges it into chk (free it with tow_entry_free in every case). 0, 1 (the
+ * written file does not pass: an internal error, printed) or 2 (it cannot
+ * be written; printed on err). */
+int tow_design_write_entry(const char *path, const char *text, const tow_rules *rules,
+                           tow_entry *chk, FILE *err);
 
 /* The text report, printed to out. */
 void tow_design_report_text(const tow_design_report *r, FILE *out);
@@ -763,6 +788,30 @@ int tow_ratio_study_plot(const tow_ratio_study *s, tow_outdir *dir, const char *
 
 void tow_ratio_study_free(tow_ratio_study *s);
 
+/* The output folder of a study command `tow CMD --out path`: its parents
+ * made as needed (mkdir -p), the folder itself opened once and written
+ * through (util's output folder: atomic files, no symlink followed, a
+ * manifest, a file of the user's kept as NAME.~N~). NULL after printing why
+ * on err. */
+tow_outdir *tow_study_open_folder(const char *cmd, const char *path, FILE *err);
+
+/* Write text (NULL: out of memory) as name in d; messages (and backups kept)
+ * on err. 0 or -1. */
+int tow_study_folder_write(tow_outdir *d, const char *name, const char *text, FILE *err);
+
+/* Finish the folder (manifest, an earlier run's leftovers removed), messages
+ * on err. 0 or -1. */
+int tow_study_folder_finish(tow_outdir *d, FILE *err);
+
+/* The whole of `tow isometric` / `tow isokinetic` after parsing: load the
+ * muscle, run every ratio writing its .mot file into the folder out_dir, print
+ * the table to out, write NAME.csv and (plot = 1) the NAME_force figure,
+ * finish the folder; "wrote ..." lines on out, messages on err. The exit
+ * status: 0 done, 1 a run or the plot failed, 2 a muscle or an output that
+ * cannot be used. */
+int tow_ratio_study_write_folder(const tow_ratio_study_options *o, const char *out_dir, int plot,
+                                 FILE *out, FILE *err);
+
 #define TOW_SWEEP_STUDY_MAX_POINTS 1000
 
 /* What a sweep is asked for. */
@@ -831,5 +880,14 @@ char *tow_sweep_study_csv(const tow_sweep_study *s);
 int tow_sweep_study_plot(const tow_sweep_study *s, tow_outdir *dir, const char *name);
 
 void tow_sweep_study_free(tow_sweep_study *s);
+
+/* The whole of `tow sweep` after parsing: load, play every value, print the
+ * table to out and write sweep_NAME.csv and (plot = 1) the sweep_NAME figure
+ * into the folder out_dir, which collects sweeps (other parameters' files
+ * stay); "wrote ..." lines on out, messages on err. The exit status: 0 done,
+ * 1 a match or the plot failed (the folder left as it is when a match
+ * failed), 2 a file or an output that cannot be used. */
+int tow_sweep_study_write_folder(const tow_sweep_study_options *o, const char *out_dir, int plot,
+                                 FILE *out, FILE *err);
 
 #endif
