@@ -147,7 +147,9 @@ int tow_store_versions(const char *dir, const char *name, tow_store_version **ou
         memset(x, 0, sizeof *x);
         memcpy(x->file, e->d_name, strlen(e->d_name) + 1);    /* fits: checked above */
         x->number = k;
-        x->stored = st.st_mtime;
+        x->stored = st.st_mtim.tv_sec;
+        x->stored_ns = st.st_mtim.tv_nsec;
+        x->inode = (unsigned long)st.st_ino;
         x->bytes = (long)st.st_size;
     }
     closedir(d);
@@ -191,28 +193,24 @@ int tow_store_read(const char *dir, const char *name, long number, char **text, 
 
 /* ---- Storing ---- */
 
-int tow_store_submission(const char *dir, const char *name, const char *text, long length,
-                         tow_store_result *out, tow_diag_list *diag)
+static int full_errno(int e)
 {
-    memset(out, 0, sizeof *out);
-    if (!tow_store_name_valid(name)) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "'%s' is not a submission name (1 to %d "
-                     "letters, digits, '_', '-', '.', not starting with '.')", name ? name : "",
-                     TOW_STORE_NAME_MAX);
-        return -1;
-    }
-    size_t dlen = folder_length(dir);
-    if (version_path(dir, name, TOW_STORE_CURRENT, out->path, sizeof out->path) != 0) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "path too long");
-        return -1;
-    }
+    return e == ENOSPC || e == EDQUOT;
+}
+
+/* The name's lock, taken (DIR/.NAME.msl.lock, made once and kept): its
+ * descriptor (close it to release), or -1 with the reason in diag. */
+static int lock_name(const char *dir, const char *name, int *disk_full, tow_diag_list *diag)
+{
     char folder[4200], lockname[TOW_STORE_NAME_MAX + 16];
-    snprintf(folder, sizeof folder, "%.*s", (int)dlen, dir);
+    snprintf(folder, sizeof folder, "%.*s", (int)folder_length(dir), dir);
     snprintf(lockname, sizeof lockname, ".%s.msl.lock", name);
     int dfd = open(folder, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     int lock = dfd < 0 ? -1
                        : openat(dfd, lockname, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (lock < 0) {
+        if (disk_full)
+            *disk_full = full_errno(errno);
         tow_diag_add(diag, TOW_DIAG_ERROR, folder, 0, "cannot %s: %s",
                      dfd < 0 ? "open the submissions folder" : "make its lock file",
                      errno == ENOENT ? "no such folder (create it first)" : strerror(errno));
@@ -230,8 +228,120 @@ int tow_store_submission(const char *dir, const char *name, const char *text, lo
         close(lock);
         return -1;
     }
-    rc = tow_write_file(out->path, text, (size_t)(length > 0 ? length : 0), TOW_REPLACE_BACKUP,
-                        out->backup, sizeof out->backup, &out->unchanged, diag);
+    return lock;
+}
+
+int tow_store_submission(const char *dir, const char *name, const char *text, long length,
+                         tow_store_result *out, tow_diag_list *diag)
+{
+    memset(out, 0, sizeof *out);
+    if (!tow_store_name_valid(name)) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "'%s' is not a submission name (1 to %d "
+                     "letters, digits, '_', '-', '.', not starting with '.')", name ? name : "",
+                     TOW_STORE_NAME_MAX);
+        return -1;
+    }
+    if (version_path(dir, name, TOW_STORE_CURRENT, out->path, sizeof out->path) != 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "path too long");
+        return -1;
+    }
+    int lock = lock_name(dir, name, &out->disk_full, diag);
+    if (lock < 0)
+        return -1;
+    errno = 0;
+    int rc = tow_write_file(out->path, text, (size_t)(length > 0 ? length : 0), TOW_REPLACE_BACKUP,
+                            out->backup, sizeof out->backup, &out->unchanged, diag);
+    if (rc != 0)
+        out->disk_full = full_errno(errno);     /* tow_write_file keeps the failure's errno */
     close(lock);        /* releases the lock */
     return rc;
+}
+
+/* ---- The quota: old versions moved to the archive ---- */
+
+/* Move file from the folder dfd into the archive afd under its own name,
+ * or NAME.~K~ after it when the archive has one already: link then unlink,
+ * so nothing is ever replaced and the bytes always have a name. 0, or -1
+ * (errno). */
+static int move_to_archive(int dfd, int afd, const char *file)
+{
+    char target[TOW_STORE_NAME_MAX + 64];
+    for (int k = 0; k < 1000; k++) {
+        if (k == 0)
+            snprintf(target, sizeof target, "%s", file);
+        else
+            snprintf(target, sizeof target, "%s.~%d~", file, k);
+        if (linkat(dfd, file, afd, target, 0) == 0)
+            return unlinkat(dfd, file, 0);
+        if (errno != EEXIST)
+            return -1;
+    }
+    errno = EEXIST;
+    return -1;
+}
+
+int tow_store_archive(const char *dir, const char *name, int keep, int *disk_full,
+                      tow_diag_list *diag)
+{
+    if (disk_full)
+        *disk_full = 0;
+    if (keep <= 0)
+        return 0;
+    if (keep < 2) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "a quota keeps at least 2 versions (the "
+                     "current entry and the newest kept one), not %d", keep);
+        return -1;
+    }
+    int lock = lock_name(dir, name, disk_full, diag);
+    if (lock < 0)
+        return -1;
+    tow_store_version *v;
+    int n = tow_store_versions(dir, name, &v, diag);
+    int moved = 0;
+    if (n > keep) {
+        char folder[4200];
+        snprintf(folder, sizeof folder, "%.*s", (int)folder_length(dir), dir);
+        int dfd = open(folder, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (dfd >= 0 && mkdirat(dfd, TOW_STORE_ARCHIVE, 0777) != 0 && errno != EEXIST)
+            moved = -1;
+        int afd = dfd < 0 || moved < 0
+                      ? -1
+                      : openat(dfd, TOW_STORE_ARCHIVE, O_RDONLY | O_DIRECTORY | O_NOFOLLOW |
+                                                           O_CLOEXEC);
+        if (afd < 0) {
+            if (disk_full)
+                *disk_full = full_errno(errno);
+            tow_diag_add(diag, TOW_DIAG_ERROR, folder, 0, "cannot make the archive folder "
+                         "%s/%s: %s", folder, TOW_STORE_ARCHIVE, strerror(errno));
+            moved = -1;
+        }
+        /* v is oldest first with the current entry last: move from the front. */
+        for (int i = 0; afd >= 0 && i < n - keep; i++) {
+            if (v[i].number == TOW_STORE_CURRENT)
+                break;
+            if (move_to_archive(dfd, afd, v[i].file) != 0) {
+                if (disk_full)
+                    *disk_full = full_errno(errno);
+                tow_diag_add(diag, TOW_DIAG_ERROR, folder, 0, "cannot move %s into %s/: %s",
+                             v[i].file, TOW_STORE_ARCHIVE, strerror(errno));
+                moved = -1;
+                break;
+            }
+            moved++;
+        }
+        if (afd >= 0) {
+            if (moved > 0) {
+                fsync(afd);
+                fsync(dfd);
+            }
+            close(afd);
+        }
+        if (dfd >= 0)
+            close(dfd);
+    } else if (n < 0) {
+        moved = -1;
+    }
+    free(v);
+    close(lock);
+    return moved;
 }

@@ -255,6 +255,8 @@ typedef struct {
     char path[4200];            /* DIR/NAME.msl */
     char backup[4300];          /* DIR/NAME.msl.~N~ when an earlier version was kept, else "" */
     int unchanged;              /* 1: the same bytes were already stored; nothing written */
+    int disk_full;              /* 1: the store failed because the disk or the user's quota
+                                   is full (ENOSPC, EDQUOT); nothing changed */
 } tow_store_result;
 
 /* Store the bytes of a checked entry as dir/NAME.msl: atomic (temporary
@@ -296,7 +298,10 @@ typedef struct {
                                    N-th version kept (1 the oldest) */
     char file[TOW_STORE_NAME_MAX + 32]; /* its file name in the folder (for pages and logs;
                                    only the store builds or parses it) */
-    time_t stored;              /* when it was stored (the file's modification time) */
+    time_t stored;              /* when it was stored (the file's modification time), s */
+    long stored_ns;             /* the nanoseconds of that time (0 to 999,999,999) */
+    unsigned long inode;        /* its inode number: with file, bytes and the time, what
+                                   tells a reader the file is the one it saw before */
     long bytes;                 /* its size */
 } tow_store_version;
 
@@ -307,6 +312,20 @@ typedef struct {
  * stored), or -1 with the reason in diag (folder unreadable, out of memory). */
 int tow_store_versions(const char *dir, const char *name, tow_store_version **out,
                        tow_diag_list *diag);
+
+/* The folder, under dir, where tow_store_archive moves old versions. */
+#define TOW_STORE_ARCHIVE "archive"
+
+/* A per-student quota: when name has more than keep versions in dir (the
+ * current entry and the kept ones), the oldest kept ones are moved (never
+ * deleted, never replacing a file) into dir/archive/ (TOW_STORE_ARCHIVE,
+ * made when needed; the tournament never reads it, and the instructor may
+ * delete it) until keep are left, under the name's lock. keep >= 2 (the
+ * newest kept version stays, so the numbering goes on); 0 means no quota.
+ * The number moved, or -1 with the reason in diag (disk_full set when the
+ * disk is full). */
+int tow_store_archive(const char *dir, const char *name, int keep, int *disk_full,
+                      tow_diag_list *diag);
 
 /* The bytes of version number (TOW_STORE_CURRENT, or N) of name in dir, at
  * most TOW_MSL_MAX_FILE_BYTES, NUL-terminated in *text (free it), their

@@ -112,8 +112,10 @@ static int write_at(int dfd, const char *name, const char *show, const void *dat
     /* 0666: the permissions of a plain new file, after the user's umask. */
     int fd = openat(dfd, tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd < 0) {
+        int saved = errno;
         tow_diag_add(diag, TOW_DIAG_ERROR, show, 0, "cannot create a file here: %s",
-                     strerror(errno));
+                     strerror(saved));
+        errno = saved;      /* the caller may tell a full disk (ENOSPC) from the rest */
         return -1;
     }
     int bad = write_all(fd, data, len) != 0 || (durable && fsync(fd) != 0 && errno != EINVAL);
@@ -127,6 +129,7 @@ static int write_at(int dfd, const char *name, const char *show, const void *dat
             saved = errno;
         tow_diag_add(diag, TOW_DIAG_ERROR, show, 0, "cannot write: %s", strerror(saved));
         unlinkat(dfd, tmp, 0);
+        errno = saved;
         return -1;
     }
     if (durable)
@@ -667,18 +670,23 @@ int tow_write_file(const char *path, const void *data, size_t len, tow_replace_p
     char kept[4096] = "";
     if (exists && policy == TOW_REPLACE_BACKUP) {
         if (keep_backup(dfd, name, kept, sizeof kept) != 0) {
+            int saved = errno;
             tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "cannot keep the existing file as a "
-                         "backup: %s; nothing written", strerror(errno));
+                         "backup: %s; nothing written", strerror(saved));
             close(dfd);
+            errno = saved;
             return -1;
         }
     }
     int rc = write_at(dfd, name, path, data, len, 1, diag);
+    int saved = errno;      /* a failure's errno, kept for the caller (ENOSPC) */
     if (rc != 0 && kept[0])
         unlinkat(dfd, kept, 0);     /* the old file still has its name */
     if (rc == 0 && kept[0] && backup && backup_size)
         snprintf(backup, backup_size, "%s%s%s", slash ? dir : "",
                  !slash || slash == path ? "" : "/", kept);
     close(dfd);
+    if (rc != 0)
+        errno = saved;
     return rc;
 }

@@ -218,7 +218,8 @@ typedef enum {
  * backup is a hard link made before the rename, so the name exists at every
  * instant and nothing is lost. backup (may be NULL) receives the backup's
  * path or "". *unchanged (may be NULL) is set when the file already held
- * these bytes (then nothing is written). 0, or -1 with the reason in diag. */
+ * these bytes (then nothing is written). 0, or -1 with the reason in diag
+ * and errno that of the failing call (ENOSPC: the disk is full). */
 int tow_write_file(const char *path, const void *data, size_t len, tow_replace_policy policy,
                    char *backup, size_t backup_size, int *unchanged, tow_diag_list *diag);
 
