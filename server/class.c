@@ -170,7 +170,7 @@ static int build_view(tow_srv *s, class_view *v)
         if (rc != 0)
             return -1;
         row->submitted = 1;
-        tow_srv_verdict_of(s, &row->entry, 1, &row->verdict);
+        tow_srv_verdict_of(s, i, &row->entry, 1, &row->verdict);
     }
     for (int a = 0; a < v->n; a++)
         for (int b = a + 1; b < v->n; b++) {

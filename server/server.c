@@ -39,6 +39,7 @@ void tow_server_default_options(tow_server_options *o)
     o->max_body_bytes = TOW_SERVER_DEFAULT_MAX_BODY;
     o->max_connections = TOW_SERVER_DEFAULT_CONNECTIONS;
     o->rate_per_minute = TOW_SERVER_DEFAULT_RATE;
+    o->max_versions = TOW_SERVER_DEFAULT_MAX_VERSIONS;
     o->idle_timeout_s = TOW_SERVER_DEFAULT_IDLE_S;
     o->request_timeout_s = TOW_SERVER_DEFAULT_REQUEST_S;
     o->header_timeout_s = TOW_SERVER_DEFAULT_HEADER_S;
@@ -299,7 +300,7 @@ static int load(tow_srv *s)
         tow_srv_log(s, "out of memory");
         rc = -1;
     }
-    if (rc == 0 && !(s->cache = calloc(TOW_VERDICT_CACHE, sizeof *s->cache))) {
+    if (rc == 0 && tow_vcache_init(&s->cache, TOW_VERDICT_CACHE) != 0) {
         tow_srv_log(s, "out of memory");
         rc = -1;
     }
@@ -338,7 +339,7 @@ static void unload(tow_srv *s)
         tow_muscle_free(&s->house_model);
     tow_rules_free(&s->rules);
     tow_roster_free(&s->roster);
-    free(s->cache);
+    tow_vcache_free(&s->cache);
     free(s->addrs);
     free(s->tls_cert);
     if (s->tls_key)

@@ -27,6 +27,9 @@ typedef struct {
                                            show it */
     double rate_tokens;                 /* uploads left in its rate bucket */
     double rate_updated_s;              /* monotonic time the bucket was last refilled, s */
+    double view_tokens;                 /* views of the versions (/me, /api/me) left in
+                                           their own bucket, at the upload rate */
+    double view_updated_s;              /* monotonic time that bucket was last refilled, s */
 } tow_student;
 
 typedef struct {
@@ -162,7 +165,51 @@ typedef struct {
                                            m toward the entry's own side */
 } tow_verdict;
 
-#define TOW_VERDICT_CACHE 4096          /* verdicts kept, by SHA-256 */
+#define TOW_VERDICT_CACHE 32768         /* verdicts kept (about 20 MB): the first page of
+                                           versions (TOW_PAGE_VERSIONS, a key for each
+                                           file and each content) of 300 students */
+
+/* The verdict cache (cache.c): verdicts by key, the least recently used
+ * going first when full. The caller holds the server's lock. */
+typedef struct {
+    char key[TOW_STORE_NAME_MAX + 120]; /* "s STUDENT SHA256" (bytes judged for a student)
+                                           or "f STUDENT FILE BYTES MTIME INODE" (a stored
+                                           file as it is now) */
+    tow_verdict verdict;                /* what it was judged */
+    int prev, next;                     /* the order of use, most recent first; -1 ends */
+    int chain;                          /* the next slot of its hash bucket, -1 ends */
+} tow_vcache_slot;
+
+typedef struct {
+    tow_vcache_slot *slots;             /* capacity slots (owned) */
+    int *buckets;                       /* capacity hash buckets: first slot, or -1 (owned) */
+    int capacity;                       /* slots */
+    int used;                           /* slots holding a verdict */
+    int head, tail;                     /* most and least recently used slot, -1 when empty */
+    long hits, misses, evictions;       /* counts since init (tests, the log) */
+} tow_vcache;
+
+/* An empty cache of capacity verdicts. 0, or -1 out of memory. */
+int tow_vcache_init(tow_vcache *c, int capacity);
+void tow_vcache_free(tow_vcache *c);
+
+/* The verdict under key into *out, made the most recently used: 1; 0 when
+ * there is none, or when want_pull and a legal verdict has no pull yet. */
+int tow_vcache_get(tow_vcache *c, const char *key, int want_pull, tow_verdict *out);
+
+/* Keep v under key (replacing what it held); when full the least recently
+ * used verdict goes. */
+void tow_vcache_put(tow_vcache *c, const char *key, const tow_verdict *v);
+
+/* The key of bytes with this SHA-256 judged for student (a roster index):
+ * another student's key differs, so no answer is faster because of what
+ * someone else sent. 0, or -1 when size is too small. */
+int tow_vcache_key_bytes(char *buf, size_t size, int student, const char *sha256);
+
+/* The key of a stored file of student as the listing saw it (name, size,
+ * modification time, inode): the store replaces a file by renaming a new
+ * one over it, so new bytes always come with a new key. 0, or -1. */
+int tow_vcache_key_file(char *buf, size_t size, int student, const tow_store_version *v);
 
 /* One stored version of a student's entry. */
 typedef struct {
@@ -200,8 +247,8 @@ typedef struct {
     atomic_int in_flight;               /* requests begun and not yet completed */
     pthread_mutex_t lock;               /* guards rate buckets, the verdict cache and
                                            the connection list */
-    tow_verdict *cache;                 /* verdicts by SHA-256, TOW_VERDICT_CACHE slots (owned) */
-    int cache_count;                    /* slots used */
+    tow_vcache cache;                   /* verdicts by student and SHA-256 or stored file
+                                           (TOW_VERDICT_CACHE, owned; the lock) */
     pthread_mutex_t tournament_lock;    /* one tournament run at a time */
     pthread_mutex_t log_lock;           /* keeps a group of diagnostic lines together (each
                                            single line is one stdio call anyway) */
@@ -224,14 +271,17 @@ typedef struct {
 /* A log line "tow serve: ..." (with the time), whole. Never give it a token. */
 void tow_srv_log(tow_srv *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* The verdict of bytes already read (cached by SHA-256; the pull computed
- * for legal entries when want_pull). Fills *v; 0, or -1 out of memory. */
-int tow_srv_verdict(tow_srv *s, const char *name, const char *text, long len, int want_pull,
-                    tow_verdict *v);
+/* The verdict of bytes already read for student (a roster index; cached
+ * by student and SHA-256; the pull computed for legal entries when
+ * want_pull). Fills *v; 0, or -1 out of memory. */
+int tow_srv_verdict(tow_srv *s, int student, const char *name, const char *text, long len,
+                    int want_pull, tow_verdict *v);
 
-/* The verdict of an entry already judged (e.g. an upload), cached like the
- * above; the pull computed when want_pull and the entry is legal. */
-void tow_srv_verdict_of(tow_srv *s, const tow_entry *e, int want_pull, tow_verdict *v);
+/* The verdict of an entry already judged for student (e.g. an upload),
+ * cached like the above; the pull computed when want_pull and the entry is
+ * legal. */
+void tow_srv_verdict_of(tow_srv *s, int student, const tow_entry *e, int want_pull,
+                        tow_verdict *v);
 
 /* The qualifying pull of a built muscle against the house muscle, m. */
 double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id);
@@ -240,10 +290,18 @@ double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id);
  * reason logged when it fails. The count, or -1. */
 int tow_srv_stored(tow_srv *s, const char *name, tow_store_version **out);
 
-/* A student's stored versions, current first, then kept ones newest first.
- * *out allocated (free it); returns the count, or -1 (folder unreadable,
- * memory). want_pull: compute the pull of every legal version. */
-int tow_srv_versions(tow_srv *s, const char *name, int want_pull, tow_version **out);
+/* A page of a student's stored versions, current first, then kept ones
+ * newest first: the limit versions from offset on (limit <= 0: all). Only
+ * those are judged, each looked up first by its file as it is now (name,
+ * size, time, inode) in the verdict cache, so a page costs the same
+ * however many versions there are. *out allocated (free it); *total the
+ * number of versions; returns the count on this page, or -1 (folder
+ * unreadable, memory). want_pull: compute the pull of every legal version. */
+int tow_srv_versions(tow_srv *s, int student, int offset, int limit, int want_pull,
+                     tow_version **out, int *total);
+
+#define TOW_PAGE_VERSIONS 50            /* versions on /me and /api/me unless asked */
+#define TOW_PAGE_VERSIONS_MAX 500       /* the most /api/me?limit= gives at once */
 
 /* ---- Requests (routes.c and the handlers) ----------------------------------------------- */
 
@@ -268,6 +326,8 @@ typedef struct {
     struct MHD_PostProcessor *pp;       /* MHD's body parser, NULL without a body (owned) */
     tow_strbuf file;                    /* the field `file`: the uploaded bytes */
     int has_file;                       /* 1 once a field `file` was seen */
+    int file_parts;                     /* `file` parts seen (more than 1: refused, 400) */
+    size_t file_end;                    /* where the last piece of `file` ended in its part */
     char token[TOW_FIELD_TOKEN_MAX + 1];/* the field `token`, or the Bearer token */
     size_t token_len;                   /* its length */
     int token_bad;                      /* 1: a token longer than any roster token was sent */

@@ -30,41 +30,29 @@ double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id)
     return pull;
 }
 
-static int cache_find(tow_srv *s, const char *sha256, int want_pull, tow_verdict *v)
+static int cache_find(tow_srv *s, const char *key, int want_pull, tow_verdict *v)
 {
-    int hit = 0;
     pthread_mutex_lock(&s->lock);
-    for (int i = 0; i < s->cache_count && !hit; i++)
-        if (!strcmp(s->cache[i].sha256, sha256) &&
-            (!want_pull || !s->cache[i].valid || s->cache[i].has_pull)) {
-            *v = s->cache[i];
-            hit = 1;
-        }
+    int hit = tow_vcache_get(&s->cache, key, want_pull, v);
     pthread_mutex_unlock(&s->lock);
     return hit;
 }
 
-static void cache_put(tow_srv *s, const tow_verdict *v)
+static void cache_put(tow_srv *s, const char *key, const tow_verdict *v)
 {
     pthread_mutex_lock(&s->lock);
-    int slot = -1;
-    for (int i = 0; i < s->cache_count && slot < 0; i++)
-        if (!strcmp(s->cache[i].sha256, v->sha256))
-            slot = i;
-    if (slot < 0) {
-        if (s->cache_count == TOW_VERDICT_CACHE)
-            s->cache_count = 0;     /* full: start again (verdicts are cheap to redo) */
-        slot = s->cache_count++;
-    }
-    s->cache[slot] = *v;
+    tow_vcache_put(&s->cache, key, v);
     pthread_mutex_unlock(&s->lock);
 }
 
-void tow_srv_verdict_of(tow_srv *s, const tow_entry *e, int want_pull, tow_verdict *v)
+void tow_srv_verdict_of(tow_srv *s, int student, const tow_entry *e, int want_pull,
+                        tow_verdict *v)
 {
     memset(v, 0, sizeof *v);
     snprintf(v->sha256, sizeof v->sha256, "%s", e->sha256);
-    if (cache_find(s, v->sha256, want_pull, v))
+    char key[sizeof s->cache.slots[0].key];
+    int keyed = tow_vcache_key_bytes(key, sizeof key, student, v->sha256) == 0;
+    if (keyed && cache_find(s, key, want_pull, v))
         return;
     const tow_check_report *r = &e->report;
     v->valid = r->valid;
@@ -88,21 +76,23 @@ void tow_srv_verdict_of(tow_srv *s, const tow_entry *e, int want_pull, tow_verdi
         v->pull_m = tow_srv_pull(s, &e->model, r->muscle ? r->muscle : "entry");
         v->has_pull = 1;
     }
-    cache_put(s, v);
+    if (keyed)
+        cache_put(s, key, v);
 }
 
-int tow_srv_verdict(tow_srv *s, const char *name, const char *text, long len, int want_pull,
-                    tow_verdict *v)
+int tow_srv_verdict(tow_srv *s, int student, const char *name, const char *text, long len,
+                    int want_pull, tow_verdict *v)
 {
-    char sha[TOW_SHA256_HEX_SIZE];
+    char sha[TOW_SHA256_HEX_SIZE], key[sizeof s->cache.slots[0].key];
     tow_sha256_hex(text, (size_t)len, sha);
-    if (cache_find(s, sha, want_pull, v))
+    if (tow_vcache_key_bytes(key, sizeof key, student, sha) == 0 &&
+        cache_find(s, key, want_pull, v))
         return 0;
     tow_entry e;
     tow_entry_options opt = {.rules = &s->rules};
     int rc = tow_entry_load_text(name, text, len, NULL, NULL, &opt, &e);
     if (rc == 0)
-        tow_srv_verdict_of(s, &e, want_pull, v);
+        tow_srv_verdict_of(s, student, &e, want_pull, v);
     tow_entry_free(&e);
     return rc;
 }
@@ -119,48 +109,72 @@ int tow_srv_stored(tow_srv *s, const char *name, tow_store_version **out)
     return count;
 }
 
-int tow_srv_versions(tow_srv *s, const char *name, int want_pull, tow_version **out)
+/* The verdict of one stored version: by its file as it is now, else read,
+ * hashed and judged (and then cached by file too). */
+static int version_verdict(tow_srv *s, int student, const char *label, tow_version *x,
+                           int want_pull)
+{
+    const char *name = s->roster.students[student].name;
+    char fkey[sizeof s->cache.slots[0].key];
+    int keyed = tow_vcache_key_file(fkey, sizeof fkey, student, &x->store) == 0;
+    if (keyed && cache_find(s, fkey, want_pull, &x->verdict))
+        return 0;
+    char *text;
+    long len;
+    tow_diag_list diag = {0};
+    int rc = 0;
+    if (tow_store_read(s->opt->submissions_dir, name, x->store.number, &text, &len, &diag) != 0) {
+        snprintf(x->verdict.broken, sizeof x->verdict.broken, "unreadable");
+        x->verdict.pull_m = NAN;
+    } else {
+        rc = tow_srv_verdict(s, student, label, text, len, want_pull, &x->verdict);
+        /* Read as it was listed (the size agrees): the file's key may keep it. */
+        if (rc == 0 && keyed && len == x->store.bytes)
+            cache_put(s, fkey, &x->verdict);
+        free(text);
+    }
+    tow_diag_free(&diag);
+    return rc;
+}
+
+int tow_srv_versions(tow_srv *s, int student, int offset, int limit, int want_pull,
+                     tow_version **out, int *total)
 {
     *out = NULL;
-    const char *dir = s->opt->submissions_dir;
+    *total = 0;
+    const char *name = s->roster.students[student].name;
     tow_store_version *stored;
-    tow_diag_list diag = {0};
     int count = tow_srv_stored(s, name, &stored);
     if (count < 0)
         return -1;
-    tow_version *v = calloc((size_t)count + 1, sizeof *v);
+    *total = count;
+    if (offset < 0)
+        offset = 0;
+    int n = offset >= count ? 0 : count - offset;
+    if (limit > 0 && n > limit)
+        n = limit;
+    tow_version *v = calloc((size_t)n + 1, sizeof *v);
     if (!v) {
         free(stored);
         return -1;
     }
     /* The page shows the current entry first, then the kept ones newest
      * first: the store's order (oldest first, current last) reversed. */
-    for (int i = 0; i < count; i++)
-        v[i].store = stored[count - 1 - i];
+    for (int i = 0; i < n; i++)
+        v[i].store = stored[count - 1 - (offset + i)];
     free(stored);
-    /* Judge each version. Each is labelled as the submission (NAME.msl). */
+    /* Judge each version of the page. Each is labelled as the submission (NAME.msl). */
     char label[TOW_STORE_NAME_MAX + 8];
     tow_store_label(name, label, sizeof label);
     int rc = 0;
-    for (int i = 0; rc == 0 && i < count; i++) {
-        char *text;
-        long len;
-        if (tow_store_read(dir, name, v[i].store.number, &text, &len, &diag) != 0) {
-            snprintf(v[i].verdict.broken, sizeof v[i].verdict.broken, "unreadable");
-            v[i].verdict.pull_m = NAN;
-            continue;
-        }
-        if (tow_srv_verdict(s, label, text, len, want_pull, &v[i].verdict) != 0)
-            rc = -1;
-        free(text);
-    }
-    tow_diag_free(&diag);
+    for (int i = 0; rc == 0 && i < n; i++)
+        rc = version_verdict(s, student, label, &v[i], want_pull);
     if (rc != 0) {
         free(v);
         return -1;
     }
     *out = v;
-    return count;
+    return n;
 }
 
 /* ---- The student's page ---- */
@@ -184,7 +198,8 @@ int tow_student_fragment(tow_srv *s, int student, tow_strbuf *b)
 {
     const char *name = s->roster.students[student].name;
     tow_version *v;
-    int n = tow_srv_versions(s, name, 1, &v);
+    int total;
+    int n = tow_srv_versions(s, student, 0, TOW_PAGE_VERSIONS, 1, &v, &total);
     if (n < 0)
         return -1;
     tow_strbuf rows = {0};
@@ -226,17 +241,26 @@ int tow_student_fragment(tow_srv *s, int student, tow_strbuf *b)
     else
         snprintf(summary, sizeof summary, "Your current entry does not play under today's "
                  "rules: upload a legal one.");
-    char count[32];
-    snprintf(count, sizeof count, "%d", n);
+    char count[32], more[300] = "";
+    snprintf(count, sizeof count, "%d", total);
+    if (total > n)
+        snprintf(more, sizeof more, "The %d newest are shown; the %d older ones are kept too "
+                 "(GET /api/me?offset=%d&limit=%d lists them).", n, total - n, n,
+                 TOW_PAGE_VERSIONS_MAX);
+    if (s->opt->max_versions > 0 && n > 0)
+        snprintf(more + strlen(more), sizeof more - strlen(more), "%sAt most %d versions are "
+                 "kept here; older ones go to the instructor's archive.", more[0] ? " " : "",
+                 s->opt->max_versions);
     char *rows_html = tow_strbuf_finish(&rows);
     tow_page_value val[] = {
         {"name", name, NULL},
         {"summary", summary, NULL},
         {"count", count, NULL},
         {"rows", NULL, rows_html ? rows_html : ""},
+        {"more", more, NULL},
     };
     if (rc == 0 && rows_html)
-        rc = tow_page_render(b, "student.html", val, 4);
+        rc = tow_page_render(b, "student.html", val, 5);
     else
         rc = -1;
     free(rows_html);
@@ -249,17 +273,65 @@ static json_t *num_or_null(int has, double v)
     return has && isfinite(v) ? json_real(v) : json_null();
 }
 
+/* A query argument of /api/me: a whole number from lo to hi, or def when
+ * absent. 0, or -1 when it is there and not such a number. */
+static int page_arg(struct MHD_Connection *c, const char *key, int def, int lo, int hi,
+                    int *out)
+{
+    const char *t = MHD_lookup_connection_value(c, MHD_GET_ARGUMENT_KIND, key);
+    *out = def;
+    if (!t)
+        return 0;
+    char *end;
+    long n = strtol(t, &end, 10);
+    if (end == t || *end || n < lo || n > hi)
+        return -1;
+    *out = (int)n;
+    return 0;
+}
+
 static enum MHD_Result student_json(struct MHD_Connection *c, tow_request *r, int student)
 {
     tow_srv *s = r->srv;
     const char *name = s->roster.students[student].name;
+    int offset, limit;
+    if (page_arg(c, "offset", 0, 0, 1 << 30, &offset) != 0 ||
+        page_arg(c, "limit", TOW_PAGE_VERSIONS, 1, TOW_PAGE_VERSIONS_MAX, &limit) != 0) {
+        char msg[200];
+        snprintf(msg, sizeof msg, "offset must be a whole number from 0 and limit one from 1 to "
+                 "%d (e.g. /api/me?offset=50&limit=50)", TOW_PAGE_VERSIONS_MAX);
+        return tow_respond_error(c, r, 400, msg);
+    }
     tow_version *v;
-    int n = tow_srv_versions(s, name, 1, &v);
+    int total;
+    int n = tow_srv_versions(s, student, offset, limit, 1, &v, &total);
     if (n < 0)
         return tow_respond_error(c, r, 500, "cannot list your versions now; try again");
+    /* The current entry's pull, whichever page this is. */
+    tow_version cur;
+    int have_cur = 0;
+    if (offset == 0) {
+        have_cur = n > 0 && v[0].store.number == TOW_STORE_CURRENT;
+        if (have_cur)
+            cur = v[0];
+    } else {
+        tow_version *first;
+        int t2;
+        if (tow_srv_versions(s, student, 0, 1, 1, &first, &t2) == 1) {
+            have_cur = first[0].store.number == TOW_STORE_CURRENT;
+            if (have_cur)
+                cur = first[0];
+        }
+        free(first);
+    }
     tow_json b = {0};
     json_t *top = tow_json_object(&b);
     tow_json_set(&b, top, "name", json_string(name));
+    tow_json_set(&b, top, "total", json_integer(total));
+    tow_json_set(&b, top, "offset", json_integer(offset));
+    tow_json_set(&b, top, "limit", json_integer(limit));
+    tow_json_set(&b, top, "max_versions",
+                 s->opt->max_versions > 0 ? json_integer(s->opt->max_versions) : json_null());
     json_t *arr = tow_json_set(&b, top, "versions", tow_json_array(&b));
     for (int i = 0; !b.failed && i < n; i++) {
         const tow_store_version *at = &v[i].store;
@@ -277,9 +349,9 @@ static enum MHD_Result student_json(struct MHD_Connection *c, tow_request *r, in
         tow_json_set(&b, o, "broken", json_string(vd->broken));
         tow_json_set(&b, o, "qualifying_pull_m", num_or_null(vd->has_pull, vd->pull_m));
     }
-    int cur = n > 0 && v[0].store.number == TOW_STORE_CURRENT;
     tow_json_set(&b, top, "qualifying_pull_m",
-                 num_or_null(cur && v[0].verdict.has_pull, cur ? v[0].verdict.pull_m : NAN));
+                 num_or_null(have_cur && cur.verdict.has_pull, have_cur ? cur.verdict.pull_m
+                                                                        : NAN));
     tow_json_set(&b, top, "deadline",
                  s->deadline_text[0] ? json_string(s->deadline_text) : json_null());
     free(v);
