@@ -44,7 +44,10 @@ static void usage(FILE *out)
             "  --per-ip N         connections at once from one address (default %d; a class\n"
             "                     behind one NAT address needs about 2 per student); the\n"
             "                     next %d are answered 503 with Retry-After, more are closed\n"
-            "  --rate N           uploads per student per minute, in bursts of N (default %d)\n"
+            "  --rate N           uploads per student per minute, in bursts of N (default %d);\n"
+            "                     views of a student's versions (/me) have the same rate\n"
+            "  --max-versions N   versions kept per student (default %d; 0: no limit; at\n"
+            "                     least 2): older ones are moved to DIR/archive/, never deleted\n"
             "  --timeout S        close a connection silent for S seconds (default %d)\n"
             "  --request-timeout S  cut off a request still arriving after S seconds\n"
             "                     (default %d)\n"
@@ -67,7 +70,7 @@ static void usage(FILE *out)
             "folder or port: the log says which and what to do), 2 wrong call.\n",
             TOW_SERVER_DEFAULT_PORT, TOW_SERVER_DEFAULT_BIND, TOW_SERVER_DEFAULT_MAX_BODY,
             TOW_SERVER_DEFAULT_CONNECTIONS, TOW_SERVER_DEFAULT_PER_IP, TOW_SERVER_PER_IP_SPARE,
-            TOW_SERVER_DEFAULT_RATE, TOW_SERVER_DEFAULT_IDLE_S, TOW_SERVER_DEFAULT_REQUEST_S,
+            TOW_SERVER_DEFAULT_RATE, TOW_SERVER_DEFAULT_MAX_VERSIONS, TOW_SERVER_DEFAULT_IDLE_S, TOW_SERVER_DEFAULT_REQUEST_S,
             TOW_SERVER_DEFAULT_HEADER_S);
 }
 
@@ -110,6 +113,15 @@ static int serve_option(int c, const char *v, tow_server_options *o)
     case 'C': o->tls_cert_path = v; break;
     case 'K': o->tls_key_path = v; break;
     case 'W': o->allow_weak_tokens = 1; break;
+    case 'V':
+        if (cli_int("serve", "--max-versions", v, 0, 1000000, &o->max_versions))
+            return -1;
+        if (o->max_versions == 1) {
+            fprintf(stderr, PROG ": --max-versions 1: keep at least 2 (the current entry and "
+                    "the newest kept one), or 0 for no limit\n");
+            return -1;
+        }
+        break;
     default:
         return 0;
     }
@@ -139,6 +151,7 @@ int cmd_serve(int argc, char **argv)
         {"tls-cert", required_argument, NULL, 'C'},
         {"tls-key", required_argument, NULL, 'K'},
         {"allow-weak-tokens", no_argument, NULL, 'W'},
+        {"max-versions", required_argument, NULL, 'V'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };

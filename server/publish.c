@@ -8,7 +8,8 @@
  * whatever is stored when it is read).
  *
  * /results/ serves the files of that folder and nothing else: index.html,
- * results.json, bracket.txt and matches/ *.mot, by name, each a regular file
+ * results.json, bracket.txt, matches/ *.mot and entries/ *.msl (the bytes
+ * each entrant was judged by: the page links them), by name, each a regular file
  * opened relative to the folder without following a symlink. No listing,
  * no hidden file, no other folder. */
 #include "server_internal.h"
@@ -136,14 +137,19 @@ enum MHD_Result tow_handle_results(struct MHD_Connection *c, tow_request *r, con
         sub_len = (size_t)(slash - rel);
         file = slash + 1;
     }
-    if ((sub && (sub_len != strlen("matches") || strncmp(sub, "matches", sub_len))) ||
-        strchr(file, '/') || !plain_component(file, strlen(file)))
+    /* The two subfolders the tournament writes: its motion files, and the
+     * entries the page links to. */
+    int known_sub = sub && ((sub_len == strlen("matches") && !strncmp(sub, "matches", sub_len)) ||
+                            (sub_len == strlen("entries") && !strncmp(sub, "entries", sub_len)));
+    if ((sub && !known_sub) || strchr(file, '/') || !plain_component(file, strlen(file)))
         return tow_respond_error(c, r, 404, "no such file in the published results");
     int dfd = open(s->opt->publish_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd < 0)
         return tow_respond_error(c, r, 404, "no tournament has been published yet");
     if (sub) {
-        int sfd = openat(dfd, "matches", O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        char subdir[16];
+        snprintf(subdir, sizeof subdir, "%.*s", (int)sub_len, sub);
+        int sfd = openat(dfd, subdir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         close(dfd);
         if (sfd < 0)
             return tow_respond_error(c, r, 404, "no such file in the published results");

@@ -92,6 +92,14 @@ static enum MHD_Result on_field(void *cls, enum MHD_ValueKind kind, const char *
     /* The upload's own file name is never used: the roster name is the
      * submission name, so no name a client sends can become a path. */
     if (!strcmp(key, "file")) {
+        /* A part's first piece has offset 0 (MHD may first give it empty,
+         * so offset 0 after an empty piece may be the same part); offset 0
+         * after a piece that had bytes starts another part. Two files in
+         * one upload are refused, never joined into one entry. (An empty
+         * part before a file joins nothing: the file alone is judged.) */
+        if (!r->has_file || (off == 0 && r->file_end > 0))
+            r->file_parts++;
+        r->file_end = (size_t)off + size;
         r->has_file = 1;
         if (r->file.len + size > (size_t)r->srv->opt->max_body_bytes)
             r->too_big = 1;
@@ -207,25 +215,35 @@ static enum MHD_Result refuse_deadline(struct MHD_Connection *c, tow_request *r)
     return tow_respond_error(c, r, 403, msg);
 }
 
-/* Take one upload from the student's bucket: 1 allowed, 0 refused (then
- * *retry_s says when the next one is). */
-static int rate_allows(tow_srv *s, int student, double *retry_s)
+/* Take one upload (view 0) or one view of the versions (view 1: /me,
+ * /api/me; a bucket of its own at the same rate, so looking never costs an
+ * upload) from the student's bucket: 1 allowed, 0 refused (then *retry_s
+ * says when the next one is). */
+static int rate_allows(tow_srv *s, int student, double *retry_s, int view)
 {
     pthread_mutex_lock(&s->lock);
     tow_student *st = &s->roster.students[student];
-    int ok = tow_rate_take(&st->rate_tokens, &st->rate_updated_s, s->opt->rate_per_minute,
-                           tow_now_s(), retry_s);
+    int ok = view ? tow_rate_take(&st->view_tokens, &st->view_updated_s,
+                                  s->opt->rate_per_minute, tow_now_s(), retry_s)
+                  : tow_rate_take(&st->rate_tokens, &st->rate_updated_s,
+                                  s->opt->rate_per_minute, tow_now_s(), retry_s);
     pthread_mutex_unlock(&s->lock);
     return ok;
 }
 
-static enum MHD_Result refuse_rate(struct MHD_Connection *c, tow_request *r, double retry_s)
+static enum MHD_Result refuse_rate(struct MHD_Connection *c, tow_request *r, double retry_s,
+                                   int view)
 {
     char msg[200], after[32];
     long secs = (long)retry_s + 1;
     snprintf(after, sizeof after, "%ld", secs);
-    snprintf(msg, sizeof msg, "too many uploads: at most %d a minute per student; try again "
-             "in %ld s (nothing was stored)", r->srv->opt->rate_per_minute, secs);
+    if (view)
+        snprintf(msg, sizeof msg, "too many looks at your versions: at most %d a minute; try "
+                 "again in %ld s (your entries are unchanged)", r->srv->opt->rate_per_minute,
+                 secs);
+    else
+        snprintf(msg, sizeof msg, "too many uploads: at most %d a minute per student; try "
+                 "again in %ld s (nothing was stored)", r->srv->opt->rate_per_minute, secs);
     const char *h[] = {"Retry-After", after, NULL};
     return tow_respond_error_with(c, r, 429, msg, h);
 }
@@ -272,14 +290,21 @@ static enum MHD_Result dispatch(struct MHD_Connection *c, tow_request *r, const 
         if (!r->has_file)
             return tow_respond_error(c, r, 400, "no file: send the entry as the form field "
                                                 "'file' (multipart/form-data)");
+        if (r->file_parts > 1)
+            return tow_respond_error(c, r, 400, "more than one file in one upload: send one "
+                                                "entry, as the one form field 'file' (nothing "
+                                                "was stored)");
         double retry_s;
-        if (!rate_allows(s, who, &retry_s))
-            return refuse_rate(c, r, retry_s);
+        if (!rate_allows(s, who, &retry_s, 0))
+            return refuse_rate(c, r, retry_s, 0);
         return tow_handle_submit(c, r, who);
     case TOW_ROUTE_STUDENT:
         if (who == TOW_WHO_INSTRUCTOR)
             return tow_respond_error(c, r, 403, "this is a student's page; the instructor's "
                                                 "is /instructor");
+        double view_retry_s;
+        if (!rate_allows(s, who, &view_retry_s, 1))
+            return refuse_rate(c, r, view_retry_s, 1);
         return tow_handle_student(c, r, who);
     case TOW_ROUTE_CLASS:
     case TOW_ROUTE_TOURNAMENT:

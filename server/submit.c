@@ -19,6 +19,8 @@ typedef struct {
     int stored;                     /* 1: it is the student's current entry now */
     int unchanged;                  /* 1: those bytes were the current entry already */
     char backup[TOW_STORE_NAME_MAX + 32]; /* the earlier version's file name, "" if none */
+    int archived;                   /* versions moved to the instructor's archive by this
+                                       upload (over --max-versions) */
     tow_verdict verdict;            /* summary and qualifying pull (legal entries) */
 } outcome;
 
@@ -32,6 +34,7 @@ static char *answer_json(const char *name, const outcome *u)
     tow_json_set(&b, o, "stored", json_boolean(u->stored));
     tow_json_set(&b, o, "unchanged", json_boolean(u->unchanged));
     tow_json_set(&b, o, "backup", u->backup[0] ? json_string(u->backup) : json_null());
+    tow_json_set(&b, o, "archived", json_integer(u->archived));
     tow_json_set(&b, o, "qualifying_pull_m", u->verdict.has_pull && isfinite(u->verdict.pull_m)
                                                  ? json_real(u->verdict.pull_m)
                                                  : json_null());
@@ -71,7 +74,7 @@ static int problems_html(const tow_entry *e, tow_strbuf *b)
 static char *answer_html(tow_srv *s, int student, const outcome *u)
 {
     const tow_check_report *r = &u->entry.report;
-    char verdict[64], stored[300], pull[160];
+    char verdict[64], stored[600], pull[160];
     snprintf(verdict, sizeof verdict, "%s", r->read_failed ? "UNREADABLE"
                                             : r->valid    ? "legal"
                                                           : "ILLEGAL");
@@ -85,6 +88,10 @@ static char *answer_html(tow_srv *s, int student, const outcome *u)
     else
         snprintf(stored, sizeof stored, "Not stored: fix what is listed and upload again. "
                  "Your current entry, if any, is unchanged.");
+    if (u->archived > 0)
+        snprintf(stored + strlen(stored), sizeof stored - strlen(stored), " Only the %d newest "
+                 "versions are kept here: your %d oldest went to the instructor's archive.",
+                 s->opt->max_versions, u->archived);
     if (u->verdict.has_pull && isfinite(u->verdict.pull_m))
         snprintf(pull, sizeof pull, "%+.3f mm (toward your side at t = 1 s, against the house "
                  "muscle)", 1000.0 * u->verdict.pull_m);
@@ -146,7 +153,8 @@ enum MHD_Result tow_handle_submit(struct MHD_Connection *c, tow_request *r, int 
         /* e.text: the very bytes that were judged. */
         if (tow_store_submission(s->opt->submissions_dir, name, u.entry.text, u.entry.bytes, &res,
                                  &diag) != 0) {
-            tow_srv_log(s, "storing %s's entry failed:", name);
+            tow_srv_log(s, "storing %s's entry failed%s:", name,
+                        res.disk_full ? " (the disk is full)" : "");
             pthread_mutex_lock(&s->log_lock);
             if (s->opt->log)
                 tow_diag_print(&diag, s->opt->log);
@@ -154,9 +162,35 @@ enum MHD_Result tow_handle_submit(struct MHD_Connection *c, tow_request *r, int 
             tow_diag_free(&diag);
             tow_entry_free(&u.entry);
             /* The folder's path and the system's words stay in the log. */
+            if (res.disk_full)
+                return tow_respond_error(c, r, 507, "the server's disk is full, so your entry "
+                                                    "was not stored (your current entry, if "
+                                                    "any, is unchanged); tell the instructor, "
+                                                    "and upload again once they have made room");
             return tow_respond_error(c, r, 500, "the server could not store your entry (the "
                                                 "instructor's log says why); nothing changed, "
                                                 "try again later");
+        }
+        if (!res.unchanged && s->opt->max_versions > 0) {
+            /* The quota: the oldest versions over it go to the archive
+             * (moved, never deleted); a failure is the instructor's to see,
+             * the upload itself is stored. */
+            int full = 0;
+            int moved = tow_store_archive(s->opt->submissions_dir, name, s->opt->max_versions,
+                                          &full, &diag);
+            if (moved > 0)
+                tow_srv_log(s, "%s: %d oldest version%s moved to %s/%s (over --max-versions "
+                            "%d)", name, moved, moved == 1 ? "" : "s", s->opt->submissions_dir,
+                            TOW_STORE_ARCHIVE, s->opt->max_versions);
+            else if (moved < 0) {
+                tow_srv_log(s, "archiving %s's oldest versions failed%s:", name,
+                            full ? " (the disk is full)" : "");
+                pthread_mutex_lock(&s->log_lock);
+                if (s->opt->log)
+                    tow_diag_print(&diag, s->opt->log);
+                pthread_mutex_unlock(&s->log_lock);
+            }
+            u.archived = moved > 0 ? moved : 0;
         }
         tow_diag_free(&diag);
         u.stored = 1;
@@ -167,7 +201,7 @@ enum MHD_Result tow_handle_submit(struct MHD_Connection *c, tow_request *r, int 
         if (strlen(base) < sizeof u.backup)
             memcpy(u.backup, base, strlen(base) + 1);
     }
-    tow_srv_verdict_of(s, &u.entry, 1, &u.verdict);
+    tow_srv_verdict_of(s, student, &u.entry, 1, &u.verdict);
     char *body = r->api ? answer_json(name, &u) : answer_html(s, student, &u);
     tow_srv_log(s, "%s: %s, %s, %ld bytes, sha256 %s%s%s", name,
                 u.entry.report.valid ? "legal" : "illegal",

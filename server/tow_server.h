@@ -39,6 +39,7 @@
 #define TOW_SERVER_DEFAULT_MAX_BODY     (256L * 1024) /* request body limit, bytes */
 #define TOW_SERVER_DEFAULT_CONNECTIONS  256           /* open connections at once */
 #define TOW_SERVER_DEFAULT_RATE         10            /* uploads per token per minute */
+#define TOW_SERVER_DEFAULT_MAX_VERSIONS 200           /* versions kept per student (quota) */
 #define TOW_SERVER_DEFAULT_IDLE_S       10            /* a silent connection is closed */
 #define TOW_SERVER_DEFAULT_REQUEST_S    60            /* a request must arrive within this */
 #define TOW_SERVER_DEFAULT_HEADER_S     10            /* a request's headers must arrive within this */
@@ -72,7 +73,12 @@ typedef struct {
     time_t deadline;                    /* the deadline, seconds since the epoch (UTC) */
     long max_body_bytes;                /* request body limit (413 above), bytes */
     int max_connections;                /* open connections at once (more are closed at once) */
-    int rate_per_minute;                /* uploads per token per minute, also the burst size */
+    int rate_per_minute;                /* uploads per token per minute, also the burst size;
+                                           views of the versions (/me) have their own bucket
+                                           at this rate */
+    int max_versions;                   /* versions kept per student in submissions_dir;
+                                           older ones are moved to its archive/ (0: no
+                                           limit, else >= 2) */
     int idle_timeout_s;                 /* a connection silent this long is closed, s */
     int request_timeout_s;              /* a request still arriving after this is cut off, s */
     int header_timeout_s;               /* a request whose headers are not all in after this is
