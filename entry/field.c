@@ -131,6 +131,17 @@ int tow_entry_unique_ids(char (*ids)[TOW_ENTRY_ID_MAX], int n)
     return rc;
 }
 
+/* file as the folder's reasons name it: relative to the folder dir when
+ * inside it (results.json and the page are published: the folder's own
+ * path, often in someone's home, is nobody's business). */
+static const char *in_folder(const char *dir, const char *file)
+{
+    size_t n = dir ? strlen(dir) : 0;
+    while (n > 1 && dir[n - 1] == '/')
+        n--;
+    return n > 0 && !strncmp(file, dir, n) && file[n] == '/' ? file + n + 1 : file;
+}
+
 /* Exclude file k with the reasons of its verdict (or one reason). */
 static int exclude(tow_field *f, const char *id, const char *file, const tow_entry *e,
                    const char *reason)
@@ -150,9 +161,10 @@ static int exclude(tow_field *f, const char *id, const char *file, const tow_ent
         const tow_diag *g = &d.items[i];
         char line[1600];
         if (g->file && g->line > 0)
-            snprintf(line, sizeof line, "%s:%d: %s", g->file, g->line, g->message);
+            snprintf(line, sizeof line, "%s:%d: %s", in_folder(f->dir, g->file), g->line,
+                     g->message);
         else if (g->file)
-            snprintf(line, sizeof line, "%s: %s", g->file, g->message);
+            snprintf(line, sizeof line, "%s: %s", in_folder(f->dir, g->file), g->message);
         else
             snprintf(line, sizeof line, "%s", g->message);
         if ((x->reasons[x->reason_count] = strdup(line)))

@@ -120,7 +120,8 @@ assert d["rules_sha256"] == sha(os.path.join(root, "constraints/rules.txt")), d[
 assert d["house_sha256"] == sha(os.path.join(root, "constraints/house.msl"))
 version = subprocess.run([tow, "--version"], capture_output=True, text=True).stdout.splitlines()[0]  # line 2: SUNDIALS
 assert d["tool"] == version, (d["tool"], version)
-assert d["command"] == "tow tournament " + D + " --out out", d["command"]
+# Published, so an absolute path is cut to its file name (issue 25 item 4).
+assert d["command"] == "tow tournament " + os.path.basename(D) + " --out out", d["command"]
 assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", d["date"]), d["date"]
 ' && ok "results.json provenance: entry, rules and house SHA-256 as sha256sum says, tool, command, date" \
   || not_ok "results.json provenance: entry, rules and house SHA-256 as sha256sum says, tool, command, date"
