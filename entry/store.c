@@ -20,6 +20,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -103,65 +104,118 @@ long tow_store_version_of(const char *file, const char *name)
     return tow_backup_number(file, current);
 }
 
-static int by_number(const void *pa, const void *pb)
+/* One name found by the listing, before it is looked at. */
+typedef struct {
+    long number;                /* its version number */
+    char file[TOW_STORE_NAME_MAX + 32]; /* its file name */
+} found_name;
+
+static int by_found_number(const void *pa, const void *pb)
 {
-    const tow_store_version *a = pa, *b = pb;
+    const found_name *a = pa, *b = pb;
     if ((a->number == TOW_STORE_CURRENT) != (b->number == TOW_STORE_CURRENT))
         return a->number == TOW_STORE_CURRENT ? 1 : -1;    /* the current entry last */
     return a->number < b->number ? -1 : a->number > b->number;
 }
 
-int tow_store_versions(const char *dir, const char *name, tow_store_version **out,
-                       tow_diag_list *diag)
+/* The listing: every name of name's versions read from the folder (the
+ * kind of file from readdir where the file system says it, so a name is
+ * counted without a stat), in the store's order; then only the versions
+ * from offset (counted from the newest) to offset + limit are looked at
+ * (stat: time, size, inode), and the page is in the store's order too. */
+static int list_versions(const char *dir, const char *name, int offset, int limit,
+                         tow_store_version **out, int *total, tow_diag_list *diag)
 {
     *out = NULL;
+    if (total)
+        *total = 0;
     int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
+    int lfd = dfd >= 0 ? dup(dfd) : -1;
+    DIR *d = lfd >= 0 ? fdopendir(lfd) : NULL;
     if (!d) {
         tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "cannot read the submissions folder: %s",
                      strerror(errno));
+        if (lfd >= 0)
+            close(lfd);
         if (dfd >= 0)
             close(dfd);
         return -1;
     }
     int count = 0, cap = 0, rc = 0;
-    tow_store_version *v = NULL;
+    found_name *f = NULL;
     struct dirent *e;
     while ((e = readdir(d))) {
         long k = tow_store_version_of(e->d_name, name);
+        if (k < 0 || strlen(e->d_name) >= sizeof f->file)
+            continue;
+        if (e->d_type != DT_REG && e->d_type != DT_UNKNOWN)
+            continue;           /* a symbolic link or folder of such a name is no version */
         struct stat st;
-        if (k < 0 || strlen(e->d_name) >= sizeof v->file ||
-            fstatat(dfd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+        if (e->d_type == DT_UNKNOWN &&
+            (fstatat(dfd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode)))
             continue;
         if (count == cap) {
             int ncap = cap ? 2 * cap : 8;
-            tow_store_version *p = realloc(v, (size_t)ncap * sizeof *p);
+            found_name *p = realloc(f, (size_t)ncap * sizeof *p);
             if (!p) {
                 rc = -1;
                 break;
             }
-            v = p;
+            f = p;
             cap = ncap;
         }
-        tow_store_version *x = &v[count++];
-        memset(x, 0, sizeof *x);
-        memcpy(x->file, e->d_name, strlen(e->d_name) + 1);    /* fits: checked above */
-        x->number = k;
-        x->stored = st.st_mtim.tv_sec;
-        x->stored_ns = st.st_mtim.tv_nsec;
-        x->inode = (unsigned long)st.st_ino;
-        x->bytes = (long)st.st_size;
+        f[count].number = k;
+        memcpy(f[count].file, e->d_name, strlen(e->d_name) + 1);    /* fits: checked above */
+        count++;
     }
     closedir(d);
-    if (rc != 0) {
-        free(v);
+    if (rc == 0 && count > 1)
+        qsort(f, (size_t)count, sizeof *f, by_found_number);
+    /* The page: newest first from offset, so in the store's order the
+     * items [count - offset - n, count - offset). */
+    if (offset < 0 || offset > count)
+        offset = offset < 0 ? 0 : count;
+    int n = count - offset;
+    if (limit >= 0 && n > limit)
+        n = limit;
+    int first = count - offset - n;
+    tow_store_version *v = rc == 0 ? calloc((size_t)n + 1, sizeof *v) : NULL;
+    int got = 0;
+    for (int i = 0; v && i < n; i++) {
+        const found_name *x = &f[first + i];
+        struct stat st;
+        if (fstatat(dfd, x->file, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+            continue;           /* gone meanwhile (archived, or replaced) */
+        tow_store_version *y = &v[got++];
+        memcpy(y->file, x->file, sizeof y->file);
+        y->number = x->number;
+        y->stored = st.st_mtim.tv_sec;
+        y->stored_ns = st.st_mtim.tv_nsec;
+        y->inode = (unsigned long)st.st_ino;
+        y->bytes = (long)st.st_size;
+    }
+    close(dfd);
+    free(f);
+    if (!v) {
         tow_diag_add(diag, TOW_DIAG_ERROR, dir, 0, "out of memory listing %s's versions", name);
         return -1;
     }
-    if (count > 1)
-        qsort(v, (size_t)count, sizeof *v, by_number);
+    if (total)
+        *total = count;
     *out = v;
-    return count;
+    return got;
+}
+
+int tow_store_versions(const char *dir, const char *name, tow_store_version **out,
+                       tow_diag_list *diag)
+{
+    return list_versions(dir, name, 0, -1, out, NULL, diag);
+}
+
+int tow_store_versions_page(const char *dir, const char *name, int offset, int limit,
+                            tow_store_version **out, int *total, tow_diag_list *diag)
+{
+    return list_versions(dir, name, offset, limit < 0 ? 0 : limit, out, total, diag);
 }
 
 int tow_store_read(const char *dir, const char *name, long number, char **text, long *length,
@@ -295,10 +349,12 @@ int tow_store_archive(const char *dir, const char *name, int keep, int *disk_ful
     int lock = lock_name(dir, name, disk_full, diag);
     if (lock < 0)
         return -1;
+    /* The versions past the keep newest, oldest first (the current entry is
+     * the newest, so never one of them). */
     tow_store_version *v;
-    int n = tow_store_versions(dir, name, &v, diag);
+    int n = list_versions(dir, name, keep, -1, &v, NULL, diag);
     int moved = 0;
-    if (n > keep) {
+    if (n > 0) {
         char folder[4200];
         snprintf(folder, sizeof folder, "%.*s", (int)folder_length(dir), dir);
         int dfd = open(folder, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -315,8 +371,7 @@ int tow_store_archive(const char *dir, const char *name, int keep, int *disk_ful
                          "%s/%s: %s", folder, TOW_STORE_ARCHIVE, strerror(errno));
             moved = -1;
         }
-        /* v is oldest first with the current entry last: move from the front. */
-        for (int i = 0; afd >= 0 && i < n - keep; i++) {
+        for (int i = 0; afd >= 0 && i < n; i++) {
             if (v[i].number == TOW_STORE_CURRENT)
                 break;
             if (move_to_archive(dfd, afd, v[i].file) != 0) {

@@ -313,6 +313,15 @@ typedef struct {
 int tow_store_versions(const char *dir, const char *name, tow_store_version **out,
                        tow_diag_list *diag);
 
+/* A page of name's versions, for a reader that shows the newest first:
+ * of the versions in tow_store_versions' order, the limit (>= 0) that come
+ * offset from the newest on, still in that order (oldest of the page
+ * first). Only these are looked at (stat), so a page costs one read of the
+ * folder however many versions there are; *total (may be NULL) is the
+ * number of all of them. The count on the page, or -1 (diag). */
+int tow_store_versions_page(const char *dir, const char *name, int offset, int limit,
+                            tow_store_version **out, int *total, tow_diag_list *diag);
+
 /* The folder, under dir, where tow_store_archive moves old versions. */
 #define TOW_STORE_ARCHIVE "archive"
 

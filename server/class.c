@@ -148,13 +148,19 @@ static int build_view(tow_srv *s, class_view *v)
         class_row *row = &v->rows[i];
         const char *name = s->roster.students[i].name;
         tow_store_version *versions;
-        int count = tow_srv_stored(s, name, &versions);
-        if (count < 0)
+        int count;
+        tow_diag_list ld = {0};
+        /* The newest version only (the current entry, if any, is the last
+         * stored) and how many there are: one read of the folder. */
+        int got = tow_store_versions_page(dir, name, 0, 1, &versions, &count, &ld);
+        if (got < 0)
+            tow_srv_log(s, "%s", ld.count ? ld.items[0].message : "cannot list the versions");
+        tow_diag_free(&ld);
+        if (got < 0)
             return -1;
-        /* The current entry, if any, is the last one stored. */
-        int current = count > 0 && versions[count - 1].number == TOW_STORE_CURRENT;
+        int current = got > 0 && versions[0].number == TOW_STORE_CURRENT;
         row->versions = count;
-        row->stored = current ? versions[count - 1].stored : 0;
+        row->stored = current ? versions[0].stored : 0;
         free(versions);
         char label[TOW_STORE_NAME_MAX + 8], *text = NULL;
         long len;

@@ -286,10 +286,6 @@ void tow_srv_verdict_of(tow_srv *s, int student, const tow_entry *e, int want_pu
 /* The qualifying pull of a built muscle against the house muscle, m. */
 double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id);
 
-/* What the store lists of a student's versions (tow_store_versions), its
- * reason logged when it fails. The count, or -1. */
-int tow_srv_stored(tow_srv *s, const char *name, tow_store_version **out);
-
 /* A page of a student's stored versions, current first, then kept ones
  * newest first: the limit versions from offset on (limit <= 0: all). Only
  * those are judged, each looked up first by its file as it is now (name,

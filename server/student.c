@@ -9,6 +9,7 @@
 #include "server_internal.h"
 
 #include <jansson.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -99,16 +100,6 @@ int tow_srv_verdict(tow_srv *s, int student, const char *name, const char *text,
 
 /* ---- Versions ---- */
 
-int tow_srv_stored(tow_srv *s, const char *name, tow_store_version **out)
-{
-    tow_diag_list diag = {0};
-    int count = tow_store_versions(s->opt->submissions_dir, name, out, &diag);
-    if (count < 0)
-        tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list the versions");
-    tow_diag_free(&diag);
-    return count;
-}
-
 /* The verdict of one stored version: by its file as it is now, else read,
  * hashed and judged (and then cached by file too). */
 static int version_verdict(tow_srv *s, int student, const char *label, tow_version *x,
@@ -144,15 +135,17 @@ int tow_srv_versions(tow_srv *s, int student, int offset, int limit, int want_pu
     *total = 0;
     const char *name = s->roster.students[student].name;
     tow_store_version *stored;
-    int count = tow_srv_stored(s, name, &stored);
-    if (count < 0)
+    tow_diag_list diag = {0};
+    /* Only the page is looked at: one read of the folder, then a stat and a
+     * cache lookup for each version shown. */
+    int n = tow_store_versions_page(s->opt->submissions_dir, name, offset < 0 ? 0 : offset,
+                                    limit > 0 ? limit : INT_MAX, &stored, total, &diag);
+    if (n < 0) {
+        tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list the versions");
+        tow_diag_free(&diag);
         return -1;
-    *total = count;
-    if (offset < 0)
-        offset = 0;
-    int n = offset >= count ? 0 : count - offset;
-    if (limit > 0 && n > limit)
-        n = limit;
+    }
+    tow_diag_free(&diag);
     tow_version *v = calloc((size_t)n + 1, sizeof *v);
     if (!v) {
         free(stored);
@@ -161,7 +154,7 @@ int tow_srv_versions(tow_srv *s, int student, int offset, int limit, int want_pu
     /* The page shows the current entry first, then the kept ones newest
      * first: the store's order (oldest first, current last) reversed. */
     for (int i = 0; i < n; i++)
-        v[i].store = stored[count - 1 - (offset + i)];
+        v[i].store = stored[n - 1 - i];
     free(stored);
     /* Judge each version of the page. Each is labelled as the submission (NAME.msl). */
     char label[TOW_STORE_NAME_MAX + 8];

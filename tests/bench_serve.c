@@ -8,6 +8,11 @@
  * usage: bench_serve URL ROSTER CLIENTS UPLOADS ENTRY.msl
  *   URL     the server, e.g. http://127.0.0.1:8080 (no trailing slash)
  *   ROSTER  its roster; the first CLIENTS students upload
+ *
+ * or:    bench_serve --me URL TOKEN COUNT
+ *   COUNT GET /api/me one after another with TOKEN (issue 25: a student with
+ *   thousands of stored versions): the first answer's time (nothing cached
+ *   yet), then the median and 95th percentile of the rest.
  */
 #include <curl/curl.h>
 #include <pthread.h>
@@ -72,8 +77,57 @@ static void *run(void *arg)
     return NULL;
 }
 
+/* --me URL TOKEN COUNT: the cost of /api/me. 0, or 1 after an error. */
+static int bench_me(const char *base, const char *token, int count)
+{
+    char url[1024], auth[400];
+    snprintf(url, sizeof url, "%s/api/me", base);
+    snprintf(auth, sizeof auth, "Authorization: Bearer %s", token);
+    curl_global_init(CURL_GLOBAL_DEFAULT);
+    CURL *h = curl_easy_init();
+    struct curl_slist *headers = curl_slist_append(NULL, auth);
+    double *lat = calloc((size_t)count, sizeof *lat);
+    int errors = 0;
+    long total = -1;
+    for (int k = 0; h && lat && k < count; k++) {
+        bench_answer a = {.len = 0};
+        curl_easy_setopt(h, CURLOPT_URL, url);
+        curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers);
+        curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, bench_keep);
+        curl_easy_setopt(h, CURLOPT_WRITEDATA, &a);
+        curl_easy_setopt(h, CURLOPT_TIMEOUT, 120L);
+        double t0 = bench_now_s();
+        CURLcode rc = curl_easy_perform(h);
+        lat[k] = bench_now_s() - t0;
+        long status = 0;
+        curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &status);
+        const char *t = strstr(a.data, "\"total\": ");
+        if (k == 0 && t)
+            total = strtol(t + 9, NULL, 10);
+        if (rc != CURLE_OK || status != 200)
+            errors++;
+    }
+    if (!lat || count < 2) {
+        free(lat);
+        return 1;
+    }
+    printf("serve_me_versions: %ld\n", total);
+    printf("serve_me_ms_first: %.1f\n", 1000.0 * lat[0]);
+    qsort(lat + 1, (size_t)count - 1, sizeof *lat, bench_by_value);
+    printf("serve_me_ms_median: %.1f\n", 1000.0 * lat[1 + (count - 1) / 2]);
+    printf("serve_me_ms_p95: %.1f\n", 1000.0 * lat[1 + (size_t)(0.95 * (double)(count - 2))]);
+    printf("serve_me_errors: %d\n", errors);
+    free(lat);
+    curl_slist_free_all(headers);
+    curl_easy_cleanup(h);
+    curl_global_cleanup();
+    return errors ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc == 5 && !strcmp(argv[1], "--me"))
+        return bench_me(argv[2], argv[3], atoi(argv[4]));
     if (argc != 6) {
         fprintf(stderr, "usage: bench_serve URL ROSTER CLIENTS UPLOADS ENTRY.msl\n");
         return 2;

@@ -297,6 +297,200 @@ static void test_stale_temporaries_removed(void **state)
     rmdir(dir);
 }
 
+/* ---- The verdict cache (issue 25 items 2 and 6) ---- */
+
+static tow_verdict verdict_named(const char *muscle, int valid)
+{
+    tow_verdict v;
+    memset(&v, 0, sizeof v);
+    snprintf(v.muscle, sizeof v.muscle, "%s", muscle);
+    v.valid = valid;
+    return v;
+}
+
+/* Full, it drops the least recently used verdict, one at a time: never
+ * the whole table, and a verdict just read is kept. */
+static void test_vcache_least_recently_used_goes(void **state)
+{
+    (void)state;
+    tow_vcache c;
+    assert_int_equal(tow_vcache_init(&c, 3), 0);
+    tow_verdict a = verdict_named("a", 0), b = verdict_named("b", 0),
+                d = verdict_named("d", 0), e = verdict_named("e", 0), got;
+    tow_vcache_put(&c, "ka", &a);
+    tow_vcache_put(&c, "kb", &b);
+    tow_vcache_put(&c, "kc", &a);
+    assert_int_equal(tow_vcache_get(&c, "ka", 0, &got), 1);    /* ka: used now */
+    assert_string_equal(got.muscle, "a");
+    tow_vcache_put(&c, "kd", &d);                               /* full: kb, the oldest use, goes */
+    assert_int_equal(tow_vcache_get(&c, "kb", 0, &got), 0);
+    assert_int_equal(tow_vcache_get(&c, "ka", 0, &got), 1);
+    assert_int_equal(tow_vcache_get(&c, "kc", 0, &got), 1);
+    assert_int_equal(tow_vcache_get(&c, "kd", 0, &got), 1);
+    assert_string_equal(got.muscle, "d");
+    assert_int_equal(c.used, 3);
+    assert_int_equal(c.evictions, 1);
+    /* Now ka is the least recently used: it goes next, the others stay. */
+    tow_vcache_put(&c, "ke", &e);
+    assert_int_equal(tow_vcache_get(&c, "ka", 0, &got), 0);
+    assert_int_equal(tow_vcache_get(&c, "kc", 0, &got), 1);
+    assert_int_equal(tow_vcache_get(&c, "ke", 0, &got), 1);
+    /* A key put again is replaced, not doubled. */
+    tow_vcache_put(&c, "ke", &a);
+    assert_int_equal(tow_vcache_get(&c, "ke", 0, &got), 1);
+    assert_string_equal(got.muscle, "a");
+    assert_int_equal(c.used, 3);
+    /* A legal verdict without its pull does not answer a caller who wants it. */
+    tow_verdict legal = verdict_named("l", 1);
+    tow_vcache_put(&c, "kl", &legal);
+    assert_int_equal(tow_vcache_get(&c, "kl", 1, &got), 0);
+    assert_int_equal(tow_vcache_get(&c, "kl", 0, &got), 1);
+    legal.has_pull = 1;
+    legal.pull_m = 0.0123;
+    tow_vcache_put(&c, "kl", &legal);
+    assert_int_equal(tow_vcache_get(&c, "kl", 1, &got), 1);
+    assert_true(got.pull_m == 0.0123);
+    tow_vcache_free(&c);
+}
+
+/* Many keys through a small table: every chain stays whole (each key
+ * still there is found, each key gone is not). */
+static void test_vcache_many_keys(void **state)
+{
+    (void)state;
+    tow_vcache c;
+    assert_int_equal(tow_vcache_init(&c, 64), 0);
+    char key[64];
+    for (int k = 0; k < 1000; k++) {
+        tow_verdict v = verdict_named("", 0);
+        snprintf(v.muscle, sizeof v.muscle, "m%d", k);
+        snprintf(key, sizeof key, "key %d", k);
+        tow_vcache_put(&c, key, &v);
+    }
+    int found = 0;
+    for (int k = 0; k < 1000; k++) {
+        tow_verdict got;
+        snprintf(key, sizeof key, "key %d", k);
+        if (tow_vcache_get(&c, key, 0, &got)) {
+            char want[32];
+            snprintf(want, sizeof want, "m%d", k);
+            assert_string_equal(got.muscle, want);
+            assert_true(k >= 1000 - 64);            /* only the last 64 put are left */
+            found++;
+        }
+    }
+    assert_int_equal(found, 64);
+    tow_vcache_free(&c);
+}
+
+/* Item 6: bytes judged for student A are not a hit for student B, so
+ * B's answer takes the time of new bytes whatever A uploaded. */
+static void test_vcache_keyed_per_student(void **state)
+{
+    (void)state;
+    const char *sha = "7ac71014342f1555701d054c70b4bec2d3a171460dbc4ee649410f47d70c90f0";
+    char ka[200], kb[200];
+    assert_int_equal(tow_vcache_key_bytes(ka, sizeof ka, 0, sha), 0);
+    assert_int_equal(tow_vcache_key_bytes(kb, sizeof kb, 1, sha), 0);
+    assert_string_not_equal(ka, kb);
+    tow_vcache c;
+    assert_int_equal(tow_vcache_init(&c, 16), 0);
+    tow_verdict v = verdict_named("sprinter", 0), got;
+    tow_vcache_put(&c, ka, &v);
+    assert_int_equal(tow_vcache_get(&c, ka, 0, &got), 1);      /* A: a hit */
+    assert_int_equal(tow_vcache_get(&c, kb, 0, &got), 0);      /* B: a miss */
+    assert_int_equal(c.hits, 1);
+    assert_int_equal(c.misses, 1);
+    /* A stored file's key names the student too, and changes with the file. */
+    tow_store_version f;
+    memset(&f, 0, sizeof f);
+    snprintf(f.file, sizeof f.file, "alice.msl");
+    f.bytes = 1079;
+    f.stored = 1700000000;
+    f.stored_ns = 5;
+    f.inode = 42;
+    char f0[300], f1[300], f2[300];
+    assert_int_equal(tow_vcache_key_file(f0, sizeof f0, 0, &f), 0);
+    assert_int_equal(tow_vcache_key_file(f1, sizeof f1, 1, &f), 0);
+    f.inode = 43;           /* the store renamed new bytes over it */
+    assert_int_equal(tow_vcache_key_file(f2, sizeof f2, 0, &f), 0);
+    assert_string_not_equal(f0, f1);
+    assert_string_not_equal(f0, f2);
+    assert_string_not_equal(f0, ka);
+    tow_vcache_free(&c);
+}
+
+/* ---- The store's pages and quota ---- */
+
+static void put_file(const char *dir, const char *name, const char *text)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* A page is the newest versions from an offset, in the store's order;
+ * the quota moves the oldest into archive/ and deletes nothing. */
+static void test_store_pages_and_archive(void **state)
+{
+    (void)state;
+    char dir[4096];
+    tow_test_tmp_path(dir, sizeof dir, "tow-test-quota-XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    char name[32];
+    for (int k = 1; k <= 6; k++) {
+        snprintf(name, sizeof name, "ann.msl.~%d~", k);
+        put_file(dir, name, name);
+    }
+    put_file(dir, "ann.msl", "current");
+    put_file(dir, "bob.msl.~1~", "bob's");
+    tow_diag_list diag = {0};
+    tow_store_version *v;
+    int total = -1;
+    /* newest first: current, ~6~, ~5~ | ~4~, ~3~ | ~2~, ~1~ */
+    assert_int_equal(tow_store_versions_page(dir, "ann", 3, 2, &v, &total, &diag), 2);
+    assert_int_equal(total, 7);
+    assert_int_equal(v[0].number, 3);       /* the store's order: older first */
+    assert_int_equal(v[1].number, 4);
+    assert_int_equal(v[1].bytes, (long)strlen("ann.msl.~4~"));
+    free(v);
+    assert_int_equal(tow_store_versions_page(dir, "ann", 0, 1, &v, &total, &diag), 1);
+    assert_int_equal(v[0].number, TOW_STORE_CURRENT);
+    free(v);
+    assert_int_equal(tow_store_versions_page(dir, "ann", 9, 5, &v, &total, &diag), 0);
+    free(v);
+    /* Keep 3: ~1~ to ~4~ move, the current entry, ~5~ and ~6~ stay. */
+    int full = -1;
+    assert_int_equal(tow_store_archive(dir, "ann", 3, &full, &diag), 4);
+    assert_int_equal(full, 0);
+    assert_int_equal(tow_store_versions(dir, "ann", &v, &diag), 3);
+    assert_int_equal(v[0].number, 5);
+    assert_int_equal(v[1].number, 6);
+    assert_int_equal(v[2].number, TOW_STORE_CURRENT);
+    free(v);
+    char path[4400];
+    for (int k = 1; k <= 4; k++) {
+        snprintf(path, sizeof path, "%s/archive/ann.msl.~%d~", dir, k);
+        assert_int_equal(access(path, F_OK), 0);
+    }
+    assert_int_equal(tow_store_archive(dir, "bob", 3, &full, &diag), 0);   /* under the quota */
+    /* A name the archive holds already is never replaced. */
+    put_file(dir, "ann.msl.~1~", "again");
+    assert_int_equal(tow_store_archive(dir, "ann", 3, &full, &diag), 1);
+    snprintf(path, sizeof path, "%s/archive/ann.msl.~1~.~1~", dir);
+    assert_int_equal(access(path, F_OK), 0);
+    assert_int_equal(tow_store_archive(dir, "ann", 1, &full, &diag), -1);  /* keeps >= 2 */
+    assert_true(has_text(&diag, "at least 2"));
+    assert_int_equal(tow_store_archive(dir, "ann", 0, &full, &diag), 0);   /* no quota */
+    tow_diag_free(&diag);
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* ---- Rate ---- */
 
 static void test_rate_bucket(void **state)
@@ -461,6 +655,10 @@ int main(void)
         cmocka_unit_test(test_login_backoff),
         cmocka_unit_test(test_addr_table),
         cmocka_unit_test(test_stale_temporaries_removed),
+        cmocka_unit_test(test_vcache_least_recently_used_goes),
+        cmocka_unit_test(test_vcache_many_keys),
+        cmocka_unit_test(test_vcache_keyed_per_student),
+        cmocka_unit_test(test_store_pages_and_archive),
         cmocka_unit_test(test_rate_bucket),
         cmocka_unit_test(test_deadline_parse),
         cmocka_unit_test(test_templates),
