@@ -5,7 +5,7 @@
 # sha256sum, status codes, JSON fields read with jq), never about speed;
 # the only time limits are guards against a hang.
 . "$(dirname "$0")/lib.sh"
-plan 200
+plan 232
 
 for tool in curl jq sha256sum timeout; do
   command -v $tool > /dev/null || { not_ok "$tool is installed (bash scripts/install-deps)"; exit 0; }
@@ -87,8 +87,11 @@ check_exit "serve: a missing submissions folder stops it" 1 "$TOW" serve --submi
 # ---- the main server ------------------------------------------------------------------
 SUBS=$TMP/subs
 PUB=$TMP/published
+# The rules and house muscle by absolute path (the shipped ones): the
+# published files must not show these paths (issue 25 item 4).
 if ! start main --submissions "$SUBS" --roster "$ROSTER" --port 0 \
-       --instructor-token-file "$TMP/inst.txt" --publish "$PUB"; then
+       --instructor-token-file "$TMP/inst.txt" --publish "$PUB" \
+       --rules "$ROOT/constraints/rules.txt" --house "$ROOT/constraints/house.msl"; then
   not_ok "serve: starts and prints its address"; cat "$TMP/main.log"; exit 0
 fi
 MAIN=$PID
@@ -270,6 +273,26 @@ check_grep "tournament: the server's results.json says how it was started" \
 mot=$(cd "$TMP/cli_out/matches" && ls | head -1)
 eq "tournament: the motion files are served" "$(req m.mot "$URL/results/matches/$mot")" 200
 check "tournament: and are the same" cmp "$TMP/m.mot" "$TMP/cli_out/matches/$mot"
+# Issue 25 item 8: the page's entry links are served, each the bytes its
+# entrant was judged by; nothing else under entries/.
+check_grep "results: the page links entries/alice.msl" 'href="entries/alice\.msl"' "$TMP/index.html"
+eq "results: /results/entries/alice.msl is served" "$(req ent.msl "$URL/results/entries/alice.msl")" 200
+check "results: and is alice's stored entry, byte for byte" cmp "$TMP/ent.msl" "$SUBS/alice.msl"
+eq "results: no way out of entries/" "$(req ent404 --path-as-is "$URL/results/entries/../../roster.txt")" 404
+# Issue 25 item 4: the published files name the rules and the house muscle
+# by file name and SHA-256, never the folders of this machine ($TMP, $ROOT),
+# from the server and from tow tournament alike.
+eq "results: the rules by file name and sha256sum's SHA-256" \
+  "$(jq -r '.rules + " " + .rules_sha256' "$TMP/results.json")" "rules.txt $(sha "$ROOT/constraints/rules.txt")"
+eq "results: the house muscle by file name and SHA-256" \
+  "$(jq -r '.house + " " + .house_sha256' "$TMP/results.json")" "house.msl $(sha "$ROOT/constraints/house.msl")"
+"$TOW" tournament "$SUBS/" --rules "$ROOT/constraints/rules.txt" --house="$ROOT/constraints/house.msl" \
+  --out "$TMP/cli_abs" > /dev/null 2>&1
+leaks=$(cat "$TMP/index.html" "$TMP/results.json" "$TMP/cli_abs/index.html" "$TMP/cli_abs/results.json" \
+  "$TMP/cli_abs/bracket.txt" | grep -cF -e "$TMP" -e "$ROOT")
+eq "results: no absolute path in index.html, results.json or bracket.txt (server, tow tournament)" "$leaks" 0
+eq "results: tow tournament's command with its paths cut to file names" \
+  "$(jq -r .command "$TMP/cli_abs/results.json")" "tow tournament subs --rules rules.txt --house=house.msl --out cli_abs"
 # The student page's pull is seeding's qualifying pull.
 eq "tournament: the student page's pull is seeding's" \
   "$(jq -r '.entrants[] | select(.id == "alice") | .qualifying_pull' "$TMP/results.json")" \
@@ -454,6 +477,73 @@ if start soon --submissions "$TMP/soon" --roster "$ROSTER" --port 0 --deadline 2
   stop
 else
   not_ok "rate: server starts"
+fi
+
+# ---- costs that do not grow with history (issue 25 items 2 and 8) ----------------------------------
+# --max-versions 3: the oldest beyond 3 are moved to archive/, never
+# deleted, and the student is told; /me has its own bucket at the upload
+# rate; a page of versions; two files in one upload refused.
+mkdir -p "$TMP/quota"
+if start quota --submissions "$TMP/quota" --roster "$ROSTER" --port 0 --max-versions 3 --rate 5; then
+  for k in 1 2 3 4 5; do Q[$k]=$(version quota $k); done
+  codes=
+  for k in 1 2 3 4; do codes="$codes $(req q$k.json -H "Authorization: Bearer $ALICE" -F "file=@${Q[$k]}" "$URL/api/submit")"; done
+  eq "quota: four uploads stored" "$codes" " 200 200 200 200"
+  eq "quota: the third moved nothing, the fourth its oldest version" \
+    "$(jq -r .archived "$TMP/q3.json") $(jq -r .archived "$TMP/q4.json")" "0 1"
+  eq "quota: 3 versions left in the folder" "$(ls "$TMP/quota" | grep -c '^alice\.msl')" 3
+  check "quota: the oldest moved to archive/, byte for byte" cmp "$TMP/quota/archive/alice.msl.~1~" "${Q[1]}"
+  eq "quota: /api/me lists the 3, with the quota" \
+    "$(req qme.json -H "Authorization: Bearer $ALICE" "$URL/api/me"; jq -r '" \(.total) \(.versions | length) \(.max_versions)"' "$TMP/qme.json")" "200 3 3 3"
+  eq "pages: limit 1 from offset 1 is the newest kept version" \
+    "$(req qme2.json -H "Authorization: Bearer $ALICE" "$URL/api/me?offset=1&limit=1"; jq -r '" \(.total) \([.versions[].file] | join(","))"' "$TMP/qme2.json")" "200 3 alice.msl.~3~"
+  eq "pages: and its SHA-256 is its file's" "$(jq -r '.versions[0].sha256' "$TMP/qme2.json")" "$(sha "$TMP/quota/alice.msl.~3~")"
+  eq "pages: a limit of 0 is refused, 400" "$(req qme3.json -H "Authorization: Bearer $ALICE" "$URL/api/me?limit=0")" 400
+  eq "rate of views: the 4th and 5th views are answered" \
+    "$(req qme4 -H "Authorization: Bearer $ALICE" "$URL/me") $(req qme5 -H "Authorization: Bearer $ALICE" "$URL/api/me")" "200 200"
+  eq "rate of views: the 6th in a minute is 429" "$(req qme6.json -H "Authorization: Bearer $ALICE" "$URL/api/me")" 429
+  check_grep "rate of views: with Retry-After" '^Retry-After: [0-9]+' "$TMP/qme6.json.h"
+  eq "rate of views: another student is not held back" "$(req qbob -H "Authorization: Bearer $BOB" "$URL/api/me")" 200
+  code=$(req q5.html -F "token=$ALICE" -F "file=@${Q[5]}" "$URL/submit")
+  eq "quota: an upload is still allowed (views have their own bucket)" "$code" 200
+  check_grep "quota: the page tells the student where the oldest went" "your 1 oldest went to the instructor&#39;s archive" "$TMP/q5.html"
+  eq "quota: nothing deleted: the 5 uploads are in the folder or archive/" \
+    "$(for f in "$TMP/quota"/alice.msl* "$TMP/quota/archive"/alice.msl*; do sha "$f"; done | sort -u | wc -l)" 5
+  check_grep "quota: the log says what moved" 'alice: 1 oldest version moved to .*archive \(over --max-versions 3\)' "$TMP/quota.log"
+  code=$(req two.json -H "Authorization: Bearer $BOB" -F "file=@${Q[1]}" -F "file=@${Q[2]}" "$URL/api/submit")
+  eq "two files in one upload: 400" "$code" 400
+  check_grep "two files in one upload: says to send one" 'more than one file in one upload' "$TMP/two.json"
+  eq "two files in one upload: nothing stored" "$(ls "$TMP/quota" | grep -c '^bob')" 0
+  stop
+else
+  not_ok "quota: server starts"
+fi
+check_exit "quota: --max-versions 1 is a wrong call (keep at least 2)" 2 "$TOW" serve --submissions "$TMP/quota" --roster "$ROSTER" --max-versions 1
+
+# A full disk: 507, the store unchanged. The server in a mount namespace of
+# its own (unshare), its submissions folder a 64 KiB tmpfs filled first.
+mkdir -p "$TMP/full"
+if unshare -rm true 2> /dev/null; then
+  unshare -rm bash -c "mount -t tmpfs -o size=64k tmpfs '$TMP/full' && \
+    { dd if=/dev/zero of='$TMP/full/filler' bs=4k 2> /dev/null; true; } && \
+    exec '$TOW' serve --submissions '$TMP/full' --roster '$ROSTER' --port 0" > "$TMP/full.out" 2> "$TMP/full.log" &
+  PID=$!; PIDS+=("$PID"); URL=
+  for i in $(seq 1 300); do
+    URL=$(sed -n 's/^listening on //p' "$TMP/full.out"); [ -n "$URL" ] && break
+    kill -0 "$PID" 2> /dev/null || break; sleep 0.1
+  done
+  URL=${URL%/}
+  if [ -n "$URL" ]; then
+    eq "full disk: 507" "$(req full.json -H "Authorization: Bearer $ALICE" -F "file=@$V1" "$URL/api/submit")" 507
+    check_grep "full disk: the message says so, and what to do" 'disk is full.*tell the instructor' "$TMP/full.json"
+    check_grep "full disk: the log says why" "storing alice's entry failed \(the disk is full\)" "$TMP/full.log"
+    eq "full disk: nothing stored" "$(req full2.json -H "Authorization: Bearer $ALICE" "$URL/api/me"; jq -r '" \(.total)"' "$TMP/full2.json")" "200 0"
+    stop
+  else
+    not_ok "full disk: server starts on a tmpfs"; skip 3 "no server on a tmpfs"
+  fi
+else
+  skip 4 "cannot make a mount namespace here (unshare -rm): the full-disk 507"
 fi
 
 # ---- slow clients and the connection limit -------------------------------------------------------
