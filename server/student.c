@@ -1,11 +1,12 @@
 /* student.c - a student's stored versions and their verdicts
  * (server_internal.h).
  *
- * The versions are the store's (tow_store_versions: the current entry and
- * the earlier ones tow_store_submission kept), so the page shows what is on
- * disk, whichever door stored it. Each is judged
- * by the server's rules now; verdicts and qualifying pulls are cached by
- * SHA-256, as the same bytes always get the same verdict. */
+ * The versions are the store's (tow_store_versions_page: the current entry
+ * and the earlier ones tow_store_submission kept), so the page shows what
+ * is on disk, whichever door stored it, a page at a time. Each is judged
+ * by the server's rules now; verdicts and qualifying pulls are cached
+ * (cache.c) by the student and the stored file as it is now, and by the
+ * student and SHA-256, never across students. */
 #include "server_internal.h"
 
 #include <jansson.h>

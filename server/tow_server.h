@@ -15,9 +15,10 @@
  *               processor), early refusals (413, 401, 403), the access log
  *   roster.c    roster and instructor token, tokens made from getrandom,
  *               looked up in constant time
- *   limits.c    per-token upload rate, the deadline
+ *   limits.c    per-token upload rate (and views of the versions), the deadline
  *   submit.c    one upload: judge, store, qualifying pull, the answer
- *   student.c   a student's versions and their verdicts (cached)
+ *   student.c   a student's versions, a page at a time, and their verdicts
+ *   cache.c     the verdict cache: per student, least recently used out first
  *   class.c     the instructor's view of the class and its duplicates
  *   publish.c   running the tournament and serving its page read-only
  *   pages.c     HTML pages from templates (server/pages/, embedded at build

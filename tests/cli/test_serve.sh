@@ -5,7 +5,7 @@
 # sha256sum, status codes, JSON fields read with jq), never about speed;
 # the only time limits are guards against a hang.
 . "$(dirname "$0")/lib.sh"
-plan 232
+plan 234
 
 for tool in curl jq sha256sum timeout; do
   command -v $tool > /dev/null || { not_ok "$tool is installed (bash scripts/install-deps)"; exit 0; }
@@ -514,6 +514,14 @@ if start quota --submissions "$TMP/quota" --roster "$ROSTER" --port 0 --max-vers
   eq "two files in one upload: 400" "$code" 400
   check_grep "two files in one upload: says to send one" 'more than one file in one upload' "$TMP/two.json"
   eq "two files in one upload: nothing stored" "$(ls "$TMP/quota" | grep -c '^bob')" 0
+  # 55 versions stored beforehand (the quota acts on upload): a page is the 50 newest.
+  for k in $(seq 1 54); do cp "$(version erin $k)" "$TMP/quota/erin.msl.~$k~"; done
+  cp "$(version erin 55)" "$TMP/quota/erin.msl"
+  req erin.json -H "Authorization: Bearer $(tok erin)" "$URL/api/me" > /dev/null
+  eq "pages: /api/me gives the 50 newest of 55, the current entry first" \
+    "$(jq -r '"\(.total) \(.versions | length) \(.versions[0].file) \(.versions[49].file)"' "$TMP/erin.json")" "55 50 erin.msl erin.msl.~6~"
+  req erin.html -H "Authorization: Bearer $(tok erin)" "$URL/me" > /dev/null
+  check_grep "pages: /me says how many more are kept" 'The 50 newest are shown; the 5 older ones are kept too' "$TMP/erin.html"
   stop
 else
   not_ok "quota: server starts"
