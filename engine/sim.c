@@ -1,7 +1,10 @@
 /* sim.c - the tug-of-war driver (tow_sim.h).
  *
- * Integrates interval by interval between the excitation breakpoints (stop
- * time, then restart, so no step straddles a jump) and lets the solver's
+ * Integrates interval by interval between the excitation breakpoints (a
+ * stop time at each, so no step straddles a jump or a kink; a restart only
+ * where the excitation jumps or a mode changed: at a kink the solver goes on
+ * with its step history, which saves one right-hand side evaluation per
+ * point and changes no bit of the result) and lets the solver's
  * root finding place the events exactly: the block meeting and leaving a
  * support, a fiber reaching and leaving its floor (sim_modes.c). The solver
  * (ARKODE ERKStep or CVODE BDF, behind integrator.h) takes its own steps,
@@ -299,12 +302,29 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     long next_sample = 0; /* index k of the next grid sample k*dt */
     for (int k = 0; k < nbp; k++) {
         double t_stop = bp[k];
+        /* What the right-hand side reads at t, in the interval ending here
+         * and in the one starting here: equal where the excitation is
+         * continuous (a linear kink, a spline knot, a clamp crossing). */
+        double u_before[2], u_after[2];
+        for (int i = 0; i < 2; i++)
+            u_before[i] = sim_excitation_seen(&d, i, t);
         sim_begin_interval(&d, t, t_stop);
+        for (int i = 0; i < 2; i++)
+            u_after[i] = sim_excitation_seen(&d, i, t);
         if (k > 0) {
-            r->events += sim_refresh_modes(&d, t, y, r); /* only what the roots missed */
-            CHECK(tow_integ_restart(it, t), "restarting at a breakpoint");
-            CHECK(sim_set_root_directions(it, &d), "setting root directions");
-            r->restarts++;
+            int changes = sim_refresh_modes(&d, t, y, r); /* only what the roots missed */
+            r->events += changes;
+            /* A restart forgets the solver's step history and evaluates the
+             * right-hand side at t once more. Where nothing the solver sees
+             * jumps at t (the excitations read the same bits on both sides,
+             * no mode changed), the new stop time alone keeps steps from
+             * straddling the kink; the right-hand side at t is the same
+             * function of (t, y) before and after. */
+            if (changes || u_before[0] != u_after[0] || u_before[1] != u_after[1]) {
+                CHECK(tow_integ_restart(it, t), "restarting at a breakpoint");
+                CHECK(sim_set_root_directions(it, &d), "setting root directions");
+                r->restarts++;
+            }
         }
         CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
         track_peaks(&d, t, y);

@@ -76,6 +76,11 @@ void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double
 void sim_eval_muscle(sim_data *d, int i, double t, const double *y, double x,
                      tow_muscle_eval *ev);
 
+/* Muscle i's excitation as the right-hand side reads it at t in the current
+ * stop interval (clamped to the interval's window: right limit at its
+ * start, left limit inside), unitless; 0 without a muscle. */
+double sim_excitation_seen(sim_data *d, int i, double t);
+
 /* F2 - F1 at (t, y), N: positive pulls the block right. */
 double sim_net_force_N(sim_data *d, double t, const double *y);
 

@@ -31,6 +31,19 @@ double sim_block_velocity(const sim_data *d, const double *y)
 /* Excitations are evaluated as right limits at the start of a stop interval
  * and as left limits inside it, so the RHS at a step time belongs to the
  * interval being integrated. Between breakpoints both are the same value. */
+double sim_excitation_seen(sim_data *d, int i, double t)
+{
+    const tow_muscle *m = d->muscle[i];
+    if (!m)
+        return 0.0;
+    double from = d->excitation_from_s[i], to = d->excitation_to_s[i];
+    double te = t < from ? from : t > to ? to : t;
+    int inside = te > from;
+    return inside && d->excitation_held[i]
+               ? d->excitation_inside[i]
+               : tow_muscle_excitation_from(m, te, inside, &d->cursor[i].excitation);
+}
+
 void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double l,
                         tow_muscle_eval *ev)
 {
@@ -41,12 +54,7 @@ void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double
     }
     double mt_length = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
     tow_muscle_cursor *cur = &d->cursor[i];
-    double from = d->excitation_from_s[i], to = d->excitation_to_s[i];
-    double te = t < from ? from : t > to ? to : t;
-    int inside = te > from;
-    double u = inside && d->excitation_held[i]
-                   ? d->excitation_inside[i]
-                   : tow_muscle_excitation_from(m, te, inside, &cur->excitation);
+    double u = sim_excitation_seen(d, i, t);
     tow_muscle_evaluate(m, u, mt_length, a, l, d->opt->passive_on, cur, ev);
     /* The fiber floor is a mode, entered and left at roots (sim_modes.c), so
      * the right-hand side stays smooth within each step: clamping inside it

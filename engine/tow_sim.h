@@ -87,7 +87,8 @@ typedef struct {
     int support_hits;           /* times the block met a support */
     long steps;                 /* solver steps, summed over restarts */
     long rhs_evals;             /* right-hand-side evaluations, incl. Jacobian differencing */
-    long restarts;              /* solver restarts (step times, impacts, releases, floor) */
+    long restarts;              /* solver restarts (excitation jumps, impacts, releases,
+                                   floor; not the kinks of a continuous excitation) */
     long events;                /* of which mode changes: impacts, releases, a fiber
                                    reaching or leaving its floor */
     tow_trajectory trajectory;  /* samples (empty when sample_interval_s == 0) */
