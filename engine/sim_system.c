@@ -89,6 +89,12 @@ int sim_rhs(double t, const double *y, double *yd, void *user)
         yd[IL(i)] = ev[i].fiber_length_dot;
     }
     double F1 = ev[0].tendon_force_N, F2 = ev[1].tendon_force_N;
+    d->rhs_cached = 1;
+    d->rhs_phase = d->phase;
+    d->rhs_t_s = t;
+    memcpy(d->rhs_y, y, (size_t)d->nstate * sizeof *y);
+    d->rhs_tendon_force_N[0] = F1;
+    d->rhs_tendon_force_N[1] = F2;
     /* A value that is no number any more belongs to one muscle's state: the
      * solver may retry a smaller step; if the run fails, the driver knows
      * whose state it was (tow_sim_result.failure_blame). One sum is checked
