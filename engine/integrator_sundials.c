@@ -275,6 +275,13 @@ int tow_integ_restart(tow_integrator *it, double t)
     return flag;
 }
 
+int tow_integ_set_controller(tow_integrator *it, int method)
+{
+    if (it->kind == TOW_SOLVER_BDF || method == 0)
+        return 0;
+    return ERKStepSetAdaptivityMethod(it->mem, method - 1, SUNTRUE, SUNFALSE, NULL);
+}
+
 int tow_integ_set_stop_time(tow_integrator *it, double t_stop)
 {
     return it->kind == TOW_SOLVER_BDF ? CVodeSetStopTime(it->mem, t_stop)

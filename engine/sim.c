@@ -184,6 +184,7 @@ static int options_valid(const tow_sim_options *opt)
     return opt->duration_s > 0.0 && opt->rtol > 0.0 && opt->atol_x_m > 0.0 &&
            isfinite(opt->duration_s) && isfinite(opt->start_m) && isfinite(opt->speed_m_s) &&
            (opt->solver == TOW_SOLVER_ERK || opt->solver == TOW_SOLVER_BDF) &&
+           opt->erk_controller >= 0 && opt->erk_controller <= 6 &&
            !(opt->motion == TOW_MOTION_FREE && fabs(opt->start_m) > TOW_SUPPORT_GAP_M);
 }
 
@@ -252,7 +253,8 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     memset(r, 0, sizeof *r);
     if (!options_valid(opt)) {
         snprintf(r->failure, sizeof r->failure,
-                 "duration and tolerances must be positive, the start finite and, "
+                 "duration and tolerances must be positive, the ERK controller 0 to 6, "
+                 "the start finite and, "
                  "for free motion, between the supports (|x0| <= %g m)", TOW_SUPPORT_GAP_M);
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
         return -1;
@@ -265,7 +267,11 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     d.opt = opt;
     d.phase = PHASE_FREE;
     sim_modes_init(&d);
-    tow_integrator **slot = &ws->integ[opt->solver][opt->track_work ? 1 : 0];
+    /* Another step controller than the default (bench_controller's sweep)
+     * gets a solver of its own for this run: the workspace's keep theirs. */
+    tow_integrator *own = NULL, **slot = &ws->integ[opt->solver][opt->track_work ? 1 : 0];
+    if (opt->erk_controller != 0 && opt->solver == TOW_SOLVER_ERK)
+        slot = &own;
     if (!*slot && !(*slot = tow_integ_create(opt->solver, d.nstate, NROOTS)))
         return fail(r, diag, NULL, "creating the solver", 0, 0.0, TOW_BLAME_NONE);
     tow_integrator *it = *slot;
@@ -289,6 +295,7 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     memset(d.events_by_source, 0, sizeof d.events_by_source); /* the start is no event */
     CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, max_steps, TOW_MAX_STEP_S, sim_rhs,
                           sim_roots, &d), "starting the solver");
+    CHECK(tow_integ_set_controller(it, opt->erk_controller), "choosing the step controller");
     CHECK(sim_set_root_directions(it, &d), "setting root directions");
 
     int nbp = sim_breakpoints(d.muscle, T, &ws->breaks);
@@ -409,6 +416,7 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
 #undef CHECK
 done:
     tow_integ_stats(it, &r->steps, &r->rhs_evals);
+    tow_integ_free(own);
     return r->ok ? 0 : -1;
 }
 

@@ -58,12 +58,13 @@ typedef struct {
     int nonfinite_side;             /* 1 + muscle index whose evaluation gave a non-finite
                                        value during the current solver call, 0 none */
     long events_by_source[SOURCE_COUNT]; /* mode changes so far, per source */
-    /* The last right-hand side evaluation, for the root functions: the
-     * solvers evaluate both at the end of a step, at the same (t, y). */
+    /* The tendon forces of the last right-hand side evaluation, for the
+     * root functions (the solvers evaluate both at the end of a step, at
+     * the same (t, y)). A tendon force is a function of the block position
+     * and the fiber length alone, so those are the key. */
     int rhs_cached;                 /* 1 when the fields below hold an evaluation */
-    block_phase rhs_phase;          /* the contact mode it was made in */
-    double rhs_t_s;                 /* its time, s */
-    double rhs_y[NSTATE_WORK];      /* its state (nstate values) */
+    double rhs_x_m;                 /* the block position it was made at, m */
+    double rhs_fiber_length_norm[2]; /* the fiber lengths, normalized by l0 */
     double rhs_tendon_force_N[2];   /* the tendon forces it computed, N */
 } sim_data;
 

@@ -43,7 +43,6 @@
 #include "sim_internal.h"
 
 #include <math.h>
-#include <string.h>
 
 #define V_REL_NORM 1e-12   /* fiber leaves its floor at v_free >= this, l0/tau_c */
 #define F_REL_N    1e-9    /* block leaves a support at a net pull >= this, N */
@@ -71,12 +70,6 @@ static double free_velocity(sim_data *d, int i, double t, const double *y, doubl
 int sim_roots(double t, const double *y, double *g, void *user)
 {
     sim_data *d = user;
-    /* The tendon forces of the last right-hand side evaluation when it was
-     * made at this very (t, y) in this contact mode (the solvers evaluate
-     * the right-hand side at the end of each step, then the roots there):
-     * the same function of the same numbers, so the same bits. */
-    const int cached = d->rhs_cached && d->rhs_t_s == t && d->rhs_phase == d->phase &&
-                       !memcmp(d->rhs_y, y, (size_t)d->nstate * sizeof *y);
     const double gap = TOW_SUPPORT_GAP_M;
     double x = sim_block_position(d, t, y);
     if (d->opt->motion != TOW_MOTION_FREE) {
@@ -99,8 +92,13 @@ int sim_roots(double t, const double *y, double *g, void *user)
          * root-finding points), so it is where the peak tendon force is
          * tracked, the same with or without a trajectory. */
         double mt = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
-        double F = cached ? d->rhs_tendon_force_N[i]
-                          : tow_tendon_force_norm(m, mt, y[IL(i)]) * m->max_force_N;
+        /* The last right-hand side evaluation's force when it was made at
+         * this block position and fiber length (the solvers evaluate the
+         * right-hand side at the end of each step, then the roots there):
+         * the same function of the same numbers, so the same bits. */
+        double F = d->rhs_cached && d->rhs_x_m == x && d->rhs_fiber_length_norm[i] == y[IL(i)]
+                       ? d->rhs_tendon_force_N[i]
+                       : tow_tendon_force_norm(m, mt, y[IL(i)]) * m->max_force_N;
         if (F > d->peak_force_N[i])
             d->peak_force_N[i] = F;
         if (d->fiber_at_floor[i]) {

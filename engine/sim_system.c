@@ -90,9 +90,9 @@ int sim_rhs(double t, const double *y, double *yd, void *user)
     }
     double F1 = ev[0].tendon_force_N, F2 = ev[1].tendon_force_N;
     d->rhs_cached = 1;
-    d->rhs_phase = d->phase;
-    d->rhs_t_s = t;
-    memcpy(d->rhs_y, y, (size_t)d->nstate * sizeof *y);
+    d->rhs_x_m = x;
+    d->rhs_fiber_length_norm[0] = y[IL(0)];
+    d->rhs_fiber_length_norm[1] = y[IL(1)];
     d->rhs_tendon_force_N[0] = F1;
     d->rhs_tendon_force_N[1] = F2;
     /* A value that is no number any more belongs to one muscle's state: the

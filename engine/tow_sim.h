@@ -41,6 +41,11 @@ typedef struct {
     tow_solver_kind solver;     /* which SUNDIALS integrator */
     int track_work;             /* 1: integrate each tendon's work on the block (two more
                                    states; tow_sample.work_J and result.work_J) */
+    int erk_controller;         /* ERK's step-size controller: 0 ERKStep's own default (a
+                                   PID with ERKStep's parameters; bench_controller's
+                                   accuracy sweep, docs/sundials.md), 1 + ARKODE's
+                                   adaptivity method with its generic parameters: 1 PID,
+                                   2 PI, 3 I, 4 explicit, 5 implicit, 6 ImEx Gustafsson */
 } tow_sim_options;
 
 /* Defaults: free motion from x = 0 for 1 s, passive on, tolerances from the

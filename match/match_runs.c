@@ -168,6 +168,126 @@ static tow_match_failure rule_for(tow_sim_blame b)
                                     : TOW_MATCH_FAILED_NO_SIDE;
 }
 
+/* One certification replay at rtol (ERK, atol rtol / 100); 0 when it
+ * finished, its numbers in res. */
+static int replay(const tow_muscle *a, const tow_muscle *b, int with_trajectory, double rtol,
+                  tow_match_result *out, tow_sim_result *res, run_plan *p)
+{
+    char why[256];
+    *p = plan(with_trajectory, TOW_SOLVER_ERK, rtol, rtol / 100.0, TOW_MATCH_CERTIFY_MAX_STEPS);
+    out->runs++;
+    int failed = attempt(a, b, &p->opt, res, why, sizeof why) != 0;
+    out->steps += res->steps;
+    out->events += res->events;
+    if (failed)
+        tow_sim_result_free(res);
+    return failed ? -1 : 0;
+}
+
+/* The bound of a replay: the larger of its a priori bound and how far it
+ * moved x(1) (and the x integral, per second) from the looser run before
+ * it, x1_m / x_integral_m_s. That difference is about the looser run's
+ * error, which bounds the tighter run's (errors fall with the tolerance, if
+ * not in proportion: README, "Accuracy"); the a priori bound is a floor. */
+static double replay_bound_m(const tow_sim_result *res, double rtol, double x1_m,
+                             double x_integral_m_s)
+{
+    double moved = fabs(res->x_final_m - x1_m);
+    double moved_integral = fabs(res->x_integral_m_s - x_integral_m_s);
+    return fmax(tow_match_bound_m(rtol, res->steps),
+                fmax(moved, moved_integral / TOW_MATCH_DURATION_S));
+}
+
+/* Certification of a match (min_replays 0): replays at
+ * TOW_MATCH_CERTIFY_RTOL_FIRST, _1, _2 until the verdict is certain.
+ *
+ * The bound that certifies is that of the first run, known a posteriori:
+ * with x_d the first run's x(1), x_r a replay's and b_r the replay's bound
+ * (|x_r - exact| <= b_r), the triangle inequality gives
+ *     |x_d - exact| <= |x_d - x_r| + |x_r - exact| <= |x_d - x_r| + b_r,
+ * honest whenever b_r is, and far below the first run's a priori bound
+ * (15 rtol N: 4.6e-3 m for a 1000-point entry of 10,000 steps whose actual
+ * error is 2e-9 m) because b_r carries 1/30 of its rtol or less. When the
+ * verdict is certain within that bound, the match keeps the first run's
+ * numbers (x(1), x integral, trajectory): what a match reports does not
+ * depend on whether it needed certification, and a replay only certifies.
+ * Otherwise the replay's own numbers and bound stand (certain or not) and
+ * the next tolerance is tried; the last one decides in any case.
+ *
+ * A rung is skipped when its a priori bound with the first run's steps (a
+ * replay takes more) could not certify the first run's numbers: it would
+ * only cost its run. Which rungs run changes which run reports, never
+ * whether a bound is honest. */
+static void certify(const tow_muscle *a, const tow_muscle *b, int with_trajectory,
+                    run_plan *last, long steps_d, tow_match_result *out)
+{
+    const double ladder[3] = {TOW_MATCH_CERTIFY_RTOL_FIRST, TOW_MATCH_CERTIFY_RTOL_1,
+                              TOW_MATCH_CERTIFY_RTOL_2};
+    out->certain = tow_match_verdict_certain(out->x1_m, out->x1_bound_m, out->x_integral_m_s,
+                                             out->x_integral_bound_m_s);
+    if (out->exact_tie || out->certain)
+        return;
+    /* The first run's numbers (after a failed attempt: the run that finished). */
+    const double x_d = out->x1_m, xi_d = out->x_integral_m_s;
+    double x_prev = x_d, xi_prev = xi_d;
+    for (int k = 0; k < 3 && !out->certain; k++) {
+        if (ladder[k] >= last->opt.rtol)
+            continue; /* already that tight (a replay of the failure chain) */
+        double floor_m = tow_match_bound_m(ladder[k], steps_d);
+        if (k < 2 && !tow_match_verdict_certain(x_d, floor_m, xi_d, floor_m * TOW_MATCH_DURATION_S))
+            continue; /* cannot certify: try the next tolerance */
+        tow_sim_result res;
+        run_plan p;
+        if (replay(a, b, with_trajectory, ladder[k], out, &res, &p) != 0)
+            return; /* the last run that finished decides, not certain */
+        double bound = replay_bound_m(&res, p.opt.rtol, x_prev, xi_prev);
+        double first_bound = fabs(x_d - res.x_final_m) + bound;
+        double first_integral_bound =
+            fabs(xi_d - res.x_integral_m_s) + bound * TOW_MATCH_DURATION_S;
+        if (tow_match_verdict_certain(x_d, first_bound, xi_d, first_integral_bound)) {
+            /* The first run's numbers stand (out holds them), certified. */
+            out->x1_bound_m = first_bound;
+            out->x_integral_bound_m_s = first_integral_bound;
+            out->certain = 1;
+            tow_sim_result_free(&res);
+            return;
+        }
+        x_prev = res.x_final_m;
+        xi_prev = res.x_integral_m_s;
+        take_result(out, &res, &p, bound);
+        tow_sim_result_free(&res);
+        *last = p;
+        out->certain = tow_match_verdict_certain(out->x1_m, bound, out->x_integral_m_s,
+                                                 out->x_integral_bound_m_s);
+    }
+}
+
+/* Certification for a caller that ranks the numbers (min_replays > 0: the
+ * qualifying pulls): at least min_replays replays at
+ * TOW_MATCH_CERTIFY_RTOL_1, then _2, each replay's numbers taken (they are
+ * the more precise ones), and more until the verdict is certain. */
+static void certify_ranked(const tow_muscle *a, const tow_muscle *b, int with_trajectory,
+                           int min_replays, run_plan *last, tow_match_result *out)
+{
+    const double ladder[2] = {TOW_MATCH_CERTIFY_RTOL_1, TOW_MATCH_CERTIFY_RTOL_2};
+    out->certain = tow_match_verdict_certain(out->x1_m, out->x1_bound_m, out->x_integral_m_s,
+                                             out->x_integral_bound_m_s);
+    for (int k = 0; k < 2 && !out->exact_tie && (!out->certain || k < min_replays); k++) {
+        if (ladder[k] >= last->opt.rtol)
+            continue; /* already that tight (a replay of the failure chain) */
+        tow_sim_result res;
+        run_plan p;
+        if (replay(a, b, with_trajectory, ladder[k], out, &res, &p) != 0)
+            break; /* the last run that finished decides, not certain */
+        double bound = replay_bound_m(&res, p.opt.rtol, out->x1_m, out->x_integral_m_s);
+        take_result(out, &res, &p, bound);
+        tow_sim_result_free(&res);
+        *last = p;
+        out->certain = tow_match_verdict_certain(out->x1_m, bound, out->x_integral_m_s,
+                                                 out->x_integral_bound_m_s);
+    }
+}
+
 void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
                int with_trajectory, int min_replays, tow_match_result *out)
 {
@@ -216,7 +336,8 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
     out->steps += res.steps;
     out->events += res.events;
     run_plan last = chain[done];
-    double bound = tow_match_bound_m(last.opt.rtol, res.steps);
+    const long first_steps = res.steps; /* of the run that finished */
+    double bound = tow_match_bound_m(last.opt.rtol, first_steps);
     take_result(out, &res, &last, bound);
     tow_sim_result_free(&res);
 
@@ -227,35 +348,8 @@ void match_run(const tow_bracket_entry *left, const tow_bracket_entry *right,
         out->x1_bound_m = 0.0;
         out->x_integral_bound_m_s = 0.0;
     }
-    /* Certification: tighter ERK runs until the verdict is certain (and at
-     * least min_replays of them, for a caller that ranks the numbers). */
-    const double ladder[2] = {TOW_MATCH_CERTIFY_RTOL_1, TOW_MATCH_CERTIFY_RTOL_2};
-    out->certain = tow_match_verdict_certain(out->x1_m, out->x1_bound_m, out->x_integral_m_s,
-                                             out->x_integral_bound_m_s);
-    for (int k = 0; k < 2 && !out->exact_tie && (!out->certain || k < min_replays); k++) {
-        if (ladder[k] >= last.opt.rtol)
-            continue; /* already that tight (a replay of the failure chain) */
-        run_plan p = plan(with_trajectory, TOW_SOLVER_ERK, ladder[k], ladder[k] / 100.0,
-                          TOW_MATCH_CERTIFY_MAX_STEPS);
-        out->runs++;
-        int failed = attempt(a, b, &p.opt, &res, why, sizeof why) != 0;
-        out->steps += res.steps;
-        out->events += res.events;
-        if (failed) {
-            tow_sim_result_free(&res);
-            break; /* the last run that finished decides, not certain */
-        }
-        /* The difference is about the looser run's error, which bounds the
-         * tighter run's (errors fall with the tolerance, if not in
-         * proportion: README, "Accuracy"); the a priori bound is a floor. */
-        double moved = fabs(res.x_final_m - out->x1_m);
-        double moved_integral = fabs(res.x_integral_m_s - out->x_integral_m_s);
-        bound = fmax(tow_match_bound_m(p.opt.rtol, res.steps),
-                     fmax(moved, moved_integral / TOW_MATCH_DURATION_S));
-        take_result(out, &res, &p, bound);
-        tow_sim_result_free(&res);
-        last = p;
-        out->certain = tow_match_verdict_certain(out->x1_m, bound, out->x_integral_m_s,
-                                             out->x_integral_bound_m_s);
-    }
+    if (min_replays > 0)
+        certify_ranked(a, b, with_trajectory, min_replays, &last, out);
+    else
+        certify(a, b, with_trajectory, &last, first_steps, out);
 }

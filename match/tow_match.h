@@ -51,8 +51,9 @@
  * (match_runs.c). */
 #define TOW_MATCH_BOUND_M_PER_RTOL_STEP 15.0
 #define TOW_MATCH_BOUND_MIN_STEPS  300    /* fewer steps count as this many */
-#define TOW_MATCH_CERTIFY_RTOL_1   1e-10  /* first certification replay */
-#define TOW_MATCH_CERTIFY_RTOL_2   1e-12  /* second and last: the reference tolerance */
+#define TOW_MATCH_CERTIFY_RTOL_FIRST 1e-9 /* a match's first certification replay */
+#define TOW_MATCH_CERTIFY_RTOL_1   1e-10  /* the next (the first of a ranked pull) */
+#define TOW_MATCH_CERTIFY_RTOL_2   1e-12  /* the last: the reference tolerance */
 #define TOW_MATCH_CERTIFY_MAX_STEPS 1000000 /* solver step limit of the replays */
 #define TOW_MATCH_SAMPLE_S         0.001  /* trajectory sample spacing for .mot files, s */
 
