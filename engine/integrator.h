@@ -35,13 +35,13 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
                     long max_steps, double max_step, tow_integ_rhs rhs,
                     tow_integ_roots roots, void *user);
 
-/* ERK only (BDF ignores it): the step-size controller
- * (tow_sim_options.erk_controller): 0 keeps ERKStep's default (setting
- * method 0 through ERKStepSetAdaptivityMethod is not the same: it takes
- * ARKODE's generic parameters), 1-6 ARKODE's adaptivity methods 0-5 with
- * their generic parameters. The solver keeps it: a solver that was given
- * one is not for runs with another (sim.c gives those a solver of their own). */
+/* ERK only (BDF ignores it): the step-size controller, ARKODE's adaptivity
+ * method 0-5 with its generic parameters, or -1 for ERKStep's own default
+ * (which no ERKStepSetAdaptivityMethod call restores: method 0 there takes
+ * the generic parameters). Set once, before the first tow_integ_start: a
+ * solver keeps it (tow_integ_controller says which it has). */
 int tow_integ_set_controller(tow_integrator *it, int method);
+int tow_integ_controller(const tow_integrator *it);
 
 /* Restart at t from the current state (after a jump or a mode change). */
 int tow_integ_restart(tow_integrator *it, double t);

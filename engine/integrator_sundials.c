@@ -48,6 +48,7 @@ struct tow_integrator {
     SUNLinearSolver LS;         /* BDF only: dense direct solver */
     void *mem;                  /* CVODE or ERKStep memory */
     int started;                /* mem has been initialized once */
+    int controller;             /* ERK: ARKODE adaptivity method set, -1 ERKStep's default */
     tow_integ_rhs rhs;          /* the caller's right-hand side */
     tow_integ_roots roots;      /* the caller's root functions */
     void *user;                 /* their data */
@@ -100,6 +101,7 @@ tow_integrator *tow_integ_create(tow_solver_kind kind, int n, int nroots)
     if (!it)
         return NULL;
     it->kind = kind;
+    it->controller = -1;
     it->n = n;
     it->nroots = nroots;
     if (SUNContext_Create(TOW_SUN_COMM, &it->ctx) != 0)
@@ -277,10 +279,17 @@ int tow_integ_restart(tow_integrator *it, double t)
 
 int tow_integ_set_controller(tow_integrator *it, int method)
 {
-    if (it->kind == TOW_SOLVER_BDF || method == 0)
+    if (method == it->controller)
         return 0;
-    return ERKStepSetAdaptivityMethod(it->mem, method - 1, SUNTRUE, SUNFALSE, NULL);
+    if (method < 0 || it->controller >= 0)
+        return -1; /* ERKStep's default cannot be had back */
+    it->controller = method;
+    if (it->kind == TOW_SOLVER_BDF)
+        return 0;
+    return ERKStepSetAdaptivityMethod(it->mem, method, SUNTRUE, SUNFALSE, NULL);
 }
+
+int tow_integ_controller(const tow_integrator *it) { return it->controller; }
 
 int tow_integ_set_stop_time(tow_integrator *it, double t_stop)
 {

@@ -34,6 +34,18 @@
  * this limit). 10 ms costs 1.4 % more steps on random pairs. */
 #define TOW_MAX_STEP_S 0.01
 
+/* ARKODE's adaptivity method of tow_sim_options.erk_controller (-1:
+ * ERKStep's own default). The default, 0, is the explicit Gustafsson
+ * controller (method 3): bench_controller's sweep over 1,000 random legal
+ * pairs against rtol 1e-12 (three seeds) gave it 2.4 to 5.8 times less
+ * worst x(1) error than ERKStep's default (at most 3.4e-7 m against up to
+ * 2.0e-6 m), a fifth less mean error, for 0.7-0.9 % more RHS evaluations,
+ * and 12 % fewer on 1000-point toggles (docs/sundials.md). */
+static int erk_method(int controller)
+{
+    return controller == 0 ? 3 : controller == 1 ? -1 : controller - 2;
+}
+
 void tow_sim_options_default(tow_sim_options *opt)
 {
     memset(opt, 0, sizeof *opt);
@@ -184,7 +196,7 @@ static int options_valid(const tow_sim_options *opt)
     return opt->duration_s > 0.0 && opt->rtol > 0.0 && opt->atol_x_m > 0.0 &&
            isfinite(opt->duration_s) && isfinite(opt->start_m) && isfinite(opt->speed_m_s) &&
            (opt->solver == TOW_SOLVER_ERK || opt->solver == TOW_SOLVER_BDF) &&
-           opt->erk_controller >= 0 && opt->erk_controller <= 6 &&
+           opt->erk_controller >= 0 && opt->erk_controller <= 7 &&
            !(opt->motion == TOW_MOTION_FREE && fabs(opt->start_m) > TOW_SUPPORT_GAP_M);
 }
 
@@ -253,7 +265,7 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     memset(r, 0, sizeof *r);
     if (!options_valid(opt)) {
         snprintf(r->failure, sizeof r->failure,
-                 "duration and tolerances must be positive, the ERK controller 0 to 6, "
+                 "duration and tolerances must be positive, the ERK controller 0 to 7, "
                  "the start finite and, "
                  "for free motion, between the supports (|x0| <= %g m)", TOW_SUPPORT_GAP_M);
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
@@ -267,11 +279,14 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     d.opt = opt;
     d.phase = PHASE_FREE;
     sim_modes_init(&d);
-    /* Another step controller than the default (bench_controller's sweep)
-     * gets a solver of its own for this run: the workspace's keep theirs. */
-    tow_integrator *own = NULL, **slot = &ws->integ[opt->solver][opt->track_work ? 1 : 0];
-    if (opt->erk_controller != 0 && opt->solver == TOW_SOLVER_ERK)
-        slot = &own;
+    /* A solver keeps its step controller: one made for another (only
+     * bench_controller's sweep asks for others) is made anew. */
+    tow_integrator **slot = &ws->integ[opt->solver][opt->track_work ? 1 : 0];
+    const int method = erk_method(opt->erk_controller);
+    if (*slot && tow_integ_controller(*slot) != method) {
+        tow_integ_free(*slot);
+        *slot = NULL;
+    }
     if (!*slot && !(*slot = tow_integ_create(opt->solver, d.nstate, NROOTS)))
         return fail(r, diag, NULL, "creating the solver", 0, 0.0, TOW_BLAME_NONE);
     tow_integrator *it = *slot;
@@ -295,7 +310,7 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     memset(d.events_by_source, 0, sizeof d.events_by_source); /* the start is no event */
     CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, max_steps, TOW_MAX_STEP_S, sim_rhs,
                           sim_roots, &d), "starting the solver");
-    CHECK(tow_integ_set_controller(it, opt->erk_controller), "choosing the step controller");
+    CHECK(tow_integ_set_controller(it, method), "choosing the step controller");
     CHECK(sim_set_root_directions(it, &d), "setting root directions");
 
     int nbp = sim_breakpoints(d.muscle, T, &ws->breaks);
@@ -416,7 +431,6 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
 #undef CHECK
 done:
     tow_integ_stats(it, &r->steps, &r->rhs_evals);
-    tow_integ_free(own);
     return r->ok ? 0 : -1;
 }
 

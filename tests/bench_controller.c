@@ -1,11 +1,12 @@
 /* bench_controller.c - the ERK step-size controller, chosen by accuracy
  * (issue 27 item 4). For PAIRS random legal pairs (tests/random_entry.h)
  * the reference x(1) is the engine's ERK at rtol 1e-12 (issue 17's
- * reference, the default controller); then ERKStep's default controller
- * and every ARKODE adaptivity method with its generic parameters
- * (tow_sim_options.erk_controller: 0 the default, a PID with ERKStep's
- * parameters; 1 PID, 2 PI, 3 I, 4 explicit, 5 implicit, 6 ImEx Gustafsson)
- * run every pair at the default tolerance.
+ * reference, the default controller); then ERKStep's own default
+ * controller and every ARKODE adaptivity method with its generic
+ * parameters (tow_sim_options.erk_controller: 1 ERKStep's default, a PID
+ * with ERKStep's parameters, the engine's before issue 27; 2 PID, 3 PI, 4
+ * I, 5 explicit, 6 implicit, 7 ImEx Gustafsson; the engine's default 0 is
+ * 5) run every pair at the default tolerance.
  * Prints per controller the worst and the mean |x(1) - reference|, the
  * solver steps and RHS evaluations (sums over the pairs: deterministic,
  * unlike times) and failures. A controller is only a candidate when its
@@ -62,11 +63,11 @@ int main(int argc, char **argv)
         tow_simulate_in(ws, &tm[2 * i], &tm[2 * i + 1], &o, &res, NULL);
         tref[i] = res.x_final_m;
     }
-    static const char *names[] = {"default", "pid", "pi", "i", "explicit_gustafsson",
+    static const char *names[] = {"erkstep_default", "pid", "pi", "i", "explicit_gustafsson",
                                   "implicit_gustafsson", "imex_gustafsson"};
     for (int c = 0; c < 7; c++) {
         tow_match_sim_options(&o, 0);
-        o.erk_controller = c;
+        o.erk_controller = c + 1;
         double worst = 0.0, sum = 0.0;
         long steps = 0, rhs = 0;
         int fails = 0;

@@ -15,6 +15,12 @@
  *                                   baseline, so interference on a shared
  *                                   machine falls on both alike
  *   match_over_dp45_median          match_us_median / dp45_us_median
+ *   rhs_floor_us_median             per pair its RHS evaluations times the time of
+ *                                   one evaluation of both muscles
+ *                                   (tow_muscle_evaluate twice, timed in a loop at
+ *                                   states of the pair's range): what the match
+ *                                   would cost if the solver itself cost nothing
+ *   match_over_rhs_floor_median     match_us_median / rhs_floor_us_median
  *
  * Usage: bench_match [PAIRS] [SEED] [bdf|erk] */
 #include "random_entry.h"
@@ -38,6 +44,43 @@ static double now_us(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
+}
+
+/* Time of one evaluation of both muscles (the work of one right-hand side
+ * evaluation, without the solver), us: at the states of the pair's own
+ * match (its trajectory, every 10 ms), the fastest of 5 passes of 20 over
+ * them. */
+static double rhs_eval_us(tow_sim_workspace *ws, const tow_muscle *a, const tow_muscle *b)
+{
+    tow_sim_options o;
+    tow_match_sim_options(&o, 1);
+    o.sample_interval_s = 0.01;
+    tow_sim_result res;
+    if (tow_simulate_in(ws, a, b, &o, &res, NULL) != 0 || res.trajectory.count == 0) {
+        tow_sim_result_free(&res);
+        return 0.0;
+    }
+    const tow_sample *row = res.trajectory.rows;
+    int rows = res.trajectory.count;
+    tow_muscle_cursor ca = {0, 0, 0, 0}, cb = {0, 0, 0, 0};
+    double best = INFINITY, sink = 0.0;
+    for (int rep = 0; rep < 5; rep++) {
+        double t0 = now_us();
+        for (int pass = 0; pass < 20; pass++)
+            for (int k = 0; k < rows; k++) {
+                const tow_sample *q = &row[k];
+                tow_muscle_eval ea, eb;
+                tow_muscle_evaluate(a, q->excitation[0], TOW_PATH_LENGTH_M + q->x_m, q->activation[0],
+                                    q->fiber_length_m[0] / a->optimal_fiber_length_m, 0, &ca, &ea);
+                tow_muscle_evaluate(b, q->excitation[1], TOW_PATH_LENGTH_M - q->x_m, q->activation[1],
+                                    q->fiber_length_m[1] / b->optimal_fiber_length_m, 0, &cb, &eb);
+                sink += ea.fiber_velocity_free_norm + eb.fiber_velocity_free_norm;
+            }
+        double t1 = now_us();
+        best = fmin(best, (t1 - t0) / (20.0 * rows));
+    }
+    tow_sim_result_free(&res);
+    return sink == 12345.678 ? 2 * best : best; /* sink keeps the loop */
 }
 
 static double percentile(double *v, int n, double p)
@@ -132,10 +175,12 @@ int main(int argc, char **argv)
                 us[i] = t1 - t0;
         }
     }
+    double *per_step = malloc((size_t)n * sizeof *per_step), *floor_us = malloc((size_t)n * sizeof *floor_us);
+    for (int i = 0; i < n; i++) { /* before they are sorted */
+        per_step[i] = us[i] / (steps[i] > 0 ? steps[i] : 1);
+        floor_us[i] = rhs[i] * rhs_eval_us(timing_ws, e[2 * i].muscle, e[2 * i + 1].muscle);
+    }
     tow_sim_workspace_free(timing_ws);
-    double *per_step = malloc((size_t)n * sizeof *per_step);
-    for (int i = 0; i < n; i++)
-        per_step[i] = us[i] / (steps[i] > 0 ? steps[i] : 1); /* before they are sorted */
     tow_match_thread_done();
     printf("solver: %s\n", solver == TOW_SOLVER_BDF ? "cvode-bdf" : "arkode-erk-cash-karp45");
     printf("pairs: %d\n", n);
@@ -155,9 +200,12 @@ int main(int argc, char **argv)
     printf("dp45_rhs_evals_median: %.0f\n", percentile(dp_rhs_evals, n, 0.5));
     printf("dp45_failures: %d\n", dp_failures);
     printf("match_over_dp45_median: %.2f\n", match_median / dp_median);
+    double floor_median = percentile(floor_us, n, 0.5);
+    printf("rhs_floor_us_median: %.0f\n", floor_median);
+    printf("match_over_rhs_floor_median: %.2f\n", match_median / floor_median);
     for (int i = 0; i < 2 * n; i++)
         tow_muscle_free(&m[i]);
     free(m); free(e); free(us); free(steps); free(rhs);
-    free(dp_us); free(dp_steps); free(dp_rhs_evals); free(per_step);
+    free(dp_us); free(dp_steps); free(dp_rhs_evals); free(per_step); free(floor_us);
     return failures || dp_failures ? 1 : 0;
 }
