@@ -214,10 +214,10 @@ static double replay_bound_m(const tow_sim_result *res, double rtol, double x1_m
  * Otherwise the replay's own numbers and bound stand (certain or not) and
  * the next tolerance is tried; the last one decides in any case.
  *
- * A rung is skipped when its a priori bound with the first run's steps (a
- * replay takes more) could not certify the first run's numbers: it would
- * only cost its run. Which rungs run changes which run reports, never
- * whether a bound is honest. */
+ * A rung is skipped when its a priori bound with the steps a replay there
+ * is predicted to take could not certify the first run's numbers: it
+ * would most likely only cost its run. The prediction decides which rungs
+ * run (and so which run reports), never whether a bound is honest. */
 static void certify(const tow_muscle *a, const tow_muscle *b, int with_trajectory,
                     run_plan *last, long steps_d, tow_match_result *out)
 {
@@ -233,9 +233,17 @@ static void certify(const tow_muscle *a, const tow_muscle *b, int with_trajector
     for (int k = 0; k < 3 && !out->certain; k++) {
         if (ladder[k] >= last->opt.rtol)
             continue; /* already that tight (a replay of the failure chain) */
-        double floor_m = tow_match_bound_m(ladder[k], steps_d);
+        /* The replay's steps, predicted: N_d (rtol_d / rtol)^(1/7) fits
+         * random pairs (274 -> 468 steps from 3e-8 to 1e-9, README
+         * "Accuracy") and 1000-point toggles (9,600 -> 15,500 and 21,300 at
+         * 1e-9 and 1e-10), where the excitation's stops keep the steps
+         * from growing as rtol^(-1/5). */
+        double predicted = (double)(steps_d > TOW_MATCH_BOUND_MIN_STEPS ? steps_d
+                                                                        : TOW_MATCH_BOUND_MIN_STEPS) *
+                           pow(last->opt.rtol / ladder[k], 1.0 / 7.0);
+        double floor_m = tow_match_bound_m(ladder[k], (long)predicted);
         if (k < 2 && !tow_match_verdict_certain(x_d, floor_m, xi_d, floor_m * TOW_MATCH_DURATION_S))
-            continue; /* cannot certify: try the next tolerance */
+            continue; /* would not certify: the next tolerance */
         tow_sim_result res;
         run_plan p;
         if (replay(a, b, with_trajectory, ladder[k], out, &res, &p) != 0)

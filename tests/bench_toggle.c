@@ -1,7 +1,10 @@
 /* bench_toggle.c - what excitation points cost in a league (issue 27).
  *
- * A field of N random legal muscles (tests/random_entry.h; the same muscles
- * in every league) with their excitations replaced:
+ * A field of N muscles (the same in every league) with their excitations
+ * replaced. The muscles: `random` legal ones (tests/random_entry.h), or
+ * `close`: the house muscle at 350, 351, ... N (margins of millimetres, so
+ * nearly every 1000-point match needs a certification replay). The
+ * excitations:
  *   two-point  a step (0, 0) (0.5, 1)
  *   toggle P   a linear excitation of P points alternating between 0 and 1,
  *              one point every 1/P s (P = 1000: every 1 ms)
@@ -13,11 +16,13 @@
  *   toggle_us_per_point_<P>     (toggle league - two-point league) per match and point
  * (issue 27's target: the 1000-point league <= 50x the two-point one, the
  * cost per point constant from 250 to 1000 points).
- * Usage: bench_toggle [N] [P...] (default 32 entries, P = 250 500 1000) */
+ * Usage: bench_toggle [N] [random|close] [P...] (default 32 random entries,
+ * P = 250 500 1000) */
 #include "random_entry.h"
 #include "tow_bracket.h"
 
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 static double now_s(void)
@@ -88,10 +93,11 @@ int main(int argc, char **argv)
     int n = argc > 1 ? atoi(argv[1]) : 32;
     if (n < 2)
         n = 32;
+    int close = argc > 2 && !strcmp(argv[2], "close");
     int ps[16] = {250, 500, 1000}, nps = 3;
-    if (argc > 2) {
+    if (argc > 3) {
         nps = 0;
-        for (int a = 2; a < argc && nps < 16; a++)
+        for (int a = 3; a < argc && nps < 16; a++)
             ps[nps++] = atoi(argv[a]);
     }
     tow_muscle *m = calloc((size_t)n, sizeof *m);
@@ -100,7 +106,13 @@ int main(int argc, char **argv)
     for (int i = 0; i < n; i++) {
         char name[32];
         snprintf(name, sizeof name, "t%02d", i);
-        random_legal_muscle(&m[i], name, &r);
+        if (close) {
+            fixture_house(&m[i], name);
+            m[i].max_force_N = 350.0 + i;
+            tow_muscle_update_derived(&m[i]);
+        } else {
+            random_legal_muscle(&m[i], name, &r);
+        }
         snprintf(e[i].id, sizeof e[i].id, "%s", name);
         e[i].muscle = &m[i];
         e[i].seed = i + 1;
@@ -111,16 +123,17 @@ int main(int argc, char **argv)
         for (int i = 0; i < n; i++)
             set_excitation(&m[i], points);
         league_cost c = league(m, e, n);
-        printf("toggle_league_%d: %.3f s, %ld matches, %ld runs (%ld replayed), %ld steps; "
+        printf("toggle_%sleague_%d: %.3f s, %ld matches, %ld runs (%ld replayed), %ld steps; "
                "first runs %ld steps, %ld RHS evaluations\n",
-               points, c.seconds, c.matches, c.runs, c.replayed, c.steps, c.first_steps,
+               close ? "close_" : "", points, c.seconds, c.matches, c.runs, c.replayed, c.steps, c.first_steps,
                c.first_rhs);
         if (q < 0) {
             base = c;
             continue;
         }
-        printf("toggle_over_two_point_%d: %.1f\n", points, c.seconds / base.seconds);
-        printf("toggle_us_per_point_%d: %.3f\n", points,
+        printf("toggle_%sover_two_point_%d: %.1f\n", close ? "close_" : "", points,
+               c.seconds / base.seconds);
+        printf("toggle_%sus_per_point_%d: %.3f\n", close ? "close_" : "", points,
                1e6 * (c.seconds - base.seconds) / (double)c.matches / points);
     }
     for (int i = 0; i < n; i++)
