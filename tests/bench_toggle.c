@@ -9,7 +9,9 @@
  *   toggle P   a linear excitation of P points alternating between 0 and 1,
  *              one point every 1/P s (P = 1000: every 1 ms)
  * Each field is played as a league (every pair once, tow_match_play: the
- * certification replays included) on one core. Prints per league the wall
+ * certification replays included) on one core, the fastest of 2 passes (20
+ * for the two-point league); with P given, one pass each (for instruction
+ * counts: valgrind --tool=callgrind --toggle-collect=tow_match_play). Prints per league the wall
  * time, the solver steps and runs of its matches and the RHS evaluations
  * of their first runs, then
  *   toggle_over_two_point_<P>   league time at P points / the two-point league's
@@ -17,7 +19,7 @@
  * (issue 27's target: the 1000-point league <= 50x the two-point one, the
  * cost per point constant from 250 to 1000 points).
  * Usage: bench_toggle [N] [random|close] [P...] (default 32 random entries,
- * P = 250 500 1000) */
+ * P = 250 500 1000, the passes above) */
 #include "random_entry.h"
 #include "tow_bracket.h"
 
@@ -58,21 +60,27 @@ typedef struct {
     long first_steps;    /* solver steps of the first runs alone */
 } league_cost;
 
-static league_cost league(tow_muscle *m, tow_bracket_entry *e, int n)
+/* The league, played `repeats` times; the fastest counts (a pass only
+ * ever gets slower by other processes on a shared machine). */
+static league_cost league(tow_muscle *m, tow_bracket_entry *e, int n, int repeats)
 {
     league_cost c = {0};
-    double t0 = now_s();
-    for (int i = 0; i < n; i++)
-        for (int j = i + 1; j < n; j++) {
-            tow_match_result r;
-            tow_match_play(&e[i], &e[j], 0, &r);
-            c.matches++;
-            c.steps += r.steps;
-            c.runs += r.runs;
-            c.replayed += r.runs > 1;
-            tow_match_result_free(&r);
-        }
-    c.seconds = now_s() - t0;
+    c.seconds = INFINITY;
+    for (int rep = 0; rep < repeats; rep++) {
+        c.matches = c.steps = c.runs = c.replayed = 0;
+        double t0 = now_s();
+        for (int i = 0; i < n; i++)
+            for (int j = i + 1; j < n; j++) {
+                tow_match_result r;
+                tow_match_play(&e[i], &e[j], 0, &r);
+                c.matches++;
+                c.steps += r.steps;
+                c.runs += r.runs;
+                c.replayed += r.runs > 1;
+                tow_match_result_free(&r);
+            }
+        c.seconds = fmin(c.seconds, now_s() - t0);
+    }
     tow_sim_options o;
     tow_match_sim_options(&o, 0);
     for (int i = 0; i < n; i++)
@@ -94,7 +102,7 @@ int main(int argc, char **argv)
     if (n < 2)
         n = 32;
     int close = argc > 2 && !strcmp(argv[2], "close");
-    int ps[16] = {250, 500, 1000}, nps = 3;
+    int ps[16] = {250, 500, 1000}, nps = 3, once = argc > 3;
     if (argc > 3) {
         nps = 0;
         for (int a = 3; a < argc && nps < 16; a++)
@@ -122,7 +130,7 @@ int main(int argc, char **argv)
         int points = q < 0 ? 2 : ps[q];
         for (int i = 0; i < n; i++)
             set_excitation(&m[i], points);
-        league_cost c = league(m, e, n);
+        league_cost c = league(m, e, n, once ? 1 : points == 2 ? 20 : 2);
         printf("toggle_%sleague_%d: %.3f s, %ld matches, %ld runs (%ld replayed), %ld steps; "
                "first runs %ld steps, %ld RHS evaluations\n",
                close ? "close_" : "", points, c.seconds, c.matches, c.runs, c.replayed, c.steps, c.first_steps,

@@ -614,6 +614,49 @@ static void identical_entries_tie_certainly_in_one_run(void **state)
     tow_muscle_free(&later);
 }
 
+/* Issue 27: a replay certifies the first run's numbers. Two house muscles
+ * (350 and 354 N) with 1000-point linear toggles (0/1 every 1 ms): x(1) is
+ * about 2.5e-4 m, inside the first run's a priori bound (15 rtol N, over
+ * 4e-3 m for its ~10,000 steps), so the match is replayed; the replay's
+ * bound plus how far it moved x(1) certifies the first run, whose numbers
+ * the match keeps bit for bit, with an honest bound (against rtol 1e-12)
+ * far below the a priori one. The toggles' 999 kinks are continuous: no
+ * solver restart at any. */
+static void a_replay_certifies_the_first_run(void **state)
+{
+    (void)state;
+    double t[1000], u[1000];
+    for (int k = 0; k < 1000; k++) {
+        t[k] = k / 1000.0;
+        u[k] = k % 2;
+    }
+    tow_muscle a, b;
+    fixture_muscle(&a, "h350", 350, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_LINEAR, t, u, 1000);
+    fixture_muscle(&b, "h354", 354, 0.1, 0.2, 0, 5, 0.015, 0.05, TOW_FN_LINEAR, t, u, 1000);
+    tow_bracket_entry ea, eb;
+    ref_entry(&ea, &a, "h350", 1);
+    ref_entry(&eb, &b, "h354", 2);
+    tow_sim_options o;
+    tow_match_sim_options(&o, 0);
+    tow_sim_result first;
+    assert_int_equal(tow_simulate(&a, &b, &o, &first, NULL), 0);
+    assert_int_equal(first.restarts, 0);
+    double prior_m = tow_match_bound_m(o.rtol, first.steps);
+    assert_true(fabs(first.x_final_m) + TOW_MATCH_TIE_X_M < prior_m); /* not certain alone */
+    tow_match_result ref = reference(&ea, &eb), m;
+    tow_match_play(&ea, &eb, 0, &m);
+    assert_true(m.runs >= 2 && m.certain);
+    assert_int_equal(m.winner_side, ref.winner_side);
+    assert_true(m.decided_rtol == o.rtol);
+    assert_true(m.x1_m == first.x_final_m && m.x_integral_m_s == first.x_integral_m_s);
+    assert_true(fabs(m.x1_m - ref.x1_m) <= m.x1_bound_m);
+    assert_true(m.x1_bound_m < 0.1 * prior_m);
+    tow_match_result_free(&m);
+    tow_sim_result_free(&first);
+    tow_muscle_free(&a);
+    tow_muscle_free(&b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -631,6 +674,7 @@ int main(void)
         cmocka_unit_test(nanosecond_trim_buys_no_economy),
         cmocka_unit_test(identical_entries_tie_certainly_in_one_run),
         cmocka_unit_test(equal_pulls_are_certified_and_drawn_by_lot),
+        cmocka_unit_test(a_replay_certifies_the_first_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
