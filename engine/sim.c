@@ -1,7 +1,10 @@
 /* sim.c - the tug-of-war driver (tow_sim.h).
  *
- * Integrates interval by interval between the excitation breakpoints (stop
- * time, then restart, so no step straddles a jump) and lets the solver's
+ * Integrates interval by interval between the excitation breakpoints (a
+ * stop time at each, so no step straddles a jump or a kink; a restart only
+ * where the excitation jumps or a mode changed: at a kink the solver goes on
+ * with its step history, which saves one right-hand side evaluation per
+ * point and changes no bit of the result) and lets the solver's
  * root finding place the events exactly: the block meeting and leaving a
  * support, a fiber reaching and leaving its floor (sim_modes.c). The solver
  * (ARKODE ERKStep or CVODE BDF, behind integrator.h) takes its own steps,
@@ -30,6 +33,18 @@
  * 2-point pair 2e-3 m off (issue 17's adversarial search; 3.6e-8 m with
  * this limit). 10 ms costs 1.4 % more steps on random pairs. */
 #define TOW_MAX_STEP_S 0.01
+
+/* ARKODE's adaptivity method of tow_sim_options.erk_controller (-1:
+ * ERKStep's own default). The default, 0, is the explicit Gustafsson
+ * controller (method 3): bench_controller's sweep over 1,000 random legal
+ * pairs against rtol 1e-12 (three seeds) gave it 2.4 to 5.8 times less
+ * worst x(1) error than ERKStep's default (at most 3.4e-7 m against up to
+ * 2.0e-6 m), a fifth less mean error, for 0.7-0.9 % more RHS evaluations,
+ * and 12 % fewer on 1000-point toggles (docs/sundials.md). */
+static int erk_method(int controller)
+{
+    return controller == 0 ? 3 : controller == 1 ? -1 : controller - 2;
+}
 
 void tow_sim_options_default(tow_sim_options *opt)
 {
@@ -181,6 +196,7 @@ static int options_valid(const tow_sim_options *opt)
     return opt->duration_s > 0.0 && opt->rtol > 0.0 && opt->atol_x_m > 0.0 &&
            isfinite(opt->duration_s) && isfinite(opt->start_m) && isfinite(opt->speed_m_s) &&
            (opt->solver == TOW_SOLVER_ERK || opt->solver == TOW_SOLVER_BDF) &&
+           opt->erk_controller >= 0 && opt->erk_controller <= 7 &&
            !(opt->motion == TOW_MOTION_FREE && fabs(opt->start_m) > TOW_SUPPORT_GAP_M);
 }
 
@@ -249,7 +265,8 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     memset(r, 0, sizeof *r);
     if (!options_valid(opt)) {
         snprintf(r->failure, sizeof r->failure,
-                 "duration and tolerances must be positive, the start finite and, "
+                 "duration and tolerances must be positive, the ERK controller 0 to 7, "
+                 "the start finite and, "
                  "for free motion, between the supports (|x0| <= %g m)", TOW_SUPPORT_GAP_M);
         tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "simulation: %s", r->failure);
         return -1;
@@ -262,7 +279,14 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     d.opt = opt;
     d.phase = PHASE_FREE;
     sim_modes_init(&d);
+    /* A solver keeps its step controller: one made for another (only
+     * bench_controller's sweep asks for others) is made anew. */
     tow_integrator **slot = &ws->integ[opt->solver][opt->track_work ? 1 : 0];
+    const int method = erk_method(opt->erk_controller);
+    if (*slot && tow_integ_controller(*slot) != method) {
+        tow_integ_free(*slot);
+        *slot = NULL;
+    }
     if (!*slot && !(*slot = tow_integ_create(opt->solver, d.nstate, NROOTS)))
         return fail(r, diag, NULL, "creating the solver", 0, 0.0, TOW_BLAME_NONE);
     tow_integrator *it = *slot;
@@ -286,6 +310,7 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     memset(d.events_by_source, 0, sizeof d.events_by_source); /* the start is no event */
     CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, max_steps, TOW_MAX_STEP_S, sim_rhs,
                           sim_roots, &d), "starting the solver");
+    CHECK(tow_integ_set_controller(it, method), "choosing the step controller");
     CHECK(sim_set_root_directions(it, &d), "setting root directions");
 
     int nbp = sim_breakpoints(d.muscle, T, &ws->breaks);
@@ -299,12 +324,29 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     long next_sample = 0; /* index k of the next grid sample k*dt */
     for (int k = 0; k < nbp; k++) {
         double t_stop = bp[k];
+        /* What the right-hand side reads at t, in the interval ending here
+         * and in the one starting here: equal where the excitation is
+         * continuous (a linear kink, a spline knot, a clamp crossing). */
+        double u_before[2], u_after[2];
+        for (int i = 0; i < 2; i++)
+            u_before[i] = sim_excitation_seen(&d, i, t);
         sim_begin_interval(&d, t, t_stop);
+        for (int i = 0; i < 2; i++)
+            u_after[i] = sim_excitation_seen(&d, i, t);
         if (k > 0) {
-            r->events += sim_refresh_modes(&d, t, y, r); /* only what the roots missed */
-            CHECK(tow_integ_restart(it, t), "restarting at a breakpoint");
-            CHECK(sim_set_root_directions(it, &d), "setting root directions");
-            r->restarts++;
+            int changes = sim_refresh_modes(&d, t, y, r); /* only what the roots missed */
+            r->events += changes;
+            /* A restart forgets the solver's step history and evaluates the
+             * right-hand side at t once more. Where nothing the solver sees
+             * jumps at t (the excitations read the same bits on both sides,
+             * no mode changed), the new stop time alone keeps steps from
+             * straddling the kink; the right-hand side at t is the same
+             * function of (t, y) before and after. */
+            if (changes || u_before[0] != u_after[0] || u_before[1] != u_after[1]) {
+                CHECK(tow_integ_restart(it, t), "restarting at a breakpoint");
+                CHECK(sim_set_root_directions(it, &d), "setting root directions");
+                r->restarts++;
+            }
         }
         CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
         track_peaks(&d, t, y);

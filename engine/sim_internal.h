@@ -58,6 +58,14 @@ typedef struct {
     int nonfinite_side;             /* 1 + muscle index whose evaluation gave a non-finite
                                        value during the current solver call, 0 none */
     long events_by_source[SOURCE_COUNT]; /* mode changes so far, per source */
+    /* The tendon forces of the last right-hand side evaluation, for the
+     * root functions (the solvers evaluate both at the end of a step, at
+     * the same (t, y)). A tendon force is a function of the block position
+     * and the fiber length alone, so those are the key. */
+    int rhs_cached;                 /* 1 when the fields below hold an evaluation */
+    double rhs_x_m;                 /* the block position it was made at, m */
+    double rhs_fiber_length_norm[2]; /* the fiber lengths, normalized by l0 */
+    double rhs_tendon_force_N[2];   /* the tendon forces it computed, N */
 } sim_data;
 
 /* ---- sim_system.c ---- */
@@ -75,6 +83,11 @@ void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double
 /* The same with a and l from the state y. */
 void sim_eval_muscle(sim_data *d, int i, double t, const double *y, double x,
                      tow_muscle_eval *ev);
+
+/* Muscle i's excitation as the right-hand side reads it at t in the current
+ * stop interval (clamped to the interval's window: right limit at its
+ * start, left limit inside), unitless; 0 without a muscle. */
+double sim_excitation_seen(sim_data *d, int i, double t);
 
 /* F2 - F1 at (t, y), N: positive pulls the block right. */
 double sim_net_force_N(sim_data *d, double t, const double *y);

@@ -92,7 +92,13 @@ int sim_roots(double t, const double *y, double *g, void *user)
          * root-finding points), so it is where the peak tendon force is
          * tracked, the same with or without a trajectory. */
         double mt = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
-        double F = tow_tendon_force_norm(m, mt, y[IL(i)]) * m->max_force_N;
+        /* The last right-hand side evaluation's force when it was made at
+         * this block position and fiber length (the solvers evaluate the
+         * right-hand side at the end of each step, then the roots there):
+         * the same function of the same numbers, so the same bits. */
+        double F = d->rhs_cached && d->rhs_x_m == x && d->rhs_fiber_length_norm[i] == y[IL(i)]
+                       ? d->rhs_tendon_force_N[i]
+                       : tow_tendon_force_norm(m, mt, y[IL(i)]) * m->max_force_N;
         if (F > d->peak_force_N[i])
             d->peak_force_N[i] = F;
         if (d->fiber_at_floor[i]) {

@@ -31,6 +31,19 @@ double sim_block_velocity(const sim_data *d, const double *y)
 /* Excitations are evaluated as right limits at the start of a stop interval
  * and as left limits inside it, so the RHS at a step time belongs to the
  * interval being integrated. Between breakpoints both are the same value. */
+double sim_excitation_seen(sim_data *d, int i, double t)
+{
+    const tow_muscle *m = d->muscle[i];
+    if (!m)
+        return 0.0;
+    double from = d->excitation_from_s[i], to = d->excitation_to_s[i];
+    double te = t < from ? from : t > to ? to : t;
+    int inside = te > from;
+    return inside && d->excitation_held[i]
+               ? d->excitation_inside[i]
+               : tow_muscle_excitation_from(m, te, inside, &d->cursor[i].excitation);
+}
+
 void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double l,
                         tow_muscle_eval *ev)
 {
@@ -41,12 +54,7 @@ void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double
     }
     double mt_length = i == 0 ? TOW_PATH_LENGTH_M + x : TOW_PATH_LENGTH_M - x;
     tow_muscle_cursor *cur = &d->cursor[i];
-    double from = d->excitation_from_s[i], to = d->excitation_to_s[i];
-    double te = t < from ? from : t > to ? to : t;
-    int inside = te > from;
-    double u = inside && d->excitation_held[i]
-                   ? d->excitation_inside[i]
-                   : tow_muscle_excitation_from(m, te, inside, &cur->excitation);
+    double u = sim_excitation_seen(d, i, t);
     tow_muscle_evaluate(m, u, mt_length, a, l, d->opt->passive_on, cur, ev);
     /* The fiber floor is a mode, entered and left at roots (sim_modes.c), so
      * the right-hand side stays smooth within each step: clamping inside it
@@ -81,6 +89,12 @@ int sim_rhs(double t, const double *y, double *yd, void *user)
         yd[IL(i)] = ev[i].fiber_length_dot;
     }
     double F1 = ev[0].tendon_force_N, F2 = ev[1].tendon_force_N;
+    d->rhs_cached = 1;
+    d->rhs_x_m = x;
+    d->rhs_fiber_length_norm[0] = y[IL(0)];
+    d->rhs_fiber_length_norm[1] = y[IL(1)];
+    d->rhs_tendon_force_N[0] = F1;
+    d->rhs_tendon_force_N[1] = F2;
     /* A value that is no number any more belongs to one muscle's state: the
      * solver may retry a smaller step; if the run fails, the driver knows
      * whose state it was (tow_sim_result.failure_blame). One sum is checked

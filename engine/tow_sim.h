@@ -41,6 +41,13 @@ typedef struct {
     tow_solver_kind solver;     /* which SUNDIALS integrator */
     int track_work;             /* 1: integrate each tendon's work on the block (two more
                                    states; tow_sample.work_J and result.work_J) */
+    int erk_controller;         /* ERK's step-size controller: 0 the default, ARKODE's
+                                   explicit Gustafsson controller (bench_controller's
+                                   accuracy sweep, docs/sundials.md); 1 ERKStep's own
+                                   default (a PID with ERKStep's parameters: before issue
+                                   27); 2 + an ARKODE adaptivity method with its generic
+                                   parameters: 2 PID, 3 PI, 4 I, 5 explicit Gustafsson
+                                   (= 0), 6 implicit Gustafsson, 7 ImEx Gustafsson */
 } tow_sim_options;
 
 /* Defaults: free motion from x = 0 for 1 s, passive on, tolerances from the
@@ -87,7 +94,8 @@ typedef struct {
     int support_hits;           /* times the block met a support */
     long steps;                 /* solver steps, summed over restarts */
     long rhs_evals;             /* right-hand-side evaluations, incl. Jacobian differencing */
-    long restarts;              /* solver restarts (step times, impacts, releases, floor) */
+    long restarts;              /* solver restarts (excitation jumps, impacts, releases,
+                                   floor; not the kinks of a continuous excitation) */
     long events;                /* of which mode changes: impacts, releases, a fiber
                                    reaching or leaving its floor */
     tow_trajectory trajectory;  /* samples (empty when sample_interval_s == 0) */
