@@ -1,5 +1,5 @@
 /* cmd_plot.c - `tow plot`: columns of one or more OpenSim .mot files against
- * time, as PNG and SVG through gnuplot: the options here, the figure
+ * time or any other column, as PNG and SVG through gnuplot: the options here, the figure
  * engine/mot_plot.c's and plot/columns.c's.
  */
 #include "cli_util.h"
@@ -19,7 +19,7 @@
 static void usage(FILE *out)
 {
     fprintf(out,
-          "usage: tow plot FILE.mot [FILE2.mot ...] [--columns a,b,...] [--out PREFIX]\n"
+          "usage: tow plot FILE.mot [FILE2.mot ...] [--y a,b,...] [--x COLUMN] [--out PREFIX]\n"
           "                [--size WxH] [--title T] [--force]\n"
           "Plot columns of OpenSim motion files against time to PREFIX.png and\n"
           "PREFIX.svg with gnuplot (Debian: gnuplot-nox; $TOW_GNUPLOT overrides the program).\n"
@@ -35,9 +35,16 @@ static void usage(FILE *out)
           "NAME_activation_dot (1/s), NAME_fiber_length (m), NAME_force (N); any other\n"
           "column goes into a panel of its own kind 'value' (in degrees when the file\n"
           "says inDegrees=yes). The title names the muscles (NAME of NAME_force).\n\n"
+          "Any column against any other, as SIMM's Plot Maker does: --x names the\n"
+          "abscissa (default time), --y the curves; e.g. force against fiber length:\n"
+          "  tow plot forward.mot --x muscle_2_fiber_length --y muscle_2_force\n"
+          "With --x, every file must have that column; it is scaled and labelled as its\n"
+          "quantity (x in mm ...). The curves keep their time order.\n\n"
           "options:\n"
-          "  --columns a,b,... columns to plot (names as in the files' headers; each must be\n"
-          "                    in at least one file)\n"
+          "  --y a,b,...       columns to plot (names as in the files' headers; each must be\n"
+          "                    in at least one file; a wrong name lists the file's columns)\n"
+          "  --columns a,b,... the same as --y\n"
+          "  --x COLUMN        the abscissa (default: time)\n"
           "  --out PREFIX      output name without extension (a trailing .png or .svg is\n"
           "                    taken off; default: FILE without .mot, and FILE_overlay\n"
           "                    for several files)\n"
@@ -53,7 +60,8 @@ static void usage(FILE *out)
 typedef struct {
     const char *files[MAX_FILES]; /* the .mot files */
     int file_count;
-    const char *columns;        /* --columns text, or NULL */
+    const char *columns;        /* --columns or --y text, or NULL */
+    const char *x_column;       /* --x, or NULL for time */
     const char *prefix;         /* --out, or NULL */
     const char *title;          /* --title, or NULL */
     int force;                  /* --force */
@@ -64,6 +72,8 @@ static int parse(int argc, char **argv, plot_args *a)
 {
     static const struct option opts[] = {
         {"columns", required_argument, NULL, 'c'},
+        {"y", required_argument, NULL, 'c'},
+        {"x", required_argument, NULL, 'x'},
         {"out", required_argument, NULL, 'o'},
         {"title", required_argument, NULL, 't'},
         {"size", required_argument, NULL, 's'},
@@ -79,7 +89,15 @@ static int parse(int argc, char **argv, plot_args *a)
         switch (c) {
         case 'h': usage(stdout); return 1;
         case 'F': a->force = 1; break;
-        case 'c': a->columns = v; break;
+        case 'c':
+            if (a->columns && strcmp(a->columns, v)) {
+                fprintf(stderr, "tow plot: --y and --columns name the same thing; give one "
+                                "list (found '%s' and '%s')\n", a->columns, v);
+                return -1;
+            }
+            a->columns = v;
+            break;
+        case 'x': a->x_column = v; break;
         case 'o': a->prefix = v; break;
         case 't': a->title = v; break;
         case 's': {
@@ -121,7 +139,8 @@ int cmd_plot(int argc, char **argv)
     int rc = parse(argc, argv, &a);
     if (rc)
         return rc > 0 ? 0 : 2;
-    plot_columns_options o = {.columns = a.columns, .title = a.title, .width_px = a.width_px,
+    plot_columns_options o = {.columns = a.columns, .x_column = a.x_column, .title = a.title,
+                              .width_px = a.width_px,
                               .height_px = a.height_px};
     plot_columns_size size;
     char prefix[4096];

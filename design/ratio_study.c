@@ -11,7 +11,7 @@
 #include <string.h>
 
 #define OVERLAY_WIDTH_PX 900
-#define OVERLAY_HEIGHT_PX 800
+#define OVERLAY_HEIGHT_PX 900
 
 void tow_ratio_study_defaults(tow_ratio_study_options *o, const char *name, int isometric)
 {
@@ -206,68 +206,164 @@ char *tow_ratio_study_csv(const tow_ratio_study *s)
     return tow_strbuf_finish(&b);
 }
 
-/* One gnuplot data block per ratio (blocks separated by two blank lines):
- * time, tendon force, l/l0. */
+/* Two gnuplot data files. ratios.dat: one block per ratio (blocks
+ * separated by two blank lines): time, tendon force, its active part, its
+ * passive part, l/l0. marks.dat: one block per ratio of the marked points:
+ * t50, t90 and the peak, each "time force" (a missing one is left out). */
 static int overlay_data(FILE *const *out, const void *ctx)
 {
     const tow_ratio_study *s = ctx;
-    FILE *d = out[0];
+    int passive_on = s->opt.opt.passive_on, iso = s->opt.opt.motion == TOW_MOTION_FIXED;
     for (int i = 0; i < s->done; i++) {
-        const tow_trajectory *tr = &s->res[i].run.trajectory;
-        fprintf(d, "# lsT/l0 = %g\n", s->res[i].ratio);
-        for (int k = 0; k < tr->count; k++)
-            fprintf(d, "%.10g %.10g %.10g\n", tr->rows[k].time_s, tr->rows[k].tendon_force_N[1],
-                    tr->rows[k].fiber_length_m[1] / s->res[i].optimal_fiber_length_m);
-        fputs("\n\n", d);
+        const tow_ratio_result *r = &s->res[i];
+        const tow_trajectory *tr = &r->run.trajectory;
+        fprintf(out[0], "# lsT/l0 = %g\n", r->ratio);
+        for (int k = 0; k < tr->count; k++) {
+            double passive = tow_ratio_passive_N(r, passive_on, k);
+            fprintf(out[0], "%.10g %.10g %.10g %.10g %.10g\n", tr->rows[k].time_s,
+                    tr->rows[k].tendon_force_N[1], tr->rows[k].tendon_force_N[1] - passive,
+                    passive, tr->rows[k].fiber_length_m[1] / r->optimal_fiber_length_m);
+        }
+        fputs("\n\n", out[0]);
+        /* The rise times are on the force they refer to: the whole force
+         * (isometric) or its active part (isokinetic); the peak likewise. */
+        fprintf(out[1], "# lsT/l0 = %g: t50, t90, peak\n", r->ratio);
+        if (isfinite(r->t50_s))
+            fprintf(out[1], "%.10g %.10g\n", r->t50_s, 0.5 * r->rise_reference_N);
+        else
+            fputs("NaN NaN\n", out[1]);
+        if (isfinite(r->t90_s))
+            fprintf(out[1], "%.10g %.10g\n", r->t90_s, 0.9 * r->rise_reference_N);
+        else
+            fputs("NaN NaN\n", out[1]);
+        if (iso)
+            fprintf(out[1], "%.10g %.10g\n", r->peak_time_s, r->peak_force_N);
+        else
+            fprintf(out[1], "%.10g %.10g\n", r->active_peak_time_s, r->active_peak_force_N);
+        fputs("\n\n", out[1]);
     }
     return 0;
 }
 
-/* The script: (a) force against time, (b) l/l0 against time, one colour per
- * ratio; isometric adds each ratio's steady force as a dotted line. */
+/* Is there any passive force to draw (passive on and more than 1 mN)? */
+static int any_passive(const tow_ratio_study *s)
+{
+    if (!s->opt.opt.passive_on)
+        return 0;
+    for (int i = 0; i < s->done; i++)
+        if (s->res[i].passive_peak_N > 1e-3)
+            return 1;
+    return 0;
+}
+
+/* The script: (a) force against time, active solid and passive dashed, with
+ * t50 (circle), t90 (triangle) and the peak (square) marked and, isometric,
+ * each ratio's steady force dash-dotted; (b) l/l0 against time. One colour
+ * and one marker per ratio (plot_palette: readable on white and in
+ * greyscale); one legend, below the panels. A ratio that made no force
+ * says why in panel (a). */
 static void overlay_body(FILE *f, const char *const *paths, const void *ctx)
 {
     const tow_ratio_study *s = ctx;
-    const char *data = paths[0];
+    const char *data = paths[0], *marks = paths[1];
     const tow_ratio_options *o = &s->opt.opt;
-    int iso = o->motion == TOW_MOTION_FIXED;
-    fputs("set grid\nset autoscale xfix\nset key outside right top\n"
-          "set lmargin at screen 0.10\nset rmargin at screen 0.75\n", f);
+    int iso = o->motion == TOW_MOTION_FIXED, passive = any_passive(s);
+    int key_rows = 2 + (s->done + 3) / 4;
+    double key_h = 0.03 * key_rows, bottom = 0.07 + key_h;
+    double mid = bottom + (0.90 - bottom) * 0.45;
+    plot_palette(f);
+    fputs("set grid\nset autoscale xfix\nunset key\nset lmargin at screen 0.10\n"
+          "set rmargin at screen 0.96\n", f);
+    fputs("set multiplot title ", f);
+    char title[300];
     if (iso)
-        fprintf(f, "set multiplot layout 2,1 title 'isometric, block at x = %g m, lsT + l0 = %g m, "
-                   "passive force %s'\n", o->start_m, o->sum_length_m, o->passive_on ? "on" : "off");
+        snprintf(title, sizeof title, "isometric, block at x = %g m, lsT + l0 = %g m, passive "
+                 "force %s", o->start_m, o->sum_length_m, o->passive_on ? "on" : "off");
     else
-        fprintf(f, "set multiplot layout 2,1 title 'isokinetic, x = %g m + %g m/s t, lsT + l0 = "
-                   "%g m, passive force %s'\n", o->start_m, o->speed_m_s, o->sum_length_m,
-                o->passive_on ? "on" : "off");
-    fputs("set title '(a) muscle force'\nset ylabel 'tendon force (N)'\nunset xlabel\nplot ", f);
+        snprintf(title, sizeof title, "isokinetic, x = %g m + %g m/s t, lsT + l0 = %g m, "
+                 "passive force %s", o->start_m, o->speed_m_s, o->sum_length_m,
+                 o->passive_on ? "on" : "off");
+    plot_quote(f, title);
+    fprintf(f, "\nset tmargin at screen 0.90\nset bmargin at screen %.3f\n", mid + 0.085);
+    fprintf(f, "set title '(a) muscle force%s'\nset ylabel 'tendon force (N)'\nunset xlabel\n",
+            passive ? ": active (solid) and passive (dashed)" : "");
+    /* Why a ratio made no force, in the panel. */
+    int why_line = 0;
+    for (int i = 0; i < s->done; i++) {
+        char why[400];
+        tow_ratio_zero_force_why(&s->res[i].muscle, &s->res[i].run.trajectory, 1, why,
+                                 sizeof why);
+        if (!why[0])
+            continue;
+        char label[460];
+        snprintf(label, sizeof label, "lsT/l0 = %g: %s", s->res[i].ratio, why);
+        fprintf(f, "set label %d ", ++why_line);
+        plot_quote(f, label);
+        fprintf(f, " at graph 0.02, graph %.3f left front tc lt %d font ',9'\n", 0.92 - 0.08 * why_line,
+                i + 1);
+    }
+    int all_zero = why_line == s->done;
+    if (all_zero)
+        fputs("set yrange [-1:10]\n", f);
+    fputs("plot ", f);
     for (int i = 0; i < s->done; i++) {
         const tow_ratio_result *r = &s->res[i];
         if (i)
             fputs(", \\\n     ", f);
         plot_quote(f, data);
-        fprintf(f, " index %d using 1:2 with lines lt %d lw 2 title 'lsT/l0 = %g'", i, i + 1,
-                r->ratio);
+        fprintf(f, " index %d using 1:3 with lines lt %d lw 2 notitle", i, i + 1);
+        if (passive) {
+            fputs(", ", f);
+            plot_quote(f, data);
+            fprintf(f, " index %d using 1:4 with lines lt %d dt 2 lw 1.5 notitle", i, i + 1);
+        }
         if (iso && isfinite(r->steady_force_N))
-            fprintf(f, ", %.9g with lines lt %d dt 3 lw 1 notitle", r->steady_force_N, i + 1);
+            fprintf(f, ", %.9g with lines lt %d dt 4 lw 1.2 notitle", r->steady_force_N, i + 1);
+        fputs(", ", f);
+        plot_quote(f, marks);
+        fprintf(f, " index %d every ::0::0 using 1:2 with points lt %d pt 6 ps 1.6 lw 2 notitle"
+                   ", ", i, i + 1);
+        plot_quote(f, marks);
+        fprintf(f, " index %d every ::1::1 using 1:2 with points lt %d pt 8 ps 1.6 lw 2 notitle"
+                   ", ", i, i + 1);
+        plot_quote(f, marks);
+        fprintf(f, " index %d every ::2::2 using 1:2 with points lt %d pt 5 ps 1.3 notitle", i,
+                i + 1);
     }
-    if (iso)
-        fputs(", NaN with lines lt -1 dt 3 lw 1 title 'steady force'", f);
-    fputs("\nset title '(b) fiber length'\nset ylabel 'fiber length / l0'\n"
-          "set xlabel 'time (s)'\nplot ", f);
+    fputs("\nunset label\nset autoscale y\n", f);
+    fprintf(f, "set tmargin at screen %.3f\nset bmargin at screen %.3f\n", mid, bottom + 0.04);
+    fputs("set title '(b) fiber length'\nset ylabel 'fiber length / l0'\n"
+          "set xlabel 'time (s)'\n", f);
+    /* The one legend, below both panels: a line and a marker per ratio,
+     * then what the line styles and markers mean. */
+    fprintf(f, "set key at screen 0.5, screen %.3f center top horizontal maxcols 4 "
+               "width 2 samplen 3 box opaque\nplot ", key_h + 0.03);
     for (int i = 0; i < s->done; i++) {
         if (i)
             fputs(", \\\n     ", f);
         plot_quote(f, data);
-        fprintf(f, " index %d using 1:3 with lines lt %d lw 2 title 'lsT/l0 = %g'", i, i + 1,
-                s->res[i].ratio);
+        /* Markers unlike those of t50, t90 and the peak (circle, triangle, square). */
+        static const int ratio_pt[] = {2, 1, 3, 12, 13, 14, 15, 10};
+        fprintf(f, " index %d using 1:5 with linespoints lt %d pt %d pi -151 ps 1.3 lw 2 "
+                   "title 'lsT/l0 = %g'", i, i + 1, ratio_pt[i % 8], s->res[i].ratio);
     }
+    fprintf(f, ", NaN with lines lt -1 lw 2 title '%s'", passive ? "active force" :
+            "tendon force");
+    if (passive)
+        fputs(", NaN with lines lt -1 dt 2 lw 1.5 title 'passive force'", f);
+    if (iso)
+        fputs(", NaN with lines lt -1 dt 4 lw 1.2 title 'steady force'", f);
+    fprintf(f, ", NaN with points lt -1 pt 6 ps 1.6 lw 2 title 't50 (50 %% of %s)'"
+               ", NaN with points lt -1 pt 8 ps 1.6 lw 2 title 't90'"
+               ", NaN with points lt -1 pt 5 ps 1.3 title '%s'",
+            iso ? "steady" : "active peak", iso ? "peak force" : "active peak");
     fputs("\nunset multiplot\n", f);
 }
 
 int tow_ratio_study_plot(const tow_ratio_study *s, tow_outdir *dir, const char *name)
 {
-    plot_figure fig = {s->opt.name, OVERLAY_WIDTH_PX, OVERLAY_HEIGHT_PX, 1, {"ratios.dat"},
+    plot_figure fig = {s->opt.name, OVERLAY_WIDTH_PX, OVERLAY_HEIGHT_PX, 2,
+                       {"ratios.dat", "marks.dat"},
                        overlay_data, overlay_body, s};
     plot_dest dest = {dir, TOW_REPLACE_BACKUP};
     return plot_figure_render(&fig, name, &dest);

@@ -194,7 +194,6 @@ int tow_ratio_run(const tow_muscle *base, double ratio, const tow_ratio_options 
         }
 
     /* Active and passive parts of every sample. */
-    const tow_muscle *m = &out->muscle;
     out->active_peak_force_N = -INFINITY;
     out->passive_start_N = out->passive_peak_N = 0.0;
     double *active = malloc(((size_t)tr->count + 1) * sizeof *active);
@@ -203,10 +202,7 @@ int tow_ratio_run(const tow_muscle *base, double ratio, const tow_ratio_options 
         return -1;
     }
     for (int k = 0; k < tr->count; k++) {
-        double l = tr->rows[k].fiber_length_m[1] / m->optimal_fiber_length_m;
-        double passive = opt->passive_on ? tow_passive_force_norm(m, l) *
-                                               tow_cos_pennation(m, l) * m->max_force_N
-                                         : 0.0;
+        double passive = tow_ratio_passive_N(out, opt->passive_on, k);
         active[k] = tr->rows[k].tendon_force_N[1] - passive;
         if (k == 0)
             out->passive_start_N = passive;
@@ -248,6 +244,55 @@ int tow_ratio_run(const tow_muscle *base, double ratio, const tow_ratio_options 
     }
     free(active);
     return 0;
+}
+
+double tow_ratio_passive_N(const tow_ratio_result *r, int passive_on, int k)
+{
+    const tow_muscle *m = &r->muscle;
+    double l = r->run.trajectory.rows[k].fiber_length_m[1] / m->optimal_fiber_length_m;
+    return passive_on ? tow_passive_force_norm(m, l) * tow_cos_pennation(m, l) * m->max_force_N
+                      : 0.0;
+}
+
+void tow_ratio_zero_force_why(const tow_muscle *m, const tow_trajectory *tr, int side,
+                              char *buf, size_t size)
+{
+    buf[0] = '\0';
+    if (tr->count < 1 || !(m->optimal_fiber_length_m > 0))
+        return;
+    double peak = 0.0, lmin = INFINITY, lmax = -INFINITY;
+    for (int k = 0; k < tr->count; k++) {
+        double f = fabs(tr->rows[k].tendon_force_N[side]);
+        double l = tr->rows[k].fiber_length_m[side] / m->optimal_fiber_length_m;
+        peak = f > peak ? f : peak;
+        lmin = l < lmin ? l : lmin;
+        lmax = l > lmax ? l : lmax;
+    }
+    if (peak >= 1e-6 * m->max_force_N)
+        return;
+    /* Where the active force-length curve is above zero (as study/ draws it). */
+    const tow_function *f = &m->active_curve;
+    double lo = NAN, hi = NAN;
+    for (int i = 0; f->n > 0 && i <= 4000; i++) {
+        double x = f->x[0] + (f->x[f->n - 1] - f->x[0]) * i / 4000.0;
+        if (tow_function_eval(f, x) > 1e-9) {
+            if (isnan(lo))
+                lo = x;
+            hi = x;
+        }
+    }
+    double l0 = tr->rows[0].fiber_length_m[side] / m->optimal_fiber_length_m;
+    if (isnan(lo))
+        snprintf(buf, size, "no force: the active force-length curve is zero everywhere");
+    else if (lmin > hi)
+        snprintf(buf, size, "no force: fiber starts at %.2f l0, beyond the force-length curve "
+                            "(%.2f to %.2f l0), and never shortens into it", l0, lo, hi);
+    else if (lmax < lo)
+        snprintf(buf, size, "no force: fiber starts at %.2f l0, short of the force-length curve "
+                            "(%.2f to %.2f l0), and never lengthens into it", l0, lo, hi);
+    else
+        snprintf(buf, size, "no force: the fiber (%.2f to %.2f l0) made none; is the muscle "
+                            "excited?", lmin, lmax);
 }
 
 void tow_ratio_result_free(tow_ratio_result *r)

@@ -105,6 +105,18 @@ int tow_ratio_run(const tow_muscle *base, double ratio, const tow_ratio_options 
 
 void tow_ratio_result_free(tow_ratio_result *r);
 
+/* What the passive fiber carries in sample k of r's recorded run, along the
+ * tendon, N: FP~(l~) cos(alpha) F0 (0 with passive force off); the tendon
+ * force less this is the active part. */
+double tow_ratio_passive_N(const tow_ratio_result *r, int passive_on, int k);
+
+/* Why a run made no force on side (0 left, 1 right; peak below 1e-6 F0), as
+ * a phrase for a figure ("no force: fiber starts at 2.00 l0, beyond the
+ * force-length curve (0.40 to 1.62 l0), and never shortens into it"), into
+ * buf; "" when it made force. */
+void tow_ratio_zero_force_why(const tow_muscle *m, const tow_trajectory *tr, int side,
+                              char *buf, size_t size);
+
 /* First time the sampled tendon force of side (0 left, 1 right) reaches
  * level_N, linearly interpolated between the two samples around the
  * crossing; NAN when it never does. */

@@ -75,6 +75,14 @@ static int select_columns(const plot_columns_options *a, plot_file *pf)
     return 0;
 }
 
+/* The columns of a table, for a message: " a b c". */
+static void list_columns(const plot_table *t)
+{
+    for (int k = 0; k < t->column_count; k++)
+        fprintf(stderr, " %s", t->columns[k]);
+    fputc('\n', stderr);
+}
+
 /* Every --columns name must be in at least one file. */
 static int check_columns(const plot_columns_options *a, const plot_file *files, int nf)
 {
@@ -89,9 +97,7 @@ static int check_columns(const plot_columns_options *a, const plot_file *files, 
             found |= table_column(&files[f].t, name) >= 0;
         if (!found) {
             fprintf(stderr, "tow plot: %s has no column '%s'; its columns are:", files[0].path, name);
-            for (int k = 0; k < files[0].t.column_count; k++)
-                fprintf(stderr, " %s", files[0].t.columns[k]);
-            fputc('\n', stderr);
+            list_columns(&files[0].t);
             rc = -1;
         }
     }
@@ -148,7 +154,8 @@ static int write_data(FILE *const *out, const void *ctx)
         const plot_table *t = &pf->t;
         for (int r = 0; r < t->row_count; r++) {
             const double *row = t->values + (size_t)r * t->column_count;
-            fprintf(out[fi], "%.12g", row[pf->time_col]);
+            fprintf(out[fi], "%.12g", row[pf->time_col] *
+                                          (fg->o->x_column ? pf->style[pf->time_col].scale : 1.0));
             for (int s = 0; s < pf->nsel; s++)
                 fprintf(out[fi], " %.12g", row[pf->sel[s]] * pf->style[pf->sel[s]].scale);
             fputc('\n', out[fi]);
@@ -168,6 +175,15 @@ static void figure_title(const plot_columns_options *a, const plot_file *files, 
                          char *title, size_t size)
 {
     const char *who = a->subject ? a->subject : "";
+    if (a->x_column && !a->title) {
+        plot_columns_options plain = *a;
+        plain.x_column = NULL;
+        figure_title(&plain, files, nf, title, size);
+        size_t used = strlen(title);
+        if (used < size)
+            snprintf(title + used, size - used, ", against %s", a->x_column);
+        return;
+    }
     if (a->title)
         snprintf(title, size, "%s", a->title);
     else if (nf > 1)
@@ -197,7 +213,8 @@ static double right_margin(const plot_columns_options *a, const plot_file *files
 }
 
 /* Panel k's title, axis, range and (on the last) the time label. */
-static void panel_header(FILE *f, const panel *p, int k, int np, const plot_file *files)
+static void panel_header(FILE *f, const panel *p, int k, int np, const plot_file *files,
+                         const plot_columns_options *o)
 {
     fprintf(f, "set title '(%c) %s'\nset ylabel ", 'a' + k, p[k].title);
     plot_quote(f, p[k].axis);
@@ -210,8 +227,14 @@ static void panel_header(FILE *f, const panel *p, int k, int np, const plot_file
         fputs("set autoscale y\n", f);
     if (k == np - 1) {
         fputs("set xlabel ", f);
-        plot_quote(f, files[0].time_col == table_column(&files[0].t, "time")
-                          ? "time (s)" : files[0].t.columns[files[0].time_col]);
+        char xl[600];
+        const plot_column_style *xs = &files[0].style[files[0].time_col];
+        if (o->x_column && strcmp(xs->axis, "value") && strncmp(xs->axis, "value ", 6))
+            snprintf(xl, sizeof xl, "%s: %s", o->x_column, xs->axis);
+        else
+            snprintf(xl, sizeof xl, "%s", files[0].time_col == table_column(&files[0].t, "time")
+                                              ? "time (s)" : files[0].t.columns[files[0].time_col]);
+        plot_quote(f, xl);
         fputc('\n', f);
     } else {
         fputs("unset xlabel\n", f);
@@ -277,6 +300,7 @@ static void make_body(FILE *f, const char *const *data, const void *ctx)
     const figure *fg = ctx;
     char title[1024];
     figure_title(fg->o, fg->files, fg->nf, title, sizeof title);
+    plot_palette(f);
     fprintf(f, "set grid\nset autoscale xfix\nset key outside right top\n"
                "set lmargin at screen 0.10\nset rmargin at screen %.3f\n",
             right_margin(fg->o, fg->files, fg->nf));
@@ -285,7 +309,7 @@ static void make_body(FILE *f, const char *const *data, const void *ctx)
     fputc('\n', f);
     palette pal = {.count = 0};
     for (int k = 0; k < fg->np; k++) {
-        panel_header(f, fg->panels, k, fg->np, fg->files);
+        panel_header(f, fg->panels, k, fg->np, fg->files, fg->o);
         panel_curves(f, fg->files, fg->nf, &fg->panels[k], data, &pal);
     }
     fputs("unset multiplot\n", f);
@@ -316,7 +340,13 @@ static int layout(const plot_columns_options *o, plot_file *files, int nf, panel
 {
     for (int fi = 0; fi < nf; fi++) {
         plot_file *pf = &files[fi];
-        pf->time_col = table_column(&pf->t, "time");
+        pf->time_col = table_column(&pf->t, o->x_column ? o->x_column : "time");
+        if (pf->time_col < 0 && o->x_column) {
+            fprintf(stderr, "tow plot: %s has no column '%s' for --x; its columns are:",
+                    pf->path, o->x_column);
+            list_columns(&pf->t);
+            return -1;
+        }
         if (pf->time_col < 0)
             pf->time_col = 0; /* not a Storage time series: the first column is the abscissa */
         if (styles(o, pf) || select_columns(o, pf)) {

@@ -30,6 +30,16 @@ int plot_begin(plot_session *s, const char *cmd)
     return 0;
 }
 
+void plot_palette(FILE *out)
+{
+    /* Okabe and Ito's colour-blind-safe set without its yellow, darkest first. */
+    static const char *const colours[PLOT_PALETTE_SIZE] = {
+        "#0072b2", "#d55e00", "#009e73", "#000000", "#cc79a7", "#882255", "#56b4e9", "#e69f00"};
+    for (int i = 0; i < PLOT_PALETTE_SIZE; i++)
+        fprintf(out, "set linetype %d lc rgb '%s' lw 2\n", i + 1, colours[i]);
+    fprintf(out, "set linetype cycle %d\n", PLOT_PALETTE_SIZE);
+}
+
 void plot_path(const plot_session *s, const char *name, char *buf, size_t n)
 {
     snprintf(buf, n, "%s/%s", s->dir, name);

@@ -58,6 +58,13 @@ int plot_render(plot_session *s, const char *name, const plot_dest *dest, int wi
  * fig.png.png. */
 void plot_strip_extension(char *prefix);
 
+/* The project's line colours, as gnuplot `set linetype` commands for line
+ * types 1 to PLOT_PALETTE_SIZE: dark, saturated colours that read on white
+ * and stay apart in greyscale (no pale yellow); a figure whose curves must
+ * also be told apart in print adds markers or dashes. */
+#define PLOT_PALETTE_SIZE 8
+void plot_palette(FILE *out);
+
 /* Remove the temporary folder (unless keep). */
 void plot_end(plot_session *s);
 
@@ -134,6 +141,9 @@ typedef void (*plot_column_style_fn)(const plot_table *t, int column, plot_colum
 typedef struct {
     const char *columns;        /* "a,b,c": the columns to plot (each in some table), or NULL
                                    for the default figure */
+    const char *x_column;       /* the abscissa: a column every table has (Plot Maker's "x
+                                   variable": force against fiber length ...), or NULL:
+                                   time (the first column when a table has no "time") */
     const char *title;          /* figure title, or NULL: from the subject and the files */
     int width_px, height_px;    /* figure size, 0: the defaults above */
     plot_column_style_fn style; /* what each column is; NULL: every one a plain value */
@@ -147,9 +157,10 @@ typedef struct {
 } plot_columns_size;
 
 /* Plot the columns of tables[0 .. n-1] (at most PLOT_COLUMNS_MAX_TABLES)
- * against time as PREFIX.png and PREFIX.svg (dest as for plot_render);
+ * against time (or o->x_column, scaled and labelled by its style) as PREFIX.png and PREFIX.svg (dest as for plot_render);
  * messages are `tow plot`'s. Returns 0 (size filled), 1 when gnuplot or the
- * files failed, 2 when the call cannot be drawn (a column no table has, too
+ * files failed, 2 when the call cannot be drawn (a column no table has, an
+ * x column one table lacks (the message lists that table's columns), too
  * many kinds of quantity), after printing why. */
 int plot_columns(const plot_table *tables, int n, const plot_columns_options *o,
                  const char *prefix, const plot_dest *dest, plot_columns_size *size);

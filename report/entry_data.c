@@ -118,10 +118,14 @@ json_t *report_entry_json(tow_json *j, const char *id, const tow_muscle *m, int 
         json_t *iso = tow_json_set(j, r, "iso", body_json(j, &a->iso, m->optimal_fiber_length_m));
         tow_json_set(j, iso, "t90", tow_json_num(a->iso_t90_s));
         tow_json_set(j, iso, "ref", tow_json_num(a->iso_peak_N));
+        if (a->iso_why[0])
+            tow_json_set(j, iso, "why", tow_json_str(a->iso_why));
         json_t *isok = tow_json_set(j, r, "isok",
                                     body_json(j, &a->isok, m->optimal_fiber_length_m));
         tow_json_set(j, isok, "peak_f", tow_json_num(a->isok_peak_N));
         tow_json_set(j, isok, "peak_t", tow_json_num(a->isok_peak_time_s));
+        if (a->isok_why[0])
+            tow_json_set(j, isok, "why", tow_json_str(a->isok_why));
     }
     sweeps_json(j, r, a);
     return o;

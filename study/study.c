@@ -193,8 +193,11 @@ static void body(const tow_muscle *m, const tow_study_options *opt, tow_study *s
     b->submitted_margin_m = NAN;
     int ok = body_run(m, 0, &b->iso) == 0;
     ok = body_run(m, 1, &b->isok) == 0 && ok;
-    if (ok)
+    if (ok) {
         body_peaks(b);
+        tow_ratio_zero_force_why(m, &b->iso, 1, b->iso_why, sizeof b->iso_why);
+        tow_ratio_zero_force_why(m, &b->isok, 1, b->isok_why, sizeof b->isok_why);
+    }
     if (opt->house && s->match_count > 0) {
         const tow_match_result *r = &s->matches[0].result;
         b->submitted_margin_m = tow_match_pull_m(r, 0);

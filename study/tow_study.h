@@ -68,6 +68,9 @@ typedef struct {
                                        largest value in the run, s (NAN if never) */
     double isok_peak_N;             /* largest isokinetic tendon force, N (NAN if no run) */
     double isok_peak_time_s;        /* when, s (NAN if no run) */
+    char iso_why[200];              /* why the isometric run made no force (the fiber beyond
+                                       its force-length curve ...), or "" when it made some */
+    char isok_why[200];             /* the same for the isokinetic run */
     double submitted_margin_m;      /* the entry as submitted against the house muscle: its
                                        pull in the study's house match (tow_match_pull_m), m;
                                        NAN without a house muscle */

@@ -2,7 +2,7 @@
 # test_experiment.sh - tow isometric, tow isokinetic, tow sweep and tow plot
 # from the command line: the files they promise, their shapes, exit codes.
 . "$(dirname "$0")/lib.sh"
-plan 64
+plan 79
 cd "$ROOT" || exit 1
 
 # png_size FILE -> "WIDTHxHEIGHT" from the IHDR chunk (bytes 16..23, big-endian)
@@ -43,7 +43,14 @@ for r in 0.5 1 2 4 8; do
   else not_ok "isometric .mot for ratio $r ($f)"; fi
 done
 check_grep "isometric CSV names the .mot" ',isometric_ratio_8\.mot$' "$out/isometric.csv"
-check_png "isometric overlay PNG" "$out/isometric_force.png" 900x800
+check_png "isometric overlay PNG" "$out/isometric_force.png" 900x900
+# issue 23 item 4: active solid, passive dashed (passive on by default), t50,
+# t90 and the peak marked, one legend; no pale yellow (gnuplot's default
+# line type 5, #f0e442), the palette's dark blue instead
+check_grep "isometric overlay: passive force drawn and named" '<text>passive force</text>' "$out/isometric_force.svg"
+check_grep "isometric overlay: t50 and t90 marked" '<text>t90</text>' "$out/isometric_force.svg"
+! grep -q "rgb(240, 228,  66)" "$out/isometric_force.svg" && grep -q "rgb(  0, 114, 178)" "$out/isometric_force.svg" \
+  && ok "isometric overlay: no pale yellow, the palette's blue" || not_ok "isometric overlay colours"
 check_grep "isometric overlay SVG" '<svg' "$out/isometric_force.svg"
 "$TOW" isometric --out "$TMP/iso_t" --ratios 1,3 --passive off --no-plot > "$TMP/iso_t.txt" 2>&1
 check_grep "terminal table header" 'lsT/l0 +l0 \(m\) +lsT \(m\) +steady \(N\)' "$TMP/iso_t.txt"
@@ -73,7 +80,15 @@ for r in 0.5 1 2; do
   awk -v d="$dev" 'BEGIN {exit !(d <= 1e-12)}' && ok "isokinetic x follows -0.05 + 0.1 t (ratio $r)" \
     || not_ok "isokinetic x deviates by $dev (ratio $r)"
 done
-check_png "isokinetic overlay PNG" "$out/isokinetic_force.png" 900x800
+check_png "isokinetic overlay PNG" "$out/isokinetic_force.png" 900x900
+check_grep "isokinetic overlay: the active peak marked" '<text>active peak</text>' "$out/isokinetic_force.svg"
+# a ratio whose fiber starts beyond its force-length curve: lsT + l0 = 0.15 m
+# at ratio 2 is l0 0.05 m, lsT 0.1 m; the path at x = -0.05 m is 0.35 m, so
+# the fiber starts at (0.35 - 0.1) / 0.05 = 5 l0 and the panel says so
+"$TOW" isokinetic --sum 0.15 --ratios 2 --passive off --out "$TMP/kin0" > /dev/null 2>&1
+check_grep "zero-force panel says why (5.00 l0)" 'no force: fiber starts at 5.00 l0, beyond the force-length curve' "$TMP/kin0/isokinetic_force.svg"
+! grep -q '<text>passive force</text>' "$TMP/kin0/isokinetic_force.svg" && ok "passive off: no passive curve in the legend" \
+  || not_ok "passive off: the legend names a passive curve"
 
 # ---- plot ----
 "$TOW" simulate examples/tug_of_war.msl --out "$TMP/forward.mot" >/dev/null 2>&1
@@ -93,6 +108,19 @@ printf 'walk\nversion=1\nnRows=3\nnColumns=3\ninDegrees=yes\nendheader\ntime\tkn
 check "plot a foreign .mot" "$TOW" plot "$TMP/foreign.mot" --out "$TMP/foreign"
 check_png "foreign .mot: one panel" "$TMP/foreign.png" 900x450
 check_exit "plot unknown column" 2 "$TOW" plot "$TMP/forward.mot" --columns nope
+# issue 23 item 4: any column against any other (Plot Maker). len runs 100 to
+# 300 while time runs 0 to 1 and u 0 to 1, so a tick label 250 is on the x axis
+printf 'xy\nversion=1\nnRows=3\nnColumns=3\ninDegrees=no\nendheader\ntime\tlen\tu\n0\t100\t0\n0.5\t200\t0.5\n1\t300\t1\n' > "$TMP/xy.mot"
+check "plot --x len --y u" "$TOW" plot "$TMP/xy.mot" --x len --y u --out "$TMP/xy"
+check_grep "plot --x: the abscissa is len (tick 250)" '<text> 250</text>' "$TMP/xy.svg"
+check_grep "plot --x: labelled by its column" '<text>len</text>' "$TMP/xy.svg"
+check "plot --x with the motion's quantities" "$TOW" plot "$TMP/forward.mot" --x muscle_2_fiber_length --y muscle_2_force,muscle_1_force --out "$TMP/fl"
+check_grep "plot --x: the x label says the quantity and unit" 'muscle_2_fiber_length: fiber length \(m\)' "$TMP/fl.svg"
+"$TOW" plot "$TMP/forward.mot" "$TMP/xy.mot" --x muscle_2_fiber_length --y muscle_2_force --out "$TMP/no" > "$TMP/xbad.txt" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "xy.mot has no column 'muscle_2_fiber_length' for --x; its columns are: time len u" "$TMP/xbad.txt" \
+  && ok "plot --x missing in one file: exit 2, that file's columns listed" || not_ok "plot --x missing: rc $rc, $(cat "$TMP/xbad.txt")"
+check_exit "plot --y and --columns disagree" 2 "$TOW" plot "$TMP/forward.mot" --y x --columns x_dot
 check_exit "plot missing file" 2 "$TOW" plot "$TMP/absent.mot"
 check_exit "plot bad --size" 2 "$TOW" plot "$TMP/forward.mot" --size 10x10
 mkdir "$TMP/plottmp"

@@ -5,7 +5,7 @@
 # file, exit codes. Also the overwrite protection of every other command
 # that writes files (plot, isometric, isokinetic, sweep).
 . "$(dirname "$0")/lib.sh"
-plan 29
+plan 30
 cd "$ROOT" || exit 1
 
 E=entries/sprinter.msl
@@ -38,6 +38,11 @@ x1=$("$TOW" simulate "$E" constraints/house.msl --passive off --json 2>/dev/null
   && ok "the match against the house muscle is tow simulate's (x(1) = $x1 mm)" \
   || not_ok "the match against the house muscle is tow simulate's ($x1)"
 grep -q 'Legal' "$R/report.html" && ok "the page gives the verdict" || not_ok "the page gives the verdict"
+# issue 23 item 4: sprinter's isokinetic run makes no force, and the page says
+# why: its path starts at 0.35 m, less lsT 0.25 m is a fiber of 0.1 m = 2 l0
+# (l0 0.05 m), beyond the force-length curve; no "peak 0.0 N" label
+grep -q '"why":"no force: fiber starts at 2.00 l0, beyond the force-length curve' "$R/report.html" \
+  && ok "sprinter's zero isokinetic panel says why (2.00 l0)" || not_ok "sprinter's zero isokinetic panel says why"
 
 if [ -n "$CHROME" ]; then
   [ -s "$R/lab_report.pdf" ] && head -c 5 "$R/lab_report.pdf" | grep -q '%PDF-' \
