@@ -16,6 +16,7 @@ int cmd_isometric(int argc, char **argv);   /* cli/cmd_experiment.c */
 int cmd_isokinetic(int argc, char **argv);  /* cli/cmd_experiment.c */
 int cmd_sweep(int argc, char **argv);       /* cli/cmd_experiment.c */
 int cmd_plot(int argc, char **argv);        /* cli/cmd_plot.c */
+int cmd_view(int argc, char **argv);        /* cli/cmd_view.c */
 int cmd_design(int argc, char **argv);      /* cli/cmd_design.c */
 int cmd_metagame(int argc, char **argv);    /* cli/cmd_metagame.c */
 int cmd_serve(int argc, char **argv);       /* cli/cmd_serve.c */

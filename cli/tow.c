@@ -27,6 +27,7 @@ static const tow_command commands[] = {
     {"isokinetic", cmd_isokinetic, "lab VII-C.2: isokinetic force over tendon/fiber ratios"},
     {"sweep",      cmd_sweep,      "vary one design parameter against an opponent"},
     {"plot",       cmd_plot,       "plot columns of a .mot file to PNG and SVG"},
+    {"view",       cmd_view,       "animate .mot files (block, muscles by activation) in a page"},
     {"design",     cmd_design,     "search for a strong legal muscle (NLopt)"},
     {"metagame",   cmd_metagame,   "designers against each other: iterated best responses"},
     {"serve",      cmd_serve,      "the class's submission server (upload, check, store, publish)"},

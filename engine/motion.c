@@ -199,3 +199,111 @@ bad:
     tow_mot_free(t);
     return -1;
 }
+
+/* ---- A motion to watch (tow view) ------------------------------------------ */
+
+void tow_motion_free(tow_motion *m)
+{
+    if (!m)
+        return;
+    free(m->trajectory.rows);
+    memset(m, 0, sizeof *m);
+}
+
+/* The column NAME_SUFFIX of t, or -1. */
+static int muscle_column(const tow_mot_table *t, const char *name, const char *suffix)
+{
+    char col[TOW_NAME_MAX + 40];
+    snprintf(col, sizeof col, "%s_%s", name, suffix);
+    return tow_mot_column(t, col);
+}
+
+int tow_mot_read_motion(const char *path, tow_motion *out, tow_diag_list *diag)
+{
+    memset(out, 0, sizeof *out);
+    tow_mot_table t;
+    if (tow_mot_read(path, &t, diag) != 0)
+        return -1;
+    snprintf(out->title, sizeof out->title, "%s", t.title ? t.title : "");
+    int ct = tow_mot_column(&t, "time"), cx = tow_mot_column(&t, "x");
+    int cxd = tow_mot_column(&t, "x_dot");
+    int rc = -1;
+    if (ct < 0 || cx < 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "not a tug-of-war motion: it has no '%s' "
+                     "column (tow simulate, tow isometric and tow isokinetic write time, x, "
+                     "x_dot and NAME_force ...)", ct < 0 ? "time" : "x");
+        goto done;
+    }
+    /* The muscles: prefixes of NAME_force with NAME_activation and NAME_fiber_length. */
+    char names[2][TOW_NAME_MAX + 8];
+    int n = 0;
+    for (int c = 0; c < t.column_count && n < 3; c++) {
+        const char *col = t.columns[c];
+        size_t len = strlen(col);
+        if (len <= 6 || strcmp(col + len - 6, "_force") || len - 6 >= sizeof names[0])
+            continue;
+        char name[TOW_NAME_MAX + 8];
+        snprintf(name, sizeof name, "%.*s", (int)(len - 6), col);
+        if (muscle_column(&t, name, "activation") < 0 || muscle_column(&t, name, "fiber_length") < 0)
+            continue;
+        if (n == 2) {
+            tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "more than two muscles (NAME_force "
+                         "columns); a tug of war has one on each side");
+            goto done;
+        }
+        snprintf(names[n++], sizeof names[0], "%s", name);
+    }
+    if (n == 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "no muscle: no NAME_force column with "
+                     "NAME_activation and NAME_fiber_length beside it");
+        goto done;
+    }
+    for (int k = 0; k < n; k++) {
+        int side = n == 2 ? k : 1;
+        out->present[side] = 1;
+        memcpy(out->name[side], names[k], sizeof out->name[side]);
+    }
+    tow_trajectory *tr = &out->trajectory;
+    tr->rows = calloc((size_t)t.row_count + 1, sizeof *tr->rows);
+    if (!tr->rows) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "out of memory reading the motion file");
+        goto done;
+    }
+    tr->capacity = t.row_count + 1;
+    int cols[2][5];
+    static const char *const what[5] = {"excitation", "activation", "activation_dot",
+                                        "fiber_length", "force"};
+    for (int side = 0; side < 2; side++)
+        for (int q = 0; q < 5; q++)
+            cols[side][q] = out->present[side] ? muscle_column(&t, out->name[side], what[q]) : -1;
+    for (int r = 0; r < t.row_count; r++) {
+        const double *row = t.values + (size_t)r * (size_t)t.column_count;
+        tow_sample *s = &tr->rows[r];
+        s->time_s = row[ct];
+        if (r > 0 && !(s->time_s > tr->rows[r - 1].time_s)) {
+            tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "time does not increase at row %d "
+                         "(%g after %g)", r + 1, s->time_s, tr->rows[r - 1].time_s);
+            goto done;
+        }
+        s->x_m = row[cx];
+        s->x_dot_m_s = cxd >= 0 ? row[cxd] : 0.0;
+        for (int side = 0; side < 2; side++) {
+            double *dst[5] = {&s->excitation[side], &s->activation[side],
+                              &s->activation_dot[side], &s->fiber_length_m[side],
+                              &s->tendon_force_N[side]};
+            for (int q = 0; q < 5; q++)
+                *dst[q] = cols[side][q] >= 0 ? row[cols[side][q]] : 0.0;
+        }
+        tr->count++;
+    }
+    if (tr->count == 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, path, 0, "the motion file has no rows");
+        goto done;
+    }
+    rc = 0;
+done:
+    tow_mot_free(&t);
+    if (rc)
+        tow_motion_free(out);
+    return rc;
+}

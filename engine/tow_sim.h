@@ -143,6 +143,26 @@ int tow_mot_read(const char *path, tow_mot_table *out, tow_diag_list *diag);
 int tow_mot_column(const tow_mot_table *t, const char *name); /* index or -1 */
 void tow_mot_free(tow_mot_table *t);
 
+/* A motion file as a tug of war to watch (`tow view`): its rows as a
+ * trajectory and which side each muscle is on. The muscles are the column
+ * prefixes NAME of NAME_force (with NAME_activation and NAME_fiber_length;
+ * NAME_excitation and NAME_activation_dot when present), in column order:
+ * two muscles are sides 0 (left, muscle 1) and 1 (right, muscle 2); one
+ * muscle is side 1, the right, as the lab's isometric and isokinetic runs
+ * put it. time and x are required, x_dot is optional; an absent quantity
+ * is 0. */
+typedef struct {
+    tow_trajectory trajectory;  /* every row of the file, in its order (owned) */
+    int present[2];             /* 1 when side s (0 left, 1 right) has a muscle */
+    char name[2][TOW_NAME_MAX + 8]; /* its column prefix ("" when absent) */
+    char title[256];            /* the file's name line */
+} tow_motion;
+
+/* Read path as a motion to watch. 0, or -1 with diag saying why (not a
+ * Storage file, no time or x column, no muscle, time not increasing). */
+int tow_mot_read_motion(const char *path, tow_motion *out, tow_diag_list *diag);
+void tow_motion_free(tow_motion *m);
+
 /* `tow plot`: read the motion files paths[0 .. n-1] (at most
  * PLOT_COLUMNS_MAX_TABLES) and plot their columns against time
  * (plot_columns, engine/mot_plot.c) as PREFIX.png and PREFIX.svg. prefix:

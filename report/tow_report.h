@@ -9,6 +9,7 @@
  *                   the match viewer and an entry report per entrant
  *   entry_data.c    an entry's page data and tables, from its study (study/)
  *   entry_report.c  `tow report`'s page and lab-report draft for one entry
+ *   view_page.c     `tow view`'s page: any motion file in the match viewer
  *   entry_run.c     `tow report` as one call: load, study, write
  *   publish.c       a competition's output folder: plays it (bracket/),
  *                   studies every entrant (study/) and writes matches/,
@@ -24,6 +25,7 @@
 #define TOW_REPORT_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "tow_bracket.h"
 #include "tow_entry.h"
@@ -205,5 +207,19 @@ typedef struct {
 int tow_competition_run(const tow_competition_options *opt, tow_competition_result *out);
 
 void tow_competition_result_free(tow_competition_result *r);
+
+/* ---- `tow view` (view_page.c) ---- */
+
+#define TOW_VIEW_MAX_FILES 16       /* motion files in one page */
+
+/* The motion viewer page of motions m[0 .. n-1] read from paths (caller
+ * frees; NULL on memory failure). */
+char *tow_view_html(const tow_motion *m, const char *const *paths, int n);
+
+/* `tow view` as one call: read paths[0 .. n-1] as motions
+ * (tow_mot_read_motion), write the page to out_path (an existing file kept
+ * as NAME.~N~ unless force). Messages to err. 0 written, 1 the page could
+ * not be written, 2 a file cannot be read as a motion or n out of range. */
+int tow_view_write(const char *const *paths, int n, const char *out_path, int force, FILE *err);
 
 #endif

@@ -8,7 +8,8 @@
   var viewer = null;
   if (document.getElementById('viewer') && D.matches.length)
     viewer = TowViewer.create(D, { select: 'match-select', charts: 'charts', anim: 'anim', time: 'time',
-                                   play: 'play', info: 'match-info', zoom: 'zoom' });
+                                   play: 'play', info: 'match-info', zoom: 'zoom',
+                                   gear: document.getElementById('gear') ? 'gear' : null });
   function showMatch(i, scroll) {
     if (!viewer) return;
     viewer.show(i);
@@ -89,6 +90,6 @@
     var target = document.getElementById(location.hash.slice(1));
     if (target && target.tagName === 'DETAILS') target.open = true;
   }
-  if (viewer) showMatch(D.matches.length - 1, false);
+  if (viewer) showMatch(D.kind === 'view' ? 0 : D.matches.length - 1, false);
   document.body.setAttribute('data-ready', '1');
 })();

@@ -41,6 +41,11 @@ var TowViewer = (function () {
     var l0 = [L.l0, R.l0];
     var rel = [0, 1].map(function (s) { return m.l[s].map(function (v) { return v / l0[s]; }); });
     var fal = L.fal && R.fal ? [Math.max(L.fal[0], R.fal[0]), Math.min(L.fal[1], R.fal[1])] : null;
+    /* tow view: a .mot file has no l0, so its fiber lengths are in mm. */
+    if (!(L.l0 > 0 && R.l0 > 0))
+      chart({ title: 'Fiber length (no l0 in a .mot file)', yLabel: 'l (mm)',
+              series: [0, 1].map(function (s) { return { name: s ? rn : ln, x: m.t, y: m.l[s].map(function (v) { return 1000 * v; }), color: s ? RIGHT : LEFT }; }) });
+    else
     chart({ title: 'Fiber length / l0', yLabel: 'l / l0', yInclude: fal ? [fal[0], Math.min(fal[1], 1.2)] : [1],
             bands: fal ? [{ y0: fal[0], y1: fal[1], label: 'active force possible', color: '#e7f3e4' }] : [],
             hlines: [{ y: 1, label: 'l0: peak active force' }],
@@ -58,6 +63,7 @@ var TowViewer = (function () {
     var anim = document.getElementById(ids.anim), slider = document.getElementById(ids.time);
     var play = document.getElementById(ids.play), info = document.getElementById(ids.info);
     var zoom = document.getElementById(ids.zoom);
+    var gear = ids.gear ? document.getElementById(ids.gear) : null;  /* tow view: speed, x real time */
     var cur = null, curIndex = -1, k = 0, timer = null, drawn = [];
     var scene = null;
 
@@ -128,9 +134,9 @@ var TowViewer = (function () {
       var m = cur, xmm = 1000 * m.x[i], P = scene.P;
       var lf = P(xmm - 50), rf = P(xmm + 50), ls = P(-350), rs = P(350);
       var a = Math.max(0, Math.min(scene.W, ls)), b = Math.max(0, Math.min(scene.W, lf));
-      scene.m1.setAttribute('x', a); scene.m1.setAttribute('width', Math.max(0, b - a)); scene.m1.setAttribute('fill', col(m.a[0][i]));
+      scene.m1.setAttribute('x', a); scene.m1.setAttribute('width', D.entries[m.left].absent ? 0 : Math.max(0, b - a)); scene.m1.setAttribute('fill', col(m.a[0][i]));
       a = Math.max(0, Math.min(scene.W, rf)); b = Math.max(0, Math.min(scene.W, rs));
-      scene.m2.setAttribute('x', a); scene.m2.setAttribute('width', Math.max(0, b - a)); scene.m2.setAttribute('fill', col(m.a[1][i]));
+      scene.m2.setAttribute('x', a); scene.m2.setAttribute('width', D.entries[m.right].absent ? 0 : Math.max(0, b - a)); scene.m2.setAttribute('fill', col(m.a[1][i]));
       scene.blk.setAttribute('x', lf);
       var c = P(xmm);
       scene.mark.setAttribute('x1', c); scene.mark.setAttribute('x2', c);
@@ -150,7 +156,7 @@ var TowViewer = (function () {
       stop();
       cur = m; curIndex = i;
       var L = D.entries[m.left], R = D.entries[m.right];
-      info.textContent = m.label + ': ' + L.id + ' (left) vs ' + R.id + ' (right): x(1) = ' + m.x1_mm + ' mm, ' +
+      info.textContent = m.info || m.label + ': ' + L.id + ' (left) vs ' + R.id + ' (right): x(1) = ' + m.x1_mm + ' mm, ' +
         D.entries[m.winner].id + ' wins' + (m.tiebreak !== 'none' ? ' on the tie-break ' + m.tiebreak + (m.seed_drawn ? ' (drawn)' : '') : '') +
         (m.ok === false ? ' (simulation failed: failure rule)' : '');
       document.querySelectorAll('.match.sel').forEach(function (e) { e.classList.remove('sel'); });
@@ -175,7 +181,16 @@ var TowViewer = (function () {
       if (!cur) return;
       if (k >= cur.t.length - 1) k = 0;
       play.textContent = 'pause';
-      timer = setInterval(function () { if (k >= cur.t.length - 1) { stop(); return; } frame(k + 1); }, 20);
+      /* With a gear: the motion's own clock times the gear (sample spacing
+       * does not matter); without: one sample per tick, as before. */
+      var t0 = cur.t[k], started = Date.now();
+      timer = setInterval(function () {
+        if (k >= cur.t.length - 1) { stop(); return; }
+        if (!gear) { frame(k + 1); return; }
+        var target = t0 + (Date.now() - started) / 1000 * (+gear.value), i = k;
+        while (i < cur.t.length - 1 && cur.t[i + 1] <= target) i++;
+        if (i > k) frame(i);
+      }, 20);
     });
     slider.addEventListener('input', function () { stop(); frame(+slider.value); });
     sel.addEventListener('change', function () { show(+sel.value); });
