@@ -143,9 +143,10 @@ static int read_table(const char *path, tow_mot_table *t, plot_table *pt)
     return 0;
 }
 
-int tow_mot_plot(const char *const *paths, int n, const plot_columns_options *o,
-                 const char *prefix, int force, char *prefix_out, size_t size,
-                 plot_columns_size *out)
+/* Read every file and plot them as name at dest. */
+static int plot_files(const char *const *paths, int n, const plot_columns_options *o,
+                      const char *prefix, int force, char *prefix_out, size_t size,
+                      const plot_dest *given, plot_columns_size *out)
 {
     tow_mot_table t[PLOT_COLUMNS_MAX_TABLES];
     plot_table pt[PLOT_COLUMNS_MAX_TABLES];
@@ -156,8 +157,12 @@ int tow_mot_plot(const char *const *paths, int n, const plot_columns_options *o,
     while (nf < n && read_table(paths[nf], &t[nf], &pt[nf]) == 0)
         nf++;
     if (nf == n) {
-        figure_prefix(paths, n, prefix, prefix_out, size);
-        plot_dest dest = {NULL, force ? TOW_REPLACE_FORCE : TOW_REPLACE_BACKUP};
+        if (given)
+            snprintf(prefix_out, size, "%s", prefix);
+        else
+            figure_prefix(paths, n, prefix, prefix_out, size);
+        plot_dest dest = given ? *given
+                               : (plot_dest){NULL, force ? TOW_REPLACE_FORCE : TOW_REPLACE_BACKUP};
         char who[512];
         muscles_text(&t[0], who, sizeof who);
         plot_columns_options mo = *o;
@@ -168,4 +173,18 @@ int tow_mot_plot(const char *const *paths, int n, const plot_columns_options *o,
     for (int i = 0; i < n; i++)
         tow_mot_free(&t[i]);
     return rc;
+}
+
+int tow_mot_plot(const char *const *paths, int n, const plot_columns_options *o,
+                 const char *prefix, int force, char *prefix_out, size_t size,
+                 plot_columns_size *out)
+{
+    return plot_files(paths, n, o, prefix, force, prefix_out, size, NULL, out);
+}
+
+int tow_mot_plot_to(const char *const *paths, int n, const plot_columns_options *o,
+                    const plot_dest *dest, const char *name, plot_columns_size *out)
+{
+    char used[4096];
+    return plot_files(paths, n, o, name, 0, used, sizeof used, dest, out);
 }

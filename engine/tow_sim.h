@@ -175,4 +175,8 @@ int tow_mot_plot(const char *const *paths, int n, const plot_columns_options *o,
                  const char *prefix, int force, char *prefix_out, size_t size,
                  plot_columns_size *out);
 
+/* The same figure as name at dest (e.g. a file in an output folder). */
+int tow_mot_plot_to(const char *const *paths, int n, const plot_columns_options *o,
+                    const plot_dest *dest, const char *name, plot_columns_size *out);
+
 #endif

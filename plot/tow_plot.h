@@ -99,6 +99,14 @@ int plot_figure_render(const plot_figure *fig, const char *name, const plot_dest
  * (prefixed "tow CMD:") and what to do. */
 int pdf_print(const char *cmd, const char *html_path, char **pdf, long *len);
 
+/* doc_convert.c - a Markdown file converted by pandoc ($TOW_PANDOC, else
+ * pandoc; Debian package pandoc) to format ("docx"), images found under
+ * resource_dir. Raw HTML and TeX in the Markdown stay text. *out receives
+ * the bytes (caller frees), *len their number. 0, or -1 after printing why
+ * (prefixed "tow CMD:") and what to do. */
+int doc_convert(const char *cmd, const char *md_path, const char *resource_dir,
+                const char *format, char **out, long *len);
+
 /* ---- Columns of tables against time, in panels (columns.c) ---- */
 
 /* A table of time series as read from a file (a .mot: engine/motion.c reads

@@ -222,6 +222,43 @@ static void todo(tow_strbuf *b, const char *prompt)
     tow_strbuf_puts(b, "</div>\n");
 }
 
+/* Section s of the draft: the student's notes when given, else a "To write" box. */
+static void yours(tow_strbuf *b, const tow_entry_report_input *in, int s, const char *prompt)
+{
+    if (in->notes && in->notes->section[s])
+        report_notes_html(b, in->notes->section[s]);
+    else
+        todo(b, prompt);
+}
+
+/* A VII-C study's table (as tow isometric and tow isokinetic print it). */
+static void ratio_table_html(tow_strbuf *b, const tow_ratio_study *st, const char *caption)
+{
+    int iso = st->opt.opt.motion == TOW_MOTION_FIXED;
+    tow_strbuf_printf(b, "<div class=\"fig nontext\"><p>%s</p>\n<table class=\"ratios\"><tr>"
+                         "<th>lsT/l0</th><th>l0 (m)</th><th>lsT (m)</th><th>%s (N)</th>"
+                         "<th>peak (N)</th><th>active peak (N)</th><th>passive at t = 0 (N)</th>"
+                         "<th>t50 (s)</th><th>t90 (s)</th></tr>\n", caption,
+                      iso ? "steady" : "final");
+    for (int i = 0; i < st->done; i++) {
+        const tow_ratio_result *r = &st->res[i];
+        char t50[32] = "-", t90[32] = "-";
+        if (isfinite(r->t50_s)) snprintf(t50, sizeof t50, "%.4f", r->t50_s);
+        if (isfinite(r->t90_s)) snprintf(t90, sizeof t90, "%.4f", r->t90_s);
+        tow_strbuf_printf(b, "<tr><td>%g</td><td>%.4f</td><td>%.4f</td><td>%.1f</td><td>%.1f</td>"
+                             "<td>%.1f</td><td>%.1f</td><td>%s</td><td>%s</td></tr>\n",
+                          r->ratio, r->optimal_fiber_length_m, r->tendon_slack_length_m,
+                          iso ? r->steady_force_N : r->final_force_N, r->peak_force_N,
+                          r->active_peak_force_N, r->passive_start_N, t50, t90);
+    }
+    tow_strbuf_puts(b, "</table></div>\n");
+}
+
+static const char *figure_svg(const tow_entry_report_input *in, int k)
+{
+    return in->figure_svg ? in->figure_svg[k] : NULL;
+}
+
 /* The limits the design sits at (use of 99.9 % or more): the binding
  * constraints, which the Discussion should justify. */
 static void binding_limits(tow_strbuf *b, const tow_check_report *c)
@@ -264,8 +301,9 @@ char *tow_entry_report_lab_html(const tow_entry_report_input *in)
                         "tau_c = 1/vmax, l0, lsT, alpha0 and the excitation history, within the "
                         "class rules (volume, power, fiber length, time constants, excitation "
                         "integral).</p>\n");
-    todo(&b, "the objectives of your design in your own words: what must the muscle do in the "
-             "first and the last part of the second, and against what kind of opponent?");
+    yours(&b, in, 0, "the objectives of your design in your own words: what must the muscle do "
+                     "in the first and the last part of the second, and against what kind of "
+                     "opponent?");
 
     tow_strbuf_puts(&b, "<h2>2. Methods</h2>\n<p>Every candidate was checked against the rules "
                         "with <code>tow check</code> and simulated under tournament conditions "
@@ -275,43 +313,77 @@ char *tow_entry_report_lab_html(const tow_entry_report_input *in)
                         "the tendon-to-fiber length ratio was studied with "
                         "<code>tow isometric</code> and <code>tow isokinetic</code> (lab VII-C), "
                         "and the sensitivity of the margin with <code>tow sweep</code>.</p>\n");
-    todo(&b, "the steps of your design process: where you started, what you varied and why, how "
-             "you chose the excitation, how you decided between candidates.");
+    yours(&b, in, 1, "the steps of your design process: where you started, what you varied and "
+                     "why, how you chose the excitation, how you decided between candidates.");
 
     tow_strbuf_puts(&b, "<h2>3. Results</h2>\n<h3>3.1 The final design</h3>\n<p>Table 1: the "
                         "parameters of the entry and every rule with its value, its limits and "
                         "how much of the allowance is used.</p>\n");
+    tow_strbuf_puts(&b, "<div class=\"nontext\">\n");
     report_entry_tables(&b, m, &in->entry->report);
-    tow_strbuf_puts(&b, "<p>Limits the design sits at: ");
+    tow_strbuf_puts(&b, "</div>\n<p>Limits the design sits at: ");
     binding_limits(&b, &in->entry->report);
     tow_strbuf_printf(&b, ". Verdict: %s.</p>\n", in->entry->report.valid ? "legal" : "ILLEGAL");
     tow_strbuf_printf(&b, "<h3>3.2 Prototype simulations</h3>\n<p>Table 2: the entry (left, "
                           "muscle 1) against the house muscle and the sample entries; it won %d "
                           "of %d.</p>\n", wins(in->study), in->study->match_count);
+    tow_strbuf_puts(&b, "<div class=\"nontext\">\n");
     matches_table(&b, in, 0);
-    tow_strbuf_printf(&b, "<div class=\"charts\" data-match-index=\"0\" data-min-width=\"300\"></div>\n<p>Figure 1: the "
+    tow_strbuf_puts(&b, "</div>\n");
+    tow_strbuf_printf(&b, "<div class=\"fig nontext\"><div class=\"charts\" data-match-index=\"0\" data-min-width=\"300\"></div>\n<p>Figure 1: the "
                           "match against the house muscle (x(1) = %s mm): excitation, activation, "
                           "fiber length over l0 (green: where the fiber can make active force), "
-                          "tendon force and block position.</p>\n",
+                          "tendon force and block position.</p></div>\n",
                       in->study->match_count
                           ? tow_report_mm(in->study->matches[0].result.x1_m, mm, sizeof mm)
                           : "n/a");
+    if (in->figure_svg)
+        report_figure_html(&b, figure_svg(in, 0), "Figure 2: the entry against the house muscle",
+                           "Figure 2: the entry (left) against the house muscle (right) as the "
+                           "lab's Figure 3: (a) activations, (b) block translation x, (c) muscle "
+                           "(tendon) forces.");
     tow_strbuf_puts(&b, "<h3>3.3 Isometric and isokinetic responses, sensitivity</h3>\n"
-                        "<div class=\"charts\" data-entry-index=\"0\" data-min-width=\"300\"></div>\n<p>Figure 2: the "
+                        "<div class=\"fig nontext\"><div class=\"charts\" data-entry-index=\"0\" data-min-width=\"300\"></div>\n<p>Figure 3: the "
                         "entry's own muscle fully excited from t = 0, passive force off: "
                         "isometric (block held at x = 0), isokinetic (0.1 m/s from x = -0.05 m), "
                         "the fiber length in both, and the margin against the house muscle as the "
                         "fiber length (volume kept) and the tendon slack length vary over the "
-                        "rules' range; the circle is the design as submitted.</p>\n");
-    todo(&b, "what the simulations and the sensitivity study show: which parameters matter most, "
-             "where the optimum lies, and how the final design was chosen from them.");
+                        "rules' range; the circle is the design as submitted.</p></div>\n");
+    if (in->figure_svg)
+        report_figure_html(&b, figure_svg(in, 3), "Figure 4: sensitivity",
+                           "Figure 4: the sensitivity of the margin against the house muscle "
+                           "to each swept parameter, the design as submitted circled (the data "
+                           "of Figure 3's last charts, as a file for the DOCX draft).");
+    if (in->lab_iso && in->lab_isok) {
+        tow_strbuf_puts(&b, "<h3>3.4 The tendon-to-fiber length ratio (lab VII-C)</h3>\n<p>The "
+                            "lab's muscle_2 (F0 350 N, vmax 5 l0/s, tau_act 15 ms, tau_deact "
+                            "50 ms, passive force on) fully excited from t = 0 with lsT + l0 = "
+                            "0.3 m split by the ratio, as <code>tow isometric</code> and "
+                            "<code>tow isokinetic</code> run it.</p>\n");
+        report_figure_html(&b, figure_svg(in, 1), "Figure 5: isometric responses",
+                           "Figure 5: isometric responses (block held at x = 0) for lsT/l0 = "
+                           "0.5 to 8: active force solid, passive dashed, steady force "
+                           "dash-dotted, t50 (circle), t90 (triangle) and the peak (square).");
+        ratio_table_html(&b, in->lab_iso, "Table 3: isometric responses (t50, t90: the force "
+                                          "reaching 50 % and 90 % of its steady value).");
+        report_figure_html(&b, figure_svg(in, 2), "Figure 6: isokinetic responses",
+                           "Figure 6: isokinetic responses (the block moving right at 0.1 m/s "
+                           "from x = -0.05 m, the muscle shortening) for lsT/l0 = 0.5, 1, 2: "
+                           "active force solid, passive dashed, t50, t90 and the active peak "
+                           "marked.");
+        ratio_table_html(&b, in->lab_isok, "Table 4: isokinetic responses (t50, t90: the active "
+                                           "part reaching 50 % and 90 % of its peak).");
+    }
+    yours(&b, in, 2, "what the simulations and the sensitivity study show: which parameters "
+                     "matter most, where the optimum lies, and how the final design was chosen "
+                     "from them.");
 
     tow_strbuf_puts(&b, "<h2>4. Discussion</h2>\n");
-    todo(&b, "justify the final design (refer to the limits it sits at and to Figures 1 and 2); "
-             "its strengths and its weaknesses: against which opponents, excitation timings or "
-             "tendon-to-fiber ratios would it lose?");
+    yours(&b, in, 3, "justify the final design (refer to the limits it sits at and to Figures 1 "
+                     "and 2); its strengths and its weaknesses: against which opponents, "
+                     "excitation timings or tendon-to-fiber ratios would it lose?");
 
-    tow_strbuf_puts(&b, "<h2>References</h2>\n<ol><li>Zajac FE (1989). Muscle and tendon: "
+    tow_strbuf_puts(&b, "<div class=\"nontext\"><h2>References</h2>\n<ol><li>Zajac FE (1989). Muscle and tendon: "
                         "properties, models, scaling, and application to biomechanics and motor "
                         "control. Crit Rev Biomed Eng 17:359-411.</li><li>Delp SL, Loan JP (1995). "
                         "A graphics-based software system to develop and analyze models of "
@@ -324,7 +396,7 @@ char *tow_entry_report_lab_html(const tow_entry_report_input *in)
                           "<pre class=\"msl\">", in->entry->sha256,
                       in->date_utc ? in->date_utc : "");
     html_esc(&b, in->entry->text ? in->entry->text : "");
-    tow_strbuf_puts(&b, "</pre>\n</div>\n");
+    tow_strbuf_puts(&b, "</pre>\n</div></div>\n");
     html_tail(&b, report_data(in));
     return tow_strbuf_finish(&b);
 }

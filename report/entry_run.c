@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 /* The shipped sample entries: beside the rules file (share/tow/entries when
  * installed, the repository's entries/ in a build tree). */
@@ -120,40 +121,149 @@ static int write_motion(tow_outdir *matches, tow_entry_report_result *out)
     return 0;
 }
 
-/* DIR/ENTRY.msl, report.html, lab_report.html and (opt->pdf) lab_report.pdf. */
-static int write_pages(const tow_entry_report_options *opt, tow_outdir *dir,
-                       tow_entry_report_result *out)
+/* Pages of a PDF: its page objects ("/Type /Page", not "/Pages"). */
+static int pdf_page_count(const char *pdf, long len)
 {
-    char rules_sha[TOW_SHA256_HEX_SIZE] = "", date[32];
-    tow_sha256_file(opt->rules->path, 1L << 24, rules_sha);
-    tow_entry_report_input in = {
-        .entry = &out->entry, .me = &out->me, .study = &out->study,
-        .entry_file_link = out->entry_name, .rules = opt->rules,
-        .rules_sha256 = rules_sha[0] ? rules_sha : NULL,
-        .date_utc = tow_report_date_utc(date, sizeof date), .command_line = opt->command_line,
-        .mot_dir = "matches"};
-    char *html = tow_entry_report_html(&in), *lab = tow_entry_report_lab_html(&in);
-    int rc = write_one(dir, out->entry_name, out->entry.text, (size_t)out->entry.bytes,
-                       &out->diag) ||
-             write_one(dir, "report.html", html, html ? strlen(html) : 0, &out->diag) ||
-             write_one(dir, "lab_report.html", lab, lab ? strlen(lab) : 0, &out->diag);
-    free(html);
-    free(lab);
-    if (rc || !opt->pdf)
-        return rc ? -1 : 0;
-    char abs[PATH_MAX], page[PATH_MAX + 32], *pdf = NULL;
+    int n = 0;
+    for (long i = 0; i + 10 < len; i++)
+        if (pdf[i] == '/' && !memcmp(pdf + i, "/Type", 5)) {
+            long k = i + 5;
+            while (k < len && (pdf[k] == ' ' || pdf[k] == '\n' || pdf[k] == '\r'))
+                k++;
+            if (k + 5 <= len && !memcmp(pdf + k, "/Page", 5) && (k + 5 == len || pdf[k + 5] != 's'))
+                n++;
+        }
+    return n;
+}
+
+/* The draft's text alone, printed: the page with body class "text-only"
+ * (page.css hides figures, tables, references and the appendix) in a
+ * temporary folder. Its pages, or 0 when it could not be printed. */
+static int text_pages(const char *lab_html)
+{
+    const char *body = strstr(lab_html, "<body>");
+    const char *tmp = getenv("TMPDIR");
+    char dir[512], page[600];
+    snprintf(dir, sizeof dir, "%s/tow_text_XXXXXX", tmp && *tmp ? tmp : "/tmp");
+    if (!body || !mkdtemp(dir))
+        return 0;
+    snprintf(page, sizeof page, "%s/text.html", dir);
+    FILE *f = fopen(page, "w");
+    int pages = 0;
+    if (f) {
+        int bad = fwrite(lab_html, 1, (size_t)(body - lab_html), f) != (size_t)(body - lab_html);
+        bad |= fputs("<body class=\"text-only\">", f) < 0;
+        bad |= fputs(body + 6, f) < 0;
+        bad |= fclose(f) != 0;
+        char *pdf = NULL;
+        long len = 0;
+        if (!bad && pdf_print("report", page, &pdf, &len) == 0)
+            pages = pdf_page_count(pdf, len);
+        free(pdf);
+    }
+    unlink(page);
+    rmdir(dir);
+    return pages;
+}
+
+/* lab_report.md and, from it, lab_report.docx through pandoc. */
+static int write_documents(const tow_entry_report_options *opt, tow_outdir *dir,
+                           const tow_entry_report_input *in, tow_entry_report_result *out)
+{
+    char *md = tow_entry_report_lab_md(in);
+    int rc = write_one(dir, "lab_report.md", md, md ? strlen(md) : 0, &out->diag);
+    free(md);
+    if (rc || !opt->docx)
+        return rc;
+    char abs[PATH_MAX], md_path[PATH_MAX + 32], *docx = NULL;
     long len = 0;
     if (!realpath(opt->out_dir, abs)) {
         tow_diag_add(&out->diag, TOW_DIAG_ERROR, opt->out_dir, 0, "cannot resolve the folder");
         return -1;
     }
+    snprintf(md_path, sizeof md_path, "%s/lab_report.md", abs);
+    if (doc_convert("report", md_path, abs, "docx", &docx, &len) != 0) {
+        out->docx_failed = 1;
+        return -1;
+    }
+    rc = write_one(dir, "lab_report.docx", docx, (size_t)len, &out->diag);
+    free(docx);
+    return rc;
+}
+
+/* The lab report's figures into DIR/figures; svg[] their SVG text. */
+static int write_figures(tow_outdir *dir, const tow_entry_report_options *opt,
+                         tow_entry_report_result *out, char **svg)
+{
+    if (tow_study_lab_ratios(&out->lab_iso, &out->lab_isok, &out->diag))
+        return -1;
+    tow_outdir *figs = tow_outdir_sub(dir, "figures", &out->diag);
+    if (!figs)
+        return -1;
+    char house_mot[PATH_MAX + 300];
+    const tow_study *st = &out->study;
+    int have = st->match_count > 0 && st->matches[0].opponent == &out->house;
+    if (have)
+        snprintf(house_mot, sizeof house_mot, "%s/matches/%s", opt->out_dir,
+                 st->matches[0].mot_name);
+    int rc = report_lab_figures(figs, have ? house_mot : NULL, out->entry.model.name,
+                                out->house.id, st, &out->lab_iso, &out->lab_isok, svg);
+    tow_outdir_close(figs);
+    return rc;
+}
+
+/* DIR/ENTRY.msl, report.html, lab_report.html, the figures, and as asked
+ * lab_report.pdf (its pages and its text's pages counted), .md and .docx. */
+static int write_pages(const tow_entry_report_options *opt, tow_outdir *dir,
+                       tow_entry_report_result *out)
+{
+    char rules_sha[TOW_SHA256_HEX_SIZE] = "", date[32];
+    tow_sha256_file(opt->rules->path, 1L << 24, rules_sha);
+    char *svg[REPORT_LAB_FIGURES] = {NULL};
+    if (write_figures(dir, opt, out, svg))   /* the pages still say what is missing */
+        tow_diag_add(&out->diag, TOW_DIAG_WARNING, opt->out_dir, 0, "the draft's figures "
+                     "(Figures 2, 4, 5 and 6) are not drawn: see the message above (gnuplot)");
+    tow_entry_report_input in = {
+        .entry = &out->entry, .me = &out->me, .study = &out->study,
+        .entry_file_link = out->entry_name, .rules = opt->rules,
+        .rules_sha256 = rules_sha[0] ? rules_sha : NULL,
+        .date_utc = tow_report_date_utc(date, sizeof date), .command_line = opt->command_line,
+        .mot_dir = "matches", .notes = opt->notes_path ? &out->notes : NULL,
+        .lab_iso = &out->lab_iso, .lab_isok = &out->lab_isok, .figure_svg = svg,
+        .figure_dir = "figures"};
+    char *html = tow_entry_report_html(&in), *lab = tow_entry_report_lab_html(&in);
+    int rc = write_one(dir, out->entry_name, out->entry.text, (size_t)out->entry.bytes,
+                       &out->diag) ||
+             write_one(dir, "report.html", html, html ? strlen(html) : 0, &out->diag) ||
+             write_one(dir, "lab_report.html", lab, lab ? strlen(lab) : 0, &out->diag);
+    if (rc == 0 && (opt->md || opt->docx))
+        rc = write_documents(opt, dir, &in, out) ? -1 : 0;
+    for (int k = 0; k < REPORT_LAB_FIGURES; k++)
+        free(svg[k]);
+    free(html);
+    if (rc || !opt->pdf) {
+        free(lab);
+        return rc ? -1 : 0;
+    }
+    char abs[PATH_MAX], page[PATH_MAX + 32], *pdf = NULL;
+    long len = 0;
+    if (!realpath(opt->out_dir, abs)) {
+        tow_diag_add(&out->diag, TOW_DIAG_ERROR, opt->out_dir, 0, "cannot resolve the folder");
+        free(lab);
+        return -1;
+    }
     snprintf(page, sizeof page, "%s/lab_report.html", abs);
     if (pdf_print("report", page, &pdf, &len) != 0) {
         out->pdf_failed = 1;
+        free(lab);
         return -1;
     }
+    out->pdf_pages = pdf_page_count(pdf, len);
     rc = write_one(dir, "lab_report.pdf", pdf, (size_t)len, &out->diag);
     free(pdf);
+    if (rc == 0)
+        out->text_pages = text_pages(lab);
+    free(lab);
     return rc;
 }
 
@@ -161,6 +271,9 @@ int tow_entry_report_run(const tow_entry_report_options *opt, tow_entry_report_r
 {
     memset(out, 0, sizeof *out);
     out->status = 2;
+    if (opt->notes_path && tow_report_notes_read(opt->notes_path, &out->notes, &out->diag) != 0)
+        return out->status;
+    out->notes_words = tow_report_notes_words(&out->notes);
     if (load_entry(opt, out) != 0 || load_opponents(opt, out) != 0)
         return out->status;
     /* Under tow-mpi every process studies, the root alone writes: only it
@@ -191,6 +304,9 @@ int tow_entry_report_run(const tow_entry_report_options *opt, tow_entry_report_r
 void tow_entry_report_result_free(tow_entry_report_result *r)
 {
     tow_study_free(&r->study);
+    tow_ratio_study_free(&r->lab_iso);
+    tow_ratio_study_free(&r->lab_isok);
+    tow_report_notes_free(&r->notes);
     free(r->opponents);
     tow_field_free(&r->samples);
     tow_muscle_free(&r->house_model);

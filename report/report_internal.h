@@ -47,6 +47,29 @@ void report_entry_tables(tow_strbuf *b, const tow_muscle *m, const tow_check_rep
  * keys t, x, a, l, f of o. */
 void report_trajectory_json(tow_json *j, json_t *o, const tow_trajectory *tr);
 
+/* A section of the student's notes (Markdown) as the HTML draft shows it:
+ * paragraphs, lists, headings (as h3 and below), **bold**, *italic*,
+ * `code`, all text escaped (notes.c). */
+void report_notes_html(tow_strbuf *b, const char *md);
+
+/* ---- The lab-report draft's figures (lab_figures.c) ---- */
+
+#define REPORT_LAB_FIGURES 4    /* Figure 3 against the house, isometric, isokinetic, sensitivity */
+extern const char *const report_lab_figure_names[REPORT_LAB_FIGURES];
+
+/* Draw the figures into figs (NAME.png and NAME.svg): the lab's Figure 3 of
+ * house_mot (the match against the house muscle, muscles named left and
+ * right; NULL: none), the VII-C overlays of iso and isok (NULL: none), the
+ * sensitivity of st's body. svg[k] receives figure k's SVG text (caller
+ * frees; NULL when not drawn). 0, or -1 after printing why. */
+int report_lab_figures(tow_outdir *figs, const char *house_mot, const char *left,
+                       const char *right, const tow_study *st, const tow_ratio_study *iso,
+                       const tow_ratio_study *isok, char **svg);
+
+/* A figure of the HTML draft: the SVG as an image (a data: URI, so the page
+ * stays one file), its caption (caller's markup), kept on one page. */
+void report_figure_html(tow_strbuf *b, const char *svg, const char *alt, const char *caption);
+
 /* ---- The bracket (bracket_html.c) ---- */
 
 void report_bracket_html(tow_strbuf *b, const tow_report *rep);

@@ -111,6 +111,28 @@ char *tow_report_text(const tow_report *rep);
  * entrants. */
 char *tow_report_html(const tow_report *rep);
 
+/* ---- The student's notes (notes.c) ---- */
+
+#define TOW_NOTES_SECTIONS 4        /* Introduction, Methods, Results, Discussion */
+#define TOW_NOTES_MAX_BYTES (1L << 20) /* largest notes file read, bytes */
+
+/* NOTES.md split into the lab report's sections by its # and ## headings
+ * (their first word, numbering and case aside: introduction, methods,
+ * results, discussion or conclusion); other headings and their text stay
+ * in the section they follow, text before any heading is the
+ * Introduction's. */
+typedef struct {
+    const char *path;           /* the file (not owned) */
+    char *section[TOW_NOTES_SECTIONS]; /* Markdown of each section without its heading
+                                   (owned), NULL when the notes have none */
+    int line[TOW_NOTES_SECTIONS]; /* line of each section's heading, 0 if none */
+    int kept_headings;          /* # or ## headings that name no section (kept as text) */
+} tow_report_notes;
+
+int tow_report_notes_read(const char *path, tow_report_notes *out, tow_diag_list *diag);
+void tow_report_notes_free(tow_report_notes *n);
+int tow_report_notes_words(const tow_report_notes *n); /* words of every section */
+
 /* ---- One entry's report (entry_report.c, entry_run.c) ---- */
 
 /* What one entry's pages read. */
@@ -125,12 +147,27 @@ typedef struct {
     const char *command_line;        /* as typed, or NULL */
     const char *mot_dir;             /* folder (relative to the page) where the matches'
                                         .mot files are written, or NULL for none */
+    const tow_report_notes *notes;   /* the student's text for the draft's sections, or
+                                        NULL: "To write" boxes */
+    const tow_ratio_study *lab_iso;  /* lab VII-C.1 and VII-C.2 as the handout runs them
+                                        (tow_study_lab_ratios), or NULL */
+    const tow_ratio_study *lab_isok;
+    char *const *figure_svg;         /* the draft's figure files as SVG text
+                                        (REPORT_LAB_FIGURES of them, entries may be NULL),
+                                        or NULL: none */
+    const char *figure_dir;          /* folder (relative to the draft) of their PNG files */
 } tow_entry_report_input;
 
 /* The student's page (report.html) and the lab-report draft
  * (lab_report.html): caller frees; NULL on memory failure. */
 char *tow_entry_report_html(const tow_entry_report_input *in);
 char *tow_entry_report_lab_html(const tow_entry_report_input *in);
+
+/* The draft as Markdown (lab_report.md, the source of the DOCX): the same
+ * sections, the student's notes as written, tables as pipe tables, the
+ * figures as in->figure_dir's PNG files. Caller frees; NULL on memory
+ * failure. */
+char *tow_entry_report_lab_md(const tow_entry_report_input *in);
 
 /* How one match ended for side (0 left, 1 right), as `tow report` says it:
  * "won", "lost", "tie, won on tie-break seed" (a tie: |x(1)| <= 1e-6 m, and
@@ -151,7 +188,12 @@ typedef struct {
     const char *command_line;        /* as typed, for the provenance; NULL: none */
     int pdf;                         /* 1: print lab_report.pdf (headless Chromium,
                                         plot/'s pdf_print); 0: no PDF */
+    int md, docx;                    /* 1: write lab_report.md / lab_report.docx (pandoc
+                                        from the .md, which is then written too) */
+    const char *notes_path;          /* NOTES.md: the student's sections, or NULL */
 } tow_entry_report_options;
+
+#define TOW_REPORT_TEXT_PAGES_MAX 2  /* the lab: at most two pages of text besides figures */
 
 #define TOW_REPORT_OPPONENTS_MAX 32  /* sample entries used as opponents at most */
 
@@ -166,6 +208,15 @@ typedef struct {
     tow_study study;                 /* its study: matches against the house muscle first,
                                         then the opponents (trajectories thinned) */
     int pdf_failed;                  /* 1: the pages are written, the PDF is not */
+    int docx_failed;                 /* 1: the pages are written, the DOCX is not (pandoc) */
+    int pdf_pages;                   /* pages of lab_report.pdf (0: not printed) */
+    int text_pages;                  /* pages of its text alone: the draft printed without
+                                        figures, tables, references and appendix (0: not
+                                        measured); over TOW_REPORT_TEXT_PAGES_MAX the lab's
+                                        limit is broken */
+    int notes_words;                 /* words of the student's notes (0: none) */
+    tow_report_notes notes;          /* the notes read (owned) */
+    tow_ratio_study lab_iso, lab_isok; /* the VII-C experiments of the draft (owned) */
     char entry_name[256];            /* the entry file's name (DIR/NAME is its copy) */
     tow_diag_list diag;              /* errors and warnings, in order */
     tow_muscle house_model;          /* the house muscle's model (owned) */

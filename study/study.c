@@ -299,3 +299,22 @@ void tow_study_free_all(tow_study *s, int n)
     for (int i = 0; s && i < n; i++)
         tow_study_free(&s[i]);
 }
+
+/* ---- The lab's VII-C experiments ---- */
+
+int tow_study_lab_ratios(tow_ratio_study *iso, tow_ratio_study *isok, tow_diag_list *diag)
+{
+    tow_ratio_study_options o;
+    memset(iso, 0, sizeof *iso);
+    memset(isok, 0, sizeof *isok);
+    for (int k = 0; k < 2; k++) {
+        tow_ratio_study *st = k ? isok : iso;
+        tow_ratio_study_defaults(&o, k ? "isokinetic" : "isometric", !k);
+        if (tow_ratio_study_init(st, &o, diag))
+            return -1;
+        while (st->done < st->opt.ratio_count)
+            if (tow_ratio_study_run_next(st, diag))
+                return -1;
+    }
+    return 0;
+}

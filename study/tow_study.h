@@ -20,6 +20,7 @@
 #define TOW_STUDY_H
 
 #include "tow_bracket.h"
+#include "tow_design.h"
 #include "tow_experiment.h"
 
 #define TOW_STUDY_SWEEP_POINTS 9      /* values per sensitivity sweep */
@@ -131,6 +132,13 @@ int tow_study_shape_of(const tow_muscle *m, tow_study_shape *out);
 void tow_study_thin(tow_study *s);
 
 void tow_study_free(tow_study *s);
+
+/* The lab's VII-C experiments as the handout runs them, for the lab-report
+ * draft: tow isometric and tow isokinetic with their defaults (the built-in
+ * base muscle, passive force on, ratios 0.5 ... 8 and 0.5, 1, 2). Fills
+ * both (free with tow_ratio_study_free, also after a failure). 0, or -1
+ * (diag says why). */
+int tow_study_lab_ratios(tow_ratio_study *iso, tow_ratio_study *isok, tow_diag_list *diag);
 void tow_study_free_all(tow_study *s, int n);
 
 #endif

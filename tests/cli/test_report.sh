@@ -5,7 +5,7 @@
 # file, exit codes. Also the overwrite protection of every other command
 # that writes files (plot, isometric, isokinetic, sweep).
 . "$(dirname "$0")/lib.sh"
-plan 30
+plan 45
 cd "$ROOT" || exit 1
 
 E=entries/sprinter.msl
@@ -52,8 +52,10 @@ if [ -n "$CHROME" ]; then
   else  # count the page objects
     pages=$(grep -a -c '/Type */Page[^s]' "$R/lab_report.pdf")
   fi
-  [ "${pages:-0}" -ge 3 ] && [ "${pages:-0}" -le 8 ] && ok "the PDF has 3 to 8 pages ($pages)" \
-    || not_ok "the PDF has 3 to 8 pages ($pages)"
+  [ "${pages:-0}" -ge 3 ] && [ "${pages:-0}" -le 12 ] && ok "the PDF has 3 to 12 pages ($pages)" \
+    || not_ok "the PDF has 3 to 12 pages ($pages)"
+  grep -q "^lab_report.pdf: $pages pages; its text alone" "$TMP/rep.out" \
+    && ok "tow report counts the PDF's pages as pdfinfo does ($pages)" || not_ok "page count: $(grep pages "$TMP/rep.out")"
   if command -v pdftotext > /dev/null; then
     pdftotext "$R/lab_report.pdf" "$TMP/lab.txt"
     missing=""
@@ -67,7 +69,82 @@ if [ -n "$CHROME" ]; then
     echo "ok # skip no pdftotext (poppler-utils)"
   fi
 else
-  skip_missing chromium 3 "the PDF: written, 3 to 8 pages, the lab's sections"
+  skip_missing chromium 4 "the PDF: written, 3 to 12 pages, the lab's sections"
+fi
+
+# ---- issue 23 item 2: a report the student finishes ----
+cat > "$TMP/notes.md" <<'NOTES'
+# 1. Introduction
+
+My muscle must beat the **house muscle**: pull early, hold late. Zorblaxintro.
+
+## Methods
+- started from the house muscle
+- varied l0 and lsT with `tow sweep`
+
+## A heading of my own
+Kept text Quuxmethods < 3 & ok.
+
+# Results and analysis
+The margin is +6.8 mm against the house muscle. Resultmarker42.
+
+# Conclusion
+It loses to alternator. Discussmarker7.
+NOTES
+"$TOW" report "$E" --out "$TMP/repn" --notes "$TMP/notes.md" --format html,md > "$TMP/repn.out" 2>&1
+rc=$?
+[ $rc -eq 0 ] && [ -s "$TMP/repn/lab_report.md" ] && [ ! -e "$TMP/repn/lab_report.pdf" ] \
+  && ok "--notes --format html,md: the Markdown draft, no PDF" || not_ok "--notes --format html,md (exit $rc)"
+# each section holds its notes, in order; the unknown heading is kept in Methods
+awk '/^# 1. Introduction/ {s=1} /^# 2. Methods/ {s=2} /^# 3. Results/ {s=3} /^# 4. Discussion/ {s=4} /^# References/ {s=5}
+     /Zorblaxintro/ {a=s} /Quuxmethods/ {b=s} /A heading of my own/ {h=s} /Resultmarker42/ {c=s} /Discussmarker7/ {d=s}
+     END {exit !(a==1 && b==2 && h==2 && c==3 && d==4)}' "$TMP/repn/lab_report.md" \
+  && ok "notes: each heading's text in its section (Results and analysis, Conclusion), an unknown heading kept" \
+  || not_ok "notes: sections of lab_report.md"
+grep -q "Quuxmethods &lt; 3 &amp; ok" "$TMP/repn/lab_report.html" && ! grep -q "Quuxmethods < 3" "$TMP/repn/lab_report.html" \
+  && ok "notes in the HTML: a student's < and & are text" || not_ok "notes in the HTML are escaped"
+grep -q "<b>house muscle</b>" "$TMP/repn/lab_report.html" && grep -q "<li>varied l0 and lsT with <code>tow sweep</code></li>" "$TMP/repn/lab_report.html" \
+  && ok "notes in the HTML: bold, lists and code shown" || not_ok "notes in the HTML: bold, lists, code"
+for f in fig3_house isometric_force isokinetic_force sensitivity; do
+  head -c 4 "$TMP/repn/figures/$f.png" 2>/dev/null | grep -q PNG || missing_fig="$missing_fig $f"
+done
+[ -z "$missing_fig" ] && ok "figures/: Figure 2 (the lab's Figure 3), the VII-C overlays, the sensitivity" \
+  || not_ok "figures/ lacks$missing_fig"
+# Table 5 is lab VII-C.1 as the handout runs it: t90 from 57 ms (ratio 0.5) to 427 ms (ratio 8)
+grep -q '<tr><td>0.5</td><td>0.2000</td><td>0.1000</td><td>355.0</td>.*<td>0.0572</td></tr>' "$TMP/repn/lab_report.html" \
+  && grep -q '<tr><td>8</td><td>0.0333</td><td>0.2667</td>.*<td>0.4268</td></tr>' "$TMP/repn/lab_report.html" \
+  && ok "the VII-C isometric table: t90 57 ms at ratio 0.5, 427 ms at ratio 8" || not_ok "the VII-C isometric table"
+check_exit "report --format with an unknown kind" 2 "$TOW" report "$E" --format html,odt
+check_exit "report --notes of a missing file" 2 "$TOW" report "$E" --notes "$TMP/absent.md" --out "$TMP/rep6" --no-pdf
+if [ -n "$CHROME" ] && command -v pandoc > /dev/null && command -v pdftotext > /dev/null; then
+  "$TOW" report "$E" --out "$TMP/repd" --notes "$TMP/notes.md" --format html,pdf,docx,md > "$TMP/repd.out" 2>&1
+  rc=$?
+  [ $rc -eq 0 ] && [ -s "$TMP/repd/lab_report.docx" ] && ok "--format html,pdf,docx,md writes the DOCX" \
+    || not_ok "--format html,pdf,docx,md (exit $rc: $(tail -2 "$TMP/repd.out"))"
+  # The DOCX read back by pandoc: every section, the notes, every figure
+  (cd "$TMP/repd" && pandoc -f docx -t markdown --extract-media="$TMP/media" lab_report.docx -o "$TMP/back.md") 2>/dev/null
+  missing=""
+  for s in "# 1. Introduction" "# 2. Methods" "# 3. Results" "# 4. Discussion" "# References" \
+           "# Appendix: the muscle file" "Zorblaxintro" "A heading of my own" "Resultmarker42" "Discussmarker7" \
+           "![Figure 2: the entry" "![Figure 4: the sensitivity" "![Figure 5: isometric" "![Figure 6: isokinetic" \
+           "beginmuscle sprinter"; do
+    grep -qF -- "$s" "$TMP/back.md" || missing="$missing [$s]"
+  done
+  n_img=$(find "$TMP/media" -name '*.png' 2>/dev/null | wc -l)
+  [ -z "$missing" ] && [ "$n_img" -eq 4 ] && ok "the DOCX back in Markdown: every section, the notes, 4 figures" \
+    || not_ok "the DOCX back in Markdown lacks$missing (images: $n_img)"
+  pdftotext -layout "$TMP/repd/lab_report.pdf" "$TMP/repd.txt"
+  grep -q "Zorblaxintro" "$TMP/repd.txt" && grep -q "Resultmarker42" "$TMP/repd.txt" && grep -q "Discussmarker7" "$TMP/repd.txt" \
+    && grep -q "Quuxmethods < 3 & ok" "$TMP/repd.txt" && ok "the PDF's text has the notes" || not_ok "the PDF's text has the notes"
+  grep -q "its text alone (no figures, tables, references or appendix): [12] pages\? (the lab allows 2)" "$TMP/repd.out" \
+    && ok "short notes: the text within the lab's two pages" || not_ok "text pages: $(grep pages "$TMP/repd.out")"
+  # notes of 2,400 words (at most ~600 a page): over two pages, and it says so
+  { echo "# Discussion"; for i in $(seq 1 240); do echo "This sentence has exactly ten words in it, said the student."; done; } > "$TMP/long.md"
+  "$TOW" report "$E" --out "$TMP/repl" --notes "$TMP/long.md" > "$TMP/repl.out" 2>&1
+  grep -q "warning: the text is [3-9] pages; the lab asks for at most 2 pages excluding figures" "$TMP/repl.out" \
+    && ok "long notes: a warning that the text is over two pages" || not_ok "long notes: $(grep -i pages "$TMP/repl.out")"
+else
+  skip_missing "chromium, pandoc or pdftotext" 5 "the DOCX and PDF drafts with notes"
 fi
 
 # An exact copy of the house muscle: the match against the house muscle is a
