@@ -32,9 +32,14 @@ var TowViewer = (function () {
     var drawn = [];
     var L = D.entries[m.left], R = D.entries[m.right], t1 = m.t[m.t.length - 1];
     var w = TowChart.layout(charts, 330), h = 215;
-    function chart(spec) { spec.width = w; spec.height = h; spec.cursor = cursor; spec.xLabel = 't (s)'; spec.xTight = true; drawn.push(TowChart.draw(charts, spec)); }
     var ln = 'left: ' + L.id, rn = 'right: ' + R.id;
-    chart({ title: 'Excitation u (from the .msl file)', yLabel: 'u (0..1)', yInclude: [0, 1],
+    function chart(spec) {
+      spec.width = w; spec.height = h; spec.cursor = cursor; spec.xLabel = 't (s)'; spec.xTight = true;
+      /* tow view: a side the file has no muscle for has no curves. */
+      spec.series = spec.series.filter(function (s) { return !(s.name === ln && L.absent) && !(s.name === rn && R.absent); });
+      drawn.push(TowChart.draw(charts, spec));
+    }
+    chart({ title: D.kind === 'view' ? 'Excitation u (the file\'s column)' : 'Excitation u (from the .msl file)', yLabel: 'u (0..1)', yInclude: [0, 1],
             series: [excitationSeries(L, ln, LEFT, t1), excitationSeries(R, rn, RIGHT, t1)] });
     chart({ title: 'Activation a', yLabel: 'a (0..1)', yInclude: [0, 1],
             series: [{ name: ln, x: m.t, y: m.a[0], color: LEFT }, { name: rn, x: m.t, y: m.a[1], color: RIGHT }] });

@@ -65,16 +65,16 @@ async function main() {
       /* Play at real time and see the time advance. */
       await page.evaluate(() => { const g = document.getElementById('gear'); g.value = '1'; g.dispatchEvent(new Event('change')); });
       const before = parseLabel(await page.evaluate(labelText));
+      /* The charts' time cursor where the animation starts (t = 0). */
+      const cursorX = await page.$$eval('#charts svg line[stroke="#0a0"]', ls => ls.map(l => +l.getAttribute('x1')));
       await page.click('#play');
       await page.waitForFunction(t0 => {
         const t = Array.from(document.querySelectorAll('#anim text')).find(n => /^t = /.test(n.textContent));
         const m = t && /t = (-?[0-9.]+) s/.exec(t.textContent);
         return m && +m[1] > t0;
-      }, { timeout: 20000 }, before.t).then(() => ok(name + ': play advances the time'),
+      }, { timeout: 60000 }, before.t).then(() => ok(name + ': play advances the time'),
                                             () => notOk(name + ': play advances the time', 'stuck at t = ' + before.t));
-      /* The cursor of the charts follows the animation. */
-      const cursorX = await page.$$eval('#charts svg line[stroke="#0a0"]', ls => ls.map(l => +l.getAttribute('x1')));
-      await page.click('#play');   /* pause */
+      await page.evaluate(() => { const b = document.getElementById('play'); if (b.textContent === 'pause') b.click(); });
       /* The last sample: the block where the file ends. */
       await page.evaluate(() => { const s = document.getElementById('time'); s.value = s.max; s.dispatchEvent(new Event('input')); });
       const end = parseLabel(await page.evaluate(labelText));

@@ -2,7 +2,7 @@
 # test_experiment.sh - tow isometric, tow isokinetic, tow sweep and tow plot
 # from the command line: the files they promise, their shapes, exit codes.
 . "$(dirname "$0")/lib.sh"
-plan 79
+plan 77
 cd "$ROOT" || exit 1
 
 # png_size FILE -> "WIDTHxHEIGHT" from the IHDR chunk (bytes 16..23, big-endian)

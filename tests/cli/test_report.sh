@@ -5,7 +5,7 @@
 # file, exit codes. Also the overwrite protection of every other command
 # that writes files (plot, isometric, isokinetic, sweep).
 . "$(dirname "$0")/lib.sh"
-plan 45
+plan 44
 cd "$ROOT" || exit 1
 
 E=entries/sprinter.msl

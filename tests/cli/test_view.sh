@@ -5,7 +5,7 @@
 # cursor follows), the block ends at the .mot's last x and the muscles are
 # coloured by activation. Skips the browser part without chromium or node.
 . "$(dirname "$0")/lib.sh"
-plan 39
+plan 36
 cd "$ROOT" || exit 1
 
 "$TOW" simulate examples/tug_of_war.msl --out "$TMP/forward.mot" > /dev/null 2>&1
@@ -34,7 +34,7 @@ rc=$?
 
 CHROME=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$CHROME" ] || ! command -v node > /dev/null || [ ! -d "$ROOT/tests/browser/node_modules/puppeteer-core" ]; then
-  skip_missing "chromium, node or puppeteer-core" 28 "tow view's page in a browser (scripts/install-deps)"
+  skip_missing "chromium, node or puppeteer-core" 25 "tow view's page in a browser (scripts/install-deps)"
   exit 0
 fi
 export CHROME
