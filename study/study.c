@@ -193,8 +193,11 @@ static void body(const tow_muscle *m, const tow_study_options *opt, tow_study *s
     b->submitted_margin_m = NAN;
     int ok = body_run(m, 0, &b->iso) == 0;
     ok = body_run(m, 1, &b->isok) == 0 && ok;
-    if (ok)
+    if (ok) {
         body_peaks(b);
+        tow_ratio_zero_force_why(m, &b->iso, 1, b->iso_why, sizeof b->iso_why);
+        tow_ratio_zero_force_why(m, &b->isok, 1, b->isok_why, sizeof b->isok_why);
+    }
     if (opt->house && s->match_count > 0) {
         const tow_match_result *r = &s->matches[0].result;
         b->submitted_margin_m = tow_match_pull_m(r, 0);
@@ -295,4 +298,23 @@ void tow_study_free_all(tow_study *s, int n)
 {
     for (int i = 0; s && i < n; i++)
         tow_study_free(&s[i]);
+}
+
+/* ---- The lab's VII-C experiments ---- */
+
+int tow_study_lab_ratios(tow_ratio_study *iso, tow_ratio_study *isok, tow_diag_list *diag)
+{
+    tow_ratio_study_options o;
+    memset(iso, 0, sizeof *iso);
+    memset(isok, 0, sizeof *isok);
+    for (int k = 0; k < 2; k++) {
+        tow_ratio_study *st = k ? isok : iso;
+        tow_ratio_study_defaults(&o, k ? "isokinetic" : "isometric", !k);
+        if (tow_ratio_study_init(st, &o, diag))
+            return -1;
+        while (st->done < st->opt.ratio_count)
+            if (tow_ratio_study_run_next(st, diag))
+                return -1;
+    }
+    return 0;
 }

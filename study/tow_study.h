@@ -20,6 +20,7 @@
 #define TOW_STUDY_H
 
 #include "tow_bracket.h"
+#include "tow_design.h"
 #include "tow_experiment.h"
 
 #define TOW_STUDY_SWEEP_POINTS 9      /* values per sensitivity sweep */
@@ -68,6 +69,9 @@ typedef struct {
                                        largest value in the run, s (NAN if never) */
     double isok_peak_N;             /* largest isokinetic tendon force, N (NAN if no run) */
     double isok_peak_time_s;        /* when, s (NAN if no run) */
+    char iso_why[200];              /* why the isometric run made no force (the fiber beyond
+                                       its force-length curve ...), or "" when it made some */
+    char isok_why[200];             /* the same for the isokinetic run */
     double submitted_margin_m;      /* the entry as submitted against the house muscle: its
                                        pull in the study's house match (tow_match_pull_m), m;
                                        NAN without a house muscle */
@@ -128,6 +132,13 @@ int tow_study_shape_of(const tow_muscle *m, tow_study_shape *out);
 void tow_study_thin(tow_study *s);
 
 void tow_study_free(tow_study *s);
+
+/* The lab's VII-C experiments as the handout runs them, for the lab-report
+ * draft: tow isometric and tow isokinetic with their defaults (the built-in
+ * base muscle, passive force on, ratios 0.5 ... 8 and 0.5, 1, 2). Fills
+ * both (free with tow_ratio_study_free, also after a failure). 0, or -1
+ * (diag says why). */
+int tow_study_lab_ratios(tow_ratio_study *iso, tow_ratio_study *isok, tow_diag_list *diag);
 void tow_study_free_all(tow_study *s, int n);
 
 #endif
