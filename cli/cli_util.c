@@ -1,5 +1,6 @@
 /* cli_util.c - see cli_util.h. */
 #include "cli_util.h"
+#include "tow_util.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -95,13 +96,36 @@ void cli_getopt_reset(void)
 
 void cli_bad_option(const char *cmd, int c, int argc, char **argv)
 {
+    cli_bad_option_among(cmd, c, argc, argv, NULL);
+}
+
+void cli_bad_option_among(const char *cmd, int c, int argc, char **argv,
+                          const struct option *opts)
+{
     const char *arg = optind >= 1 && optind <= argc ? argv[optind - 1] : "";
-    if (c == ':')
-        fprintf(stderr, "tow %s: %s needs a value; see 'tow %s --help'\n", cmd, arg, cmd);
-    else if (optopt)
-        fprintf(stderr, "tow %s: unknown option '-%c'; see 'tow %s --help'\n", cmd, optopt, cmd);
+    if (c == ':') {
+        tow_print_line(stderr, "tow %s: %s needs a value; see 'tow %s --help'", cmd, arg, cmd);
+        return;
+    }
+    if (optopt) {
+        tow_print_line(stderr, "tow %s: unknown option '-%c'; see 'tow %s --help'", cmd, optopt,
+                       cmd);
+        return;
+    }
+    /* "--otu" or "--otu=x": the name typed, without dashes and value */
+    char typed[128];
+    const char *name = !strncmp(arg, "--", 2) ? arg + 2 : arg;
+    snprintf(typed, sizeof typed, "%.*s", (int)strcspn(name, "="), name);
+    tow_suggestion s;
+    tow_suggest_init(&s, typed);
+    for (int i = 0; opts && opts[i].name; i++)
+        tow_suggest_consider(&s, opts[i].name);
+    if (s.best)
+        tow_print_line(stderr, "tow %s: unknown option '%s' (did you mean '--%s'?); see 'tow %s "
+                       "--help'", cmd, arg, s.best, cmd);
     else
-        fprintf(stderr, "tow %s: unknown option '%s'; see 'tow %s --help'\n", cmd, arg, cmd);
+        tow_print_line(stderr, "tow %s: unknown option '%s'; see 'tow %s --help'", cmd, arg,
+                       cmd);
 }
 
 /* Does a word need quotes for a shell to read it back as one word? */

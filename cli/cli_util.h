@@ -38,6 +38,12 @@ void cli_getopt_reset(void);
  * 'tow CMD --help'" or "tow CMD: --out needs a value". */
 void cli_bad_option(const char *cmd, int c, int argc, char **argv);
 
+/* The same, and for an unknown long option the nearest of opts (getopt_long's
+ * table, ended by a NULL name) as "did you mean '--out'?". */
+struct option;
+void cli_bad_option_among(const char *cmd, int c, int argc, char **argv,
+                          const struct option *opts);
+
 /* The command as typed, for a report's provenance: "tow " and the words of
  * argv (argv[0] is the subcommand), each shell-quoted when it needs it,
  * leaving out the option `drop` and its value (--jobs N or --jobs=N; NULL

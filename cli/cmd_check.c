@@ -59,7 +59,7 @@ int cmd_check(int argc, char **argv)
         case 's': summary = 1; break;
         case 'h': usage(stdout); return 0;
         default:
-            cli_bad_option("check", c, argc, argv);
+            cli_bad_option_among("check", c, argc, argv, opts);
             return 2;
         }
     }

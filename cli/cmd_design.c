@@ -82,7 +82,7 @@ static int parse(int argc, char **argv, design_args *a)
             break;
         }
         default:
-            cli_bad_option("design", c, argc, argv);
+            cli_bad_option_among("design", c, argc, argv, opts);
             return -1;
         }
     }

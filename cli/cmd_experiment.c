@@ -151,7 +151,7 @@ static int ratio_parse(const char *cmd, int argc, char **argv, ratio_args *a)
             o->speed_m_s = x;
             break;
         default:
-            cli_bad_option(cmd, c, argc, argv);
+            cli_bad_option_among(cmd, c, argc, argv, opts);
             return -1;
         }
     }
@@ -284,7 +284,7 @@ static int sweep_parse(int argc, char **argv, sweep_args *a)
             break;
         }
         default:
-            cli_bad_option("sweep", c, argc, argv);
+            cli_bad_option_among("sweep", c, argc, argv, opts);
             return -1;
         }
     }

@@ -102,7 +102,7 @@ static int parse(int argc, char **argv, metagame_args *a)
                 return -1;
             break;
         default:
-            cli_bad_option("metagame", c, argc, argv);
+            cli_bad_option_among("metagame", c, argc, argv, opts);
             return -1;
         }
     }

@@ -3,6 +3,7 @@
  * engine/mot_plot.c's and plot/columns.c's.
  */
 #include "cli_util.h"
+#include "tow_util.h"
 #include "commands.h"
 #include "tow.h"
 
@@ -97,7 +98,7 @@ static int parse(int argc, char **argv, plot_args *a)
             break;
         }
         default:
-            cli_bad_option("plot", c, argc, argv);
+            cli_bad_option_among("plot", c, argc, argv, opts);
             return -1;
         }
     }
@@ -111,6 +112,16 @@ static int parse(int argc, char **argv, plot_args *a)
     if (!a->file_count) {
         usage(stderr);
         return -1;
+    }
+    /* A muscle file is what a student has before the first simulation. */
+    for (int i = 0; i < a->file_count; i++) {
+        size_t n = strlen(a->files[i]);
+        if (n >= 4 && !strcmp(a->files[i] + n - 4, ".msl")) {
+            tow_print_line(stderr, "tow plot: '%s' is a muscle file, not a motion file: run "
+                           "`tow simulate %s --out forward.mot` first, then `tow plot "
+                           "forward.mot`", a->files[i], a->files[i]);
+            return -1;
+        }
     }
     return 0;
 }

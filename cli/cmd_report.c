@@ -74,7 +74,7 @@ static int parse(int argc, char **argv, report_args *a)
         case 'r': a->rules = optarg; break;
         case 'H': a->house = optarg; break;
         case 'a': a->against = optarg; break;
-        default: cli_bad_option("report", c, argc, argv); return -1;
+        default: cli_bad_option_among("report", c, argc, argv, opts); return -1;
         }
     }
     for (int i = optind; i < argc; i++) {

@@ -62,7 +62,7 @@ int cmd_roster(int argc, char **argv)
         case 'i': instructor = optarg; break;
         case 'h': usage(stdout); return 0;
         default:
-            cli_bad_option("roster", c, argc, argv);
+            cli_bad_option_among("roster", c, argc, argv, opts);
             return 2;
         }
     }

@@ -157,7 +157,7 @@ int cmd_serve(int argc, char **argv)
             usage(stdout);
             return 0;
         }
-        cli_bad_option("serve", c, argc, argv);
+        cli_bad_option_among("serve", c, argc, argv, opts);
         return 2;
     }
     if (optind < argc) {

@@ -124,7 +124,7 @@ static int parse(int argc, char **argv, sim_args *a)
                 return -1;
             break;
         default:
-            cli_bad_option("simulate", c, argc, argv);
+            cli_bad_option_among("simulate", c, argc, argv, opts);
             return -1;
         }
     }

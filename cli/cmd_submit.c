@@ -119,7 +119,7 @@ int cmd_submit(int argc, char **argv)
         case 'j': json = 1; break;
         case 'h': usage(stdout); return 0;
         default:
-            cli_bad_option("submit", c, argc, argv);
+            cli_bad_option_among("submit", c, argc, argv, opts);
             return 2;
         }
     }

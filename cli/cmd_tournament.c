@@ -12,8 +12,11 @@
 #include "tow_report.h"
 #include "tow_entry.h"
 #include "tow_rules.h"
+#include "tow_util.h"
 
+#include <errno.h>
 #include <getopt.h>
+#include <sys/stat.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,8 +60,9 @@ static void usage(FILE *out, const char *cmd)
             "  --no-motion        no matches/*.mot and no curves in the page (faster)\n"
             "Matches run under tournament conditions: passive force off.\n"
             "Progress goes to stderr; the text %s and the champion to stdout.\n"
-            "Exit status: 0 the report was written and someone won; 1 nothing qualified,\n"
-            "an input could not be read or an output could not be written; 2 a wrong call.\n"
+            "Exit status: 0 the report was written and someone won; 1 nothing qualified\n"
+            "or an output could not be written; 2 a wrong call, or DIR or the rules file\n"
+            "cannot be read.\n"
             "See docs/tournament.md and docs/report.md.\n",
             cmd,
             league ? "Every entry against every other (SPEC 5 matches): standings by points\n"
@@ -119,7 +123,7 @@ static int parse(int argc, char **argv, args *a)
                 return -1;
             break;
         default:
-            cli_bad_option(a->cmd, c, argc, argv);
+            cli_bad_option_among(a->cmd, c, argc, argv, opts);
             return -1;
         }
     }
@@ -153,10 +157,21 @@ static int run(int argc, char **argv, int league)
     char prog[64];
     snprintf(prog, sizeof prog, "tow %s", a.cmd);
 
-    /* The rules: an unreadable rules file stops everything (never "no rules"). */
+    /* An input that cannot be read is exit 2, as in every command: the
+     * folder first, then the rules (an unreadable rules file stops
+     * everything, never "no rules"). */
+    struct stat st;
+    int missing = stat(a.dir, &st) != 0;
+    int err = errno;
+    if (missing || !S_ISDIR(st.st_mode)) {
+        tow_print_line(stderr, "%s: '%s' is not a folder of entries (%s): give the folder "
+                       "that holds the .msl files", prog, a.dir,
+                       missing ? strerror(err) : "it is a file");
+        return 2;
+    }
     tow_rules rules;
     if (tow_cli_load_rules(prog, a.rules, &rules) != 0)
-        return 1;
+        return 2;
     tow_competition_options opt = {league, a.dir, a.out, &rules, a.house, a.seeding,
                                    a.threads, a.motion, stderr, prog, command,
                                    a.draw_seed_given, a.draw_seed};

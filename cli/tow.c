@@ -3,6 +3,7 @@
  * mpi/tow_mpi_main.c for bin/tow-mpi) only sets up around it. */
 #include "commands.h"
 #include "tow.h"
+#include "tow_util.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -48,6 +49,22 @@ static void usage(FILE *out)
                  "--help says which.\n");
 }
 
+/* "tow: 'simualte' is not a command (did you mean 'simulate'?); see 'tow --help'" */
+static int not_a_command(const char *prog, const char *word)
+{
+    tow_suggestion s;
+    tow_suggest_init(&s, word);
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        tow_suggest_consider(&s, commands[i].name);
+    tow_suggest_consider(&s, "help");
+    if (s.best)
+        tow_print_line(stderr, "%s: '%s' is not a command (did you mean '%s'?); see 'tow --help'",
+                       prog, word, s.best);
+    else
+        tow_print_line(stderr, "%s: '%s' is not a command; see 'tow --help'", prog, word);
+    return 2;
+}
+
 int tow_main(int argc, char **argv)
 {
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
@@ -62,8 +79,7 @@ int tow_main(int argc, char **argv)
         for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
             if (!strcmp(argv[2], commands[i].name))
                 return commands[i].run(2, args);
-        fprintf(stderr, "tow help: '%s' is not a command; see 'tow --help'\n", argv[2]);
-        return 2;
+        return not_a_command("tow help", argv[2]);
     }
     if (!strcmp(argv[1], "--version")) {
         printf("tow %s\nSUNDIALS %s\n", TOW_VERSION, TOW_SUNDIALS);
@@ -72,6 +88,5 @@ int tow_main(int argc, char **argv)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (!strcmp(argv[1], commands[i].name))
             return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "tow: '%s' is not a command; see 'tow --help'\n", argv[1]);
-    return 2;
+    return not_a_command("tow", argv[1]);
 }

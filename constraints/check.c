@@ -190,26 +190,30 @@ typedef struct {
     int as_written;         /* 1: the value is a number of the file, shown exactly as read
                                (0: derived, shown with the fewest digits that tell it from
                                the limit) */
+    char file_unit;         /* the value is a number of the file in seconds ('s') or
+                               metres ('m'): a value 100 or 1000 times too large is told
+                               what the student probably meant; 0: no such hint */
 } range_rule;
 
-static const range_rule R_VOLUME = {TOW_RULE_VOLUME, "volume", "cm^3", "cm^3", 1, 0};
+static const range_rule R_VOLUME = {TOW_RULE_VOLUME, "volume", "cm^3", "cm^3", 1, 0, 0};
 static const range_rule R_FIBER = {TOW_RULE_FIBER_LENGTH, "optimal_fiber_length", "m", "m", 1,
-                                   1};
+                                   1, 'm'};
 static const range_rule R_SLACK = {TOW_RULE_TENDON_SLACK_LENGTH, "tendon_slack_length", "m",
-                                   "m", 1, 1};
+                                   "m", 1, 1, 'm'};
 static const range_rule R_PENNATION = {TOW_RULE_PENNATION, "pennation_angle", "deg", "deg", 1,
-                                       1};
-static const range_rule R_VMAX = {TOW_RULE_VMAX, "vmax", "l0/s", "l0/s", 1, 0};
-static const range_rule R_POWER = {TOW_RULE_POWER, "power", "W", "W", 1, 0};
+                                       1, 0};
+static const range_rule R_VMAX = {TOW_RULE_VMAX, "vmax", "l0/s", "l0/s", 1, 0, 0};
+static const range_rule R_POWER = {TOW_RULE_POWER, "power", "W", "W", 1, 0, 0};
 static const range_rule R_INTEGRAL = {TOW_RULE_EXCITATION_INTEGRAL, "excitation integral", "s",
-                                      "s", 1, 0};
+                                      "s", 1, 0, 0};
 static const range_rule R_SPACING = {TOW_RULE_EXCITATION_SPACING, "closest excitation points",
-                                     "s", "ms", 1000, 0};
+                                     "s", "ms", 1000, 0, 0};
 static const range_rule R_TAU_ACT = {TOW_RULE_TAU_ACT, "activation_timeconstant", "s", "ms",
-                                     1000, 0};
+                                     1000, 0, 's'};
 static const range_rule R_TAU_DEACT = {TOW_RULE_TAU_DEACT, "deactivation_timeconstant", "s",
-                                       "ms", 1000, 0};
-static const range_rule R_TAU_GAP = {TOW_RULE_TAU_GAP, "tau_deact - tau_act", "s", "ms", 1000, 0};
+                                       "ms", 1000, 0, 's'};
+static const range_rule R_TAU_GAP = {TOW_RULE_TAU_GAP, "tau_deact - tau_act", "s", "ms",
+                                     1000, 0, 0};
 
 /* A value and its limit in a message: a number of the file exactly as read,
  * a derived one with the fewest digits that tell it from the limit. */
@@ -222,6 +226,37 @@ static void shown_pair(const range_rule *rr, char *sv, char *sl, size_t size, do
     } else {
         format_pair(sv, sl, size, v, limit);
     }
+}
+
+/* A value of the file above its limit that would be within it divided by
+ * 1000 (milliseconds written for seconds) or by 100 or 1000 (centimetres or
+ * millimetres written for metres): "; .msl times are in seconds, so 10 is
+ * 10 s: for 10 ms write 0.01". "" otherwise (buf). */
+static const char *unit_hint(const range_rule *rr, const tow_rules_range *lim, double value,
+                             char *buf, size_t size)
+{
+    buf[0] = '\0';
+    if (!rr->file_unit || !lim->has_max || !(value > lim->max))
+        return buf;
+    static const struct { char unit; double factor; const char *what, *small; } slips[] = {
+        {'s', 1000, "times are in seconds", "ms"},
+        {'m', 100, "lengths are in metres", "cm"},
+        {'m', 1000, "lengths are in metres", "mm"},
+    };
+    for (size_t i = 0; i < sizeof slips / sizeof slips[0]; i++) {
+        double meant = value / slips[i].factor;
+        if (slips[i].unit != rr->file_unit || (lim->has_min && meant < lim->min) ||
+            meant > lim->max)
+            continue;
+        char written[40], fixed[40];
+        tow_format_exact(written, sizeof written, value);
+        tow_format_exact(fixed, sizeof fixed, meant);
+        snprintf(buf, size, "; .msl %s, so %s is %s %s: for %s %s write %s", slips[i].what,
+                 written, written, rr->file_unit == 's' ? "s" : "m", written, slips[i].small,
+                 fixed);
+        return buf;
+    }
+    return buf;
 }
 
 /* Judge value against lim; detail (may be NULL) says how value was derived.
@@ -243,9 +278,11 @@ static int check_range(ctx *c, const range_rule *rr, const tow_rules_range *lim,
         return 1;
     }
     if (lim->has_max && !tow_rules_within_max(c->rules, value, lim->max)) {
+        char hint[256];
         shown_pair(rr, sv, sl, sizeof sv, value * k, lim->max * k);
         add_result(c, rr->rule, TOW_CHECK_FAIL, value, min, max, lim->max, rr->unit, where,
-                   "%s %s %s > %s %s%s", rr->label, sv, u, sl, u, extra);
+                   "%s %s %s > %s %s%s%s", rr->label, sv, u, sl, u, extra,
+                   unit_hint(rr, lim, value, hint, sizeof hint));
         return 0;
     }
     if (lim->has_min && !tow_rules_within_min(c->rules, value, lim->min)) {
@@ -318,6 +355,23 @@ static void check_self_contained(ctx *c)
              f->file_count == 2 ? "" : "s", f->files[1], f->file_count > 2 ? ", ..." : "");
 }
 
+/* The reader's misspelling of keyword in muscle m or its defaultmuscle
+ * (`max_forse`), or NULL: a missing parameter is then reported where the
+ * student wrote it. */
+static const tow_msl_misspelling *misspelling_of(const ctx *c, const tow_msl_muscle *m,
+                                                 const char *keyword)
+{
+    const tow_msl_file *f = c->file;
+    for (int pass = 0; f && pass < 2; pass++)
+        for (int i = 0; i < f->misspelling_count; i++) {
+            const tow_msl_misspelling *x = &f->misspellings[i];
+            if (!strcmp(x->meant, keyword) &&
+                !strcmp(x->muscle, pass == 0 ? (m->name ? m->name : "") : "defaultmuscle"))
+                return x;
+        }
+    return NULL;
+}
+
 /* Every design parameter must be given by the muscle or its defaultmuscle. */
 static void check_missing(ctx *c, const tow_msl_muscle *m)
 {
@@ -335,15 +389,29 @@ static void check_missing(ctx *c, const tow_msl_muscle *m)
     int missing = 0;
     for (size_t i = 0; i < sizeof need / sizeof need[0]; i++)
         if (!need[i].n->given) {
-            add_note(c, TOW_RULE_MISSING_PARAMETER, TOW_CHECK_FAIL, m->where,
-                     "muscle %s: missing %s (give it in the muscle or in defaultmuscle)",
-                     m->name, need[i].keyword);
+            const tow_msl_misspelling *typo = misspelling_of(c, m, need[i].keyword);
+            if (typo)
+                add_note(c, TOW_RULE_MISSING_PARAMETER, TOW_CHECK_FAIL, typo->where,
+                         "muscle %s: missing %s: this line says '%s' (did you mean %s?)",
+                         m->name, need[i].keyword, typo->keyword, typo->meant);
+            else
+                add_note(c, TOW_RULE_MISSING_PARAMETER, TOW_CHECK_FAIL, m->where,
+                         "muscle %s: missing %s (give it in the muscle or in defaultmuscle)",
+                         m->name, need[i].keyword);
             missing++;
         }
     if (!m->timescale.given && !m->max_contraction_velocity.given) {
-        add_note(c, TOW_RULE_MISSING_PARAMETER, TOW_CHECK_FAIL, m->where,
-                 "muscle %s: missing timescale (or max_contraction_velocity): vmax is a "
-                 "design variable", m->name);
+        const tow_msl_misspelling *typo = misspelling_of(c, m, "timescale");
+        if (!typo)
+            typo = misspelling_of(c, m, "max_contraction_velocity");
+        if (typo)
+            add_note(c, TOW_RULE_MISSING_PARAMETER, TOW_CHECK_FAIL, typo->where,
+                     "muscle %s: missing timescale (or max_contraction_velocity): this line "
+                     "says '%s' (did you mean %s?)", m->name, typo->keyword, typo->meant);
+        else
+            add_note(c, TOW_RULE_MISSING_PARAMETER, TOW_CHECK_FAIL, m->where,
+                     "muscle %s: missing timescale (or max_contraction_velocity): vmax is a "
+                     "design variable", m->name);
         missing++;
     }
     if (!missing)

@@ -41,10 +41,13 @@ static void add_number(tow_strbuf *b, const char *label, double v, const char *u
 
 void tow_check_report_text(FILE *out, const tow_check_report *r, int detailed)
 {
-    tow_print_line(out, "'%s': %s: %s (%d rule%s broken, %d warning%s)", r->path,
-                   r->muscle ? r->muscle : "-", verdict(r), r->violation_count,
-                   r->violation_count == 1 ? "" : "s", r->warnings.count,
-                   r->warnings.count == 1 ? "" : "s");
+    if (r->read_failed)     /* no rule was judged: say so, not "1 rule broken" */
+        tow_print_line(out, "'%s': cannot be read as a muscle file, so no rule was checked:", r->path);
+    else
+        tow_print_line(out, "'%s': %s: %s (%d rule%s broken, %d warning%s)", r->path,
+                       r->muscle ? r->muscle : "-", verdict(r), r->violation_count,
+                       r->violation_count == 1 ? "" : "s", r->warnings.count,
+                       r->warnings.count == 1 ? "" : "s");
     for (int i = 0; i < r->result_count; i++)
         if (r->results[i].status == TOW_CHECK_FAIL)
             print_located(out, r->results[i].file, r->results[i].line, "",

@@ -699,6 +699,86 @@ static int read_extra_param(parser *p, tow_msl_muscle *m, int kw)
     return 0;
 }
 
+/* The known keyword nearest to s inside a muscle (a slip of the keyboard),
+ * or NULL: every keyword read_muscle_keyword knows and the declared
+ * dynamic parameters. */
+static const char *nearest_muscle_keyword(const parser *p, const char *s)
+{
+    static const char *const others[] = {
+        "beginexcitation", "endexcitation", "excitation", "excitation_format", "beginpoints",
+        "begingroups", "wrapobject", "endmuscle",
+    };
+    tow_suggestion sg;
+    tow_suggest_init(&sg, s);
+    for (int i = 0; i < NUMBER_FIELDS; i++)
+        tow_suggest_consider(&sg, number_fields[i].keyword);
+    for (int i = 0; i < CURVE_FIELDS; i++) {
+        tow_suggest_consider(&sg, curve_fields[i].begin);
+        tow_suggest_consider(&sg, curve_fields[i].by_name);
+    }
+    for (size_t i = 0; i < sizeof others / sizeof others[0]; i++)
+        tow_suggest_consider(&sg, others[i]);
+    for (int i = 0; i < DISPLAY_KEYWORDS; i++)
+        tow_suggest_consider(&sg, display_keywords[i]);
+    for (int i = 0; i < p->f->dynamic_param_count; i++)
+        tow_suggest_consider(&sg, p->f->dynamic_params[i]);
+    return sg.best;
+}
+
+/* What an unknown word at the start of a line is, in words a student acts
+ * on: a C++ comment, or a slip of a known keyword. "" when neither. */
+static void unknown_hint(const char *s, const char *meant, char *buf, size_t n)
+{
+    if (!strncmp(s, "//", 2))
+        snprintf(buf, n, " (SIMM comments are /* ... */, as in C; '//' is not a comment)");
+    else if (meant)
+        snprintf(buf, n, " (did you mean %s?)", meant);
+    else
+        buf[0] = '\0';
+}
+
+/* Remember a misspelling of meant at token kw in muscle (for the checker). */
+static int add_misspelling(parser *p, int kw, const char *muscle, const char *meant)
+{
+    tow_msl_file *f = p->f;
+    tow_msl_misspelling *ms = realloc(f->misspellings,
+                                      (size_t)(f->misspelling_count + 1) * sizeof *ms);
+    if (!ms) {
+        error_at(p, loc_of(p, kw), "out of memory");
+        return -2;
+    }
+    f->misspellings = ms;
+    tow_msl_misspelling *x = &ms[f->misspelling_count];
+    x->keyword = strdup(p->toks[kw].s);
+    x->meant = strdup(meant);
+    x->muscle = strdup(muscle ? muscle : "");
+    x->where = loc_of(p, kw);
+    if (!x->keyword || !x->meant || !x->muscle) {
+        free(x->keyword);
+        free(x->meant);
+        free(x->muscle);
+        error_at(p, loc_of(p, kw), "out of memory");
+        return -2;
+    }
+    f->misspelling_count++;
+    return 0;
+}
+
+/* An unknown keyword in muscle m: the warning, with what it probably is.
+ * 0, or -2 when memory ran out. */
+static int unknown_keyword(parser *p, int kw, const tow_msl_muscle *m)
+{
+    const char *s = p->toks[kw].s;
+    const char *meant = strncmp(s, "//", 2) ? nearest_muscle_keyword(p, s) : NULL;
+    char hint[200];
+    unknown_hint(s, meant, hint, sizeof hint);
+    warn_at(p, loc_of(p, kw), "unknown keyword '%s' in muscle '%s'%s: the rest of the line "
+            "is skipped", s, m->name, hint);
+    if (meant && p->f->misspelling_count < PARSE_MAX_WARNINGS)
+        return add_misspelling(p, kw, m->name, meant);
+    return 0;
+}
+
 /* One keyword inside a muscle (token kw, already consumed). Returns 0, -1
  * (error reported, reading goes on) or -2 (cannot go on). */
 static int read_muscle_keyword(parser *p, tow_msl_muscle *m, int kw)
@@ -754,8 +834,8 @@ static int read_muscle_keyword(parser *p, tow_msl_muscle *m, int kw)
     }
     if (is_declared(p, s))
         return read_extra_param(p, m, kw);
-    warn_at(p, loc_of(p, kw), "unknown keyword '%s' in muscle '%s': the rest of the line "
-            "is skipped", s, m->name);
+    if (unknown_keyword(p, kw, m) == -2)
+        return -2;
     skip_rest_of_line(p, kw);
     return 0;
 }
@@ -1020,8 +1100,20 @@ static int read_top_level(parser *p)
                 handled = 1;
             }
         if (!handled) {
-            warn_at(p, loc_of(p, kw), "unknown keyword '%s' outside any muscle: the rest "
-                    "of the line is skipped", s);
+            static const char *const top[] = {
+                "beginmuscle", "begindynamicparameters", "beginmusclesurface",
+                "beginligament",
+            };
+            tow_suggestion sg;
+            tow_suggest_init(&sg, s);
+            for (size_t i = 0; i < sizeof top / sizeof top[0]; i++)
+                tow_suggest_consider(&sg, top[i]);
+            for (int i = 0; i < FUNCTION_BLOCKS; i++)
+                tow_suggest_consider(&sg, function_blocks[i].begin);
+            char hint[200];
+            unknown_hint(s, strncmp(s, "//", 2) ? sg.best : NULL, hint, sizeof hint);
+            warn_at(p, loc_of(p, kw), "unknown keyword '%s' outside any muscle%s: the rest "
+                    "of the line is skipped", s, hint);
             skip_rest_of_line(p, kw);
         }
         if (rc == -2 || too_many_errors(p))
@@ -1303,5 +1395,11 @@ void tow_msl_free(tow_msl_file *f)
     for (int i = 0; i < f->muscle_count; i++)
         free_muscle(&f->muscles[i]);
     free(f->muscles);
+    for (int i = 0; i < f->misspelling_count; i++) {
+        free(f->misspellings[i].keyword);
+        free(f->misspellings[i].meant);
+        free(f->misspellings[i].muscle);
+    }
+    free(f->misspellings);
     memset(f, 0, sizeof *f);
 }

@@ -97,6 +97,16 @@ typedef struct {
     int point_count;                        /* attachment points read (ignored by the engine) */
 } tow_msl_muscle;
 
+/* A keyword the reader did not know that is one slip from one it knows
+ * (`max_forse` for max_force): kept so that the checker reports "missing
+ * max_force" at the misspelled line, with the misspelling. */
+typedef struct {
+    char *keyword;              /* as written (owned) */
+    char *meant;                /* the known keyword nearest to it (owned) */
+    char *muscle;               /* the muscle it was written in (owned; "defaultmuscle" there) */
+    tow_srcloc where;           /* its line */
+} tow_msl_misspelling;
+
 typedef struct {
     char *path;                 /* the file that was read (owned) */
     int file_count;             /* files read: the entry and its includes */
@@ -109,6 +119,8 @@ typedef struct {
     tow_msl_muscle *muscles;    /* in file order, defaultmuscle inheritance applied:
                                    every field not set by the muscle but set by
                                    defaultmuscle is a copy with inherited = 1 */
+    int misspelling_count;      /* unknown keywords that look like known ones */
+    tow_msl_misspelling *misspellings; /* in file order (owned) */
 } tow_msl_file;
 
 /* Read and parse a .msl file. Returns 0 on success, -1 when the file cannot be

@@ -147,6 +147,27 @@ static void test_print_line(void **state)
     unlink(path);
 }
 
+/* Edit distances known by hand (Levenshtein, with a swap of neighbours as
+ * one edit), and suggestions only for slips. */
+static void test_did_you_mean(void **state)
+{
+    (void)state;
+    assert_int_equal(tow_edit_distance("kitten", "sitting"), 3);
+    assert_int_equal(tow_edit_distance("simualte", "simulate"), 1);   /* ua <-> ul swapped */
+    assert_int_equal(tow_edit_distance("max_forse", "max_force"), 1);
+    assert_int_equal(tow_edit_distance("", "abc"), 3);
+    assert_int_equal(tow_edit_distance("abc", "abc"), 0);
+    assert_int_equal(tow_edit_distance("ca", "ac"), 1);
+    const char *const cmds[] = {"simulate", "check", "submit", "sweep"};
+    assert_string_equal(tow_suggest("simualte", cmds, 4), "simulate");
+    assert_string_equal(tow_suggest("chek", cmds, 4), "check");
+    assert_null(tow_suggest("frobnicate", cmds, 4));
+    assert_null(tow_suggest("check", cmds, 4));          /* the word itself is no suggestion */
+    const char *const opts[] = {"out", "json"};
+    assert_string_equal(tow_suggest("otu", opts, 2), "out");
+    assert_null(tow_suggest("x", opts, 2));              /* "x" -> "out" is 3 edits */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -156,6 +177,7 @@ int main(void)
         cmocka_unit_test(test_has_control),
         cmocka_unit_test(test_html_keeps_lines),
         cmocka_unit_test(test_print_line),
+        cmocka_unit_test(test_did_you_mean),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

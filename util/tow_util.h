@@ -120,6 +120,31 @@ char *tow_format_exact(char *buf, size_t size, double v);
  * message never says "0.04 > 0.04": writes both. */
 void tow_format_pair(char *sa, char *sb, size_t size, double a, double b, int min_digits);
 
+/* ---- Did you mean (suggest.c) ------------------------------------------------------- */
+
+/* The edit distance of a and b: the fewest single-byte insertions,
+ * deletions, replacements and swaps of two neighbours that turn one into
+ * the other ("simualte" -> "simulate" is 1, "max_forse" -> "max_force" 1). */
+int tow_edit_distance(const char *a, const char *b);
+
+/* The nearest candidate to a word seen so far, for "did you mean X?". A
+ * candidate counts only when it reads as a slip of the keyboard: at most 1
+ * edit for a word of up to 4 characters, 2 up to 8, 3 beyond, and never the
+ * word itself; the first of equally near ones is kept. Start with
+ * tow_suggest_init, offer each known word to tow_suggest_consider; best is
+ * then the suggestion or NULL. */
+typedef struct {
+    const char *word;           /* what the user typed (not owned) */
+    const char *best;           /* the nearest candidate so far, or NULL (not owned) */
+    int distance;               /* its edit distance from word, in edits */
+} tow_suggestion;
+
+void tow_suggest_init(tow_suggestion *s, const char *word);
+void tow_suggest_consider(tow_suggestion *s, const char *candidate);
+
+/* The same over an array of n candidates: the suggestion or NULL. */
+const char *tow_suggest(const char *word, const char *const *candidates, size_t n);
+
 /* ---- Files (file.c) -------------------------------------------------------------- */
 
 /* Read a whole regular file, at most max_bytes. Opens without blocking (a

@@ -2,7 +2,7 @@
 # exit codes, messages with file:line, rules as data, and submissions that
 # are refused, stored atomically and never lose an earlier one.
 . "$(dirname "$0")/lib.sh"
-plan 56
+plan 73
 R=$ROOT/tests/rules
 cd "$ROOT" || exit 1
 
@@ -146,3 +146,66 @@ if command -v jq >/dev/null; then
 else
   skip_missing jq 1 "submit --json gives the checksum"
 fi
+
+# ---- errors that teach (issue 23, item 6) ----
+# A misspelled command or option: the nearest real one, still exit 2.
+"$TOW" simualte examples/tug_of_war.msl > /dev/null 2> "$TMP/cmd.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q "'simualte' is not a command (did you mean 'simulate'?)" "$TMP/cmd.err" \
+  && ok "tow simualte: exit 2, did you mean 'simulate'" || not_ok "tow simualte (exit $rc): $(cat "$TMP/cmd.err")"
+"$TOW" simulate examples/tug_of_war.msl --otu "$TMP/x.mot" > /dev/null 2> "$TMP/opt.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q "unknown option '--otu' (did you mean '--out'?)" "$TMP/opt.err" && [ ! -e "$TMP/x.mot" ] \
+  && ok "--otu: exit 2, did you mean '--out', nothing written" || not_ok "--otu (exit $rc): $(cat "$TMP/opt.err")"
+"$TOW" check --frobnicate constraints/house.msl > /dev/null 2> "$TMP/far.err"
+grep -q "did you mean" "$TMP/far.err" && not_ok "a word far from every option gets no guess" \
+  || ok "a word far from every option gets no guess"
+
+# A misspelled keyword: reported at its own line, with what it means, and
+# the tournament's disqualified list says the same.
+sed 's/^max_force /max_forse /' constraints/house.msl > "$TMP/forse.msl"
+typo=$(grep -n '^max_forse' "$TMP/forse.msl" | cut -d: -f1)
+"$TOW" check "$TMP/forse.msl" > "$TMP/forse.txt" 2>&1; rc=$?
+[ "$rc" -eq 1 ] && ok "max_forse: illegal, exit 1" || not_ok "max_forse: exit $rc"
+check_grep "max_forse: missing max_force reported at the misspelled line" \
+  "forse\.msl:$typo: muscle house: missing max_force: this line says 'max_forse' \(did you mean max_force\?\)" "$TMP/forse.txt"
+check_grep "max_forse: the warning suggests max_force" \
+  "forse\.msl:$typo: warning: unknown keyword 'max_forse' in muscle 'house' \(did you mean max_force\?\)" "$TMP/forse.txt"
+grep -Eq "forse\.msl:[0-9]+: muscle house: missing max_force \(give it" "$TMP/forse.txt" \
+  && not_ok "no second 'missing max_force' at the beginmuscle line" || ok "no second 'missing max_force' at the beginmuscle line"
+mkdir "$TMP/typo_field"; cp constraints/house.msl "$TMP/typo_field/good.msl"; cp "$TMP/forse.msl" "$TMP/typo_field/"
+"$TOW" tournament "$TMP/typo_field" --out "$TMP/typo_out" --no-motion > "$TMP/typo_t.txt" 2>&1
+check_grep "the tournament's disqualified list shows the misspelling at its line" \
+  "forse\.msl:$typo: missing_parameter: muscle house: missing max_force: this line says 'max_forse'" "$TMP/typo_t.txt"
+
+# Off by 1000: milliseconds written where the file wants seconds, cm for m.
+sed 's/^activation_timeconstant .*/activation_timeconstant 15/' constraints/house.msl > "$TMP/ms.msl"
+"$TOW" check "$TMP/ms.msl" > "$TMP/ms.txt" 2>&1
+check_grep "activation_timeconstant 15: told the file is in seconds and to write 0.015" \
+  "activation_timeconstant 1\.5e\+04 ms > 20 ms; \.msl times are in seconds, so 15 is 15 s: for 15 ms write 0\.015" "$TMP/ms.txt"
+sed 's/^optimal_fiber_length .*/optimal_fiber_length 10/' constraints/house.msl > "$TMP/cm.msl"
+"$TOW" check "$TMP/cm.msl" > "$TMP/cm.txt" 2>&1
+check_grep "optimal_fiber_length 10: told lengths are in metres and to write 0.1" \
+  "optimal_fiber_length 10 m > 0\.2 m; \.msl lengths are in metres, so 10 is 10 m: for 10 cm write 0\.1" "$TMP/cm.txt"
+sed 's/^activation_timeconstant .*/activation_timeconstant 0.5/' constraints/house.msl > "$TMP/half.msl"
+"$TOW" check "$TMP/half.msl" > "$TMP/half.txt" 2>&1
+grep -q "in seconds" "$TMP/half.txt" && not_ok "0.5 s (not a factor 1000 off) gets no unit hint" \
+  || ok "0.5 s (not a factor 1000 off) gets no unit hint"
+
+# A C++ comment: SIMM's are /* */.
+sed 's|^beginmuscle house|// my muscle\nbeginmuscle house|' constraints/house.msl > "$TMP/slash.msl"
+sl=$(grep -n '^// my muscle' "$TMP/slash.msl" | cut -d: -f1)
+"$TOW" check "$TMP/slash.msl" > "$TMP/slash.txt" 2>&1
+check_grep "// is told to be /* ... */ at its line" "slash\.msl:$sl: warning: unknown keyword '//' outside any muscle \(SIMM comments are /\* \.\.\. \*/" "$TMP/slash.txt"
+
+# A muscle file given to plot: what to run instead.
+"$TOW" plot examples/tug_of_war.msl > /dev/null 2> "$TMP/plot.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q "'examples/tug_of_war.msl' is a muscle file, not a motion file: run \`tow simulate examples/tug_of_war.msl" "$TMP/plot.err" \
+  && ok "plot of a .msl: exit 2, run tow simulate first" || not_ok "plot of a .msl (exit $rc): $(cat "$TMP/plot.err")"
+
+# Every unreadable input is exit 2 with a cannot-read message.
+"$TOW" check "$TMP/nosuch.msl" > "$TMP/nosuch.txt" 2>&1; rc=$?
+[ "$rc" -eq 2 ] && grep -q "'$TMP/nosuch.msl': cannot be read as a muscle file, so no rule was checked" "$TMP/nosuch.txt" \
+  && ! grep -q "rule broken" "$TMP/nosuch.txt" \
+  && ok "check of a missing file: exit 2, cannot be read, no 'rule broken'" || not_ok "check of a missing file (exit $rc): $(cat "$TMP/nosuch.txt")"
+check_exit "tournament of a missing folder exits 2" 2 "$TOW" tournament "$TMP/nosuch" --out "$TMP/o1"
+check_exit "league of a missing folder exits 2"     2 "$TOW" league "$TMP/nosuch" --out "$TMP/o2"
+check_exit "check of a missing folder exits 2"      2 "$TOW" check "$TMP/nosuch/"
