@@ -16,8 +16,11 @@ static void usage(FILE *out)
           "A file with a single muscle is simulated alone, as muscle 2 (the lab's\n"
           "exploration muscle) unless --side left. FILE.msl:NAME takes the muscle NAME\n"
           "out of a file with many (a whole SIMM model).\n\n"
-          "The model runs as its file describes it: passive force ON by default (the\n"
-          "lab's experiments); --passive off gives tournament conditions.\n\n"
+          "Conditions: two entries (LEFT.msl RIGHT.msl) run as a tournament match does,\n"
+          "passive fiber force OFF, so x(1) is the tournament's number for the pair; one\n"
+          "file runs as the lab's experiments, passive force ON, as its file describes\n"
+          "it. --passive on|off chooses; every output (terminal, JSON, .mot header)\n"
+          "says which conditions ran.\n\n"
           "options:\n"
           "  --out FILE        motion file to write (OpenSim .mot); without it no file is\n"
           "                    written. An existing FILE is kept as FILE.~N~ (numbered\n"
@@ -27,8 +30,8 @@ static void usage(FILE *out)
           "  --fixed X0        isometric: the block held at X0 metres\n"
           "  --speed V         isokinetic: the block moves at V m/s ...\n"
           "  --start X0        ... from X0 metres (also the free block's start; default 0)\n"
-          "  --passive on|off  passive fiber force (default on, as the model; the\n"
-          "                    tournament rules switch it off)\n"
+          "  --passive on|off  passive fiber force (default: off for two entries, as the\n"
+          "                    tournament rules; on for one file, as the model)\n"
           "  --rtol R          relative tolerance of the integrator (default 3e-8)\n"
           "  --atol A          absolute tolerance on x in metres (default 3e-10)\n"
           "  --interval S      .mot sample spacing in seconds (default 0.001)\n"
@@ -47,7 +50,8 @@ typedef struct {
 } sim_args;
 
 /* After the options: the files, the motion, the engine's limits. 0 or -1. */
-static int finish(int argc, char **argv, int have_fixed, int have_speed, sim_args *a)
+static int finish(int argc, char **argv, int have_fixed, int have_speed, int passive_given,
+                  sim_args *a)
 {
     for (int i = optind; i < argc; i++) {
         if (a->run.file_count < 2) {
@@ -66,6 +70,8 @@ static int finish(int argc, char **argv, int have_fixed, int have_speed, sim_arg
         fprintf(stderr, "tow simulate: --fixed and --speed exclude each other\n");
         return -1;
     }
+    if (!passive_given)
+        tow_simulation_default_conditions(&a->run);
     a->run.sim.motion = have_fixed ? TOW_MOTION_FIXED : have_speed ? TOW_MOTION_SPEED
                                                                 : TOW_MOTION_FREE;
     char msg[256];
@@ -96,7 +102,7 @@ static int parse(int argc, char **argv, sim_args *a)
     };
     memset(a, 0, sizeof *a);
     tow_simulation_defaults(&a->run);
-    int have_speed = 0, have_fixed = 0, c, idx;
+    int have_speed = 0, have_fixed = 0, passive_given = 0, c, idx;
     cli_getopt_reset();
     while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
         const char *v = optarg;
@@ -118,6 +124,7 @@ static int parse(int argc, char **argv, sim_args *a)
         case 'p':
             if (cli_word("simulate", "--passive", v, "on", "off", &a->run.sim.passive_on))
                 return -1;
+            passive_given = 1;
             break;
         case 'S':
             if (cli_word("simulate", "--side", v, "left", "right", &a->run.lone_left))
@@ -128,7 +135,7 @@ static int parse(int argc, char **argv, sim_args *a)
             return -1;
         }
     }
-    return finish(argc, argv, have_fixed, have_speed, a);
+    return finish(argc, argv, have_fixed, have_speed, passive_given, a);
 }
 
 /* The run as the --out .mot file. 0, or 2 after printing why. */

@@ -44,7 +44,7 @@ static void usage(FILE *out, const char *cmd)
             "Entrants are the .msl files in DIR (sorted by name); entries that do not load or\n"
             "break a rule are disqualified with their reasons and the %s goes on.\n\n"
             "options:\n"
-            "  --out DIR          output folder (default out): results.json, bracket.txt,\n"
+            "  --out DIR          output folder (default %s): results.json, bracket.txt,\n"
             "                     matches/*.mot, entries/*.msl, index.html; it must not be\n"
             "                     DIR. A file there that tow did not write is kept as NAME.~N~\n"
             "  --rules FILE       rules file (default: the shipped constraints/rules.txt)\n"
@@ -69,7 +69,8 @@ static void usage(FILE *out, const char *cmd)
                      "(1 win, 0.5 tie, 0 loss), head-to-head, then total margin."
                    : "Single-elimination tournament (SPEC 5): standard seeding order, byes to\n"
                      "the top seeds, one-second matches decided by the block's side at t = 1 s.",
-            league ? "league" : "tournament", league ? "table" : "bracket");
+            league ? "league" : "tournament", league ? "league" : "out",
+            league ? "table" : "bracket");
 }
 
 static int parse(int argc, char **argv, args *a)
@@ -87,7 +88,8 @@ static int parse(int argc, char **argv, args *a)
     };
     memset(a, 0, sizeof *a);
     a->cmd = argv[0];
-    a->out = "out";
+    a->out = strcmp(a->cmd, "league") ? "out" : "league";   /* a league never replaces
+                                                              a tournament's page */
     a->threads = tow_match_default_threads();
     a->motion = 1;
     a->seeding.kind = TOW_BRACKET_SEEDING_PULL;

@@ -13,6 +13,27 @@ void tow_simulation_defaults(tow_simulation_options *o)
     tow_sim_options_default(&o->sim);
 }
 
+void tow_simulation_default_conditions(tow_simulation_options *o)
+{
+    tow_sim_options match;
+    tow_match_sim_options(&match, 0);
+    o->sim.passive_on = o->file_count == 2 ? match.passive_on : 1;
+}
+
+const char *tow_simulation_conditions(const tow_simulation_options *o)
+{
+    return o->sim.passive_on ? "lab" : "tournament";
+}
+
+/* The line that says it, in words. */
+static const char *conditions_text(const tow_simulation_options *o)
+{
+    return o->sim.passive_on
+           ? "lab (passive fiber force on, as the lab's experiments; tournament matches "
+             "run with it off: --passive off)"
+           : "tournament (passive fiber force off, as every tournament match)";
+}
+
 int tow_simulation_check(const tow_simulation_options *o, char *msg, size_t size)
 {
     const tow_sim_options *s = &o->sim;
@@ -110,6 +131,7 @@ void tow_simulation_text(const tow_simulation *s, FILE *out)
     tow_muscle *const *side = s->side;
     const char *n1 = side[0] ? side[0]->name : "(none)", *n2 = side[1] ? side[1]->name : "(none)";
     tow_print_line(out, "left (muscle 1): %s    right (muscle 2): %s", n1, n2); /* names cleaned */
+    fprintf(out, "conditions: %s\n", conditions_text(&s->opt));
     fprintf(out, "motion: %s, %g s, passive force %s, rtol %g\n", motion_name(o->motion),
             o->duration_s, o->passive_on ? "on" : "off", o->rtol);
     double x1 = r->x_final_m;
@@ -141,6 +163,7 @@ char *tow_simulation_json(const tow_simulation *s)
     SET(o, "duration", json_real(opt->duration_s));
     SET(o, "motion", json_string(motion_name(opt->motion)));
     SET(o, "passive", json_boolean(opt->passive_on));
+    SET(o, "conditions", json_string(tow_simulation_conditions(&s->opt)));
     const char *winner = fabs(r->x_final_m) <= TOW_MATCH_TIE_X_M ? "tie"
                          : r->x_final_m < 0                 ? "left" : "right";
     SET(o, "winner_side", json_string(winner));
@@ -172,8 +195,20 @@ char *tow_simulation_mot(const tow_simulation *s)
         snprintf(title, sizeof title, "%s_vs_%s", side[0]->name, side[1]->name);
     else
         snprintf(title, sizeof title, "%s", side[0] ? side[0]->name : side[1]->name);
-    return tow_mot_text(title, &s->result.trajectory, side[0] ? side[0]->name : NULL,
-                        side[1] ? side[1]->name : NULL);
+    char *text = tow_mot_text(title, &s->result.trajectory, side[0] ? side[0]->name : NULL,
+                              side[1] ? side[1]->name : NULL);
+    /* The conditions as header lines before endheader (readers skip
+     * key=value lines they do not know), so the file says how it was run. */
+    char *end = text ? strstr(text, "\nendheader\n") : NULL;
+    if (!end)
+        return text;
+    tow_strbuf b = {0};
+    tow_strbuf_add(&b, text, (size_t)(end - text) + 1);
+    tow_strbuf_printf(&b, "conditions=%s\npassive_force=%s\n", tow_simulation_conditions(&s->opt),
+                      s->opt.sim.passive_on ? "on" : "off");
+    tow_strbuf_puts(&b, end + 1);
+    free(text);
+    return tow_strbuf_finish(&b);
 }
 
 void tow_simulation_free(tow_simulation *s)

@@ -300,8 +300,9 @@ int tow_parallel_is_root(void);
 int tow_parallel_root_int(int v);
 
 /* ---- One simulation as `tow simulate` runs it (simulate.c) ----
- * Not a match: the model as its file describes it (passive force on by
- * default), any motion, one or two muscles from one or two files. */
+ * Not a match: any motion, one or two muscles from one or two files; two
+ * entries run in tournament conditions by default, one file in the lab's
+ * (tow_simulation_default_conditions). */
 
 typedef struct {
     const char *files[2];       /* one .msl (one or two muscles) or two (one muscle each) */
@@ -312,6 +313,17 @@ typedef struct {
 
 /* The engine's defaults (tow_sim_options_default), no files. */
 void tow_simulation_defaults(tow_simulation_options *o);
+
+/* The conditions a run takes when its caller did not choose passive force
+ * (call it after the files are set): two entries play as a tournament match
+ * does (passive force off, tow_match_sim_options), so a student testing an
+ * entry against another sees the number the tournament will; one file keeps
+ * the lab's (passive force on, as the model describes it). */
+void tow_simulation_default_conditions(tow_simulation_options *o);
+
+/* Which conditions a run has, for every output (terminal, JSON, .mot
+ * header): "tournament" (passive force off) or "lab" (passive force on). */
+const char *tow_simulation_conditions(const tow_simulation_options *o);
 
 /* Options the engine cannot run (a duration, a tolerance not > 0, a negative
  * interval, a free block outside the supports): 0, or -1 with the message
