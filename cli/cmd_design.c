@@ -31,6 +31,10 @@ static void usage(FILE *out)
     fputs("  --start FILE.msl   also start from this muscle (repaired into the rules if needed)\n"
           "  --out FILE         the entry to write (default designed.msl; an existing file is\n"
           "                     kept as FILE.~N~)\n"
+          "  --digits D         significant digits of every value written (default 4; 1 to\n"
+          "                     17, 17 = exact): the file is judged again as rounded, its\n"
+          "                     margin shown beside the unrounded one, and its excitation\n"
+          "                     has as few steps as keep the worst pull within 1 %\n"
           "  --plot PREFIX      also plot the sensitivity table to PREFIX.png and PREFIX.svg\n"
           "                     (a trailing .png or .svg is taken off)\n\n"
           "Exit status: 0 a legal design was written; 1 the search failed (or found\n"
@@ -45,7 +49,7 @@ typedef struct {
     const char *plot;           /* --plot PREFIX: the sensitivity plot, or NULL */
 } design_args;
 
-enum { OPT_START = 1, OPT_OUT, OPT_PLOT, OPT_HELP };
+enum { OPT_START = 1, OPT_OUT, OPT_PLOT, OPT_DIGITS, OPT_HELP };
 
 static int parse(int argc, char **argv, design_args *a)
 {
@@ -59,6 +63,7 @@ static int parse(int argc, char **argv, design_args *a)
     opts[n++] = (struct option){"start", required_argument, NULL, OPT_START};
     opts[n++] = (struct option){"out", required_argument, NULL, OPT_OUT};
     opts[n++] = (struct option){"plot", required_argument, NULL, OPT_PLOT};
+    opts[n++] = (struct option){"digits", required_argument, NULL, OPT_DIGITS};
     opts[n++] = (struct option){"help", no_argument, NULL, OPT_HELP};
     opts[n] = (struct option){NULL, 0, NULL, 0};
     int c, idx;
@@ -71,6 +76,10 @@ static int parse(int argc, char **argv, design_args *a)
             continue;
         switch (c) {
         case 'h': case OPT_HELP: usage(stdout); return 1;
+        case OPT_DIGITS:
+            if (cli_int("design", "--digits", optarg, 1, 17, &a->c.job.digits))
+                return -1;
+            break;
         case OPT_START: case OPT_OUT: case OPT_PLOT: {
             char opt[16];
             snprintf(opt, sizeof opt, "--%s", opts[idx].name);
@@ -136,7 +145,8 @@ static int report(const design_args *a, const tow_rules *rules, const tow_design
 {
     tow_design_report rep = {a->out, a->plot, rules, &a->c.job, job, oc, NULL};
     char *comment = tow_design_report_comment(&rep);
-    char *text = comment ? tow_design_msl_text(&oc->res->best, a->c.job.name, comment) : NULL;
+    char *text = comment ? tow_design_msl_text(&oc->written.point, a->c.job.name, comment)
+                         : NULL;
     char *json = NULL;
     free(comment);
     if (!text) {

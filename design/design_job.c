@@ -38,6 +38,7 @@ void tow_design_job_options_default(tow_design_job_options *o)
     o->local_starts = d.local_starts;
     o->name = "designed";
     o->threads = tow_match_default_threads();
+    o->digits = TOW_DESIGN_DIGITS_DEFAULT;
 }
 
 /* The training and validation fields: the default population (archetypes
@@ -97,6 +98,7 @@ int tow_design_job_init(tow_design_job *job, const tow_design_job_options *o,
     job->search.seed = o->seed;
     job->search.global_fraction = o->global_fraction;
     job->search.local_starts = o->local_starts;
+    job->digits = o->digits;
     return 0;
 }
 
@@ -135,6 +137,8 @@ int tow_design_job_run(const tow_design_job *job, tow_design_outcome *out, tow_d
     out->search_s = tow_design_now_s() - t0;
     if (run != 0)
         return TOW_DESIGN_RUN_FAILED;
+    if (tow_design_write_point(&job->problem, &out->res->best, job->digits, &out->written) != 0)
+        return TOW_DESIGN_RUN_MEMORY;
     out->sensitivity_evals = tow_design_sensitivity_table(&job->problem, &out->res->best,
                                                           out->res->best_eval.objective, out->rows);
     if (out->sensitivity_evals < 0)
@@ -147,16 +151,24 @@ int tow_design_job_run(const tow_design_job *job, tow_design_outcome *out, tow_d
     pb.opponents = job->validate.entries;
     pb.opponent_count = job->validate.count;
     pb.variants = 0;
-    if (tow_design_evaluate(&pb, &out->res->best, &out->validation) != 0)
+    tow_design_point both[2] = {out->written.point, out->res->best};
+    tow_design_eval ev[2];
+    memset(ev, 0, sizeof ev);
+    if (tow_design_evaluate_batch(&pb, both, 2, ev) != 0)
         return TOW_DESIGN_RUN_MEMORY;
+    out->validation = ev[0];
+    out->validation_unrounded = ev[1];
     out->have_validation = 1;
     return 0;
 }
 
 void tow_design_outcome_free(tow_design_outcome *out)
 {
-    if (out->have_validation)
+    if (out->have_validation) {
         tow_design_eval_free(&out->validation);
+        tow_design_eval_free(&out->validation_unrounded);
+    }
+    tow_design_written_free(&out->written);
     if (out->res)
         tow_design_result_free(out->res);
     free(out->res);

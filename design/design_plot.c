@@ -3,8 +3,8 @@
  *
  * One pair of bars per variable: the objective change (mm) when it moves by
  * -5 % and +5 %. A move that is not possible (a bound, a broken rule, a zero
- * value) has no bar and is marked under the axis, so the active limits show
- * as missing bars on one side. */
+ * value) has no bar; a label where the bar would be says which, so it never
+ * reads as a change of zero. */
 #include "tow_design.h"
 #include "tow_plot.h"
 
@@ -39,6 +39,21 @@ static void sensitivity_body(FILE *f, const char *const *paths, const void *ctx)
           "set style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
           "set boxwidth 0.9\nset xtics rotate by -45 scale 0 font ',8'\nset key top right\n"
           "set datafile missing 'NaN'\nset xzeroaxis lt -1\n", f);
+    /* A move that cannot be played has no bar: say why where the bar would
+     * be (a clustered histogram puts the pair of variable i at i -+ 1/6). */
+    const tow_design_sensitivity *rows = r->outcome->rows;
+    for (int i = 0; i < r->job->space.var_count; i++)
+        for (int k = 0; k < 2; k++) {
+            static const char *word[] = {"", "zero", "bound", "illegal"};
+            if (rows[i].status[k] == TOW_SENS_LEGAL)
+                continue;
+            fprintf(f, "set label '%s' at first %.4f, graph 0.5 center rotate by 90 font ',8' "
+                       "tc rgb '%s'\n", word[rows[i].status[k]], i + (k ? 1.0 : -1.0) / 6.0,
+                    k ? "#a04a14" : "#2a4f86");
+        }
+    fputs("set label \"bound: the move leaves the rules' range;  illegal: it breaks a rule;  "
+          "zero: a relative move of 0 is 0\" at graph 0.01, graph -0.22 font ',8'\n"
+          "set bmargin 7\n", f);
     fputs("plot ", f);
     plot_quote(f, paths[0]);
     fputs(" using 3:xtic(2) title '-5 %' lc rgb '#3b6fb6', '' using 4 title '+5 %' "

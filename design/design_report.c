@@ -7,19 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Which bound variable i sits at, or NULL. */
-static const char *at_bound(const tow_design_space *s, const tow_design_point *p, int i)
-{
-    double w = s->hi[i] - s->lo[i];
-    if (w <= 0)
-        return "fixed";
-    if (p->v[i] - s->lo[i] <= TOW_DESIGN_ACTIVE_TOL * w)
-        return "min";
-    if (s->hi[i] - p->v[i] <= TOW_DESIGN_ACTIVE_TOL * w)
-        return "max";
-    return NULL;
-}
-
 static int active(const tow_design_space *s, const tow_design_point *p, int c)
 {
     return tow_design_constraint_value(s, p, c) >= -TOW_DESIGN_ACTIVE_TOL;
@@ -40,117 +27,176 @@ static void print_validation(FILE *f, const char *indent, const tow_design_repor
     const tow_design_eval *v = &r->outcome->validation;
     if (!r->outcome->have_validation)
         return;
-    fprintf(f, "%sValidation (never trained on): %d of %d won, worst pull %+.6f m, mean %+.6f m:\n",
-            indent, v->wins, v->opponent_count, v->nominal_worst_pull_m, v->mean_pull_m);
+    const tow_design_eval *u = &r->outcome->validation_unrounded;
+    fprintf(f, "%sValidation (never trained on): %d of %d won, worst pull %+.6f m, mean %+.6f m\n"
+               "%s(before rounding: %d won, worst %+.6f m, mean %+.6f m):\n",
+            indent, v->wins, v->opponent_count, v->nominal_worst_pull_m, v->mean_pull_m, indent,
+            u->wins, u->nominal_worst_pull_m, u->mean_pull_m);
     for (int i = 0; i < v->opponent_count; i++)
-        fprintf(f, "%s  %-28s %+.6f  %s\n", indent, r->job->validate.entries[i].id,
-                v->nominal_pull_m[i], v->won[i] ? "won" : "lost");
+        fprintf(f, "%s  %-28s %+.6f %+.6f  %s\n", indent, r->job->validate.entries[i].id,
+                v->nominal_pull_m[i], u->nominal_pull_m[i], v->won[i] ? "won" : "lost");
 }
 
-/* The pull against each training opponent (as written, then robust when
- * there are variants), then the validation field: as the entry's comment
- * shows them (comment = 1: indented, bare numbers) or the text report (m). */
+/* The pull against each training opponent: the written file's, then the
+ * unrounded answer's (both as written, no variants), then the validation
+ * field: as the entry's comment shows them (comment = 1: indented, bare
+ * numbers) or the text report (m). */
 static void print_pulls(FILE *f, const tow_design_report *r, int comment)
 {
-    const tow_design_eval *e = &r->outcome->res->best_eval;
+    const tow_design_written *w = &r->outcome->written;
+    const tow_design_eval *e = &w->eval, *u = &w->unrounded;
     const char *indent = comment ? "     " : "  ", *unit = comment ? "" : " m";
-    for (int i = 0; i < e->opponent_count; i++) {
-        fprintf(f, "%s%-28s %+.6f%s", indent, r->job->train.entries[i].id, e->nominal_pull_m[i],
-                unit);
-        if (r->job->problem.variants > 0)
-            fprintf(f, "%s%+.6f%s", comment ? " " : "  ", e->pull_m[i], unit);
-        fprintf(f, "  %s\n", e->won[i] ? "won" : "lost");
-    }
+    for (int i = 0; i < e->opponent_count; i++)
+        fprintf(f, "%s%-28s %+.6f%s%s%+.6f%s  %s\n", indent, r->job->train.entries[i].id,
+                e->nominal_pull_m[i], unit, comment ? " " : "  ", u->nominal_pull_m[i], unit,
+                e->won[i] ? "won" : "lost");
     if (r->outcome->have_validation) {
         fputc('\n', f);
         print_validation(f, comment ? "   " : "", r);
     }
 }
 
-/* The comment's opening: the file, the objective, the pull against each opponent. */
-static void comment_pulls(FILE *f, const tow_design_report *r, const char *file)
+/* The limit of the constraint on quantity q (is_max: its upper one), or NAN. */
+static double limit_of(const tow_design_space *sp, tow_design_quantity q, int is_max)
 {
-    const tow_design_problem *pb = &r->job->problem;
-    const tow_design_eval *e = &r->outcome->res->best_eval;
-    const tow_design_job_options *a = r->opt;
-    const char *obj = tow_design_objective_name(a->objective);
-    fprintf(f, "   %s - a tug-of-war entry designed by `tow design` (see docs/design.md).\n\n",
-            file);
-    fprintf(f, "   Objective (%s): %s pull toward this muscle's own side at t = 1 s over\n"
-               "   %d opponent%s = %+.6f; %d of %d matches won as written. Rules: %s.\n",
-            obj, !strcmp(obj, "worst") ? "the smallest" : !strcmp(obj, "mean") ? "the mean"
-                                                                              : "wins + scaled mean",
-            e->opponent_count, e->opponent_count == 1 ? "" : "s", e->objective, e->wins,
-            e->opponent_count, a->rules_path ? a->rules_path : "the shipped constraints/rules.txt");
-    if (pb->variants > 0)
-        fprintf(f, "   Robust: each pull is the smallest of the entry as written and %d copies\n"
-                   "   moved by the precision a student writes (as written alone: worst %+.6f).\n",
-                pb->variants, e->nominal_worst_pull_m);
-    fprintf(f, "\n   Against each opponent (pull toward this muscle's side at t = 1 s, m, as\n"
-               "   written%s; the engine mirrors matches exactly, so the same as muscle 1 or 2):\n",
-            pb->variants > 0 ? ", then the robust pull" : "");
-    print_pulls(f, r, 1);
+    for (int c = 0; c < sp->constraint_count; c++)
+        if (sp->constraints[c].quantity == q && sp->constraints[c].is_max == is_max)
+            return sp->constraints[c].limit;
+    return NAN;
 }
 
-/* The optimum: its constraints, the variables at a bound, derived values,
- * the excitation variables. */
-static void comment_optimum(FILE *f, const tow_design_report *r)
+/* What each choice of the written muscle does and why, in sentences. */
+static void comment_choices(FILE *f, const tow_design_report *r)
 {
     const tow_design_space *sp = &r->job->space;
-    const tow_design_point *p = &r->outcome->res->best;
-    fprintf(f, "\n   Constraints at the optimum (active: within %g %% of the limit):\n",
-            100 * TOW_DESIGN_ACTIVE_TOL);
-    for (int c = 0; c < sp->constraint_count; c++) {
-        const tow_design_constraint *k = &sp->constraints[c];
-        fprintf(f, "     %-20s %.9g %s (%s %g): %s, slack %.3g %%\n", k->name,
-                tow_design_quantity_value(sp, p, k->quantity), k->unit,
-                k->is_max ? "max" : "min", k->limit, active(sp, p, c) ? "ACTIVE" : "inactive",
-                -100 * tow_design_constraint_value(sp, p, c));
-    }
-    fprintf(f, "   Variables at a bound of the search box:\n");
-    int any = 0;
-    for (int i = 0; i < TOW_DV_ARCH_COUNT; i++) {
-        const char *b = at_bound(sp, p, i);
-        char name[32];
-        if (b) {
-            fprintf(f, "     %s = %.9g %s (%s)\n", tow_design_var_name(sp, i, name, sizeof name),
-                    p->v[i], tow_design_var_unit(sp, i), b);
-            any = 1;
+    const tow_design_written *w = &r->outcome->written;
+    const tow_design_point *p = &w->point;
+    double vol = tow_design_quantity_value(sp, p, TOW_DQ_VOLUME);
+    double pow_W = tow_design_quantity_value(sp, p, TOW_DQ_POWER);
+    double integral = tow_design_quantity_value(sp, p, TOW_DQ_EXCITATION_INTEGRAL);
+    double vol_max = limit_of(sp, TOW_DQ_VOLUME, 1), pow_max = limit_of(sp, TOW_DQ_POWER, 1);
+    double int_max = limit_of(sp, TOW_DQ_EXCITATION_INTEGRAL, 1);
+    double gap_lo = limit_of(sp, TOW_DQ_TAU_GAP, 0), gap_hi = limit_of(sp, TOW_DQ_TAU_GAP, 1);
+    fprintf(f, "   Every value is rounded to %d significant digits, as a person writes it,\n"
+               "   and the file was checked and played again as rounded%s.\n\n", w->digits,
+            w->directed ? " (rounded toward the\n   inside of the limits: to the nearest digit "
+                          "it broke one)" : "");
+    fprintf(f, "   max_force %.4g N and optimal_fiber_length %.4g m: the rules cap the\n"
+               "   volume F0 x l0 / sigma0 (%.4g cm^3 here, limit %.4g) and the power\n"
+               "   F0 x vmax x l0 (%.4g W here, limit %.4g). For a given volume, shorter\n"
+               "   fibers allow more force, and force is what moves the block%s.\n\n",
+            p->max_force_N, p->optimal_fiber_length_m, vol, vol_max, pow_W, pow_max,
+            p->optimal_fiber_length_m <= sp->lo[TOW_DV_FIBER_LENGTH] * (1 + 1e-9)
+                ? ": l0 is the\n   shortest the rules allow" : "");
+    double h = p->optimal_fiber_length_m * sin(p->pennation_deg * M_PI / 180.0);
+    double along = TOW_PATH_LENGTH_M - p->tendon_slack_length_m;
+    double fiber = sqrt(along * along + h * h), ratio = fiber / p->optimal_fiber_length_m;
+    fprintf(f, "   tendon_slack_length %.4g m: the path is %.4g m long at the start and the\n"
+               "   tendon carries no force yet, so the fiber starts at about %.4g m, %.3g\n"
+               "   times its optimal length, %s.\n\n", p->tendon_slack_length_m,
+            TOW_PATH_LENGTH_M, fiber, ratio,
+            ratio > 1.1 ? "longer than optimal: as it pulls the block in it shortens\n"
+                          "   toward the top of its force-length curve"
+            : ratio < 0.9 ? "shorter than optimal: every millimetre it shortens\n"
+                            "   costs force"
+                          : "near the top of its force-length curve, where it\n"
+                            "   is strongest");
+    if (p->pennation_deg == 0)
+        fprintf(f, "   pennation_angle 0 degrees: the fibers pull along the tendon; an angle\n"
+                   "   would only pass cos(alpha) of their force on.\n\n");
+    else
+        fprintf(f, "   pennation_angle %.4g degrees: the tendon gets cos(alpha) = %.4g of the\n"
+                   "   fiber force.\n\n", p->pennation_deg, cos(p->pennation_deg * M_PI / 180.0));
+    fprintf(f, "   timescale %.4g s: vmax = 1 / timescale = %.4g fiber lengths per second,\n"
+               "   how fast the fiber can shorten; under the power cap a faster fiber costs\n"
+               "   force.\n\n", p->timescale_s, p->vmax_per_s);
+    fprintf(f, "   activation_timeconstant %.4g s and deactivation_timeconstant %.4g s:\n"
+               "   activation rises 63 %% of the way to a new excitation in tau_act and falls\n"
+               "   in tau_deact. The rules keep tau_deact - tau_act within [%.4g, %.4g] ms\n"
+               "   (here %.4g ms): a fast rise costs a fast fall.\n\n", p->tau_act_s,
+            p->tau_deact_s, 1000 * gap_lo, 1000 * gap_hi,
+            1000 * tow_rules_tau_gap_s(p->tau_act_s, p->tau_deact_s));
+    /* the excitation: its pulses (rises), its levels, when it starts */
+    double first_on = NAN, lo = INFINITY, hi = -INFINITY;
+    int rises = 0;
+    for (int i = 0; i < p->point_count; i++) {
+        double before = i ? p->point_u[i - 1] : sp->level_min;
+        rises += p->point_u[i] > before;
+        if (p->point_u[i] > sp->level_min) {
+            if (isnan(first_on))
+                first_on = p->point_t_s[i];
+            lo = fmin(lo, p->point_u[i]);
+            hi = fmax(hi, p->point_u[i]);
         }
     }
-    if (!any)
-        fprintf(f, "     none\n");
-    fprintf(f, "   Derived: area %.6g cm^2, volume %.6g cm^3, power %.6g W, excitation\n"
-               "   integral %.6g s, %d excitation points.\n\n",
-            tow_rules_area_cm2(r->rules, p->max_force_N),
-            tow_design_quantity_value(sp, p, TOW_DQ_VOLUME),
-            tow_design_quantity_value(sp, p, TOW_DQ_POWER),
-            tow_design_quantity_value(sp, p, TOW_DQ_EXCITATION_INTEGRAL), p->point_count);
-    fprintf(f, "   Excitation variables (family %s, %d variables in all, scaled to [0, 1]\n"
-               "   for NLopt):", tow_design_family_name(sp->family), sp->var_count);
-    for (int i = TOW_DV_ARCH_COUNT; i < sp->var_count; i++) {
-        char name[32];
-        fprintf(f, "%s %s %.6g", (i - TOW_DV_ARCH_COUNT) % 4 == 0 ? "\n    " : "",
-                tow_design_var_name(sp, i, name, sizeof name), p->v[i]);
-    }
+    fprintf(f, "   The excitation has %d point%s", p->point_count, p->point_count == 1 ? "" : "s");
+    if (!isnan(first_on) && lo == hi && rises > 1)
+        fprintf(f, ": %d pulses of excitation %.4g from t = %.4g s,\n"
+                   "   %.4g between them. With tau_act shorter than tau_deact, activation\n"
+                   "   rises faster in a pulse than it falls after one, so pulses hold more\n"
+                   "   activation per second of the integral than a steady level would.\n",
+                rises, hi, first_on, sp->level_min);
+    else if (!isnan(first_on))
+        fprintf(f, ": %.4g until t = %.4g s, then levels from %.4g to %.4g.\n",
+                p->point_u[0], first_on, lo, hi);
+    else
+        fprintf(f, ": no excitation above %.4g.\n", sp->level_min);
+    fprintf(f, "   Its integral is %.4g s of the %.4g s the rules allow: the rules limit\n"
+               "   the total excitation, so the design chooses when to spend it.\n", integral,
+            int_max);
+    if (!w->within_tolerance)
+        fprintf(f, "   Rounding alone moved its score by more than 1 %% (%.4g mm): the\n"
+                   "   pulls below show it as written and before rounding.\n",
+                1000 * w->tolerance);
+    else if (p->point_count < w->points_searched)
+        fprintf(f, "   The search's answer had %d points; these %d keep its score within\n"
+                   "   %.4g mm (1 %%).\n", w->points_searched, p->point_count,
+                1000 * w->tolerance);
+    else if (w->points_searched > 8)
+        fprintf(f, "   Fewer points (merged steps, or slower pulses) were tried and each cost\n"
+                   "   more than 1 %% of its score (%.4g mm), so all %d are kept.\n",
+                1000 * w->tolerance, p->point_count);
 }
 
-/* How the search found it: stages, starts, seed and budget. */
+/* How well the written file does, against the training and held-out fields. */
+static void comment_results(FILE *f, const tow_design_report *r)
+{
+    const tow_design_written *w = &r->outcome->written;
+    const tow_design_eval *e = &w->eval, *u = &w->unrounded;
+    const tow_design_job_options *a = r->opt;
+    const char *obj = tow_design_objective_name(a->objective);
+    fprintf(f, "\n   How well it does. Its pull toward its own side at t = 1 s (m) against each\n"
+               "   training opponent, as written and then before rounding (the engine\n"
+               "   mirrors matches exactly, so the same as muscle 1 or 2):\n");
+    print_pulls(f, r, 1);
+    fprintf(f, "\n   Worst pull as written %+.4g mm (before rounding %+.4g mm); %d of %d won.\n",
+            1000 * e->nominal_worst_pull_m, 1000 * u->nominal_worst_pull_m, e->wins,
+            e->opponent_count);
+    if (r->job->problem.variants > 0)
+        fprintf(f, "   The search judged every candidate also as %d copies moved by the\n"
+                   "   precision a student writes, so that no knife edge wins (robust worst\n"
+                   "   %+.4g mm).\n", r->job->problem.variants,
+                1000 * r->outcome->res->best_eval.worst_pull_m);
+    fprintf(f, "   Objective: %s pull over the field.\n   Rules: %s.\n",
+            !strcmp(obj, "worst") ? "the smallest" : !strcmp(obj, "mean") ? "the mean"
+                                                                         : "wins, then the mean",
+            a->rules_path ? a->rules_path : "the shipped constraints/rules.txt");
+}
+
+/* How the search found it: stage, seed and budget. */
 static void comment_search(FILE *f, const tow_design_report *r, const char *file)
 {
     const tow_design_result *res = r->outcome->res;
-    fprintf(f, "\n   How it was found: %s.\n", res->found_by);
+    fprintf(f, "\n   How it was found: excitation family %s, %s.\n",
+            tow_design_family_name(r->job->space.family), res->found_by);
     if (res->global_ran)
         fprintf(f, "   Global stage: NLopt ISRES, %ld evaluations (code %d).\n", res->evals_global,
                 res->global_code);
-    fprintf(f, "   Starts (score as given -> best legal score of the local search from it):\n");
-    for (int i = 0; i < res->start_count; i++)
-        print_start_line(f, "     ", &res->starts[i]);
-    fprintf(f, "   Polish: %ld evaluations; %d epoch%s of at most %d evaluations.\n",
-            res->evals_polish, res->epochs, res->epochs == 1 ? "" : "s", TOW_DESIGN_EVALS_DEFAULT);
-    fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used.\n", r->opt->seed, r->opt->evals,
-            res->evals);
-    fprintf(f, "   Check it with: tow check %s\n", file);
+    if (r->job->search.start_count > 0)
+        fprintf(f, "   It also started from the given start (--start).\n");
+    fprintf(f, "   Seed %lu, budget %ld evaluations, %ld used; `tow design --json` lists\n"
+               "   every start. Check it with: tow check %s\n", r->opt->seed, r->opt->evals,
+            res->evals, file);
 }
 
 char *tow_design_report_comment(const tow_design_report *r)
@@ -162,8 +208,10 @@ char *tow_design_report_comment(const tow_design_report *r)
         return NULL;
     const char *base = strrchr(r->out, '/');
     const char *file = base ? base + 1 : r->out;
-    comment_pulls(f, r, file);
-    comment_optimum(f, r);
+    fprintf(f, "   %s - a tug-of-war entry designed by `tow design` (docs/design.md).\n\n",
+            file);
+    comment_choices(f, r);
+    comment_results(f, r);
     comment_search(f, r, file);
     if (fclose(f) != 0) {
         free(buf);
@@ -180,9 +228,19 @@ void tow_design_report_text(const tow_design_report *r, FILE *out)
     const tow_design_space *sp = pb->space;
     const tow_design_job_options *a = r->opt;
     double search_s = r->outcome->search_s;
+    const tow_design_written *w = &r->outcome->written;
     fprintf(out, "%s: legal (%s), objective %s = %+.6f, %d of %d won\n", r->out,
             r->check->valid ? "passes tow check" : "FAILS tow check",
-            tow_design_objective_name(a->objective), e->objective, e->wins, e->opponent_count);
+            tow_design_objective_name(a->objective), e->objective, w->eval.wins,
+            e->opponent_count);
+    fprintf(out, "as written: every value to %d significant digits, %d excitation step%s (the "
+                 "search's answer: %d points); worst pull %+.4g mm, before rounding %+.4g mm "
+                 "(%s)\n", w->digits, w->point.point_count, w->point.point_count == 1 ? "" : "s",
+            w->points_searched, 1000 * w->eval.nominal_worst_pull_m,
+            1000 * w->unrounded.nominal_worst_pull_m,
+            !w->within_tolerance ? "rounding alone cost more than 1 %"
+            : w->point.point_count < w->points_searched ? "fewer steps, within 1 %"
+                                                        : "fewer steps would cost more than 1 %");
     long matches = res->evals * tow_design_matches_per_eval(pb);
     fprintf(out, "search: %ld evaluations (%ld matches) in %.2f s = %.1f evaluations/s (%d "
                  "opponent%s x %d, %d thread%s); %s\n",
@@ -190,8 +248,8 @@ void tow_design_report_text(const tow_design_report *r, FILE *out)
             search_s > 0 ? (double)res->evals / search_s : 0.0, e->opponent_count,
             e->opponent_count == 1 ? "" : "s", 1 + pb->variants, a->threads,
             a->threads == 1 ? "" : "s", res->found_by);
-    fprintf(out, "\nagainst each opponent (pull toward own side at t = 1 s, as written%s):\n",
-            pb->variants > 0 ? "; robust" : "");
+    fprintf(out, "\nagainst each opponent (pull toward own side at t = 1 s: the file as written, "
+                 "then before rounding):\n");
     print_pulls(out, r, 0);
     fprintf(out, "\nstarts (as given -> after local search):\n");
     for (int i = 0; i < res->start_count; i++)
@@ -215,7 +273,7 @@ void tow_design_report_text(const tow_design_report *r, FILE *out)
     fprintf(out, "  %-12s %14s %14s %14s\n", "variable", "value", "-5%", "+5%");
     for (int i = 0; i < sp->var_count; i++) {
         const tow_design_sensitivity *row = &r->outcome->rows[i];
-        fprintf(out, "  %-12s %14.6g", row->name, row->value);
+        fprintf(out, "  %-12s %14.4g", row->name, row->value);
         for (int d = 0; d < 2; d++) {
             static const char *word[] = {"", "(zero)", "(bound)", "(illegal)"};
             if (row->status[d] == TOW_SENS_LEGAL)
@@ -226,9 +284,16 @@ void tow_design_report_text(const tow_design_report *r, FILE *out)
         fputc('\n', out);
     }
     for (int i = 0; i < sp->var_count; i++)
-        for (int d = 0; d < 2; d++)
-            if (r->outcome->rows[i].status[d] == TOW_SENS_ILLEGAL || r->outcome->rows[i].status[d] == TOW_SENS_BOUND)
-                fprintf(out, "  %s %s5 %%: %s\n", r->outcome->rows[i].name, d ? "+" : "-", r->outcome->rows[i].why[d]);
+        for (int d = 0; d < 2; d++) {
+            const tow_design_sensitivity *row = &r->outcome->rows[i];
+            if (row->status[d] != TOW_SENS_ILLEGAL && row->status[d] != TOW_SENS_BOUND)
+                continue;
+            /* the rule and its numbers, without the exact inputs in parentheses */
+            const char *why = row->why[d], *paren = strstr(why, " (");
+            fprintf(out, "  %s %s5 %%: %s %.*s\n", row->name, d ? "+" : "-",
+                    row->status[d] == TOW_SENS_BOUND ? "leaves the rules' range," : "breaks",
+                    paren ? (int)(paren - why) : (int)strlen(why), why);
+        }
     fprintf(out, "wrote %s%s%s%s\n", r->out, r->plot ? " and " : "",
             r->plot ? r->plot : "", r->plot ? ".png/.svg" : "");
 }
@@ -238,8 +303,10 @@ void tow_design_report_text(const tow_design_report *r, FILE *out)
 #define SET(o, k, v) tow_json_set(&b, (o), (k), (v))
 #define ADD(a, v) tow_json_append(&b, (a), (v))
 
+/* Per opponent: the written file's pull and win (e), the unrounded answer's
+ * pull (u), and the search's robust pull (robust, when variants ran). */
 static json_t *pulls_json(tow_json *bp, const tow_design_field *field, const tow_design_eval *e,
-                          int robust)
+                          const tow_design_eval *u, const tow_design_eval *search, int robust)
 {
     tow_json b = {0};
     json_t *opp = tow_json_array(&b);
@@ -247,8 +314,9 @@ static json_t *pulls_json(tow_json *bp, const tow_design_field *field, const tow
         json_t *x = ADD(opp, tow_json_object(&b));
         SET(x, "id", json_string(field->entries[i].id));
         SET(x, "pull_m", json_real(e->nominal_pull_m[i]));
-        if (robust)
-            SET(x, "robust_pull_m", json_real(e->pull_m[i]));
+        SET(x, "unrounded_pull_m", json_real(u->nominal_pull_m[i]));
+        if (robust && search)
+            SET(x, "robust_pull_m", json_real(search->pull_m[i]));
         SET(x, "won", json_boolean(e->won[i]));
     }
     bp->failed |= b.failed;
@@ -303,27 +371,41 @@ static void answer_json(tow_json *bp, json_t *o, const tow_design_report *r)
     SET(o, "legal", json_boolean(r->check->valid));
     SET(o, "objective", json_string(tow_design_objective_name(r->opt->objective)));
     SET(o, "objective_value", json_real(e->objective));
-    SET(o, "worst_pull_m", json_real(e->nominal_worst_pull_m));
+    const tow_design_written *w = &oc->written;
+    SET(o, "worst_pull_m", json_real(w->eval.nominal_worst_pull_m));
+    SET(o, "unrounded_worst_pull_m", json_real(w->unrounded.nominal_worst_pull_m));
     SET(o, "robust_worst_pull_m", json_real(e->worst_pull_m));
-    SET(o, "wins", json_integer(e->wins));
+    SET(o, "wins", json_integer(w->eval.wins));
+    json_t *wr = SET(o, "written", tow_json_object(&b));
+    SET(wr, "digits", json_integer(w->digits));
+    SET(wr, "directed", json_boolean(w->directed));
+    SET(wr, "excitation_points", json_integer(w->point.point_count));
+    SET(wr, "search_excitation_points", json_integer(w->points_searched));
+    SET(wr, "tolerance_m", json_real(w->tolerance));
+    SET(wr, "within_tolerance", json_boolean(w->within_tolerance));
     SET(o, "family", json_string(tow_design_family_name(sp->family)));
     SET(o, "variants", json_integer(r->job->problem.variants));
-    SET(o, "opponents", pulls_json(&b, &r->job->train, e, r->job->problem.variants > 0));
+    SET(o, "opponents", pulls_json(&b, &r->job->train, &w->eval, &w->unrounded, e,
+                                   r->job->problem.variants > 0));
     if (oc->have_validation) {
         json_t *v = SET(o, "validation", tow_json_object(&b));
         SET(v, "wins", json_integer(oc->validation.wins));
         SET(v, "count", json_integer(oc->validation.opponent_count));
         SET(v, "worst_pull_m", json_real(oc->validation.nominal_worst_pull_m));
         SET(v, "mean_pull_m", json_real(oc->validation.mean_pull_m));
-        SET(v, "opponents", pulls_json(&b, &r->job->validate, &oc->validation, 0));
+        SET(v, "unrounded_wins", json_integer(oc->validation_unrounded.wins));
+        SET(v, "unrounded_worst_pull_m", json_real(oc->validation_unrounded.nominal_worst_pull_m));
+        SET(v, "unrounded_mean_pull_m", json_real(oc->validation_unrounded.mean_pull_m));
+        SET(v, "opponents", pulls_json(&b, &r->job->validate, &oc->validation,
+                                       &oc->validation_unrounded, NULL, 0));
     }
     json_t *vars = SET(o, "variables", tow_json_object(&b));
     char name[32];
     for (int i = 0; i < sp->var_count; i++)
         SET(vars, tow_design_var_name(sp, i, name, sizeof name), json_real(p->v[i]));
     json_t *exc = SET(o, "excitation", tow_json_array(&b));
-    for (int i = 0; i < p->point_count; i++)
-        ADD(exc, json_pack("[f,f]", p->point_t_s[i], p->point_u[i]));
+    for (int i = 0; i < w->point.point_count; i++)
+        ADD(exc, json_pack("[f,f]", w->point.point_t_s[i], w->point.point_u[i]));
     json_t *act = SET(o, "active_constraints", tow_json_array(&b));
     for (int c = 0; c < sp->constraint_count; c++)
         if (active(sp, p, c))

@@ -421,7 +421,7 @@ typedef struct {
     double value;               /* its value at the optimum, in its unit */
     tow_design_sens_status status[2]; /* [0] for -5 %, [1] for +5 % */
     double delta[2];            /* objective change (moved - optimum) when legal */
-    char why[2][96];            /* when not legal: the rule or bound it breaks */
+    char why[2][256];           /* when not legal: the rule or bound it breaks */
 } tow_design_sensitivity;
 
 #define TOW_DESIGN_SENS_STEP 0.05  /* the relative move of the sensitivity table */
@@ -431,6 +431,39 @@ typedef struct {
  * Returns evaluations used, -1 on memory. */
 long tow_design_sensitivity_table(const tow_design_problem *pb, const tow_design_point *best,
                                   double best_objective, tow_design_sensitivity *rows);
+
+/* ---- The file as a person writes it (design_written.c) ---- */
+
+#define TOW_DESIGN_DIGITS_DEFAULT 4    /* significant digits of the written file */
+
+/* The answer of a search rounded to what a person writes and judged again
+ * as the tournament plays the file. */
+typedef struct {
+    int have;                   /* 1 when the fields below hold a result */
+    tow_design_point point;     /* what the file holds: every value rounded, the excitation
+                                   with as few steps as keep the margin */
+    int digits;                 /* significant digits used: the ones asked, more only when
+                                   every rounding at those broke a rule */
+    int directed;               /* 1: rounded toward the inside of the limits (nearest
+                                   broke one) */
+    int points_searched;        /* excitation points of the search's answer */
+    double tolerance;           /* how much worse the objective as written may be with
+                                   fewer points, m: 1 % of the unrounded answer's, at least
+                                   the tie band (TOW_MATCH_TIE_X_M) */
+    int within_tolerance;       /* 1: the written file's worst pull is within it */
+    tow_design_eval eval;       /* the written file against the training field, as written
+                                   (no variants) */
+    tow_design_eval unrounded;  /* the search's answer the same way, for comparison */
+} tow_design_written;
+
+/* Round best to digits significant digits (1..17), try its excitation with
+ * fewer steps, judge every candidate through the entry pipeline against
+ * pb's field without variants (one batch), and keep the fewest steps within
+ * the tolerance (else every step, rounded). 0, or -1 on memory (out freed). */
+int tow_design_write_point(const tow_design_problem *pb, const tow_design_point *best,
+                           int digits, tow_design_written *out);
+
+void tow_design_written_free(tow_design_written *w);
 
 /* ---- An opponent field (design_field.c, design_population.c) ---- */
 
@@ -584,6 +617,8 @@ typedef struct {
     const char *rules_path;     /* the rules file as given (NULL: the shipped one), for reports */
     const char *name;           /* the muscle's name (the name stem in the metagame) */
     int threads;                /* matches of one batch in parallel */
+    int digits;                 /* significant digits `tow design` writes (1..17;
+                                   TOW_DESIGN_DIGITS_DEFAULT) */
 } tow_design_job_options;
 
 /* Can name be a designed muscle's name? It becomes a keyword argument in
@@ -604,6 +639,7 @@ typedef struct {
     tow_design_field validate;  /* the validation field, finished (count 0: none) */
     tow_design_problem problem; /* the search's problem over train */
     tow_design_options search;  /* budget, seed, global share, starts */
+    int digits;                 /* significant digits of the written file */
 } tow_design_job;
 
 #define TOW_DESIGN_JOB_FAILED (-1)      /* diag says why */
@@ -632,8 +668,10 @@ typedef struct {
     tow_design_result *res;     /* the search's answer (owned) */
     tow_design_sensitivity rows[TOW_DESIGN_VARS_MAX]; /* space.var_count rows */
     long sensitivity_evals;     /* evaluations the table used */
-    tow_design_eval validation; /* the answer as written against job->validate */
-    int have_validation;        /* 1 when validation holds something */
+    tow_design_written written; /* the file: the answer rounded, fewer steps, judged again */
+    tow_design_eval validation; /* the written file against job->validate */
+    tow_design_eval validation_unrounded; /* the search's answer against it, for comparison */
+    int have_validation;        /* 1 when the two validations hold something */
     double search_s;            /* wall time of the search, s (reports only, never a file) */
 } tow_design_outcome;
 
@@ -641,7 +679,8 @@ typedef struct {
 #define TOW_DESIGN_RUN_MEMORY (-2)  /* out of memory */
 
 /* Run the job's search (job->search, with its starts and progress), then the
- * sensitivity table and the validation. 0 or a code above; free the outcome
+ * written file (tow_design_write_point at job->digits), the sensitivity
+ * table and the validation of both. 0 or a code above; free the outcome
  * in every case. */
 int tow_design_job_run(const tow_design_job *job, tow_design_outcome *out, tow_diag_list *diag);
 void tow_design_outcome_free(tow_design_outcome *out);
