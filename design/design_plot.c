@@ -31,10 +31,11 @@ static int sensitivity_data(FILE *const *out, const void *ctx)
 static void sensitivity_body(FILE *f, const char *const *paths, const void *ctx)
 {
     const tow_design_report *r = ctx;
-    fprintf(f, "set title 'sensitivity of the %s objective (%s, %d opponents): change when one "
+    int n = r->outcome->res->best_eval.opponent_count;
+    fprintf(f, "set title 'sensitivity of the %s objective (%s, %d opponent%s): change when one "
                "variable moves by 5 %%'\n",
             tow_design_objective_name(r->opt->objective),
-            tow_design_family_name(r->job->space.family), r->outcome->res->best_eval.opponent_count);
+            tow_design_family_name(r->job->space.family), n, n == 1 ? "" : "s");
     fputs("set grid ytics\nset ylabel 'objective change (mm)'\nset style data histograms\n"
           "set style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
           "set boxwidth 0.9\nset xtics rotate by -45 scale 0 font ',8'\nset key top right\n"

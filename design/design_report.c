@@ -268,8 +268,9 @@ void tow_design_report_text(const tow_design_report *r, FILE *out)
             any = 1;
         }
     fprintf(out, "%s\n", any ? "" : " none");
-    fprintf(out, "\nsensitivity: objective change when one variable moves -5 %% / +5 %% "
-                 "(%ld evaluations)\n", r->outcome->sensitivity_evals);
+    fprintf(out, "\nsensitivity of the search's answer (before rounding): objective change when "
+                 "one variable moves -5 %% / +5 %% (%ld evaluations)\n",
+            r->outcome->sensitivity_evals);
     fprintf(out, "  %-12s %14s %14s %14s\n", "variable", "value", "-5%", "+5%");
     for (int i = 0; i < sp->var_count; i++) {
         const tow_design_sensitivity *row = &r->outcome->rows[i];

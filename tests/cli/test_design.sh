@@ -3,7 +3,7 @@
 # what the file says, a start that breaks the rules is repaired, and wrong
 # calls fail with a message. Small budgets against the house muscle only.
 . "$(dirname "$0")/lib.sh"
-plan 33
+plan 45
 cd "$ROOT" || exit 1
 H=constraints/house.msl
 
@@ -84,4 +84,57 @@ if command -v gnuplot > /dev/null; then
   [ -s "$TMP/sens.png" ] && [ -s "$TMP/sens.svg" ] && ok "plot files written" || not_ok "plot files written"
 else
   skip_missing gnuplot 2 "sensitivity plot, plot files written"
+fi
+
+# ---- issue 23 item 5: a design a student can defend ----
+"$TOW" design --evals 40 --against "$H" --out "$TMP/r.msl" --json --quiet > "$TMP/r.json" 2>/dev/null
+# Every number outside the comment has at most 4 significant digits.
+sig_ok() { python3 - "$1" "$2" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read(); most = int(sys.argv[2])
+body = re.sub(r'/\*.*?\*/', ' ', text, flags=re.S)
+nums = re.findall(r'(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?', body)
+assert nums, "no numbers"
+def sig(n):
+    m = re.sub(r'[eE].*', '', n).lstrip('+-').replace('.', '').lstrip('0')
+    return len(m.rstrip('0')) if '.' not in n else len(m)
+bad = [n for n in nums if sig(n) > most]
+assert not bad, bad
+PY
+}
+sig_ok "$TMP/r.msl" 4 && ok "every value written with at most 4 significant digits" || not_ok "every value written with at most 4 significant digits"
+check "the rounded file passes tow check" "$TOW" check "$TMP/r.msl"
+check "json: the written file's worst pull is its smallest pull, beside the unrounded one" python3 -c "
+import json,sys; d=json.load(open(sys.argv[1])); o=d['opponents']; w=d['written']
+assert d['worst_pull_m'] == min(x['pull_m'] for x in o)
+assert d['unrounded_worst_pull_m'] == min(x['unrounded_pull_m'] for x in o)
+assert w['digits'] >= 4 and 1 <= w['excitation_points'] <= w['search_excitation_points']
+assert len(d['excitation']) == w['excitation_points']
+# fewer points only within the tolerance: 1 % of the unrounded score, at least the 1e-6 m tie band
+assert w['tolerance_m'] >= max(0.01 * abs(d['unrounded_worst_pull_m']), 1e-6) * (1 - 1e-12)
+if w['within_tolerance']:
+    assert d['worst_pull_m'] >= d['unrounded_worst_pull_m'] - w['tolerance_m']" "$TMP/r.json"
+points=$(sed -n '/^beginexcitation/,/^endexcitation/p' "$TMP/r.msl" | grep -c '^(')
+want=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['written']['excitation_points'])" "$TMP/r.json")
+[ "$points" -eq "$want" ] && ok "the file holds the excitation points the report says ($points)" || not_ok "file has $points points, report says $want"
+# The comment: sentences a student reads, no line past 80 columns, not a machine dump.
+awk '/^\/\*/{c=1} c{print} /\*\//{exit}' "$TMP/r.msl" > "$TMP/r.comment"
+lines=$(wc -l < "$TMP/r.comment"); long=$(awk 'length > 80' "$TMP/r.comment" | wc -l)
+[ "$lines" -le 60 ] && [ "$long" -eq 0 ] && ok "comment: $lines lines, none past 80 columns" || not_ok "comment: $lines lines, $long past 80 columns"
+check_grep "comment says why l0 and F0 (the volume cap)" "shorter\$|shorter fibers allow more force" "$TMP/r.comment"
+check_grep "comment says the rounding and that the file was judged again" "rounded to 4 significant digits" "$TMP/r.comment"
+# The terminal: every note whole and at 4 digits (no 17-digit inputs).
+"$TOW" design --evals 40 --against "$H" --out "$TMP/r2.msl" --quiet > "$TMP/r2.txt" 2>&1
+grep -E '^  [A-Za-z0-9_]+ [-+]5 %: ' "$TMP/r2.txt" > "$TMP/notes.txt"
+if [ -s "$TMP/notes.txt" ] && ! grep -Eq '[0-9]\.?[0-9]{6,}' "$TMP/notes.txt" && ! grep -q '(' "$TMP/notes.txt"; then
+  ok "sensitivity notes whole, at 4 digits"; else not_ok "sensitivity notes: $(head -3 "$TMP/notes.txt")"; fi
+check_grep "terminal shows the margin as written beside the unrounded one" "^as written: every value to 4 significant digits, .* worst pull [-+][0-9.e-]+ mm, before rounding [-+][0-9.e-]+ mm" "$TMP/r2.txt"
+"$TOW" design --evals 40 --against "$H" --out "$TMP/r6.msl" --digits 6 --quiet > /dev/null 2>&1
+sig_ok "$TMP/r6.msl" 6 && ok "--digits 6: at most 6 significant digits" || not_ok "--digits 6: at most 6 significant digits"
+check_exit "--digits 0 exits 2" 2 "$TOW" design --digits 0 --against "$H" --out "$TMP/x.msl"
+if command -v gnuplot > /dev/null; then
+  "$TOW" design --evals 30 --against "$H" --out "$TMP/p2.msl" --plot "$TMP/sens2" --quiet > /dev/null 2>&1
+  check_grep "sens plot labels a move that cannot be played (bound or illegal)" '>(bound|illegal)<' "$TMP/sens2.svg"
+else
+  skip_missing gnuplot 1 "sens plot labels a move that cannot be played"
 fi
