@@ -92,21 +92,21 @@ static void comment_choices(FILE *f, const tow_design_report *r)
     double along = TOW_PATH_LENGTH_M - p->tendon_slack_length_m;
     double fiber = sqrt(along * along + h * h), ratio = fiber / p->optimal_fiber_length_m;
     fprintf(f, "   tendon_slack_length %.4g m: the path is %.4g m long at the start and the\n"
-               "   tendon carries no force yet, so the fiber starts at about %.4g m, %.3g\n"
-               "   times its optimal length, %s.\n\n", p->tendon_slack_length_m,
+               "   tendon carries no force yet, so the fiber starts at about %.4g m,\n"
+               "   %.3g times its optimal length.\n   %s.\n\n", p->tendon_slack_length_m,
             TOW_PATH_LENGTH_M, fiber, ratio,
-            ratio > 1.1 ? "longer than optimal: as it pulls the block in it shortens\n"
-                          "   toward the top of its force-length curve"
-            : ratio < 0.9 ? "shorter than optimal: every millimetre it shortens\n"
-                            "   costs force"
-                          : "near the top of its force-length curve, where it\n"
-                            "   is strongest");
+            ratio > 1.1 ? "Longer than optimal: as it pulls the block in, it shortens toward\n"
+                          "   the top of its force-length curve"
+            : ratio < 0.9 ? "Shorter than optimal: every millimetre it shortens costs force"
+                          : "That is near the top of its force-length curve, where it is\n"
+                            "   strongest");
     if (p->pennation_deg == 0)
         fprintf(f, "   pennation_angle 0 degrees: the fibers pull along the tendon; an angle\n"
                    "   would only pass cos(alpha) of their force on.\n\n");
     else
-        fprintf(f, "   pennation_angle %.4g degrees: the tendon gets cos(alpha) = %.4g of the\n"
-                   "   fiber force.\n\n", p->pennation_deg, cos(p->pennation_deg * M_PI / 180.0));
+        fprintf(f, "   pennation_angle %.4g degrees: the tendon gets cos(alpha) = %.4f of\n"
+                   "   the fiber force.\n\n", p->pennation_deg,
+                cos(p->pennation_deg * M_PI / 180.0));
     fprintf(f, "   timescale %.4g s: vmax = 1 / timescale = %.4g fiber lengths per second,\n"
                "   how fast the fiber can shorten; under the power cap a faster fiber costs\n"
                "   force.\n\n", p->timescale_s, p->vmax_per_s);
@@ -129,18 +129,19 @@ static void comment_choices(FILE *f, const tow_design_report *r)
             hi = fmax(hi, p->point_u[i]);
         }
     }
-    fprintf(f, "   The excitation has %d point%s", p->point_count, p->point_count == 1 ? "" : "s");
+    fprintf(f, "   The excitation has %d point%s:\n", p->point_count,
+            p->point_count == 1 ? "" : "s");
     if (!isnan(first_on) && lo == hi && rises > 1)
-        fprintf(f, ": %d pulses of excitation %.4g from t = %.4g s,\n"
-                   "   %.4g between them. With tau_act shorter than tau_deact, activation\n"
-                   "   rises faster in a pulse than it falls after one, so pulses hold more\n"
-                   "   activation per second of the integral than a steady level would.\n",
+        fprintf(f, "   %d pulses of excitation %.4g from t = %.4g s, %.4g between them.\n"
+                   "   With tau_act shorter than tau_deact, activation rises faster in a\n"
+                   "   pulse than it falls after one, so pulses hold more activation per\n"
+                   "   second of the integral than a steady level would.\n",
                 rises, hi, first_on, sp->level_min);
     else if (!isnan(first_on))
-        fprintf(f, ": %.4g until t = %.4g s, then levels from %.4g to %.4g.\n",
+        fprintf(f, "   %.4g until t = %.4g s, then levels from %.4g to %.4g.\n",
                 p->point_u[0], first_on, lo, hi);
     else
-        fprintf(f, ": no excitation above %.4g.\n", sp->level_min);
+        fprintf(f, "   no excitation above %.4g.\n", sp->level_min);
     fprintf(f, "   Its integral is %.4g s of the %.4g s the rules allow: the rules limit\n"
                "   the total excitation, so the design chooses when to spend it.\n", integral,
             int_max);
@@ -169,7 +170,8 @@ static void comment_results(FILE *f, const tow_design_report *r)
                "   training opponent, as written and then before rounding (the engine\n"
                "   mirrors matches exactly, so the same as muscle 1 or 2):\n");
     print_pulls(f, r, 1);
-    fprintf(f, "\n   Worst pull as written %+.4g mm (before rounding %+.4g mm); %d of %d won.\n",
+    fprintf(f, "\n   Worst pull as written %+.4g mm, before rounding %+.4g mm;\n"
+               "   %d of %d won.\n",
             1000 * e->nominal_worst_pull_m, 1000 * u->nominal_worst_pull_m, e->wins,
             e->opponent_count);
     if (r->job->problem.variants > 0)
@@ -183,12 +185,35 @@ static void comment_results(FILE *f, const tow_design_report *r)
             a->rules_path ? a->rules_path : "the shipped constraints/rules.txt");
 }
 
+/* text as lines of at most 77 columns after indent, broken at spaces. */
+static void print_wrapped(FILE *f, const char *indent, const char *text)
+{
+    const char *p = text;
+    while (*p) {
+        size_t n = strlen(p);
+        if (n > 74) {
+            n = 74;
+            while (n > 0 && p[n] != ' ')
+                n--;
+            if (n == 0)
+                n = strcspn(p, " ");
+        }
+        fprintf(f, "%s%.*s\n", indent, (int)n, p);
+        p += n;
+        while (*p == ' ')
+            p++;
+    }
+}
+
 /* How the search found it: stage, seed and budget. */
 static void comment_search(FILE *f, const tow_design_report *r, const char *file)
 {
     const tow_design_result *res = r->outcome->res;
-    fprintf(f, "\n   How it was found: excitation family %s, %s.\n",
-            tow_design_family_name(r->job->space.family), res->found_by);
+    char how[256];
+    snprintf(how, sizeof how, "How it was found: excitation family %s, %s.",
+             tow_design_family_name(r->job->space.family), res->found_by);
+    fputc('\n', f);
+    print_wrapped(f, "   ", how);
     if (res->global_ran)
         fprintf(f, "   Global stage: NLopt ISRES, %ld evaluations (code %d).\n", res->evals_global,
                 res->global_code);

@@ -171,7 +171,7 @@ check_exit "--help" 0 "$TOW" tournament --help
 check_exit "league --help" 0 "$TOW" league --help
 check_exit "unknown option" 2 "$TOW" tournament "$D" --bogus
 check_exit "bad seeding" 2 "$TOW" tournament "$D" --seeding best
-check_exit "missing folder" 1 "$TOW" tournament "$TMP/nonexistent" --out "$TMP/o3"
+check_exit "missing folder exits 2, as every unreadable input (issue 23)" 2 "$TOW" tournament "$TMP/nonexistent" --out "$TMP/o3"
 "$TOW" tournament "$D" --out "$TMP/o4" --seeding random:7 --no-motion > /dev/null 2>&1 \
   && [ -z "$(ls "$TMP/o4/matches")" ] && ok "--seeding random, --no-motion writes no .mot" \
   || not_ok "--seeding random, --no-motion writes no .mot"
