@@ -769,7 +769,10 @@ static int add_misspelling(parser *p, int kw, const char *muscle, const char *me
 static int unknown_keyword(parser *p, int kw, const tow_msl_muscle *m)
 {
     const char *s = p->toks[kw].s;
-    const char *meant = strncmp(s, "//", 2) ? nearest_muscle_keyword(p, s) : NULL;
+    /* Past the warnings shown nothing more is said, so nothing is guessed:
+     * a file of a million unknown words costs no million searches. */
+    const char *meant = strncmp(s, "//", 2) && p->warnings < PARSE_MAX_WARNINGS
+                        ? nearest_muscle_keyword(p, s) : NULL;
     char hint[200];
     unknown_hint(s, meant, hint, sizeof hint);
     warn_at(p, loc_of(p, kw), "unknown keyword '%s' in muscle '%s'%s: the rest of the line "
@@ -1105,10 +1108,10 @@ static int read_top_level(parser *p)
                 "beginligament",
             };
             tow_suggestion sg;
-            tow_suggest_init(&sg, s);
-            for (size_t i = 0; i < sizeof top / sizeof top[0]; i++)
+            tow_suggest_init(&sg, p->warnings < PARSE_MAX_WARNINGS ? s : NULL);
+            for (size_t i = 0; sg.word && i < sizeof top / sizeof top[0]; i++)
                 tow_suggest_consider(&sg, top[i]);
-            for (int i = 0; i < FUNCTION_BLOCKS; i++)
+            for (int i = 0; sg.word && i < FUNCTION_BLOCKS; i++)
                 tow_suggest_consider(&sg, function_blocks[i].begin);
             char hint[200];
             unknown_hint(s, strncmp(s, "//", 2) ? sg.best : NULL, hint, sizeof hint);
