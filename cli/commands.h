@@ -21,5 +21,7 @@ int cmd_metagame(int argc, char **argv);    /* cli/cmd_metagame.c */
 int cmd_serve(int argc, char **argv);       /* cli/cmd_serve.c */
 int cmd_roster(int argc, char **argv);      /* cli/cmd_roster.c */
 int cmd_report(int argc, char **argv);      /* cli/cmd_report.c */
+int cmd_edit(int argc, char **argv);        /* cli/cmd_edit.c */
+int cmd_export_osim(int argc, char **argv); /* cli/cmd_export_osim.c */
 
 #endif

@@ -14,8 +14,8 @@ static const char *const per_muscle[] = {"excitation", "activation", "activation
 #define PER_MUSCLE 5
 
 /* Column prefixes: the muscle names, with _left/_right when they are equal. */
-static void column_prefixes(const char *n1, const char *n2, char p1[TOW_NAME_MAX + 8],
-                            char p2[TOW_NAME_MAX + 8])
+void tow_mot_column_prefixes(const char *n1, const char *n2, char p1[TOW_NAME_MAX + 8],
+                             char p2[TOW_NAME_MAX + 8])
 {
     int same = n1 && n2 && strcmp(n1, n2) == 0;
     if (n1) snprintf(p1, TOW_NAME_MAX + 8, same ? "%s_left" : "%s", n1);
@@ -27,7 +27,7 @@ char *tow_mot_text(const char *title, const tow_trajectory *tr, const char *name
 {
     tow_strbuf b = {0};
     char p1[TOW_NAME_MAX + 8] = "", p2[TOW_NAME_MAX + 8] = "";
-    column_prefixes(name1, name2, p1, p2);
+    tow_mot_column_prefixes(name1, name2, p1, p2);
     int ncol = 3 + (name1 ? PER_MUSCLE : 0) + (name2 ? PER_MUSCLE : 0);
     tow_strbuf_printf(&b, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\n",
                       title && *title ? title : "tug_of_war", tr->count, ncol);

@@ -117,6 +117,21 @@ void tow_sim_result_free(tow_sim_result *r);
 
 /* A trajectory as .mot text (caller frees; NULL when out of memory), with
  * the columns below. */
+/* The muscles' names as the columns of a .mot file begin (NAME_activation):
+ * the names, with _left and _right when both are equal. Either may be NULL
+ * (then its prefix is left alone). */
+void tow_mot_column_prefixes(const char *n1, const char *n2, char p1[TOW_NAME_MAX + 8],
+                             char p2[TOW_NAME_MAX + 8]);
+
+/* The tug of war as an OpenSim 4 model (osim.c): ground with the two
+ * supports 0.7 m apart, the 20 kg block on a SliderJoint whose coordinate
+ * is `x` (the .mot files' column), left (muscle 1) and right (muscle 2)
+ * as Schutte1993Muscle_Deprecated named as the .mot columns name them
+ * (tow_mot_column_prefixes), with their parameters, curves and the path
+ * points the engine gives them. right may be NULL (one muscle). Caller
+ * frees; NULL when out of memory. */
+char *tow_osim_text(const tow_muscle *left, const tow_muscle *right);
+
 char *tow_mot_text(const char *title, const tow_trajectory *traj, const char *name1,
                    const char *name2);
 

@@ -98,6 +98,61 @@ int tow_entry_load_alone(const char *spec, const char *name, const tow_entry_opt
  * memory runs out. (msl_write.c) */
 char *tow_entry_muscle_text(const tow_msl_file *f, int k, const char *comment);
 
+/* ---- New values of an entry's design variables (msl_edit.c) ---- */
+
+/* The design variables the live editor (`tow edit`) moves, by their .msl
+ * keywords, in the file's units. */
+typedef enum {
+    TOW_EDIT_MAX_FORCE = 0,             /* max_force, N */
+    TOW_EDIT_OPTIMAL_FIBER_LENGTH,      /* optimal_fiber_length, m */
+    TOW_EDIT_TENDON_SLACK_LENGTH,       /* tendon_slack_length, m */
+    TOW_EDIT_PENNATION_ANGLE,           /* pennation_angle, degrees */
+    TOW_EDIT_TIMESCALE,                 /* timescale = 1/vmax, s */
+    TOW_EDIT_TAU_ACT,                   /* activation_timeconstant, s */
+    TOW_EDIT_TAU_DEACT,                 /* deactivation_timeconstant, s */
+    TOW_EDIT_VAR_COUNT
+} tow_edit_var;
+
+#define TOW_EDIT_MAX_POINTS 100000      /* most excitation points an edit may carry (the
+                                           rules' excitation_points judges the rest) */
+
+/* What to change: each variable with has[v], and the excitation. */
+typedef struct {
+    int has[TOW_EDIT_VAR_COUNT];        /* 1: set variable v to value[v] */
+    double value[TOW_EDIT_VAR_COUNT];   /* the new values, in the file's units (above) */
+    int has_excitation;                 /* 1: the excitation becomes the points below */
+    tow_exc_format format;              /* its interpolation (excitation_format) */
+    int exc_count;                      /* its points */
+    double *exc_t_s;                    /* their times, s (owned) */
+    double *exc_u;                      /* their values, 0..1 (owned) */
+} tow_entry_edits;
+
+/* The .msl keyword of v ("max_force"). */
+const char *tow_edit_var_keyword(tow_edit_var v);
+/* The excitation_format word of f ("step_function", "linear", "natural_cubic"). */
+const char *tow_edit_format_keyword(tow_exc_format f);
+/* Parse a format word (also "step", "spline", "spline_fit"). 0 or -1. */
+int tow_edit_format_parse(const char *word, tow_exc_format *out);
+
+/* The edits from JSON: {"max_force": 400, ..., "excitation": {"format":
+ * "linear", "points": [[t, u], ...]}}, every number finite. 0, or -1 with
+ * what is wrong in err (then *ed is empty). */
+int tow_entry_edits_from_json(const char *json, size_t len, tow_entry_edits *ed, char *err,
+                              size_t err_size);
+void tow_entry_edits_free(tow_entry_edits *ed);
+
+/* text (a file of one muscle, name for messages) with the edits applied,
+ * keeping every line whose value did not change as it was written: a
+ * changed value is replaced on its own line (its comment kept), a value
+ * the muscle does not set itself is added before endmuscle, a changed
+ * excitation replaces its beginexcitation..endexcitation block (and the
+ * word of its excitation_format line). Numbers are written exactly
+ * (tow_format_exact). *out allocated (caller frees). 0, or -1 with the
+ * reasons in diag (the text does not parse, several muscles, a value set
+ * in a way that cannot be rewritten). */
+int tow_entry_edit_text(const char *name, const char *text, long length,
+                        const tow_entry_edits *ed, char **out, tow_diag_list *diag);
+
 /* Move the built model out of the entry (the caller owns it then). 0, or -1
  * when the entry was not built. */
 int tow_entry_take_model(tow_entry *e, tow_muscle *model);

@@ -206,4 +206,14 @@ int tow_competition_run(const tow_competition_options *opt, tow_competition_resu
 
 void tow_competition_result_free(tow_competition_result *r);
 
+/* What the live editor is told after a change (try_json.c): `tow check
+ * --json`'s object for the entry plus "text" (edited_text, when not NULL:
+ * the file as the edits left it), "design" (every variable with value,
+ * unit, line, slider_min/max, legal_min/max), "excitation" (format, line,
+ * points) and "matches" (opponent, x1_m, x1_mm, pull_m, winner, won,
+ * tiebreak, certain, ok; the first with its "trajectory" {t, x, a, l, f}
+ * and both "entries" as the match viewer reads them). An illegal entry has
+ * "matches": [] (and "design": [] when it does not even build). Caller frees; NULL when out of memory. */
+char *tow_try_json(const tow_try *t, const char *edited_text);
+
 #endif

@@ -330,4 +330,26 @@ enum MHD_Result tow_route_request(void *cls, struct MHD_Connection *c, const cha
 void tow_route_completed(void *cls, struct MHD_Connection *c, void **con_cls,
                          enum MHD_RequestTerminationCode toe);
 
+/* ---- The live editor's answer (try.c; `tow edit` in edit.c, /api/try) ---------------- */
+
+/* One /api/try request, its fields read. */
+typedef struct {
+    const tow_rules *rules;             /* judge by these */
+    const tow_bracket_entry *opponents; /* whom to play, the house muscle first */
+    int opponent_count;                 /* their number */
+    int threads;                        /* worker threads for the batch */
+    const char *name;                   /* the entry's name in messages */
+    const char *text;                   /* the field `file`: the entry's bytes */
+    size_t len;                         /* their number */
+    const char *set;                    /* the field `set`: design variables as JSON, or NULL */
+    size_t set_len;                     /* its bytes */
+    int opponent;                       /* the field `opponent`: whose match comes first */
+} tow_try_request;
+
+/* The answer's JSON (tow_try_json; caller frees) with *status 200, or NULL
+ * with *status (400: `set` is not valid; 500: memory) and the message in
+ * err. An edit the text cannot take (it does not read) is no error: the
+ * text is judged as it is, and tow check's messages say why. */
+char *tow_try_answer(const tow_try_request *q, unsigned *status, char *err, size_t err_size);
+
 #endif

@@ -125,4 +125,27 @@ int tow_deadline_parse(const char *text, time_t *out, char *err, size_t err_size
 /* t as ISO-8601 UTC, "2025-05-01T15:00:00Z" (buf of at least 21 bytes). */
 void tow_deadline_format(time_t t, char *buf, size_t size);
 
+/* ---- `tow edit ENTRY.msl`: the live editor on this machine (edit.c) ---- */
+
+typedef struct {
+    const char *entry_path;             /* the .msl file edited (saved back with a backup) */
+    const char *against;                /* opponents after the house muscle: a folder of
+                                           entries or one file; NULL: the house muscle alone */
+    const char *rules_path;             /* rules file; NULL: the shipped constraints/rules.txt */
+    const char *house_path;             /* house muscle; NULL: the shipped constraints/house.msl */
+    int port;                           /* TCP port on 127.0.0.1; 0: any free port (printed) */
+    int threads;                        /* matches in parallel per try (>= 1) */
+    long max_body_bytes;                /* request body limit, bytes */
+    FILE *log;                          /* messages (stderr) */
+    FILE *out;                          /* where "editor at URL" goes (stdout, flushed) */
+} tow_edit_options;
+
+/* The defaults: any free port, one thread, the server's body limit. */
+void tow_edit_default_options(tow_edit_options *o);
+
+/* Load rules, house muscle and opponents, listen on 127.0.0.1 (only), print
+ * "editor at http://127.0.0.1:PORT/" on o->out and serve until SIGTERM or
+ * SIGINT: 0. 1 when it cannot start (said on o->log). */
+int tow_edit_run(const tow_edit_options *o);
+
 #endif

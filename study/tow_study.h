@@ -130,4 +130,90 @@ void tow_study_thin(tow_study *s);
 void tow_study_free(tow_study *s);
 void tow_study_free_all(tow_study *s, int n);
 
+/* ---- One edited entry tried at once (try.c): the live editor ---- */
+
+/* One design variable as the editor shows it. */
+typedef struct {
+    tow_edit_var var;               /* which (its keyword: tow_edit_var_keyword) */
+    double value;                   /* its value as the file writes it, in the file's unit
+                                       (tow_try_var_unit); the model's when the file leaves
+                                       it out */
+    int in_file;                    /* 1: the muscle sets it itself (line below) */
+    int line;                       /* its line in the file (0 when not in the file) */
+    double slider_lo, slider_hi;    /* where a slider goes: the legal interval with half its
+                                       width to spare each side, within a fixed search box
+                                       (the box alone when no value is legal); widened to
+                                       hold value. No rule: only where to look */
+    int has_legal;                  /* 1: some value in the slider's range keeps every rule
+                                       on the model's numbers with the others held */
+    double legal_lo, legal_hi;      /* that interval (the one holding value, if legal) */
+} tow_try_var;
+
+/* The unit of a variable as the file writes it: "N", "m", "deg", "s". */
+const char *tow_try_var_unit(tow_edit_var v);
+
+/* What trying an entry found. */
+typedef struct {
+    int have_entry;                 /* 1: entry below holds the verdict */
+    tow_entry entry;                /* the verdict, exactly `tow check`'s (owned) */
+    int have_unruled;               /* 1: unruled below was loaded (entry was not built) */
+    tow_entry unruled;              /* the same text built without rules, for the sliders of
+                                       an illegal entry (owned) */
+    int var_count;                  /* design variables below (0 when the text does not
+                                       build even without rules) */
+    tow_try_var vars[TOW_EDIT_VAR_COUNT];
+    tow_exc_format exc_format;      /* the excitation as the file writes it: its format */
+    int exc_line;                   /* its beginexcitation line (0: none) */
+    int exc_count;                  /* its points */
+    double *exc_t_s, *exc_u;        /* times (s) and values (owned) */
+    int have_shape;                 /* 1: shape holds the entry's curves as drawn */
+    tow_study_shape shape;          /* (owned) */
+    tow_bracket_entry self;         /* the entry as the left entrant (id "you") */
+    int match_count;                /* matches played: every opponent, when legal */
+    tow_study_match *matches;       /* the chosen opponent's first (with its trajectory,
+                                       thinned to TOW_STUDY_PAGE_SAMPLE_S, and its shape),
+                                       then the others in the opponents' order (owned) */
+} tow_try;
+
+/* How to try. */
+typedef struct {
+    const tow_rules *rules;         /* judge by these (required for the legal intervals) */
+    const tow_bracket_entry *opponents; /* whom to meet, the house muscle first by custom */
+    int opponent_count;             /* their number */
+    int trajectory_of;              /* the opponent whose match is kept with its trajectory
+                                       and comes first (an index; out of range: 0) */
+    int threads;                    /* worker threads for the batch (>= 1) */
+} tow_try_options;
+
+/* Judge text as `tow check` does (name for messages; no #include) and,
+ * when legal, play every opponent through the match seam (one batch, the
+ * entry on the left), finding each design variable's legal interval.
+ * Never stores anything. Always fills out (tow_try_free). 0, or -1 on
+ * memory failure (diag). */
+int tow_try_text(const char *name, const char *text, long length, const tow_try_options *opt,
+                 tow_try *out, tow_diag_list *diag);
+void tow_try_free(tow_try *t);
+
+/* The opponents of the editor: the house muscle, then the entrants of the
+ * folder against, or the one entry file against (NULL: the house muscle
+ * alone); a field file that is skip_path itself (the file being edited) is
+ * left out. Must not move once loaded (list points into it). */
+typedef struct {
+    int have_house;                 /* 1 once house below is loaded */
+    char house_path[4096];          /* the house muscle's file */
+    tow_muscle house_model;         /* its model (owned) */
+    tow_bracket_entry house;        /* it as the reference entry */
+    int have_field;                 /* 1: field below is loaded */
+    tow_field field;                /* against as a folder (owned) */
+    int have_single;                /* 1: single below is loaded */
+    tow_entry single;               /* against as one file (owned) */
+    int count;                      /* opponents in list */
+    tow_bracket_entry *list;        /* the house muscle first (owned) */
+} tow_try_opponents;
+
+/* 0, or -1 with the reasons in diag (house muscle, folder or file unusable). */
+int tow_try_opponents_load(const char *house_path, const char *against, const char *skip_path,
+                           const tow_rules *rules, tow_try_opponents *out, tow_diag_list *diag);
+void tow_try_opponents_free(tow_try_opponents *o);
+
 #endif

@@ -23,6 +23,16 @@ json_t *tow_json_str(const char *s)
     return j;
 }
 
+json_t *tow_json_text(const char *s)
+{
+    if (!s)
+        return json_null();
+    char *clean = tow_utf8_clean_lines(s);
+    json_t *j = clean ? json_string(clean) : NULL;
+    free(clean);
+    return j;
+}
+
 json_t *tow_json_num(double v)
 {
     return isfinite(v) ? json_real(v == 0.0 ? 0.0 : v) : json_null();

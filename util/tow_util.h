@@ -51,6 +51,8 @@ typedef struct {
 /* A JSON string from any bytes (file names, muscle names): cleaned by
  * tow_utf8_clean; null for NULL; NULL when out of memory. */
 json_t *tow_json_str(const char *s);
+/* The same keeping newlines and tabs (tow_utf8_clean_lines): a file's text. */
+json_t *tow_json_text(const char *s);
 
 /* A number; NaN and infinities (no value, no limit) become null, -0 becomes
  * 0. NULL when out of memory. */
