@@ -20,7 +20,7 @@
 static void usage(FILE *out)
 {
     fprintf(out,
-            "usage: tow export-osim FILE.msl [RIGHT.msl] [--out tug_of_war.osim]\n\n"
+            "usage: tow export-osim FILE.msl [RIGHT.msl] [--out tug_of_war.osim] [--side S]\n\n"
             "Write the tug of war as an OpenSim 4 model: the ground with the two\n"
             "supports 0.7 m apart, the 20 kg block on a slider joint whose coordinate is\n"
             "`x`, and the muscles as Schutte1993Muscle_Deprecated with their parameters,\n"
@@ -28,10 +28,10 @@ static void usage(FILE *out)
             "simulate --mot` writes for the same files, so those load and animate in the\n"
             "OpenSim GUI (File > Load Motion). The muscles are taken as `tow simulate`\n"
             "takes them: one file with two muscles (left, right), two files of one\n"
-            "muscle each, or one muscle alone (on the right; --left puts it left).\n\n"
+            "muscle each, or one muscle alone (on the right unless --side left).\n\n"
             "  --out FILE   where to write (default tug_of_war.osim; an earlier file is\n"
             "               kept as FILE.~N~)\n"
-            "  --left       a single muscle goes left (muscle 1)\n"
+            "  --side left|right  where a lone muscle goes (default right, as tow simulate)\n"
             "  --help       this text\n\n"
             "Exit status: 0 written, 1 the model cannot be written, 2 a wrong call or a\n"
             "muscle file that cannot be used.\n"
@@ -42,7 +42,7 @@ int cmd_export_osim(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"out", required_argument, NULL, 'o'},
-        {"left", no_argument, NULL, 'l'},
+        {"side", required_argument, NULL, 's'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
@@ -54,7 +54,13 @@ int cmd_export_osim(int argc, char **argv)
     while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
-        case 'l': so.lone_left = 1; break;
+        case 's':
+            if (strcmp(optarg, "left") && strcmp(optarg, "right")) {
+                fprintf(stderr, PROG ": --side takes left or right, not '%s'\n", optarg);
+                return 2;
+            }
+            so.lone_left = !strcmp(optarg, "left");
+            break;
         case 'h':
             usage(stdout);
             return 0;
