@@ -340,6 +340,8 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
     int post = !strcmp(method, "POST");
     if (get && (!strcmp(url, "/") || !strcmp(url, "/edit")))
         return serve_page(c, s);
+    if (get && !strcmp(url, "/favicon.ico"))
+        return answer(c, 204, "image/x-icon", "", 0, NULL);     /* none, and no 404 for it */
     if (get && !strncmp(url, "/assets/", 8))
         return serve_asset(c, url + 8);
     if (get && !strcmp(url, "/api/start"))

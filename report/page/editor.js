@@ -236,7 +236,7 @@ var TowEditor = (function () {
       svg('text', { x: ex(t), y: EX.H - EX.B + 15, 'font-size': 11, 'text-anchor': 'middle' }, g).textContent = t.toFixed(2);
     }
     svg('text', { x: (EX.L + EX.W) / 2, y: EX.H - 4, 'font-size': 11, 'text-anchor': 'middle' }, g).textContent = 't (s)';
-    svg('text', { x: 12, y: EX.T + 10, 'font-size': 11 }, g).textContent = 'u';
+    svg('text', { x: 10, y: (EX.T + EX.H - EX.B) / 2, 'font-size': 12 }, g).textContent = 'u';
     if (!S.exc) return;
     /* The curve the simulator uses, as the server drew it (for a spline);
      * steps and lines straight from the points. */
@@ -349,8 +349,12 @@ var TowEditor = (function () {
   }
   function updateMatch(a) {
     var m = (a.matches || [])[0];
-    if (!m || !m.trajectory || !m.entries) {
-      $('info').textContent = a.valid ? '' : 'no match: the muscle breaks a rule (an illegal entry does not play).';
+    var has = !!(m && m.trajectory && m.entries);
+    /* no stale match on screen: an illegal muscle's view is empty */
+    ['anim-wrap', 'charts'].forEach(function (id) { $(id).hidden = !has; });
+    document.querySelector('#match-sec .controls').hidden = !has;
+    if (!has) {
+      $('info').textContent = a.valid ? 'no opponent to play' : 'No match: the muscle breaks a rule (an illegal entry does not play). Fix what is red and the match comes back.';
       return;
     }
     var t = m.trajectory;
