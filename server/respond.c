@@ -15,9 +15,24 @@
 #define CSP_PAGES "default-src 'none'; style-src 'unsafe-inline'; form-action 'self'; " \
                   "base-uri 'none'; frame-ancestors 'none'"
 
+/* The live editor's page: its own scripts and style (served by us), and
+ * requests to us. */
+#define CSP_EDITOR "default-src 'none'; script-src 'self'; style-src 'self' 'unsafe-inline'; " \
+                   "connect-src 'self'; img-src 'self' data:; base-uri 'none'; " \
+                   "form-action 'none'; frame-ancestors 'none'"
+
+static int editor_kind(const char *kind)
+{
+    return !strcmp(kind, "editor") || !strcmp(kind, "js") || !strcmp(kind, "css");
+}
+
 static const char *content_type(const char *kind)
 {
-    if (!strcmp(kind, "html"))
+    if (!strcmp(kind, "js"))
+        return "text/javascript; charset=utf-8";
+    if (!strcmp(kind, "css"))
+        return "text/css; charset=utf-8";
+    if (!strcmp(kind, "html") || !strcmp(kind, "editor"))
         return "text/html; charset=utf-8";
     if (!strcmp(kind, "json"))
         return "application/json";
@@ -47,7 +62,8 @@ enum MHD_Result tow_respond_with(struct MHD_Connection *c, tow_request *r, unsig
     bad |= MHD_add_response_header(resp, "X-Frame-Options", "DENY") != MHD_YES;
     bad |= MHD_add_response_header(resp, "Referrer-Policy", "no-referrer") != MHD_YES;
     bad |= MHD_add_response_header(resp, "Cache-Control", "no-store") != MHD_YES;
-    bad |= MHD_add_response_header(resp, "Content-Security-Policy", CSP_PAGES) != MHD_YES;
+    bad |= MHD_add_response_header(resp, "Content-Security-Policy",
+                                   editor_kind(kind) ? CSP_EDITOR : CSP_PAGES) != MHD_YES;
     for (int i = 0; headers && headers[i]; i += 2)
         bad |= MHD_add_response_header(resp, headers[i], headers[i + 1]) != MHD_YES;
     /* Stopping: tell keep-alive clients to go, so the connection closes

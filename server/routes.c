@@ -43,6 +43,9 @@ static tow_route route_of(const char *url, int *api)
         {"/api/class", TOW_ROUTE_CLASS, 1},
         {"/instructor/tournament", TOW_ROUTE_TOURNAMENT, 0},
         {"/api/tournament", TOW_ROUTE_TOURNAMENT, 1},
+        {"/edit", TOW_ROUTE_EDIT, 0},
+        {"/api/try", TOW_ROUTE_TRY, 1},
+        {"/api/start", TOW_ROUTE_TRY_START, 1},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (!strcmp(url, table[i].path)) {
@@ -52,6 +55,8 @@ static tow_route route_of(const char *url, int *api)
     *api = !strncmp(url, "/api/", 5);
     if (!strcmp(url, "/results") || !strncmp(url, "/results/", 9))
         return TOW_ROUTE_RESULTS;
+    if (!strncmp(url, "/assets/", 8))
+        return TOW_ROUTE_EDIT_ASSET;
     return TOW_ROUTE_NOT_FOUND;
 }
 
@@ -63,9 +68,13 @@ static int method_ok(tow_route route, const char *method)
     switch (route) {
     case TOW_ROUTE_HOME:
     case TOW_ROUTE_RESULTS:
+    case TOW_ROUTE_EDIT:
+    case TOW_ROUTE_EDIT_ASSET:
+    case TOW_ROUTE_TRY_START:
         return get;
     case TOW_ROUTE_SUBMIT:
     case TOW_ROUTE_TOURNAMENT:
+    case TOW_ROUTE_TRY:
         return post;
     case TOW_ROUTE_STUDENT:
     case TOW_ROUTE_CLASS:
@@ -78,7 +87,7 @@ static int method_ok(tow_route route, const char *method)
 static int needs_token(tow_route route)
 {
     return route == TOW_ROUTE_SUBMIT || route == TOW_ROUTE_STUDENT || route == TOW_ROUTE_CLASS ||
-           route == TOW_ROUTE_TOURNAMENT;
+           route == TOW_ROUTE_TOURNAMENT || route == TOW_ROUTE_TRY || route == TOW_ROUTE_TRY_START;
 }
 
 /* ---- The body ---- */
@@ -97,6 +106,12 @@ static enum MHD_Result on_field(void *cls, enum MHD_ValueKind kind, const char *
             r->too_big = 1;
         else if (size > 0)
             tow_strbuf_add(&r->file, data, size);
+    } else if (!strcmp(key, "set") || !strcmp(key, "opponent")) {
+        tow_strbuf *dst = key[0] == 's' ? &r->set : &r->opponent;
+        if (dst->len + size > (size_t)r->srv->opt->max_body_bytes)
+            r->too_big = 1;
+        else if (size > 0)
+            tow_strbuf_add(dst, data, size);
     } else if (!strcmp(key, "token") && !r->bearer) {
         if (r->token_len + size > TOW_FIELD_TOKEN_MAX) {
             r->token_bad = 1;
@@ -245,6 +260,8 @@ static enum MHD_Result dispatch(struct MHD_Connection *c, tow_request *r, const 
         return tow_handle_home(c, r);
     if (r->route == TOW_ROUTE_RESULTS)
         return tow_handle_results(c, r, url);
+    if (r->route == TOW_ROUTE_EDIT || r->route == TOW_ROUTE_EDIT_ASSET)
+        return tow_handle_edit_page(c, r, url);
     if (r->malformed)
         return tow_respond_error(c, r, 400, "the form could not be read (send "
                                             "multipart/form-data, as a browser or curl -F does)");
@@ -281,6 +298,13 @@ static enum MHD_Result dispatch(struct MHD_Connection *c, tow_request *r, const 
             return tow_respond_error(c, r, 403, "this is a student's page; the instructor's "
                                                 "is /instructor");
         return tow_handle_student(c, r, who);
+    case TOW_ROUTE_TRY:
+    case TOW_ROUTE_TRY_START:
+        if (who == TOW_WHO_INSTRUCTOR)
+            return tow_respond_error(c, r, 403, "the editor tries a student's entry; use a "
+                                                "student's token");
+        return r->route == TOW_ROUTE_TRY ? tow_handle_try(c, r, who)
+                                         : tow_handle_try_start(c, r, who);
     case TOW_ROUTE_CLASS:
     case TOW_ROUTE_TOURNAMENT:
         if (who != TOW_WHO_INSTRUCTOR)
@@ -506,6 +530,8 @@ void tow_route_completed(void *cls, struct MHD_Connection *c, void **con_cls,
     if (r->pp)
         MHD_destroy_post_processor(r->pp);
     tow_strbuf_free(&r->file);
+    tow_strbuf_free(&r->set);
+    tow_strbuf_free(&r->opponent);
     memset(r->token, 0, sizeof r->token);
     free(r);
     *con_cls = NULL;

@@ -27,6 +27,8 @@ typedef struct {
                                            show it */
     double rate_tokens;                 /* uploads left in its rate bucket */
     double rate_updated_s;              /* monotonic time the bucket was last refilled, s */
+    double try_tokens;                  /* /api/try requests left in its own bucket */
+    double try_updated_s;               /* monotonic time that bucket was last refilled, s */
 } tow_student;
 
 typedef struct {
@@ -254,6 +256,10 @@ typedef enum {
     TOW_ROUTE_CLASS,                    /* /instructor (HTML), /api/class (JSON) */
     TOW_ROUTE_TOURNAMENT,               /* POST /instructor/tournament, /api/tournament */
     TOW_ROUTE_RESULTS,                  /* GET /results/... (the published page) */
+    TOW_ROUTE_EDIT,                     /* GET /edit: the live editor's page (try.c) */
+    TOW_ROUTE_EDIT_ASSET,               /* GET /assets/NAME: its scripts and style */
+    TOW_ROUTE_TRY,                      /* POST /api/try: judge and play, never store */
+    TOW_ROUTE_TRY_START,                /* GET /api/start: the student's current entry */
     TOW_ROUTE_NOT_FOUND                 /* anything else */
 } tow_route;
 
@@ -272,6 +278,8 @@ typedef struct {
     size_t token_len;                   /* its length */
     int token_bad;                      /* 1: a token longer than any roster token was sent */
     int bearer;                         /* 1: the token came in an Authorization header */
+    tow_strbuf set;                     /* the field `set` of /api/try (the editor's values) */
+    tow_strbuf opponent;                /* the field `opponent` of /api/try */
     long body_bytes;                    /* body bytes received so far */
     int too_big;                        /* 1: the body went over the limit (413) */
     int malformed;                      /* 1: MHD's post processor could not parse it (400) */
@@ -288,7 +296,9 @@ typedef struct {
 } tow_request;
 
 /* Queue an answer (respond.c). The body is copied. kind chooses the
- * content type and security headers: "html", "json", "text". Records the
+ * content type and security headers: "html", "json", "text", and for the
+ * live editor "editor" (HTML), "js" and "css", whose policy lets the page
+ * run its own scripts (and nothing else). Records the
  * status in r. MHD_YES or MHD_NO. */
 enum MHD_Result tow_respond(struct MHD_Connection *c, tow_request *r, unsigned status,
                             const char *kind, const char *body, size_t len);
@@ -317,6 +327,11 @@ enum MHD_Result tow_handle_student(struct MHD_Connection *c, tow_request *r, int
 enum MHD_Result tow_handle_class(struct MHD_Connection *c, tow_request *r);
 enum MHD_Result tow_handle_tournament(struct MHD_Connection *c, tow_request *r);
 enum MHD_Result tow_handle_results(struct MHD_Connection *c, tow_request *r, const char *url);
+/* The live editor in `tow serve` (try.c): its page and assets (no token:
+ * the page asks for it), /api/start and /api/try for a student. */
+enum MHD_Result tow_handle_edit_page(struct MHD_Connection *c, tow_request *r, const char *url);
+enum MHD_Result tow_handle_try(struct MHD_Connection *c, tow_request *r, int student);
+enum MHD_Result tow_handle_try_start(struct MHD_Connection *c, tow_request *r, int student);
 
 /* The student page's body (versions table and pull), for /me and after an
  * upload. Appends to b; 0 or -1. */

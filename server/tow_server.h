@@ -39,6 +39,9 @@
 #define TOW_SERVER_DEFAULT_MAX_BODY     (256L * 1024) /* request body limit, bytes */
 #define TOW_SERVER_DEFAULT_CONNECTIONS  256           /* open connections at once */
 #define TOW_SERVER_DEFAULT_RATE         10            /* uploads per token per minute */
+#define TOW_SERVER_TRY_RATE             600           /* /api/try per student per minute (the
+                                                         editor sends at most 20 a second
+                                                         while a slider moves) */
 #define TOW_SERVER_DEFAULT_IDLE_S       10            /* a silent connection is closed */
 #define TOW_SERVER_DEFAULT_REQUEST_S    60            /* a request must arrive within this */
 #define TOW_SERVER_DEFAULT_HEADER_S     10            /* a request's headers must arrive within this */

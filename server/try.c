@@ -10,6 +10,7 @@
  * report/ (tow_try_json). Nothing is stored. */
 #include "server_internal.h"
 
+#include "page_assets.h"
 #include "tow_report.h"
 #include "tow_study.h"
 
@@ -74,4 +75,105 @@ char *tow_try_answer(const tow_try_request *q, unsigned *status, char *err, size
         snprintf(err, err_size, "out of memory trying the entry; try again");
     }
     return json;
+}
+
+/* ---- The editor in `tow serve` ---- */
+
+enum MHD_Result tow_handle_edit_page(struct MHD_Connection *c, tow_request *r, const char *url)
+{
+    if (r->route == TOW_ROUTE_EDIT_ASSET) {
+        static const char *const allowed[] = {"chart.js", "viewer.js", "editor.js", "page.css",
+                                              "editor.css"};
+        const char *name = url + strlen("/assets/");
+        for (size_t i = 0; i < sizeof allowed / sizeof allowed[0]; i++) {
+            if (strcmp(name, allowed[i]) != 0)
+                continue;
+            const tow_report_asset *a = tow_report_asset_find(name);
+            if (a && a->size)
+                return tow_respond(c, r, 200, strstr(name, ".css") ? "css" : "js",
+                                   (const char *)a->data, a->size);
+        }
+        return tow_respond_error(c, r, 404, "no such file");
+    }
+    tow_strbuf b = {0};
+    tow_page_value v[] = {{"file", "your entry", NULL}, {"mode", "serve", NULL}};
+    if (tow_page_render(&b, "edit.html", v, 2) != 0) {
+        tow_strbuf_free(&b);
+        return tow_respond_error(c, r, 500, "the editor page is missing from this build");
+    }
+    char *page = tow_strbuf_finish(&b);
+    enum MHD_Result rc = page ? tow_respond(c, r, 200, "editor", page, strlen(page))
+                              : tow_respond_error(c, r, 500, "out of memory");
+    free(page);
+    return rc;
+}
+
+enum MHD_Result tow_handle_try_start(struct MHD_Connection *c, tow_request *r, int student)
+{
+    tow_srv *s = r->srv;
+    const char *name = s->roster.students[student].name;
+    char *text = NULL, err[300];
+    long len = 0;
+    tow_diag_list d = {0};
+    /* The student's current entry; before their first, the house muscle. */
+    int have = tow_store_read(s->opt->submissions_dir, name, TOW_STORE_CURRENT, &text, &len,
+                              &d) == 0;
+    tow_diag_free(&d);
+    if (!have && tow_read_file(s->house_path, TOW_MSL_MAX_FILE_BYTES, &text, &len, err,
+                               sizeof err) != 0)
+        return tow_respond_error(c, r, 500, "the server cannot read the house muscle (the "
+                                            "instructor's log says why)");
+    char label[TOW_STORE_NAME_MAX + 8];
+    tow_store_label(name, label, sizeof label);
+    tow_json b = {0};
+    json_t *o = tow_json_object(&b);
+    tow_json_set(&b, o, "file", tow_json_str(have ? label : "house.msl (your start)"));
+    tow_json_set(&b, o, "text", tow_json_text(text));
+    tow_json_set(&b, o, "current", json_boolean(have));
+    json_t *opp = tow_json_set(&b, o, "opponents", tow_json_array(&b));
+    tow_json_append(&b, opp, tow_json_str(s->house.id));
+    tow_json_set(&b, o, "can_save", json_false());
+    free(text);
+    char *out = tow_json_dump(&b, o, JSON_COMPACT);
+    enum MHD_Result rc = out ? tow_respond(c, r, 200, "json", out, strlen(out))
+                             : tow_respond_error(c, r, 500, "out of memory");
+    free(out);
+    return rc;
+}
+
+enum MHD_Result tow_handle_try(struct MHD_Connection *c, tow_request *r, int student)
+{
+    tow_srv *s = r->srv;
+    if (!r->has_file)
+        return tow_respond_error(c, r, 400, "no file: send the entry as the form field 'file' "
+                                            "(multipart/form-data), as /api/submit takes it");
+    double retry_s = 0;
+    pthread_mutex_lock(&s->lock);
+    tow_student *st = &s->roster.students[student];
+    int allowed = tow_rate_take(&st->try_tokens, &st->try_updated_s, TOW_SERVER_TRY_RATE,
+                                tow_now_s(), &retry_s);
+    pthread_mutex_unlock(&s->lock);
+    if (!allowed) {
+        char msg[200], after[32];
+        snprintf(after, sizeof after, "%ld", (long)retry_s + 1);
+        snprintf(msg, sizeof msg, "too many tries: at most %d a minute per student; try again "
+                 "in %ld s", TOW_SERVER_TRY_RATE, (long)retry_s + 1);
+        const char *h[] = {"Retry-After", after, NULL};
+        return tow_respond_error_with(c, r, 429, msg, h);
+    }
+    char label[TOW_STORE_NAME_MAX + 8];
+    tow_store_label(s->roster.students[student].name, label, sizeof label);
+    tow_try_request q = {.rules = &s->rules, .opponents = &s->house, .opponent_count = 1,
+                         .threads = 1, .name = label,
+                         .text = r->file.data ? r->file.data : "", .len = r->file.len,
+                         .set = r->set.data, .set_len = r->set.len,
+                         .opponent = r->opponent.data ? atoi(r->opponent.data) : 0};
+    unsigned status;
+    char err[1024];
+    char *json = tow_try_answer(&q, &status, err, sizeof err);
+    if (!json)
+        return tow_respond_error(c, r, status, err);
+    enum MHD_Result rc = tow_respond(c, r, 200, "json", json, strlen(json));
+    free(json);
+    return rc;
 }

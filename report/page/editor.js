@@ -215,7 +215,7 @@ var TowEditor = (function () {
 
   /* ---- The excitation ---- */
 
-  var EX = { W: 560, H: 230, L: 44, R: 12, T: 12, B: 34 };
+  var EX = { W: 560, H: 230, L: 52, R: 12, T: 12, B: 34 };
   function ex(t) { return EX.L + (EX.W - EX.L - EX.R) * t / excT1(); }
   function ey(u) { return EX.T + (EX.H - EX.T - EX.B) * (1 - u); }
   function excT1() {
@@ -236,7 +236,7 @@ var TowEditor = (function () {
       svg('text', { x: ex(t), y: EX.H - EX.B + 15, 'font-size': 11, 'text-anchor': 'middle' }, g).textContent = t.toFixed(2);
     }
     svg('text', { x: (EX.L + EX.W) / 2, y: EX.H - 4, 'font-size': 11, 'text-anchor': 'middle' }, g).textContent = 't (s)';
-    svg('text', { x: 10, y: (EX.T + EX.H - EX.B) / 2, 'font-size': 12 }, g).textContent = 'u';
+    svg('text', { x: 6, y: (EX.T + EX.H - EX.B) / 2 + 4, 'font-size': 12, 'font-style': 'italic' }, g).textContent = 'u';
     if (!S.exc) return;
     /* The curve the simulator uses, as the server drew it (for a spline);
      * steps and lines straight from the points. */
@@ -461,16 +461,36 @@ var TowEditor = (function () {
       $('saveas').hidden = true; $('saveas-name').hidden = true; $('osim').hidden = true;
       var m = /(?:^|[#&])token=([A-Za-z0-9._~-]+)/.exec(location.hash);
       token = m ? m[1] : (sessionStorage.getItem('tow-token') || '');
-      if (token) sessionStorage.setItem('tow-token', token);
-      if (m) window.history.replaceState(null, '', location.pathname);
+      if (m) window.history.replaceState(null, '', location.pathname);  /* not left in the address bar */
+      if (!token) {
+        $('token-box').hidden = false;
+        $('token-box').addEventListener('submit', function (e) {
+          e.preventDefault();
+          token = $('token').value.trim();
+          if (!token) return;
+          $('token-box').hidden = true;
+          load();
+        });
+        return;
+      }
     }
+    load();
+  }
+
+  function load() {
+    if (mode === 'serve' && token) sessionStorage.setItem('tow-token', token);
     fetch('api/start', { headers: headers() })
       .then(function (r) { return r.json().then(function (j) { return { ok: r.ok, j: j }; }); })
       .then(function (res) {
-        if (!res.ok) { status(res.j.error || 'the editor cannot start', true); return; }
+        if (!res.ok) {
+          status(res.j.error || 'the editor cannot start', true);
+          if (mode === 'serve' && res.j.status === 401) { sessionStorage.removeItem('tow-token'); $('token-box').hidden = false; }
+          return;
+        }
         S.text = res.j.text; S.file = res.j.file; S.opponents = res.j.opponents;
         $('file').textContent = res.j.file;
         var sel = $('opponent');
+        while (sel.firstChild) sel.removeChild(sel.firstChild);
         S.opponents.forEach(function (name, i) { var o = el('option', '', sel, name); o.value = String(i); });
         pending = true; send();
       })

@@ -38,7 +38,9 @@ function check(n, cond, why) { if (cond) ok(n); else notOk(n, why); }
     const page = await browser.newPage();
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    /* The browser's own favicon request is not the page's (tow serve has none). */
+    page.on('console', (m) => { if (m.type() === 'error' && !/Failed to load resource/.test(m.text())) errors.push(m.text()); });
+    page.on('response', (r) => { if (r.status() >= 400 && !/\/favicon\.ico$/.test(r.url())) errors.push(r.status() + ' ' + r.url()); });
     await page.setViewport({ width: 1280, height: 1500 });
     await page.goto(url + (token ? '#token=' + token : ''), { waitUntil: 'load' });
     /* One answer after the last change: nothing pending, nothing in flight. */
@@ -90,18 +92,19 @@ function check(n, cond, why) { if (cond) ok(n); else notOk(n, why); }
 
     /* Drag the third excitation point 0.05 s earlier. */
     const before = await page.evaluate(() => TowEditor.state().exc.points.map((p) => p.slice()));
-    const c = await page.$('#exc circle[data-index="2"]');
+    const pi = Math.min(2, before.length - 1);
+    const c = await page.$('#exc circle[data-index="' + pi + '"]');
     const cb = await c.boundingBox();
     const svgBox = await (await page.$('#exc')).boundingBox();
-    const pxPerS = (svgBox.width * (560 - 44 - 12) / 560) / Math.max(1, before[before.length - 1][0]);
+    const pxPerS = (svgBox.width * (560 - 52 - 12) / 560) / Math.max(1, before[before.length - 1][0]);
     await page.mouse.move(cb.x + cb.width / 2, cb.y + cb.height / 2);
     await page.mouse.down();
     for (let i = 1; i <= 5; i++) await page.mouse.move(cb.x + cb.width / 2 - pxPerS * 0.05 * i / 5, cb.y + cb.height / 2);
     await page.mouse.up();
     await settled();
     const after = await page.evaluate(() => TowEditor.state().exc);
-    check('the excitation point moved', Math.abs(after.points[2][0] - (before[2][0] - 0.05)) < 0.01,
-          JSON.stringify(before[2]) + ' -> ' + JSON.stringify(after.points[2]));
+    check('the excitation point moved', Math.abs(after.points[pi][0] - (before[pi][0] - 0.05)) < 0.01,
+          JSON.stringify(before[pi]) + ' -> ' + JSON.stringify(after.points[pi]));
     /* The integral over 0..1 s of the points as the page holds them, held at
      * the ends (linear or step, as the format says): the server must agree. */
     function integral(ex) {
