@@ -221,6 +221,127 @@ static int same_excitation(const tow_msl_muscle *m, const tow_entry_edits *ed)
     return 1;
 }
 
+/* The text as lines (each with its '\n'); count in *count. NULL when out of memory. */
+static line_t *split_lines(const char *text, long length, int *count)
+{
+    int nlines = 2;
+    for (long i = 0; i < length; i++)
+        nlines += text[i] == '\n';
+    line_t *lines = calloc((size_t)nlines, sizeof *lines);
+    if (!lines)
+        return NULL;
+    int n = 0;
+    for (long i = 0; i < length;) {
+        long e = i;
+        while (e < length && text[e] != '\n')
+            e++;
+        if (e < length)
+            e++;
+        lines[n].start = text + i;
+        lines[n].len = (size_t)(e - i);
+        n++;
+        i = e;
+    }
+    *count = n;
+    return lines;
+}
+
+/* The changed numbers: on their own line, or added before endmuscle. */
+static int edit_numbers(const char *name, const tow_msl_muscle *m, const tow_entry_edits *ed,
+                        line_t *lines, int count, tow_diag_list *diag)
+{
+    int end_line = m->end.line;
+    for (int v = 0; v < TOW_EDIT_VAR_COUNT; v++) {
+        if (!ed->has[v])
+            continue;
+        const tow_msl_number *num = number_of(m, (tow_edit_var)v);
+        char value[40];
+        tow_format_exact(value, sizeof value, ed->value[v]);
+        if (num->given && !num->inherited && num->value == ed->value[v])
+            continue;               /* unchanged: the line stays as the student wrote it */
+        int ln = num->where.line;
+        if (!(num->given && !num->inherited && ln >= 1 && ln <= count)) {
+            tow_strbuf_printf(&lines[end_line - 1].before, "%s %s\n", keywords[v], value);
+            continue;
+        }
+        line_t *l = &lines[ln - 1];
+        char *rep = l->replace ? replace_after(l->replace, strlen(l->replace), keywords[v], value)
+                               : replace_after(l->start, l->len, keywords[v], value);
+        if (!rep) {
+            tow_diag_add(diag, TOW_DIAG_ERROR, name, ln, "%s is set on this line in a way the "
+                         "editor cannot rewrite; edit the line by hand", keywords[v]);
+            return -1;
+        }
+        free(l->replace);
+        l->replace = rep;
+    }
+    return 0;
+}
+
+/* The line of the endexcitation that closes the block opened at line bl,
+ * or 0. */
+static int excitation_end(const line_t *lines, int count, int bl)
+{
+    for (int el = bl; el <= count; el++) {
+        const line_t *l = &lines[el - 1];
+        for (size_t i = 0; i < l->len; i++)
+            if (word_at(l->start, l->len, i, "endexcitation"))
+                return el;
+    }
+    return 0;
+}
+
+/* A changed excitation: its block (or reference line) replaced, its format
+ * word rewritten, or both added before endmuscle. */
+static int edit_excitation(const char *name, const tow_msl_muscle *m, const tow_entry_edits *ed,
+                           line_t *lines, int count, tow_diag_list *diag)
+{
+    if (!ed->has_excitation || same_excitation(m, ed))
+        return 0;
+    const tow_msl_curve *c = &m->excitation;
+    const char *fmt = tow_edit_format_keyword(ed->format);
+    int end_line = m->end.line;
+    int fl = m->excitation_format_where.line;
+    int format_here = m->excitation_format != TOW_EXC_FORMAT_UNSET && fl >= 1 && fl <= count &&
+                      fl > m->where.line && fl < end_line;
+    if (format_here) {
+        line_t *l = &lines[fl - 1];
+        char *rep = replace_after(l->start, l->len, "excitation_format", fmt);
+        if (rep) {
+            free(l->replace);
+            l->replace = rep;
+        } else {
+            format_here = 0;
+        }
+    }
+    int bl = c->where.line;
+    if (!(c->given && !c->inherited && bl >= 1 && bl <= count)) {
+        tow_strbuf *b = &lines[end_line - 1].before;
+        if (!format_here)
+            tow_strbuf_printf(b, "excitation_format %s\n", fmt);
+        excitation_block(b, ed, "time");
+        return 0;
+    }
+    /* A named function's reference line is replaced by an inline block. */
+    int el = c->function_name ? bl : excitation_end(lines, count, bl);
+    if (el == 0) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, name, bl, "no endexcitation after this "
+                     "beginexcitation");
+        return -1;
+    }
+    tow_strbuf b = {0};
+    if (!format_here)
+        tow_strbuf_printf(&b, "excitation_format %s\n", fmt);
+    excitation_block(&b, ed, m->excitation_abscissa);
+    free(lines[bl - 1].replace);
+    lines[bl - 1].replace = tow_strbuf_finish(&b);
+    for (int k = bl + 1; k <= el; k++) {
+        free(lines[k - 1].replace);
+        lines[k - 1].replace = strdup("");
+    }
+    return 0;
+}
+
 int tow_entry_edit_text(const char *name, const char *text, long length,
                         const tow_entry_edits *ed, char **out, tow_diag_list *diag)
 {
@@ -239,114 +360,20 @@ int tow_entry_edit_text(const char *name, const char *text, long length,
         return -1;
     }
     const tow_msl_muscle *m = &f.muscles[0];
-    int nlines = 0;
-    for (long i = 0; i < length; i++)
-        nlines += text[i] == '\n';
-    nlines += 2;
-    line_t *lines = calloc((size_t)nlines, sizeof *lines);
-    if (!lines) {
-        tow_msl_free(&f);
-        tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
-        return -1;
-    }
     int count = 0;
-    for (long i = 0; i < length;) {
-        long e = i;
-        while (e < length && text[e] != '\n')
-            e++;
-        if (e < length)
-            e++;
-        lines[count].start = text + i;
-        lines[count].len = (size_t)(e - i);
-        count++;
-        i = e;
-    }
-    int rc = 0;
-    int end_line = m->end.line;        /* endmuscle, 1-based */
-    if (end_line < 1 || end_line > count) {
+    line_t *lines = split_lines(text, length, &count);
+    int rc = lines ? 0 : -1;
+    if (!lines)
+        tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
+    if (rc == 0 && (m->end.line < 1 || m->end.line > count)) {
         tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "no endmuscle line found to add values "
                      "before");
         rc = -1;
     }
-    for (int v = 0; rc == 0 && v < TOW_EDIT_VAR_COUNT; v++) {
-        if (!ed->has[v])
-            continue;
-        const tow_msl_number *num = number_of(m, (tow_edit_var)v);
-        char value[40];
-        tow_format_exact(value, sizeof value, ed->value[v]);
-        if (num->given && !num->inherited && num->value == ed->value[v])
-            continue;               /* unchanged: the line stays as the student wrote it */
-        int ln = num->where.line;
-        if (num->given && !num->inherited && ln >= 1 && ln <= count) {
-            line_t *l = &lines[ln - 1];
-            char *rep = l->replace ? replace_after(l->replace, strlen(l->replace), keywords[v],
-                                                   value)
-                                   : replace_after(l->start, l->len, keywords[v], value);
-            if (!rep) {
-                tow_diag_add(diag, TOW_DIAG_ERROR, name, ln, "%s is set on this line in a way "
-                             "the editor cannot rewrite; edit the line by hand", keywords[v]);
-                rc = -1;
-                break;
-            }
-            free(l->replace);
-            l->replace = rep;
-        } else {
-            tow_strbuf_printf(&lines[end_line - 1].before, "%s %s\n", keywords[v], value);
-        }
-    }
-    if (rc == 0 && ed->has_excitation && !same_excitation(m, ed)) {
-        const tow_msl_curve *c = &m->excitation;
-        const char *fmt = tow_edit_format_keyword(ed->format);
-        int fl = m->excitation_format_where.line;
-        int format_here = m->excitation_format != TOW_EXC_FORMAT_UNSET && fl >= 1 &&
-                          fl <= count && fl > m->where.line && fl < end_line;
-        if (format_here) {
-            line_t *l = &lines[fl - 1];
-            char *rep = replace_after(l->start, l->len, "excitation_format", fmt);
-            if (rep) {
-                free(l->replace);
-                l->replace = rep;
-            } else {
-                format_here = 0;
-            }
-        }
-        int bl = c->where.line;
-        if (c->given && !c->inherited && bl >= 1 && bl <= count) {
-            int el = bl;
-            if (!c->function_name) {
-                for (el = bl; el <= count; el++) {
-                    const line_t *l = &lines[el - 1];
-                    int found = 0;
-                    for (size_t i = 0; i < l->len && !found; i++)
-                        found = word_at(l->start, l->len, i, "endexcitation");
-                    if (found)
-                        break;
-                }
-                if (el > count) {
-                    tow_diag_add(diag, TOW_DIAG_ERROR, name, bl, "no endexcitation after this "
-                                 "beginexcitation");
-                    rc = -1;
-                }
-            }
-            if (rc == 0) {
-                tow_strbuf b = {0};
-                if (!format_here)
-                    tow_strbuf_printf(&b, "excitation_format %s\n", fmt);
-                excitation_block(&b, ed, m->excitation_abscissa);
-                free(lines[bl - 1].replace);
-                lines[bl - 1].replace = tow_strbuf_finish(&b);
-                for (int k = bl + 1; k <= el; k++) {
-                    free(lines[k - 1].replace);
-                    lines[k - 1].replace = strdup("");
-                }
-            }
-        } else if (rc == 0) {
-            tow_strbuf *b = &lines[end_line - 1].before;
-            if (!format_here)
-                tow_strbuf_printf(b, "excitation_format %s\n", fmt);
-            excitation_block(b, ed, "time");
-        }
-    }
+    if (rc == 0)
+        rc = edit_numbers(name, m, ed, lines, count, diag);
+    if (rc == 0)
+        rc = edit_excitation(name, m, ed, lines, count, diag);
     if (rc == 0) {
         tow_strbuf b = {0};
         for (int i = 0; i < count; i++) {
@@ -363,7 +390,7 @@ int tow_entry_edit_text(const char *name, const char *text, long length,
             rc = -1;
         }
     }
-    for (int i = 0; i < count; i++) {
+    for (int i = 0; lines && i < count; i++) {
         free(lines[i].replace);
         tow_strbuf_free(&lines[i].before);
     }

@@ -206,7 +206,7 @@ var TowEditor = (function () {
     DERIVED.forEach(function (p) { shown[p[0]] = 1; });
     var other = (a.violations || []).filter(function (v) { return !shown[v.rule]; });
     var warn = a.warnings || [];
-    if (other.length || warn.length || a.edit_error) {
+    if (other.length || warn.length) {
       var ul = el('ul', '', probs);
       other.forEach(function (v) { el('li', '', ul, (v.line ? 'line ' + v.line + ': ' : '') + v.rule + ': ' + v.message); });
       warn.forEach(function (w) { el('li', '', ul, (w.line ? 'line ' + w.line + ': ' : '') + 'warning: ' + w.message); });
@@ -380,7 +380,7 @@ var TowEditor = (function () {
       commit();
     }
     var lp = $('load-problems');
-    if (!a.design || !a.design.length) {
+    if (!S.cur && (!a.design || !a.design.length)) {
       lp.hidden = false;
       lp.textContent = 'This file cannot be edited here: ' + (a.violations || []).map(function (x) { return (x.line ? 'line ' + x.line + ': ' : '') + x.message; }).join('; ');
     } else { lp.hidden = true; }
