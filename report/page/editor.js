@@ -410,6 +410,8 @@ var TowEditor = (function () {
       .catch(function (e) { status('not saved: ' + e.message, true); });
   }
   function submit() {
+    /* the text of the last change must be back from the server first */
+    if (inflight || pending) { status('waiting for the last change…'); setTimeout(submit, 100); return; }
     status('submitting…');
     fetch('api/submit', { method: 'POST', body: (function () {
       var f = new FormData();

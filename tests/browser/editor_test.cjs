@@ -124,6 +124,16 @@ function check(n, cond, why) { if (cond) ok(n); else notOk(n, why); }
     check('the integral bar shows it against the 0.5 s budget', /of 0\.5 s/.test(barText), barText);
     await page.screenshot({ path: path.join(shots, 'edited.png'), fullPage: true });
 
+    /* undo takes the point back, redo brings the move again */
+    await page.click('#undo');
+    await settled();
+    const undone = await page.evaluate((i) => TowEditor.state().exc.points[i], pi);
+    check('undo takes the point back', undone[0] === before[pi][0] && undone[1] === before[pi][1], JSON.stringify(undone));
+    await page.click('#redo');
+    await settled();
+    const redone = await page.evaluate((i) => TowEditor.state().exc.points[i], pi);
+    check('redo moves it again', redone[0] === after.points[pi][0] && redone[1] === after.points[pi][1], JSON.stringify(redone));
+
     const shown = await page.evaluate(() => { const a = TowEditor.answer(); return { valid: a.valid, d: a.derived, sha: a.sha256 }; });
     await page.click('#save');
     await page.waitForFunction(() => document.body.hasAttribute('data-saved'), { timeout: 20000 });

@@ -5,14 +5,14 @@
 # saved file agrees with the page. TOW_BROWSER_SHOTS=DIR keeps the
 # screenshots (start, illegal, edited .png).
 . "$(dirname "$0")/lib.sh"
-plan 40
+plan 44
 
 B=$ROOT/tests/browser
 CHROMIUM=${CHROMIUM:-/usr/bin/chromium}
 for need in node "$CHROMIUM"; do
   command -v "$need" > /dev/null || { skip_rest_missing "$need" "bash scripts/install-deps"; exit 0; }
 done
-[ -d "$B/node_modules/puppeteer-core" ] || { skip 40 "puppeteer-core is not installed (bash scripts/install-deps)"; exit 0; }
+[ -d "$B/node_modules/puppeteer-core" ] || { skip 44 "puppeteer-core is not installed (bash scripts/install-deps)"; exit 0; }
 
 mkdir -p "$TMP/work"
 cp "$ROOT/entries/feather.msl" "$TMP/work/mine.msl"
