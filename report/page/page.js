@@ -56,17 +56,133 @@
     if (info && byId[id]) info.textContent = id + ': ' + byId[id].path;
   }
   var pinned = null;
+  var dragged = false;   /* a pan that ended on a slot is not a click */
   document.querySelectorAll('#bracket .slot[data-entry], #entrants tr[data-entry]').forEach(function (n) {
     var id = n.getAttribute('data-entry');
     n.addEventListener('mouseenter', function () { if (!pinned) highlight(id); });
     n.addEventListener('mouseleave', function () { if (!pinned) highlight(null); });
     n.addEventListener('click', function (ev) {
       ev.stopPropagation();
+      if (dragged) return;
       pinned = pinned === id ? null : id;
       highlight(pinned);
       if (n.closest('.match')) showMatch(+n.closest('.match').getAttribute('data-match'), false);
     });
   });
+
+  /* Pan and zoom of the bracket: #bracket is scaled, #bracket-sizer takes
+   * the scaled size so the wrap's scroll bars are right; drag pans, Ctrl +
+   * wheel zooms about the pointer, keys + - 0 1 and the arrows work when
+   * the wrap has the focus. The zoom starts at full size, or at the width
+   * of the window when that shrinks the bracket by less than a quarter. */
+  var wrap = document.getElementById('bracket-wrap'), bracket = document.getElementById('bracket');
+  var sizer = document.getElementById('bracket-sizer'), zoomLevel = 1;
+  var bw = bracket ? bracket.offsetWidth : 0, bh = bracket ? bracket.offsetHeight : 0;
+  function setZoom(z, cx, cy) {
+    if (!wrap) return;
+    z = Math.max(0.1, Math.min(2, z));
+    if (cx === undefined) { cx = wrap.clientWidth / 2; cy = wrap.clientHeight / 2; }
+    var px = (wrap.scrollLeft + cx) / zoomLevel, py = (wrap.scrollTop + cy) / zoomLevel;
+    zoomLevel = z;
+    bracket.style.transform = z === 1 ? '' : 'scale(' + z + ')';
+    sizer.style.width = Math.ceil(bw * z) + 'px';
+    sizer.style.height = Math.ceil(bh * z) + 'px';
+    wrap.scrollLeft = px * z - cx;
+    wrap.scrollTop = py * z - cy;
+    document.getElementById('bz-level').textContent = Math.round(100 * z) + '%';
+  }
+  function fitZoom() { return Math.min(1, (wrap.clientWidth - 2) / bw, (wrap.clientHeight - 2) / bh); }
+  /* Bring a bracket element to the middle of the wrap. */
+  function reveal(node) {
+    if (!wrap || !node) return;
+    var x = 0, y = 0, n = node;
+    while (n && n !== bracket) { x += n.offsetLeft; y += n.offsetTop; n = n.offsetParent; }
+    wrap.scrollLeft = (x + node.offsetWidth / 2) * zoomLevel - wrap.clientWidth / 2;
+    wrap.scrollTop = (y + node.offsetHeight / 2) * zoomLevel - wrap.clientHeight / 2;
+    var r = wrap.getBoundingClientRect();
+    if (r.top < 0 || r.bottom > window.innerHeight) wrap.scrollIntoView({ block: 'nearest' });
+  }
+  if (wrap && bw > 0) {
+    sizer.style.width = bw + 'px'; sizer.style.height = bh + 'px';
+    var fitW = (wrap.clientWidth - 2) / bw;
+    if (fitW < 1 && fitW >= 0.75) setZoom(fitW, 0, 0);
+    document.getElementById('bz-in').addEventListener('click', function () { setZoom(zoomLevel * 1.25); });
+    document.getElementById('bz-out').addEventListener('click', function () { setZoom(zoomLevel / 1.25); });
+    document.getElementById('bz-fit').addEventListener('click', function () { setZoom(fitZoom(), 0, 0); wrap.scrollLeft = 0; wrap.scrollTop = 0; });
+    document.getElementById('bz-one').addEventListener('click', function () { setZoom(1); });
+    document.getElementById('bz-final').addEventListener('click', function () { if (zoomLevel < 0.6) setZoom(1); reveal(document.getElementById('champion-box')); });
+    wrap.addEventListener('wheel', function (ev) {
+      if (!ev.ctrlKey) return;
+      ev.preventDefault();
+      var r = wrap.getBoundingClientRect();
+      setZoom(zoomLevel * (ev.deltaY < 0 ? 1.15 : 1 / 1.15), ev.clientX - r.left, ev.clientY - r.top);
+    }, { passive: false });
+    wrap.addEventListener('keydown', function (ev) {
+      var k = ev.key;
+      if (k === '+' || k === '=') setZoom(zoomLevel * 1.25);
+      else if (k === '-') setZoom(zoomLevel / 1.25);
+      else if (k === '0') document.getElementById('bz-fit').click();
+      else if (k === '1') setZoom(1);
+      else if (k === 'ArrowLeft') wrap.scrollLeft -= 80;
+      else if (k === 'ArrowRight') wrap.scrollLeft += 80;
+      else if (k === 'ArrowUp') wrap.scrollTop -= 80;
+      else if (k === 'ArrowDown') wrap.scrollTop += 80;
+      else return;
+      ev.preventDefault();
+    });
+    var drag = null;
+    wrap.addEventListener('pointerdown', function (ev) {
+      if (ev.button !== 0) return;
+      drag = { x: ev.clientX, y: ev.clientY, l: wrap.scrollLeft, t: wrap.scrollTop, moved: false };
+      dragged = false;
+    });
+    window.addEventListener('pointermove', function (ev) {
+      if (!drag) return;
+      var dx = ev.clientX - drag.x, dy = ev.clientY - drag.y;
+      if (!drag.moved && Math.abs(dx) + Math.abs(dy) < 5) return;
+      drag.moved = true; dragged = true;
+      wrap.classList.add('panning');
+      wrap.scrollLeft = drag.l - dx; wrap.scrollTop = drag.t - dy;
+    });
+    window.addEventListener('pointerup', function () {
+      if (drag && drag.moved) setTimeout(function () { dragged = false; }, 0);
+      drag = null; wrap.classList.remove('panning');
+    });
+    wrap.addEventListener('click', function (ev) { if (dragged) { ev.stopPropagation(); ev.preventDefault(); } }, true);
+    document.querySelectorAll('a[href="#champion-box"]').forEach(function (a) {
+      a.addEventListener('click', function (ev) { ev.preventDefault(); document.getElementById('bz-final').click(); });
+    });
+  }
+
+  /* Find an entrant: an exact name, or the one name that contains what was
+   * typed; lights its path and brings its last box into view. */
+  var find = document.getElementById('find-entrant'), findInfo = document.getElementById('find-info');
+  function findEntrant() {
+    var q = find.value.trim(), hit = null;
+    findInfo.classList.remove('bad');
+    if (!q) { findInfo.textContent = ''; pinned = null; highlight(null); return; }
+    if (byId[q]) hit = q;
+    else {
+      var low = q.toLowerCase(), cands = D.entries.filter(function (e) { return e.id.toLowerCase().indexOf(low) >= 0; });
+      if (cands.length === 1) hit = cands[0].id;
+      else { findInfo.textContent = cands.length ? cands.length + ' names contain "' + q + '"' : 'no entrant is called "' + q + '"'; findInfo.classList.toggle('bad', !cands.length); return; }
+    }
+    pinned = hit;
+    highlight(hit);
+    var boxes = Array.from(bracket.querySelectorAll('.slot.hl, .champ .hl'));
+    findInfo.textContent = hit + ': ' + boxes.length + ' place' + (boxes.length === 1 ? '' : 's') + ' in the bracket';
+    var last = boxes.filter(function (n) { return n.getAttribute('data-round') === 'champion'; })[0] || boxes[boxes.length - 1];
+    if (last && last.getAttribute('data-round') !== 'champion') {
+      var maxR = 0;
+      boxes.forEach(function (n) { var r = +n.getAttribute('data-round'); if (r >= maxR) { maxR = r; last = n; } });
+    }
+    if (zoomLevel < 0.6) setZoom(1);
+    reveal(last && last.closest('.match, .leaf, .champ'));
+  }
+  if (find && bracket) {
+    find.addEventListener('input', findEntrant);
+    find.addEventListener('change', findEntrant);
+  }
 
   /* Entry reports draw their charts when opened (a class of 128 would
    * otherwise draw 600 charts at load). */
