@@ -85,8 +85,8 @@ void html_viewer(tow_strbuf *b, const char *const *labels, int count)
         tow_strbuf_puts(b, "</option>\n");
     }
     tow_strbuf_puts(b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\" class=\"charts\">"
-                       "</div>\n<div id=\"anim-wrap\"><svg id=\"anim\" width=\"720\" height=\"190\" "
-                       "viewBox=\"0 0 720 190\"></svg></div>\n"
+                       "</div>\n<div id=\"anim-wrap\"><svg id=\"anim\" width=\"720\" height=\"250\" "
+                       "viewBox=\"0 0 720 250\"></svg></div>\n"
                        "<div id=\"controls\"><button id=\"play\" type=\"button\">play</button> "
                        "<input id=\"time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" "
                        "aria-label=\"time\"> <label>zoom <select id=\"zoom\">"

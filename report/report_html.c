@@ -234,10 +234,12 @@ static void legend_html(tow_strbuf *b, const tow_report *rep)
             "against the column entrant: green when the row entrant won.</dd>\n");
     tow_strbuf_puts(b,
         "<dt>The viewer</dt><dd>For the chosen match: the excitation each muscle file "
-        "defines, the activation that follows it, the fiber length over l0 (green band: where "
-        "the fiber can make active force; outside it a fully activated muscle pulls with no "
+        "defines, the activation that follows it, the fiber length over l0 (dashed lines in "
+        "each entrant's colour, grey where both agree: the ends of the range where the fiber "
+        "can make active force; beyond them, shaded, a fully activated muscle pulls with no "
         "active force), the tendon force, and the block position. The animation has a zoom "
-        "and a distance scale, so a 0.9 mm win is visible.</dd>\n"
+        "and a distance scale: the whole track with both supports and muscles always shows, "
+        "and under it a magnifier of the block's centre, so a 0.9 mm win is visible.</dd>\n"
         "</dl></section>\n");
 }
 

@@ -78,7 +78,7 @@ var TowChart = (function () {
    *   title, xLabel, yLabel (with units), width, height (px)
    *   series: [{name, x: [], y: [], color, dash, step (draw as steps), width}]
    *   bands: [{y0, y1, label, color}]   shaded horizontal ranges
-   *   hlines: [{y, label}]              reference lines
+   *   hlines: [{y, label, color, dash, align ('right'), below}]  reference lines
    *   points: [{x, y, label, color}]    marked points
    *   yInclude: [values]                 kept in the y range (e.g. 0, 1)
    * Returns {svg, setCursor(x)}. */
@@ -167,12 +167,15 @@ var TowChart = (function () {
     el('rect', { x: L, y: T, width: pw, height: ph, fill: 'none', stroke: '#888' }, plot);
     (spec.hlines || []).forEach(function (h) {
       if (!(h.y >= yt.lo && h.y <= yt.hi)) return;
-      el('line', { x1: L, y1: Y(h.y), x2: L + pw, y2: Y(h.y), stroke: '#777', 'stroke-dasharray': '4,3' }, plot);
+      el('line', { x1: L, y1: Y(h.y), x2: L + pw, y2: Y(h.y), stroke: h.color || '#777', 'stroke-dasharray': h.dash || '4,3', 'stroke-width': h.width || 1 }, plot);
       if (h.label) {
         var hw = measure(h.label, 10).w;
         if (hw < pw - 8) {
-          var above = Y(h.y) - T > 14;
-          var ht = el('text', { x: L + 4, y: above ? Y(h.y) - 3 : Y(h.y) + 11, 'font-size': 10, fill: '#555' }, plot);
+          /* Above the line when there is room (or when asked), else below. */
+          var above = h.below ? Y(h.y) + 11 > T + ph : Y(h.y) - T > 14;
+          var right = h.align === 'right';
+          var ht = el('text', { x: right ? L + pw - 4 : L + 4, y: above ? Y(h.y) - 3 : Y(h.y) + 11, 'font-size': 10,
+                                fill: h.textColor || h.color || '#555', 'text-anchor': right ? 'end' : 'start' }, plot);
           ht.textContent = h.label;
         }
       }
@@ -212,7 +215,9 @@ var TowChart = (function () {
     (spec.points || []).forEach(function (p) {
       if (!isFinite(p.x) || !isFinite(p.y)) return;
       var px = X(p.x), py = Y(p.y);
-      el('circle', { cx: px, cy: py, r: 5, fill: 'none', stroke: p.color || '#000', 'stroke-width': 2 }, curves);
+      /* Outside the curves' clip: a point at the plot's edge keeps its whole circle
+       * (the right margin R is wider than the circle). */
+      el('circle', { cx: px, cy: py, r: 5, fill: 'none', stroke: p.color || '#000', 'stroke-width': 2, 'class': 'marker' }, svg);
       if (!p.label) return;
       var w = measure(p.label, 10.5).w;
       var lx2 = px + 8 + w > L + pw - 2 ? px - 8 - w : px + 8;

@@ -40,10 +40,31 @@ var TowViewer = (function () {
             series: [{ name: ln, x: m.t, y: m.a[0], color: LEFT }, { name: rn, x: m.t, y: m.a[1], color: RIGHT }] });
     var l0 = [L.l0, R.l0];
     var rel = [0, 1].map(function (s) { return m.l[s].map(function (v) { return v / l0[s]; }); });
-    var fal = L.fal && R.fal ? [Math.max(L.fal[0], R.fal[0]), Math.min(L.fal[1], R.fal[1])] : null;
-    chart({ title: 'Fiber length / l0', yLabel: 'l / l0', yInclude: fal ? [fal[0], Math.min(fal[1], 1.2)] : [1],
-            bands: fal ? [{ y0: fal[0], y1: fal[1], label: 'active force possible', color: '#e7f3e4' }] : [],
-            hlines: [{ y: 1, label: 'l0: peak active force' }],
+    /* Where each fiber can make active force: its bounds as lines in the
+     * entrant's colour (one grey line where the two agree), the range beyond
+     * them shaded; the y axis takes in the bounds, so a fiber's distance to
+     * the end of its force-length curve is read off the chart. */
+    var bounds = [], bands = [], yInc = [1];
+    [[L, LEFT, 'left'], [R, RIGHT, 'right']].forEach(function (p, s) {
+      if (!p[0].fal) return;
+      [0, 1].forEach(function (b) {
+        var y = p[0].fal[b];
+        if (!isFinite(y) || y < 0 || y > 3) return;
+        yInc.push(y);
+        var twin = s === 1 && bounds[b] && Math.abs(L.fal[b] - y) < 1e-9;
+        if (twin) { bounds[b].color = '#777'; bounds[b].label = 'no active force ' + (b ? 'above' : 'below'); return; }
+        var line = { y: y, color: p[1], dash: '6,3', width: 1.5, align: 'right', below: b === 0,
+                     label: 'no active force ' + (b ? 'above' : 'below') + ' (' + p[2] + ')' };
+        if (s === 0) bounds[b] = line; else bounds.push(line);
+      });
+    });
+    bounds = bounds.filter(Boolean);
+    if (L.fal && R.fal) {
+      var lo = Math.max(L.fal[0], R.fal[0]), hi = Math.min(L.fal[1], R.fal[1]);
+      bands.push({ y0: -10, y1: lo, color: '#f6e4e4' }, { y0: hi, y1: 10, color: '#f6e4e4' });
+    }
+    chart({ title: 'Fiber length / l0', yLabel: 'l / l0', yInclude: yInc, bands: bands,
+            hlines: [{ y: 1, label: 'l0: peak active force' }].concat(bounds),
             series: [{ name: ln, x: m.t, y: rel[0], color: LEFT }, { name: rn, x: m.t, y: rel[1], color: RIGHT }] });
     chart({ title: 'Tendon force', yLabel: 'force (N)', yInclude: [0],
             series: [{ name: ln, x: m.t, y: m.f[0], color: LEFT }, { name: rn, x: m.t, y: m.f[1], color: RIGHT }] });
@@ -62,11 +83,16 @@ var TowViewer = (function () {
     var scene = null;
 
     /* ---- The animation: world coordinates in mm, x = 0 the track centre;
-     * supports' inner faces at -350 and +350 mm, the block 100 mm wide. */
+     * supports' inner faces at -350 and +350 mm, the block 100 mm wide.
+     * The upper strip is the whole track at one scale, so both supports and
+     * both muscles are always in view; the lower strip is a magnifier of the
+     * block's centre at the zoom chosen (automatic: fit this match when it
+     * moves less than 25 mm), with its own ruler and scale bar. */
     function buildScene(m) {
       while (anim.firstChild) anim.removeChild(anim.firstChild);
-      var W = 720, H = 190;
+      var W = 720, H = 250;
       anim.setAttribute('viewBox', '0 0 ' + W + ' ' + H);
+      anim.setAttribute('height', H);
       var maxAbs = 0;
       m.x.forEach(function (v) { maxAbs = Math.max(maxAbs, Math.abs(1000 * v)); });
       var mode = zoom.value;
@@ -78,36 +104,53 @@ var TowViewer = (function () {
       } else if (mode !== 'track') {
         half = 380 / +mode;
       }
-      var S = (W / 2 - 10) / half;            /* px per mm */
+      var S0 = (W / 2 - 10) / 380, S = (W / 2 - 10) / half;   /* px per mm: track, magnifier */
+      function P0(mm) { return W / 2 + mm * S0; }
       function P(mm) { return W / 2 + mm * S; }
       var g = el('g', {}, anim);
-      /* Ruler: nice ticks across the window, labels kept inside. */
-      var tk = TowChart.niceTicks(-half, half), ry = 150;
-      el('line', { x1: 0, y1: ry, x2: W, y2: ry, stroke: '#999' }, g);
-      tk.values.forEach(function (v) {
-        var px = P(v);
-        if (px < 0 || px > W) return;
-        el('line', { x1: px, y1: ry - 4, x2: px, y2: ry + 4, stroke: '#777' }, g);
-        var label = TowChart.fmt(v, tk.decimals);
-        var t = el('text', { x: px, y: ry + 16, 'font-size': 10, 'text-anchor': 'middle', fill: '#555' }, g);
-        t.textContent = label;
-        var b = t.getBBox();
-        if (b.x < 1 || b.x + b.width > W - 1) g.removeChild(t);
-      });
-      var unit = el('text', { x: W - 4, y: ry - 8, 'font-size': 10, 'text-anchor': 'end', fill: '#555' }, g);
-      unit.textContent = 'x (mm)';
-      /* Scale bar: a nice length near a fifth of the window. */
+      function ruler(y, lo, hi, scale, where) {
+        var tk = TowChart.niceTicks(lo, hi);
+        el('line', { x1: 0, y1: y, x2: W, y2: y, stroke: '#999' }, g);
+        tk.values.forEach(function (v) {
+          var px = where(v);
+          if (px < 0 || px > W) return;
+          el('line', { x1: px, y1: y - 4, x2: px, y2: y + 4, stroke: '#777' }, g);
+          var t = el('text', { x: px, y: y + 14, 'font-size': 10, 'text-anchor': 'middle', fill: '#555' }, g);
+          t.textContent = TowChart.fmt(v, tk.decimals);
+          var bb = t.getBBox();
+          if (bb.x < 1 || bb.x + bb.width > W - 60) g.removeChild(t);
+        });
+        var unit = el('text', { x: W - 4, y: y + 14, 'font-size': 10, 'text-anchor': 'end', fill: '#555' }, g);
+        unit.textContent = 'x (mm)';
+      }
+      /* The whole track. */
+      el('line', { x1: P0(0), y1: 34, x2: P0(0), y2: 106, stroke: '#bbb', 'stroke-dasharray': '4,4' }, g);
+      el('rect', { x: P0(-370), y: 34, width: 20 * S0, height: 72, fill: '#555' }, g);
+      el('rect', { x: P0(350), y: 34, width: 20 * S0, height: 72, fill: '#555' }, g);
+      var m1 = el('rect', { y: 62, height: 16 }, g), m2 = el('rect', { y: 62, height: 16 }, g);
+      var blk = el('rect', { y: 42, height: 56, width: 100 * S0, fill: '#d9b36c', stroke: '#7a5a1a' }, g);
+      var mark = el('line', { y1: 38, y2: 102, stroke: '#b00', 'stroke-width': 1.5 }, g);
+      ruler(112, -380, 380, S0, P0);
+      /* The magnifier: its window on the track, and the block's centre in it. */
+      var zoomed = half < 379;
+      var lens = el('rect', { y: 36, height: 68, fill: 'none', stroke: '#0a7', 'stroke-width': 1, 'stroke-dasharray': '3,2' }, g);
+      lens.setAttribute('x', P0(-half)); lens.setAttribute('width', Math.max(1, 2 * half * S0));
+      if (zoomed) {
+        el('line', { x1: P0(-half), y1: 104, x2: 2, y2: 140, stroke: '#0a7', 'stroke-width': 0.8 }, g);
+        el('line', { x1: P0(half), y1: 104, x2: W - 2, y2: 140, stroke: '#0a7', 'stroke-width': 0.8 }, g);
+      }
+      el('rect', { x: 1, y: 140, width: W - 2, height: 62, fill: '#f7fbf8', stroke: '#0a7', 'stroke-width': 0.8 }, g);
+      var zl = el('text', { x: 6, y: 153, 'font-size': 10.5, fill: '#075' }, g);
+      zl.textContent = zoomed ? 'magnified ' + TowChart.fmt(380 / half, 380 / half >= 10 ? 0 : 1) + 'x: the block\u2019s centre (red)' : 'the block\u2019s centre (red), whole track';
+      var face1 = el('rect', { y: 158, height: 34, fill: '#ecd9ae' }, g), face2 = el('rect', { y: 158, height: 34, fill: '#ecd9ae' }, g);
+      el('line', { x1: P(0), y1: 156, x2: P(0), y2: 196, stroke: '#999', 'stroke-dasharray': '4,4' }, g);
+      var mark2 = el('line', { y1: 156, y2: 196, stroke: '#b00', 'stroke-width': 2 }, g);
+      ruler(196, -half, half, S, P);
+      /* Scale bar of the magnifier: a nice length near a fifth of the window. */
       var bar = TowChart.niceTicks(0, half * 0.4).step;
-      el('line', { x1: 10, y1: 178, x2: 10 + bar * S, y2: 178, stroke: '#000', 'stroke-width': 3 }, g);
-      var bl = el('text', { x: 14 + bar * S, y: 182, 'font-size': 10.5 }, g);
-      bl.textContent = TowChart.fmt(bar, Math.max(0, -Math.floor(Math.log10(bar) + 1e-9))) + ' mm';
-      /* Centre mark (x = 0). */
-      el('line', { x1: P(0), y1: 22, x2: P(0), y2: ry, stroke: '#bbb', 'stroke-dasharray': '4,4' }, g);
-      var sl = el('rect', { x: P(-370), y: 30, width: 20 * S, height: 100, fill: '#555' }, g);
-      var sr = el('rect', { x: P(350), y: 30, width: 20 * S, height: 100, fill: '#555' }, g);
-      var m1 = el('rect', { y: 71, height: 18 }, g), m2 = el('rect', { y: 71, height: 18 }, g);
-      var blk = el('rect', { y: 40, height: 80, width: 100 * S, fill: '#d9b36c', stroke: '#7a5a1a' }, g);
-      var mark = el('line', { y1: 36, y2: 124, stroke: '#b00', 'stroke-width': 1.5 }, g);
+      el('line', { x1: 10, y1: 236, x2: 10 + bar * S, y2: 236, stroke: '#000', 'stroke-width': 3 }, g);
+      var bl = el('text', { x: 14 + bar * S, y: 240, 'font-size': 10.5 }, g);
+      bl.textContent = TowChart.fmt(bar, Math.max(0, -Math.floor(Math.log10(bar) + 1e-9))) + ' mm (magnifier)';
       var lab = el('text', { x: W / 2, y: 14, 'font-size': 12, 'text-anchor': 'middle' }, g);
       var n1 = el('text', { x: 4, y: 28, 'font-size': 11, fill: LEFT }, g);
       var n2 = el('text', { x: W - 4, y: 28, 'font-size': 11, fill: RIGHT, 'text-anchor': 'end' }, g);
@@ -118,22 +161,25 @@ var TowViewer = (function () {
       }
       fitText(n1, 'muscle 1 (left): ' + D.entries[m.left].id, W / 2 - 60);
       fitText(n2, 'muscle 2 (right): ' + D.entries[m.right].id, W / 2 - 60);
-      void sl; void sr;
-      scene = { P: P, S: S, m1: m1, m2: m2, blk: blk, mark: mark, lab: lab, W: W };
+      scene = { P0: P0, P: P, m1: m1, m2: m2, blk: blk, mark: mark, mark2: mark2, face1: face1, face2: face2, lab: lab, W: W };
     }
 
     function frame(i) {
       if (!cur || !scene) return;
       k = i;
-      var m = cur, xmm = 1000 * m.x[i], P = scene.P;
-      var lf = P(xmm - 50), rf = P(xmm + 50), ls = P(-350), rs = P(350);
-      var a = Math.max(0, Math.min(scene.W, ls)), b = Math.max(0, Math.min(scene.W, lf));
-      scene.m1.setAttribute('x', a); scene.m1.setAttribute('width', Math.max(0, b - a)); scene.m1.setAttribute('fill', col(m.a[0][i]));
-      a = Math.max(0, Math.min(scene.W, rf)); b = Math.max(0, Math.min(scene.W, rs));
-      scene.m2.setAttribute('x', a); scene.m2.setAttribute('width', Math.max(0, b - a)); scene.m2.setAttribute('fill', col(m.a[1][i]));
+      var m = cur, xmm = 1000 * m.x[i], P0 = scene.P0, P = scene.P, W = scene.W;
+      function clampX(v) { return Math.max(0, Math.min(W, v)); }
+      var lf = P0(xmm - 50), rf = P0(xmm + 50), ls = P0(-350), rs = P0(350);
+      scene.m1.setAttribute('x', ls); scene.m1.setAttribute('width', Math.max(0, lf - ls)); scene.m1.setAttribute('fill', col(m.a[0][i]));
+      scene.m2.setAttribute('x', rf); scene.m2.setAttribute('width', Math.max(0, rs - rf)); scene.m2.setAttribute('fill', col(m.a[1][i]));
       scene.blk.setAttribute('x', lf);
-      var c = P(xmm);
-      scene.mark.setAttribute('x1', c); scene.mark.setAttribute('x2', c);
+      scene.mark.setAttribute('x1', P0(xmm)); scene.mark.setAttribute('x2', P0(xmm));
+      /* The magnifier: the block's body (tan) where it is in the window. */
+      var c = P(xmm), a = clampX(P(xmm - 50)), b = clampX(P(xmm + 50));
+      scene.face1.setAttribute('x', a); scene.face1.setAttribute('width', Math.max(0, c - a));
+      scene.face2.setAttribute('x', c); scene.face2.setAttribute('width', Math.max(0, b - c));
+      var cc = clampX(c);
+      scene.mark2.setAttribute('x1', cc); scene.mark2.setAttribute('x2', cc);
       scene.lab.textContent = 't = ' + m.t[i].toFixed(3) + ' s   x = ' + TowChart.fmt(xmm, 3) + ' mm   a = ' + m.a[0][i].toFixed(2) + ' / ' + m.a[1][i].toFixed(2);
       drawn.forEach(function (d) { d.setCursor(m.t[i]); });
       slider.value = i;
