@@ -65,7 +65,8 @@ void html_tail(tow_strbuf *b, json_t *root)
     free(text);
     /* One script element: the modules in dependency order. */
     tow_strbuf_puts(b, "</script>\n<script>\n");
-    static const char *const modules[] = {"chart.js", "viewer.js", "entry.js", "page.js"};
+    static const char *const modules[] = {"chart.js", "viewer.js", "entry.js", "present.js",
+                                          "page.js"};
     for (size_t i = 0; i < sizeof modules / sizeof modules[0]; i++)
         add_asset(b, modules[i]);
     tow_strbuf_puts(b, "</script>\n</body></html>\n");

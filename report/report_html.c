@@ -519,6 +519,7 @@ static json_t *page_data(const tow_report *rep, char **paths)
         char label[64], mm[32];
         json_t *o = tow_json_append(&j, ms, tow_json_object(&j));
         tow_json_set(&j, o, "label", json_string(label_of(rep, m, label, sizeof label)));
+        tow_json_set(&j, o, "round", json_integer(m->round));
         tow_json_set(&j, o, "left", json_integer(m->left));
         tow_json_set(&j, o, "right", json_integer(m->right));
         tow_json_set(&j, o, "winner", json_integer(m->winner));
@@ -554,7 +555,10 @@ char *tow_report_html(const tow_report *rep)
     tow_strbuf_puts(&b, "<nav class=\"toc\">");
     tow_strbuf_puts(&b, league ? "<a href=\"#standings-section\">Standings</a>"
                                : "<a href=\"#bracket-section\">Bracket</a>"
-                                 "<a href=\"#champion-box\">Final and champion</a>");
+                                 "<a href=\"#champion-box\">Final and champion</a>"
+                                 "<a href=\"#present\" class=\"noprint\" title=\"for a projector: "
+                                 "round by round, match by match (space, b, r, f; Esc leaves)\">"
+                                 "Class mode</a>");
     tow_strbuf_puts(&b, "<a href=\"#viewer\">Match viewer</a><a href=\"#entrants-section\">Entrants"
                         "</a>");
     if (rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS)

@@ -206,5 +206,7 @@
     if (target && target.tagName === 'DETAILS') target.open = true;
   }
   if (viewer) showMatch(D.matches.length - 1, false);
+  /* Class mode (present.js): index.html#present. */
+  if (window.TowPresent && document.getElementById('bracket')) TowPresent.init(D);
   document.body.setAttribute('data-ready', '1');
 })();

@@ -28,11 +28,19 @@ var TowViewer = (function () {
 
   /* The five charts of match m into container (the viewer, or a figure
    * of the lab-report draft); returns them, for the time cursor. */
-  function matchCharts(charts, D, m, cursor) {
-    var drawn = [];
+  function matchCharts(charts, D, m, cursor, opts) {
+    /* opts (optional): only: the chart numbers to draw (0 excitation, 1
+     * activation, 2 fiber length, 3 tendon force, 4 block position), width
+     * and height in px (class mode draws few charts and scales them up). */
+    opts = opts || {};
+    var drawn = [], n = -1;
     var L = D.entries[m.left], R = D.entries[m.right], t1 = m.t[m.t.length - 1];
-    var w = TowChart.layout(charts, 330), h = 215;
-    function chart(spec) { spec.width = w; spec.height = h; spec.cursor = cursor; spec.xLabel = 't (s)'; spec.xTight = true; drawn.push(TowChart.draw(charts, spec)); }
+    var w = opts.width || TowChart.layout(charts, 330), h = opts.height || 215;
+    function chart(spec) {
+      n++;
+      if (opts.only && opts.only.indexOf(n) < 0) return;
+      spec.width = w; spec.height = h; spec.cursor = cursor; spec.xLabel = 't (s)'; spec.xTight = true; drawn.push(TowChart.draw(charts, spec));
+    }
     var ln = 'left: ' + L.id, rn = 'right: ' + R.id;
     chart({ title: 'Excitation u (from the .msl file)', yLabel: 'u (0..1)', yInclude: [0, 1],
             series: [excitationSeries(L, ln, LEFT, t1), excitationSeries(R, rn, RIGHT, t1)] });
@@ -74,6 +82,8 @@ var TowViewer = (function () {
     return drawn;
   }
 
+  /* ids: the elements' ids (select, charts, anim, time, play, info, zoom);
+   * ids.chartOpts, optional: passed to the charts (see matchCharts). */
   function create(D, ids) {
     var sel = document.getElementById(ids.select), charts = document.getElementById(ids.charts);
     var anim = document.getElementById(ids.anim), slider = document.getElementById(ids.time);
@@ -187,7 +197,7 @@ var TowViewer = (function () {
 
     function drawCharts(m) {
       while (charts.firstChild) charts.removeChild(charts.firstChild);
-      drawn = matchCharts(charts, D, m, true);
+      drawn = matchCharts(charts, D, m, true, ids.chartOpts);
     }
 
     function show(i) {
@@ -231,7 +241,9 @@ var TowViewer = (function () {
       clearTimeout(resizeTimer);
       resizeTimer = setTimeout(function () { if (cur) { drawCharts(cur); frame(k); } }, 150);
     });
-    return { show: show, current: function () { return curIndex; } };
+    return { show: show, current: function () { return curIndex; },
+             play: function () { show(curIndex); play.click(); },      /* from the start */
+             playing: function () { return !!timer; }, stop: stop };
   }
 
   return { create: create, charts: matchCharts, colour: col };
