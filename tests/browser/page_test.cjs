@@ -14,8 +14,21 @@
  *     per round it reached (from results.json, not from the page), one
  *     connector per match and bye, the champion box names the champion,
  *     every name carries its full text as a tooltip, the legend explains
- *     x(1), seeding and the tie-break chain, the champion box is within
- *     1280 px.
+ *     x(1), seeding and the tie-break chain;
+ *   - at each width no horizontal page scroll (the bracket and the tables
+ *     pan or wrap inside the page), the viewer's markers (x(1)'s circle)
+ *     inside their SVG like the texts;
+ *   - with --results (a tournament), the bracket: no name cut when its box
+ *     could hold it, a name cut the same way in every box (winners and
+ *     losers alike), the "find an entrant" box finds every entrant and lights
+ *     every box it played in and brings its last box into view, the Final
+ *     button brings the champion into view;
+ *   - with --present: class mode (PAGE#present at 1024x768) steps with the
+ *     space bar through every match of results.json in order, a title
+ *     before each round, back (b) and replay (r) stay in order, the names and
+ *     the result are large type that fits the slide, and it ends on the
+ *     podium naming the champion.
+ * The viewport is 768 px tall at 1024 px (a projector), else 900.
  * Exit status 0 when it could run at all (failures are in the lines). */
 'use strict';
 const fs = require('fs');
@@ -44,16 +57,16 @@ function check(name, cond, why) { if (cond) ok(name); else notOk(name, why); }
 /* In the page: SVG texts whose box leaves their SVG's box (0.5 px slack). */
 function clippedTexts() {
   const out = [];
-  document.querySelectorAll('svg text').forEach(function (t) {
+  document.querySelectorAll('svg text, svg circle.marker').forEach(function (t) {
     const svg = t.ownerSVGElement;
-    if (!svg || !t.textContent) return;
+    if (!svg || (t.tagName === 'text' && !t.textContent)) return;
     const cs = getComputedStyle(t);
     if (cs.visibility === 'hidden' || cs.display === 'none') return;
     const a = t.getBoundingClientRect(), s = svg.getBoundingClientRect();
     if (a.width === 0 && a.height === 0) return;
     if (s.width === 0) return;  /* inside a closed section: not a view */
     if (a.left < s.left - 0.5 || a.right > s.right + 0.5 || a.top < s.top - 0.5 || a.bottom > s.bottom + 0.5)
-      out.push(t.textContent + ' [' + Math.round(a.left - s.left) + ',' + Math.round(s.right - a.right) + ']');
+      out.push((t.textContent || 'marker ' + t.getAttribute('cx')) + ' [' + Math.round(a.left - s.left) + ',' + Math.round(s.right - a.right) + ']');
   });
   return out;
 }
@@ -72,7 +85,7 @@ async function main() {
       const page = await browser.newPage();
       const errors = [];
       page.on('pageerror', e => errors.push(String(e)));
-      await page.setViewport({ width: width, height: 900 });
+      await page.setViewport({ width: width, height: width === 1024 ? 768 : 900 });
       await page.goto('file://' + page_file, { waitUntil: 'load' });
       await page.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
       check(width + ' px: the script runs without errors', errors.length === 0, errors.join('; '));
@@ -120,17 +133,22 @@ async function main() {
             ' zooms, ' + entryCount + ' entry reports, ' + svgCount + ' SVGs now)', bad.size === 0,
             Array.from(bad).slice(0, 8).join(' | '));
 
-      if (results && results.kind === 'tournament' && width === widths[0]) await checkBracket(page, width);
+      const sw = await page.evaluate(() => [document.documentElement.scrollWidth, document.documentElement.clientWidth]);
+      check(width + ' px: no horizontal page scroll (scrollWidth ' + sw[0] + ', window ' + sw[1] + ')', sw[0] <= sw[1]);
+      if (results && results.kind === 'tournament') await checkBracket(page, width, width === widths[0]);
       if (screens) await shoot(page, width);
       await page.close();
     }
+    if (args.indexOf('--present') >= 0 && results) await checkPresent(browser);
   } finally {
     await browser.close();
     fs.rmSync(profile, { recursive: true, force: true });
   }
 }
 
-async function checkBracket(page, width) {
+async function checkBracket(page, width, full) {
+  await checkNamesAndSearch(page, width);
+  if (!full) return;
   const dom = await page.evaluate(() => {
     const slots = Array.from(document.querySelectorAll('#bracket [data-entry][data-round]'))
       .map(e => [e.getAttribute('data-entry'), e.getAttribute('data-round'), e.getAttribute('title') || '', e.textContent]);
@@ -168,8 +186,123 @@ async function checkBracket(page, width) {
   check('the legend explains x(1), seeding, the qualifying pull and the tie-break chain',
         /x\(1\) < 0/.test(dom.legend) && /qualifying pull/.test(dom.legend) && /x_integral/.test(dom.legend) &&
         /excitation_integral/.test(dom.legend) && /seed/.test(dom.legend), dom.legend.slice(0, 80));
-  check('the final and the champion fit ' + width + ' px', dom.champRight <= width, 'champion box ends at ' + Math.round(dom.champRight) + ' px');
+  const seen = await page.evaluate(() => {
+    document.getElementById('bz-final').click();
+    const c = document.getElementById('champion-box').getBoundingClientRect();
+    const w = document.getElementById('bracket-wrap').getBoundingClientRect();
+    return c.left >= w.left - 1 && c.right <= w.right + 1 && c.top >= w.top - 1 && c.bottom <= w.bottom + 1 &&
+           c.right <= window.innerWidth && c.width > 0;
+  });
+  check('the Final button brings the champion into view at ' + width + ' px', seen);
 }
+
+/* Names in the bracket and the search box, at one width. */
+async function checkNamesAndSearch(page, width) {
+  const names = await page.evaluate(() => {
+    const ctx = document.createElement('canvas').getContext('2d');
+    const cut = [], shown = {}, differ = [];
+    let n = 0;
+    document.querySelectorAll('#bracket .slot').forEach(s => {
+      const nm = s.querySelector('.nm'), id = s.getAttribute('data-entry');
+      n++;
+      ctx.font = getComputedStyle(nm).font;
+      if (nm.textContent !== id && ctx.measureText(id).width <= nm.clientWidth - 1) cut.push(id + ' as ' + nm.textContent);
+      if (nm.textContent !== id && nm.textContent.indexOf('\u2026') < 0) cut.push(id + ' shown as ' + nm.textContent + ' without an ellipsis');
+      if (shown[id] === undefined) shown[id] = nm.textContent;
+      else if (shown[id] !== nm.textContent) differ.push(id + ': ' + shown[id] + ' / ' + nm.textContent);
+    });
+    return { n: n, cut: cut, differ: differ };
+  });
+  check(width + ' px: no name in the bracket is cut when its box could hold it (' + names.n + ' slots)',
+        names.cut.length === 0, names.cut.slice(0, 4).join('; '));
+  check(width + ' px: a name is cut the same way in every box, winner or loser', names.differ.length === 0, names.differ.slice(0, 4).join('; '));
+  /* Rounds each entrant played in (a bye counts as round 1), from results.json. */
+  const want = {};
+  results.entrants.forEach(e => { want[e.id] = new Set(); });
+  results.matches.forEach(m => { want[m.left].add(m.round); want[m.right].add(m.round); });
+  results.byes.forEach(b => want[b.entry].add(1));
+  const bad = await page.evaluate(want => {
+    const out = [], find = document.getElementById('find-entrant'), wrap = document.getElementById('bracket-wrap');
+    for (const id in want) {
+      find.value = id;
+      find.dispatchEvent(new Event('input'));
+      const lit = Array.from(document.querySelectorAll('#bracket .slot.hl'));
+      const ids = new Set(lit.map(n => n.getAttribute('data-entry')));
+      const info = document.getElementById('path-info').textContent;
+      if (lit.length !== want[id] || ids.size !== 1 || !ids.has(id)) out.push(id + ': ' + lit.length + ' boxes lit, ' + want[id] + ' wanted');
+      else if (info.indexOf(id + ':') !== 0) out.push(id + ': the path line says ' + info.slice(0, 40));
+      else {
+        /* Its last box is in the wrap's view. */
+        const last = lit.reduce((a, b) => (+b.getAttribute('data-round') >= +a.getAttribute('data-round') ? b : a));
+        const r = last.getBoundingClientRect(), w = wrap.getBoundingClientRect();
+        if (r.left < w.left - 1 || r.right > w.right + 1 || r.top < w.top - 1 || r.bottom > w.bottom + 1) out.push(id + ': its last box is not in view');
+      }
+    }
+    find.value = ''; find.dispatchEvent(new Event('input'));
+    return out;
+  }, Object.fromEntries(Object.entries(want).map(([k, v]) => [k, v.size])));
+  check(width + ' px: the find box finds every entrant (' + results.entrants.length + ') and lights every box it played in',
+        bad.length === 0, bad.slice(0, 4).join('; '));
+}
+
+/* Class mode at 1024x768: every match in order, then the podium. */
+async function checkPresent(browser) {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('pageerror', e => errors.push(String(e)));
+  await page.setViewport({ width: 1024, height: 768 });
+  await page.goto('file://' + page_file + '#present', { waitUntil: 'load' });
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
+  const state = () => page.evaluate(() => {
+    const p = document.getElementById('present');
+    if (!p || p.style.display === 'none') return null;
+    const fits = ['.pr-names', '.pr-result', '.pr-title'].every(sel => { const e = p.querySelector(sel); return e.scrollWidth <= e.clientWidth + 1; });
+    const sizes = ['.pr-left', '.pr-right', '.pr-result', '.pr-title'].map(sel => parseFloat(getComputedStyle(p.querySelector(sel)).fontSize));
+    return { kind: p.getAttribute('data-kind'), slide: p.getAttribute('data-slide'), match: p.getAttribute('data-match'),
+             round: p.getAttribute('data-round'), champion: p.getAttribute('data-champion'), text: p.textContent,
+             fits: fits && p.scrollHeight <= p.clientHeight + 1, minSize: Math.min.apply(null, sizes) };
+  });
+  const seq = [], rounds = [], problems = [];
+  let s = await state(), steps = 0, minSize = 1e9;
+  check('class mode opens at #present', s !== null);
+  while (s && s.kind !== 'podium' && steps < 5000) {
+    if (s.kind === 'match') {
+      seq.push(+s.match);
+      if (!s.fits) problems.push('slide of match ' + s.match + ' overflows');
+      minSize = Math.min(minSize, s.minSize);
+      if (steps === 3) {   /* back and replay keep the order */
+        await page.keyboard.press('b');
+        const back = await state();
+        await page.keyboard.press(' ');
+        await page.keyboard.press('r');
+        const again = await state();
+        if (!back || back.slide === s.slide || !again || again.match !== s.match) problems.push('b then space then r did not return to match ' + s.match);
+      }
+    } else if (s.kind === 'round') rounds.push(+s.round);
+    if (screens && (steps === 0 || steps === 2)) {
+      if (steps === 2) await new Promise(r => setTimeout(r, 4500));   /* the animation ends, the result shows */
+      await page.screenshot({ path: path.join(screens, shotName + '-present-' + (steps === 0 ? 'round' : 'match') + '.png') });
+    }
+    await page.keyboard.press(' ');
+    s = await state();
+    steps++;
+  }
+  const want = results.matches.map((m, i) => i);
+  const order = results.matches.every((m, i) => i === 0 || m.round >= results.matches[i - 1].round);
+  check('class mode steps through every match in order (' + seq.length + ' of ' + want.length + ')',
+        order && seq.length === want.length && seq.every((v, i) => v === want[i]), seq.slice(0, 10).join(','));
+  const wantRounds = Array.from(new Set(results.matches.map(m => m.round)));
+  check('class mode opens each round with its title (' + rounds.length + ' rounds)', rounds.join(',') === wantRounds.join(','), rounds.join(','));
+  check('class mode: back, replay and every slide fit 1024x768', problems.length === 0, problems.slice(0, 3).join('; '));
+  check('class mode: names and results in large type (smallest ' + minSize + ' px)', minSize >= 32);
+  check('class mode ends on the podium naming the champion', s && s.kind === 'podium' && s.champion === results.champion &&
+        s.text.indexOf(results.champion) >= 0, s ? s.kind + ' ' + s.champion : 'closed');
+  if (screens) await page.screenshot({ path: path.join(screens, shotName + '-present-podium.png') });
+  await page.keyboard.press('Escape');
+  check('class mode: Esc leaves it, and the script ran without errors', (await state()) === null && errors.length === 0, errors.join('; '));
+  await page.close();
+}
+
 
 async function shoot(page, width) {
   fs.mkdirSync(screens, { recursive: true });
