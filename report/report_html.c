@@ -20,6 +20,7 @@
  * entries; entry reports up to TOW_REPORT_MAX_ENTRY_REPORTS entrants. */
 #define PAGE_MAX_CURVE_MATCHES 2000
 #define PAGE_MAX_HEATMAP_ENTRIES 200
+#define PAGE_COMPACT_HEATMAP_ENTRIES 40  /* above: a canvas, one block per match */
 
 typedef struct {
     const tow_bracket_match *m;     /* first match */
@@ -228,10 +229,13 @@ static void legend_html(tow_strbuf *b, const tow_report *rep)
     else
         tow_strbuf_puts(b,
             "<dt>League</dt><dd>Every entrant meets every other once. A win is 1 point, a tie "
-            "(|x(1)| &le; 0.001 mm) half a point each. Ties on points: head-to-head points, then "
-            "total margin (the sum of an entrant's pulls toward its own side, mm). The heat map "
-            "cell (row, column) is how far the row entrant pulled the block toward itself "
-            "against the column entrant: green when the row entrant won.</dd>\n");
+            "(|x(1)| &le; 0.001 mm) half a point each. Ties on points: head-to-head points (shown "
+            "only for entries level on points), then total margin (the sum of an entrant's pulls "
+            "toward its own side, mm). Standings, heat map and entry reports are in rank order. "
+            "The heat map cell (row, column) is how far the row entrant pulled the block toward "
+            "itself against the column entrant: green when the row entrant won, full colour from "
+            "the printed scale (the 95th percentile) on; above 40 entries it is one block per "
+            "match, named when pointed at.</dd>\n");
     tow_strbuf_puts(b,
         "<dt>The viewer</dt><dd>For the chosen match: the excitation each muscle file "
         "defines, the activation that follows it, the fiber length over l0 (dashed lines in "
@@ -265,7 +269,8 @@ static void viewer_html(tow_strbuf *b, const tow_report *rep)
     free(labels);
 }
 
-/* Diverging colour of a pull: green when the row entry won, red when it lost. */
+/* Diverging colour of a pull: green when the row entry won, red when it
+ * lost, full colour at |pull| >= scale (the scale is printed with the map). */
 static void heat_colour(char *buf, size_t size, double pull, double scale)
 {
     double v = scale > 0 ? pull / scale : 0.0;
@@ -279,64 +284,159 @@ static void heat_colour(char *buf, size_t size, double pull, double scale)
         snprintf(buf, size, "rgb(255,%d,%d)", fade, fade);
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The colour scale of the heat map, m: the 95th percentile of |pull| over
+ * the played pairs (one entrant's +-163 mm does not wash out everyone
+ * else's few mm); *beyond: how many cells are at or past it. */
+static double heat_scale(const tow_league *lg, int *beyond)
+{
+    size_t n = (size_t)lg->n, count = 0;
+    double *v = malloc((n * n + 1) * sizeof *v);
+    double scale = 0.0;
+    *beyond = 0;
+    if (!v)
+        return 0.0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+            if (i != j && isfinite(lg->pull_m[i * n + j]))
+                v[count++] = fabs(lg->pull_m[i * n + j]);
+    if (count) {
+        qsort(v, count, sizeof *v, cmp_double);
+        scale = v[(size_t)floor(0.95 * (double)(count - 1))];
+        for (size_t k = 0; k < count; k++)
+            *beyond += v[k] > scale;
+    }
+    free(v);
+    return scale;
+}
+
+/* Entries level on points with standing i (head-to-head only means
+ * something among them). */
+static int level_on_points(const tow_league *lg, int i)
+{
+    for (int k = 0; k < lg->n; k++)
+        if (k != i && lg->standings[k].points == lg->standings[i].points)
+            return 1;
+    return 0;
+}
+
+/* Match index of the pair (lo, hi) of entry indices in league order. */
+static long pair_match(const tow_league *lg, int i, int j)
+{
+    int lo = i < j ? i : j, hi = i < j ? j : i;
+    return (long)lo * (2L * lg->n - lo - 1) / 2 + (hi - lo - 1);
+}
+
 static void league_html(tow_strbuf *b, const tow_report *rep)
 {
     const tow_league *lg = rep->league;
     tow_strbuf_puts(b, "<section id=\"standings-section\"><h2>Standings</h2>\n<table id=\"standings\">"
                        "<tr><th>rank</th><th class=\"l\">entry</th><th>points</th><th>won</th>"
-                       "<th>tied</th><th>lost</th><th>head-to-head</th><th>total margin (mm)</th>"
-                       "</tr>\n");
+                       "<th>tied</th><th>lost</th><th title=\"points against the entries level on "
+                       "points with it; shown only where entries are level on points\">"
+                       "head-to-head</th><th>total margin (mm)</th></tr>\n");
     for (int i = 0; i < lg->n; i++) {
         const tow_league_standing *s = &lg->standings[i];
-        char mm[32];
-        tow_strbuf_printf(b, "<tr data-entry=\"%s\"><td>%d</td><td class=\"l\">",
-                          rep->entries[s->entry].id, s->rank);
+        char mm[32], h2h[32] = "-";
+        if (level_on_points(lg, i))
+            snprintf(h2h, sizeof h2h, "%.1f", s->head_to_head);
+        tow_strbuf_puts(b, "<tr data-entry=\"");
         html_esc(b, rep->entries[s->entry].id);
-        tow_strbuf_printf(b, "</td><td>%.1f</td><td>%d</td><td>%d</td><td>%d</td><td>%.1f</td>"
+        tow_strbuf_printf(b, "\"><td>%d</td><td class=\"l\">", s->rank);
+        html_esc(b, rep->entries[s->entry].id);
+        tow_strbuf_printf(b, "</td><td>%.1f</td><td>%d</td><td>%d</td><td>%d</td><td>%s</td>"
                              "<td>%s</td></tr>\n", s->points, s->wins, s->ties, s->losses,
-                          s->head_to_head, tow_report_mm(s->total_margin_m, mm, sizeof mm));
+                          h2h, tow_report_mm(s->total_margin_m, mm, sizeof mm));
     }
-    tow_strbuf_puts(b, "</table>\n<h2>Margins</h2>\n");
+    tow_strbuf_puts(b, "</table>\n<p class=\"note\">Head-to-head is shown only for entries level "
+                       "on points (\"-\": not needed); it is their points against each other.</p>\n"
+                       "<h2 id=\"margins\">Margins</h2>\n");
     if (lg->n > PAGE_MAX_HEATMAP_ENTRIES) {
         tow_strbuf_printf(b, "<p>%d entries: the heat map is left out (more than %d); the matrix "
                              "is in results.json.</p></section>\n", lg->n, PAGE_MAX_HEATMAP_ENTRIES);
         return;
     }
-    double scale = 0.0;
-    for (size_t i = 0; i < (size_t)lg->n * lg->n; i++)
-        if (isfinite(lg->pull_m[i]) && fabs(lg->pull_m[i]) > scale)
-            scale = fabs(lg->pull_m[i]);
+    int beyond = 0;
+    double scale = heat_scale(lg, &beyond);
+    char sc[32], c0[48], c1[48];
+    tow_report_mm(scale, sc, sizeof sc);
+    heat_colour(c0, sizeof c0, -scale, scale);
+    heat_colour(c1, sizeof c1, scale, scale);
     tow_strbuf_puts(b, "<p>Cell (row, column): how far the row entry pulled the block toward its "
-                       "own side at t = 1 s against the column entry, in mm (green: row won). "
-                       "Click a cell to watch the match.</p>\n<div class=\"bracket-wrap\">"
-                       "<table id=\"heatmap\" class=\"heat\"><tr><th></th>");
-    for (int j = 0; j < lg->n; j++) {
-        tow_strbuf_puts(b, "<th>");
+                       "own side at t = 1 s against the column entry, in mm (green: row won). Rows "
+                       "and columns in the order of the standings (rank 1 first). Click a cell to "
+                       "watch the match.</p>\n");
+    tow_strbuf_printf(b, "<p class=\"heat-scale\" id=\"heat-scale\">Colour scale: "
+                         "<span class=\"ramp\" style=\"background:linear-gradient(to right,%s,#fff,%s)"
+                         "\"></span> from &minus;%s mm (red, the row lost) through 0 (white) to "
+                         "%s mm (green, the row won), the 95th percentile of |pull|; %d of %d "
+                         "cells are beyond it and shown at full colour.</p>\n",
+                      c0, c1, sc[0] == '+' ? sc + 1 : sc, sc, beyond, lg->n * (lg->n - 1));
+    if (lg->n > PAGE_COMPACT_HEATMAP_ENTRIES) {
+        /* A compact map: one block per match on a canvas (page.js draws it from
+         * the page data), the pair and margin on hover. */
+        tow_strbuf_printf(b, "<div class=\"heat-canvas-wrap\"><canvas id=\"heatmap-canvas\" "
+                             "data-n=\"%d\" aria-label=\"margin heat map, %d entries in rank "
+                             "order\"></canvas><p id=\"heat-info\" class=\"note\">Point at a block "
+                             "for the pair and the margin; click it to watch the match.</p></div>"
+                             "</section>\n", lg->n, lg->n);
+        return;
+    }
+    tow_strbuf_puts(b, "<div class=\"bracket-wrap\"><table id=\"heatmap\" class=\"heat\"><tr><th></th>");
+    for (int jj = 0; jj < lg->n; jj++) {
+        int j = lg->standings[jj].entry;
+        tow_strbuf_printf(b, "<th title=\"rank %d\">", lg->standings[jj].rank);
         html_esc(b, rep->entries[j].id);
         tow_strbuf_puts(b, "</th>");
     }
     tow_strbuf_puts(b, "</tr>\n");
-    for (int i = 0; i < lg->n; i++) {
-        tow_strbuf_puts(b, "<tr><th class=\"l\">");
+    for (int ii = 0; ii < lg->n; ii++) {
+        int i = lg->standings[ii].entry;
+        tow_strbuf_printf(b, "<tr><th class=\"l\">%d. ", lg->standings[ii].rank);
         html_esc(b, rep->entries[i].id);
         tow_strbuf_puts(b, "</th>");
-        for (int j = 0; j < lg->n; j++) {
+        for (int jj = 0; jj < lg->n; jj++) {
+            int j = lg->standings[jj].entry;
             if (i == j) {
                 tow_strbuf_puts(b, "<td></td>");
                 continue;
             }
-            /* Match index of pair (lo, hi) in league order. */
-            int lo = i < j ? i : j, hi = i < j ? j : i;
-            long idx = (long)lo * (2L * lg->n - lo - 1) / 2 + (hi - lo - 1);
             double pull = lg->pull_m[(size_t)i * lg->n + j];
             char colour[48];
             heat_colour(colour, sizeof colour, pull, scale);
-            tow_strbuf_printf(b, "<td data-match=\"%ld\" style=\"background:%s\">%.1f</td>", idx,
-                              colour, 1000.0 * pull);
+            tow_strbuf_printf(b, "<td data-match=\"%ld\" style=\"background:%s\">%.1f</td>",
+                              pair_match(lg, i, j), colour, 1000.0 * pull);
         }
         tow_strbuf_puts(b, "</tr>\n");
     }
     tow_strbuf_puts(b, "</table></div></section>\n");
+}
+
+/* The entrants in the order of the page: by seed in a tournament, by rank
+ * in a league. Returns a malloc'd array of entry indices (NULL: no memory). */
+static int *page_order(const tow_report *rep)
+{
+    int *order = malloc(((size_t)rep->entry_count + 1) * sizeof *order);
+    if (!order)
+        return NULL;
+    int k = 0;
+    if (rep->league) {
+        for (int i = 0; i < rep->league->n && k < rep->entry_count; i++)
+            order[k++] = rep->league->standings[i].entry;
+        return order;
+    }
+    for (int s = 1; s <= rep->entry_count; s++)
+        for (int i = 0; i < rep->entry_count; i++)
+            if (rep->entries[i].seed == s && k < rep->entry_count)
+                order[k++] = i;
+    for (; k < rep->entry_count; k++)   /* never: seeds are 1..n */
+        order[k] = k;
+    return order;
 }
 
 static void entrants_html(tow_strbuf *b, const tow_report *rep, char **paths)
@@ -346,11 +446,15 @@ static void entrants_html(tow_strbuf *b, const tow_report *rep, char **paths)
                        "<tr><th>seed</th><th class=\"l\">entry</th><th class=\"l\">file</th>"
                        "<th class=\"l\">muscle</th><th>qualifying pull (mm)</th>"
                        "<th class=\"l\">result</th><th class=\"l\">SHA-256 of the file</th></tr>\n");
-    for (int s = 1; s <= rep->entry_count; s++)
-        for (int i = 0; i < rep->entry_count; i++) {
+    int *order = page_order(rep);
+    if (!order) {
+        b->failed = 1;
+        return;
+    }
+    for (int k = 0; k < rep->entry_count; k++) {
+        int i = order[k];
+        {
             const tow_bracket_entry *e = &rep->entries[i];
-            if (e->seed != s)
-                continue;
             char mm[32];
             tow_strbuf_printf(b, "<tr data-entry=\"%s\"><td>%d</td><td class=\"l\">", e->id, e->seed);
             if (rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS)
@@ -375,6 +479,8 @@ static void entrants_html(tow_strbuf *b, const tow_report *rep, char **paths)
             tow_strbuf_printf(b, "</td><td class=\"l mono\" title=\"%s\">%.12s</td></tr>\n",
                               e->sha256, e->sha256[0] ? e->sha256 : "-");
         }
+    }
+    free(order);
     tow_strbuf_puts(b, "</table>\n</section>\n");
     (void)paths;
 }
@@ -421,13 +527,21 @@ static void entry_reports_html(tow_strbuf *b, const tow_report *rep, char **path
                        "isokinetic experiments (full excitation, passive force off as in a match) "
                        "and how its margin against the house muscle would change with its fiber "
                        "length (volume kept) or its tendon slack length.</p>\n");
-    for (int s = 1; s <= rep->entry_count; s++)
-        for (int i = 0; i < rep->entry_count; i++) {
+    int *order = page_order(rep);
+    if (!order) {
+        b->failed = 1;
+        return;
+    }
+    for (int k = 0; k < rep->entry_count; k++) {
+        int i = order[k];
+        {
             const tow_bracket_entry *e = &rep->entries[i];
-            if (e->seed != s)
-                continue;
+            /* A tournament lists by seed, a league by rank. */
             tow_strbuf_printf(b, "<details class=\"entry\" id=\"entry-%s\" data-index=\"%d\">"
-                                 "<summary>(%d) %s <span class=\"res\">- ", e->id, i, e->seed, e->id);
+                                 "<summary>%s%d%s %s <span class=\"res\">- ", e->id, i,
+                              rep->league ? "" : "(",
+                              rep->league ? rep->league->standings[k].rank : e->seed,
+                              rep->league ? "." : ")", e->id);
             result_text(b, rep, i);
             tow_strbuf_puts(b, "</span></summary>\n<p>");
             if (rep->entry_link_dir)
@@ -448,6 +562,8 @@ static void entry_reports_html(tow_strbuf *b, const tow_report *rep, char **path
             entry_matches_html(b, rep, i);
             tow_strbuf_puts(b, "<div class=\"charts\"></div>\n</details>\n");
         }
+    }
+    free(order);
     tow_strbuf_puts(b, "</section>\n");
 }
 
@@ -512,6 +628,26 @@ static json_t *page_data(const tow_report *rep, char **paths)
                                                     reports && st && st->has_body ? &st->body
                                                                                   : NULL,
                                                     "the house muscle"));
+    }
+    /* The compact heat map's numbers (page.js draws it): the entries in rank
+     * order and the pulls in mm, row-major in that order. */
+    const tow_league *lg = rep->league;
+    if (lg && lg->n > PAGE_COMPACT_HEATMAP_ENTRIES && lg->n <= PAGE_MAX_HEATMAP_ENTRIES) {
+        int beyond = 0;
+        json_t *h = tow_json_set(&j, root, "heat", tow_json_object(&j));
+        tow_json_set(&j, h, "scale_mm", tow_json_num(1000.0 * heat_scale(lg, &beyond)));
+        json_t *order = tow_json_set(&j, h, "order", tow_json_array(&j));
+        json_t *rank = tow_json_set(&j, h, "rank", tow_json_array(&j));
+        json_t *pull = tow_json_set(&j, h, "pull_mm", tow_json_array(&j));
+        for (int a = 0; a < lg->n; a++) {
+            tow_json_append(&j, order, json_integer(lg->standings[a].entry));
+            tow_json_append(&j, rank, json_integer(lg->standings[a].rank));
+            for (int c = 0; c < lg->n; c++) {
+                int ra = lg->standings[a].entry, rc = lg->standings[c].entry;
+                tow_json_append(&j, pull, ra == rc ? json_null()
+                                          : tow_json_num(1000.0 * lg->pull_m[(size_t)ra * lg->n + rc]));
+            }
+        }
     }
     match_list l = page_matches(rep);
     for (int i = 0; i < l.count; i++) {

@@ -184,6 +184,61 @@
     find.addEventListener('change', findEntrant);
   }
 
+  /* The compact heat map of a large league: one block per match on a
+   * canvas, rows and columns in rank order, the colour clipped at the scale
+   * printed above it; hover names the pair and the margin, a click opens
+   * the match in the viewer. */
+  (function () {
+    var cv = document.getElementById('heatmap-canvas'), H = D.heat;
+    if (!cv || !H) return;
+    var n = H.order.length, M = 34;                       /* margin for the rank numbers, px */
+    var avail = Math.max(200, cv.parentNode.clientWidth - M - 4);
+    var px = Math.max(3, Math.min(12, Math.floor(avail / n)));
+    var dpr = window.devicePixelRatio || 1, size = M + n * px;
+    cv.width = Math.round(size * dpr); cv.height = Math.round(size * dpr);
+    cv.style.width = size + 'px'; cv.style.height = size + 'px';
+    var g = cv.getContext('2d');
+    g.scale(dpr, dpr);
+    g.fillStyle = '#fff'; g.fillRect(0, 0, size, size);
+    function colour(v) {
+      var u = H.scale_mm > 0 ? v / H.scale_mm : 0;
+      u = Math.max(-1, Math.min(1, isFinite(u) ? u : 0));
+      var f = Math.round(255 * (1 - Math.abs(u)));
+      return u >= 0 ? 'rgb(' + f + ',255,' + f + ')' : 'rgb(255,' + f + ',' + f + ')';
+    }
+    for (var a = 0; a < n; a++)
+      for (var c = 0; c < n; c++) {
+        var v = H.pull_mm[a * n + c];
+        g.fillStyle = v === null ? '#ddd' : colour(v);
+        g.fillRect(M + c * px, M + a * px, px, px);
+      }
+    g.fillStyle = '#444'; g.font = '10px sans-serif'; g.textAlign = 'center';
+    var every = n > 100 ? 20 : 10;
+    for (var r = 0; r < n; r += every) {
+      g.fillText(String(H.rank[r]), M + r * px + px / 2, M - 4);
+      g.save(); g.textAlign = 'right'; g.fillText(String(H.rank[r]), M - 3, M + r * px + px / 2 + 3); g.restore();
+    }
+    g.save(); g.textAlign = 'left'; g.fillText('rank', 1, 10); g.restore();
+    var heatInfo = document.getElementById('heat-info');
+    function at(ev) {
+      var b = cv.getBoundingClientRect();
+      var col = Math.floor((ev.clientX - b.left - M) / px), row = Math.floor((ev.clientY - b.top - M) / px);
+      return row >= 0 && col >= 0 && row < n && col < n && row !== col ? [row, col] : null;
+    }
+    function matchOf(i, j) { var lo = Math.min(i, j), hi = Math.max(i, j); return lo * (2 * n - lo - 1) / 2 + (hi - lo - 1); }
+    cv.addEventListener('mousemove', function (ev) {
+      var p = at(ev);
+      if (!p) return;
+      var A = D.entries[H.order[p[0]]].id, B = D.entries[H.order[p[1]]].id, v = H.pull_mm[p[0] * n + p[1]];
+      heatInfo.textContent = 'rank ' + H.rank[p[0]] + ' ' + A + ' against rank ' + H.rank[p[1]] + ' ' + B + ': ' +
+        (v > 0 ? '+' : '') + v.toFixed(3) + ' mm toward ' + A + (v > 0 ? ' (' + A + ' won)' : v < 0 ? ' (' + B + ' won)' : ' (tie band)');
+    });
+    cv.addEventListener('click', function (ev) {
+      var p = at(ev);
+      if (p) showMatch(matchOf(H.order[p[0]], H.order[p[1]]), true);
+    });
+  })();
+
   /* Entry reports draw their charts when opened (a class of 128 would
    * otherwise draw 600 charts at load). */
   document.querySelectorAll('details.entry').forEach(function (d) {
