@@ -25,7 +25,7 @@
 #define COL_W_MAX 220      /* widest box when the columns share 1280 px, px */
 #define NAME_CHARS_MAX 24  /* names up to this many characters get a box that holds them */
 #define CHAR_W 7.2         /* a generous width of one character of a 12 px name, px */
-#define SLOT_FIXED_W 56    /* seed column, winner arrow, padding and borders of a slot, px */
+#define SLOT_FIXED_W 65    /* seed column, arrow or "bye", padding and borders of a slot, px */
 #define TWO_SIDED_MIN 64   /* entrants from which the bracket is two-sided */
 #define GAP_X 18           /* room for the connectors between columns, px */
 #define HEAD_H 24          /* round headings, px */
@@ -140,11 +140,14 @@ static int col_w_for(const tow_report *rep, int columns)
 
 static double col_x_w(int col_w, int col) { return col * (col_w + GAP_X); } /* left of a column */
 
-static void slot_html(tow_strbuf *b, const tow_report *rep, int e, int round, int win,
-                      const char *extra)
+/* One entrant's line; the winner's arrow or the word "bye" sits in a
+ * room every slot keeps (page.css), so a name has the same width in every
+ * box and is cut the same way everywhere. */
+static void slot_html(tow_strbuf *b, const tow_report *rep, int e, int round, int win, int bye)
 {
     const tow_bracket_entry *en = &rep->entries[e];
-    tow_strbuf_printf(b, "<div class=\"slot%s\" data-entry=\"", win ? " win" : "");
+    tow_strbuf_printf(b, "<div class=\"slot%s%s\" data-entry=\"", win ? " win" : "",
+                      bye ? " bye" : "");
     html_esc(b, en->id);
     tow_strbuf_printf(b, "\" data-round=\"%d\" title=\"", round);
     html_esc(b, en->id);
@@ -156,10 +159,7 @@ static void slot_html(tow_strbuf *b, const tow_report *rep, int e, int round, in
     html_esc(b, en->muscle_name);
     tow_strbuf_printf(b, ")\"><span class=\"seed\">(%d)</span><span class=\"nm\">", en->seed);
     html_esc(b, en->id);
-    tow_strbuf_puts(b, "</span>");
-    if (extra)
-        tow_strbuf_puts(b, extra);
-    tow_strbuf_puts(b, "</div>");
+    tow_strbuf_puts(b, "</span></div>");
 }
 
 /* An elbow from a box's side at (x1, y1) to the next box's side at (x2, y2),
@@ -297,7 +297,7 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
                 tow_strbuf_printf(b, "<div class=\"leaf\" style=\"left:%.0fpx;top:%.1fpx;"
                                      "width:%dpx\">", col_x_w(col_w, n->col), n->center - LEAF_H / 2.0,
                                   col_w);
-                slot_html(b, rep, n->entrant, 1, 0, "<span class=\"bye\">bye</span>");
+                slot_html(b, rep, n->entrant, 1, 0, 1);
                 tow_strbuf_puts(b, "</div>\n");
                 continue;
             }
@@ -318,8 +318,8 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep)
                               m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE ? ", tie-break " : "",
                               m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE
                                   ? tow_report_tiebreak_text(m, rep->entries) : "");
-            slot_html(b, rep, m->left, r, m->winner == m->left, NULL);
-            slot_html(b, rep, m->right, r, m->winner == m->right, NULL);
+            slot_html(b, rep, m->left, r, m->winner == m->left, 0);
+            slot_html(b, rep, m->right, r, m->winner == m->right, 0);
             tow_strbuf_printf(b, "<div class=\"x1\">x(1) = %s mm", mm);
             if (m->result.tiebreak != TOW_MATCH_TIEBREAK_NONE)
                 tow_strbuf_printf(b, ", tie-break: %s", tow_report_tiebreak_text(m, rep->entries));

@@ -23,6 +23,10 @@
  *     losers alike), the "find an entrant" box finds every entrant and lights
  *     every box it played in and brings its last box into view, the Final
  *     button brings the champion into view;
+ *   - with --results (a league): standings, heat map and entry reports in
+ *     rank order, head-to-head only for entries level on points, the colour
+ *     scale printed at the 95th percentile of |pull| (computed here), above
+ *     40 entries a canvas map that names the pair on hover;
  *   - with --present: class mode (PAGE#present at 1024x768) steps with the
  *     space bar through every match of results.json in order, a title
  *     before each round, back (b) and replay (r) stay in order, the names and
@@ -122,7 +126,10 @@ async function main() {
           addBad(await page.evaluate(clippedTexts));
         }
       }
-      const entryCount = await page.evaluate(() => { document.querySelectorAll('details.entry').forEach(d => { d.open = true; }); return document.querySelectorAll('details.entry').length; });
+      /* Every entry report opened: at every width up to 40 entrants, at the
+       * first width only above (a class of 128 draws 640 charts per width). */
+      const openReports = width === widths[0] || await page.evaluate(() => document.querySelectorAll('details.entry').length <= 40);
+      const entryCount = !openReports ? 0 : await page.evaluate(() => { document.querySelectorAll('details.entry').forEach(d => { d.open = true; }); return document.querySelectorAll('details.entry').length; });
       if (entryCount) {
         await new Promise(r => setTimeout(r, 50));
         await page.waitForFunction(n => document.querySelectorAll('details.entry .charts[data-drawn]').length >= n, { timeout: 60000 }, entryCount);
@@ -136,6 +143,7 @@ async function main() {
       const sw = await page.evaluate(() => [document.documentElement.scrollWidth, document.documentElement.clientWidth]);
       check(width + ' px: no horizontal page scroll (scrollWidth ' + sw[0] + ', window ' + sw[1] + ')', sw[0] <= sw[1]);
       if (results && results.kind === 'tournament') await checkBracket(page, width, width === widths[0]);
+      if (results && results.kind === 'league' && width === widths[0]) await checkLeague(page, width);
       if (screens) await shoot(page, width);
       await page.close();
     }
@@ -243,6 +251,48 @@ async function checkNamesAndSearch(page, width) {
   }, Object.fromEntries(Object.entries(want).map(([k, v]) => [k, v.size])));
   check(width + ' px: the find box finds every entrant (' + results.entrants.length + ') and lights every box it played in',
         bad.length === 0, bad.slice(0, 4).join('; '));
+}
+
+/* A league page: standings, heat map and entry reports in the order of
+ * results.json's standings; head-to-head only where entries are level on
+ * points; the colour scale printed, at the 95th percentile of |pull|
+ * computed here from results.json's matrix; above 40 entries a canvas. */
+async function checkLeague(page, width) {
+  const st = results.standings, n = st.length;
+  const dom = await page.evaluate(() => {
+    const rows = Array.from(document.querySelectorAll('#standings tr[data-entry]')).map(r => [r.getAttribute('data-entry'), r.cells[6].textContent]);
+    const heat = Array.from(document.querySelectorAll('#heatmap tr th.l')).map(t => t.textContent);
+    const reports = Array.from(document.querySelectorAll('details.entry')).map(d => d.id.replace(/^entry-/, ''));
+    const scale = document.getElementById('heat-scale');
+    const cv = document.getElementById('heatmap-canvas');
+    let hover = '';
+    if (cv) {
+      const b = cv.getBoundingClientRect();
+      cv.dispatchEvent(new MouseEvent('mousemove', { clientX: b.right - 2, clientY: b.top + 36, bubbles: true }));
+      hover = document.getElementById('heat-info').textContent;
+    }
+    return { rows: rows, heat: heat, reports: reports, scale: scale ? scale.textContent : '', canvas: !!cv, hover: hover,
+             table: !!document.getElementById('heatmap') };
+  });
+  const order = st.map(s => s.id);
+  check(width + ' px: league standings in rank order', dom.rows.map(r => r[0]).join() === order.join());
+  const level = st.map(s => st.some(o => o !== s && o.points === s.points));
+  const h2hBad = dom.rows.filter((r, i) => level[i] ? r[1] !== st[i].head_to_head.toFixed(1) : r[1] !== '-');
+  check(width + ' px: head-to-head shown only for entries level on points (' + level.filter(Boolean).length + ' of ' + n + ')',
+        h2hBad.length === 0, h2hBad.slice(0, 3).map(r => r.join(' ')).join('; '));
+  check(width + ' px: entry reports in rank order', dom.reports.length === 0 || dom.reports.join() === order.join(), dom.reports.slice(0, 3).join());
+  const ids = results.margin_matrix.ids, P = results.margin_matrix.pull, abs = [];
+  for (let i = 0; i < ids.length; i++) for (let j = 0; j < ids.length; j++) if (i !== j && P[i][j] !== null) abs.push(Math.abs(P[i][j]));
+  abs.sort((a, b) => a - b);
+  const p95 = 1000 * abs[Math.floor(0.95 * (abs.length - 1))];
+  const printed = /to \+?([0-9.]+) mm/.exec(dom.scale);
+  check(width + ' px: the colour scale is printed, the 95th percentile of |pull| (' + p95.toFixed(3) + ' mm)',
+        printed && Math.abs(+printed[1] - p95) <= 0.0005 + 1e-9, dom.scale.slice(0, 120));
+  if (n > 40)
+    check(width + ' px: above 40 entries the heat map is a canvas that names the pair on hover',
+          dom.canvas && !dom.table && / against rank /.test(dom.hover), dom.hover);
+  else
+    check(width + ' px: the heat map rows in rank order', dom.heat.map(t => t.replace(/^\d+\. /, '')).join() === order.join(), dom.heat.slice(0, 3).join());
 }
 
 /* Class mode at 1024x768: every match in order, then the podium. */

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # test_page.sh - the tournament and league pages as a person sees them, in
 # headless Chromium (tests/browser/page_test.cjs, puppeteer-core driving the
-# Debian chromium): the clipping rule at 1280 and 800 px over every view,
-# and the bracket at 10, 40 and 128 entrants (every entrant once per round
-# it reached, connectors, champion, legend). TOW_SCREENS=DIR keeps
+# Debian chromium): the clipping rule over every view, the bracket at 10,
+# 16, 40, 128 and 512 entrants (every entrant once per round it reached,
+# connectors, champion, legend, names, the search box), class mode, and
+# the league pages by rank at 10 and 100 entries. TOW_SCREENS=DIR keeps
 # screenshots there. Skips with "ok # skip" without chromium or node.
 . "$(dirname "$0")/lib.sh"
 plan 53
@@ -22,22 +23,33 @@ page() {   # page NAME PAGE [args...]
     || not_ok "$name: the browser test finished"
 }
 
-# 10 entrants: the sample entries; 40 and 128: a generated class.
+# 10 entrants: the sample entries; 16, 40, 128 and 512: a generated class
+# (512: a bracket of 9 rounds, 511 matches, no entry reports above 256).
+# Every tournament page at 1280 px and at 1024x768 (a projector): no text
+# outside its SVG, no horizontal page scroll, no name cut when its box could
+# hold it, every entrant found by the search; class mode (#present) through
+# every match of 16 and 128 entrants to the podium.
 "$TOW" tournament "$ROOT/entries" --out "$TMP/t10" --jobs 2 > /dev/null 2>&1 \
   && ok "tournament of 10" || not_ok "tournament of 10"
-page t10 "$TMP/t10/index.html" --results "$TMP/t10/results.json"
-for n in 40 128; do
+page t10 "$TMP/t10/index.html" --results "$TMP/t10/results.json" --widths 1280,1024,800
+for n in 16 40 128 512; do
   bash "$ROOT/tests/browser/make-field.sh" "$TMP/f$n" "$n"
   "$TOW" tournament "$TMP/f$n" --out "$TMP/t$n" --jobs 2 > /dev/null 2>&1 \
     && ok "tournament of $n" || not_ok "tournament of $n"
-  # At 128 the viewer's 127 matches are sampled (32 of them, the Final
+  # From 128 the viewer's matches are sampled (16 or 8 of them, the Final
   # included): each view redraws every chart, and make check stays quick.
-  more=(--widths 1280,800)
-  [ "$n" -eq 128 ] && more=(--widths 1280 --match-limit 32)
+  more=(--widths 1280,1024)
+  [ "$n" -eq 128 ] && more+=(--match-limit 16)
+  [ "$n" -eq 512 ] && more+=(--match-limit 8)
+  case $n in 16 | 128) more+=(--present) ;; esac
   page "t$n" "$TMP/t$n/index.html" --results "$TMP/t$n/results.json" "${more[@]}"
 done
+# Leagues of 10 (a table of numbers) and 100 (a canvas, one block per match).
 "$TOW" league "$ROOT/entries" --out "$TMP/lg" --jobs 2 > /dev/null 2>&1 && ok "league of 10" || not_ok "league of 10"
-page league "$TMP/lg/index.html"
+page league "$TMP/lg/index.html" --results "$TMP/lg/results.json"
+bash "$ROOT/tests/browser/make-field.sh" "$TMP/f100" 100
+"$TOW" league "$TMP/f100" --out "$TMP/lg100" --jobs 2 > /dev/null 2>&1 && ok "league of 100" || not_ok "league of 100"
+page league100 "$TMP/lg100/index.html" --results "$TMP/lg100/results.json" --widths 1280,1024 --match-limit 8
 # tow report's page and lab-report draft: the same clipping rule.
 "$TOW" report "$ROOT/entries/sprinter.msl" --out "$TMP/rep" --no-pdf > /dev/null 2>&1 \
   && ok "tow report" || not_ok "tow report"
