@@ -7,7 +7,7 @@
 # the league pages by rank at 10 and 100 entries. TOW_SCREENS=DIR keeps
 # screenshots there. Skips with "ok # skip" without chromium or node.
 . "$(dirname "$0")/lib.sh"
-plan 53
+plan 167
 
 CHROME=$(command -v chromium || command -v chromium-browser || true)
 [ -n "$CHROME" ] || skip_rest_missing chromium "the pages in a browser (Debian: apt-get install chromium)"
