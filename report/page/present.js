@@ -155,6 +155,9 @@ var TowPresent = (function () {
         els.title.textContent = m.label;
         els.left.textContent = D.entries[m.left].id;
         els.right.textContent = D.entries[m.right].id;
+        /* A long name takes a smaller (still large) size, so it wraps to two
+         * lines at most and the animation keeps its room. */
+        els.names.classList.toggle('long', Math.max(D.entries[m.left].id.length, D.entries[m.right].id.length) > 16);
         els.left.title = 'muscle 1 (left): ' + D.entries[m.left].id;
         els.right.title = 'muscle 2 (right): ' + D.entries[m.right].id;
         grid(s);
