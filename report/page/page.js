@@ -149,6 +149,13 @@
       drag = null; wrap.classList.remove('panning');
     });
     wrap.addEventListener('click', function (ev) { if (dragged) { ev.stopPropagation(); ev.preventDefault(); } }, true);
+    /* The round headings stay at the top of the wrap while it pans down
+     * (a side of 512 entrants is 7,000 px tall). */
+    var heads = Array.from(bracket.querySelectorAll('.rhead'));
+    wrap.addEventListener('scroll', function () {
+      var y = Math.max(0, wrap.scrollTop / zoomLevel);
+      heads.forEach(function (hd) { hd.style.transform = y ? 'translateY(' + y + 'px)' : ''; });
+    });
     document.querySelectorAll('a[href="#champion-box"]').forEach(function (a) {
       a.addEventListener('click', function (ev) { ev.preventDefault(); document.getElementById('bz-final').click(); });
     });
