@@ -65,7 +65,8 @@ void html_tail(tow_strbuf *b, json_t *root)
     free(text);
     /* One script element: the modules in dependency order. */
     tow_strbuf_puts(b, "</script>\n<script>\n");
-    static const char *const modules[] = {"chart.js", "viewer.js", "entry.js", "page.js"};
+    static const char *const modules[] = {"chart.js", "viewer.js", "entry.js", "present.js",
+                                          "page.js"};
     for (size_t i = 0; i < sizeof modules / sizeof modules[0]; i++)
         add_asset(b, modules[i]);
     tow_strbuf_puts(b, "</script>\n</body></html>\n");
@@ -85,8 +86,8 @@ void html_viewer(tow_strbuf *b, const char *const *labels, int count)
         tow_strbuf_puts(b, "</option>\n");
     }
     tow_strbuf_puts(b, "</select>\n<p id=\"match-info\"></p>\n<div id=\"charts\" class=\"charts\">"
-                       "</div>\n<div id=\"anim-wrap\"><svg id=\"anim\" width=\"720\" height=\"190\" "
-                       "viewBox=\"0 0 720 190\"></svg></div>\n"
+                       "</div>\n<div id=\"anim-wrap\"><svg id=\"anim\" width=\"720\" height=\"250\" "
+                       "viewBox=\"0 0 720 250\"></svg></div>\n"
                        "<div id=\"controls\"><button id=\"play\" type=\"button\">play</button> "
                        "<input id=\"time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" "
                        "aria-label=\"time\"> <label>zoom <select id=\"zoom\">"
