@@ -107,7 +107,7 @@ TOW_MPI  := bin/tow-mpi$(if $(filter 1,$(SANITIZE)),-san)
 MPI_TEST := $(BUILD)/tests/mpi/test_mpi_backend
 MPI_PROGS := $(if $(HAVE_MPI),$(TOW_MPI) $(MPI_TEST))
 
-.PHONY: all check tournament install clean distclean bench sweep deps fuzz
+.PHONY: all check tournament install clean distclean bench sweep deps fuzz mutate
 
 all: $(TOW) $(if $(HAVE_MPI),$(TOW_MPI),)
 
@@ -190,6 +190,16 @@ check: $(TOW) $(TEST_BIN) $(MPI_PROGS) $(SYS_TOW)
 	  TOW_SYSTEM_SUNDIALS=$(if $(SYS_TOW),$(abspath $(SYS_TOW))) \
 	  TOW_MPI=$(if $(HAVE_MPI),$(abspath $(TOW_MPI))) \
 	  TOW_MPI_TEST=$(if $(HAVE_MPI),$(abspath $(MPI_TEST))) bash tests/run-all $(TEST_BIN)
+
+# `make mutate [ONLY="ID ..."]` (issue 29): each deliberate bug of
+# tests/mutations.txt applied alone in a scratch copy of this tree under
+# $TMPDIR, rebuilt, the tests run until the first that fails; a table of
+# which test caught each, exit 1 if one survived. Not part of `make check`
+# (a minute or more per mutation).
+mutate:
+	@MUTATE_TARGETS="$(TOW) $(TEST_BIN) $(MPI_PROGS) $(SYS_TOW)" MUTATE_SYS_TOW="$(SYS_TOW)" \
+	  MUTATE_MPI="$(if $(HAVE_MPI),$(TOW_MPI))" MUTATE_MPI_TEST="$(if $(HAVE_MPI),$(MPI_TEST))" \
+	  TOW_DIFF_FILES=$(DIFF_FILES) bash scripts/mutate tests/mutations.txt $(ONLY)
 
 tournament: $(TOW)
 	$(TOW) tournament entries --out out
