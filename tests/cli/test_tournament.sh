@@ -4,7 +4,7 @@
 # harmless, --jobs does not change results.json, the page loads in headless
 # Chromium and shows the bracket.
 . "$(dirname "$0")/lib.sh"
-plan 60
+plan 64
 
 E=$ROOT/entries
 D=$TMP/entries
@@ -354,3 +354,141 @@ assert [seed[s["id"]] for s in ranked] == list(range(1, 13)), ranked
 assert [l["among"] for l in d["draw"]["lots"]] == [12]' \
   && ok "identical entries tie certainly in one run; the trim is no better than a copy" \
   || not_ok "identical entries tie certainly in one run; the trim is no better than a copy"
+
+# ---- The decision chain pinned by conflicts (issue 29, item 1) ----
+# Entries made from the house muscle with other step excitations; the
+# winner SPEC 5 names follows from numbers known without the chain: the step
+# lengths (excitation integrals), x(1) and the x integral as results.json
+# reports them (their signs disagree in each case), muscles whose tendon is
+# longer than the path (they never pull: x(t) = 0 exactly).
+C=$TMP/chain
+mkdir -p "$C"
+# house_with NAME EXCITATION-POINTS [TENDON-SLACK]: the house muscle renamed,
+# its excitation replaced (points as "(t, u)" lines).
+house_with() {
+  local name=$1 points=$2 slack=${3:-0.2}
+  awk -v name="$name" -v pts="$points" -v slack="$slack" '
+    /^beginmuscle house/ { print "beginmuscle " name; next }
+    /^tendon_slack_length/ { print "tendon_slack_length " slack; next }
+    /^beginexcitation/ { print; n = split(pts, p, ";"); for (i = 1; i <= n; i++) print p[i]; skip = 1; next }
+    /^endexcitation/ { skip = 0 }
+    !skip { print }' "$ROOT/constraints/house.msl"
+}
+final() { json "$1/results.json" "m = [m for m in d['matches'] if m['left'] != m['right']][-1]; $2"; }
+
+# x(1) against the x integral and the seed: early (on 0..0.4 s) pulls the
+# block onto its side, late (on 0.2..0.6 s) pulls it back over the line by
+# t = 1 s; the block spent more of the match on early's side, early is the
+# better seed (it pulls the house harder), equal excitation (0.4 s): late wins.
+mkdir -p "$C/a"
+house_with early '(0.0, 1.0);(0.4, 0.0)' > "$C/a/early.msl"
+house_with late '(0.0, 0.0);(0.2, 1.0);(0.6, 0.0)' > "$C/a/late.msl"
+"$TOW" tournament "$C/a" --out "$TMP/ca" --no-motion > /dev/null 2>&1
+final "$TMP/ca" '
+early_left = m["left"] == "early"
+k = 1 if early_left else -1          # k * x > 0: on late'"'"'s side
+assert k * m["x1"] > 1e-3 and k * m["x_integral"] < -1e-3, m
+assert abs(m["excitation_integral"][0] - 0.4) < 1e-12 and abs(m["excitation_integral"][1] - 0.4) < 1e-12
+seed = {e["id"]: e["seed"] for e in d["entrants"]}
+assert seed["early"] == 1, seed
+assert m["winner"] == "late" and m["tiebreak"] == "none" and d["champion"] == "late", m' \
+  && ok "chain: x(1) on late's side beats the x integral and the seed on early's" \
+  || not_ok "chain: x(1) on late's side beats the x integral and the seed on early's"
+
+# The x integral against the excitation integral and the seed: late's
+# switch-on time bisected (tow simulate at rtol 1e-12) until x(1) = 0 within
+# 1e-9 m; early (on 0..0.45 s) held the block on its side most of the match,
+# late has the smaller excitation integral (0.4 s) and is made the better seed
+# by --seeding list: early wins, by the x integral.
+mkdir -p "$C/b"
+house_with early '(0.0, 1.0);(0.45, 0.0)' > "$C/b/early.msl"
+house_with late '(0.0, 0.0);(T_ON, 1.0);(T_OFF, 0.0)' > "$C/late.in"
+x1=$(python3 - "$TOW" "$C/b" "$C/late.in" <<'PY'
+import json, subprocess, sys
+tow, folder, template = sys.argv[1:4]
+text = open(template).read()
+def x1_at(t):
+    with open(folder + "/late.msl", "w") as f:
+        f.write(text.replace("T_ON", repr(t)).replace("T_OFF", repr(t + 0.4)))
+    out = subprocess.run([tow, "simulate", folder + "/early.msl", folder + "/late.msl",
+                          "--passive", "off", "--rtol", "1e-12", "--json"],
+                         capture_output=True, text=True).stdout
+    return json.loads(out)["x1"]
+lo, hi = 0.2, 0.21            # x(1) > 0 at 0.2 s, < 0 at 0.21 s
+x = x1_at(lo)
+for _ in range(60):
+    mid = (lo + hi) / 2
+    x = x1_at(mid)
+    if abs(x) <= 1e-9:
+        break
+    if x > 0: lo = mid
+    else: hi = mid
+print(repr(x))
+PY
+)
+printf 'late\nearly\n' > "$C/b.list"
+"$TOW" tournament "$C/b" --out "$TMP/cb" --no-motion --seeding "list:$C/b.list" > /dev/null 2>&1
+final "$TMP/cb" '
+k = 1 if m["left"] == "early" else -1
+ie = 0 if m["left"] == "early" else 1
+assert abs(m["x1"]) <= 1e-7 and m["certain"], m
+assert k * m["x_integral"] < -1e-3, m
+assert abs(m["excitation_integral"][ie] - 0.45) < 1e-12 and abs(m["excitation_integral"][1 - ie] - 0.4) < 1e-12, m
+assert {e["id"]: e["seed"] for e in d["entrants"]}["late"] == 1
+assert m["winner"] == "early" and m["tiebreak"] == "x_integral", m' \
+  && ok "chain: the x integral beats the excitation integral and the seed (x(1) = $x1 m)" \
+  || not_ok "chain: the x integral beats the excitation integral and the seed (x(1) = $x1 m)"
+
+# The excitation integral against the seed, and its band: muscles that never
+# pull (32 cm tendons on a 30 cm path) tie at x = 0 with an x integral of 0;
+# slow (on from 0.7 s: 0.3 s) against on (from 0.5 s: 0.5 s): slow wins
+# whatever seed the lot gives it; trim (from 0.5000005 s: 5e-7 s less than
+# on) is within the band: the better seed wins.
+mkdir -p "$C/c" "$C/d"
+house_with on '(0.0, 0.0);(0.5, 1.0)' 0.32 > "$C/c/on.msl"
+house_with slow '(0.0, 0.0);(0.7, 1.0)' 0.32 > "$C/c/slow.msl"
+cp "$C/c/on.msl" "$C/d/on.msl"
+house_with trim '(0.0, 0.0);(0.5000005, 1.0)' 0.32 > "$C/d/trim.msl"
+exc_ok=1; slow_seed1=0; trim_seed1=0
+for draw in 1 2 3 4; do
+  "$TOW" tournament "$C/c" --out "$TMP/cc$draw" --no-motion --draw-seed $draw > /dev/null 2>&1
+  "$TOW" tournament "$C/d" --out "$TMP/cd$draw" --no-motion --draw-seed $draw > /dev/null 2>&1
+  final "$TMP/cc$draw" '
+assert m["x1"] == 0 and m["x_integral"] == 0 and m["winner"] == "slow" and m["tiebreak"] == "excitation_integral", m' || exc_ok=0
+  final "$TMP/cd$draw" '
+seed = {e["id"]: e["seed"] for e in d["entrants"]}
+assert m["x1"] == 0 and m["tiebreak"] == "seed" and seed[m["winner"]] == 1, m' || exc_ok=0
+  json "$TMP/cc$draw/results.json" 'assert [e for e in d["entrants"] if e["id"] == "slow"][0]["seed"] == 1' 2> /dev/null && slow_seed1=$((slow_seed1 + 1))
+  json "$TMP/cd$draw/results.json" 'assert [e for e in d["entrants"] if e["id"] == "trim"][0]["seed"] == 1' 2> /dev/null && trim_seed1=$((trim_seed1 + 1))
+done
+[ "$exc_ok" = 1 ] && [ "$slow_seed1" -lt 4 ] && [ "$trim_seed1" -gt 0 ] && [ "$trim_seed1" -lt 4 ] \
+  && ok "chain: the smaller excitation integral beats the seed; 5e-7 s decides nothing (seeds by lot)" \
+  || not_ok "chain: the smaller excitation integral beats the seed; 5e-7 s decides nothing ($exc_ok, slow seed 1 in $slow_seed1 of 4, trim in $trim_seed1)"
+
+# The pull against the lot, and the league's chain: early pulls the house
+# hard (a distinct pull: seed 1 in every draw); on and slow, whose tendons
+# are slack at x = 0, hardly move it (pulls equal within 1e-6 m: their seeds
+# by lot). In the league on and slow draw (x(1) = 0: half a point each,
+# head-to-head level) though slow wins their match by the excitation
+# integral; both lose to early, on by far less (its total margin is the
+# larger): on places second in every draw, by margin, whatever the seeds.
+mkdir -p "$C/e"
+cp "$C/c/on.msl" "$C/c/slow.msl" "$C/a/early.msl" "$C/e/"
+lot_ok=1; slow_seed2=0
+for draw in 1 2 3 4; do
+  "$TOW" league "$C/e" --out "$TMP/ce$draw" --no-motion --draw-seed $draw > /dev/null 2>&1
+  json "$TMP/ce$draw/results.json" '
+seed = {e["id"]: e["seed"] for e in d["entrants"]}
+assert seed["early"] == 1, seed
+st = sorted(d["standings"], key=lambda s: s["rank"])
+assert [s["id"] for s in st] == ["early", "on", "slow"], st
+assert st[0]["points"] == 2 and st[1]["points"] == 0.5 and st[2]["points"] == 0.5, st
+assert st[1]["head_to_head"] == st[2]["head_to_head"], st
+assert st[1]["total_margin"] > st[2]["total_margin"] + 1e-3, st
+m = [m for m in d["matches"] if {m["left"], m["right"]} == {"on", "slow"}][0]
+assert m["x1"] == 0 and m["winner"] == "slow" and m["tiebreak"] == "excitation_integral", m' || lot_ok=0
+  json "$TMP/ce$draw/results.json" 'assert [e for e in d["entrants"] if e["id"] == "slow"][0]["seed"] == 2' 2> /dev/null && slow_seed2=$((slow_seed2 + 1))
+done
+[ "$lot_ok" = 1 ] && [ "$slow_seed2" -gt 0 ] && [ "$slow_seed2" -lt 4 ] \
+  && ok "chain: a distinct pull beats the lot; a league places a draw by total margin, not by the match's tie-break or the seed" \
+  || not_ok "chain: a distinct pull beats the lot; a league places a draw by total margin ($lot_ok, slow seed 2 in $slow_seed2 of 6)"
