@@ -10,6 +10,7 @@
 #include "testutil.h"
 
 #include "engine_fixture.h"
+#include "sim_internal.h"   /* sim_simulate_oriented: one orientation, no mirror */
 #include "tow_bracket.h"
 #include "tow_report.h"
 
@@ -287,6 +288,49 @@ static void test_identical_entries_go_to_seed(void **state)
     tow_muscle_free(&mb);
 }
 
+/* m (the match result of l on the left against r) against l and r
+ * simulated directly in that orientation (sim_simulate_oriented: no
+ * canonical order, no mirror): every field of the result the same to within
+ * the solver's accuracy (the two runs differ by rounding only), the exact
+ * quadratures and the counts the same. */
+static void check_against_direct(const tow_muscle *l, const tow_muscle *r,
+                                 const tow_match_result *m)
+{
+    tow_sim_options opt;
+    tow_match_sim_options(&opt, 1);
+    tow_sim_workspace *ws = tow_sim_workspace_create();
+    assert_non_null(ws);
+    tow_sim_result d;
+    memset(&d, 0, sizeof d);
+    assert_int_equal(sim_simulate_oriented(ws, l, r, &opt, &d, NULL), 0);
+    tow_sim_workspace_free(ws);
+    assert_true(d.ok && m->ok);
+    assert_close(m->x1_m, d.x_final_m, 1e-7);
+    assert_close(m->x_dot1_m_s, d.x_dot_final_m_s, 1e-6);
+    assert_close(m->x_integral_m_s, d.x_integral_m_s, 1e-7);
+    for (int k = 0; k < 2; k++) {
+        assert_close(m->excitation_integral_s[k], d.excitation_integral[k], 1e-15);
+        assert_close(m->peak_force_N[k], d.peak_force_N[k], 1e-4 * d.peak_force_N[k]);
+    }
+    assert_int_equal(m->support_hits, d.support_hits);
+    assert_int_equal(m->winner_side, d.x_final_m < 0 ? 0 : 1);
+    assert_int_equal(m->trajectory.count, d.trajectory.count);
+    for (int i = 0; i < d.trajectory.count; i++) {
+        const tow_sample *a = &m->trajectory.rows[i], *b = &d.trajectory.rows[i];
+        assert_true(a->time_s == b->time_s);
+        assert_close(a->x_m, b->x_m, 1e-7);
+        assert_close(a->x_dot_m_s, b->x_dot_m_s, 1e-6);
+        for (int k = 0; k < 2; k++) {
+            assert_true(a->excitation[k] == b->excitation[k]);
+            assert_close(a->activation[k], b->activation[k], 1e-7);
+            assert_close(a->activation_dot[k], b->activation_dot[k], 1e-4);
+            assert_close(a->fiber_length_m[k], b->fiber_length_m[k], 1e-8);
+            assert_close(a->tendon_force_N[k], b->tendon_force_N[k], 1e-4);
+        }
+    }
+    tow_sim_result_free(&d);
+}
+
 static void test_mirror_exact_engine(void **state)
 {
     (void)state;
@@ -312,15 +356,13 @@ static void test_mirror_exact_engine(void **state)
         assert_true(ab.trajectory.rows[i].x_m == -ba.trajectory.rows[i].x_m);
         assert_true(ab.trajectory.rows[i].activation[0] == ba.trajectory.rows[i].activation[1]);
     }
-    /* And the physics agrees: simulating the other orientation directly
-     * gives the mirrored answer to within the solver's accuracy. */
-    tow_sim_options opt;
-    tow_match_sim_options(&opt, 0);
-    tow_sim_result direct;
-    memset(&direct, 0, sizeof direct);
-    assert_int_equal(tow_simulate(&mb, &ma, &opt, &direct, NULL), 0);
-    assert_close(direct.x_final_m, ba.x1_m, 1e-6);
-    tow_sim_result_free(&direct);
+    /* And the physics agrees, field by field: each orientation simulated
+     * directly, with that orientation's own rounding (the engine's oriented
+     * run, bypassing the canonical order and its mirror: one of the two
+     * is the canonical run, the other a truly independent integration),
+     * matches the match result of that orientation. */
+    check_against_direct(&ma, &mb, &ab);
+    check_against_direct(&mb, &ma, &ba);
     tow_match_result_free(&ab);
     tow_match_result_free(&ba);
     tow_muscle_free(&ma);
