@@ -659,10 +659,25 @@ static void test_league_run_synthetic(void **state)
     static const int want[N] = {1, 4, 2, 3, 0};
     for (int i = 0; i < N; i++)
         assert_int_equal(lg.standings[i].entry, want[i]);
-    assert_close(lg.standings[0].points, 4.0, 0);
+    /* Every number from the strengths: entry i pulls j by 1 mm per unit of
+     * strength, so it has one point per weaker entry and a total margin of
+     * 1 mm times the sum of its strength differences. */
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++)
-            assert_true(lg.pull_m[i * N + j] == -lg.pull_m[j * N + i]);
+            assert_close(lg.pull_m[i * N + j], 1e-3 * (strength[i] - strength[j]), 1e-15);
+    for (int k = 0; k < N; k++) {
+        const tow_league_standing *st = &lg.standings[k];
+        double points = 0, margin = 0;
+        for (int j = 0; j < N; j++) {
+            points += strength[st->entry] > strength[j];
+            margin += 1e-3 * (strength[st->entry] - strength[j]);
+        }
+        assert_close(st->points, points, 0);
+        assert_int_equal(st->wins, (int)points);
+        assert_int_equal(st->losses, N - 1 - (int)points);
+        assert_close(st->total_margin_m, margin, 1e-15);
+        assert_int_equal(st->rank, k + 1);
+    }
     /* Matches in pair order (0,1) (0,2) ... (3,4). */
     assert_int_equal(lg.matches[0].left, 0);
     assert_int_equal(lg.matches[0].right, 1);
@@ -777,7 +792,8 @@ static void test_report_escaping_and_json(void **state)
  * exactly the league's numbers, one element per line; an entry id that
  * happens to hold the streaming placeholder makes the writer print the
  * ordinary tree instead, with the same content. */
-static void check_league_json(const char *js, const tow_league *lg, const tow_bracket_entry *e)
+static void check_league_json(const char *js, const tow_league *lg, const tow_bracket_entry *e,
+                              const double *strength)
 {
     json_error_t jerr;
     json_t *root = json_loads(js, 0, &jerr);
@@ -790,13 +806,24 @@ static void check_league_json(const char *js, const tow_league *lg, const tow_br
         assert_true(json_real_value(json_object_get(m, "x1")) == lg->matches[k].result.x1_m);
         assert_string_equal(json_string_value(json_object_get(m, "left")),
                             e[lg->matches[k].left].id);
+        if (strength) {   /* what synth_play's strengths make of the pair */
+            int l = lg->matches[k].left, r = lg->matches[k].right;
+            assert_close(json_real_value(json_object_get(m, "x1")),
+                         1e-3 * (strength[r] - strength[l]), 1e-15);
+            assert_string_equal(json_string_value(json_object_get(m, "right")), e[r].id);
+            assert_string_equal(json_string_value(json_object_get(m, "winner")),
+                                e[strength[l] > strength[r] ? l : r].id);
+        }
     }
     json_t *pull = json_object_get(json_object_get(root, "margin_matrix"), "pull");
     assert_int_equal(json_array_size(pull), (size_t)lg->n);
     for (int i = 0; i < lg->n; i++)
-        for (int j = 0; j < lg->n; j++)
-            assert_true(json_number_value(json_array_get(json_array_get(pull, (size_t)i), (size_t)j)) ==
-                        lg->pull_m[i * lg->n + j]);
+        for (int j = 0; j < lg->n; j++) {
+            double v = json_number_value(json_array_get(json_array_get(pull, (size_t)i), (size_t)j));
+            assert_true(v == lg->pull_m[i * lg->n + j]);
+            if (strength)
+                assert_close(v, 1e-3 * (strength[i] - strength[j]), 1e-15);
+        }
     assert_string_equal(json_string_value(json_object_get(root, "champion")),
                         e[lg->standings[0].entry].id);
     json_decref(root);
@@ -826,7 +853,7 @@ static void test_league_json_streamed(void **state)
                       .league = &lg};
     char *js = tow_report_results_json(&rep);
     assert_non_null(js);
-    check_league_json(js, &lg, e);
+    check_league_json(js, &lg, e, strength);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), N * (N - 1) / 2);
     assert_int_equal(count_lines_starting(js, "   [0.0, "), 1);   /* row 1: e01 vs itself first */
     assert_true(js[strlen(js) - 1] == '\n');
@@ -835,7 +862,7 @@ static void test_league_json_streamed(void **state)
     snprintf(e[2].id, sizeof e[2].id, "\x1ftow:matches\x1f");
     js = tow_report_results_json(&rep);
     assert_non_null(js);
-    check_league_json(js, &lg, e);
+    check_league_json(js, &lg, e, strength);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), 0);
     free(js);
     tow_league_free(&lg);

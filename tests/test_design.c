@@ -15,7 +15,6 @@
 #include "tow_design.h"
 #include "tow_entry.h"
 
-#include <nlopt.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -386,32 +385,6 @@ static void test_same_seed_same_file(void **state)
     tow_design_result_free(&b);
 }
 
-/* Why make_optimizer checks every return code: NLopt accepts the call for
- * an algorithm without constraint support only to refuse it. */
-static double dummy_constraint(unsigned n, const double *x, double *grad, void *data)
-{
-    (void)n; (void)grad; (void)data;
-    return x[0] - 1.0;
-}
-
-static void test_nlopt_refuses_constraints_for_some_algorithms(void **state)
-{
-    (void)state;
-    nlopt_opt o = nlopt_create(NLOPT_LN_NELDERMEAD, 2);
-    assert_non_null(o);
-    assert_int_not_equal(nlopt_add_inequality_constraint(o, dummy_constraint, NULL, 0),
-                         NLOPT_SUCCESS);
-    nlopt_destroy(o);
-    /* The two the search uses take them. */
-    const nlopt_algorithm used[2] = {NLOPT_GN_ISRES, NLOPT_LN_COBYLA};
-    for (int i = 0; i < 2; i++) {
-        o = nlopt_create(used[i], 2);
-        assert_int_equal(nlopt_add_inequality_constraint(o, dummy_constraint, NULL, 0),
-                         NLOPT_SUCCESS);
-        nlopt_destroy(o);
-    }
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -426,7 +399,6 @@ int main(void)
         cmocka_unit_test(test_both_sides_identical),
         cmocka_unit_test(test_small_budget_legal_and_no_worse),
         cmocka_unit_test(test_same_seed_same_file),
-        cmocka_unit_test(test_nlopt_refuses_constraints_for_some_algorithms),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

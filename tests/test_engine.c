@@ -446,6 +446,17 @@ static void floor_crossings_do_not_chatter(void **state)
     tow_sim_result res;
     assert_int_equal(tow_simulate(&m[98], &m[99], &o, &res, NULL), 0);
     assert_true(res.restarts < 100);
+    /* and the run that no longer chatters is still right: within the a
+     * priori bound of its tolerance and steps of the tightest run */
+    double got = res.x_final_m, bound = 15.0 * o.rtol * (res.steps > 300 ? res.steps : 300);
+    tow_sim_result_free(&res);
+    o.rtol = 1e-12;
+    o.atol_x_m = 1e-14;
+    o.max_steps = 1000000;
+    assert_int_equal(tow_simulate(&m[98], &m[99], &o, &res, NULL), 0);
+    assert_true(fabs(got - res.x_final_m) <= bound);
+    assert_true(res.restarts < 100);
+    tow_sim_result_free(&res);
     for (int i = 0; i < 100; i++)
         tow_muscle_free(&m[i]);
 }
@@ -465,6 +476,17 @@ static void fiber_hovering_on_its_floor(void **state)
     tow_sim_result res;
     assert_int_equal(tow_simulate(&a, &b, &o, &res, NULL), 0);
     assert_true(res.ok && isfinite(res.x_final_m));
+    /* the same x(1) as the tightest run, within the default run's a priori
+     * bound (1.35e-4 m up to 300 steps): the hovering fiber was handled,
+     * not skipped */
+    double got = res.x_final_m, bound = 15.0 * o.rtol * (res.steps > 300 ? res.steps : 300);
+    tow_sim_result_free(&res);
+    o.rtol = 1e-12;
+    o.atol_x_m = 1e-14;
+    o.max_steps = 1000000;
+    assert_int_equal(tow_simulate(&a, &b, &o, &res, NULL), 0);
+    assert_true(fabs(got - res.x_final_m) <= bound);
+    tow_sim_result_free(&res);
     tow_muscle_free(&a);
     tow_muscle_free(&b);
 }

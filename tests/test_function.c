@@ -72,8 +72,17 @@ static void coincident_knots_are_guarded(void **state)
     double x[] = {0.0, 0.5, 0.5, 1.0}, y[] = {0.0, 0.0, 1.0, 1.0};
     tow_function f;
     tow_function_init(&f, TOW_FN_NATURAL_CUBIC, TOW_EXTEND_HOLD, x, y, 4);
-    for (double t = -0.5; t <= 1.5; t += 0.01)
-        assert_true(isfinite(tow_function_eval(&f, t)));
+    /* Finite everywhere, and still the data's curve: through its end
+     * points, held beyond them, and point-symmetric about (0.5, 0.5) as the
+     * data is (f(t) + f(1 - t) = 1; the spline of SPEC 2 is unchanged by
+     * reflecting its data, guard included). */
+    for (double t = -0.5; t <= 1.5; t += 0.01) {
+        double v = tow_function_eval(&f, t);
+        assert_true(isfinite(v));
+        assert_close(v + tow_function_eval(&f, 1.0 - t), 1.0, 1e-8);
+    }
+    assert_true(tow_function_eval(&f, 0.0) == 0.0 && tow_function_eval(&f, 1.0) == 1.0);
+    assert_true(tow_function_eval(&f, -0.5) == 0.0 && tow_function_eval(&f, 1.5) == 1.0);
     tow_function_free(&f);
 }
 

@@ -183,8 +183,11 @@ static void far_matches_are_decided_once(void **state)
             assert_int_equal(m.runs, 1);
             assert_true(m.certain);
             assert_true(m.decided_rtol == 3e-8);
-            assert_close(m.x1_bound_m, tow_match_bound_m(3e-8, m.steps), 0);
-            assert_true(m.x1_bound_m >= 1.35e-4 - 1e-18);
+            /* the bound bounds: the reference at rtol 1e-12 is within it */
+            tow_match_result ref = reference(&ea, &eb);
+            assert_true(fabs(m.x1_m - ref.x1_m) <= m.x1_bound_m);
+            assert_int_equal(m.winner_side, ref.winner_side);
+            assert_true(m.x1_bound_m >= 1.35e-4 - 1e-18); /* README: 1.35e-4 m at 3e-8 */
             once++;
         }
         tow_match_result_free(&m);

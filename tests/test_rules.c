@@ -16,6 +16,7 @@
 #include "tow.h"
 #include "tow_rules.h"
 #include "tow_entry.h"
+#include "quadrature.h"
 
 #define RULES_PATH TOW_SOURCE_ROOT "/constraints/rules.txt"
 #define FIXTURES TOW_SOURCE_ROOT "/tests/rules"
@@ -753,7 +754,12 @@ static void test_excitation_points_limit(void **state)
     }
 }
 
-/* The check's integral is the simulator's: same numbers as the model's own. */
+/* The check's integral is the simulator's excitation integrated: typed
+ * values for the step (0.5 s) and the linear excitation (0 until 0.1 s, then
+ * trapezoids 0.035 + 0.12, then 0.5 held for 0.6 s: 0.455 s), and for the
+ * splines an independent Gauss-Kronrod quadrature of the model's clamped
+ * excitation as the simulator evaluates it (quadrature.h), not the closed
+ * form both the checker and the model call. */
 static void test_integral_is_the_simulators(void **state)
 {
     (void)state;
@@ -776,8 +782,8 @@ static void test_integral_is_the_simulators(void **state)
         tow_muscle model;
         tow_diag_list d = {0};
         assert_int_equal(tow_model_build(&e.muscle, &model, &d), 0);
-        assert_close(rep.derived.excitation_integral_s,
-                     tow_muscle_excitation_integral(&model, 0.0, 1.0), 1e-12);
+        double want = i == 0 ? 0.5 : i == 1 ? 0.455 : quadrature(&model);
+        assert_close(rep.derived.excitation_integral_s, want, 1e-9);
         tow_muscle_free(&model);
         tow_diag_free(&d);
         tow_check_report_free(&rep);

@@ -59,8 +59,22 @@ static void test_tokens_are_fresh_base64url(void **state)
         for (int j = 0; j < i; j++)
             assert_string_not_equal(toks[i], toks[j]);
     }
-    /* >= 128 bits: 24 characters of 6 bits. */
-    assert_true(6 * TOW_TOKEN_CHARS >= 128 && 8 * TOW_TOKEN_BYTES >= 128);
+    /* >= 128 bits: 24 characters of 6 bits, if every character carries 6
+     * bits: all 64 symbols occur, each near 1/64 of the time (500 tokens:
+     * 187.5 times on average, standard deviation 13.6; fewer than 100 or
+     * more than 300 is 6 to 8 deviations out). A generator of hex digits,
+     * of 32 symbols, or biased toward some, fails. */
+    static const char alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                   "0123456789-_";
+    int count[64] = {0};
+    for (int i = 0; i < N; i++)
+        for (int k = 0; k < TOW_TOKEN_CHARS; k++)
+            count[strchr(alphabet, toks[i][k]) - alphabet]++;
+    assert_int_equal(TOW_TOKEN_CHARS, 24);
+    for (int c = 0; c < 64; c++)
+        if (count[c] < 100 || count[c] > 300)
+            fail_msg("token symbol '%c' occurs %d times in %d characters", alphabet[c], count[c],
+                     N * TOW_TOKEN_CHARS);
 }
 
 /* ---- Roster ---- */
