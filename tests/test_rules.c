@@ -784,6 +784,8 @@ static void test_integral_is_the_simulators(void **state)
         assert_int_equal(tow_model_build(&e.muscle, &model, &d), 0);
         double want = i == 0 ? 0.5 : i == 1 ? 0.455 : quadrature(&model);
         assert_close(rep.derived.excitation_integral_s, want, 1e-9);
+        /* and the match's tie-break integral (the engine's) is the same */
+        assert_close(tow_muscle_excitation_integral(&model, 0.0, 1.0), want, 1e-9);
         tow_muscle_free(&model);
         tow_diag_free(&d);
         tow_check_report_free(&rep);
