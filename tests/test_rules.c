@@ -792,6 +792,38 @@ static void test_integral_is_the_simulators(void **state)
     }
 }
 
+/* The optional spacing rule judges the closest two points: with
+ * `excitation_spacing_min 20 ms`, steps at 0, 0.3, 0.5 and 0.505 s break it
+ * with 5 ms (the widest gap, 0.3 s, would pass), steps 30 ms apart at the
+ * closest keep it. */
+static void test_spacing_rule_judges_the_closest_points(void **state)
+{
+    (void)state;
+    static const double x1[] = {0, 0.3, 0.5, 0.505}, y1[] = {0, 1, 0, 1};
+    static const double x2[] = {0, 0.3, 0.33, 0.6}, y2[] = {0, 1, 0, 1};
+    const double *xs[2] = {x1, x2}, *ys[2] = {y1, y2};
+    for (int k = 0; k < 2; k++) {
+        entry e;
+        house(&e);
+        set_excitation(&e, TOW_FN_STEP, xs[k], ys[k], 4);
+        tow_rules r;
+        load_default_rules(&r);
+        r.excitation_spacing_s.has_min = 1;
+        r.excitation_spacing_s.min = 0.020;
+        tow_check_report rep;
+        assert_int_equal(tow_check_msl(&r, &e.file, &rep), 0);
+        if (k == 0) {
+            const tow_check_result *f = first_failure(&rep, TOW_RULE_EXCITATION_SPACING);
+            assert_non_null(f);
+            assert_close(f->value, 0.005, 1e-12);
+        } else {
+            assert_int_equal(status_of(&rep, TOW_RULE_EXCITATION_SPACING), TOW_CHECK_PASS);
+        }
+        tow_check_report_free(&rep);
+        tow_rules_free(&r);
+    }
+}
+
 /* ---- Fixtures, read by the real reader ------------------------------------------------------------------ */
 
 /* The `expect:` line of a fixture, normalized: sorted words. */
@@ -999,6 +1031,7 @@ int main(void)
         cmocka_unit_test(test_step_integral_boundary),
         cmocka_unit_test(test_excitation_shape_rules),
         cmocka_unit_test(test_excitation_points_limit),
+        cmocka_unit_test(test_spacing_rule_judges_the_closest_points),
         cmocka_unit_test(test_integral_is_the_simulators),
         cmocka_unit_test(test_fixtures_break_exactly_their_rules),
         cmocka_unit_test(test_sample_entries_and_house_are_legal),
