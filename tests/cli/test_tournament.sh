@@ -384,6 +384,12 @@ mkdir -p "$C/a"
 house_with early '(0.0, 1.0);(0.4, 0.0)' > "$C/a/early.msl"
 house_with late '(0.0, 0.0);(0.2, 1.0);(0.6, 0.0)' > "$C/a/late.msl"
 "$TOW" tournament "$C/a" --out "$TMP/ca" --no-motion > /dev/null 2>&1
+# and the other orientation: late made seed 1 (on the left) by a seed list
+printf 'late\nearly\n' > "$C/a.list"
+"$TOW" tournament "$C/a" --out "$TMP/ca2" --no-motion --seeding "list:$C/a.list" > /dev/null 2>&1
+final "$TMP/ca2" '
+assert m["left"] == "late" and m["x1"] < -1e-3 and m["x_integral"] > 1e-3, m
+assert m["winner"] == "late" and m["tiebreak"] == "none", m' &&
 final "$TMP/ca" '
 early_left = m["left"] == "early"
 k = 1 if early_left else -1          # k * x > 0: on late'"'"'s side
