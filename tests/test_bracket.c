@@ -10,6 +10,7 @@
 #include "testutil.h"
 
 #include "engine_fixture.h"
+#include "sim_internal.h"   /* sim_simulate_oriented: one orientation, no mirror */
 #include "tow_bracket.h"
 #include "tow_report.h"
 
@@ -287,6 +288,49 @@ static void test_identical_entries_go_to_seed(void **state)
     tow_muscle_free(&mb);
 }
 
+/* m (the match result of l on the left against r) against l and r
+ * simulated directly in that orientation (sim_simulate_oriented: no
+ * canonical order, no mirror): every field of the result the same to within
+ * the solver's accuracy (the two runs differ by rounding only), the exact
+ * quadratures and the counts the same. */
+static void check_against_direct(const tow_muscle *l, const tow_muscle *r,
+                                 const tow_match_result *m)
+{
+    tow_sim_options opt;
+    tow_match_sim_options(&opt, 1);
+    tow_sim_workspace *ws = tow_sim_workspace_create();
+    assert_non_null(ws);
+    tow_sim_result d;
+    memset(&d, 0, sizeof d);
+    assert_int_equal(sim_simulate_oriented(ws, l, r, &opt, &d, NULL), 0);
+    tow_sim_workspace_free(ws);
+    assert_true(d.ok && m->ok);
+    assert_close(m->x1_m, d.x_final_m, 1e-7);
+    assert_close(m->x_dot1_m_s, d.x_dot_final_m_s, 1e-6);
+    assert_close(m->x_integral_m_s, d.x_integral_m_s, 1e-7);
+    for (int k = 0; k < 2; k++) {
+        assert_close(m->excitation_integral_s[k], d.excitation_integral[k], 1e-15);
+        assert_close(m->peak_force_N[k], d.peak_force_N[k], 1e-4 * d.peak_force_N[k]);
+    }
+    assert_int_equal(m->support_hits, d.support_hits);
+    assert_int_equal(m->winner_side, d.x_final_m < 0 ? 0 : 1);
+    assert_int_equal(m->trajectory.count, d.trajectory.count);
+    for (int i = 0; i < d.trajectory.count; i++) {
+        const tow_sample *a = &m->trajectory.rows[i], *b = &d.trajectory.rows[i];
+        assert_true(a->time_s == b->time_s);
+        assert_close(a->x_m, b->x_m, 1e-7);
+        assert_close(a->x_dot_m_s, b->x_dot_m_s, 1e-6);
+        for (int k = 0; k < 2; k++) {
+            assert_true(a->excitation[k] == b->excitation[k]);
+            assert_close(a->activation[k], b->activation[k], 1e-7);
+            assert_close(a->activation_dot[k], b->activation_dot[k], 1e-4);
+            assert_close(a->fiber_length_m[k], b->fiber_length_m[k], 1e-8);
+            assert_close(a->tendon_force_N[k], b->tendon_force_N[k], 1e-4);
+        }
+    }
+    tow_sim_result_free(&d);
+}
+
 static void test_mirror_exact_engine(void **state)
 {
     (void)state;
@@ -312,15 +356,13 @@ static void test_mirror_exact_engine(void **state)
         assert_true(ab.trajectory.rows[i].x_m == -ba.trajectory.rows[i].x_m);
         assert_true(ab.trajectory.rows[i].activation[0] == ba.trajectory.rows[i].activation[1]);
     }
-    /* And the physics agrees: simulating the other orientation directly
-     * gives the mirrored answer to within the solver's accuracy. */
-    tow_sim_options opt;
-    tow_match_sim_options(&opt, 0);
-    tow_sim_result direct;
-    memset(&direct, 0, sizeof direct);
-    assert_int_equal(tow_simulate(&mb, &ma, &opt, &direct, NULL), 0);
-    assert_close(direct.x_final_m, ba.x1_m, 1e-6);
-    tow_sim_result_free(&direct);
+    /* And the physics agrees, field by field: each orientation simulated
+     * directly, with that orientation's own rounding (the engine's oriented
+     * run, bypassing the canonical order and its mirror: one of the two
+     * is the canonical run, the other a truly independent integration),
+     * matches the match result of that orientation. */
+    check_against_direct(&ma, &mb, &ab);
+    check_against_direct(&mb, &ma, &ba);
     tow_match_result_free(&ab);
     tow_match_result_free(&ba);
     tow_muscle_free(&ma);
@@ -617,10 +659,25 @@ static void test_league_run_synthetic(void **state)
     static const int want[N] = {1, 4, 2, 3, 0};
     for (int i = 0; i < N; i++)
         assert_int_equal(lg.standings[i].entry, want[i]);
-    assert_close(lg.standings[0].points, 4.0, 0);
+    /* Every number from the strengths: entry i pulls j by 1 mm per unit of
+     * strength, so it has one point per weaker entry and a total margin of
+     * 1 mm times the sum of its strength differences. */
     for (int i = 0; i < N; i++)
         for (int j = 0; j < N; j++)
-            assert_true(lg.pull_m[i * N + j] == -lg.pull_m[j * N + i]);
+            assert_close(lg.pull_m[i * N + j], 1e-3 * (strength[i] - strength[j]), 1e-15);
+    for (int k = 0; k < N; k++) {
+        const tow_league_standing *st = &lg.standings[k];
+        double points = 0, margin = 0;
+        for (int j = 0; j < N; j++) {
+            points += strength[st->entry] > strength[j];
+            margin += 1e-3 * (strength[st->entry] - strength[j]);
+        }
+        assert_close(st->points, points, 0);
+        assert_int_equal(st->wins, (int)points);
+        assert_int_equal(st->losses, N - 1 - (int)points);
+        assert_close(st->total_margin_m, margin, 1e-15);
+        assert_int_equal(st->rank, k + 1);
+    }
     /* Matches in pair order (0,1) (0,2) ... (3,4). */
     assert_int_equal(lg.matches[0].left, 0);
     assert_int_equal(lg.matches[0].right, 1);
@@ -735,7 +792,8 @@ static void test_report_escaping_and_json(void **state)
  * exactly the league's numbers, one element per line; an entry id that
  * happens to hold the streaming placeholder makes the writer print the
  * ordinary tree instead, with the same content. */
-static void check_league_json(const char *js, const tow_league *lg, const tow_bracket_entry *e)
+static void check_league_json(const char *js, const tow_league *lg, const tow_bracket_entry *e,
+                              const double *strength)
 {
     json_error_t jerr;
     json_t *root = json_loads(js, 0, &jerr);
@@ -748,13 +806,24 @@ static void check_league_json(const char *js, const tow_league *lg, const tow_br
         assert_true(json_real_value(json_object_get(m, "x1")) == lg->matches[k].result.x1_m);
         assert_string_equal(json_string_value(json_object_get(m, "left")),
                             e[lg->matches[k].left].id);
+        if (strength) {   /* what synth_play's strengths make of the pair */
+            int l = lg->matches[k].left, r = lg->matches[k].right;
+            assert_close(json_real_value(json_object_get(m, "x1")),
+                         1e-3 * (strength[r] - strength[l]), 1e-15);
+            assert_string_equal(json_string_value(json_object_get(m, "right")), e[r].id);
+            assert_string_equal(json_string_value(json_object_get(m, "winner")),
+                                e[strength[l] > strength[r] ? l : r].id);
+        }
     }
     json_t *pull = json_object_get(json_object_get(root, "margin_matrix"), "pull");
     assert_int_equal(json_array_size(pull), (size_t)lg->n);
     for (int i = 0; i < lg->n; i++)
-        for (int j = 0; j < lg->n; j++)
-            assert_true(json_number_value(json_array_get(json_array_get(pull, (size_t)i), (size_t)j)) ==
-                        lg->pull_m[i * lg->n + j]);
+        for (int j = 0; j < lg->n; j++) {
+            double v = json_number_value(json_array_get(json_array_get(pull, (size_t)i), (size_t)j));
+            assert_true(v == lg->pull_m[i * lg->n + j]);
+            if (strength)
+                assert_close(v, 1e-3 * (strength[i] - strength[j]), 1e-15);
+        }
     assert_string_equal(json_string_value(json_object_get(root, "champion")),
                         e[lg->standings[0].entry].id);
     json_decref(root);
@@ -784,7 +853,7 @@ static void test_league_json_streamed(void **state)
                       .league = &lg};
     char *js = tow_report_results_json(&rep);
     assert_non_null(js);
-    check_league_json(js, &lg, e);
+    check_league_json(js, &lg, e, strength);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), N * (N - 1) / 2);
     assert_int_equal(count_lines_starting(js, "   [0.0, "), 1);   /* row 1: e01 vs itself first */
     assert_true(js[strlen(js) - 1] == '\n');
@@ -793,7 +862,7 @@ static void test_league_json_streamed(void **state)
     snprintf(e[2].id, sizeof e[2].id, "\x1ftow:matches\x1f");
     js = tow_report_results_json(&rep);
     assert_non_null(js);
-    check_league_json(js, &lg, e);
+    check_league_json(js, &lg, e, strength);
     assert_int_equal(count_lines_starting(js, "  {\"round\": "), 0);
     free(js);
     tow_league_free(&lg);
