@@ -5,7 +5,7 @@
 # cursor follows), the block ends at the .mot's last x and the muscles are
 # coloured by activation. Skips the browser part without chromium or node.
 . "$(dirname "$0")/lib.sh"
-plan 36
+plan 38
 cd "$ROOT" || exit 1
 
 "$TOW" simulate examples/tug_of_war.msl --out "$TMP/forward.mot" > /dev/null 2>&1
