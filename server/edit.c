@@ -26,11 +26,6 @@
 
 #define EDIT_POST_BUFFER 8192
 
-/* The editor's page may run its own scripts (and nothing else). */
-#define CSP_EDITOR "default-src 'none'; script-src 'self'; style-src 'self' 'unsafe-inline'; " \
-                   "connect-src 'self'; img-src 'self' data:; base-uri 'none'; " \
-                   "form-action 'none'; frame-ancestors 'none'"
-
 typedef struct {
     const tow_edit_options *opt;        /* as given */
     tow_rules rules;                    /* the rules every try is judged by */
@@ -49,24 +44,13 @@ typedef struct {
     int too_big;                        /* 1: over max_body_bytes (413) */
 } edit_req;
 
-static enum MHD_Result answer(struct MHD_Connection *c, unsigned status, const char *type,
+/* Every answer goes through the server's one responder (respond.c), so the
+ * editor's headers and CSP are tow serve's. */
+static enum MHD_Result answer(struct MHD_Connection *c, unsigned status, const char *kind,
                               const char *body, size_t len, const char *disposition)
 {
-    struct MHD_Response *resp =
-        MHD_create_response_from_buffer(len, (void *)body, MHD_RESPMEM_MUST_COPY);
-    if (!resp)
-        return MHD_NO;
-    int bad = MHD_add_response_header(resp, "Content-Type", type) != MHD_YES;
-    bad |= MHD_add_response_header(resp, "X-Content-Type-Options", "nosniff") != MHD_YES;
-    bad |= MHD_add_response_header(resp, "X-Frame-Options", "DENY") != MHD_YES;
-    bad |= MHD_add_response_header(resp, "Referrer-Policy", "no-referrer") != MHD_YES;
-    bad |= MHD_add_response_header(resp, "Cache-Control", "no-store") != MHD_YES;
-    bad |= MHD_add_response_header(resp, "Content-Security-Policy", CSP_EDITOR) != MHD_YES;
-    if (disposition)
-        bad |= MHD_add_response_header(resp, "Content-Disposition", disposition) != MHD_YES;
-    enum MHD_Result rc = bad ? MHD_NO : MHD_queue_response(c, status, resp);
-    MHD_destroy_response(resp);
-    return rc;
+    const char *headers[] = {"Content-Disposition", disposition, NULL};
+    return tow_respond_with(c, NULL, status, kind, body, len, disposition ? headers : NULL);
 }
 
 static enum MHD_Result answer_error(struct MHD_Connection *c, unsigned status, const char *msg)
@@ -76,7 +60,7 @@ static enum MHD_Result answer_error(struct MHD_Connection *c, unsigned status, c
     tow_json_set(&b, o, "error", tow_json_str(msg));
     tow_json_set(&b, o, "status", json_integer((int)status));
     char *text = tow_json_dump(&b, o, JSON_COMPACT);
-    enum MHD_Result rc = text ? answer(c, status, "application/json", text, strlen(text), NULL)
+    enum MHD_Result rc = text ? answer(c, status, "json", text, strlen(text), NULL)
                               : MHD_NO;
     free(text);
     return rc;
@@ -121,7 +105,7 @@ static enum MHD_Result serve_page(struct MHD_Connection *c, edit_srv *s)
         return answer_error(c, 500, "the editor page is missing from this build");
     }
     char *page = tow_strbuf_finish(&b);
-    enum MHD_Result rc = page ? answer(c, 200, "text/html; charset=utf-8", page, strlen(page),
+    enum MHD_Result rc = page ? answer(c, 200, "editor", page, strlen(page),
                                        NULL)
                               : MHD_NO;
     free(page);
@@ -130,18 +114,10 @@ static enum MHD_Result serve_page(struct MHD_Connection *c, edit_srv *s)
 
 static enum MHD_Result serve_asset(struct MHD_Connection *c, const char *name)
 {
-    static const char *const allowed[] = {"chart.js", "viewer.js", "editor.js", "page.css",
-                                          "editor.css"};
-    for (size_t i = 0; i < sizeof allowed / sizeof allowed[0]; i++) {
-        if (strcmp(name, allowed[i]) != 0)
-            continue;
-        const tow_report_asset *a = tow_report_asset_find(name);
-        if (!a || !a->size)
-            break;
-        const char *type = strstr(name, ".css") ? "text/css; charset=utf-8"
-                                                : "text/javascript; charset=utf-8";
-        return answer(c, 200, type, (const char *)a->data, a->size, NULL);
-    }
+    const char *kind;
+    const tow_report_asset *a = tow_editor_asset(name, &kind);
+    if (a)
+        return answer(c, 200, kind, (const char *)a->data, a->size, NULL);
     return answer_error(c, 404, "no such file");
 }
 
@@ -166,7 +142,7 @@ static enum MHD_Result serve_start(struct MHD_Connection *c, edit_srv *s)
     tow_json_set(&b, o, "can_save", json_true());
     free(text);
     char *out = tow_json_dump(&b, o, JSON_COMPACT);
-    enum MHD_Result rc = out ? answer(c, 200, "application/json", out, strlen(out), NULL)
+    enum MHD_Result rc = out ? answer(c, 200, "json", out, strlen(out), NULL)
                              : MHD_NO;
     free(out);
     return rc;
@@ -184,7 +160,7 @@ static enum MHD_Result serve_try(struct MHD_Connection *c, edit_srv *s, edit_req
     char *json = tow_try_answer(&q, &status, err, sizeof err);
     if (!json)
         return answer_error(c, status, err);
-    enum MHD_Result rc = answer(c, 200, "application/json", json, strlen(json), NULL);
+    enum MHD_Result rc = answer(c, 200, "json", json, strlen(json), NULL);
     free(json);
     return rc;
 }
@@ -265,7 +241,7 @@ static enum MHD_Result serve_save(struct MHD_Connection *c, edit_srv *s, edit_re
     tow_json_set(&b, o, "text", tow_json_text(text));
     free(text);
     char *out = tow_json_dump(&b, o, JSON_COMPACT);
-    enum MHD_Result res = out ? answer(c, 200, "application/json", out, strlen(out), NULL)
+    enum MHD_Result res = out ? answer(c, 200, "json", out, strlen(out), NULL)
                               : MHD_NO;
     free(out);
     return res;
@@ -297,7 +273,7 @@ static enum MHD_Result serve_osim(struct MHD_Connection *c, edit_srv *s, edit_re
     free(text);
     if (!xml)
         return answer_error(c, 500, "out of memory");
-    enum MHD_Result rc = answer(c, 200, "application/xml", xml, strlen(xml),
+    enum MHD_Result rc = answer(c, 200, "xml", xml, strlen(xml),
                                 "attachment; filename=\"tug_of_war.osim\"");
     free(xml);
     return rc;
@@ -341,7 +317,7 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
     if (get && (!strcmp(url, "/") || !strcmp(url, "/edit")))
         return serve_page(c, s);
     if (get && !strcmp(url, "/favicon.ico"))
-        return answer(c, 204, "image/x-icon", "", 0, NULL);     /* none, and no 404 for it */
+        return answer(c, 204, "icon", "", 0, NULL);     /* none, and no 404 for it */
     if (get && !strncmp(url, "/assets/", 8))
         return serve_asset(c, url + 8);
     if (get && !strcmp(url, "/api/start"))
@@ -417,11 +393,7 @@ int tow_edit_run(const tow_edit_options *o)
     else
         snprintf(s.dir, sizeof s.dir, ".");
     sigset_t stop, old;
-    sigemptyset(&stop);
-    sigaddset(&stop, SIGTERM);
-    sigaddset(&stop, SIGINT);
-    pthread_sigmask(SIG_BLOCK, &stop, &old);
-    signal(SIGPIPE, SIG_IGN);
+    tow_server_block_signals(&stop, &old);
     struct sockaddr_in addr;
     memset(&addr, 0, sizeof addr);
     addr.sin_family = AF_INET;

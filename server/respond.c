@@ -36,6 +36,10 @@ static const char *content_type(const char *kind)
         return "text/html; charset=utf-8";
     if (!strcmp(kind, "json"))
         return "application/json";
+    if (!strcmp(kind, "xml"))
+        return "application/xml";
+    if (!strcmp(kind, "icon"))
+        return "image/x-icon";
     return "text/plain; charset=utf-8";
 }
 

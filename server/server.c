@@ -392,6 +392,20 @@ static int loopback(const struct sockaddr_storage *addr)
     return IN6_IS_ADDR_LOOPBACK(a6) || (IN6_IS_ADDR_V4MAPPED(a6) && a6->s6_addr[12] == 127);
 }
 
+
+/* Signals: blocked before MHD starts its threads, which inherit the mask,
+ * so only the caller's sigtimedwait ever takes SIGTERM and SIGINT (stop);
+ * old is the mask to restore. A client that goes away must not kill the
+ * server with SIGPIPE. Both servers (tow serve, tow edit) start this way. */
+void tow_server_block_signals(sigset_t *stop, sigset_t *old)
+{
+    sigemptyset(stop);
+    sigaddset(stop, SIGTERM);
+    sigaddset(stop, SIGINT);
+    pthread_sigmask(SIG_BLOCK, stop, old);
+    signal(SIGPIPE, SIG_IGN);
+}
+
 int tow_server_run(const tow_server_options *o)
 {
     tow_srv s;
@@ -410,15 +424,8 @@ int tow_server_run(const tow_server_options *o)
         unload(&s);
         return 1;
     }
-    /* Signals: blocked here before MHD starts its threads, which inherit
-     * the mask, so only sigtimedwait below ever takes them. A client that
-     * goes away must not kill the server with SIGPIPE. */
     sigset_t stop, old;
-    sigemptyset(&stop);
-    sigaddset(&stop, SIGTERM);
-    sigaddset(&stop, SIGINT);
-    pthread_sigmask(SIG_BLOCK, &stop, &old);
-    signal(SIGPIPE, SIG_IGN);
+    tow_server_block_signals(&stop, &old);
 
     unsigned flags = MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD |
                      MHD_USE_POLL | MHD_USE_ITC | MHD_USE_ERROR_LOG | (ipv6 ? MHD_USE_IPv6 : 0) |

@@ -6,12 +6,14 @@
 
 #include <microhttpd.h>
 #include <pthread.h>
+#include <signal.h>
 #include <sys/socket.h>
 #include <stdatomic.h>
 #include <stddef.h>
 
 #include "tow_bracket.h"
 #include "tow_entry.h"
+#include "page_assets.h"
 #include "tow_rules.h"
 #include "tow_server.h"
 #include "tow_util.h"
@@ -352,10 +354,11 @@ typedef struct {
 } tow_request;
 
 /* Queue an answer (respond.c). The body is copied. kind chooses the
- * content type and security headers: "html", "json", "text", and for the
- * live editor "editor" (HTML), "js" and "css", whose policy lets the page
- * run its own scripts (and nothing else). Records the
- * status in r. MHD_YES or MHD_NO. */
+ * content type and security headers: "html", "json", "text", "xml",
+ * "icon", and for the live editor "editor" (HTML), "js" and "css", whose
+ * policy lets the page run its own scripts (and nothing else). Records the
+ * status in r (r may be NULL: `tow edit`, which has no requests of this
+ * server's kind). MHD_YES or MHD_NO. */
 enum MHD_Result tow_respond(struct MHD_Connection *c, tow_request *r, unsigned status,
                             const char *kind, const char *body, size_t len);
 
@@ -385,6 +388,14 @@ enum MHD_Result tow_handle_tournament(struct MHD_Connection *c, tow_request *r);
 enum MHD_Result tow_handle_results(struct MHD_Connection *c, tow_request *r, const char *url);
 /* The live editor in `tow serve` (try.c): its page and assets (no token:
  * the page asks for it), /api/start and /api/try for a student. */
+/* The live editor's script or style sheet called name (try.c), with its
+ * respond kind ("js" or "css"); NULL for any other name. */
+const tow_report_asset *tow_editor_asset(const char *name, const char **kind);
+
+/* Block SIGTERM and SIGINT in every thread (server.c; taken by the caller's
+ * sigtimedwait on stop) and ignore SIGPIPE; old: the mask to restore. */
+void tow_server_block_signals(sigset_t *stop, sigset_t *old);
+
 enum MHD_Result tow_handle_edit_page(struct MHD_Connection *c, tow_request *r, const char *url);
 enum MHD_Result tow_handle_try(struct MHD_Connection *c, tow_request *r, int student);
 enum MHD_Result tow_handle_try_start(struct MHD_Connection *c, tow_request *r, int student);

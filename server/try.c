@@ -77,23 +77,33 @@ char *tow_try_answer(const tow_try_request *q, unsigned *status, char *err, size
     return json;
 }
 
+/* ---- The editor's files, in `tow edit` and `tow serve` alike ---- */
+
+const tow_report_asset *tow_editor_asset(const char *name, const char **kind)
+{
+    static const char *const allowed[] = {"chart.js", "viewer.js", "editor.js", "page.css",
+                                          "editor.css"};
+    for (size_t i = 0; i < sizeof allowed / sizeof allowed[0]; i++) {
+        if (strcmp(name, allowed[i]) != 0)
+            continue;
+        const tow_report_asset *a = tow_report_asset_find(name);
+        if (!a || !a->size)
+            return NULL;
+        *kind = strstr(name, ".css") ? "css" : "js";
+        return a;
+    }
+    return NULL;
+}
+
 /* ---- The editor in `tow serve` ---- */
 
 enum MHD_Result tow_handle_edit_page(struct MHD_Connection *c, tow_request *r, const char *url)
 {
     if (r->route == TOW_ROUTE_EDIT_ASSET) {
-        static const char *const allowed[] = {"chart.js", "viewer.js", "editor.js", "page.css",
-                                              "editor.css"};
-        const char *name = url + strlen("/assets/");
-        for (size_t i = 0; i < sizeof allowed / sizeof allowed[0]; i++) {
-            if (strcmp(name, allowed[i]) != 0)
-                continue;
-            const tow_report_asset *a = tow_report_asset_find(name);
-            if (a && a->size)
-                return tow_respond(c, r, 200, strstr(name, ".css") ? "css" : "js",
-                                   (const char *)a->data, a->size);
-        }
-        return tow_respond_error(c, r, 404, "no such file");
+        const char *kind;
+        const tow_report_asset *a = tow_editor_asset(url + strlen("/assets/"), &kind);
+        return a ? tow_respond(c, r, 200, kind, (const char *)a->data, a->size)
+                 : tow_respond_error(c, r, 404, "no such file");
     }
     tow_strbuf b = {0};
     tow_page_value v[] = {{"file", "your entry", NULL}, {"mode", "serve", NULL}};
