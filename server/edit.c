@@ -98,16 +98,10 @@ static int own_address(const edit_srv *s, const char *h, int with_scheme)
 
 static enum MHD_Result serve_page(struct MHD_Connection *c, edit_srv *s)
 {
-    tow_strbuf b = {0};
-    tow_page_value v[] = {{"file", s->base, NULL}, {"mode", "edit", NULL}};
-    if (tow_page_render(&b, "edit.html", v, 2) != 0) {
-        tow_strbuf_free(&b);
-        return answer_error(c, 500, "the editor page is missing from this build");
-    }
-    char *page = tow_strbuf_finish(&b);
-    enum MHD_Result rc = page ? answer(c, 200, "editor", page, strlen(page),
-                                       NULL)
-                              : MHD_NO;
+    char *page = tow_editor_page(s->base, "edit");
+    enum MHD_Result rc = page ? answer(c, 200, "editor", page, strlen(page), NULL)
+                              : answer_error(c, 500, "the editor page is missing from this "
+                                                     "build, or out of memory");
     free(page);
     return rc;
 }
@@ -132,18 +126,14 @@ static enum MHD_Result serve_start(struct MHD_Connection *c, edit_srv *s)
         snprintf(msg, sizeof msg, "%s: %s", s->opt->entry_path, err);
         return answer_error(c, 404, msg);
     }
-    tow_json b = {0};
-    json_t *o = tow_json_object(&b);
-    tow_json_set(&b, o, "file", tow_json_str(s->base));
-    tow_json_set(&b, o, "text", tow_json_text(text));
-    json_t *opp = tow_json_set(&b, o, "opponents", tow_json_array(&b));
-    for (int i = 0; i < s->opponents.count; i++)
-        tow_json_append(&b, opp, tow_json_str(s->opponents.list[i].id));
-    tow_json_set(&b, o, "can_save", json_true());
+    int n = s->opponents.count;
+    const char **ids = malloc((size_t)(n > 0 ? n : 1) * sizeof *ids);
+    for (int i = 0; ids && i < n; i++)
+        ids[i] = s->opponents.list[i].id;
+    char *out = ids ? tow_editor_start(s->base, text, -1, ids, n, 1) : NULL;
+    free(ids);
     free(text);
-    char *out = tow_json_dump(&b, o, JSON_COMPACT);
-    enum MHD_Result rc = out ? answer(c, 200, "json", out, strlen(out), NULL)
-                             : MHD_NO;
+    enum MHD_Result rc = out ? answer(c, 200, "json", out, strlen(out), NULL) : MHD_NO;
     free(out);
     return rc;
 }

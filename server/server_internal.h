@@ -392,6 +392,18 @@ enum MHD_Result tow_handle_results(struct MHD_Connection *c, tow_request *r, con
  * respond kind ("js" or "css"); NULL for any other name. */
 const tow_report_asset *tow_editor_asset(const char *name, const char **kind);
 
+/* The editor's page (server/pages/edit.html) for the file shown as file,
+ * in mode "edit" (tow edit) or "serve"; NULL when the page is missing from
+ * the build or out of memory. Caller frees. (try.c) */
+char *tow_editor_page(const char *file, const char *mode);
+
+/* GET /api/start's answer: the file's name as shown and its text, whether
+ * it is the student's current entry (current < 0: not said), the opponents'
+ * ids and whether the page may save. JSON; caller frees; NULL when out of
+ * memory. (try.c) */
+char *tow_editor_start(const char *file, const char *text, int current,
+                       const char *const *opponents, int opponent_count, int can_save);
+
 /* Block SIGTERM and SIGINT in every thread (server.c; taken by the caller's
  * sigtimedwait on stop) and ignore SIGPIPE; old: the mask to restore. */
 void tow_server_block_signals(sigset_t *stop, sigset_t *old);

@@ -95,6 +95,33 @@ const tow_report_asset *tow_editor_asset(const char *name, const char **kind)
     return NULL;
 }
 
+char *tow_editor_page(const char *file, const char *mode)
+{
+    tow_strbuf b = {0};
+    tow_page_value v[] = {{"file", file, NULL}, {"mode", mode, NULL}};
+    if (tow_page_render(&b, "edit.html", v, 2) != 0) {
+        tow_strbuf_free(&b);
+        return NULL;
+    }
+    return tow_strbuf_finish(&b);
+}
+
+char *tow_editor_start(const char *file, const char *text, int current,
+                       const char *const *opponents, int opponent_count, int can_save)
+{
+    tow_json b = {0};
+    json_t *o = tow_json_object(&b);
+    tow_json_set(&b, o, "file", tow_json_str(file));
+    tow_json_set(&b, o, "text", tow_json_text(text));
+    if (current >= 0)
+        tow_json_set(&b, o, "current", json_boolean(current));
+    json_t *opp = tow_json_set(&b, o, "opponents", tow_json_array(&b));
+    for (int i = 0; i < opponent_count; i++)
+        tow_json_append(&b, opp, tow_json_str(opponents[i]));
+    tow_json_set(&b, o, "can_save", json_boolean(can_save));
+    return tow_json_dump(&b, o, JSON_COMPACT);
+}
+
 /* ---- The editor in `tow serve` ---- */
 
 enum MHD_Result tow_handle_edit_page(struct MHD_Connection *c, tow_request *r, const char *url)
@@ -105,15 +132,10 @@ enum MHD_Result tow_handle_edit_page(struct MHD_Connection *c, tow_request *r, c
         return a ? tow_respond(c, r, 200, kind, (const char *)a->data, a->size)
                  : tow_respond_error(c, r, 404, "no such file");
     }
-    tow_strbuf b = {0};
-    tow_page_value v[] = {{"file", "your entry", NULL}, {"mode", "serve", NULL}};
-    if (tow_page_render(&b, "edit.html", v, 2) != 0) {
-        tow_strbuf_free(&b);
-        return tow_respond_error(c, r, 500, "the editor page is missing from this build");
-    }
-    char *page = tow_strbuf_finish(&b);
+    char *page = tow_editor_page("your entry", "serve");
     enum MHD_Result rc = page ? tow_respond(c, r, 200, "editor", page, strlen(page))
-                              : tow_respond_error(c, r, 500, "out of memory");
+                              : tow_respond_error(c, r, 500, "the editor page is missing from "
+                                                             "this build, or out of memory");
     free(page);
     return rc;
 }
@@ -135,16 +157,10 @@ enum MHD_Result tow_handle_try_start(struct MHD_Connection *c, tow_request *r, i
                                             "instructor's log says why)");
     char label[TOW_STORE_NAME_MAX + 8];
     tow_store_label(name, label, sizeof label);
-    tow_json b = {0};
-    json_t *o = tow_json_object(&b);
-    tow_json_set(&b, o, "file", tow_json_str(have ? label : "house.msl (your start)"));
-    tow_json_set(&b, o, "text", tow_json_text(text));
-    tow_json_set(&b, o, "current", json_boolean(have));
-    json_t *opp = tow_json_set(&b, o, "opponents", tow_json_array(&b));
-    tow_json_append(&b, opp, tow_json_str(s->house.id));
-    tow_json_set(&b, o, "can_save", json_false());
+    const char *opponents[] = {s->house.id};
+    char *out = tow_editor_start(have ? label : "house.msl (your start)", text, have, opponents,
+                                 1, 0);
     free(text);
-    char *out = tow_json_dump(&b, o, JSON_COMPACT);
     enum MHD_Result rc = out ? tow_respond(c, r, 200, "json", out, strlen(out))
                              : tow_respond_error(c, r, 500, "out of memory");
     free(out);
