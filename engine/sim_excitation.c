@@ -152,6 +152,10 @@ void sim_begin_interval(sim_data *d, double t_start, double t_stop)
         d->excitation_from_s[i] = from;
         d->excitation_to_s[i] = to;
         d->excitation_held[i] = held;
+        /* Inside one segment the right-hand side evaluates the piece itself
+         * (the same arithmetic as the lookup, without its search). */
+        d->excitation_has_piece[i] =
+            f && !held && tow_function_piece_on(f, from, to, &d->excitation_piece[i]);
         d->excitation_inside[i] =
             m ? tow_muscle_excitation_from(m, to, 1, &d->cursor[i].excitation) : 0.0;
     }

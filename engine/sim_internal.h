@@ -51,6 +51,8 @@ typedef struct {
     double excitation_to_s[2];      /* to [from, to]: the stop interval (begin_interval) */
     int excitation_held[2];         /* 1: it is constant on (from, to] */
     double excitation_inside[2];    /* that constant (clamped excitation, unitless) */
+    int excitation_has_piece[2];    /* 1: on (from, to] it is one piece of its function */
+    tow_fn_piece excitation_piece[2]; /* that piece (tow_function_piece_on), unclamped */
     int next_point[2];              /* index of muscle i's first excitation point after the
                                        current interval's start (cursor; only moves on) */
     double peak_force_N[2];         /* largest tendon force at the solver's steps so far */

@@ -39,9 +39,15 @@ double sim_excitation_seen(sim_data *d, int i, double t)
     double from = d->excitation_from_s[i], to = d->excitation_to_s[i];
     double te = t < from ? from : t > to ? to : t;
     int inside = te > from;
-    return inside && d->excitation_held[i]
-               ? d->excitation_inside[i]
-               : tow_muscle_excitation_from(m, te, inside, &d->cursor[i].excitation);
+    if (inside && d->excitation_held[i])
+        return d->excitation_inside[i];
+    if (inside && d->excitation_has_piece[i]) {
+        /* tow_muscle_excitation_from's value: the left limit, clamped */
+        double u = tow_fn_piece_value(&d->excitation_piece[i], te);
+        return u < TOW_EXCITATION_MIN ? TOW_EXCITATION_MIN
+             : u > TOW_EXCITATION_MAX ? TOW_EXCITATION_MAX : u;
+    }
+    return tow_muscle_excitation_from(m, te, inside, &d->cursor[i].excitation);
 }
 
 void sim_eval_muscle_at(sim_data *d, int i, double t, double x, double a, double l,

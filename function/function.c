@@ -383,6 +383,30 @@ double tow_function_left_limit_from(const tow_function *f, double t, int *segmen
     return eval_from(f, t, segment, 1);
 }
 
+int tow_function_piece_on(const tow_function *f, double x_from, double x_to, tow_fn_piece *out)
+{
+    int n = f->n;
+    if (n < 2 || !(x_from < x_to) || !(x_from >= f->x[0]) || !(x_to <= f->x[n - 1]))
+        return 0;
+    int k = last_before(f, x_to, 1); /* x[k] < x_to <= x[k+1]: the left limit's segment */
+    if (k < 0 || k >= n - 1 || !(f->x[k] <= x_from))
+        return 0;
+    /* eval_from's tests, decided once: every x in (x_from, x_to] is inside
+     * the points and in segment k, so only from_right remains, and it is
+     * the same comparison on the same h. */
+    double h = f->x[k + 1] - f->x[k];
+    tow_fn_piece p = {
+        .kind = f->kind,
+        .split = f->kind == TOW_FN_NATURAL_CUBIC && f->extend == TOW_EXTEND_HOLD &&
+                 h > TOW_SPLINE_MIN_DX,
+        .x0_s = f->x[k], .y0 = f->y[k], .b0 = f->b[k], .c0 = f->c[k], .d = f->d[k],
+        .h = h,
+        .x1_s = f->x[k + 1], .y1 = f->y[k + 1], .b1 = f->b[k + 1], .c1 = f->c[k + 1],
+    };
+    *out = p;
+    return 1;
+}
+
 double tow_function_slope(const tow_function *f, double t)
 {
     if (f->n < 1)

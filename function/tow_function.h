@@ -69,6 +69,47 @@ double tow_function_eval_from(const tow_function *f, double x, int *segment);
  * closer than the 1e-5 guard). *segment as for tow_function_eval_from. */
 double tow_function_left_limit_from(const tow_function *f, double x, int *segment);
 
+/* One piece of a function, handed to a caller that evaluates it many times
+ * on an interval inside one segment (the simulator, once per stop
+ * interval): the same coefficients and the same arithmetic as
+ * tow_function_left_limit_from there, so the same bits, without the search
+ * for the segment or the tests for the ends. */
+typedef struct {
+    tow_fn_kind kind;           /* the function's interpolation */
+    int split;                  /* 1: a spline piece evaluated from its right
+                                   point where dx + dx > h (FMM's SEVAL, SPEC 2) */
+    double x0_s;                /* the segment's left point x[k] (abscissa unit) */
+    double y0, b0, c0;          /* y, b, c at x[k] (ordinate unit, per abscissa^1, ^2) */
+    double d;                   /* the segment's cubic coefficient d[k] (per abscissa^3) */
+    double h;                   /* x[k+1] - x[k] (abscissa unit) */
+    double x1_s;                /* the right point x[k+1] (abscissa unit) */
+    double y1, b1, c1;          /* y, b, c at x[k+1], for the split half */
+} tow_fn_piece;
+
+/* The piece giving the left limit at every x in (x_from, x_to]: 1 when that
+ * interval (x_from < x_to) lies in one segment [x[k], x[k+1]] of f's points
+ * (n >= 2), the piece written to *out; 0 otherwise (out untouched), when the
+ * caller must use tow_function_left_limit_from. */
+int tow_function_piece_on(const tow_function *f, double x_from, double x_to, tow_fn_piece *out);
+
+/* Value of piece p at x in its interval (x_from, x_to]: bit for bit
+ * tow_function_left_limit_from(f, x, ...) there. Inline: the right-hand
+ * side's hot path. */
+static inline double tow_fn_piece_value(const tow_fn_piece *p, double x)
+{
+    double dx = x - p->x0_s;
+    switch (p->kind) {
+    case TOW_FN_NATURAL_CUBIC:
+        if (p->split && dx + dx > p->h) {
+            double r = x - p->x1_s;
+            return p->y1 + r * (p->b1 + r * (p->c1 + r * p->d));
+        }
+        return p->y0 + dx * (p->b0 + dx * (p->c0 + dx * p->d));
+    case TOW_FN_LINEAR: return p->y0 + dx * p->b0;
+    default: return p->y0;
+    }
+}
+
 /* First derivative at x (0 on held ends and on step functions). */
 double tow_function_slope(const tow_function *f, double x);
 

@@ -213,6 +213,83 @@ static void clamped_integral_of_an_overshooting_spline(void **state)
     tow_function_free(&f);
 }
 
+/* tow_function_piece_on / tow_fn_piece_value (issue 27): the piece the
+ * simulator evaluates inside one segment gives the hint-free left limit bit
+ * for bit, at random points of random functions (coincident knots and knots
+ * closer than SIMM's 1e-5 guard included), and is refused where one piece
+ * does not cover the interval. */
+static unsigned long piece_rng = 2027;
+static double piece_uniform(void)
+{
+    piece_rng = piece_rng * 6364136223846793005UL + 1442695040888963407UL;
+    return (double)(piece_rng >> 11) / 9007199254740992.0;
+}
+
+static void piece_gives_the_left_limit(void **state)
+{
+    (void)state;
+    const tow_fn_kind kinds[] = {TOW_FN_NATURAL_CUBIC, TOW_FN_LINEAR, TOW_FN_STEP};
+    long checked = 0;
+    for (int rep = 0; rep < 60; rep++)
+        for (int ik = 0; ik < 3; ik++)
+            for (int e = 0; e < 2; e++) {
+                int n = 2 + rep % 9;
+                double x[12], y[12];
+                x[0] = -0.3 + piece_uniform();
+                y[0] = 2.0 * piece_uniform() - 0.5;
+                for (int i = 1; i < n; i++) {
+                    double r = piece_uniform(); /* wide, narrow, sub-guard or coincident */
+                    double gap = r < 0.1 ? 0.0 : r < 0.2 ? 4e-6 * piece_uniform() : 0.4 * r;
+                    x[i] = x[i - 1] + gap;
+                    y[i] = 2.0 * piece_uniform() - 0.5;
+                }
+                tow_function f;
+                assert_int_equal(tow_function_init(&f, kinds[ik], e ? TOW_EXTEND_HOLD
+                                                                    : TOW_EXTEND_SLOPE,
+                                                   x, y, n), 0);
+                for (int k = 0; k + 1 < n; k++) {
+                    if (!(x[k] < x[k + 1]))
+                        continue;
+                    double a = x[k] + (x[k + 1] - x[k]) * piece_uniform() * 0.5;
+                    double b = x[k + 1] - (x[k + 1] - x[k]) * piece_uniform() * 0.5;
+                    double from = k % 3 == 0 ? x[k] : a, to = k % 4 == 0 ? x[k + 1] : b;
+                    if (!(from < to))
+                        continue;
+                    tow_fn_piece p;
+                    assert_int_equal(tow_function_piece_on(&f, from, to, &p), 1);
+                    for (int j = 0; j < 40; j++) {
+                        double t = j == 0 ? to : j == 1 ? nextafter(from, INFINITY)
+                                 : from + (to - from) * piece_uniform();
+                        if (!(t > from))
+                            continue;
+                        int none = -1;
+                        double want = tow_function_left_limit_from(&f, t, &none);
+                        double got = tow_fn_piece_value(&p, t);
+                        assert_memory_equal(&want, &got, sizeof want);
+                        checked++;
+                    }
+                    /* across the next point, or reaching before the first:
+                     * no single piece */
+                    if (k + 2 < n && x[k + 1] < x[k + 2])
+                        assert_int_equal(tow_function_piece_on(&f, from, x[k + 2], &p), 0);
+                    assert_int_equal(tow_function_piece_on(&f, x[0] - 0.1, to, &p), 0);
+                }
+                tow_function_free(&f);
+            }
+    assert_true(checked > 10000);
+    /* A known value: the line through (0, 0.2) and (2, 1.0) at 0.5 is 0.4. */
+    double lx[] = {0.0, 2.0, 3.0}, ly[] = {0.2, 1.0, 0.0};
+    tow_function lin;
+    assert_int_equal(tow_function_init(&lin, TOW_FN_LINEAR, TOW_EXTEND_HOLD, lx, ly, 3), 0);
+    tow_fn_piece p;
+    assert_int_equal(tow_function_piece_on(&lin, 0.25, 2.0, &p), 1);
+    assert_close(tow_fn_piece_value(&p, 0.5), 0.4, 1e-15);
+    assert_close(tow_fn_piece_value(&p, 2.0), 1.0, 1e-15); /* the left piece's end */
+    assert_int_equal(tow_function_piece_on(&lin, 0.25, 0.25, &p), 0); /* empty */
+    assert_int_equal(tow_function_piece_on(&lin, 2.5, 3.5, &p), 0); /* past the last point */
+    tow_function_free(&lin);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -225,6 +302,7 @@ int main(void)
         cmocka_unit_test(cursor_gives_the_same_values),
         cmocka_unit_test(clamped_integral_of_a_line),
         cmocka_unit_test(clamped_integral_of_an_overshooting_spline),
+        cmocka_unit_test(piece_gives_the_left_limit),
     };
     return cmocka_run_group_tests_name("function", tests, NULL, NULL);
 }
