@@ -339,26 +339,37 @@ static int piece_of(const tow_function *f, double t)
 /* The hot path of the right-hand side. Inside the points: the segment's
  * polynomial; outside: the end value, plus the end slope for a curve that
  * extends with its slope (get_piece's extension pieces, written out). */
+static inline double segment_value(const tow_function *f, int k, double t)
+{
+    double dx = t - f->x[k];
+    switch (f->kind) {
+    case TOW_FN_NATURAL_CUBIC:
+        if (from_right(f, k, dx)) {
+            double r = t - f->x[k + 1];
+            return f->y[k + 1] + r * (f->b[k + 1] + r * (f->c[k + 1] + r * f->d[k]));
+        }
+        return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
+    case TOW_FN_LINEAR: return f->y[k] + dx * f->b[k];
+    default: return f->y[k];
+    }
+}
+
 static double eval_from(const tow_function *f, double t, int *segment, int left_limit)
 {
     int n = f->n;
+    /* The remembered segment first: when it holds t, t is inside the
+     * points (x[0] <= x[k], x[k+1] <= x[n-1]) and find_segment would
+     * return it, so the ends need no test. */
+    if (segment) {
+        int k = *segment;
+        if (k >= 0 && k < n - 1 && before(f, k, t, left_limit) && !before(f, k + 1, t, left_limit))
+            return segment_value(f, k, t);
+    }
     if (n < 1)
         return 0.0;
     int inside = left_limit ? t > f->x[0] && t <= f->x[n - 1] : t >= f->x[0] && t < f->x[n - 1];
-    if (n >= 2 && inside) {
-        int k = find_segment(f, t, segment, left_limit);
-        double dx = t - f->x[k];
-        switch (f->kind) {
-        case TOW_FN_NATURAL_CUBIC:
-            if (from_right(f, k, dx)) {
-                double r = t - f->x[k + 1];
-                return f->y[k + 1] + r * (f->b[k + 1] + r * (f->c[k + 1] + r * f->d[k]));
-            }
-            return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
-        case TOW_FN_LINEAR: return f->y[k] + dx * f->b[k];
-        default: return f->y[k];
-        }
-    }
+    if (n >= 2 && inside)
+        return segment_value(f, find_segment(f, t, segment, left_limit), t);
     int right = !before(f, 0, t, left_limit) ? 0 : 1; /* which extension */
     int end = right ? n - 1 : 0;
     if (f->extend == TOW_EXTEND_SLOPE && f->kind != TOW_FN_STEP && n >= 2)
