@@ -87,7 +87,11 @@ double sim_net_force_N(sim_data *d, double t, const double *y)
 int sim_rhs(double t, const double *y, double *yd, void *user)
 {
     sim_data *d = user;
-    double x = sim_block_position(d, t, y), v = sim_block_velocity(d, y);
+    /* The common case first: a free block moving (what sim_block_position
+     * and sim_block_velocity return then, without their tests). */
+    const int free_block = d->opt->motion == TOW_MOTION_FREE && d->phase == PHASE_FREE;
+    double x = free_block ? y[IX] : sim_block_position(d, t, y);
+    double v = free_block ? y[IV] : sim_block_velocity(d, y);
     tow_muscle_eval ev[2];
     for (int i = 0; i < 2; i++) {
         sim_eval_muscle(d, i, t, y, x, &ev[i]);
@@ -112,7 +116,6 @@ int sim_rhs(double t, const double *y, double *yd, void *user)
                 return 1;
             }
     }
-    int free_block = d->opt->motion == TOW_MOTION_FREE && d->phase == PHASE_FREE;
     yd[IX] = free_block ? y[IV] : (d->opt->motion == TOW_MOTION_SPEED ? d->opt->speed_m_s : 0.0);
     yd[IV] = free_block ? (F2 - F1) / TOW_BLOCK_MASS_KG : 0.0;
     yd[IXINT] = x;
