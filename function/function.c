@@ -474,6 +474,44 @@ static int critical_points(const double a[4], double s0, double s1, double out[2
 static double bisect_level(const fn_piece *pc, double level, double t0, double t1)
 {
     int below0 = piece_value(pc, t0) < level;
+    /* A straight piece (a[2] = a[3] = 0, a[1] != 0) evaluates to a[0] + s a[1]
+     * exactly, monotone in t in floating point (every operation is rounded
+     * monotonically), so "below the level" flips at one pair of adjacent
+     * doubles, which any search that keeps t0 on one side and t1 on the
+     * other ends at. Start near the line's exact crossing and widen by
+     * doubling steps until the flip is bracketed: the halvings below then
+     * take a few steps instead of sixty, and end at the same pair. Infinite
+     * or huge ends keep the plain halvings (their midpoints overflow). */
+    if (pc->a[2] == 0.0 && pc->a[3] == 0.0 && pc->a[1] != 0.0 && fabs(t0) < 1e300 &&
+        fabs(t1) < 1e300) {
+        double g = pc->origin + (level - pc->a[0]) / pc->a[1];
+        if (!(g > t0)) /* rounding put it at or past an end: start beside that end */
+            g = nextafter(t0, t1);
+        if (!(g < t1))
+            g = nextafter(t1, t0);
+        if (g > t0 && g < t1) {
+            double step = fabs(g) * 0x1p-50 + 0x1p-1000;
+            if ((piece_value(pc, g) < level) == below0) { /* the flip is above g */
+                t0 = g;
+                for (double up = g + step; up < t1; step += step, up = t0 + step) {
+                    if ((piece_value(pc, up) < level) != below0) {
+                        t1 = up;
+                        break;
+                    }
+                    t0 = up;
+                }
+            } else { /* at or below g */
+                t1 = g;
+                for (double dn = g - step; dn > t0; step += step, dn = t1 - step) {
+                    if ((piece_value(pc, dn) < level) == below0) {
+                        t0 = dn;
+                        break;
+                    }
+                    t1 = dn;
+                }
+            }
+        }
+    }
     for (int it = 0; it < 2100; it++) {     /* enough halvings for any two doubles */
         double mid = 0.5 * (t0 + t1);
         if (mid <= t0 || mid >= t1)

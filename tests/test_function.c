@@ -290,6 +290,58 @@ static void piece_gives_the_left_limit(void **state)
     tow_function_free(&lin);
 }
 
+/* The clamp crossings of straight pieces (issue 27: found from the line's
+ * own crossing, not by sixty halvings): each is the first double where the
+ * function as evaluated passes the level (the double before it is on the
+ * other side), and it is within rounding of the exact crossing of the line
+ * through the two points. */
+static void line_crossings_are_the_flip_points(void **state)
+{
+    (void)state;
+    long checked = 0;
+    for (int rep = 0; rep < 200; rep++) {
+        int n = 2 + rep % 30;
+        double x[32], y[32];
+        x[0] = -1.0 + 2.0 * piece_uniform();
+        for (int i = 0; i < n; i++) {
+            if (i > 0)
+                x[i] = x[i - 1] + (rep % 5 == 0 ? 1e-3 : 0.5) * (0.01 + piece_uniform());
+            y[i] = 2.0 * piece_uniform() - 0.5;
+        }
+        tow_function f;
+        assert_int_equal(tow_function_init(&f, TOW_FN_LINEAR, TOW_EXTEND_HOLD, x, y, n), 0);
+        for (int k = 0; k + 1 < n; k++) {
+            double out[TOW_FN_SEGMENT_CROSSINGS_MAX];
+            int nc = tow_function_segment_crossings(&f, k, 0.0, 1.0, out);
+            int want = 0;
+            const double levels[2] = {0.0, 1.0};
+            for (int l = 0; l < 2; l++) {
+                double L = levels[l];
+                if (fabs(y[k] - L) < 1e-9 || fabs(y[k + 1] - L) < 1e-9)
+                    goto next; /* an end on the level: inside or not is rounding */
+                if ((y[k] < L) != (y[k + 1] < L)) {
+                    double exact = x[k] + (L - y[k]) / (y[k + 1] - y[k]) * (x[k + 1] - x[k]);
+                    int hit = 0;
+                    for (int i = 0; i < nc; i++)
+                        if (fabs(out[i] - exact) < 1e-12) {
+                            double before = tow_function_eval(&f, nextafter(out[i], -INFINITY));
+                            double at = tow_function_eval(&f, out[i]);
+                            assert_true((before < L) != (at < L));
+                            hit = 1;
+                            checked++;
+                        }
+                    assert_true(hit);
+                    want++;
+                }
+            }
+            assert_int_equal(nc, want);
+        next:;
+        }
+        tow_function_free(&f);
+    }
+    assert_true(checked > 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -303,6 +355,7 @@ int main(void)
         cmocka_unit_test(clamped_integral_of_a_line),
         cmocka_unit_test(clamped_integral_of_an_overshooting_spline),
         cmocka_unit_test(piece_gives_the_left_limit),
+        cmocka_unit_test(line_crossings_are_the_flip_points),
     };
     return cmocka_run_group_tests_name("function", tests, NULL, NULL);
 }
