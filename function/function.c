@@ -339,26 +339,37 @@ static int piece_of(const tow_function *f, double t)
 /* The hot path of the right-hand side. Inside the points: the segment's
  * polynomial; outside: the end value, plus the end slope for a curve that
  * extends with its slope (get_piece's extension pieces, written out). */
+static inline double segment_value(const tow_function *f, int k, double t)
+{
+    double dx = t - f->x[k];
+    switch (f->kind) {
+    case TOW_FN_NATURAL_CUBIC:
+        if (from_right(f, k, dx)) {
+            double r = t - f->x[k + 1];
+            return f->y[k + 1] + r * (f->b[k + 1] + r * (f->c[k + 1] + r * f->d[k]));
+        }
+        return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
+    case TOW_FN_LINEAR: return f->y[k] + dx * f->b[k];
+    default: return f->y[k];
+    }
+}
+
 static double eval_from(const tow_function *f, double t, int *segment, int left_limit)
 {
     int n = f->n;
+    /* The remembered segment first: when it holds t, t is inside the
+     * points (x[0] <= x[k], x[k+1] <= x[n-1]) and find_segment would
+     * return it, so the ends need no test. */
+    if (segment) {
+        int k = *segment;
+        if (k >= 0 && k < n - 1 && before(f, k, t, left_limit) && !before(f, k + 1, t, left_limit))
+            return segment_value(f, k, t);
+    }
     if (n < 1)
         return 0.0;
     int inside = left_limit ? t > f->x[0] && t <= f->x[n - 1] : t >= f->x[0] && t < f->x[n - 1];
-    if (n >= 2 && inside) {
-        int k = find_segment(f, t, segment, left_limit);
-        double dx = t - f->x[k];
-        switch (f->kind) {
-        case TOW_FN_NATURAL_CUBIC:
-            if (from_right(f, k, dx)) {
-                double r = t - f->x[k + 1];
-                return f->y[k + 1] + r * (f->b[k + 1] + r * (f->c[k + 1] + r * f->d[k]));
-            }
-            return f->y[k] + dx * (f->b[k] + dx * (f->c[k] + dx * f->d[k]));
-        case TOW_FN_LINEAR: return f->y[k] + dx * f->b[k];
-        default: return f->y[k];
-        }
-    }
+    if (n >= 2 && inside)
+        return segment_value(f, find_segment(f, t, segment, left_limit), t);
     int right = !before(f, 0, t, left_limit) ? 0 : 1; /* which extension */
     int end = right ? n - 1 : 0;
     if (f->extend == TOW_EXTEND_SLOPE && f->kind != TOW_FN_STEP && n >= 2)
@@ -381,6 +392,30 @@ double tow_function_left_limit_from(const tow_function *f, double t, int *segmen
      * pieces do not meet there either, and elsewhere the end of the left
      * piece differs from the next point's value by rounding only. */
     return eval_from(f, t, segment, 1);
+}
+
+int tow_function_piece_on(const tow_function *f, double x_from, double x_to, tow_fn_piece *out)
+{
+    int n = f->n;
+    if (n < 2 || !(x_from < x_to) || !(x_from >= f->x[0]) || !(x_to <= f->x[n - 1]))
+        return 0;
+    int k = last_before(f, x_to, 1); /* x[k] < x_to <= x[k+1]: the left limit's segment */
+    if (k < 0 || k >= n - 1 || !(f->x[k] <= x_from))
+        return 0;
+    /* eval_from's tests, decided once: every x in (x_from, x_to] is inside
+     * the points and in segment k, so only from_right remains, and it is
+     * the same comparison on the same h. */
+    double h = f->x[k + 1] - f->x[k];
+    tow_fn_piece p = {
+        .kind = f->kind,
+        .split = f->kind == TOW_FN_NATURAL_CUBIC && f->extend == TOW_EXTEND_HOLD &&
+                 h > TOW_SPLINE_MIN_DX,
+        .x0_s = f->x[k], .y0 = f->y[k], .b0 = f->b[k], .c0 = f->c[k], .d = f->d[k],
+        .h = h,
+        .x1_s = f->x[k + 1], .y1 = f->y[k + 1], .b1 = f->b[k + 1], .c1 = f->c[k + 1],
+    };
+    *out = p;
+    return 1;
 }
 
 double tow_function_slope(const tow_function *f, double t)
@@ -439,6 +474,44 @@ static int critical_points(const double a[4], double s0, double s1, double out[2
 static double bisect_level(const fn_piece *pc, double level, double t0, double t1)
 {
     int below0 = piece_value(pc, t0) < level;
+    /* A straight piece (a[2] = a[3] = 0, a[1] != 0) evaluates to a[0] + s a[1]
+     * exactly, monotone in t in floating point (every operation is rounded
+     * monotonically), so "below the level" flips at one pair of adjacent
+     * doubles, which any search that keeps t0 on one side and t1 on the
+     * other ends at. Start near the line's exact crossing and widen by
+     * doubling steps until the flip is bracketed: the halvings below then
+     * take a few steps instead of sixty, and end at the same pair. Infinite
+     * or huge ends keep the plain halvings (their midpoints overflow). */
+    if (pc->a[2] == 0.0 && pc->a[3] == 0.0 && pc->a[1] != 0.0 && fabs(t0) < 1e300 &&
+        fabs(t1) < 1e300) {
+        double g = pc->origin + (level - pc->a[0]) / pc->a[1];
+        if (!(g > t0)) /* rounding put it at or past an end: start beside that end */
+            g = nextafter(t0, t1);
+        if (!(g < t1))
+            g = nextafter(t1, t0);
+        if (g > t0 && g < t1) {
+            double step = fabs(g) * 0x1p-50 + 0x1p-1000;
+            if ((piece_value(pc, g) < level) == below0) { /* the flip is above g */
+                t0 = g;
+                for (double up = g + step; up < t1; step += step, up = t0 + step) {
+                    if ((piece_value(pc, up) < level) != below0) {
+                        t1 = up;
+                        break;
+                    }
+                    t0 = up;
+                }
+            } else { /* at or below g */
+                t1 = g;
+                for (double dn = g - step; dn > t0; step += step, dn = t1 - step) {
+                    if ((piece_value(pc, dn) < level) == below0) {
+                        t0 = dn;
+                        break;
+                    }
+                    t1 = dn;
+                }
+            }
+        }
+    }
     for (int it = 0; it < 2100; it++) {     /* enough halvings for any two doubles */
         double mid = 0.5 * (t0 + t1);
         if (mid <= t0 || mid >= t1)
