@@ -33,6 +33,7 @@ typedef struct {
     int motion;                     /* 0 with --no-motion */
     int draw_seed_given;            /* 1 with --draw-seed */
     uint64_t draw_seed;             /* --draw-seed N */
+    int present;                    /* 1 with --present: print OUT/index.html#present */
 } args;
 
 static void usage(FILE *out, const char *cmd)
@@ -58,6 +59,7 @@ static void usage(FILE *out, const char *cmd)
             "  --jobs N           matches played in parallel (default: all cores); results\n"
             "                     are identical whatever N\n"
             "  --no-motion        no matches/*.mot and no curves in the page (faster)\n"
+            "%s"
             "Matches run under tournament conditions: passive force off.\n"
             "Progress goes to stderr; the text %s and the champion to stdout.\n"
             "Exit status: 0 the report was written and someone won; 1 nothing qualified\n"
@@ -70,6 +72,9 @@ static void usage(FILE *out, const char *cmd)
                    : "Single-elimination tournament (SPEC 5): standard seeding order, byes to\n"
                      "the top seeds, one-second matches decided by the block's side at t = 1 s.",
             league ? "league" : "tournament", league ? "league" : "out",
+            league ? "" : "  --present          after the run, print OUT/index.html#present: open it in a\n"
+                          "                     browser for class mode (match by match on a projector;\n"
+                          "                     space next, b back, r replay, f full screen, Esc leaves)\n",
             league ? "table" : "bracket");
 }
 
@@ -83,6 +88,7 @@ static int parse(int argc, char **argv, args *a)
         {"seeding", required_argument, NULL, 's'},
         {"jobs", required_argument, NULL, 'j'},
         {"no-motion", no_argument, NULL, 'n'},
+        {"present", no_argument, NULL, 'p'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
@@ -101,6 +107,14 @@ static int parse(int argc, char **argv, args *a)
         switch (c) {
         case 'h': usage(stdout, a->cmd); return 1;
         case 'n': a->motion = 0; break;
+        case 'p':
+            if (!strcmp(a->cmd, "league")) {
+                fprintf(stderr, "tow league: --present is for a tournament (class mode steps "
+                                "through a bracket); run tow tournament DIR --present\n");
+                return -1;
+            }
+            a->present = 1;
+            break;
         case 'o': case 'r': case 'H':
             if (cli_text(a->cmd, c == 'o' ? "--out" : c == 'r' ? "--rules" : "--house", v,
                          c == 'o' ? &a->out : c == 'r' ? &a->rules : &a->house))
@@ -181,6 +195,8 @@ static int run(int argc, char **argv, int league)
     int rc = tow_competition_run(&opt, &res) == 0 ? 0 : 1;
     if (res.text)
         fputs(res.text, stdout);    /* the bracket, or the league table, and the champion */
+    if (rc == 0 && a.present)       /* the page was written: where class mode opens */
+        tow_print_line(stdout, "%s/index.html#present", a.out);
     if (fflush(stdout) != 0)
         rc = 1;
     tow_competition_result_free(&res);
