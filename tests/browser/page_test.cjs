@@ -308,14 +308,57 @@ async function checkPresent(browser) {
     if (!p || p.style.display === 'none') return null;
     const fits = ['.pr-names', '.pr-result', '.pr-title'].every(sel => { const e = p.querySelector(sel); return e.scrollWidth <= e.clientWidth + 1; });
     const sizes = ['.pr-left', '.pr-right', '.pr-result', '.pr-title'].map(sel => parseFloat(getComputedStyle(p.querySelector(sel)).fontSize));
-    return { kind: p.getAttribute('data-kind'), slide: p.getAttribute('data-slide'), match: p.getAttribute('data-match'),
+    /* The bracket filling in: the map's decided matches (the whole tree),
+     * the zoom's slots (each fed by a match: its winner or a blank), the
+     * current match framed, the smallest name size in the zoom. */
+    const map = Array.from(p.querySelectorAll('.pr-map .pr-map-m.done')).map(e => +e.getAttribute('data-from'));
+    const zoom = p.querySelector('.pr-bracket'), zb = zoom.getBoundingClientRect();
+    const slots = Array.from(zoom.querySelectorAll('.pr-slot')).map(g => ({ from: g.hasAttribute('data-from') ? +g.getAttribute('data-from') : -1,
+      entry: g.getAttribute('data-entry'), text: (g.querySelector('text') || { textContent: '' }).textContent,
+      inside: (b => b.top >= zb.top - 1 && b.bottom <= zb.bottom + 1 && b.left >= zb.left - 1 && b.right <= zb.right + 1)(g.getBoundingClientRect()),
+      size: g.querySelector('text') ? parseFloat(getComputedStyle(g.querySelector('text')).fontSize) : 1e9 }));
+    const shown = !!p.querySelector('.pr-result.shown');
+    return { map: map, slots: slots, shown: shown, mapShown: getComputedStyle(p.querySelector('.pr-map')).display !== 'none',
+             now: !!zoom.querySelector('.pr-now'),
+             kind: p.getAttribute('data-kind'), slide: p.getAttribute('data-slide'), match: p.getAttribute('data-match'),
              round: p.getAttribute('data-round'), champion: p.getAttribute('data-champion'), text: p.textContent,
              fits: fits && p.scrollHeight <= p.clientHeight + 1, minSize: Math.min.apply(null, sizes) };
   });
-  const seq = [], rounds = [], problems = [];
+  const seq = [], rounds = [], problems = [], fills = [];
+  let treeMin = 1e9, fillChecks = 0;
+  /* After match k (k matches shown: those before this slide, and this
+   * slide's own once its result shows) exactly k slots hold a winner: the
+   * map marks those k, every slot of the zoom fed by one of them holds that
+   * match's winner (results.json), every other fed slot is blank; on a
+   * match slide the zoom frames the match and shows both its entrants. */
+  function checkFill(s) {
+    const before = s.kind === 'match' ? +s.match + (s.shown ? 1 : 0) : seq.length;
+    const bad = [];
+    const mapSet = new Set(s.map);
+    if (s.map.length !== before || !results.matches.every((m, i) => (i < before) === mapSet.has(i)))
+      bad.push('map marks ' + s.map.length + ' decided, want ' + before);
+    let filled = 0;
+    s.slots.forEach(x => {
+      if (x.from < 0) return;
+      if (x.from < before) {
+        filled++;
+        if (x.entry !== results.matches[x.from].winner || !x.text) bad.push('slot of match ' + x.from + ' shows ' + x.entry);
+      } else if (x.entry !== null || x.text !== '') bad.push('slot of undecided match ' + x.from + ' shows ' + x.entry);
+      if (!x.inside) bad.push('slot of match ' + x.from + ' outside the bracket box');
+      treeMin = Math.min(treeMin, x.size);
+    });
+    if (!s.mapShown && filled !== before) bad.push('whole tree shown but ' + filled + ' slots filled, want ' + before);
+    if (s.kind === 'match') {
+      const m = results.matches[+s.match], names = new Set(s.slots.map(x => x.entry));
+      if (!s.now || !names.has(m.left) || !names.has(m.right)) bad.push('match ' + s.match + ' not framed in the zoom');
+    }
+    fillChecks++;
+    if (bad.length) fills.push('slide ' + s.slide + ': ' + bad.slice(0, 2).join(', '));
+  }
   let s = await state(), steps = 0, minSize = 1e9;
   check('class mode opens at #present', s !== null);
   while (s && s.kind !== 'podium' && steps < 5000) {
+    checkFill(s);
     if (s.kind === 'match') {
       seq.push(+s.match);
       if (!s.fits) problems.push('slide of match ' + s.match + ' overflows');
@@ -333,6 +376,20 @@ async function checkPresent(browser) {
       if (steps === 2) await new Promise(r => setTimeout(r, 4500));   /* the animation ends, the result shows */
       await page.screenshot({ path: path.join(screens, shotName + '-present-' + (steps === 0 ? 'round' : 'match') + '.png') });
     }
+    /* The bracket after a match, deep in the field (128: round 1's 41st). */
+    if (screens && steps === Math.min(41, Math.floor(results.matches.length / 2))) {
+      await new Promise(r => setTimeout(r, 4500));
+      await page.screenshot({ path: path.join(screens, shotName + '-present-bracket.png') });
+    }
+    /* Once per field, wait for the result: the slot this match fills holds
+     * its winner on its own slide. */
+    if (s.kind === 'match' && steps === 5) {
+      await page.waitForSelector('#present .pr-result.shown', { timeout: 15000 });
+      const done = await state();
+      checkFill(done);
+      if (!done.slots.some(x => x.from === +done.match && x.entry === results.matches[+done.match].winner) && done.match !== String(results.matches.length - 1))
+        fills.push('match ' + done.match + ': its winner not in the next round\'s slot once shown');
+    }
     await page.keyboard.press(' ');
     s = await state();
     steps++;
@@ -345,6 +402,9 @@ async function checkPresent(browser) {
   check('class mode opens each round with its title (' + rounds.length + ' rounds)', rounds.join(',') === wantRounds.join(','), rounds.join(','));
   check('class mode: back, replay and every slide fit 1024x768', problems.length === 0, problems.slice(0, 3).join('; '));
   check('class mode: names and results in large type (smallest ' + minSize + ' px)', minSize >= 32);
+  check('class mode: the bracket fills in, after match k exactly k slots hold their winners (' + fillChecks + ' slides)',
+        fills.length === 0 && fillChecks > seq.length, fills.slice(0, 3).join('; '));
+  check('class mode: the bracket\'s names readable at 1024x768 (smallest ' + treeMin + ' px)', treeMin >= 18 && treeMin < 1e9);
   check('class mode ends on the podium naming the champion', s && s.kind === 'podium' && s.champion === results.champion &&
         s.text.indexOf(results.champion) >= 0, s ? s.kind + ' ' + s.champion : 'closed');
   if (screens) await page.screenshot({ path: path.join(screens, shotName + '-present-podium.png') });

@@ -3,11 +3,31 @@
 # headless Chromium (tests/browser/page_test.cjs, puppeteer-core driving the
 # Debian chromium): the clipping rule over every view, the bracket at 10,
 # 16, 40, 128 and 512 entrants (every entrant once per round it reached,
-# connectors, champion, legend, names, the search box), class mode, and
+# connectors, champion, legend, names, the search box), class mode (the
+# bracket filling in) and tow tournament --present, and
 # the league pages by rank at 10 and 100 entries. TOW_SCREENS=DIR keeps
 # screenshots there. Skips with "ok # skip" without chromium or node.
 . "$(dirname "$0")/lib.sh"
-plan 167
+plan 173
+
+# tow tournament --present (no browser needed): after the run the last line
+# of stdout is the page's class-mode address, OUT/index.html#present, and
+# that page exists; without the flag no such line; a league refuses it.
+"$TOW" tournament "$ROOT/entries" --out "$TMP/tp" --no-motion --jobs 2 --present > "$TMP/tp.out" 2> /dev/null \
+  && [ "$(tail -n 1 "$TMP/tp.out")" = "$TMP/tp/index.html#present" ] && [ -s "$TMP/tp/index.html" ] \
+  && ok "--present prints OUT/index.html#present last" || not_ok "--present prints OUT/index.html#present last"
+grep -q 'id="tow-data"' "$TMP/tp/index.html" && grep -q '#present' "$TMP/tp/index.html" \
+  && ok "--present: the page it names has class mode" || not_ok "--present: the page it names has class mode"
+"$TOW" tournament "$ROOT/entries" --out "$TMP/tq" --no-motion --jobs 2 > "$TMP/tq.out" 2> /dev/null \
+  && ! grep -q '#present' "$TMP/tq.out" && grep -q '^Champion: ' "$TMP/tq.out" \
+  && ok "without --present no address printed" || not_ok "without --present no address printed"
+"$TOW" tournament --help | grep -q -- '--present .*index.html#present' \
+  && ok "tow tournament --help documents --present" || not_ok "tow tournament --help documents --present"
+"$TOW" league "$ROOT/entries" --out "$TMP/lp" --present > /dev/null 2> "$TMP/lp.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q -- '--present is for a tournament' "$TMP/lp.err" && [ ! -e "$TMP/lp" ] \
+  && ok "tow league --present refused (exit 2), nothing written" || not_ok "tow league --present refused (exit 2, got $rc)"
+! "$TOW" league --help | grep -q -- '--present' \
+  && ok "tow league --help does not offer --present" || not_ok "tow league --help does not offer --present"
 
 CHROME=$(command -v chromium || command -v chromium-browser || true)
 [ -n "$CHROME" ] || skip_rest_missing chromium "the pages in a browser (Debian: apt-get install chromium)"
