@@ -207,7 +207,7 @@ static int write_figures(tow_outdir *dir, const tow_entry_report_options *opt,
         snprintf(house_mot, sizeof house_mot, "%s/matches/%s", opt->out_dir,
                  st->matches[0].mot_name);
     int rc = report_lab_figures(figs, have ? house_mot : NULL, out->entry.model.name,
-                                out->house.id, st, &out->lab_iso, &out->lab_isok, svg);
+                                out->house.id, &out->entry.model, st, &out->lab_iso, &out->lab_isok, svg);
     tow_outdir_close(figs);
     return rc;
 }
@@ -222,7 +222,7 @@ static int write_pages(const tow_entry_report_options *opt, tow_outdir *dir,
     char *svg[REPORT_LAB_FIGURES] = {NULL};
     if (write_figures(dir, opt, out, svg))   /* the pages still say what is missing */
         tow_diag_add(&out->diag, TOW_DIAG_WARNING, opt->out_dir, 0, "the draft's figures "
-                     "(Figures 2, 4, 5 and 6) are not drawn: see the message above (gnuplot)");
+                     "(Figures 1 to 6 as files) are not drawn: see the message above (gnuplot)");
     tow_entry_report_input in = {
         .entry = &out->entry, .me = &out->me, .study = &out->study,
         .entry_file_link = out->entry_name, .rules = opt->rules,

@@ -2,8 +2,9 @@
  * md,docx`): lab_report.md, which pandoc turns into lab_report.docx (it
  * opens in Word like the course template). The same sections and numbers
  * as lab_report.html; the student's notes as written; tables as pipe
- * tables; the figures as PNG files of DIR/figures/ (Figures 1 and 3 are the
- * HTML draft's interactive charts, so this draft names them there). Names
+ * tables; the figures as PNG files of DIR/figures/ (Figures 1 and 3, the
+ * HTML draft's interactive charts, as the static pictures fig1_match and
+ * fig3_entry of lab_figures.c). Names
  * from files go through util's cleaner (one line each). */
 #include "report_internal.h"
 
@@ -145,13 +146,18 @@ char *tow_entry_report_lab_md(const tow_entry_report_input *in)
                           "(left, muscle 1) against the house muscle and the sample entries.\n\n",
                       in->entry->report.valid ? "legal" : "ILLEGAL");
     matches_md(&b, st);
-    tow_strbuf_puts(&b, "Figures 1 and 3 (the match against the house muscle, and the entry's "
-                        "own muscle held still and shortening) are the interactive charts of "
-                        "lab_report.html and lab_report.pdf.\n\n");
+    figure_md(&b, in, 4, "Figure 1: the match against the house muscle: (a) excitation, (b) "
+                         "activation, (c) fiber length over l0 (shaded: where the entry's fiber "
+                         "can make active force), (d) tendon force, (e) block position.");
     figure_md(&b, in, 0, "Figure 2: the entry (left) against the house muscle (right) as the "
                          "lab's Figure 3: (a) activations, (b) block translation x, (c) muscle "
                          "(tendon) forces.");
-    tow_strbuf_puts(&b, "## 3.3 Sensitivity\n\n");
+    tow_strbuf_puts(&b, "## 3.3 Isometric and isokinetic responses, sensitivity\n\n");
+    figure_md(&b, in, 5, "Figure 3: the entry's own muscle fully excited from t = 0, passive "
+                         "force off: (a) isometric (block held at x = 0), (b) isokinetic (0.1 "
+                         "m/s from x = -0.05 m), (c) the fiber length over l0 in both (shaded: "
+                         "where the fiber can make active force); the margin against the house "
+                         "muscle as parameters vary is Figure 4.");
     figure_md(&b, in, 3, "Figure 4: the sensitivity of the margin against the house muscle to "
                          "each swept parameter, the design as submitted circled.");
     if (in->lab_iso && in->lab_isok) {

@@ -54,17 +54,20 @@ void report_notes_html(tow_strbuf *b, const char *md);
 
 /* ---- The lab-report draft's figures (lab_figures.c) ---- */
 
-#define REPORT_LAB_FIGURES 4    /* Figure 3 against the house, isometric, isokinetic, sensitivity */
+#define REPORT_LAB_FIGURES 6    /* Figure 3 against the house, isometric, isokinetic,
+                                   sensitivity, then Figures 1 and 3 of the draft as pictures */
 extern const char *const report_lab_figure_names[REPORT_LAB_FIGURES];
 
 /* Draw the figures into figs (NAME.png and NAME.svg): the lab's Figure 3 of
  * house_mot (the match against the house muscle, muscles named left and
  * right; NULL: none), the VII-C overlays of iso and isok (NULL: none), the
- * sensitivity of st's body. svg[k] receives figure k's SVG text (caller
+ * sensitivity of st's body, and the draft's Figures 1 (st's house match,
+ * st->matches[0], with its trajectory) and 3 (st's body runs of entry, the
+ * entry's model) as pictures. svg[k] receives figure k's SVG text (caller
  * frees; NULL when not drawn). 0, or -1 after printing why. */
 int report_lab_figures(tow_outdir *figs, const char *house_mot, const char *left,
-                       const char *right, const tow_study *st, const tow_ratio_study *iso,
-                       const tow_ratio_study *isok, char **svg);
+                       const char *right, const tow_muscle *entry, const tow_study *st,
+                       const tow_ratio_study *iso, const tow_ratio_study *isok, char **svg);
 
 /* A figure of the HTML draft: the SVG as an image (a data: URI, so the page
  * stays one file), its caption (caller's markup), kept on one page. */

@@ -105,10 +105,10 @@ grep -q "Quuxmethods &lt; 3 &amp; ok" "$TMP/repn/lab_report.html" && ! grep -q "
   && ok "notes in the HTML: a student's < and & are text" || not_ok "notes in the HTML are escaped"
 grep -q "<b>house muscle</b>" "$TMP/repn/lab_report.html" && grep -q "<li>varied l0 and lsT with <code>tow sweep</code></li>" "$TMP/repn/lab_report.html" \
   && ok "notes in the HTML: bold, lists and code shown" || not_ok "notes in the HTML: bold, lists, code"
-for f in fig3_house isometric_force isokinetic_force sensitivity; do
+for f in fig1_match fig3_house fig3_entry isometric_force isokinetic_force sensitivity; do
   head -c 4 "$TMP/repn/figures/$f.png" 2>/dev/null | grep -q PNG || missing_fig="$missing_fig $f"
 done
-[ -z "$missing_fig" ] && ok "figures/: Figure 2 (the lab's Figure 3), the VII-C overlays, the sensitivity" \
+[ -z "$missing_fig" ] && ok "figures/: Figures 1 and 3 as pictures, Figure 2 (the lab's Figure 3), the VII-C overlays, the sensitivity" \
   || not_ok "figures/ lacks$missing_fig"
 # Table 5 is lab VII-C.1 as the handout runs it: t90 from 57 ms (ratio 0.5) to 427 ms (ratio 8)
 grep -q '<tr><td>0.5</td><td>0.2000</td><td>0.1000</td><td>355.0</td>.*<td>0.0572</td></tr>' "$TMP/repn/lab_report.html" \
@@ -126,12 +126,13 @@ if [ -n "$CHROME" ] && command -v pandoc > /dev/null && command -v pdftotext > /
   missing=""
   for s in "# 1. Introduction" "# 2. Methods" "# 3. Results" "# 4. Discussion" "# References" \
            "# Appendix: the muscle file" "Zorblaxintro" "A heading of my own" "Resultmarker42" "Discussmarker7" \
-           "![Figure 2: the entry" "![Figure 4: the sensitivity" "![Figure 5: isometric" "![Figure 6: isokinetic" \
+           "![Figure 1: the match against the house muscle" "![Figure 2: the entry" \
+           "![Figure 3: the entry's own muscle" "![Figure 4: the sensitivity" "![Figure 5: isometric" "![Figure 6: isokinetic" \
            "beginmuscle sprinter"; do
     grep -qF -- "$s" "$TMP/back.md" || missing="$missing [$s]"
   done
   n_img=$(find "$TMP/media" -name '*.png' 2>/dev/null | wc -l)
-  [ -z "$missing" ] && [ "$n_img" -eq 4 ] && ok "the DOCX back in Markdown: every section, the notes, 4 figures" \
+  [ -z "$missing" ] && [ "$n_img" -eq 6 ] && ok "the DOCX back in Markdown: every section, the notes, all 6 figures" \
     || not_ok "the DOCX back in Markdown lacks$missing (images: $n_img)"
   pdftotext -layout "$TMP/repd/lab_report.pdf" "$TMP/repd.txt"
   grep -q "Zorblaxintro" "$TMP/repd.txt" && grep -q "Resultmarker42" "$TMP/repd.txt" && grep -q "Discussmarker7" "$TMP/repd.txt" \
