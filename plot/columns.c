@@ -196,22 +196,6 @@ static void figure_title(const plot_columns_options *a, const plot_file *files, 
                                         ? files[0].t.title : base_name(files[0].path));
 }
 
-/* Room on the right for the longest key entry (about 7.5 px a character
- * at the 10 pt font, and the line sample), so the key never covers a curve. */
-static double right_margin(const plot_columns_options *a, const plot_file *files, int nf)
-{
-    size_t longest = 0;
-    for (int fi = 0; fi < nf; fi++)
-        for (int s = 0; s < files[fi].nsel; s++) {
-            size_t n = strlen(files[fi].t.columns[files[fi].sel[s]]) +
-                       (nf > 1 ? strlen(base_name(files[fi].path)) + 2 : 0);
-            if (n > longest)
-                longest = n;
-        }
-    double rmargin = 1.0 - (longest * 7.5 + 90.0) / (a->width_px ? a->width_px : PLOT_WIDTH_PX);
-    return rmargin < 0.45 ? 0.45 : rmargin > 0.85 ? 0.85 : rmargin;
-}
-
 /* Panel k's title, axis, range and (on the last) the time label. */
 static void panel_header(FILE *f, const panel *p, int k, int np, const plot_file *files,
                          const plot_columns_options *o)
@@ -226,7 +210,8 @@ static void panel_header(FILE *f, const panel *p, int k, int np, const plot_file
     else
         fputs("set autoscale y\n", f);
     if (k == np - 1) {
-        fputs("set xlabel ", f);
+        /* The key below the time label, not on it. */
+        fputs("set key below horizontal height 1\nset xlabel ", f);
         char xl[600];
         const plot_column_style *xs = &files[0].style[files[0].time_col];
         if (o->x_column && strcmp(xs->axis, "value") && strncmp(xs->axis, "value ", 6))
@@ -301,9 +286,10 @@ static void make_body(FILE *f, const char *const *data, const void *ctx)
     char title[1024];
     figure_title(fg->o, fg->files, fg->nf, title, sizeof title);
     plot_palette(f);
-    fprintf(f, "set grid\nset autoscale xfix\nset key outside right top\n"
-               "set lmargin at screen 0.10\nset rmargin at screen %.3f\n",
-            right_margin(fg->o, fg->files, fg->nf));
+    /* Each panel's key below it, in rows (as the ratio overlays'), so the
+     * panels keep the figure's width whatever the column names. */
+    fputs("set grid\nset autoscale xfix\nset key below horizontal\n"
+          "set lmargin at screen 0.10\nset rmargin at screen 0.96\n", f);
     fprintf(f, "set multiplot layout %d,1 title ", fg->np);
     plot_quote(f, title);
     fputc('\n', f);

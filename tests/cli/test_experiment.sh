@@ -2,7 +2,7 @@
 # test_experiment.sh - tow isometric, tow isokinetic, tow sweep and tow plot
 # from the command line: the files they promise, their shapes, exit codes.
 . "$(dirname "$0")/lib.sh"
-plan 77
+plan 78
 cd "$ROOT" || exit 1
 
 # png_size FILE -> "WIDTHxHEIGHT" from the IHDR chunk (bytes 16..23, big-endian)
@@ -95,6 +95,15 @@ check_grep "zero-force panel says why (5.00 l0)" 'no force: fiber starts at 5.00
 check "plot the demo" "$TOW" plot "$TMP/forward.mot"
 check_png "plot default: Figure 3 and the excitations, 4 panels" "$TMP/forward.png" 900x1040
 check_grep "plot SVG" '<svg' "$TMP/forward.svg"
+# The keys below the panels: the panels reach the right of the 900 px figure
+# (the tick t = 1 beyond 800 px, not at 2/3 of it beside a key) and the key
+# entry of muscle_1_force sits left of the middle-right, below its panel.
+tick_x=$(grep -B1 '<text> 1</text>' "$TMP/forward.svg" | grep -o 'translate([0-9.]*,[0-9.]*)" stroke="none" fill="black" font-family="sans" font-size="10.00"  text-anchor="middle"' \
+  | sed 's/translate(\([0-9.]*\),.*/\1/' | sort -n | tail -1)
+key_x=$(grep -B1 '<text>muscle_1_force</text>' "$TMP/forward.svg" | grep -o 'translate([0-9.]*' | head -1 | sed 's/translate(//')
+awk -v t="$tick_x" -v k="$key_x" 'BEGIN {exit !(t > 800 && k != "" && k < 630)}' \
+  && ok "plot: keys below the panels, the panels the figure's width (t = 1 at $tick_x px, key at $key_x px)" \
+  || not_ok "plot: keys below the panels (t = 1 at '$tick_x' px, key at '$key_x' px of 900)"
 check "plot --columns --size --out" "$TOW" plot "$TMP/forward.mot" --columns muscle_1_force,x --size 640x480 --out "$TMP/two"
 check_png "plot --size" "$TMP/two.png" 640x480
 # --out named like the figure: fig.png and fig.svg, not fig.png.png
