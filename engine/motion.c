@@ -4,6 +4,7 @@
 #include "tow_util.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,12 +26,23 @@ void tow_mot_column_prefixes(const char *n1, const char *n2, char p1[TOW_NAME_MA
 char *tow_mot_text(const char *title, const tow_trajectory *tr, const char *name1,
                    const char *name2)
 {
+    return tow_mot_text_l0(title, tr, name1, name2, NAN, NAN);
+}
+
+char *tow_mot_text_l0(const char *title, const tow_trajectory *tr, const char *name1,
+                      const char *name2, double l0_1_m, double l0_2_m)
+{
     tow_strbuf b = {0};
     char p1[TOW_NAME_MAX + 8] = "", p2[TOW_NAME_MAX + 8] = "";
     tow_mot_column_prefixes(name1, name2, p1, p2);
     int ncol = 3 + (name1 ? PER_MUSCLE : 0) + (name2 ? PER_MUSCLE : 0);
-    tow_strbuf_printf(&b, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\nendheader\n",
+    tow_strbuf_printf(&b, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=no\n",
                       title && *title ? title : "tug_of_war", tr->count, ncol);
+    if (name1 && isfinite(l0_1_m) && l0_1_m > 0)
+        tow_strbuf_printf(&b, "%s_optimal_fiber_length=%.10g\n", p1, l0_1_m);
+    if (name2 && isfinite(l0_2_m) && l0_2_m > 0)
+        tow_strbuf_printf(&b, "%s_optimal_fiber_length=%.10g\n", p2, l0_2_m);
+    tow_strbuf_puts(&b, "endheader\n");
     tow_strbuf_puts(&b, "time\tx\tx_dot");
     for (int side = 0; side < 2; side++) {
         const char *p = side ? p2 : p1;
@@ -75,6 +87,9 @@ void tow_mot_free(tow_mot_table *t)
     if (!t)
         return;
     free(t->title);
+    for (int i = 0; i < t->header_count; i++)
+        free(t->header[i]);
+    free(t->header);
     for (int i = 0; i < t->column_count; i++)
         free(t->columns[i]);
     free(t->columns);
@@ -133,6 +148,15 @@ int tow_mot_read(const char *path, tow_mot_table *t, tow_diag_list *diag)
             header_done = 1;
             break;
         }
+        char **more = realloc(t->header, ((size_t)t->header_count + 1) * sizeof *more);
+        char *kept = more ? dup_trim(line) : NULL;
+        if (more)
+            t->header = more;
+        if (!kept) {
+            tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "out of memory reading the header");
+            goto bad;
+        }
+        t->header[t->header_count++] = kept;
     }
     if (!header_done) {
         tow_diag_add(diag, TOW_DIAG_ERROR, path, lineno, "expected 'endheader' in the motion file header");
@@ -258,10 +282,22 @@ int tow_mot_read_motion(const char *path, tow_motion *out, tow_diag_list *diag)
                      "NAME_activation and NAME_fiber_length beside it");
         goto done;
     }
+    out->optimal_fiber_length_m[0] = out->optimal_fiber_length_m[1] = NAN;
     for (int k = 0; k < n; k++) {
         int side = n == 2 ? k : 1;
         out->present[side] = 1;
         memcpy(out->name[side], names[k], sizeof out->name[side]);
+        /* NAME_optimal_fiber_length=VALUE (tow_mot_text_l0): l0, when positive. */
+        size_t len = strlen(names[k]);
+        for (int h = 0; h < t.header_count; h++) {
+            const char *line = t.header[h];
+            char *end;
+            if (strncmp(line, names[k], len) || strncmp(line + len, "_optimal_fiber_length=", 22))
+                continue;
+            double v = strtod(line + len + 22, &end);
+            if (end != line + len + 22 && *end == '\0' && isfinite(v) && v > 0)
+                out->optimal_fiber_length_m[side] = v;
+        }
     }
     tow_trajectory *tr = &out->trajectory;
     tr->rows = calloc((size_t)t.row_count + 1, sizeof *tr->rows);

@@ -143,6 +143,14 @@ char *tow_osim_text(const tow_muscle *left, const tow_muscle *right);
 char *tow_mot_text(const char *title, const tow_trajectory *traj, const char *name1,
                    const char *name2);
 
+/* The same with each muscle's optimal fiber length l0 (m) as a header line
+ * PREFIX_optimal_fiber_length=VALUE before endheader (OpenSim's Storage
+ * reader skips key=value lines it does not know), so a reader (`tow view`)
+ * can show fiber length over l0. A NAN or non-positive l0 writes no line;
+ * the columns are those of tow_mot_text, byte for byte. */
+char *tow_mot_text_l0(const char *title, const tow_trajectory *traj, const char *name1,
+                      const char *name2, double l0_1_m, double l0_2_m);
+
 /* Write a trajectory as .mot with columns time, x, x_dot, then per present
  * muscle NAME_excitation, NAME_activation, NAME_activation_dot,
  * NAME_fiber_length, NAME_force. Equal names get suffixes _left / _right.
@@ -159,6 +167,8 @@ typedef struct {
     int row_count;
     double *values;             /* row_count x column_count (owned) */
     int in_degrees;             /* inDegrees=yes */
+    int header_count;           /* header lines between the name line and endheader */
+    char **header;              /* those lines as written, without the newline (owned) */
 } tow_mot_table;
 
 #define TOW_MOT_MAX_FILE_BYTES (1024L * 1024 * 1024)  /* largest motion file read, bytes */
@@ -179,6 +189,9 @@ typedef struct {
     int present[2];             /* 1 when side s (0 left, 1 right) has a muscle */
     char name[2][TOW_NAME_MAX + 8]; /* its column prefix ("" when absent) */
     char title[256];            /* the file's name line */
+    double optimal_fiber_length_m[2]; /* side s's l0 from the header line
+                                   NAME_optimal_fiber_length=VALUE, m; NAN when the file
+                                   has none (files not written by tow) */
 } tow_motion;
 
 /* Read path as a motion to watch. 0, or -1 with diag saying why (not a

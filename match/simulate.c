@@ -195,8 +195,11 @@ char *tow_simulation_mot(const tow_simulation *s)
         snprintf(title, sizeof title, "%s_vs_%s", side[0]->name, side[1]->name);
     else
         snprintf(title, sizeof title, "%s", side[0] ? side[0]->name : side[1]->name);
-    char *text = tow_mot_text(title, &s->result.trajectory, side[0] ? side[0]->name : NULL,
-                              side[1] ? side[1]->name : NULL);
+    /* Each muscle's l0 in the header, so `tow view` shows l/l0. */
+    char *text = tow_mot_text_l0(title, &s->result.trajectory, side[0] ? side[0]->name : NULL,
+                                 side[1] ? side[1]->name : NULL,
+                                 side[0] ? side[0]->optimal_fiber_length_m : NAN,
+                                 side[1] ? side[1]->optimal_fiber_length_m : NAN);
     /* The conditions as header lines before endheader (readers skip
      * key=value lines they do not know), so the file says how it was run. */
     char *end = text ? strstr(text, "\nendheader\n") : NULL;

@@ -6,9 +6,11 @@
  * samples (every row up to VIEW_MAX_ROWS, then evenly thinned, the last
  * row always kept, so the block ends where the file says), its two sides
  * as entries (a side the file has no muscle for is marked absent), the
- * excitation from the file's NAME_excitation column. A .mot has no l0, so
- * the viewer shows fiber length in mm. The page loads nothing (html.c's
- * Content Security Policy) and is written the project's one way (util's
+ * excitation from the file's NAME_excitation column. Fiber length is shown
+ * over l0 when the file's header gives each muscle's l0
+ * (NAME_optimal_fiber_length=, as tow writes it), else in mm. The page
+ * loads nothing (html.c's Content Security Policy) and is written the
+ * project's one way (util's
  * atomic writer, an existing file kept as NAME.~N~ unless --force). */
 #include "report_internal.h"
 
@@ -59,6 +61,9 @@ static json_t *side_json(tow_json *j, const tow_motion *m, int side, const char 
     tow_json_set(j, o, "seed", json_integer(0));
     tow_json_set(j, o, "absent", json_boolean(!m->present[side]));
     tow_json_set(j, o, "fal", json_null());
+    /* l0 from the file's header (tow writes it), so the viewer shows l/l0. */
+    if (m->present[side] && isfinite(m->optimal_fiber_length_m[side]))
+        tow_json_set(j, o, "l0", tow_json_num(m->optimal_fiber_length_m[side]));
     const tow_trajectory *tr = &m->trajectory;
     int stride = tr->count > VIEW_MAX_ROWS ? (tr->count + VIEW_MAX_ROWS - 1) / VIEW_MAX_ROWS : 1;
     json_t *exc = tow_json_set(j, o, "exc", tow_json_object(j));
@@ -155,8 +160,16 @@ char *tow_view_html(const tow_motion *m, const char *const *paths, int n)
                         "<option value=\"0.5\">1/2</option>"
                         "<option value=\"1\">real time</option>"
                         "<option value=\"2\">2x</option></select></label> "
-                        "<span class=\"note\">A .mot file holds no l0, so fiber lengths are in "
-                        "mm; the excitation is the file's NAME_excitation column.</span></p>\n");
+                        "<span class=\"note\">");
+    int all_l0 = 1;
+    for (int i = 0; i < n; i++)
+        for (int side = 0; side < 2; side++)
+            all_l0 &= !m[i].present[side] || isfinite(m[i].optimal_fiber_length_m[side]);
+    tow_strbuf_puts(&b, all_l0 ? "Fiber lengths are over l0, from the file's "
+                                 "NAME_optimal_fiber_length header lines"
+                               : "A .mot file without NAME_optimal_fiber_length header lines "
+                                 "(tow writes them) holds no l0, so fiber lengths are in mm");
+    tow_strbuf_puts(&b, "; the excitation is the file's NAME_excitation column.</span></p>\n");
     html_tail(&b, view_data(m, paths, n));
     return tow_strbuf_finish(&b);
 }

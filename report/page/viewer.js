@@ -74,8 +74,9 @@ var TowViewer = (function () {
       var lo = Math.max(L.fal[0], R.fal[0]), hi = Math.min(L.fal[1], R.fal[1]);
       bands.push({ y0: -10, y1: lo, color: '#f6e4e4' }, { y0: hi, y1: 10, color: '#f6e4e4' });
     }
-    /* tow view: a .mot file has no l0, so its fiber lengths are in mm. */
-    if (!(L.l0 > 0 && R.l0 > 0))
+    /* tow view: a .mot file without l0 header lines (not written by tow)
+     * has no l0, so its fiber lengths are in mm; an absent side needs none. */
+    if (!((L.absent || L.l0 > 0) && (R.absent || R.l0 > 0)))
       chart({ title: 'Fiber length (no l0 in a .mot file)', yLabel: 'l (mm)',
               series: [0, 1].map(function (s) { return { name: s ? rn : ln, x: m.t, y: m.l[s].map(function (v) { return 1000 * v; }), color: s ? RIGHT : LEFT }; }) });
     else

@@ -5,7 +5,7 @@
 # cursor follows), the block ends at the .mot's last x and the muscles are
 # coloured by activation. Skips the browser part without chromium or node.
 . "$(dirname "$0")/lib.sh"
-plan 38
+plan 42
 cd "$ROOT" || exit 1
 
 "$TOW" simulate examples/tug_of_war.msl --out "$TMP/forward.mot" > /dev/null 2>&1
@@ -31,10 +31,25 @@ printf 'walk\nversion=1\nnRows=2\nnColumns=2\ninDegrees=yes\nendheader\ntime\tkn
 rc=$?
 [ $rc -eq 2 ] && grep -q "not a tug-of-war motion: it has no 'x' column" "$TMP/walk.txt" && [ ! -e "$TMP/x.html" ] \
   && ok "a .mot without x: exit 2, says so, no page" || not_ok "a .mot without x: rc $rc $(cat "$TMP/walk.txt")"
+# l0 in the header (key=value lines before endheader, which OpenSim's reader
+# skips): the demo's muscles as the .msl writes them (0.10 and 0.08 m), the
+# isometric ratio-2 run's l0 = 0.3 m / (1 + 2) = 0.1 m; the page shows l/l0.
+l0s=$(awk '/^beginmuscle muscle_[12]/ {m=$2} m && /^optimal_fiber_length/ {printf "%s=%g ", m, $2; m=""}' examples/tug_of_war.msl)
+hdr=$(sed -n '/^endheader/q; s/_optimal_fiber_length=/=/p' "$TMP/forward.mot" | tr '\n' ' ')
+[ "$hdr" = "$l0s" ] && [ "$l0s" = "muscle_1=0.1 muscle_2=0.08 " ] \
+  && ok "simulate: each muscle's l0 as a header line before endheader ($hdr)" || not_ok "simulate: l0 header lines '$hdr', the .msl says '$l0s'"
+grep -qx 'muscle_2_optimal_fiber_length=0.1' "$TMP/iso/isometric_ratio_2.mot" \
+  && ok "isometric ratio 2: l0 = 0.3 m / 3 in the header" || not_ok "isometric ratio 2: l0 header line"
+grep -q '"l0":0.08' "$TMP/page.html" && grep -q 'Fiber lengths are over l0' "$TMP/page.html" \
+  && ok "view: the page gets each muscle's l0 and says fiber lengths are over l0" || not_ok "view: l0 in the page"
+grep -v '_optimal_fiber_length=' "$TMP/forward.mot" > "$TMP/nol0.mot"
+"$TOW" view "$TMP/nol0.mot" --out "$TMP/nol0.html" > /dev/null 2>&1
+grep -q 'holds no l0, so fiber lengths are in mm' "$TMP/nol0.html" && ! grep -q '"l0":' "$TMP/nol0.html" \
+  && ok "view: a .mot without l0 lines shows fiber length in mm and says why" || not_ok "view: a .mot without l0 lines"
 
 CHROME=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$CHROME" ] || ! command -v node > /dev/null || [ ! -d "$ROOT/tests/browser/node_modules/puppeteer-core" ]; then
-  skip_missing "chromium, node or puppeteer-core" 25 "tow view's page in a browser (scripts/install-deps)"
+  skip_missing "chromium, node or puppeteer-core" 27 "tow view's page in a browser (scripts/install-deps)"
   exit 0
 fi
 export CHROME
