@@ -110,8 +110,9 @@ static int write_motion(tow_outdir *matches, tow_entry_report_result *out)
         tow_study_match *m = &out->study.matches[k];
         char title[300];
         snprintf(title, sizeof title, "%s_vs_%s", out->entry.model.name, m->opponent->id);
-        char *text = tow_mot_text(title, &m->result.trajectory, out->entry.model.name,
-                                  m->opponent->id);
+        char *text = tow_mot_text_l0(title, &m->result.trajectory, out->entry.model.name,
+                                     m->opponent->id, out->entry.model.optimal_fiber_length_m,
+                                     m->opponent->muscle->optimal_fiber_length_m);
         int bad = write_one(matches, m->mot_name, text, text ? strlen(text) : 0, &out->diag);
         free(text);
         if (bad)
@@ -207,7 +208,7 @@ static int write_figures(tow_outdir *dir, const tow_entry_report_options *opt,
         snprintf(house_mot, sizeof house_mot, "%s/matches/%s", opt->out_dir,
                  st->matches[0].mot_name);
     int rc = report_lab_figures(figs, have ? house_mot : NULL, out->entry.model.name,
-                                out->house.id, st, &out->lab_iso, &out->lab_isok, svg);
+                                out->house.id, &out->entry.model, st, &out->lab_iso, &out->lab_isok, svg);
     tow_outdir_close(figs);
     return rc;
 }
@@ -222,7 +223,7 @@ static int write_pages(const tow_entry_report_options *opt, tow_outdir *dir,
     char *svg[REPORT_LAB_FIGURES] = {NULL};
     if (write_figures(dir, opt, out, svg))   /* the pages still say what is missing */
         tow_diag_add(&out->diag, TOW_DIAG_WARNING, opt->out_dir, 0, "the draft's figures "
-                     "(Figures 2, 4, 5 and 6) are not drawn: see the message above (gnuplot)");
+                     "(Figures 1 to 6 as files) are not drawn: see the message above (gnuplot)");
     tow_entry_report_input in = {
         .entry = &out->entry, .me = &out->me, .study = &out->study,
         .entry_file_link = out->entry_name, .rules = opt->rules,
