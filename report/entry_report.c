@@ -231,27 +231,59 @@ static void yours(tow_strbuf *b, const tow_entry_report_input *in, int s, const 
         todo(b, prompt);
 }
 
-/* A VII-C study's table (as tow isometric and tow isokinetic print it). */
-static void ratio_table_html(tow_strbuf *b, const tow_ratio_study *st, const char *caption)
+/* A VII-C study's table (as tow isometric and tow isokinetic print it),
+ * in the draft's two formats. The columns and their rounding are laid out
+ * once here, so the HTML/PDF and the Markdown/DOCX say the same numbers. */
+enum { RATIO_COLUMNS = 9 };
+
+static void ratio_header(const tow_ratio_study *st, char cell[RATIO_COLUMNS][32])
 {
+    const char *names[RATIO_COLUMNS] = {"lsT/l0", "l0 (m)", "lsT (m)", NULL, "peak (N)",
+                                        "active peak (N)", "passive at t = 0 (N)", "t50 (s)",
+                                        "t90 (s)"};
+    for (int k = 0; k < RATIO_COLUMNS; k++)
+        snprintf(cell[k], 32, "%s", names[k] ? names[k]
+                                   : st->opt.opt.motion == TOW_MOTION_FIXED ? "steady (N)"
+                                                                             : "final (N)");
+}
+
+static void ratio_row(const tow_ratio_study *st, int i, char cell[RATIO_COLUMNS][32])
+{
+    const tow_ratio_result *r = &st->res[i];
     int iso = st->opt.opt.motion == TOW_MOTION_FIXED;
-    tow_strbuf_printf(b, "<div class=\"fig nontext\"><p>%s</p>\n<table class=\"ratios\"><tr>"
-                         "<th>lsT/l0</th><th>l0 (m)</th><th>lsT (m)</th><th>%s (N)</th>"
-                         "<th>peak (N)</th><th>active peak (N)</th><th>passive at t = 0 (N)</th>"
-                         "<th>t50 (s)</th><th>t90 (s)</th></tr>\n", caption,
-                      iso ? "steady" : "final");
+    snprintf(cell[0], 32, "%g", r->ratio);
+    snprintf(cell[1], 32, "%.4f", r->optimal_fiber_length_m);
+    snprintf(cell[2], 32, "%.4f", r->tendon_slack_length_m);
+    snprintf(cell[3], 32, "%.1f", iso ? r->steady_force_N : r->final_force_N);
+    snprintf(cell[4], 32, "%.1f", r->peak_force_N);
+    snprintf(cell[5], 32, "%.1f", r->active_peak_force_N);
+    snprintf(cell[6], 32, "%.1f", r->passive_start_N);
+    snprintf(cell[7], 32, isfinite(r->t50_s) ? "%.4f" : "-", r->t50_s);
+    snprintf(cell[8], 32, isfinite(r->t90_s) ? "%.4f" : "-", r->t90_s);
+}
+
+/* The table as HTML (markdown 0) or as a Markdown pipe table (markdown 1). */
+void tow_report_ratio_table(tow_strbuf *b, const tow_ratio_study *st, const char *caption,
+                            int markdown)
+{
+    char cell[RATIO_COLUMNS][32];
+    ratio_header(st, cell);
+    if (markdown)
+        tow_strbuf_printf(b, "%s\n\n|", caption);
+    else
+        tow_strbuf_printf(b, "<div class=\"fig nontext\"><p>%s</p>\n<table class=\"ratios\"><tr>",
+                          caption);
+    for (int k = 0; k < RATIO_COLUMNS; k++)
+        tow_strbuf_printf(b, markdown ? " %s |" : "<th>%s</th>", cell[k]);
+    tow_strbuf_puts(b, markdown ? "\n|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n" : "</tr>\n");
     for (int i = 0; i < st->done; i++) {
-        const tow_ratio_result *r = &st->res[i];
-        char t50[32] = "-", t90[32] = "-";
-        if (isfinite(r->t50_s)) snprintf(t50, sizeof t50, "%.4f", r->t50_s);
-        if (isfinite(r->t90_s)) snprintf(t90, sizeof t90, "%.4f", r->t90_s);
-        tow_strbuf_printf(b, "<tr><td>%g</td><td>%.4f</td><td>%.4f</td><td>%.1f</td><td>%.1f</td>"
-                             "<td>%.1f</td><td>%.1f</td><td>%s</td><td>%s</td></tr>\n",
-                          r->ratio, r->optimal_fiber_length_m, r->tendon_slack_length_m,
-                          iso ? r->steady_force_N : r->final_force_N, r->peak_force_N,
-                          r->active_peak_force_N, r->passive_start_N, t50, t90);
+        ratio_row(st, i, cell);
+        tow_strbuf_puts(b, markdown ? "|" : "<tr>");
+        for (int k = 0; k < RATIO_COLUMNS; k++)
+            tow_strbuf_printf(b, markdown ? " %s |" : "<td>%s</td>", cell[k]);
+        tow_strbuf_puts(b, markdown ? "\n" : "</tr>\n");
     }
-    tow_strbuf_puts(b, "</table></div>\n");
+    tow_strbuf_puts(b, markdown ? "\n" : "</table></div>\n");
 }
 
 static const char *figure_svg(const tow_entry_report_input *in, int k)
@@ -364,15 +396,15 @@ char *tow_entry_report_lab_html(const tow_entry_report_input *in)
                            "Figure 5: isometric responses (block held at x = 0) for lsT/l0 = "
                            "0.5 to 8: active force solid, passive dashed, steady force "
                            "dash-dotted, t50 (circle), t90 (triangle) and the peak (square).");
-        ratio_table_html(&b, in->lab_iso, "Table 3: isometric responses (t50, t90: the force "
-                                          "reaching 50 % and 90 % of its steady value).");
+        tow_report_ratio_table(&b, in->lab_iso, "Table 3: isometric responses (t50, t90: the "
+                               "force reaching 50 % and 90 % of its steady value).", 0);
         report_figure_html(&b, figure_svg(in, 2), "Figure 6: isokinetic responses",
                            "Figure 6: isokinetic responses (the block moving right at 0.1 m/s "
                            "from x = -0.05 m, the muscle shortening) for lsT/l0 = 0.5, 1, 2: "
                            "active force solid, passive dashed, t50, t90 and the active peak "
                            "marked.");
-        ratio_table_html(&b, in->lab_isok, "Table 4: isokinetic responses (t50, t90: the active "
-                                           "part reaching 50 % and 90 % of its peak).");
+        tow_report_ratio_table(&b, in->lab_isok, "Table 4: isokinetic responses (t50, t90: the "
+                               "active part reaching 50 % and 90 % of its peak).", 0);
     }
     yours(&b, in, 2, "what the simulations and the sensitivity study show: which parameters "
                      "matter most, where the optimum lies, and how the final design was chosen "

@@ -93,26 +93,6 @@ static void matches_md(tow_strbuf *b, const tow_study *st)
     tow_strbuf_puts(b, "\n");
 }
 
-static void ratios_md(tow_strbuf *b, const tow_ratio_study *st, const char *caption)
-{
-    int iso = st->opt.opt.motion == TOW_MOTION_FIXED;
-    tow_strbuf_printf(b, "%s\n\n| lsT/l0 | l0 (m) | lsT (m) | %s (N) | peak (N) | active peak "
-                         "(N) | passive at t = 0 (N) | t50 (s) | t90 (s) |\n"
-                         "|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n", caption,
-                      iso ? "steady" : "final");
-    for (int i = 0; i < st->done; i++) {
-        const tow_ratio_result *r = &st->res[i];
-        char t50[32] = "-", t90[32] = "-";
-        if (isfinite(r->t50_s)) snprintf(t50, sizeof t50, "%.4f", r->t50_s);
-        if (isfinite(r->t90_s)) snprintf(t90, sizeof t90, "%.4f", r->t90_s);
-        tow_strbuf_printf(b, "| %g | %.4f | %.4f | %.1f | %.1f | %.1f | %.1f | %s | %s |\n",
-                          r->ratio, r->optimal_fiber_length_m, r->tendon_slack_length_m,
-                          iso ? r->steady_force_N : r->final_force_N, r->peak_force_N,
-                          r->active_peak_force_N, r->passive_start_N, t50, t90);
-    }
-    tow_strbuf_puts(b, "\n");
-}
-
 char *tow_entry_report_lab_md(const tow_entry_report_input *in)
 {
     tow_strbuf b = {0};
@@ -165,10 +145,10 @@ char *tow_entry_report_lab_md(const tow_entry_report_input *in)
         figure_md(&b, in, 1, "Figure 5: isometric responses for lsT/l0 = 0.5 to 8: active force "
                              "solid, passive dashed, steady force dash-dotted, t50, t90 and the "
                              "peak marked.");
-        ratios_md(&b, in->lab_iso, "Table 3: isometric responses.");
+        tow_report_ratio_table(&b, in->lab_iso, "Table 3: isometric responses.", 1);
         figure_md(&b, in, 2, "Figure 6: isokinetic responses for lsT/l0 = 0.5, 1, 2 (0.1 m/s "
                              "from x = -0.05 m).");
-        ratios_md(&b, in->lab_isok, "Table 4: isokinetic responses.");
+        tow_report_ratio_table(&b, in->lab_isok, "Table 4: isokinetic responses.", 1);
     }
     yours_md(&b, in, 2, "what the simulations and the sensitivity study show.");
     tow_strbuf_puts(&b, "# 4. Discussion\n\n");
