@@ -55,6 +55,10 @@ var TowEditor = (function () {
   }
   function schedule() {
     pending = true;
+    /* Busy from the change on, not from the send: an answer to an earlier
+     * change must not look like the answer to this one while it waits for
+     * its turn (MIN_GAP_MS). */
+    document.body.setAttribute('data-busy', '1');
     if (inflight || timer) return;
     var wait = Math.max(0, lastSent + MIN_GAP_MS - Date.now());
     timer = setTimeout(function () { timer = null; send(); }, wait);
@@ -72,7 +76,10 @@ var TowEditor = (function () {
         else { render(res.j); document.body.setAttribute('data-answered', String(my)); }
         if (pending) schedule(); else document.body.removeAttribute('data-busy');
       })
-      .catch(function (e) { inflight = false; status('no answer from the server: ' + e.message, true); if (pending) schedule(); });
+      .catch(function (e) {
+        inflight = false; status('no answer from the server: ' + e.message, true);
+        if (pending) schedule(); else document.body.removeAttribute('data-busy');
+      });
   }
 
   /* ---- History ---- */
