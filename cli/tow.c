@@ -33,7 +33,7 @@ static const tow_command commands[] = {
     {"metagame",   cmd_metagame,   "designers against each other: iterated best responses"},
     {"serve",      cmd_serve,      "the class's submission server (upload, check, store, publish)"},
     {"roster",     cmd_roster,     "make a roster with fresh tokens for tow serve"},
-    {"report",     cmd_report,     "an entry's report and lab-report draft (HTML, PDF)"},
+    {"report",     cmd_report,     "an entry's report and lab-report draft (HTML, PDF, DOCX)"},
     {"edit",       cmd_edit,       "a live editor for one muscle in the browser (sliders, matches)"},
     {"export-osim", cmd_export_osim, "the tug of war as an OpenSim 4 model (.osim)"},
 };
