@@ -263,7 +263,7 @@ static void ratio_row(const tow_ratio_study *st, int i, char cell[RATIO_COLUMNS]
 }
 
 /* The table as HTML (markdown 0) or as a Markdown pipe table (markdown 1). */
-void tow_report_ratio_table(tow_strbuf *b, const tow_ratio_study *st, const char *caption,
+void report_ratio_table(tow_strbuf *b, const tow_ratio_study *st, const char *caption,
                             int markdown)
 {
     char cell[RATIO_COLUMNS][32];
@@ -396,14 +396,14 @@ char *tow_entry_report_lab_html(const tow_entry_report_input *in)
                            "Figure 5: isometric responses (block held at x = 0) for lsT/l0 = "
                            "0.5 to 8: active force solid, passive dashed, steady force "
                            "dash-dotted, t50 (circle), t90 (triangle) and the peak (square).");
-        tow_report_ratio_table(&b, in->lab_iso, "Table 3: isometric responses (t50, t90: the "
+        report_ratio_table(&b, in->lab_iso, "Table 3: isometric responses (t50, t90: the "
                                "force reaching 50 % and 90 % of its steady value).", 0);
         report_figure_html(&b, figure_svg(in, 2), "Figure 6: isokinetic responses",
                            "Figure 6: isokinetic responses (the block moving right at 0.1 m/s "
                            "from x = -0.05 m, the muscle shortening) for lsT/l0 = 0.5, 1, 2: "
                            "active force solid, passive dashed, t50, t90 and the active peak "
                            "marked.");
-        tow_report_ratio_table(&b, in->lab_isok, "Table 4: isokinetic responses (t50, t90: the "
+        report_ratio_table(&b, in->lab_isok, "Table 4: isokinetic responses (t50, t90: the "
                                "active part reaching 50 % and 90 % of its peak).", 0);
     }
     yours(&b, in, 2, "what the simulations and the sensitivity study show: which parameters "

@@ -145,10 +145,10 @@ char *tow_entry_report_lab_md(const tow_entry_report_input *in)
         figure_md(&b, in, 1, "Figure 5: isometric responses for lsT/l0 = 0.5 to 8: active force "
                              "solid, passive dashed, steady force dash-dotted, t50, t90 and the "
                              "peak marked.");
-        tow_report_ratio_table(&b, in->lab_iso, "Table 3: isometric responses.", 1);
+        report_ratio_table(&b, in->lab_iso, "Table 3: isometric responses.", 1);
         figure_md(&b, in, 2, "Figure 6: isokinetic responses for lsT/l0 = 0.5, 1, 2 (0.1 m/s "
                              "from x = -0.05 m).");
-        tow_report_ratio_table(&b, in->lab_isok, "Table 4: isokinetic responses.", 1);
+        report_ratio_table(&b, in->lab_isok, "Table 4: isokinetic responses.", 1);
     }
     yours_md(&b, in, 2, "what the simulations and the sensitivity study show.");
     tow_strbuf_puts(&b, "# 4. Discussion\n\n");

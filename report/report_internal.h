@@ -80,7 +80,7 @@ void report_bracket_html(tow_strbuf *b, const tow_report *rep);
 /* A VII-C ratio study's table with its caption (entry_report.c), as HTML
  * (markdown 0) or as a Markdown pipe table (markdown 1): one layout of the
  * columns and their rounding for the draft's HTML/PDF and its .md/.docx. */
-void tow_report_ratio_table(tow_strbuf *b, const tow_ratio_study *st, const char *caption,
+void report_ratio_table(tow_strbuf *b, const tow_ratio_study *st, const char *caption,
                             int markdown);
 
 #endif
