@@ -62,6 +62,45 @@ double tow_activation_after(double u, double a0, double rate_per_s, double dt_s)
     return a0 <= u ? (a < u ? a : u) : (a > u ? a : u);
 }
 
+/* log1p(x) / x and expm1(x) / x, both 1 at x = 0 and exact in the limit. */
+static double log1p_over(double x) { return x == 0.0 ? 1.0 : log1p(x) / x; }
+static double expm1_over(double x) { return x == 0.0 ? 1.0 : expm1(x) / x; }
+
+double tow_activation_meets_ramp(const tow_muscle *m, double u0, double slope_per_s, double a0)
+{
+    const double s = slope_per_s, e0 = u0 - a0;
+    if (!(s != 0.0) || e0 == 0.0 || (e0 > 0.0) == (s > 0.0))
+        return INFINITY; /* apart, or level: on a ramp u - a crosses zero only toward s */
+    /* Until they meet, a stays on the branch of e0 = u0 - a0. Where its time
+     * constant is linear in u, tau(t) = tau0 + alpha s t, e = u - a obeys
+     * e' = s - e / tau(t), whose solution with r = tau / tau0 and k = 1 /
+     * (alpha s) is e r^k = e0 + tau0 (r^(k+1) - 1) / (alpha (k+1)). Its zero:
+     * ln r = (alpha / beta) ln(1 - e0 beta / tau0), beta = alpha + 1 / s,
+     * t = tau0 (r - 1) / (alpha s); written with log1p(x)/x and expm1(x)/x
+     * it has no division by alpha or beta and holds as either vanishes
+     * (alpha = 0: the constant rate 1 / tau0, t = tau0 ln(1 - e0 / (s tau0))). */
+    double tau0, alpha;
+    if (m->activation == TOW_ACTIVATION_MODEL4) {
+        if (e0 >= 0.0) /* rising, rate (c1 u + c2) / tau_c: not of this form */
+            return NAN;
+        tau0 = 1.0 / (m->activation2 * m->inv_timescale_per_s);
+        alpha = 0.0;
+    } else if (e0 > 0.0) { /* rising: tau = (tau_act - tau_deact) u + tau_deact */
+        alpha = m->tau_act_s - m->tau_deact_s;
+        tau0 = alpha * u0 + m->tau_deact_s;
+    } else {
+        tau0 = m->tau_deact_s;
+        alpha = 0.0;
+    }
+    double x = -e0 * (alpha + 1.0 / s) / tau0;
+    if (!(tau0 > 0.0) || !(x > -1.0))
+        return INFINITY; /* the time constant would reach zero first: no meeting */
+    double phi = log1p_over(x);
+    double L = -alpha * e0 / tau0 * phi;
+    double t = -e0 / s * phi * expm1_over(L);
+    return t > 0.0 && isfinite(t) ? t : INFINITY;
+}
+
 /* Pennation at normalized fiber length l, with constant thickness
  * h = l sin(alpha) and alpha never beyond acos(0.1): the fiber's length
  * along the tendon, l cos(alpha) = sqrt(l^2 - h^2), and 1 / cos(alpha).

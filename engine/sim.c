@@ -348,7 +348,11 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
                 r->restarts++;
             }
         }
-        CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
+        /* Inside the interval, stop also where a linear excitation is
+         * predicted to meet its activation (sim_next_kink): once per muscle. */
+        int kink_done[2] = {0, 0}, kink_of;
+        double t_target = sim_next_kink(&d, t, y, t_stop, kink_done, &kink_of);
+        CHECK(tow_integ_set_stop_time(it, t_target), "setting the stop time");
         track_peaks(&d, t, y);
         if (keep && record(&d, t, y, r)) { /* row at the interval start: right limit */
             fail(r, diag, NULL, "recording the trajectory", 0, t, TOW_BLAME_NONE);
@@ -371,17 +375,20 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
              * output between them; without, one call goes to the stop time.
              * The steps are the same (tow_integ_step), so is every number. */
             if (keep) {
-                flag = tow_integ_step(it, t_stop, &t);
+                flag = tow_integ_step(it, t_target, &t);
             } else {
                 CHECK(tow_integ_set_max_steps(it, max_steps - steps), "setting the step limit");
-                flag = tow_integ_advance(it, t_stop, &t);
+                flag = tow_integ_advance(it, t_target, &t);
             }
             if (flag < 0) {
                 fail(r, diag, it, "integration", flag, t, blame_solver(&d, it));
                 goto done;
             }
-            if (flag == TOW_INTEG_TSTOP)
-                t = t_stop; /* the solver returns exactly tstop; make it so bitwise */
+            /* At the target the solver returns either its stop time or, having
+             * reached tout, success; the time is made exact bitwise. */
+            const int at_target = flag == TOW_INTEG_TSTOP || (flag == TOW_INTEG_OK && t >= t_target);
+            if (at_target)
+                t = t_target;
             /* Grid samples up to here from the dense output: the solver's
              * own steps are untouched by where we look. */
             for (double ts; keep && (ts = next_sample * dt) <= t && ts < t_stop - 1e-12;
@@ -395,6 +402,12 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
                     fail(r, diag, NULL, "recording the trajectory", 0, ts, TOW_BLAME_NONE);
                     goto done;
                 }
+            }
+            if (at_target && kink_of >= 0) { /* at a kink: on to the next target */
+                kink_done[kink_of] = 1;
+                t_target = sim_next_kink(&d, t, y, t_stop, kink_done, &kink_of);
+                CHECK(tow_integ_set_stop_time(it, t_target), "setting the stop time");
+                continue;
             }
             if (flag != TOW_INTEG_ROOT)
                 continue;
@@ -417,7 +430,7 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
             }
             CHECK(tow_integ_restart(it, t), "restarting at an event");
             CHECK(sim_set_root_directions(it, &d), "setting root directions");
-            CHECK(tow_integ_set_stop_time(it, t_stop), "setting the stop time");
+            CHECK(tow_integ_set_stop_time(it, t_target), "setting the stop time");
             r->restarts++;
         }
     }

@@ -13,6 +13,7 @@
  * 2-point match, every breakpoint rescanning every point). */
 #include "sim_internal.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 static const tow_function *excitation_of(const tow_muscle *m)
@@ -159,4 +160,58 @@ void sim_begin_interval(sim_data *d, double t_start, double t_stop)
         d->excitation_inside[i] =
             m ? tow_muscle_excitation_from(m, to, 1, &d->cursor[i].excitation) : 0.0;
     }
+}
+
+/* Where a linear excitation piece meets the activation (u = a) inside a
+ * stop interval, the activation's rate changes branch (tau_act on one
+ * side, tau_deact on the other: tow_activation_dot): a' stays continuous
+ * but a'' jumps, and a step straddling that kink fails the error test
+ * again and again (issue 27: a quarter of the 1000-point toggle's step
+ * attempts). On a linear piece u - a crosses zero at most once, toward u's
+ * slope s (where u - a = 0, (u - a)' = s), and where it does follows from
+ * (t, y) in closed form (tow_activation_meets_ramp); stopping there (no
+ * restart: nothing the solver sees jumps) leaves every step smooth. The
+ * one branch without a closed form (model 4 rising) takes the zero of
+ * u - a's quadratic Taylor polynomial instead. */
+double sim_next_kink(sim_data *d, double t, const double *y, double t_stop, const int done[2],
+                     int *which)
+{
+    double best = t_stop;
+    *which = -1;
+    for (int i = 0; i < 2; i++) {
+        const tow_muscle *m = d->muscle[i];
+        if (!m || done[i] || !d->excitation_has_piece[i] ||
+            d->excitation_piece[i].kind != TOW_FN_LINEAR)
+            continue;
+        double s = d->excitation_piece[i].b0; /* du/dt on this piece, 1/s */
+        double u = sim_excitation_seen(d, i, t), a = y[IA(i)];
+        double e = u - a;
+        if (s == 0.0 || e == 0.0 || (e > 0.0) == (s > 0.0))
+            continue; /* moving apart: no crossing on this piece */
+        double tau = tow_activation_meets_ramp(m, u, s, a);
+        if (isnan(tau)) {
+            /* No closed form for this branch: the crossing of u - a's
+             * quadratic Taylor polynomial, its second derivative from a'
+             * along the line. */
+            double a_dot = tow_activation_dot(m, u, a);
+            double closing = s - a_dot; /* (u - a)' now, 1/s */
+            if (!(closing != 0.0) || (closing > 0.0) != (s > 0.0))
+                continue;
+            tau = -e / closing;
+            double eps = 1e-3 * tau;
+            double curve = -(tow_activation_dot(m, u + s * eps, a + a_dot * eps) - a_dot) / eps;
+            double disc = closing * closing - 2.0 * e * curve;
+            if (disc > 0.0) {
+                double tau2 = -2.0 * e / (closing + (closing > 0.0 ? sqrt(disc) : -sqrt(disc)));
+                if (tau2 > 0.0 && tau2 < 2.0 * tau)
+                    tau = tau2;
+            }
+        }
+        double tk = t + tau;
+        if (tk > t + TOW_MIN_INTERVAL_S && tk < best - TOW_MIN_INTERVAL_S) {
+            best = tk;
+            *which = i;
+        }
+    }
+    return best;
 }

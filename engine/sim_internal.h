@@ -139,6 +139,13 @@ int sim_breakpoints(const tow_muscle *m[2], double T, sim_breaks *b);
  * Intervals must come in order: the point cursors only move forward. */
 void sim_begin_interval(sim_data *d, double t_start, double t_stop);
 
+/* The earliest time in (t, t_stop) where a linear excitation piece is
+ * predicted to meet its muscle's activation (an activation kink), among
+ * the muscles with done[i] == 0; *which is that muscle. t_stop (and *which
+ * -1) when none is. */
+double sim_next_kink(sim_data *d, double t, const double *y, double t_stop, const int done[2],
+                     int *which);
+
 /* ---- sim_mirror.c ---- */
 
 /* The simulation of (m1, m2) in the orientation asked for (sim.c). */

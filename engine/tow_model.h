@@ -132,6 +132,14 @@ double tow_activation_dot(const tow_muscle *m, double u, double a);
 double tow_activation_rate(const tow_muscle *m, double u, double a0);
 double tow_activation_after(double u, double a0, double rate_per_s, double dt_s);
 
+/* When a linear excitation u0 + s t (t from 0, not clamped: inside one
+ * linear piece) first meets the activation that starts at a0, s: where a'
+ * changes branch (a kink the solver must not straddle, sim_next_kink).
+ * Exact, from the closed-form solution of the branch a0 starts on. INFINITY
+ * when they never meet (moving apart, s = 0, u0 = a0); NAN where the branch
+ * has no such closed form (model 4 rising), when the caller must estimate. */
+double tow_activation_meets_ramp(const tow_muscle *m, double u0, double slope_per_s, double a0);
+
 /* Cosine of pennation at normalized fiber length (constant thickness, floor 0.1). */
 double tow_cos_pennation(const tow_muscle *m, double fiber_length_norm);
 

@@ -77,11 +77,85 @@ static void model4_closed_form(void **state)
     tow_muscle_free(&m);
 }
 
+/* u - a after dt under a' = tow_activation_dot(u0 + s t, a) from a0, by
+ * classic RK4 with 20,000 steps (the ramp is smooth on each branch, and
+ * the steps end before the crossing or just past it). */
+static double ramp_gap(const tow_muscle *m, double u0, double s, double a, double dt)
+{
+    const int steps = 20000;
+    double h = dt / steps, t = 0.0;
+    for (int i = 0; i < steps; i++, t += h) {
+        double k1 = tow_activation_dot(m, u0 + s * t, a);
+        double k2 = tow_activation_dot(m, u0 + s * (t + 0.5 * h), a + 0.5 * h * k1);
+        double k3 = tow_activation_dot(m, u0 + s * (t + 0.5 * h), a + 0.5 * h * k2);
+        double k4 = tow_activation_dot(m, u0 + s * (t + h), a + h * k3);
+        a += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    return u0 + s * dt - a;
+}
+
+/* A ramp meets the activation where the integrated u - a is zero: at the
+ * predicted time the gap is gone (to 1e-11 of the unit activation), and
+ * 1 % earlier it still has its starting sign. Rising (u from below) and
+ * falling (u from above), slow and fast ramps (the 1000-point toggle's
+ * 1000 per second), at the rules' extreme time constants. */
+static void check_ramps(const tow_muscle *m, int rising_has_closed_form)
+{
+    const double slopes[] = {1000.0, 40.0, 2.0, -2.0, -40.0, -1000.0};
+    const double gaps[] = {1e-6, 0.01, 0.3, 0.9};
+    for (size_t i = 0; i < sizeof slopes / sizeof slopes[0]; i++)
+        for (size_t j = 0; j < sizeof gaps / sizeof gaps[0]; j++) {
+            double s = slopes[i], g = gaps[j];
+            /* u starts g away from a, on the side it moves away from */
+            double u0 = s > 0.0 ? 0.05 : 0.95, a0 = s > 0.0 ? u0 + g : u0 - g;
+            if (a0 > 1.0 || a0 < 0.0)
+                continue;
+            double t = tow_activation_meets_ramp(m, u0, s, a0);
+            if (!rising_has_closed_form && u0 > a0) {
+                assert_true(isnan(t));
+                continue;
+            }
+            assert_true(t > 0.0 && isfinite(t));
+            assert_true(fabs(ramp_gap(m, u0, s, a0, t)) < 1e-11);
+            double before = ramp_gap(m, u0, s, a0, 0.99 * t);
+            assert_true(s > 0.0 ? before < 0.0 : before > 0.0);
+            /* moving apart, or level: they never meet */
+            assert_true(isinf(tow_activation_meets_ramp(m, a0, s, u0)));
+            assert_true(isinf(tow_activation_meets_ramp(m, u0, 0.0, a0)));
+            assert_true(isinf(tow_activation_meets_ramp(m, a0, s, a0)));
+        }
+}
+
+static void ramp_meets_activation(void **state)
+{
+    (void)state;
+    tow_muscle m7, m4;
+    fixture_muscle(&m7, "m7", 300, 0.1, 0.2, 10, 5, 0.010, 0.050, TOW_FN_STEP, NULL, NULL, 0);
+    check_ramps(&m7, 1);
+    m7.tau_act_s = 0.020; /* the other corner of the rules, and equal constants */
+    m7.tau_deact_s = 0.050;
+    tow_muscle_update_derived(&m7);
+    check_ramps(&m7, 1);
+    m7.tau_act_s = m7.tau_deact_s = 0.030;
+    tow_muscle_update_derived(&m7);
+    check_ramps(&m7, 1);
+    fixture_muscle(&m4, "m4", 300, 0.1, 0.2, 0, 10, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
+    m4.model_number = 4;
+    m4.activation = TOW_ACTIVATION_MODEL4;
+    m4.activation1 = 7.667;
+    m4.activation2 = 1.459;
+    tow_muscle_update_derived(&m4);
+    check_ramps(&m4, 0);
+    tow_muscle_free(&m7);
+    tow_muscle_free(&m4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(model7_closed_form),
         cmocka_unit_test(model4_closed_form),
+        cmocka_unit_test(ramp_meets_activation),
     };
     return cmocka_run_group_tests_name("activation", tests, NULL, NULL);
 }
