@@ -5,8 +5,9 @@
  * controller and every ARKODE adaptivity method with its generic
  * parameters (tow_sim_options.erk_controller: 1 ERKStep's default, a PID
  * with ERKStep's parameters, the engine's before issue 27; 2 PID, 3 PI, 4
- * I, 5 explicit, 6 implicit, 7 ImEx Gustafsson; the engine's default 0 is
- * 5) run every pair at the default tolerance.
+ * I, 5 explicit, 6 implicit, 7 ImEx Gustafsson, each with ERKStep's error
+ * bias 1.2; the engine's default 0, first, is 4 with ARKODE's generic bias
+ * 1.5) run every pair at the default tolerance.
  * Prints per controller the worst and the mean |x(1) - reference|, the
  * solver steps and RHS evaluations (sums over the pairs: deterministic,
  * unlike times) and failures. A controller is only a candidate when its
@@ -63,11 +64,12 @@ int main(int argc, char **argv)
         tow_simulate_in(ws, &tm[2 * i], &tm[2 * i + 1], &o, &res, NULL);
         tref[i] = res.x_final_m;
     }
-    static const char *names[] = {"erkstep_default", "pid", "pi", "i", "explicit_gustafsson",
-                                  "implicit_gustafsson", "imex_gustafsson"};
-    for (int c = 0; c < 7; c++) {
+    static const char *names[] = {"default", "erkstep_default", "pid", "pi", "i",
+                                  "explicit_gustafsson", "implicit_gustafsson",
+                                  "imex_gustafsson"};
+    for (int c = 0; c < 8; c++) {
         tow_match_sim_options(&o, 0);
-        o.erk_controller = c + 1;
+        o.erk_controller = c;
         double worst = 0.0, sum = 0.0;
         long steps = 0, rhs = 0;
         int fails = 0;
