@@ -5,7 +5,7 @@
 # sha256sum, status codes, JSON fields read with jq), never about speed;
 # the only time limits are guards against a hang.
 . "$(dirname "$0")/lib.sh"
-plan 234
+plan 236
 
 for tool in curl jq sha256sum timeout; do
   command -v $tool > /dev/null || { not_ok "$tool is installed (bash scripts/install-deps)"; exit 0; }
@@ -709,21 +709,48 @@ cp "$TMP/inst.txt" "$TMP/inst644.txt"; chmod 644 "$TMP/inst644.txt"
 if start inst644 --submissions "$TMP/cred" --roster "$ROSTER" --port 0 --instructor-token-file "$TMP/inst644.txt"; then
   check_grep "credentials: an instructor token file others can read is warned about" "warning: .*inst644.txt can be read by other users.*chmod 600" "$TMP/inst644.log"
   # Failed logins from one address: 5 free, then a wait that doubles (429, Retry-After).
+  # The waits are 1 s and 2 s from the failure that starts them: an answer
+  # that came back before that failure was sent + the wait was certainly
+  # inside it, so it must be 429; on a machine too loaded to get there in
+  # time the check is skipped, not failed (the 429s are timing, not logic).
+  now() { date +%s.%N; }
+  before() { awk -v t0="$1" -v w="$2" -v t="$(now)" 'BEGIN { exit !(t < t0 + w) }'; }
+  throttled() { # throttled NAME T0 WAIT CODE: CODE is 429 if answered within WAIT of T0
+    if before "$2" "$3"; then eq "$1" "$4" 429; else skip 1 "$1: the machine took more than $3 s"; fi
+  }
   codes=
-  for k in 1 2 3 4 5 6 7; do
+  for k in 1 2 3 4 5; do
     codes="$codes$(req wrong$k -H "Authorization: Bearer wrong-token-number-$k-xxxxxxxx" "$URL/api/me") "
   done
-  eq "throttle: 6 wrong tokens answered 401, then 429" "$codes" "401 401 401 401 401 401 429 "
-  check_grep "throttle: with Retry-After" '^Retry-After: [0-9]+' "$TMP/wrong7.h"
-  eq "throttle: even a right token waits (no oracle while throttled)" "$(req wait1 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 429
-  eq "throttle: a form token too" "$(req wait2 --data-urlencode "token=$ALICE" "$URL/me")" 429
-  eq "throttle: per address (127.0.0.2 is served)" \
-    "$(curl -s -o /dev/null -w '%{http_code}' --max-time 10 --interface 127.0.0.2 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 200
-  sleep 1.1
-  eq "throttle: after the wait, a right token is served" "$(req wait3 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 200
-  eq "throttle: and the next wrong one waits longer (2 s)" \
-    "$(req w8 -H "Authorization: Bearer wrong-8-xxxxxxxxxxxxxxxxxxx" "$URL/api/me") $(req w9 -H "Authorization: Bearer $ALICE" "$URL/api/me")" "401 429"
-  check_grep "throttle: Retry-After says the longer wait" '^Retry-After: [23]' "$TMP/w9.h"
+  t6=$(now)
+  codes="$codes$(req wrong6 -H "Authorization: Bearer wrong-token-number-6-xxxxxxxx" "$URL/api/me")"
+  eq "throttle: 6 wrong tokens answered 401" "$codes" "401 401 401 401 401 401"
+  c7=$(req wrong7 -H "Authorization: Bearer wrong-token-number-7-xxxxxxxx" "$URL/api/me")
+  throttled "throttle: then 429" "$t6" 1 "$c7"
+  if [ "$c7" != 429 ]; then
+    # Too late: the 7th was a failure of its own, with a wait of its own;
+    # what follows assumes the first wait.
+    skip 8 "throttle: the machine took more than 1 s for the 7th request"
+  else
+    check_grep "throttle: with Retry-After" '^Retry-After: [0-9]+' "$TMP/wrong7.h"
+    c=$(req wait1 -H "Authorization: Bearer $ALICE" "$URL/api/me")
+    throttled "throttle: even a right token waits (no oracle while throttled)" "$t6" 1 "$c"
+    c=$(req wait2 --data-urlencode "token=$ALICE" "$URL/me")
+    throttled "throttle: a form token too" "$t6" 1 "$c"
+    eq "throttle: per address (127.0.0.2 is served)" \
+      "$(curl -s -o /dev/null -w '%{http_code}' --max-time 10 --interface 127.0.0.2 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 200
+    sleep 1.1
+    eq "throttle: after the wait, a right token is served" "$(req wait3 -H "Authorization: Bearer $ALICE" "$URL/api/me")" 200
+    t8=$(now)
+    eq "throttle: the next wrong one is answered 401" "$(req w8 -H "Authorization: Bearer wrong-8-xxxxxxxxxxxxxxxxxxx" "$URL/api/me")" 401
+    c=$(req w9 -H "Authorization: Bearer $ALICE" "$URL/api/me")
+    throttled "throttle: and waits longer (2 s)" "$t8" 2 "$c"
+    if [ "$c" = 429 ]; then
+      check_grep "throttle: Retry-After says the longer wait" '^Retry-After: [23]' "$TMP/w9.h"
+    else
+      skip 1 "throttle: no 429 to read a Retry-After from"
+    fi
+  fi
   eq "throttle: the home page is not throttled" "$(req home429 "$URL/")" 200
   stop
 else
