@@ -60,16 +60,22 @@ static void model7_closed_form(void **state)
     tow_muscle_free(&m);
 }
 
+/* A pipeline model 4 muscle: activation1 7.667, activation2 1.459, tau_c 0.1 s. */
+static void model4_muscle(tow_muscle *m)
+{
+    fixture_muscle(m, "m4", 300, 0.1, 0.2, 0, 10, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
+    m->model_number = 4;
+    m->activation = TOW_ACTIVATION_MODEL4;
+    m->activation1 = 7.667;
+    m->activation2 = 1.459;
+    tow_muscle_update_derived(m);
+}
+
 static void model4_closed_form(void **state)
 {
     (void)state;
     tow_muscle m;
-    fixture_muscle(&m, "m4", 300, 0.1, 0.2, 0, 10, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
-    m.model_number = 4;
-    m.activation = TOW_ACTIVATION_MODEL4;
-    m.activation1 = 7.667;
-    m.activation2 = 1.459;
-    tow_muscle_update_derived(&m);
+    model4_muscle(&m);
     check_muscle(&m);
     /* model 4 counts u = a as rising: (c1 u + c2) / tau_c */
     assert_close(tow_activation_rate(&m, 0.3, 0.3), (7.667 * 0.3 + 1.459) * 10.0, 1e-9);
@@ -139,12 +145,7 @@ static void ramp_meets_activation(void **state)
     m7.tau_act_s = m7.tau_deact_s = 0.030;
     tow_muscle_update_derived(&m7);
     check_ramps(&m7, 1);
-    fixture_muscle(&m4, "m4", 300, 0.1, 0.2, 0, 10, 0.015, 0.05, TOW_FN_STEP, NULL, NULL, 0);
-    m4.model_number = 4;
-    m4.activation = TOW_ACTIVATION_MODEL4;
-    m4.activation1 = 7.667;
-    m4.activation2 = 1.459;
-    tow_muscle_update_derived(&m4);
+    model4_muscle(&m4);
     check_ramps(&m4, 0);
     tow_muscle_free(&m7);
     tow_muscle_free(&m4);
