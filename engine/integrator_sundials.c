@@ -50,6 +50,7 @@ struct tow_integrator {
     int started;                /* mem has been initialized once */
     int controller;             /* ERK: ARKODE adaptivity method set, -1 ERKStep's default */
     double error_bias;          /* ERK: the error bias set with it, 0 ERKStep's (1.2) */
+    double rtol;                /* ERK: relative tolerance of this run (error_weights) */
     tow_integ_rhs rhs;          /* the caller's right-hand side */
     tow_integ_roots roots;      /* the caller's root functions */
     void *user;                 /* their data */
@@ -73,6 +74,22 @@ static int roots_adapter(sunrealtype t, N_Vector y, sunrealtype *g, void *p)
 {
     tow_integrator *it = p;
     return it->roots(t, NV_DATA_S(y), g, it->user);
+}
+
+/* ERK's error weights, w_i = 1 / (rtol |y_i| + atol_i), the formula of
+ * ARKODE's own arkEwtSetSV with the same operations in the same order (so
+ * the same bits) in one pass: that routine makes three calls through the
+ * vector's table and a fourth to check a minimum that is positive whenever
+ * every atol_i is, as here (tow_integ_start); 2 % of a match's instructions. */
+static int error_weights(N_Vector y, N_Vector w, void *p)
+{
+    const tow_integrator *it = p;
+    const sunrealtype *yd = NV_DATA_S(y), *ad = NV_DATA_S(it->atol);
+    sunrealtype *wd = NV_DATA_S(w);
+    const sunrealtype rtol = it->rtol;
+    for (int i = 0; i < it->n; i++)
+        wd[i] = 1.0 / (rtol * fabs(yd[i]) + ad[i]);
+    return 0;
 }
 
 /* SUNDIALS prints its errors on stderr by default; keep the text instead so
@@ -249,7 +266,11 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
          * results would depend on which match a thread played before. */
         if ((flag = ERKStepReInit(it->mem, rhs_adapter, t0, it->y)) < 0) return flag;
         if ((flag = ERKStepSetUserData(it->mem, it)) < 0) return flag;
-        if ((flag = ERKStepSVtolerances(it->mem, rtol, it->atol)) < 0) return flag;
+        for (int i = 0; i < it->n; i++)
+            if (!(atol[i] > 0.0))
+                return ARK_ILL_INPUT; /* the weights' denominator must stay positive */
+        it->rtol = rtol;
+        if ((flag = ERKStepWFtolerances(it->mem, error_weights)) < 0) return flag;
         if ((flag = ERKStepSetMaxNumSteps(it->mem, max_steps)) < 0) return flag;
         /* Let the step grow whenever the controller asks. ARKODE's default
          * keeps h unless it can grow 1.5-fold, which for this problem costs
