@@ -89,14 +89,18 @@ static void scale(sunrealtype c, N_Vector x, N_Vector z)
     }
 }
 
-/* z = sum of c[k] X[k] for vectors of exactly 7 or 9 elements, none of
- * X[1..] being z: each element's sum is a local scalar (a register) from
+/* z = sum of c[k] X[k] for vectors of exactly 7 or 9 elements: each
+ * element's sum is a local scalar (a register) from
  * its first term to its one store, so no partial sum goes through memory.
  * (Summing into a stack array, as before issue 27, had the compiler copy
  * the array with `rep movsq` and reload it across two stores: store-
  * forwarding stalls that cost more time than the instructions show.) Term
  * by term from k = 0, as nvector_serial.c adds them: the same bits. When
- * X[0] is z with c[0] = 1 (z += the rest), z's own elements start the sums. */
+ * X[0] is z with c[0] = 1 (z += the rest), z's own elements start the sums.
+ * When a later term is z (nvector_serial.c then reads the partial sums it
+ * stored), the kernel returns -1 before storing anything, and the caller
+ * takes the general loop; checking in the loop costs less than a pass of
+ * its own over X before it (2.3 % of a match's instructions). */
 #define EACH7(F) F(0) F(1) F(2) F(3) F(4) F(5) F(6)
 #define EACH9(F) EACH7(F) F(7) F(8)
 #define SUM_DECLARE(i) sunrealtype s##i;
@@ -105,8 +109,8 @@ static void scale(sunrealtype c, N_Vector x, N_Vector z)
 #define SUM_ADD(i) s##i += ck * xk[i];
 #define SUM_STORE(i) zd[i] = s##i;
 #define FIXED_LENGTH_COMBINATION(NAME, EACH)                                \
-    static void NAME(int nvec, const sunrealtype *c, N_Vector *X,           \
-                     sunrealtype *zd, int in_place)                         \
+    static int NAME(int nvec, const sunrealtype *c, N_Vector *X, N_Vector z, \
+                    sunrealtype *zd, int in_place)                          \
     {                                                                       \
         EACH(SUM_DECLARE)                                                   \
         if (in_place) {                                                     \
@@ -116,17 +120,20 @@ static void scale(sunrealtype c, N_Vector x, N_Vector z)
             EACH(SUM_FROM_X0)                                               \
         }                                                                   \
         for (int k = 1; k < nvec; k++) {                                    \
+            if (X[k] == z)                                                  \
+                return -1; /* z is a later term: nothing stored yet */      \
             const sunrealtype ck = c[k], *xk = DATA(X[k]);                  \
             EACH(SUM_ADD)                                                   \
         }                                                                   \
         EACH(SUM_STORE)                                                     \
+        return 0;                                                           \
     }
 FIXED_LENGTH_COMBINATION(combination7, EACH7)
 FIXED_LENGTH_COMBINATION(combination9, EACH9)
 
 /* z = sum of c[k] X[k], accumulated term by term from k = 0. The match's
- * state has 7 or 9 elements: those lengths go to the kernels above unless
- * a later term is z itself. */
+ * state has 7 or 9 elements: those lengths go to the kernels above, which
+ * hand back (before storing anything) when a later term is z itself. */
 static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
 {
     if (nvec < 1)
@@ -142,17 +149,10 @@ static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
     sunindextype n = LEN(z);
     sunrealtype *zd = DATA(z);
     int in_place = X[0] == z && c[0] == 1.0; /* z += the sum from k = 1 */
-    int aliased = 0;
-    for (int k = 1; k < nvec; k++)
-        aliased |= X[k] == z;
-    if (!aliased && n == 7) {
-        combination7(nvec, c, X, zd, in_place);
+    if (n == 7 && combination7(nvec, c, X, z, zd, in_place) == 0)
         return 0;
-    }
-    if (!aliased && n == 9) {
-        combination9(nvec, c, X, zd, in_place);
+    if (n == 9 && combination9(nvec, c, X, z, zd, in_place) == 0)
         return 0;
-    }
     if (!in_place) { /* z = c0 X0 first (in place when X0 is z) */
         const sunrealtype *x0 = DATA(X[0]);
         for (sunindextype i = 0; i < n; i++) zd[i] = c[0] * x0[i];

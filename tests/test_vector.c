@@ -128,7 +128,11 @@ static void test_linear_combination(void **state)
         setup_n(&f, lengths[L]);
         for (int nvec = 1; nvec < NV; nvec++)
             for (int first = 0; first < NCOEF; first++)
-                for (int in_place = 0; in_place < 2; in_place++) {
+                for (int in_place = 0; in_place < 3; in_place++) {
+                    /* z apart, z = X[0], z = the last term (a later term
+                     * read after z was written: the kernels hand back) */
+                    if (in_place == 2 && nvec < 2)
+                        continue;
                     fill(&f, (uint64_t)(nvec * 31 + first * 7 + in_place));
                     for (int k = 0; k < nvec; k++)
                         c[k] = k == 0 ? coefs[first] : coefs[(first + k) % NCOEF] + 0.01 * k;
@@ -137,12 +141,12 @@ static void test_linear_combination(void **state)
                         Xl[k] = f.lib[k];
                         Xf[k] = f.fast[k];
                     }
-                    N_Vector zl = in_place ? f.lib[0] : f.lib[NV - 1];
-                    N_Vector zf = in_place ? f.fast[0] : f.fast[NV - 1];
+                    int zk = in_place == 1 ? 0 : in_place == 2 ? nvec - 1 : NV - 1;
+                    N_Vector zl = f.lib[zk], zf = f.fast[zk];
                     assert_int_equal(N_VLinearCombination(nvec, c, Xl, zl), 0);
                     assert_int_equal(N_VLinearCombination(nvec, c, Xf, zf), 0);
                     char what[64];
-                    snprintf(what, sizeof what, "combination of %d, c0=%g, in place %d", nvec,
+                    snprintf(what, sizeof what, "combination of %d, c0=%g, z mode %d", nvec,
                              c[0], in_place);
                     assert_same(&f, what);
                 }
