@@ -19,6 +19,7 @@
 #include "integrator_vector.h"
 
 #include <math.h>
+#include <string.h>
 
 #define LEN(v) NV_LENGTH_S(v)
 #define DATA(v) NV_DATA_S(v)
@@ -75,13 +76,23 @@ static void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_V
     for (sunindextype i = 0; i < n; i++) zd[i] = a * xd[i] + b * yd[i];
 }
 
-/* z = c x (a copy for c = 1, a negation for c = -1: both exact). */
+/* z = c x (a copy for c = 1, a negation for c = -1: both exact). The copy
+ * is most of the calls (ARKODE keeps y_n, the interpolant's ends and the
+ * last RHS by copying), so the match's lengths get a copy of known size,
+ * which the compiler inlines as a few moves. */
 static void scale(sunrealtype c, N_Vector x, N_Vector z)
 {
     sunindextype n = LEN(x);
     sunrealtype *xd = DATA(x), *zd = DATA(z);
     if (c == 1.0) {
-        for (sunindextype i = 0; i < n; i++) zd[i] = xd[i];
+        if (xd == zd)
+            return;
+        if (n == 7)
+            memcpy(zd, xd, 7 * sizeof *zd);
+        else if (n == 9)
+            memcpy(zd, xd, 9 * sizeof *zd);
+        else
+            memmove(zd, xd, (size_t)n * sizeof *zd);
     } else if (c == -1.0) {
         for (sunindextype i = 0; i < n; i++) zd[i] = -xd[i];
     } else {
