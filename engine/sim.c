@@ -39,9 +39,9 @@
  * 0, is the I controller (method 2) with ARKODE's generic error bias 1.5:
  * bench_controller's sweep of methods, biases and safety factors over
  * 1,000 random legal pairs against rtol 1e-12 (six seeds) gave it a worst
- * x(1) error of at most 4.8e-7 m (the explicit Gustafsson controller before
+ * x(1) error of at most 6.4e-7 m (the explicit Gustafsson controller before
  * it: up to 8.3e-7 m; ERKStep's default: 2.0e-6 m), the same RHS
- * evaluations to 1 %, 6 % fewer steps, and 12 % fewer RHS evaluations on
+ * evaluations to 1 %, 5-6 % fewer steps, and 12 % fewer RHS evaluations on
  * 1000-point toggles (docs/sundials.md). */
 typedef struct {
     int method;                 /* ARKODE adaptivity method, -1 ERKStep's default */
