@@ -38,12 +38,10 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
 /* ERK only (BDF ignores it): the step-size controller, ARKODE's adaptivity
  * method 0-5 with its generic parameters, or -1 for ERKStep's own default
  * (which no ERKStepSetAdaptivityMethod call restores: method 0 there takes
- * the generic parameters); error_bias > 0 replaces ERKStep's error bias
- * (1.2: the factor on each error estimate), 0 keeps it. Set once: a solver
- * keeps them (tow_integ_controller and tow_integ_error_bias say which). */
-int tow_integ_set_controller(tow_integrator *it, int method, double error_bias);
+ * the generic parameters). Set once, before the first tow_integ_start: a
+ * solver keeps it (tow_integ_controller says which it has). */
+int tow_integ_set_controller(tow_integrator *it, int method);
 int tow_integ_controller(const tow_integrator *it);
-double tow_integ_error_bias(const tow_integrator *it);
 
 /* Restart at t from the current state (after a jump or a mode change). */
 int tow_integ_restart(tow_integrator *it, double t);

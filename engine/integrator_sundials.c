@@ -49,7 +49,6 @@ struct tow_integrator {
     void *mem;                  /* CVODE or ERKStep memory */
     int started;                /* mem has been initialized once */
     int controller;             /* ERK: ARKODE adaptivity method set, -1 ERKStep's default */
-    double error_bias;          /* ERK: the error bias set with it, 0 ERKStep's (1.2) */
     double rtol;                /* ERK: relative tolerance of this run (error_weights) */
     tow_integ_rhs rhs;          /* the caller's right-hand side */
     tow_integ_roots roots;      /* the caller's root functions */
@@ -299,25 +298,19 @@ int tow_integ_restart(tow_integrator *it, double t)
     return flag;
 }
 
-int tow_integ_set_controller(tow_integrator *it, int method, double error_bias)
+int tow_integ_set_controller(tow_integrator *it, int method)
 {
-    if (method == it->controller && error_bias == it->error_bias)
+    if (method == it->controller)
         return 0;
-    if (method < 0 ? error_bias != 0.0 || it->controller >= 0 : it->controller >= 0)
-        return -1; /* set once: ERKStep's default cannot be had back */
+    if (method < 0 || it->controller >= 0)
+        return -1; /* ERKStep's default cannot be had back */
     it->controller = method;
-    it->error_bias = error_bias;
-    if (it->kind == TOW_SOLVER_BDF || method < 0)
+    if (it->kind == TOW_SOLVER_BDF)
         return 0;
-    int flag = ERKStepSetAdaptivityMethod(it->mem, method, SUNTRUE, SUNFALSE, NULL);
-    if (flag == ARK_SUCCESS && error_bias > 0.0)
-        flag = ERKStepSetErrorBias(it->mem, error_bias);
-    return flag;
+    return ERKStepSetAdaptivityMethod(it->mem, method, SUNTRUE, SUNFALSE, NULL);
 }
 
 int tow_integ_controller(const tow_integrator *it) { return it->controller; }
-
-double tow_integ_error_bias(const tow_integrator *it) { return it->error_bias; }
 
 int tow_integ_set_stop_time(tow_integrator *it, double t_stop)
 {

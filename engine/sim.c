@@ -34,26 +34,21 @@
  * this limit). 10 ms costs 1.4 % more steps on random pairs. */
 #define TOW_MAX_STEP_S 0.01
 
-/* ARKODE's adaptivity method and error bias of tow_sim_options.erk_controller
- * (method -1: ERKStep's own default; bias 0: ERKStep's, 1.2). The default,
- * 0, is the I controller (method 2) with ARKODE's generic error bias 1.5:
- * bench_controller's sweep of methods, biases and safety factors over
- * 1,000 random legal pairs against rtol 1e-12 (six seeds) gave it a worst
- * x(1) error of at most 6.4e-7 m (the explicit Gustafsson controller before
- * it: up to 8.3e-7 m; ERKStep's default: 2.0e-6 m), the same RHS
- * evaluations to 1 %, 5-6 % fewer steps, and 12 % fewer RHS evaluations on
- * 1000-point toggles (docs/sundials.md). */
-typedef struct {
-    int method;                 /* ARKODE adaptivity method, -1 ERKStep's default */
-    double error_bias;          /* its error bias, 0 ERKStep's */
-} erk_choice;
-
-static erk_choice erk_method(int controller)
+/* ARKODE's adaptivity method of tow_sim_options.erk_controller (-1:
+ * ERKStep's own default). The default, 0, is the explicit Gustafsson
+ * controller (method 3): bench_controller's sweep over 1,000 random legal
+ * pairs against rtol 1e-12 (three seeds) gave it 2.4 to 5.8 times less
+ * worst x(1) error than ERKStep's default (at most 3.4e-7 m against up to
+ * 2.0e-6 m), a fifth less mean error, for 0.7-0.9 % more RHS evaluations,
+ * and 12 % fewer on 1000-point toggles. The I controller with ARKODE's
+ * generic bias 1.5 costs 5 % fewer steps and 12 % fewer on toggles at a
+ * like random-pair error, but bench_adversary's bound search drove it to
+ * 0.82 of the certification bound in 212 s (1.26e-3 m of error on a legal
+ * pair, a spline toggling within microseconds); this controller stays at
+ * 0.11 in the same search (docs/sundials.md). */
+static int erk_method(int controller)
 {
-    erk_choice c = {controller == 0 ? 2 : controller == 1 ? -1 : controller - 2, 0.0};
-    if (controller == 0)
-        c.error_bias = 1.5;
-    return c;
+    return controller == 0 ? 3 : controller == 1 ? -1 : controller - 2;
 }
 
 void tow_sim_options_default(tow_sim_options *opt)
@@ -292,9 +287,8 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     /* A solver keeps its step controller: one made for another (only
      * bench_controller's sweep asks for others) is made anew. */
     tow_integrator **slot = &ws->integ[opt->solver][opt->track_work ? 1 : 0];
-    const erk_choice method = erk_method(opt->erk_controller);
-    if (*slot && (tow_integ_controller(*slot) != method.method ||
-                  tow_integ_error_bias(*slot) != method.error_bias)) {
+    const int method = erk_method(opt->erk_controller);
+    if (*slot && tow_integ_controller(*slot) != method) {
         tow_integ_free(*slot);
         *slot = NULL;
     }
@@ -321,8 +315,7 @@ int sim_simulate_oriented(tow_sim_workspace *ws, const tow_muscle *m1, const tow
     memset(d.events_by_source, 0, sizeof d.events_by_source); /* the start is no event */
     CHECK(tow_integ_start(it, 0.0, opt->rtol, atol, max_steps, TOW_MAX_STEP_S, sim_rhs,
                           sim_roots, &d), "starting the solver");
-    CHECK(tow_integ_set_controller(it, method.method, method.error_bias),
-          "choosing the step controller");
+    CHECK(tow_integ_set_controller(it, method), "choosing the step controller");
     CHECK(sim_set_root_directions(it, &d), "setting root directions");
 
     int nbp = sim_breakpoints(d.muscle, T, &ws->breaks);

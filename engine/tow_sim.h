@@ -42,14 +42,12 @@ typedef struct {
     int track_work;             /* 1: integrate each tendon's work on the block (two more
                                    states; tow_sample.work_J and result.work_J) */
     int erk_controller;         /* ERK's step-size controller: 0 the default, ARKODE's
-                                   I controller with ARKODE's generic error bias 1.5
-                                   (bench_controller's accuracy sweep, docs/sundials.md);
-                                   1 ERKStep's own default (a PI with ERKStep's
-                                   parameters: before issue 27); 2 + an ARKODE adaptivity
-                                   method with its generic parameters and ERKStep's error
-                                   bias 1.2: 2 PID, 3 PI, 4 I, 5 explicit Gustafsson
-                                   (the default from issue 27 to the kink stops), 6
-                                   implicit Gustafsson, 7 ImEx Gustafsson */
+                                   explicit Gustafsson controller (bench_controller's
+                                   accuracy sweep, docs/sundials.md); 1 ERKStep's own
+                                   default (a PI with ERKStep's parameters: before issue
+                                   27); 2 + an ARKODE adaptivity method with its generic
+                                   parameters: 2 PID, 3 PI, 4 I, 5 explicit Gustafsson
+                                   (= 0), 6 implicit Gustafsson, 7 ImEx Gustafsson */
 } tow_sim_options;
 
 /* Defaults: free motion from x = 0 for 1 s, passive on, tolerances from the

@@ -5,9 +5,10 @@
  * controller and every ARKODE adaptivity method with its generic
  * parameters (tow_sim_options.erk_controller: 1 ERKStep's default, a PID
  * with ERKStep's parameters, the engine's before issue 27; 2 PID, 3 PI, 4
- * I, 5 explicit, 6 implicit, 7 ImEx Gustafsson, each with ERKStep's error
- * bias 1.2; the engine's default 0, first, is 4 with ARKODE's generic bias
- * 1.5) run every pair at the default tolerance.
+ * I, 5 explicit, 6 implicit, 7 ImEx Gustafsson; the engine's default 0,
+ * printed first, is 5) run every pair at the default tolerance. The sweep
+ * alone does not choose: bench_adversary's bound search must keep the
+ * choice well under the certification bound (docs/sundials.md).
  * Prints per controller the worst and the mean |x(1) - reference|, the
  * solver steps and RHS evaluations (sums over the pairs: deterministic,
  * unlike times) and failures. A controller is only a candidate when its
