@@ -22,6 +22,31 @@
 
 #include <stdlib.h>
 
+/* Play the n pairs (muscles[2i], muscles[2i+1]) with o and print the worst
+ * and mean |x(1) - ref[i]|, the summed steps and RHS evaluations, and the
+ * failures, as controller_NAMESUFFIX. */
+static void report(tow_sim_workspace *ws, const tow_sim_options *o, const tow_muscle *muscles,
+                   const double *ref, int n, const char *name, const char *suffix)
+{
+    double worst = 0.0, sum = 0.0;
+    long steps = 0, rhs = 0;
+    int fails = 0;
+    for (int i = 0; i < n; i++) {
+        tow_sim_result res;
+        if (tow_simulate_in(ws, &muscles[2 * i], &muscles[2 * i + 1], o, &res, NULL) != 0) {
+            fails++;
+            continue;
+        }
+        double e = fabs(res.x_final_m - ref[i]);
+        worst = fmax(worst, e);
+        sum += e;
+        steps += res.steps;
+        rhs += res.rhs_evals;
+    }
+    printf("controller_%s%s: x1_error_max_m %.3e  x1_error_mean_m %.3e  steps %ld  "
+           "rhs_evals %ld  failures %d\n", name, suffix, worst, sum / n, steps, rhs, fails);
+}
+
 int main(int argc, char **argv)
 {
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -71,43 +96,9 @@ int main(int argc, char **argv)
     for (int c = 0; c < 8; c++) {
         tow_match_sim_options(&o, 0);
         o.erk_controller = c;
-        double worst = 0.0, sum = 0.0;
-        long steps = 0, rhs = 0;
-        int fails = 0;
-        for (int i = 0; i < n; i++) {
-            tow_sim_result res;
-            if (tow_simulate_in(ws, &m[2 * i], &m[2 * i + 1], &o, &res, NULL) != 0) {
-                fails++;
-                continue;
-            }
-            double e = fabs(res.x_final_m - ref[i]);
-            worst = fmax(worst, e);
-            sum += e;
-            steps += res.steps;
-            rhs += res.rhs_evals;
-        }
-        printf("controller_%s: x1_error_max_m %.3e  x1_error_mean_m %.3e  steps %ld  "
-               "rhs_evals %ld  failures %d\n", names[c], worst, sum / n, steps, rhs, fails);
-        if (toggles == 0)
-            continue;
-        worst = sum = 0.0;
-        steps = rhs = 0;
-        fails = 0;
-        for (int i = 0; i < toggles; i++) {
-            tow_sim_result res;
-            if (tow_simulate_in(ws, &tm[2 * i], &tm[2 * i + 1], &o, &res, NULL) != 0) {
-                fails++;
-                continue;
-            }
-            double e = fabs(res.x_final_m - tref[i]);
-            worst = fmax(worst, e);
-            sum += e;
-            steps += res.steps;
-            rhs += res.rhs_evals;
-        }
-        printf("controller_%s_toggle: x1_error_max_m %.3e  x1_error_mean_m %.3e  steps %ld  "
-               "rhs_evals %ld  failures %d\n", names[c], worst, sum / toggles,
-               steps, rhs, fails);
+        report(ws, &o, m, ref, n, names[c], "");
+        if (toggles > 0)
+            report(ws, &o, tm, tref, toggles, names[c], "_toggle");
     }
     tow_sim_workspace_free(ws);
     for (int i = 0; i < 2 * toggles; i++)
