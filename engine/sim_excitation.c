@@ -171,8 +171,8 @@ void sim_begin_interval(sim_data *d, double t_start, double t_stop)
  * slope s (where u - a = 0, (u - a)' = s), and where it does follows from
  * (t, y) in closed form (tow_activation_meets_ramp); stopping there (no
  * restart: nothing the solver sees jumps) leaves every step smooth. The
- * one branch without a closed form (model 4 rising) takes the zero of
- * u - a's quadratic Taylor polynomial instead. */
+ * one branch without a closed form (model 4 rising) gets no stop: its
+ * steps straddle the kink as before. */
 double sim_next_kink(sim_data *d, double t, const double *y, double t_stop, const int done[2],
                      int *which)
 {
@@ -184,29 +184,9 @@ double sim_next_kink(sim_data *d, double t, const double *y, double t_stop, cons
             d->excitation_piece[i].kind != TOW_FN_LINEAR)
             continue;
         double s = d->excitation_piece[i].b0; /* du/dt on this piece, 1/s */
-        double u = sim_excitation_seen(d, i, t), a = y[IA(i)];
-        double e = u - a;
-        if (s == 0.0 || e == 0.0 || (e > 0.0) == (s > 0.0))
-            continue; /* moving apart: no crossing on this piece */
-        double tau = tow_activation_meets_ramp(m, u, s, a);
-        if (isnan(tau)) {
-            /* No closed form for this branch: the crossing of u - a's
-             * quadratic Taylor polynomial, its second derivative from a'
-             * along the line. */
-            double a_dot = tow_activation_dot(m, u, a);
-            double closing = s - a_dot; /* (u - a)' now, 1/s */
-            if (!(closing != 0.0) || (closing > 0.0) != (s > 0.0))
-                continue;
-            tau = -e / closing;
-            double eps = 1e-3 * tau;
-            double curve = -(tow_activation_dot(m, u + s * eps, a + a_dot * eps) - a_dot) / eps;
-            double disc = closing * closing - 2.0 * e * curve;
-            if (disc > 0.0) {
-                double tau2 = -2.0 * e / (closing + (closing > 0.0 ? sqrt(disc) : -sqrt(disc)));
-                if (tau2 > 0.0 && tau2 < 2.0 * tau)
-                    tau = tau2;
-            }
-        }
+        double tau = tow_activation_meets_ramp(m, sim_excitation_seen(d, i, t), s, y[IA(i)]);
+        if (!isfinite(tau))
+            continue; /* moving apart, or (model 4 rising) no closed form: no stop */
         double tk = t + tau;
         if (tk > t + TOW_MIN_INTERVAL_S && tk < best - TOW_MIN_INTERVAL_S) {
             best = tk;
