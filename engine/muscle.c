@@ -14,7 +14,7 @@ double tow_muscle_excitation_from(const tow_muscle *m, double t, int left_limit,
         return 0.0;
     double u = left_limit ? tow_function_left_limit_from(&m->excitation, t, segment)
                           : tow_function_eval_from(&m->excitation, t, segment);
-    return u < TOW_EXCITATION_MIN ? TOW_EXCITATION_MIN : u > TOW_EXCITATION_MAX ? TOW_EXCITATION_MAX : u;
+    return tow_excitation_clamp(u);
 }
 
 double tow_muscle_excitation(const tow_muscle *m, double t)

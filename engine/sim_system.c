@@ -43,9 +43,7 @@ double sim_excitation_seen(sim_data *d, int i, double t)
         return d->excitation_inside[i];
     if (inside && d->excitation_has_piece[i]) {
         /* tow_muscle_excitation_from's value: the left limit, clamped */
-        double u = tow_fn_piece_value(&d->excitation_piece[i], te);
-        return u < TOW_EXCITATION_MIN ? TOW_EXCITATION_MIN
-             : u > TOW_EXCITATION_MAX ? TOW_EXCITATION_MAX : u;
+        return tow_excitation_clamp(tow_fn_piece_value(&d->excitation_piece[i], te));
     }
     return tow_muscle_excitation_from(m, te, inside, &d->cursor[i].excitation);
 }

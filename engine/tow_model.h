@@ -22,6 +22,13 @@
 #define TOW_EXCITATION_MIN 0.0   /* the excitation used is clamped to [MIN, MAX] (SPEC 3) */
 #define TOW_EXCITATION_MAX 1.0
 
+/* An excitation value clamped to [TOW_EXCITATION_MIN, TOW_EXCITATION_MAX]:
+ * the one clamp the lookups and the simulator's piece shortcut share. */
+static inline double tow_excitation_clamp(double u)
+{
+    return u < TOW_EXCITATION_MIN ? TOW_EXCITATION_MIN : u > TOW_EXCITATION_MAX ? TOW_EXCITATION_MAX : u;
+}
+
 typedef enum {
     TOW_ACTIVATION_MODEL7 = 7,  /* lab eq. 1-2: tau_act / tau_deact */
     TOW_ACTIVATION_MODEL4 = 4   /* Pipeline model 4: activation1 / activation2 over tau_c */
