@@ -238,10 +238,9 @@ static int rate_allows(tow_srv *s, int student, double *retry_s, int view)
 {
     pthread_mutex_lock(&s->lock);
     tow_student *st = &s->roster.students[student];
-    int ok = view ? tow_rate_take(&st->view_tokens, &st->view_updated_s,
-                                  s->opt->rate_per_minute, tow_now_s(), retry_s)
-                  : tow_rate_take(&st->rate_tokens, &st->rate_updated_s,
-                                  s->opt->rate_per_minute, tow_now_s(), retry_s);
+    int ok = tow_rate_take(view ? &st->view_tokens : &st->rate_tokens,
+                           view ? &st->view_updated_s : &st->rate_updated_s,
+                           s->opt->rate_per_minute, tow_now_s(), retry_s);
     pthread_mutex_unlock(&s->lock);
     return ok;
 }
