@@ -38,8 +38,8 @@ int tow_integ_start(tow_integrator *it, double t0, double rtol, const double *at
 /* ERK only (BDF ignores it): the step-size controller, ARKODE's adaptivity
  * method 0-5 with its generic parameters, or -1 for ERKStep's own default
  * (which no ERKStepSetAdaptivityMethod call restores: method 0 there takes
- * the generic parameters). Set once, before the first tow_integ_start: a
- * solver keeps it (tow_integ_controller says which it has). */
+ * the generic parameters). Set once per solver (a call with the method it
+ * has returns at once): a solver keeps it (tow_integ_controller says which). */
 int tow_integ_set_controller(tow_integrator *it, int method);
 int tow_integ_controller(const tow_integrator *it);
 
