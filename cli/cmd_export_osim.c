@@ -86,7 +86,7 @@ int cmd_export_osim(int argc, char **argv)
         tow_simulation_free(&s);
         return 2;
     }
-    char *xml = tow_simulation_osim(&s);
+    char *xml = tow_osim_text(s.side[0], s.side[1]); /* named as the .mot columns */
     if (!xml) {
         fprintf(stderr, PROG ": out of memory\n");
         tow_simulation_free(&s);

@@ -359,11 +359,6 @@ char *tow_simulation_json(const tow_simulation *s);
  * NULL when out of memory. */
 char *tow_simulation_mot(const tow_simulation *s);
 
-/* The loaded muscles as an OpenSim 4 model (tow_osim_text: left muscle 1,
- * right muscle 2, named as tow_simulation_mot names their columns), for
- * `tow export-osim`. Caller frees; NULL when out of memory. (osim_export.c) */
-char *tow_simulation_osim(const tow_simulation *s);
-
 void tow_simulation_free(tow_simulation *s);
 
 #endif
