@@ -304,7 +304,9 @@ static int edit_excitation(const char *name, const tow_msl_muscle *m, const tow_
     int fl = m->excitation_format_where.line;
     int format_here = m->excitation_format != TOW_EXC_FORMAT_UNSET && fl >= 1 && fl <= count &&
                       fl > m->where.line && fl < end_line;
-    if (format_here) {
+    /* The same format keeps the student's word for it (spline_fit and
+     * natural_cubic say the same). */
+    if (format_here && m->excitation_format != ed->format) {
         line_t *l = &lines[fl - 1];
         char *rep = replace_after(l->start, l->len, "excitation_format", fmt);
         if (rep) {

@@ -113,6 +113,25 @@ static void excitation_block_and_format_are_replaced(void **state)
     free(out);
 }
 
+/* New points in the same format keep the student's word for it: a file
+ * that says spline_fit is not rewritten to natural_cubic (the same format). */
+static void same_format_keeps_its_word(void **state)
+{
+    (void)state;
+    char text[2048];
+    snprintf(text, sizeof text, "%s", ENTRY);
+    char *at = strstr(text, "excitation_format linear");
+    assert_non_null(at);
+    snprintf(at, sizeof text - (size_t)(at - text), "excitation_format spline_fit\n%s",
+             strstr(ENTRY, "beginexcitation"));
+    char *out = edited(text, "{\"excitation\": {\"format\": \"natural_cubic\", \"points\": "
+                             "[[0, 0], [0.5, 1], [1, 0]]}}");
+    assert_non_null(strstr(out, "excitation_format spline_fit\n"));
+    assert_null(strstr(out, "natural_cubic"));
+    assert_null(strstr(out, "(0.7, 1)"));
+    free(out);
+}
+
 /* What the reader would refuse never gets in: NaN, text, unknown keys. */
 static void bad_edits_are_refused(void **state)
 {
@@ -234,6 +253,7 @@ int main(void)
         cmocka_unit_test(a_change_rewrites_its_number_only),
         cmocka_unit_test(missing_and_inherited_values_are_added),
         cmocka_unit_test(excitation_block_and_format_are_replaced),
+        cmocka_unit_test(same_format_keeps_its_word),
         cmocka_unit_test(bad_edits_are_refused),
         cmocka_unit_test(several_muscles_are_refused),
         cmocka_unit_test(legal_intervals_are_the_rules_closed_forms),
