@@ -332,7 +332,7 @@ static long pair_match(const tow_league *lg, int i, int j)
     return (long)lo * (2L * lg->n - lo - 1) / 2 + (hi - lo - 1);
 }
 
-static void league_html(tow_strbuf *b, const tow_report *rep)
+static void league_html(tow_strbuf *b, const tow_report *rep, double scale, int beyond)
 {
     const tow_league *lg = rep->league;
     tow_strbuf_puts(b, "<section id=\"standings-section\"><h2>Standings</h2>\n<table id=\"standings\">"
@@ -361,8 +361,6 @@ static void league_html(tow_strbuf *b, const tow_report *rep)
                              "is in results.json.</p></section>\n", lg->n, PAGE_MAX_HEATMAP_ENTRIES);
         return;
     }
-    int beyond = 0;
-    double scale = heat_scale(lg, &beyond);
     char sc[32], c0[48], c1[48];
     tow_report_mm(scale, sc, sizeof sc);
     heat_colour(c0, sizeof c0, -scale, scale);
@@ -611,7 +609,7 @@ static void provenance_html(tow_strbuf *b, const tow_report *rep)
 
 /* ---- Page data ---- */
 
-static json_t *page_data(const tow_report *rep, char **paths)
+static json_t *page_data(const tow_report *rep, char **paths, double heat_scale_m)
 {
     tow_json j = {0};
     json_t *root = tow_json_object(&j);
@@ -633,9 +631,8 @@ static json_t *page_data(const tow_report *rep, char **paths)
      * order and the pulls in mm, row-major in that order. */
     const tow_league *lg = rep->league;
     if (lg && lg->n > PAGE_COMPACT_HEATMAP_ENTRIES && lg->n <= PAGE_MAX_HEATMAP_ENTRIES) {
-        int beyond = 0;
         json_t *h = tow_json_set(&j, root, "heat", tow_json_object(&j));
-        tow_json_set(&j, h, "scale_mm", tow_json_num(1000.0 * heat_scale(lg, &beyond)));
+        tow_json_set(&j, h, "scale_mm", tow_json_num(1000.0 * heat_scale_m));
         json_t *order = tow_json_set(&j, h, "order", tow_json_array(&j));
         json_t *rank = tow_json_set(&j, h, "rank", tow_json_array(&j));
         json_t *pull = tow_json_set(&j, h, "pull_mm", tow_json_array(&j));
@@ -704,15 +701,19 @@ char *tow_report_html(const tow_report *rep)
     legend_html(&b, rep);
     if (rep->bracket)
         report_bracket_html(&b, rep);
+    /* The heat map's colour scale, for the table and the canvas's data alike. */
+    int beyond = 0;
+    double scale = rep->league && rep->league->n <= PAGE_MAX_HEATMAP_ENTRIES
+                       ? heat_scale(rep->league, &beyond) : 0.0;
     if (league)
-        league_html(&b, rep);
+        league_html(&b, rep, scale, beyond);
     viewer_html(&b, rep);
     entrants_html(&b, rep, paths);
     if (rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS)
         entry_reports_html(&b, rep, paths);
     disqualified_html(&b, rep);
     provenance_html(&b, rep);
-    html_tail(&b, page_data(rep, paths));
+    html_tail(&b, page_data(rep, paths, scale));
     for (int i = 0; i < rep->entry_count; i++)
         free(paths[i]);
     free(paths);
