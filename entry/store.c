@@ -117,17 +117,40 @@ static int by_found_number(const void *pa, const void *pb)
     return a->number < b->number ? -1 : a->number > b->number;
 }
 
+/* What a stat says of a listed version; 0, or -1 when it is gone meanwhile
+ * (archived, or replaced) or no longer a regular file. */
+static int stat_version(int dfd, const found_name *x, tow_store_version *y)
+{
+    struct stat st;
+    if (fstatat(dfd, x->file, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+        return -1;
+    memcpy(y->file, x->file, sizeof y->file);
+    y->number = x->number;
+    y->stored = st.st_mtim.tv_sec;
+    y->stored_ns = st.st_mtim.tv_nsec;
+    y->inode = (unsigned long)st.st_ino;
+    y->bytes = (long)st.st_size;
+    return 0;
+}
+
 /* The listing: every name of name's versions read from the folder (the
  * kind of file from readdir where the file system says it, so a name is
  * counted without a stat), in the store's order; then only the versions
  * from offset (counted from the newest) to offset + limit are looked at
- * (stat: time, size, inode), and the page is in the store's order too. */
+ * (stat: time, size, inode), and the page is in the store's order too.
+ * current (may be NULL) gets the current entry, on the page or not, from
+ * the same read of the folder; its number is -1 when there is none. */
 static int list_versions(const char *dir, const char *name, int offset, int limit,
-                         tow_store_version **out, int *total, tow_diag_list *diag)
+                         tow_store_version **out, int *total, tow_store_version *current,
+                         tow_diag_list *diag)
 {
     *out = NULL;
     if (total)
         *total = 0;
+    if (current) {
+        memset(current, 0, sizeof *current);
+        current->number = -1;
+    }
     int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     int lfd = dfd >= 0 ? dup(dfd) : -1;
     DIR *d = lfd >= 0 ? fdopendir(lfd) : NULL;
@@ -180,18 +203,16 @@ static int list_versions(const char *dir, const char *name, int offset, int limi
     int first = count - offset - n;
     tow_store_version *v = rc == 0 ? calloc((size_t)n + 1, sizeof *v) : NULL;
     int got = 0;
-    for (int i = 0; v && i < n; i++) {
-        const found_name *x = &f[first + i];
-        struct stat st;
-        if (fstatat(dfd, x->file, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
-            continue;           /* gone meanwhile (archived, or replaced) */
-        tow_store_version *y = &v[got++];
-        memcpy(y->file, x->file, sizeof y->file);
-        y->number = x->number;
-        y->stored = st.st_mtim.tv_sec;
-        y->stored_ns = st.st_mtim.tv_nsec;
-        y->inode = (unsigned long)st.st_ino;
-        y->bytes = (long)st.st_size;
+    for (int i = 0; v && i < n; i++)
+        if (stat_version(dfd, &f[first + i], &v[got]) == 0)
+            got++;              /* else gone meanwhile: not on the page */
+    /* The current entry sorts last: the page's newest when the page starts
+     * at the newest (looked at above), else one stat more. */
+    if (v && current && count > 0 && f[count - 1].number == TOW_STORE_CURRENT) {
+        if (offset > 0 || n == 0)
+            (void)stat_version(dfd, &f[count - 1], current); /* gone: stays -1 */
+        else if (got > 0 && v[got - 1].number == TOW_STORE_CURRENT)
+            *current = v[got - 1];
     }
     close(dfd);
     free(f);
@@ -208,13 +229,14 @@ static int list_versions(const char *dir, const char *name, int offset, int limi
 int tow_store_versions(const char *dir, const char *name, tow_store_version **out,
                        tow_diag_list *diag)
 {
-    return list_versions(dir, name, 0, -1, out, NULL, diag);
+    return list_versions(dir, name, 0, -1, out, NULL, NULL, diag);
 }
 
 int tow_store_versions_page(const char *dir, const char *name, int offset, int limit,
-                            tow_store_version **out, int *total, tow_diag_list *diag)
+                            tow_store_version **out, int *total, tow_store_version *current,
+                            tow_diag_list *diag)
 {
-    return list_versions(dir, name, offset, limit < 0 ? 0 : limit, out, total, diag);
+    return list_versions(dir, name, offset, limit < 0 ? 0 : limit, out, total, current, diag);
 }
 
 int tow_store_read(const char *dir, const char *name, long number, char **text, long *length,
@@ -351,7 +373,7 @@ int tow_store_archive(const char *dir, const char *name, int keep, int *disk_ful
     /* The versions past the keep newest, oldest first (the current entry is
      * the newest, so never one of them). */
     tow_store_version *v;
-    int n = list_versions(dir, name, keep, -1, &v, NULL, diag);
+    int n = list_versions(dir, name, keep, -1, &v, NULL, NULL, diag);
     int moved = 0;
     if (n > 0) {
         char folder[4200];

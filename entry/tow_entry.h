@@ -373,9 +373,13 @@ int tow_store_versions(const char *dir, const char *name, tow_store_version **ou
  * offset from the newest on, still in that order (oldest of the page
  * first). Only these are looked at (stat), so a page costs one read of the
  * folder however many versions there are; *total (may be NULL) is the
- * number of all of them. The count on the page, or -1 (diag). */
+ * number of all of them. *current (may be NULL) is the current entry from
+ * that same read, whichever page this is (number -1: none stored), so a
+ * later page need not list the folder again to show it. The count on the
+ * page, or -1 (diag). */
 int tow_store_versions_page(const char *dir, const char *name, int offset, int limit,
-                            tow_store_version **out, int *total, tow_diag_list *diag);
+                            tow_store_version **out, int *total, tow_store_version *current,
+                            tow_diag_list *diag);
 
 /* The folder, under dir, where tow_store_archive moves old versions. */
 #define TOW_STORE_ARCHIVE "archive"

@@ -152,7 +152,7 @@ static int build_view(tow_srv *s, class_view *v)
         tow_diag_list ld = {0};
         /* The newest version only (the current entry, if any, is the last
          * stored) and how many there are: one read of the folder. */
-        int got = tow_store_versions_page(dir, name, 0, 1, &versions, &count, &ld);
+        int got = tow_store_versions_page(dir, name, 0, 1, &versions, &count, NULL, &ld);
         if (got < 0)
             tow_srv_log(s, "%s", ld.count ? ld.items[0].message : "cannot list the versions");
         tow_diag_free(&ld);

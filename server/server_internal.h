@@ -296,9 +296,11 @@ double tow_srv_pull(tow_srv *s, const tow_muscle *m, const char *id);
  * size, time, inode) in the verdict cache, so a page costs the same
  * however many versions there are. *out allocated (free it); *total the
  * number of versions; returns the count on this page, or -1 (folder
- * unreadable, memory). want_pull: compute the pull of every legal version. */
+ * unreadable, memory). want_pull: compute the pull of every legal version.
+ * *current (may be NULL) is the current entry, judged, whichever page this
+ * is, from the same read of the folder (store.number -1: none stored). */
 int tow_srv_versions(tow_srv *s, int student, int offset, int limit, int want_pull,
-                     tow_version **out, int *total);
+                     tow_version **out, int *total, tow_version *current);
 
 #define TOW_PAGE_VERSIONS 50            /* versions on /me and /api/me unless asked */
 #define TOW_PAGE_VERSIONS_MAX 500       /* the most /api/me?limit= gives at once */

@@ -130,17 +130,22 @@ static int version_verdict(tow_srv *s, int student, const char *label, tow_versi
 }
 
 int tow_srv_versions(tow_srv *s, int student, int offset, int limit, int want_pull,
-                     tow_version **out, int *total)
+                     tow_version **out, int *total, tow_version *current)
 {
     *out = NULL;
     *total = 0;
     const char *name = s->roster.students[student].name;
-    tow_store_version *stored;
+    tow_store_version *stored, cur_stored;
     tow_diag_list diag = {0};
+    if (current) {
+        memset(current, 0, sizeof *current);
+        current->store.number = -1;
+    }
     /* Only the page is looked at: one read of the folder, then a stat and a
-     * cache lookup for each version shown. */
+     * cache lookup for each version shown (and the current entry's). */
     int n = tow_store_versions_page(s->opt->submissions_dir, name, offset < 0 ? 0 : offset,
-                                    limit > 0 ? limit : INT_MAX, &stored, total, &diag);
+                                    limit > 0 ? limit : INT_MAX, &stored, total,
+                                    current ? &cur_stored : NULL, &diag);
     if (n < 0) {
         tow_srv_log(s, "%s", diag.count ? diag.items[0].message : "cannot list the versions");
         tow_diag_free(&diag);
@@ -163,6 +168,18 @@ int tow_srv_versions(tow_srv *s, int student, int offset, int limit, int want_pu
     int rc = 0;
     for (int i = 0; rc == 0 && i < n; i++)
         rc = version_verdict(s, student, label, &v[i], want_pull);
+    /* The current entry: the page's first when it is on the page, else
+     * judged alone (the verdict cache has it whenever it was shown). */
+    if (rc == 0 && current && cur_stored.number == TOW_STORE_CURRENT) {
+        if (n > 0 && v[0].store.number == TOW_STORE_CURRENT) {
+            *current = v[0];
+        } else {
+            current->store = cur_stored;
+            rc = version_verdict(s, student, label, current, want_pull);
+            if (rc != 0)
+                current->store.number = -1;
+        }
+    }
     if (rc != 0) {
         free(v);
         return -1;
@@ -193,7 +210,7 @@ int tow_student_fragment(tow_srv *s, int student, tow_strbuf *b)
     const char *name = s->roster.students[student].name;
     tow_version *v;
     int total;
-    int n = tow_srv_versions(s, student, 0, TOW_PAGE_VERSIONS, 1, &v, &total);
+    int n = tow_srv_versions(s, student, 0, TOW_PAGE_VERSIONS, 1, &v, &total, NULL);
     if (n < 0)
         return -1;
     tow_strbuf rows = {0};
@@ -298,26 +315,13 @@ static enum MHD_Result student_json(struct MHD_Connection *c, tow_request *r, in
     }
     tow_version *v;
     int total;
-    int n = tow_srv_versions(s, student, offset, limit, 1, &v, &total);
+    /* The current entry's pull, whichever page this is: from the same
+     * read of the folder as the page. */
+    tow_version cur;
+    int n = tow_srv_versions(s, student, offset, limit, 1, &v, &total, &cur);
     if (n < 0)
         return tow_respond_error(c, r, 500, "cannot list your versions now; try again");
-    /* The current entry's pull, whichever page this is. */
-    tow_version cur;
-    int have_cur = 0;
-    if (offset == 0) {
-        have_cur = n > 0 && v[0].store.number == TOW_STORE_CURRENT;
-        if (have_cur)
-            cur = v[0];
-    } else {
-        tow_version *first;
-        int t2;
-        if (tow_srv_versions(s, student, 0, 1, 1, &first, &t2) == 1) {
-            have_cur = first[0].store.number == TOW_STORE_CURRENT;
-            if (have_cur)
-                cur = first[0];
-        }
-        free(first);
-    }
+    const int have_cur = cur.store.number == TOW_STORE_CURRENT;
     tow_json b = {0};
     json_t *top = tow_json_object(&b);
     tow_json_set(&b, top, "name", json_string(name));

@@ -465,16 +465,30 @@ static void test_store_pages_and_archive(void **state)
     tow_store_version *v;
     int total = -1;
     /* newest first: current, ~6~, ~5~ | ~4~, ~3~ | ~2~, ~1~ */
-    assert_int_equal(tow_store_versions_page(dir, "ann", 3, 2, &v, &total, &diag), 2);
+    tow_store_version cur;
+    assert_int_equal(tow_store_versions_page(dir, "ann", 3, 2, &v, &total, &cur, &diag), 2);
     assert_int_equal(total, 7);
     assert_int_equal(v[0].number, 3);       /* the store's order: older first */
     assert_int_equal(v[1].number, 4);
     assert_int_equal(v[1].bytes, (long)strlen("ann.msl.~4~"));
+    /* A later page still knows the current entry (its own size, its file). */
+    assert_int_equal(cur.number, TOW_STORE_CURRENT);
+    assert_int_equal(cur.bytes, (long)strlen("current"));
+    assert_string_equal(cur.file, "ann.msl");
     free(v);
-    assert_int_equal(tow_store_versions_page(dir, "ann", 0, 1, &v, &total, &diag), 1);
+    assert_int_equal(tow_store_versions_page(dir, "ann", 0, 1, &v, &total, &cur, &diag), 1);
     assert_int_equal(v[0].number, TOW_STORE_CURRENT);
+    assert_int_equal(cur.number, TOW_STORE_CURRENT);
+    assert_int_equal(cur.inode, v[0].inode);
     free(v);
-    assert_int_equal(tow_store_versions_page(dir, "ann", 9, 5, &v, &total, &diag), 0);
+    assert_int_equal(tow_store_versions_page(dir, "ann", 9, 5, &v, &total, &cur, &diag), 0);
+    assert_int_equal(cur.number, TOW_STORE_CURRENT);
+    free(v);
+    /* bob has kept versions and no current entry: none on any page. */
+    assert_int_equal(tow_store_versions_page(dir, "bob", 0, 5, &v, &total, &cur, &diag), 1);
+    assert_int_equal(cur.number, -1);
+    free(v);
+    assert_int_equal(tow_store_versions_page(dir, "bob", 1, 5, &v, &total, NULL, &diag), 0);
     free(v);
     /* Keep 3: ~1~ to ~4~ move, the current entry, ~5~ and ~6~ stay. */
     int full = -1;

@@ -5,7 +5,7 @@
 # sha256sum, status codes, JSON fields read with jq), never about speed;
 # the only time limits are guards against a hang.
 . "$(dirname "$0")/lib.sh"
-plan 236
+plan 237
 
 for tool in curl jq sha256sum timeout; do
   command -v $tool > /dev/null || { not_ok "$tool is installed (bash scripts/install-deps)"; exit 0; }
@@ -498,6 +498,9 @@ if start quota --submissions "$TMP/quota" --roster "$ROSTER" --port 0 --max-vers
   eq "pages: limit 1 from offset 1 is the newest kept version" \
     "$(req qme2.json -H "Authorization: Bearer $ALICE" "$URL/api/me?offset=1&limit=1"; jq -r '" \(.total) \([.versions[].file] | join(","))"' "$TMP/qme2.json")" "200 3 alice.msl.~3~"
   eq "pages: and its SHA-256 is its file's" "$(jq -r '.versions[0].sha256' "$TMP/qme2.json")" "$(sha "$TMP/quota/alice.msl.~3~")"
+  eq "pages: a later page still gives the current entry's pull, the first page's" \
+    "$(jq -r '.qualifying_pull_m | type' "$TMP/qme.json") $(jq -r .qualifying_pull_m "$TMP/qme2.json")" \
+    "number $(jq -r .qualifying_pull_m "$TMP/qme.json")"
   eq "pages: a limit of 0 is refused, 400" "$(req qme3.json -H "Authorization: Bearer $ALICE" "$URL/api/me?limit=0")" 400
   eq "rate of views: the 4th and 5th views are answered" \
     "$(req qme4 -H "Authorization: Bearer $ALICE" "$URL/me") $(req qme5 -H "Authorization: Bearer $ALICE" "$URL/api/me")" "200 200"
