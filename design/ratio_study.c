@@ -131,7 +131,7 @@ char *tow_ratio_study_mot_text(const tow_ratio_study *s, int i)
     char title[128];
     snprintf(title, sizeof title, "%s_%s_ratio_%g", r->muscle.name, s->opt.name, r->ratio);
     return tow_mot_text_l0(title, &r->run.trajectory, NULL, r->muscle.name, NAN,
-                           r->muscle.optimal_fiber_length_m);
+                           r->muscle.optimal_fiber_length_m, NULL);
 }
 
 void tow_ratio_study_table(const tow_ratio_study *s, FILE *out)

@@ -26,11 +26,12 @@ void tow_mot_column_prefixes(const char *n1, const char *n2, char p1[TOW_NAME_MA
 char *tow_mot_text(const char *title, const tow_trajectory *tr, const char *name1,
                    const char *name2)
 {
-    return tow_mot_text_l0(title, tr, name1, name2, NAN, NAN);
+    return tow_mot_text_l0(title, tr, name1, name2, NAN, NAN, NULL);
 }
 
 char *tow_mot_text_l0(const char *title, const tow_trajectory *tr, const char *name1,
-                      const char *name2, double l0_1_m, double l0_2_m)
+                      const char *name2, double l0_1_m, double l0_2_m,
+                      const char *extra_header)
 {
     tow_strbuf b = {0};
     char p1[TOW_NAME_MAX + 8] = "", p2[TOW_NAME_MAX + 8] = "";
@@ -42,6 +43,8 @@ char *tow_mot_text_l0(const char *title, const tow_trajectory *tr, const char *n
         tow_strbuf_printf(&b, "%s_optimal_fiber_length=%.10g\n", p1, l0_1_m);
     if (name2 && isfinite(l0_2_m) && l0_2_m > 0)
         tow_strbuf_printf(&b, "%s_optimal_fiber_length=%.10g\n", p2, l0_2_m);
+    if (extra_header)
+        tow_strbuf_puts(&b, extra_header);
     tow_strbuf_puts(&b, "endheader\n");
     tow_strbuf_puts(&b, "time\tx\tx_dot");
     for (int side = 0; side < 2; side++) {

@@ -147,9 +147,12 @@ char *tow_mot_text(const char *title, const tow_trajectory *traj, const char *na
  * PREFIX_optimal_fiber_length=VALUE before endheader (OpenSim's Storage
  * reader skips key=value lines it does not know), so a reader (`tow view`)
  * can show fiber length over l0. A NAN or non-positive l0 writes no line;
- * the columns are those of tow_mot_text, byte for byte. */
+ * the columns are those of tow_mot_text, byte for byte. extra_header (may
+ * be NULL): more header lines, each "key=value\n", after those and before
+ * endheader (how the motion was run, say). */
 char *tow_mot_text_l0(const char *title, const tow_trajectory *traj, const char *name1,
-                      const char *name2, double l0_1_m, double l0_2_m);
+                      const char *name2, double l0_1_m, double l0_2_m,
+                      const char *extra_header);
 
 /* Write a trajectory as .mot with columns time, x, x_dot, then per present
  * muscle NAME_excitation, NAME_activation, NAME_activation_dot,

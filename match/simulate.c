@@ -195,23 +195,16 @@ char *tow_simulation_mot(const tow_simulation *s)
         snprintf(title, sizeof title, "%s_vs_%s", side[0]->name, side[1]->name);
     else
         snprintf(title, sizeof title, "%s", side[0] ? side[0]->name : side[1]->name);
-    /* Each muscle's l0 in the header, so `tow view` shows l/l0. */
-    char *text = tow_mot_text_l0(title, &s->result.trajectory, side[0] ? side[0]->name : NULL,
-                                 side[1] ? side[1]->name : NULL,
-                                 side[0] ? side[0]->optimal_fiber_length_m : NAN,
-                                 side[1] ? side[1]->optimal_fiber_length_m : NAN);
-    /* The conditions as header lines before endheader (readers skip
-     * key=value lines they do not know), so the file says how it was run. */
-    char *end = text ? strstr(text, "\nendheader\n") : NULL;
-    if (!end)
-        return text;
-    tow_strbuf b = {0};
-    tow_strbuf_add(&b, text, (size_t)(end - text) + 1);
-    tow_strbuf_printf(&b, "conditions=%s\npassive_force=%s\n", tow_simulation_conditions(&s->opt),
-                      s->opt.sim.passive_on ? "on" : "off");
-    tow_strbuf_puts(&b, end + 1);
-    free(text);
-    return tow_strbuf_finish(&b);
+    /* Each muscle's l0 in the header, so `tow view` shows l/l0; then the
+     * conditions (readers skip key=value lines they do not know), so the
+     * file says how it was run. */
+    char how[512];
+    snprintf(how, sizeof how, "conditions=%s\npassive_force=%s\n",
+             tow_simulation_conditions(&s->opt), s->opt.sim.passive_on ? "on" : "off");
+    return tow_mot_text_l0(title, &s->result.trajectory, side[0] ? side[0]->name : NULL,
+                           side[1] ? side[1]->name : NULL,
+                           side[0] ? side[0]->optimal_fiber_length_m : NAN,
+                           side[1] ? side[1]->optimal_fiber_length_m : NAN, how);
 }
 
 void tow_simulation_free(tow_simulation *s)

@@ -112,7 +112,7 @@ static int write_motion(tow_outdir *matches, tow_entry_report_result *out)
         snprintf(title, sizeof title, "%s_vs_%s", out->entry.model.name, m->opponent->id);
         char *text = tow_mot_text_l0(title, &m->result.trajectory, out->entry.model.name,
                                      m->opponent->id, out->entry.model.optimal_fiber_length_m,
-                                     m->opponent->muscle->optimal_fiber_length_m);
+                                     m->opponent->muscle->optimal_fiber_length_m, NULL);
         int bad = write_one(matches, m->mot_name, text, text ? strlen(text) : 0, &out->diag);
         free(text);
         if (bad)
