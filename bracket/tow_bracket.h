@@ -224,7 +224,9 @@ typedef struct {
                                        NULL: silent */
     const char *prog;               /* prefix of every log line, e.g. "tow tournament" */
     const char *command_line;       /* the command as typed, for the report's provenance
-                                       (without --jobs, which changes no result); NULL: none */
+                                       (without --jobs, which changes no result), published:
+                                       absolute paths cut to their file names
+                                       (cli_command_line); NULL: none */
     int draw_seed_given;            /* 1: draw_seed is the instructor's (--draw-seed) */
     uint64_t draw_seed;             /* the lots' draw seed when given; otherwise derived
                                        (tow_bracket_draw_seed) */

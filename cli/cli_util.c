@@ -147,7 +147,23 @@ static void append(char *buf, size_t size, size_t *len, const char *s)
     buf[*len] = '\0';
 }
 
-void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop)
+/* word with an absolute path (the word, or the value after its first '=')
+ * cut to its file name, into cut (of size): "/home/ann/subs/" is "subs",
+ * "--rules=/home/ann/r.txt" is "--rules=r.txt". */
+static const char *cut_path(const char *word, char *cut, size_t size)
+{
+    const char *eq = strchr(word, '=');
+    const char *path = word[0] == '/' ? word : eq && eq[1] == '/' ? eq + 1 : NULL;
+    if (!path)
+        return word;
+    size_t n;
+    const char *name = tow_path_file_name(path, &n);
+    snprintf(cut, size, "%.*s%.*s", (int)(path - word), word, (int)n, name);
+    return cut;
+}
+
+void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop,
+                      int cut_paths)
 {
     size_t len = 0, drop_len = drop ? strlen(drop) : 0;
     if (size == 0)
@@ -162,6 +178,9 @@ void cli_command_line(char *buf, size_t size, int argc, char **argv, const char 
         }
         if (drop && i > 0 && !strncmp(w, drop, drop_len) && w[drop_len] == '=')
             continue;
+        char cut[4096];
+        if (cut_paths)
+            w = cut_path(w, cut, sizeof cut);
         append(buf, size, &len, " ");
         if (!needs_quotes(w)) {
             append(buf, size, &len, w);

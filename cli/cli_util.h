@@ -47,8 +47,12 @@ void cli_bad_option_among(const char *cmd, int c, int argc, char **argv,
 /* The command as typed, for a report's provenance: "tow " and the words of
  * argv (argv[0] is the subcommand), each shell-quoted when it needs it,
  * leaving out the option `drop` and its value (--jobs N or --jobs=N; NULL
- * drops nothing). Truncated to size. */
-void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop);
+ * drops nothing). cut_paths, for what is published (results.json, the
+ * class page): each absolute path, a word or the value after a word's
+ * first '=', is cut to its file name before it is quoted, so the
+ * instructor's folders are never named. Truncated to size. */
+void cli_command_line(char *buf, size_t size, int argc, char **argv, const char *drop,
+                      int cut_paths);
 
 /* Print diag's messages on stderr and empty it. */
 void cli_diag(tow_diag_list *diag);

@@ -185,7 +185,7 @@ int cmd_report(int argc, char **argv)
 {
     report_args a;
     static char command[4096];  /* as typed: before getopt reorders argv */
-    cli_command_line(command, sizeof command, argc, argv, NULL);
+    cli_command_line(command, sizeof command, argc, argv, NULL, 0);
     int p = parse(argc, argv, &a);
     if (p)
         return p > 0 ? 0 : 2;

@@ -165,8 +165,9 @@ static int run(int argc, char **argv, int league)
 {
     args a;
     static char command[4096];  /* as typed, before getopt reorders argv; without --jobs,
-                                   so results.json is the same whatever it is */
-    cli_command_line(command, sizeof command, argc, argv, "--jobs");
+                                   so results.json is the same whatever it is; published,
+                                   so without the folders of absolute paths */
+    cli_command_line(command, sizeof command, argc, argv, "--jobs", 1);
     int p = parse(argc, argv, &a);
     if (p != 0)
         return p > 0 ? 0 : 2;

@@ -201,47 +201,9 @@ static int write_outputs(const tow_competition_options *opt, tow_outdir *out,
 /* ---- What a published file may say of the machine ----
  * results.json and index.html are for the class (tow serve publishes them
  * with no login): they name the rules file and the house muscle by file
- * name and SHA-256, and the command with every absolute path cut to its
- * file name, never the folders of the instructor's machine. */
-
-/* The last component of path. */
-static const char *file_name_of(const char *path)
-{
-    const char *slash = path ? strrchr(path, '/') : NULL;
-    return slash ? slash + 1 : path;
-}
-
-/* cmd (cli_command_line's words, single-quoted when needed) with each
- * absolute path (a word, a quoted word, or the value after '=') cut to its
- * last component: "tow tournament /home/ann/subs --rules=/home/ann/r.txt"
- * is "tow tournament subs --rules=r.txt". */
-static void public_command(const char *cmd, char *buf, size_t size)
-{
-    size_t n = 0;
-    int quoted = 0;
-    for (const char *p = cmd; *p && n + 1 < size;) {
-        char prev = p > cmd ? p[-1] : ' ';
-        if (*p == '/' && (prev == ' ' || prev == '=' || (quoted && prev == '\''))) {
-            const char *end = p;
-            while (*end && (quoted ? *end != '\'' : *end != ' '))
-                end++;
-            const char *stop = end, *last = p;
-            while (stop > p + 1 && stop[-1] == '/')
-                stop--;                 /* "/home/ann/subs/" is "subs" */
-            for (const char *q = p; q < stop; q++)
-                if (*q == '/')
-                    last = q + 1;
-            while (last < stop && n + 1 < size)
-                buf[n++] = *last++;
-            p = end;
-            continue;
-        }
-        if (*p == '\'')
-            quoted = !quoted;
-        buf[n++] = *p++;
-    }
-    buf[n] = '\0';
-}
+ * name and SHA-256, and the command as the front end gave it, with every
+ * absolute path already cut to its file name (cli_command_line), never the
+ * folders of the instructor's machine. */
 
 /* The report of a played competition, with its provenance (issue 14):
  * what the results come from. */
@@ -252,20 +214,17 @@ static int publish(const tow_competition_options *opt, tow_outdir *dir,
     int have_rules_sha = opt->rules->path &&
                          tow_sha256_file(opt->rules->path, 1L << 24, rules_sha) == 0;
     int have_house_sha = c->have_house && tow_sha256_file(c->house_path, 1L << 24, house_sha) == 0;
-    char command[4096] = "";
-    if (opt->command_line)
-        public_command(opt->command_line, command, sizeof command);
     tow_report rep = {.kind = opt->league ? "league" : "tournament", .entries = c->entries,
                       .entry_count = c->n, .disq = c->field.excluded,
                       .disq_count = c->field.excluded_count,
                       .seeding = tow_bracket_seeding_name(opt->seeding.kind),
-                      .rules = file_name_of(opt->rules->path),
+                      .rules = tow_path_file_name(opt->rules->path, NULL),
                       .rules_sha256 = have_rules_sha ? rules_sha : NULL,
-                      .house = c->have_house ? file_name_of(c->house_path) : NULL,
+                      .house = c->have_house ? tow_path_file_name(c->house_path, NULL) : NULL,
                       .house_sha256 = have_house_sha ? house_sha : NULL,
                       .bracket = opt->league ? NULL : &c->bracket,
                       .league = opt->league ? &c->league : NULL, .motion = c->motion,
-                      .command_line = opt->command_line ? command : NULL,
+                      .command_line = opt->command_line,
                       .date_utc = tow_report_date_utc(date, sizeof date),
                       .field = &c->field, .studies = studies, .entry_link_dir = "entries",
                       .have_draw = c->have_draw, .draw_seed_given = c->draw_seed_given,

@@ -21,12 +21,6 @@
 
 #define VIEW_MAX_ROWS 4000      /* samples per file in the page before thinning */
 
-static const char *base_name(const char *path)
-{
-    const char *s = strrchr(path, '/');
-    return s ? s + 1 : path;
-}
-
 /* The rows the page keeps: every stride-th and the last. */
 static int kept(int r, int count, int stride)
 {
@@ -84,7 +78,7 @@ static char *info_text(const tow_motion *m, const char *path)
     const tow_trajectory *tr = &m->trajectory;
     const tow_sample *a = &tr->rows[0], *z = &tr->rows[tr->count - 1];
     tow_strbuf b = {0};
-    tow_strbuf_printf(&b, "%s", base_name(path));
+    tow_strbuf_printf(&b, "%s", tow_path_file_name(path, NULL));
     if (m->title[0])
         tow_strbuf_printf(&b, " (%s)", m->title);
     if (m->present[0] && m->present[1])
@@ -112,8 +106,8 @@ static json_t *view_data(const tow_motion *m, const char *const *paths, int n)
         const tow_trajectory *tr = &m[i].trajectory;
         char mm[32], *info = info_text(&m[i], paths[i]);
         json_t *o = tow_json_append(&j, ms, tow_json_object(&j));
-        tow_json_set(&j, o, "label", tow_json_str(base_name(paths[i])));
-        tow_json_set(&j, o, "info", tow_json_str(info ? info : base_name(paths[i])));
+        tow_json_set(&j, o, "label", tow_json_str(tow_path_file_name(paths[i], NULL)));
+        tow_json_set(&j, o, "info", tow_json_str(info ? info : tow_path_file_name(paths[i], NULL)));
         free(info);
         tow_json_set(&j, o, "left", json_integer(2 * i));
         tow_json_set(&j, o, "right", json_integer(2 * i + 1));

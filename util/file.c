@@ -122,3 +122,18 @@ int tow_sha256_file(const char *path, long max_bytes, char hex[TOW_SHA256_HEX_SI
     free(text);
     return 0;
 }
+
+const char *tow_path_file_name(const char *path, size_t *len)
+{
+    if (!path)
+        return NULL;
+    const char *end = path + strlen(path);
+    while (end > path + 1 && end[-1] == '/')
+        end--;
+    const char *start = end;
+    while (start > path && start[-1] != '/')
+        start--;
+    if (len)
+        *len = (size_t)(end - start);
+    return start;
+}

@@ -161,6 +161,12 @@ int tow_read_file(const char *path, long max_bytes, char **text, long *length, c
 #define TOW_SHA256_HEX_SIZE 65
 void tow_sha256_hex(const void *data, size_t len, char hex[TOW_SHA256_HEX_SIZE]);
 
+/* The last component of path: "subs" of "/home/ann/subs/" (trailing
+ * slashes are not part of it), the whole of a path without '/'. A pointer
+ * into path, its length in *len (may be NULL; then, for a path that does
+ * not end in '/', the component is the NUL-terminated rest). NULL for NULL. */
+const char *tow_path_file_name(const char *path, size_t *len);
+
 /* SHA-256 of a whole file (read with tow_read_file's rules). 0 or -1. */
 int tow_sha256_file(const char *path, long max_bytes, char hex[TOW_SHA256_HEX_SIZE]);
 

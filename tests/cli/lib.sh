@@ -33,4 +33,6 @@ check()  { local n=$1; shift; if "$@" >/dev/null 2>&1; then ok "$n"; else not_ok
 check_exit() { local n=$1 want=$2; shift 2; "$@" >/dev/null 2>&1; local got=$?
   if [ "$got" -eq "$want" ]; then ok "$n"; else not_ok "$n (exit $got, wanted $want)"; fi; }
 # check_grep NAME PATTERN FILE: passes when FILE matches the extended regex
+# eq NAME GOT WANTED: ok when the two strings are equal.
+eq() { if [ "$2" = "$3" ]; then ok "$1"; else not_ok "$1 (got '$2', wanted '$3')"; fi; }
 check_grep() { if grep -Eq -- "$2" "$3"; then ok "$1"; else not_ok "$1 (no /$2/ in $3)"; fi; }

@@ -51,7 +51,6 @@ req() {
 tok() { awk -v n="$1" '$1 == n { print $2 }' "$ROSTER"; }
 sha() { sha256sum "$1" | cut -d' ' -f1; }
 # eq NAME GOT WANT
-eq() { if [ "$2" = "$3" ]; then ok "$1"; else not_ok "$1 (got '$2', wanted '$3')"; fi; }
 # version NAME K: a legal entry (sprinter's muscle) distinct for NAME and K
 version() { { cat "$E/sprinter.msl"; echo "/* version $2 of $1 */"; } > "$TMP/v/$1-$2.msl"; echo "$TMP/v/$1-$2.msl"; }
 mkdir -p "$TMP/v"

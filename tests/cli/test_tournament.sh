@@ -4,7 +4,7 @@
 # harmless, --jobs does not change results.json, the page loads in headless
 # Chromium and shows the bracket.
 . "$(dirname "$0")/lib.sh"
-plan 64
+plan 65
 
 E=$ROOT/entries
 D=$TMP/entries
@@ -125,6 +125,15 @@ assert d["command"] == "tow tournament " + os.path.basename(D) + " --out out", d
 assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", d["date"]), d["date"]
 ' && ok "results.json provenance: entry, rules and house SHA-256 as sha256sum says, tool, command, date" \
   || not_ok "results.json provenance: entry, rules and house SHA-256 as sha256sum says, tool, command, date"
+# A path through a folder whose name needs quotes (an apostrophe, a space)
+# is cut to its last name, itself quoted as one word, so the command can be
+# typed back and names none of the folders.
+Q="$TMP/ann's subs/week 1"
+mkdir -p "$Q" && cp "$D"/*.msl "$Q"/
+(cd "$TMP/j1" && "$TOW" tournament "$Q/" --rules="$ROOT/constraints/rules.txt" --out q --no-motion > /dev/null 2>&1)
+eq "results.json command: a quoted absolute path and an --opt=PATH cut to their names" \
+  "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["command"])' "$TMP/j1/q/results.json")" \
+  "tow tournament 'week 1' --rules=rules.txt --out q --no-motion"
 want=$(sha256sum "$D/sprinter.msl" | cut -c1-64)
 [ "$(sha256sum "$TMP/j1/out/entries/sprinter.msl" | cut -c1-64)" = "$want" ] \
   && grep -q "$want" "$TMP/j1/out/index.html" \
@@ -174,7 +183,7 @@ check_exit "unknown option" 2 "$TOW" tournament "$D" --bogus
 check_exit "bad seeding" 2 "$TOW" tournament "$D" --seeding best
 check_exit "missing folder exits 2, as every unreadable input (issue 23)" 2 "$TOW" tournament "$TMP/nonexistent" --out "$TMP/o3"
 "$TOW" tournament "$D" --out "$TMP/o4" --seeding random:7 --no-motion > /dev/null 2>&1 \
-  && [ -z "$(ls "$TMP/o4/matches")" ] && ok "--seeding random, --no-motion writes no .mot" \
+  && [ -z "$(ls "$TMP/o4/matches" 2>/dev/null)" ] && ok "--seeding random, --no-motion writes no .mot" \
   || not_ok "--seeding random, --no-motion writes no .mot"
 mkdir -p "$TMP/empty"
 check_exit "empty folder: exit 1" 1 "$TOW" tournament "$TMP/empty" --out "$TMP/o6"
