@@ -425,10 +425,16 @@ static void answer_json(tow_json *bp, json_t *o, const tow_design_report *r)
         SET(v, "opponents", pulls_json(&b, &r->job->validate, &oc->validation,
                                        &oc->validation_unrounded, NULL, 0));
     }
+    /* As the other fields: `variables` as the file has them (the
+     * architecture, rounded; its excitation is `excitation`), and every
+     * variable of the search's answer before rounding. */
     json_t *vars = SET(o, "variables", tow_json_object(&b));
     char name[32];
+    for (int i = 0; i < TOW_DV_ARCH_COUNT; i++)
+        SET(vars, tow_design_var_name(sp, i, name, sizeof name), json_real(w->point.v[i]));
+    json_t *uvars = SET(o, "unrounded_variables", tow_json_object(&b));
     for (int i = 0; i < sp->var_count; i++)
-        SET(vars, tow_design_var_name(sp, i, name, sizeof name), json_real(p->v[i]));
+        SET(uvars, tow_design_var_name(sp, i, name, sizeof name), json_real(p->v[i]));
     json_t *exc = SET(o, "excitation", tow_json_array(&b));
     for (int i = 0; i < w->point.point_count; i++)
         ADD(exc, json_pack("[f,f]", w->point.point_t_s[i], w->point.point_u[i]));

@@ -3,7 +3,7 @@
 # what the file says, a start that breaks the rules is repaired, and wrong
 # calls fail with a message. Small budgets against the house muscle only.
 . "$(dirname "$0")/lib.sh"
-plan 45
+plan 46
 cd "$ROOT" || exit 1
 H=constraints/house.msl
 
@@ -32,7 +32,23 @@ check "json parses" python3 -c "import json,sys; json.load(open(sys.argv[1]))" "
 check "json is legal and evals within budget" python3 -c "
 import json,sys; d=json.load(open(sys.argv[1]))
 assert d['legal'] and d['evals'] <= 40 and len(d['opponents']) == 1
-assert len(d['sensitivity']) == len(d['variables']) == 16" "$TMP/j.json"
+assert len(d['sensitivity']) == len(d['unrounded_variables']) == 16" "$TMP/j.json"
+# The JSON's variables are the written file's, value for value (the file is
+# what plays), beside the search's own before rounding.
+check "json variables are the written file's" python3 -c "
+import json, re, sys
+d = json.load(open(sys.argv[1])); msl = open(sys.argv[2]).read()
+def val(k): return float(re.search(r'^' + k + r'[ \t]+(\S+)', msl, re.M).group(1))
+v = d['variables']
+assert len(v) == 7, v
+for key, word in [('F0_N', 'max_force'), ('l0_m', 'optimal_fiber_length'),
+                  ('lsT_m', 'tendon_slack_length'), ('alpha0_deg', 'pennation_angle'),
+                  ('tau_act_s', 'activation_timeconstant'),
+                  ('tau_deact_s', 'deactivation_timeconstant')]:
+    assert v[key] == val(word), (key, v[key], val(word))
+assert abs(v['vmax_per_s'] * val('timescale') - 1) < 1e-12, (v['vmax_per_s'], val('timescale'))
+assert any(d['unrounded_variables'][k] != v[k] for k in v), 'nothing was rounded'
+" "$TMP/j.json" "$TMP/j.msl"
 # The pull the report claims is what tow simulate finds for the written file.
 claimed=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['opponents'][0]['pull_m'])" "$TMP/j.json")
 "$TOW" simulate "$TMP/j.msl" "$H" --passive off --out - --json > "$TMP/sim.json" 2>/dev/null
