@@ -55,11 +55,7 @@ static enum MHD_Result answer(struct MHD_Connection *c, unsigned status, const c
 
 static enum MHD_Result answer_error(struct MHD_Connection *c, unsigned status, const char *msg)
 {
-    tow_json b = {0};
-    json_t *o = tow_json_object(&b);
-    tow_json_set(&b, o, "error", tow_json_str(msg));
-    tow_json_set(&b, o, "status", json_integer((int)status));
-    char *text = tow_json_dump(&b, o, JSON_COMPACT);
+    char *text = tow_error_json(status, msg);
     enum MHD_Result rc = text ? answer(c, status, "json", text, strlen(text), NULL)
                               : MHD_NO;
     free(text);

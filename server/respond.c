@@ -113,17 +113,21 @@ enum MHD_Result tow_respond_error(struct MHD_Connection *c, tow_request *r, unsi
     return tow_respond_error_with(c, r, status, message, status == 401 ? auth : NULL);
 }
 
+char *tow_error_json(unsigned status, const char *message)
+{
+    tow_json b = {0};
+    json_t *o = tow_json_object(&b);
+    tow_json_set(&b, o, "error", tow_json_str(message));
+    tow_json_set(&b, o, "status", json_integer((int)status));
+    return tow_json_dump(&b, o, JSON_COMPACT);
+}
+
 enum MHD_Result tow_respond_error_with(struct MHD_Connection *c, tow_request *r,
                                        unsigned status, const char *message,
                                        const char *const *extra)
 {
     if (r->api) {
-        tow_json b = {0};
-        json_t *o = tow_json_object(&b);
-        tow_json_set(&b, o, "error", tow_json_str(message));  /* cleaned: jansson takes only
-                                                                  valid UTF-8 */
-        tow_json_set(&b, o, "status", json_integer((int)status));
-        char *text = tow_json_dump(&b, o, JSON_COMPACT);
+        char *text = tow_error_json(status, message);
         enum MHD_Result rc = text ? tow_respond_with(c, r, status, "json", text, strlen(text),
                                                      extra)
                                   : MHD_NO;

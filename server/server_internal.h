@@ -364,8 +364,13 @@ typedef struct {
 enum MHD_Result tow_respond(struct MHD_Connection *c, tow_request *r, unsigned status,
                             const char *kind, const char *body, size_t len);
 
-/* An error as JSON {"error": message, "status": N} or as an HTML page,
- * per r->api. message is plain text (escaped for HTML). */
+/* The JSON body of an error, {"error": message, "status": N} (message
+ * cleaned: jansson takes only valid UTF-8), for the portal and tow edit's
+ * server alike; NULL when out of memory (free it). */
+char *tow_error_json(unsigned status, const char *message);
+
+/* An error as JSON (tow_error_json) or as an HTML page, per r->api.
+ * message is plain text (escaped for HTML). */
 enum MHD_Result tow_respond_error(struct MHD_Connection *c, tow_request *r, unsigned status,
                                   const char *message);
 
