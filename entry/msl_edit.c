@@ -52,16 +52,17 @@ const char *tow_edit_format_keyword(tow_exc_format f)
 
 int tow_edit_format_parse(const char *word, tow_exc_format *out)
 {
-    static const struct { const char *w; tow_exc_format f; } words[] = {
-        {"step_function", TOW_EXC_FORMAT_STEP}, {"step", TOW_EXC_FORMAT_STEP},
-        {"linear", TOW_EXC_FORMAT_LINEAR}, {"natural_cubic", TOW_EXC_FORMAT_SPLINE_FIT},
-        {"spline_fit", TOW_EXC_FORMAT_SPLINE_FIT}, {"spline", TOW_EXC_FORMAT_SPLINE_FIT}};
-    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
-        if (!strcmp(word, words[i].w)) {
-            *out = words[i].f;
-            return 0;
-        }
-    return -1;
+    /* A file's words (the reader's), and two short ones; a GCV spline is
+     * no format an edit can give (the model takes none). */
+    tow_exc_format f;
+    if (!strcmp(word, "step"))
+        f = TOW_EXC_FORMAT_STEP;
+    else if (!strcmp(word, "spline"))
+        f = TOW_EXC_FORMAT_SPLINE_FIT;
+    else if (tow_msl_format_parse(word, &f) != 0 || f == TOW_EXC_FORMAT_GCV)
+        return -1;
+    *out = f;
+    return 0;
 }
 
 void tow_entry_edits_free(tow_entry_edits *ed)
@@ -299,7 +300,9 @@ static int edit_excitation(const char *name, const tow_msl_muscle *m, const tow_
     if (!ed->has_excitation || same_excitation(m, ed))
         return 0;
     const tow_msl_curve *c = &m->excitation;
-    const char *fmt = tow_edit_format_keyword(ed->format);
+    /* The file gets the word every written file has (tow_msl_format_keyword). */
+    const char *fmt = tow_msl_format_keyword(ed->format == TOW_EXC_FORMAT_UNSET
+                                             ? TOW_EXC_FORMAT_STEP : ed->format);
     int end_line = m->end.line;
     int fl = m->excitation_format_where.line;
     int format_here = m->excitation_format != TOW_EXC_FORMAT_UNSET && fl >= 1 && fl <= count &&

@@ -105,17 +105,6 @@ static void function_block(const tow_msl_curve *c, const char **begin, const cha
     }
 }
 
-static const char *format_keyword(tow_exc_format f)
-{
-    switch (f) {
-    case TOW_EXC_FORMAT_SPLINE_FIT: return "spline_fit";
-    case TOW_EXC_FORMAT_STEP: return "step_function";
-    case TOW_EXC_FORMAT_LINEAR: return "linear";
-    case TOW_EXC_FORMAT_GCV: return "gcv_spline";
-    default: return NULL;
-    }
-}
-
 /* The named functions the muscle uses, each once, after the muscle (SIMM
  * resolves names over the whole file). */
 static int add_functions(tow_strbuf *b, const tow_msl_muscle *m)
@@ -181,7 +170,7 @@ char *tow_entry_muscle_text(const tow_msl_file *f, int k, const char *comment)
             tow_strbuf_printf(&b, "%s\n", curves[i].end);
         }
     }
-    const char *format = format_keyword(m->excitation_format);
+    const char *format = tow_msl_format_keyword(m->excitation_format);
     if (format)
         tow_strbuf_printf(&b, "excitation_format %s\n", format);
     const tow_msl_curve *e = &m->excitation;

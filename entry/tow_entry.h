@@ -129,9 +129,11 @@ typedef struct {
 
 /* The .msl keyword of v ("max_force"). */
 const char *tow_edit_var_keyword(tow_edit_var v);
-/* The excitation_format word of f ("step_function", "linear", "natural_cubic"). */
+/* The editor's word for f ("step_function", "linear", "natural_cubic"), as
+ * its page and the try JSON name a format; a file gets tow_msl_format_keyword's. */
 const char *tow_edit_format_keyword(tow_exc_format f);
-/* Parse a format word (also "step", "spline", "spline_fit"). 0 or -1. */
+/* Parse a format word: a file's (tow_msl_format_parse, but gcv_spline) or
+ * "step", "spline". 0 or -1. */
 int tow_edit_format_parse(const char *word, tow_exc_format *out);
 
 /* The edits from JSON: {"max_force": 400, ..., "excitation": {"format":

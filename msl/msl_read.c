@@ -637,26 +637,45 @@ static int read_excitation_reference(parser *p, tow_msl_muscle *m, int kw)
     return 0;
 }
 
-static int read_excitation_format(parser *p, tow_msl_muscle *m, int kw)
+/* The excitation_format words, the first of each format the one written. */
+static const struct { const char *name; tow_exc_format format; } format_words[] = {
+    { "spline_fit", TOW_EXC_FORMAT_SPLINE_FIT },
+    { "natural_cubic", TOW_EXC_FORMAT_SPLINE_FIT },
+    { "step_function", TOW_EXC_FORMAT_STEP },
+    { "linear", TOW_EXC_FORMAT_LINEAR },
+    { "gcv_spline", TOW_EXC_FORMAT_GCV },
+};
+
+int tow_msl_format_parse(const char *word, tow_exc_format *out)
 {
-    static const struct { const char *name; tow_exc_format format; } formats[] = {
-        { "spline_fit", TOW_EXC_FORMAT_SPLINE_FIT },
-        { "natural_cubic", TOW_EXC_FORMAT_SPLINE_FIT },
-        { "step_function", TOW_EXC_FORMAT_STEP },
-        { "linear", TOW_EXC_FORMAT_LINEAR },
-        { "gcv_spline", TOW_EXC_FORMAT_GCV },
-    };
-    const char *s = p->pos < p->ntok && same_line(p, p->pos, kw) ? p->toks[p->pos].s : "";
-    for (size_t i = 0; i < sizeof formats / sizeof formats[0]; i++) {
-        if (strcmp(s, formats[i].name) == 0) {
-            p->pos++;
-            m->excitation_format = formats[i].format;
-            m->excitation_format_where = loc_of(p, kw);
+    for (size_t i = 0; i < sizeof format_words / sizeof format_words[0]; i++)
+        if (strcmp(word, format_words[i].name) == 0) {
+            *out = format_words[i].format;
             return 0;
         }
+    return -1;
+}
+
+const char *tow_msl_format_keyword(tow_exc_format f)
+{
+    for (size_t i = 0; i < sizeof format_words / sizeof format_words[0]; i++)
+        if (format_words[i].format == f)
+            return format_words[i].name;
+    return NULL;
+}
+
+static int read_excitation_format(parser *p, tow_msl_muscle *m, int kw)
+{
+    const char *s = p->pos < p->ntok && same_line(p, p->pos, kw) ? p->toks[p->pos].s : "";
+    tow_exc_format f;
+    if (tow_msl_format_parse(s, &f) == 0) {
+        p->pos++;
+        m->excitation_format = f;
+        m->excitation_format_where = loc_of(p, kw);
+        return 0;
     }
-    error_at(p, loc_of(p, kw), "expected spline_fit, natural_cubic, step_function, linear "
-             "or gcv_spline after excitation_format, found '%s'", *s ? s : "end of line");
+    error_at(p, loc_of(p, kw), "expected " TOW_MSL_FORMAT_WORDS " after excitation_format, "
+             "found '%s'", *s ? s : "end of line");
     skip_rest_of_line(p, kw);
     return -1;
 }

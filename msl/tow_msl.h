@@ -136,6 +136,19 @@ int tow_msl_parse(const char *name, const char *text, long length,
 
 void tow_msl_free(tow_msl_file *f);
 
+/* The excitation_format words of a file (SPEC 1.3; spline_fit and
+ * natural_cubic say the same): the format word names, 0, or -1 for a word
+ * that is none of them. */
+int tow_msl_format_parse(const char *word, tow_exc_format *out);
+
+/* The word written for f: spline_fit, step_function, linear or gcv_spline
+ * (NULL for TOW_EXC_FORMAT_UNSET). */
+const char *tow_msl_format_keyword(tow_exc_format f);
+
+/* The words tow_msl_format_parse takes, for a message:
+ * "spline_fit, natural_cubic, step_function, linear or gcv_spline". */
+#define TOW_MSL_FORMAT_WORDS "spline_fit, natural_cubic, step_function, linear or gcv_spline"
+
 /* Limits the reader enforces, each with a clear error when exceeded. */
 #define TOW_MSL_MAX_FILE_BYTES    (8L * 1024 * 1024)  /* one file */
 #define TOW_MSL_MAX_LINE_CHARS    4096
