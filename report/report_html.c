@@ -614,7 +614,15 @@ static json_t *page_data(const tow_report *rep, char **paths, double heat_scale_
     tow_json j = {0};
     json_t *root = tow_json_object(&j);
     tow_json_set(&j, root, "kind", json_string(rep->kind));
-    tow_json_set(&j, root, "rounds", json_integer(rounds_of(rep)));
+    const int rounds = rounds_of(rep);
+    tow_json_set(&j, root, "rounds", json_integer(rounds));
+    /* Each round's name as every other output names it (the slides too). */
+    json_t *names = tow_json_set(&j, root, "round_names", tow_json_array(&j));
+    for (int r = 1; r <= rounds; r++) {
+        char name[32];
+        tow_json_append(&j, names, json_string(tow_report_round_name(r, rounds, name,
+                                                                     sizeof name)));
+    }
     json_t *ents = tow_json_set(&j, root, "entries", tow_json_array(&j));
     json_t *ms = tow_json_set(&j, root, "matches", tow_json_array(&j));
     int reports = rep->field && rep->entry_count <= TOW_REPORT_MAX_ENTRY_REPORTS;

@@ -55,10 +55,8 @@ var TowPresent = (function () {
       slides.push({ kind: 'podium' });
     }
 
-    function roundName(r) {
-      var R = D.rounds;
-      return r === R ? 'Final' : r === R - 1 ? 'Semifinals' : r === R - 2 ? 'Quarterfinals' : 'Round ' + r;
-    }
+    /* The round's name as the page and the text name it (tow_report_round_name). */
+    function roundName(r) { return D.round_names[r - 1]; }
 
     function open() {
       if (!root) {

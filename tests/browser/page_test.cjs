@@ -322,9 +322,10 @@ async function checkPresent(browser) {
              now: !!zoom.querySelector('.pr-now'),
              kind: p.getAttribute('data-kind'), slide: p.getAttribute('data-slide'), match: p.getAttribute('data-match'),
              round: p.getAttribute('data-round'), champion: p.getAttribute('data-champion'), text: p.textContent,
+             title: p.querySelector('.pr-title').textContent,
              fits: fits && p.scrollHeight <= p.clientHeight + 1, minSize: Math.min.apply(null, sizes) };
   });
-  const seq = [], rounds = [], problems = [], fills = [];
+  const seq = [], rounds = [], titles = [], problems = [], fills = [];
   let treeMin = 1e9, fillChecks = 0;
   /* After match k (k matches shown: those before this slide, and this
    * slide's own once its result shows) exactly k slots hold a winner: the
@@ -371,7 +372,7 @@ async function checkPresent(browser) {
         const again = await state();
         if (!back || back.slide === s.slide || !again || again.match !== s.match) problems.push('b then space then r did not return to match ' + s.match);
       }
-    } else if (s.kind === 'round') rounds.push(+s.round);
+    } else if (s.kind === 'round') { rounds.push(+s.round); titles.push(s.title); }
     if (screens && (steps === 0 || steps === 2)) {
       if (steps === 2) await new Promise(r => setTimeout(r, 4500));   /* the animation ends, the result shows */
       await page.screenshot({ path: path.join(screens, shotName + '-present-' + (steps === 0 ? 'round' : 'match') + '.png') });
@@ -400,6 +401,12 @@ async function checkPresent(browser) {
         order && seq.length === want.length && seq.every((v, i) => v === want[i]), seq.slice(0, 10).join(','));
   const wantRounds = Array.from(new Set(results.matches.map(m => m.round)));
   check('class mode opens each round with its title (' + rounds.length + ' rounds)', rounds.join(',') === wantRounds.join(','), rounds.join(','));
+  /* The names of the text and the page: the last three rounds by what is
+   * left of the field, the others by number. */
+  const R = Math.max.apply(null, wantRounds);
+  const named = r => r === R ? 'Final' : r === R - 1 ? 'Semifinals' : r === R - 2 ? 'Quarterfinals' : 'Round ' + r;
+  check('class mode names each round as the bracket does (' + titles.join(', ') + ')',
+        titles.length === rounds.length && rounds.every((r, i) => titles[i] === named(r)), titles.join(','));
   check('class mode: back, replay and every slide fit 1024x768', problems.length === 0, problems.slice(0, 3).join('; '));
   check('class mode: names and results in large type (smallest ' + minSize + ' px)', minSize >= 32);
   check('class mode: the bracket fills in, after match k exactly k slots hold their winners (' + fillChecks + ' slides)',

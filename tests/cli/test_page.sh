@@ -8,7 +8,7 @@
 # the league pages by rank at 10 and 100 entries. TOW_SCREENS=DIR keeps
 # screenshots there. Skips with "ok # skip" without chromium or node.
 . "$(dirname "$0")/lib.sh"
-plan 177
+plan 179
 
 # tow tournament --present (no browser needed): after the run the last line
 # of stdout is the page's class-mode address, OUT/index.html#present, and
