@@ -66,31 +66,17 @@ static int load_entry(const tow_entry_report_options *opt, tow_entry_report_resu
     return 0;
 }
 
-/* The house muscle and the legal sample entries (not the entry itself). */
+/* The house muscle and the legal sample entries (not the entry itself,
+ * if it is one of them), TOW_REPORT_OPPONENTS_MAX at most. */
 static int load_opponents(const tow_entry_report_options *opt, tow_entry_report_result *out)
 {
-    char house_path[PATH_MAX], dir[PATH_MAX];
-    if (tow_house_load(opt->house_path, house_path, sizeof house_path, &out->house_model,
-                       &out->house, &out->diag) != 0)
-        return -1;
-    tow_entry_options eo = {.rules = opt->rules};
+    char dir[PATH_MAX];
     int have = opt->against_dir ? (snprintf(dir, sizeof dir, "%s", opt->against_dir), 1)
                                 : find_samples(opt->rules->path, dir, sizeof dir) == 0;
-    if (have && tow_field_load(dir, &eo, NULL, NULL, &out->samples, &out->diag) != 0)
-        return -1;
-    out->opponents = calloc(TOW_REPORT_OPPONENTS_MAX + 1, sizeof *out->opponents);
-    if (!out->opponents) {
-        tow_diag_add(&out->diag, TOW_DIAG_ERROR, NULL, 0, "out of memory");
-        return -1;
-    }
-    for (int k = 0; k < out->samples.entrant_count &&
-                    out->opponent_count < TOW_REPORT_OPPONENTS_MAX; k++) {
-        const tow_field_entrant *en = &out->samples.entrants[k];
-        if (!strcmp(en->entry.sha256, out->entry.sha256))
-            continue;   /* the entry itself, if it is one of them */
-        tow_bracket_entry_init(&out->opponents[out->opponent_count++], en->id, &en->entry);
-    }
-    return 0;
+    tow_opponents_options oo = {.house_path = opt->house_path, .against = have ? dir : NULL,
+                                .rules = opt->rules, .skip_sha256 = out->entry.sha256,
+                                .max_count = TOW_REPORT_OPPONENTS_MAX};
+    return tow_opponents_load(&oo, &out->opponents, &out->diag);
 }
 
 static int write_one(tow_outdir *d, const char *name, const char *data, size_t len,
@@ -203,12 +189,12 @@ static int write_figures(tow_outdir *dir, const tow_entry_report_options *opt,
         return -1;
     char house_mot[PATH_MAX + 300];
     const tow_study *st = &out->study;
-    int have = st->match_count > 0 && st->matches[0].opponent == &out->house;
+    int have = st->match_count > 0 && st->matches[0].opponent == &out->opponents.house;
     if (have)
         snprintf(house_mot, sizeof house_mot, "%s/matches/%s", opt->out_dir,
                  st->matches[0].mot_name);
     int rc = report_lab_figures(figs, have ? house_mot : NULL, out->entry.model.name,
-                                out->house.id, &out->entry.model, st, &out->lab_iso, &out->lab_isok, svg);
+                                out->opponents.house.id, &out->entry.model, st, &out->lab_iso, &out->lab_isok, svg);
     tow_outdir_close(figs);
     return rc;
 }
@@ -287,8 +273,9 @@ int tow_entry_report_run(const tow_entry_report_options *opt, tow_entry_report_r
         return out->status;
     }
     out->status = 1;
-    tow_study_options so = {.house = &out->house, .field = out->opponents,
-                            .field_count = out->opponent_count, .rules = opt->rules, .body = 1,
+    tow_study_options so = {.house = &out->opponents.house, .field = out->opponents.list + 1,
+                            .field_count = out->opponents.count - 1, .rules = opt->rules,
+                            .body = 1,
                             .threads = opt->threads > 0 ? opt->threads : 1,
                             .with_trajectory = 1};
     int rc = tow_study_entry(&out->me, &so, &out->study, &out->diag);
@@ -308,9 +295,7 @@ void tow_entry_report_result_free(tow_entry_report_result *r)
     tow_ratio_study_free(&r->lab_iso);
     tow_ratio_study_free(&r->lab_isok);
     tow_report_notes_free(&r->notes);
-    free(r->opponents);
-    tow_field_free(&r->samples);
-    tow_muscle_free(&r->house_model);
+    tow_opponents_free(&r->opponents);
     tow_entry_free(&r->entry);
     tow_diag_free(&r->diag);
     memset(r, 0, sizeof *r);

@@ -219,11 +219,8 @@ typedef struct {
     tow_ratio_study lab_iso, lab_isok; /* the VII-C experiments of the draft (owned) */
     char entry_name[256];            /* the entry file's name (DIR/NAME is its copy) */
     tow_diag_list diag;              /* errors and warnings, in order */
-    tow_muscle house_model;          /* the house muscle's model (owned) */
-    tow_bracket_entry house;         /* it as the reference entry */
-    tow_field samples;               /* the opponents' folder (owned) */
-    tow_bracket_entry *opponents;    /* the opponents played (owned) */
-    int opponent_count;              /* their number */
+    tow_opponents opponents;         /* the house muscle, then the sample entries played
+                                        (owned) */
 } tow_entry_report_result;
 
 /* Load the entry (with the rules; an illegal one is built without them so

@@ -29,7 +29,7 @@
 typedef struct {
     const tow_edit_options *opt;        /* as given */
     tow_rules rules;                    /* the rules every try is judged by */
-    tow_try_opponents opponents;        /* the house muscle, then --against */
+    tow_opponents opponents;        /* the house muscle, then --against */
     char dir[4096];                     /* the entry's folder (save as writes there) */
     char base[256];                     /* the entry's file name */
     unsigned port;                      /* the port listened on */
@@ -362,13 +362,14 @@ int tow_edit_run(const tow_edit_options *o)
     }
     if (ok && tow_rules_load(o->rules_path, &s.rules, &diag) != 0)
         ok = 0;
-    if (ok && tow_try_opponents_load(o->house_path, o->against, o->entry_path, &s.rules,
-                                     &s.opponents, &diag) != 0)
+    tow_opponents_options oo = {.house_path = o->house_path, .against = o->against,
+                                .rules = &s.rules, .skip_path = o->entry_path};
+    if (ok && tow_opponents_load(&oo, &s.opponents, &diag) != 0)
         ok = 0;
     tow_diag_print(&diag, o->log);
     tow_diag_free(&diag);
     if (!ok) {
-        tow_try_opponents_free(&s.opponents);
+        tow_opponents_free(&s.opponents);
         tow_rules_free(&s.rules);
         return 1;
     }
@@ -398,7 +399,7 @@ int tow_edit_run(const tow_edit_options *o)
         if (d)
             MHD_stop_daemon(d);
         pthread_sigmask(SIG_SETMASK, &old, NULL);
-        tow_try_opponents_free(&s.opponents);
+        tow_opponents_free(&s.opponents);
         tow_rules_free(&s.rules);
         return 1;
     }
@@ -416,7 +417,7 @@ int tow_edit_run(const tow_edit_options *o)
         sig = sigwaitinfo(&stop, NULL);
     MHD_stop_daemon(d);
     pthread_sigmask(SIG_SETMASK, &old, NULL);
-    tow_try_opponents_free(&s.opponents);
+    tow_opponents_free(&s.opponents);
     tow_rules_free(&s.rules);
     pthread_mutex_destroy(&s.save_lock);
     if (o->log)

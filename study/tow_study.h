@@ -205,10 +205,27 @@ int tow_try_text(const char *name, const char *text, long length, const tow_try_
                  tow_try *out, tow_diag_list *diag);
 void tow_try_free(tow_try *t);
 
-/* The opponents of the editor: the house muscle, then the entrants of the
- * folder against, or the one entry file against (NULL: the house muscle
- * alone); a field file that is skip_path itself (the file being edited) is
- * left out. Must not move once loaded (list points into it). */
+/* ---- Whom an entry meets outside a competition (opponents.c) ---- */
+
+/* What tow_opponents_load loads. */
+typedef struct {
+    const char *house_path;         /* the house muscle's file (NULL: the default,
+                                       tow_house_load) */
+    const char *against;            /* a folder (its legal entrants, as a tournament scans
+                                       it; the others left out) or one entry file, which
+                                       must be legal; NULL: the house muscle alone */
+    const tow_rules *rules;         /* judge them by these */
+    const char *skip_path;          /* a folder's file that is this file (the one being
+                                       edited) is left out; NULL: none */
+    const char *skip_sha256;        /* so is one with these bytes (the entry studied, when
+                                       it is one of the folder's); NULL: none */
+    int max_count;                  /* the folder's entrants kept at most, in name order
+                                       (0: all) */
+} tow_opponents_options;
+
+/* The opponents of `tow report` and of the editor: the house muscle, then
+ * the folder's entrants or the one file. Must not move once loaded (list
+ * points into it). */
 typedef struct {
     int have_house;                 /* 1 once house below is loaded */
     char house_path[4096];          /* the house muscle's file */
@@ -219,12 +236,13 @@ typedef struct {
     int have_single;                /* 1: single below is loaded */
     tow_entry single;               /* against as one file (owned) */
     int count;                      /* opponents in list */
-    tow_bracket_entry *list;        /* the house muscle first (owned) */
-} tow_try_opponents;
+    tow_bracket_entry *list;        /* the house muscle first, then the others (owned) */
+} tow_opponents;
 
-/* 0, or -1 with the reasons in diag (house muscle, folder or file unusable). */
-int tow_try_opponents_load(const char *house_path, const char *against, const char *skip_path,
-                           const tow_rules *rules, tow_try_opponents *out, tow_diag_list *diag);
-void tow_try_opponents_free(tow_try_opponents *o);
+/* 0, or -1 with the reasons in diag (house muscle, folder or file unusable).
+ * Always safe to free. */
+int tow_opponents_load(const tow_opponents_options *opt, tow_opponents *out,
+                       tow_diag_list *diag);
+void tow_opponents_free(tow_opponents *o);
 
 #endif

@@ -16,7 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 /* Where a slider can go (no rule: only where to look), file units. */
 static const double slider_box[TOW_EDIT_VAR_COUNT][2] = {
@@ -266,77 +265,4 @@ void tow_try_free(tow_try *t)
     if (t->have_unruled)
         tow_entry_free(&t->unruled);
     memset(t, 0, sizeof *t);
-}
-
-/* ---- The opponents ---- */
-
-int tow_try_opponents_load(const char *house_path, const char *against, const char *skip_path,
-                           const tow_rules *rules, tow_try_opponents *out, tow_diag_list *diag)
-{
-    memset(out, 0, sizeof *out);
-    if (tow_house_load(house_path, out->house_path, sizeof out->house_path, &out->house_model,
-                       &out->house, diag) != 0)
-        return -1;
-    out->have_house = 1;
-    tow_entry_options eo = {.rules = rules};
-    struct stat st;
-    int n = 1;
-    if (against && stat(against, &st) == 0 && S_ISDIR(st.st_mode)) {
-        if (tow_field_load(against, &eo, NULL, NULL, &out->field, diag) != 0) {
-            tow_try_opponents_free(out);
-            return -1;
-        }
-        out->have_field = 1;
-        n += out->field.entrant_count;
-    } else if (against) {
-        if (tow_entry_load(against, &eo, &out->single) != 0 || !out->single.report.valid) {
-            tow_entry_errors(&out->single, diag);
-            tow_diag_add(diag, TOW_DIAG_ERROR, against, 0, "this opponent cannot play: fix it, "
-                         "or give another with --against");
-            tow_entry_free(&out->single);
-            tow_try_opponents_free(out);
-            return -1;
-        }
-        out->have_single = 1;
-        n++;
-    }
-    out->list = calloc((size_t)n, sizeof *out->list);
-    if (!out->list) {
-        tow_try_opponents_free(out);
-        tow_diag_add(diag, TOW_DIAG_ERROR, NULL, 0, "out of memory");
-        return -1;
-    }
-    out->list[out->count++] = out->house;
-    char skip_real[4096] = "";
-    if (skip_path && !realpath(skip_path, skip_real))
-        skip_real[0] = '\0';
-    for (int i = 0; out->have_field && i < out->field.entrant_count; i++) {
-        tow_field_entrant *fe = &out->field.entrants[i];
-        char real[4096];
-        if (skip_real[0] && fe->entry.path && realpath(fe->entry.path, real) &&
-            !strcmp(real, skip_real))
-            continue;           /* the file being edited does not meet its old self */
-        tow_match_entrant(&out->list[out->count++], fe->id, fe->entry.path, &fe->entry.model,
-                          fe->entry.sha256);
-    }
-    if (out->have_single) {
-        char id[TOW_ENTRY_ID_MAX];
-        const char *slash = strrchr(against, '/');
-        tow_entry_make_id(slash ? slash + 1 : against, id, sizeof id);
-        tow_match_entrant(&out->list[out->count++], id, against, &out->single.model,
-                          out->single.sha256);
-    }
-    return 0;
-}
-
-void tow_try_opponents_free(tow_try_opponents *o)
-{
-    free(o->list);
-    if (o->have_field)
-        tow_field_free(&o->field);
-    if (o->have_single)
-        tow_entry_free(&o->single);
-    if (o->have_house)
-        tow_muscle_free(&o->house_model);
-    memset(o, 0, sizeof *o);
 }

@@ -37,11 +37,12 @@ int main(int argc, char **argv)
     int n = atoi(argv[3]), threads = argc > 4 ? atoi(argv[4]) : 1;
     tow_rules rules;
     tow_diag_list diag = {0};
-    tow_try_opponents opp;
+    tow_opponents opp;
     char *text = NULL, err[300];
     long len = 0;
     if (n < 1 || tow_rules_load(NULL, &rules, &diag) != 0 ||
-        tow_try_opponents_load(NULL, argv[2], NULL, &rules, &opp, &diag) != 0 ||
+        tow_opponents_load(&(tow_opponents_options){.against = argv[2], .rules = &rules}, &opp,
+                           &diag) != 0 ||
         tow_read_file(argv[1], 1L << 20, &text, &len, err, sizeof err) != 0) {
         tow_diag_print(&diag, stderr);
         fprintf(stderr, "bench_try: cannot start\n");
@@ -70,7 +71,7 @@ int main(int argc, char **argv)
     printf("try_failed: %d\n", failed);
     free(ms);
     free(text);
-    tow_try_opponents_free(&opp);
+    tow_opponents_free(&opp);
     tow_rules_free(&rules);
     tow_diag_free(&diag);
     return failed ? 1 : 0;

@@ -7,6 +7,7 @@
 #include "testutil.h"
 #include "rules_fixture.h"
 #include "tow_design.h"
+#include "tow_study.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -324,6 +325,70 @@ static void check_run_over_the_sample_entries(void **state)
     tow_diag_free(&d);
 }
 
+/* ---- Whom an entry meets outside a competition ---------------------------------- */
+
+/* The house muscle first, then the folder's entrants in name order, less
+ * the file being edited (by path) and the entry studied (by bytes), cut
+ * at max_count; one file instead of a folder; an illegal one refused. */
+static void opponents_are_the_house_then_the_folder(void **state)
+{
+    (void)state;
+    tow_diag_list d = {0};
+    tow_opponents o;
+    char sha[TOW_SHA256_HEX_SIZE];
+    assert_int_equal(tow_sha256_file(ENTRIES "/sprinter.msl", 1L << 20, sha), 0);
+    tow_opponents_options oo = {.house_path = HOUSE, .against = ENTRIES, .rules = &rules,
+                                .skip_path = ENTRIES "/../entries/feather.msl",
+                                .skip_sha256 = sha};
+    assert_int_equal(tow_opponents_load(&oo, &o, &d), 0);
+    assert_int_equal(o.count, 1 + 10 - 2);
+    assert_string_equal(o.list[0].id, o.house.id);
+    assert_ptr_equal(o.list[0].muscle, &o.house_model);
+    static const char *const want[] = {"alternator", "early_bird", "longfiber", "pennate30",
+                                       "quickfire", "slowtwitch", "spline_pulse", "steady"};
+    for (int k = 1; k < o.count; k++)
+        assert_string_equal(o.list[k].id, want[k - 1]);
+    tow_opponents_free(&o);
+    oo.max_count = 3;
+    assert_int_equal(tow_opponents_load(&oo, &o, &d), 0);
+    assert_int_equal(o.count, 4);
+    assert_string_equal(o.list[3].id, "longfiber");
+    tow_opponents_free(&o);
+    tow_opponents_options one = {.house_path = HOUSE, .against = ENTRIES "/steady.msl",
+                                 .rules = &rules};
+    assert_int_equal(tow_opponents_load(&one, &o, &d), 0);
+    assert_int_equal(o.count, 2);
+    assert_string_equal(o.list[1].id, "steady");
+    tow_opponents_free(&o);
+    /* F0 2000 N x l0 10 cm over 35 N/cm^2 is past the volume cap. */
+    char dir[4096], path[4200];
+    assert_non_null(mkdtemp(tow_test_tmp_path(dir, sizeof dir, "tow_opponents_XXXXXX")));
+    snprintf(path, sizeof path, "%s/strong.msl", dir);
+    char *text;
+    long len;
+    char err[200];
+    assert_int_equal(tow_read_file(ENTRIES "/steady.msl", 1L << 20, &text, &len, err,
+                                   sizeof err), 0);
+    char *at = strstr(text, "\nmax_force 350 ");
+    assert_non_null(at);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "%.*s\nmax_force 2000 %s", (int)(at - text), text, at + strlen("\nmax_force 350 "));
+    fclose(f);
+    free(text);
+    tow_diag_free(&d);
+    one.against = path;
+    assert_int_equal(tow_opponents_load(&one, &o, &d), -1);
+    int told = 0;
+    for (int i = 0; i < d.count; i++)
+        told |= strstr(d.items[i].message, "this opponent cannot play") != NULL;
+    assert_true(told);
+    tow_opponents_free(&o);
+    unlink(path);
+    rmdir(dir);
+    tow_diag_free(&d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -338,6 +403,7 @@ int main(void)
         cmocka_unit_test(simulation_of_a_mirror_match_is_a_tie),
         cmocka_unit_test(design_job_over_one_opponent),
         cmocka_unit_test(check_run_over_the_sample_entries),
+        cmocka_unit_test(opponents_are_the_house_then_the_folder),
     };
     return cmocka_run_group_tests(tests, rules_setup, rules_teardown);
 }
