@@ -31,7 +31,7 @@ static json_t *match_json(tow_json *j, const tow_try *t, const tow_study_match *
         report_trajectory_json(j, tr, &r->trajectory);
         json_t *ents = tow_json_set(j, o, "entries", tow_json_array(j));
         tow_json_append(j, ents, report_entry_json(j, t->self.id, &t->entry.model, 0, "",
-                                                   &t->shape, NULL, NULL));
+                                                   &t->study.shape, NULL, NULL));
         tow_json_append(j, ents, report_entry_json(j, m->opponent->id, m->opponent->muscle, 0,
                                                    "", &m->opponent_shape, NULL, NULL));
     }
@@ -75,14 +75,14 @@ char *tow_try_json(const tow_try *t, const char *edited_text)
         json_t *c = tow_json_set(&b, o, "curve", tow_json_object(&b));
         json_t *ct = tow_json_set(&b, c, "t", tow_json_array(&b));
         json_t *cu = tow_json_set(&b, c, "u", tow_json_array(&b));
-        for (int i = 0; i < t->shape.exc_count; i++) {
-            tow_json_append(&b, ct, tow_json_num(t->shape.exc_t_s[i]));
-            tow_json_append(&b, cu, tow_json_num(t->shape.exc_u[i]));
+        for (int i = 0; i < t->study.shape.exc_count; i++) {
+            tow_json_append(&b, ct, tow_json_num(t->study.shape.exc_t_s[i]));
+            tow_json_append(&b, cu, tow_json_num(t->study.shape.exc_u[i]));
         }
-        tow_json_set(&b, c, "step", json_boolean(t->shape.exc_step));
+        tow_json_set(&b, c, "step", json_boolean(t->study.shape.exc_step));
     }
     json_t *ms = tow_json_set(&b, o, "matches", tow_json_array(&b));
-    for (int k = 0; k < t->match_count; k++)
-        tow_json_append(&b, ms, match_json(&b, t, &t->matches[k], k == 0));
+    for (int k = 0; k < t->study.match_count; k++)
+        tow_json_append(&b, ms, match_json(&b, t, &t->study.matches[k], k == 0));
     return tow_json_dump(&b, o, JSON_COMPACT | JSON_REAL_PRECISION(17));
 }

@@ -215,6 +215,43 @@ static const tow_bracket_entry *opponent_of(const tow_study_options *opt, int k)
     return opt->house ? (k == 0 ? opt->house : &opt->field[k - 1]) : &opt->field[k];
 }
 
+/* The n x per matches of jobs into res. With trajectory_first_only, each
+ * entry's first match (with its trajectory) in one batch, then the others
+ * (without) in another: the jobs put in that order, the results put back. */
+static int play(const tow_match_job *jobs, tow_match_result *res, int n, int per,
+                const tow_study_options *opt)
+{
+    const int threads = opt->threads > 0 ? opt->threads : 1;
+    const size_t total = (size_t)n * (size_t)per;
+    if (!opt->with_trajectory || !opt->trajectory_first_only || per < 2) {
+        tow_match_run_all(jobs, (int)total, threads, opt->with_trajectory, tow_match_play_fn,
+                          NULL, res);
+        return 0;
+    }
+    tow_match_job *order = calloc(total, sizeof *order);
+    tow_match_result *got = calloc(total, sizeof *got);
+    if (!order || !got) {
+        free(order);
+        free(got);
+        return -1;
+    }
+    /* position of job (i, k): the firsts 0..n-1, then the others entry by entry */
+#define AT(i, k) ((k) == 0 ? (size_t)(i) : (size_t)n + (size_t)(i) * (per - 1) + (k) - 1)
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < per; k++)
+            order[AT(i, k)] = jobs[(size_t)i * per + k];
+    tow_match_run_all(order, n, threads, 1, tow_match_play_fn, NULL, got);
+    tow_match_run_all(order + n, (int)(total - (size_t)n), threads, 0, tow_match_play_fn, NULL,
+                      got + n);
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < per; k++)
+            res[(size_t)i * per + k] = got[AT(i, k)];
+#undef AT
+    free(order);
+    free(got);
+    return 0;
+}
+
 int tow_study_entries(const tow_bracket_entry *entries, int n, const tow_study_options *opt,
                       tow_study *out, tow_diag_list *diag)
 {
@@ -234,10 +271,10 @@ int tow_study_entries(const tow_bracket_entry *entries, int n, const tow_study_o
         }
     }
     /* One batch, on every process of tow-mpi alike (rc is the same there:
-     * memory permitting, which the seam cannot tell apart anyway). */
+     * memory permitting, which the seam cannot tell apart anyway); two when
+     * only the first matches keep their trajectories. */
     if (rc == 0 && total > 0)
-        tow_match_run_all(jobs, (int)total, opt->threads > 0 ? opt->threads : 1,
-                          opt->with_trajectory, tow_match_play_fn, NULL, res);
+        rc = play(jobs, res, n, per, opt);
     for (int i = 0; rc == 0 && i < n; i++) {
         for (int k = 0; k < per; k++) {
             tow_study_match *m = &out[i].matches[k];

@@ -110,6 +110,8 @@ typedef struct {
     int threads;                    /* worker threads for the matches (>= 1) */
     int with_trajectory;            /* 1: keep the matches' trajectories (1 ms samples, for
                                        .mot files; on the root process only under tow-mpi) */
+    int trajectory_first_only;      /* with with_trajectory: only each entry's first match
+                                       keeps its trajectory (the one the editor shows) */
 } tow_study_options;
 
 /* Study one entry: its shape, its body when opt->body, and its matches
@@ -177,13 +179,13 @@ typedef struct {
     int exc_line;                   /* its beginexcitation line (0: none) */
     int exc_count;                  /* its points */
     double *exc_t_s, *exc_u;        /* times (s) and values (owned) */
-    int have_shape;                 /* 1: shape holds the entry's curves as drawn */
-    tow_study_shape shape;          /* (owned) */
+    int have_shape;                 /* 1: study.shape holds the entry's curves as drawn */
     tow_bracket_entry self;         /* the entry as the left entrant (id "you") */
-    int match_count;                /* matches played: every opponent, when legal */
-    tow_study_match *matches;       /* the chosen opponent's first (with its trajectory,
-                                       thinned to TOW_STUDY_PAGE_SAMPLE_S, and its shape),
-                                       then the others in the opponents' order (owned) */
+    tow_bracket_entry *opponents;   /* the opponents in the order played: the chosen one
+                                       first, then the others in their order (owned copy) */
+    tow_study study;                /* its shape, and when legal its matches against every
+                                       opponent (tow_study_entry), the first with its
+                                       trajectory thinned to TOW_STUDY_PAGE_SAMPLE_S (owned) */
 } tow_try;
 
 /* How to try. */

@@ -3,9 +3,9 @@
  * every change.
  *
  * The bytes go through the entry pipeline as `tow check` judges them
- * (tow_entry_load_text); a legal entry then plays every opponent in one
- * batch of the match seam (tow_match_run_all), the chosen opponent's match
- * with its trajectory. For each design variable the interval of values
+ * (tow_entry_load_text); a legal entry is then studied against every
+ * opponent (tow_study_entry: the match seam, the chosen opponent's match
+ * first and with its trajectory). For each design variable the interval of values
  * that keeps the rules on the model's numbers, the others held, is found
  * with the checker's own test (tow_rules_model_breaks) on a copy of the
  * model moved by the engine's setter (tow_sweep_apply): the page draws it
@@ -186,78 +186,45 @@ int tow_try_text(const char *name, const char *text, long length, const tow_try_
     if (!model)
         return 0;
     design_vars(opt, &out->entry, model, out);
-    if (tow_study_shape_of(model, &out->shape) != 0) {
-        tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
-        return -1;
-    }
-    out->have_shape = 1;
-    if (!out->entry.report.valid || !out->entry.built)
-        return 0;
-    tow_match_entrant(&out->self, "you", name, &out->entry.model, out->entry.sha256);
+    const int legal = out->entry.report.valid && out->entry.built;
+    if (legal)
+        tow_match_entrant(&out->self, "you", name, &out->entry.model, out->entry.sha256);
     int n = opt->opponent_count;
-    if (n <= 0)
-        return 0;
-    int first = opt->trajectory_of >= 0 && opt->trajectory_of < n ? opt->trajectory_of : 0;
-    out->matches = calloc((size_t)n, sizeof *out->matches);
-    tow_match_job *jobs = calloc((size_t)n, sizeof *jobs);
-    tow_match_result *res = calloc((size_t)n, sizeof *res);
-    if (!out->matches || !jobs || !res) {
-        free(jobs);
-        free(res);
-        tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
-        return -1;
-    }
-    /* The chosen opponent first, with its trajectory; the rest in one batch. */
-    int order[n];
-    order[0] = first;
-    for (int i = 0, k = 1; i < n; i++)
-        if (i != first)
-            order[k++] = i;
-    for (int k = 0; k < n; k++) {
-        jobs[k].left = &out->self;
-        jobs[k].right = &opt->opponents[order[k]];
-    }
-    int threads = opt->threads > 0 ? opt->threads : 1;
-    tow_match_run_all(jobs, 1, 1, 1, tow_match_play_fn, NULL, res);
-    if (n > 1)
-        tow_match_run_all(jobs + 1, n - 1, threads, 0, tow_match_play_fn, NULL, res + 1);
-    tow_match_thin_trajectory(&res[0], TOW_STUDY_PAGE_SAMPLE_S);
-    out->match_count = n;
-    for (int k = 0; k < n; k++) {
-        tow_study_match *sm = &out->matches[k];
-        sm->opponent = &opt->opponents[order[k]];
-        sm->result = res[k];
-        snprintf(sm->mot_name, sizeof sm->mot_name, "vs-%s.mot", sm->opponent->id);
-        if (k == 0 && sm->opponent->muscle &&
-            tow_study_shape_of(sm->opponent->muscle, &sm->opponent_shape) != 0) {
-            free(jobs);
-            free(res);
+    if (!legal || n <= 0) {     /* nothing to play: the curves alone */
+        if (tow_study_shape_of(model, &out->study.shape) != 0) {
             tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
             return -1;
         }
+        out->have_shape = 1;
+        return 0;
     }
-    free(jobs);
-    free(res);
-    return 0;
-}
-
-static void shape_free(tow_study_shape *s)
-{
-    free(s->exc_t_s);
-    free(s->exc_u);
-    memset(s, 0, sizeof *s);
+    /* The chosen opponent first, with its trajectory; the rest in one batch. */
+    int first = opt->trajectory_of >= 0 && opt->trajectory_of < n ? opt->trajectory_of : 0;
+    out->opponents = calloc((size_t)n, sizeof *out->opponents);
+    if (!out->opponents) {
+        tow_diag_add(diag, TOW_DIAG_ERROR, name, 0, "out of memory");
+        return -1;
+    }
+    out->opponents[0] = opt->opponents[first];
+    for (int i = 0, k = 1; i < n; i++)
+        if (i != first)
+            out->opponents[k++] = opt->opponents[i];
+    tow_study_options so = {.field = out->opponents, .field_count = n,
+                            .threads = opt->threads > 0 ? opt->threads : 1,
+                            .with_trajectory = 1, .trajectory_first_only = 1};
+    int rc = tow_study_entry(&out->self, &so, &out->study, diag);
+    out->have_shape = rc == 0;
+    if (rc == 0)
+        tow_study_thin(&out->study);
+    return rc;
 }
 
 void tow_try_free(tow_try *t)
 {
     if (!t)
         return;
-    for (int k = 0; k < t->match_count; k++) {
-        tow_match_result_free(&t->matches[k].result);
-        shape_free(&t->matches[k].opponent_shape);
-    }
-    free(t->matches);
-    shape_free(&t->shape);
+    tow_study_free(&t->study);
+    free(t->opponents);
     free(t->exc_t_s);
     free(t->exc_u);
     if (t->have_entry)

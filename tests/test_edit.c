@@ -200,7 +200,7 @@ static void legal_intervals_are_the_rules_closed_forms(void **state)
             assert_true(t.vars[i].slider_lo <= t.vars[i].legal_lo &&
                         t.vars[i].legal_hi <= t.vars[i].slider_hi);
     }
-    assert_int_equal(t.match_count, 0);     /* no opponents given */
+    assert_int_equal(t.study.match_count, 0);     /* no opponents given */
     tow_try_free(&t);
     tow_diag_free(&d);
 }
@@ -221,11 +221,11 @@ static void try_plays_through_the_seam(void **state)
                            .threads = 1};
     tow_try t;
     assert_int_equal(tow_try_text("mine.msl", ENTRY, (long)strlen(ENTRY), &opt, &t, &d), 0);
-    assert_int_equal(t.match_count, 1);
+    assert_int_equal(t.study.match_count, 1);
     tow_match_result direct;
     tow_match_play(&t.self, &house, 0, &direct);
-    assert_true(t.matches[0].result.x1_m == direct.x1_m);       /* the same match, bit for bit */
-    assert_true(t.matches[0].result.trajectory.count > 0);
+    assert_true(t.study.matches[0].result.x1_m == direct.x1_m);       /* the same match, bit for bit */
+    assert_true(t.study.matches[0].result.trajectory.count > 0);
     tow_match_result_free(&direct);
     tow_try_free(&t);
 
@@ -236,7 +236,7 @@ static void try_plays_through_the_seam(void **state)
     assert_int_equal(tow_entry_edit_text("mine.msl", ENTRY, (long)strlen(ENTRY), &ed, &text, &d), 0);
     assert_int_equal(tow_try_text("mine.msl", text, (long)strlen(text), &opt, &t, &d), 0);
     assert_false(t.entry.report.valid);
-    assert_int_equal(t.match_count, 0);
+    assert_int_equal(t.study.match_count, 0);
     assert_int_equal(t.var_count, TOW_EDIT_VAR_COUNT);
     assert_true(t.vars[TOW_EDIT_MAX_FORCE].value == 500.0);
     tow_try_free(&t);

@@ -389,6 +389,34 @@ static void opponents_are_the_house_then_the_folder(void **state)
     tow_diag_free(&d);
 }
 
+/* Only the first match keeps its trajectory when asked, and every match is
+ * the match the seam plays alone, bit for bit. */
+static void study_keeps_the_first_trajectory_only(void **state)
+{
+    (void)state;
+    tow_diag_list d = {0};
+    tow_opponents o;
+    tow_opponents_options oo = {.house_path = HOUSE, .against = ENTRIES, .rules = &rules,
+                                .max_count = 3};
+    assert_int_equal(tow_opponents_load(&oo, &o, &d), 0);
+    tow_study st;
+    tow_study_options so = {.field = o.list + 1, .field_count = o.count - 1, .threads = 2,
+                            .with_trajectory = 1, .trajectory_first_only = 1};
+    assert_int_equal(tow_study_entry(&o.list[0], &so, &st, &d), 0);
+    assert_int_equal(st.match_count, 3);
+    for (int k = 0; k < 3; k++) {
+        assert_ptr_equal(st.matches[k].opponent, &o.list[1 + k]);
+        assert_true((st.matches[k].result.trajectory.count > 0) == (k == 0));
+        tow_match_result alone;
+        tow_match_play(&o.list[0], &o.list[1 + k], 0, &alone);
+        assert_true(alone.x1_m == st.matches[k].result.x1_m);
+        tow_match_result_free(&alone);
+    }
+    tow_study_free(&st);
+    tow_opponents_free(&o);
+    tow_diag_free(&d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -404,6 +432,7 @@ int main(void)
         cmocka_unit_test(design_job_over_one_opponent),
         cmocka_unit_test(check_run_over_the_sample_entries),
         cmocka_unit_test(opponents_are_the_house_then_the_folder),
+        cmocka_unit_test(study_keeps_the_first_trajectory_only),
     };
     return cmocka_run_group_tests(tests, rules_setup, rules_teardown);
 }
