@@ -389,8 +389,9 @@ static void opponents_are_the_house_then_the_folder(void **state)
     tow_diag_free(&d);
 }
 
-/* Only the first match keeps its trajectory when asked, and every match is
- * the match the seam plays alone, bit for bit. */
+/* Only each entry's first match keeps its trajectory when asked, and
+ * every match is the match the seam plays alone, bit for bit: two entries
+ * (the house muscle and the first sample) against the next two. */
 static void study_keeps_the_first_trajectory_only(void **state)
 {
     (void)state;
@@ -399,20 +400,24 @@ static void study_keeps_the_first_trajectory_only(void **state)
     tow_opponents_options oo = {.house_path = HOUSE, .against = ENTRIES, .rules = &rules,
                                 .max_count = 3};
     assert_int_equal(tow_opponents_load(&oo, &o, &d), 0);
-    tow_study st;
-    tow_study_options so = {.field = o.list + 1, .field_count = o.count - 1, .threads = 2,
+    assert_int_equal(o.count, 4);
+    tow_study st[2];
+    tow_study_options so = {.field = o.list + 2, .field_count = 2, .threads = 2,
                             .with_trajectory = 1, .trajectory_first_only = 1};
-    assert_int_equal(tow_study_entry(&o.list[0], &so, &st, &d), 0);
-    assert_int_equal(st.match_count, 3);
-    for (int k = 0; k < 3; k++) {
-        assert_ptr_equal(st.matches[k].opponent, &o.list[1 + k]);
-        assert_true((st.matches[k].result.trajectory.count > 0) == (k == 0));
-        tow_match_result alone;
-        tow_match_play(&o.list[0], &o.list[1 + k], 0, &alone);
-        assert_true(alone.x1_m == st.matches[k].result.x1_m);
-        tow_match_result_free(&alone);
+    assert_int_equal(tow_study_entries(o.list, 2, &so, st, &d), 0);
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(st[i].match_count, 2);
+        for (int k = 0; k < 2; k++) {
+            const tow_study_match *m = &st[i].matches[k];
+            assert_ptr_equal(m->opponent, &o.list[2 + k]);
+            assert_true((m->result.trajectory.count > 0) == (k == 0));
+            tow_match_result alone;
+            tow_match_play(&o.list[i], &o.list[2 + k], 0, &alone);
+            assert_true(alone.x1_m == m->result.x1_m);
+            tow_match_result_free(&alone);
+        }
     }
-    tow_study_free(&st);
+    tow_study_free_all(st, 2);
     tow_opponents_free(&o);
     tow_diag_free(&d);
 }
