@@ -25,7 +25,7 @@ static void usage(FILE *out)
             "supports 0.7 m apart, the 20 kg block on a slider joint whose coordinate is\n"
             "`x`, and the muscles as Schutte1993Muscle_Deprecated with their parameters,\n"
             "curves and path points, named as the columns of the .mot files `tow\n"
-            "simulate --mot` writes for the same files, so those load and animate in the\n"
+            "simulate --out` writes for the same files, so those load and animate in the\n"
             "OpenSim GUI (File > Load Motion). The muscles are taken as `tow simulate`\n"
             "takes them: one file with two muscles (left, right), two files of one\n"
             "muscle each, or one muscle alone (on the right unless --side left).\n\n"

@@ -3,7 +3,7 @@
  * Written from OpenSim's documented XML (OpenSimDocument Version 40000):
  * a Model with its Ground, a BodySet with the block, a JointSet with the
  * SliderJoint that moves it along the ground's X axis (its Coordinate is
- * named `x`, the .mot files' column, so `tow simulate --mot` output
+ * named `x`, the .mot files' column, so `tow simulate --out` output
  * animates the block), and a ForceSet with the two muscles as
  * Schutte1993Muscle_Deprecated, OpenSim's class for SIMM's muscle. Muscle
  * names are the .mot files' column prefixes. The geometry is the engine's:
