@@ -6,7 +6,7 @@
 # sends a student to an error (export-osim's once said `tow simulate --mot`
 # for --out).
 #
-# How an option is tried without running anything: `tow CMD --opt [VALUE]
+# How an option is tried without running anything: `tow CMD --opt 1
 # --zz-not-an-option`; the parser reads --opt first, so the message names
 # --zz-not-an-option (or a bad value) when --opt is known, and "unknown
 # option '--opt'" when it is not.
@@ -17,13 +17,11 @@ cd "$ROOT" || exit 1
 cmds=$("$TOW" --help | sed -n '/^commands:/,/^$/p' | awk 'NR > 1 && NF { print $1 }' | tr '\n' ' ')
 knows() {   # knows CMD OPT: 0 when CMD's parser takes --OPT
   local cmd=$1 opt=$2
-  # with a value: the next word is taken as its value if it needs one; a
-  # flag given a value it does not take is refused by name, so try both.
-  for v in "" 1; do
-    timeout 20 "$TOW" "$cmd" "$opt" $v --zz-not-an-option < /dev/null > /dev/null 2> "$TMP/err"
-    grep -q "unknown option '$opt'" "$TMP/err" || return 0
-  done
-  return 1
+  # "1" is the value of an option that takes one, a stray word after a
+  # flag (getopt reads on); either way --zz-not-an-option stops the parse
+  # before anything runs.
+  timeout 20 "$TOW" "$cmd" "$opt" 1 --zz-not-an-option < /dev/null > /dev/null 2> "$TMP/err"
+  ! grep -q "unknown option '$opt'" "$TMP/err"
 }
 
 listed_bad=
