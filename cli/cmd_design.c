@@ -49,58 +49,35 @@ typedef struct {
     const char *plot;           /* --plot PREFIX: the sensitivity plot, or NULL */
 } design_args;
 
-enum { OPT_START = 1, OPT_OUT, OPT_PLOT, OPT_DIGITS, OPT_HELP };
+enum { OPT_START = 1, OPT_OUT, OPT_PLOT, OPT_DIGITS };
+
+static int own_option(int c, char *v, const char *name, void *ctx)
+{
+    design_args *a = ctx;
+    switch (c) {
+    case OPT_DIGITS: return cli_int("design", name, v, 1, 17, &a->c.job.digits);
+    case OPT_PLOT:
+        if (cli_text("design", name, v, &a->plot))
+            return -1;
+        plot_strip_extension(v); /* --plot fig.png: fig.png and fig.svg */
+        return 0;
+    default: return cli_text("design", name, v, c == OPT_START ? &a->start : &a->out);
+    }
+}
 
 static int parse(int argc, char **argv, design_args *a)
 {
     memset(a, 0, sizeof *a);
     design_common_defaults(&a->c);
     a->out = "designed.msl";
-    struct option opts[64];
-    int n = 0;
-    for (; n < DESIGN_COMMON_COUNT; n++)
-        opts[n] = DESIGN_COMMON_OPTIONS[n];
-    opts[n++] = (struct option){"start", required_argument, NULL, OPT_START};
-    opts[n++] = (struct option){"out", required_argument, NULL, OPT_OUT};
-    opts[n++] = (struct option){"plot", required_argument, NULL, OPT_PLOT};
-    opts[n++] = (struct option){"digits", required_argument, NULL, OPT_DIGITS};
-    opts[n++] = (struct option){"help", no_argument, NULL, OPT_HELP};
-    opts[n] = (struct option){NULL, 0, NULL, 0};
-    int c, idx;
-    cli_getopt_reset();
-    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
-        int handled = design_common_option("design", c, optarg, argc, argv, &a->c);
-        if (handled < 0)
-            return -1;
-        if (handled)
-            continue;
-        switch (c) {
-        case 'h': case OPT_HELP: usage(stdout); return 1;
-        case OPT_DIGITS:
-            if (cli_int("design", "--digits", optarg, 1, 17, &a->c.job.digits))
-                return -1;
-            break;
-        case OPT_START: case OPT_OUT: case OPT_PLOT: {
-            char opt[16];
-            snprintf(opt, sizeof opt, "--%s", opts[idx].name);
-            if (cli_text("design", opt, optarg,
-                         c == OPT_START ? &a->start : c == OPT_OUT ? &a->out : &a->plot))
-                return -1;
-            if (c == OPT_PLOT)
-                plot_strip_extension(optarg); /* --plot fig.png: fig.png and fig.svg */
-            break;
-        }
-        default:
-            cli_bad_option_among("design", c, argc, argv, opts);
-            return -1;
-        }
-    }
-    if (optind < argc) {
-        fprintf(stderr, "tow design: unexpected argument '%s' (see tow design --help)\n",
-                argv[optind]);
-        return -1;
-    }
-    return design_common_finish("design", &a->c);
+    static const struct option own[] = {
+        {"start", required_argument, NULL, OPT_START},
+        {"out", required_argument, NULL, OPT_OUT},
+        {"plot", required_argument, NULL, OPT_PLOT},
+        {"digits", required_argument, NULL, OPT_DIGITS},
+        {NULL, 0, NULL, 0},
+    };
+    return design_parse("design", argc, argv, own, own_option, a, usage, &a->c);
 }
 
 /* A --start file as the search's first start. 0 or -1 (printed). */

@@ -52,7 +52,25 @@ typedef struct {
     int plot;                   /* 0 with --no-plot */
 } metagame_args;
 
-enum { OPT_ROUNDS = 1, OPT_MODE, OPT_COLD, OPT_OUT, OPT_NO_PLOT, OPT_HELP };
+enum { OPT_ROUNDS = 1, OPT_MODE, OPT_COLD, OPT_OUT, OPT_NO_PLOT };
+
+static int own_option(int c, char *v, const char *name, void *ctx)
+{
+    metagame_args *a = ctx;
+    switch (c) {
+    case OPT_ROUNDS: return cli_int("metagame", name, v, 1, 1000, &a->rounds);
+    case OPT_MODE:
+        if (tow_metagame_mode_parse(v, &a->mode) != 0) {
+            fprintf(stderr, "tow metagame: --mode takes population or fictitious, found '%s'\n",
+                    v);
+            return -1;
+        }
+        return 0;
+    case OPT_COLD: a->warm_start = 0; return 0;
+    case OPT_NO_PLOT: a->plot = 0; return 0;
+    default: return cli_text("metagame", name, v, &a->out);
+    }
+}
 
 static int parse(int argc, char **argv, metagame_args *a)
 {
@@ -63,60 +81,21 @@ static int parse(int argc, char **argv, metagame_args *a)
     a->warm_start = 1;
     a->plot = 1;
     a->out = "metagame";
-    struct option opts[64];
-    int n = 0;
-    for (; n < DESIGN_COMMON_COUNT; n++)
-        opts[n] = DESIGN_COMMON_OPTIONS[n];
-    opts[n++] = (struct option){"rounds", required_argument, NULL, OPT_ROUNDS};
-    opts[n++] = (struct option){"mode", required_argument, NULL, OPT_MODE};
-    opts[n++] = (struct option){"cold", no_argument, NULL, OPT_COLD};
-    opts[n++] = (struct option){"out", required_argument, NULL, OPT_OUT};
-    opts[n++] = (struct option){"no-plot", no_argument, NULL, OPT_NO_PLOT};
-    opts[n++] = (struct option){"help", no_argument, NULL, OPT_HELP};
-    opts[n] = (struct option){NULL, 0, NULL, 0};
-    int c, idx;
-    cli_getopt_reset();
-    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
-        int handled = design_common_option("metagame", c, optarg, argc, argv, &a->c);
-        if (handled < 0)
-            return -1;
-        if (handled)
-            continue;
-        switch (c) {
-        case 'h': case OPT_HELP: usage(stdout); return 1;
-        case OPT_ROUNDS:
-            if (cli_int("metagame", "--rounds", optarg, 1, 1000, &a->rounds))
-                return -1;
-            break;
-        case OPT_MODE:
-            if (tow_metagame_mode_parse(optarg, &a->mode) != 0) {
-                fprintf(stderr, "tow metagame: --mode takes population or fictitious, found '%s'\n",
-                        optarg);
-                return -1;
-            }
-            break;
-        case OPT_COLD: a->warm_start = 0; break;
-        case OPT_NO_PLOT: a->plot = 0; break;
-        case OPT_OUT:
-            if (cli_text("metagame", "--out", optarg, &a->out))
-                return -1;
-            break;
-        default:
-            cli_bad_option_among("metagame", c, argc, argv, opts);
-            return -1;
-        }
-    }
-    if (optind < argc) {
-        fprintf(stderr, "tow metagame: unexpected argument '%s' (see tow metagame --help)\n",
-                argv[optind]);
-        return -1;
-    }
-    if (a->c.job.validate_count > 0) {
+    static const struct option own[] = {
+        {"rounds", required_argument, NULL, OPT_ROUNDS},
+        {"mode", required_argument, NULL, OPT_MODE},
+        {"cold", no_argument, NULL, OPT_COLD},
+        {"out", required_argument, NULL, OPT_OUT},
+        {"no-plot", no_argument, NULL, OPT_NO_PLOT},
+        {NULL, 0, NULL, 0},
+    };
+    int rc = design_parse("metagame", argc, argv, own, own_option, a, usage, &a->c);
+    if (rc == 0 && a->c.job.validate_count > 0) {
         fprintf(stderr, "tow metagame: --validate is for tow design (check the written\n"
                         "population with tow league instead)\n");
         return -1;
     }
-    return design_common_finish("metagame", &a->c);
+    return rc;
 }
 
 typedef struct {

@@ -202,3 +202,44 @@ void design_common_usage(FILE *out)
         TOW_DESIGN_PULSES_MAX, TOW_DESIGN_SLOTS_DEFAULT, TOW_DESIGN_SHAPE_MAX,
         TOW_DESIGN_VARIANTS_DEFAULT, TOW_DESIGN_VARIANTS_MAX, TOW_DESIGN_LOCAL_STARTS_DEFAULT);
 }
+
+int design_parse(const char *cmd, int argc, char **argv, const struct option *own,
+                 design_own_option take, void *ctx, void (*usage)(FILE *), design_common *a)
+{
+    struct option opts[64];
+    int n = 0;
+    for (; n < DESIGN_COMMON_COUNT; n++)
+        opts[n] = DESIGN_COMMON_OPTIONS[n];
+    for (int i = 0; own[i].name && n < 62; i++)
+        opts[n++] = own[i];
+    opts[n++] = (struct option){"help", no_argument, NULL, 'h'};
+    opts[n] = (struct option){NULL, 0, NULL, 0};
+    int c, idx;
+    cli_getopt_reset();
+    while ((c = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        int handled = design_common_option(cmd, c, optarg, argc, argv, a);
+        if (handled < 0)
+            return -1;
+        if (handled)
+            continue;
+        if (c == 'h') {
+            usage(stdout);
+            return 1;
+        }
+        if (c >= 1 && c <= DESIGN_OWN_MAX) {
+            char name[64];
+            snprintf(name, sizeof name, "--%s", opts[idx].name);
+            if (take(c, optarg, name, ctx) != 0)
+                return -1;
+            continue;
+        }
+        cli_bad_option_among(cmd, c, argc, argv, opts);
+        return -1;
+    }
+    if (optind < argc) {
+        fprintf(stderr, "tow %s: unexpected argument '%s' (see tow %s --help)\n", cmd,
+                argv[optind], cmd);
+        return -1;
+    }
+    return design_common_finish(cmd, a);
+}

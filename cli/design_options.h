@@ -35,6 +35,19 @@ int design_common_option(const char *cmd, int c, const char *v, int argc, char *
 /* After parsing: the family a shape option implies, name checks. 0 or -1. */
 int design_common_finish(const char *cmd, design_common *a);
 
+/* A command's own option c (a val of its own table) with value v (NULL
+ * for a flag), named name ("--out"): 0, or -1 after printing an error. */
+typedef int (*design_own_option)(int c, char *v, const char *name, void *ctx);
+#define DESIGN_OWN_MAX 31
+
+/* The whole command line of `tow CMD`: the shared options into a, the
+ * command's own (own, ended by a NULL name; vals 1 to DESIGN_OWN_MAX, below
+ * getopt's ':' and '?') given to take with ctx, -h/--help printing usage, no
+ * other arguments, then design_common_finish. 0, 1 after --help, -1 after
+ * an error (printed). */
+int design_parse(const char *cmd, int argc, char **argv, const struct option *own,
+                 design_own_option take, void *ctx, void (*usage)(FILE *), design_common *a);
+
 /* The shared setup of `tow design` and `tow metagame`: the rules and the job
  * (space, fields, problem, search options), warnings and errors printed.
  * 0, or the exit status 2; free rules and job in either case. */
