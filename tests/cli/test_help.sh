@@ -12,7 +12,7 @@
 # option '--opt'" when it is not.
 . "$(dirname "$0")/lib.sh"
 plan 2
-cd "$ROOT" || exit 1
+cd "$TMP" || exit 1          # a probe that did run would write here, not in the tree
 
 cmds=$("$TOW" --help | sed -n '/^commands:/,/^$/p' | awk 'NR > 1 && NF { print $1 }' | tr '\n' ' ')
 knows() {   # knows CMD OPT: 0 when CMD's parser takes --OPT
