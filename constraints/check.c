@@ -666,8 +666,9 @@ static void check_excitation(ctx *c, const tow_msl_muscle *m)
              r->excitation_from_s, r->excitation_to_s);
 
     if (!e->given || e->n == 0) {
-        warn(c, m->where, "muscle %s has no excitation: it stays inactive (excitation 0)",
-             m->name);
+        /* No warning here: the model's builder gives it (SPEC 3), for every
+         * entry the pipeline judges, with rules or without; two would say
+         * the same twice. */
         d->excitation_integral_s = 0;
         d->excitation_points = 0;
         add_note(c, TOW_RULE_EXCITATION_FUNCTION, TOW_CHECK_PASS, m->where, "no excitation");

@@ -167,7 +167,11 @@ static void test_empty_excitation_block_plays(void **state)
     judge(text, &e);
     assert_true(e.report.valid);
     assert_close(e.report.derived.excitation_integral_s, 0.0, 0.0);
-    assert_true(e.report.warnings.count > 0);
+    /* Said once (the checker and the builder both used to say it). */
+    int said = 0;
+    for (int i = 0; i < e.report.warnings.count; i++)
+        said += strstr(e.report.warnings.items[i].message, "no excitation") != NULL;
+    assert_int_equal(said, 1);
     assert_plays(&e);
     tow_entry_free(&e);
     free(text);

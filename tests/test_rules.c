@@ -721,15 +721,15 @@ static void test_excitation_shape_rules(void **state)
     assert_string_equal(broken, "excitation_function");
     tow_check_report_free(&rep);
 
-    /* none at all: integral 0 and a warning, legal */
+    /* none at all: integral 0, legal (the warning is the builder's:
+     * test_entry's empty excitation block) */
     house(&e);
     e.muscle.excitation.given = 0;
     e.muscle.excitation.n = 0;
     check(&e, &rep);
     assert_true(rep.valid);
     assert_close(rep.derived.excitation_integral_s, 0.0, 0);
-    assert_int_equal(rep.warnings.count, 1);
-    assert_non_null(strstr(rep.warnings.items[0].message, "no excitation"));
+    assert_int_equal(rep.warnings.count, 0);
     tow_check_report_free(&rep);
 }
 

@@ -67,7 +67,7 @@ entry negative_tendon.msl     illegal "tendon_slack_length -0.2 m < 0.1 m" LST=-
 entry zero_timescale.msl      illegal "timescale 0 s: must be positive and finite" TS=0 WHY="zero timescale"
 entry negative_timescale.msl  illegal "timescale -0.2 s: must be positive and finite" TS=-0.2 WHY="negative timescale"
 entry denormal_timescale.msl  illegal "vmax inf l0/s > 10 l0/s" TS=1e-320 WHY="1/timescale overflows"
-entry huge_pennation.msl      illegal "pennation_angle 1e+10 deg > 30 deg" PENN=1e10 WHY="huge angle"
+entry huge_pennation.msl      illegal "pennation_angle 10000000000 deg > 30 deg" PENN=1e10 WHY="huge angle"
 entry negative_tau.msl        illegal "activation_timeconstant -15 ms < 10 ms" TACT=-0.015 WHY="negative time constant"
 entry huge_model.msl          error   "expected a model number after muscle_model" EXTRA="muscle_model 1e300" WHY="model number beyond int"
 entry fraction_model.msl      error   "expected a model number after muscle_model" EXTRA="muscle_model 7.5" WHY="model 7.5"
@@ -78,10 +78,10 @@ entry exc_inf_time.msl        error   "expected a number pair (x, y) in beginexc
 (inf, 1)" WHY="infinite time"
 entry exc_huge_value.msl      illegal "outside [0, 1]" EXC="(0, 0)
 (0.5, 1e300)" WHY="huge value"
-entry exc_huge_times.msl      illegal "excitation integral" FORMAT=natural_cubic EXC="(-1e308, 0)
+entry exc_huge_times.msl      illegal "the points span too wide a range to interpolate" FORMAT=natural_cubic EXC="(-1e308, 0)
 (0, 1)
 (1e308, 0)" WHY="times so far apart the spacing overflows"
-entry exc_overflow_spacing.msl illegal "too far apart to interpolate" FORMAT=linear EXC="(-1.7e308, 0)
+entry exc_overflow_spacing.msl illegal "the points span too wide a range to interpolate" FORMAT=linear EXC="(-1.7e308, 0)
 (1.7e308, 1)" WHY="two times whose spacing overflows"
 entry exc_out_of_order.msl    error   "x values must not decrease in beginexcitation" EXC="(0, 0)
 (0.5, 1)
@@ -93,7 +93,7 @@ entry exc_after_match.msl     warning "no excitation point lies inside the match
 (2, 1)" WHY="every point after 1 s"
 entry exc_before_match.msl    illegal "excitation integral 1 s > 0.5 s" EXC="(-2, 0)
 (-1, 1)" WHY="every point before 0 s, the last value 1 held"
-entry exc_none.msl            warning "has no excitation: it stays inactive" EXC= WHY="no excitation at all"
+entry exc_none.msl            warning "has no excitation: its excitation is 0 throughout" EXC= WHY="no excitation at all"
 entry exc_coordinate.msl      illegal "excitation over \`knee_angle\`" EXTRA="beginexcitation knee_angle
 (0, 0)
 (0.5, 1)
@@ -174,7 +174,7 @@ entry include_mutual_a.msl    error   "includes nested more than 16 deep" BEFORE
 entry include_mutual_b.msl    error   "includes nested more than 16 deep" BEFORE='#include "include_mutual_a.msl"' WHY="b includes a"
 printf '/* included many times by include_many.msl */\n' > include_many.inc
 entry include_many.msl        error   "files included in all" BEFORE="$(for i in $(seq 300); do echo '#include "include_many.inc"'; done)" WHY="the same file 300 times"
-entry include_folder.msl      error   "not a regular file" BEFORE='#include "."' WHY="includes its own folder"
+entry include_folder.msl      error   "is a folder, not a file" BEFORE='#include "."' WHY="includes its own folder"
 entry include_missing.msl     error   "cannot open #include \"no_such_file.msl\"" BEFORE='#include "no_such_file.msl"' WHY="a file that is not there"
 entry include_angle.msl       error   "#include <...> is not supported" BEFORE='#include <stdio.h>' WHY="a system header"
 
