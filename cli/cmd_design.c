@@ -37,6 +37,8 @@ static void usage(FILE *out)
           "                     has as few steps as keep the worst pull within 1 %\n"
           "  --plot PREFIX      also plot the sensitivity table to PREFIX.png and PREFIX.svg\n"
           "                     (a trailing .png or .svg is taken off)\n\n"
+          "With --json, variables and each pull_m are the written file's (rounded),\n"
+          "unrounded_variables and unrounded_pull_m the search's answer before rounding.\n\n"
           "Exit status: 0 a legal design was written; 1 the search failed (or found\n"
           "nothing legal); 2 a wrong call or a file that cannot be used.\n", out);
 }
